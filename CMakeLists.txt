@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(marl-run VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MARL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MARL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MARL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(MarlDependencies)
+include(MarlTargets)
+include(MarlVersion)
+
+add_subdirectory(lib/core)
+add_subdirectory(lib/envs)
+add_subdirectory(lib/rl)
+add_subdirectory(apps/marl-run)
+
+if(MARL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MARL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

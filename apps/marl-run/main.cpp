@@ -1,0 +1,152 @@
+// marl-run: command line -> config -> build -> run -> exit code.
+// Exit codes: 0 success, 1 the run failed, 2 bad input (config, map, command line).
+#include <charconv>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/experiment.hpp"
+#include "core/text.hpp"
+#include "core/version.hpp"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitBadInput = 2;
+
+const char* const kUsage =
+    R"(usage: marl-run CONFIG.yaml [key.path=value ...] [--out DIR] [--seed N] [--quiet]
+       marl-run --list | --help | --version
+
+Runs the experiment described by CONFIG.yaml and writes its results to
+results/<experiment.name>/<run-id>/ (or DIR): config.resolved.yaml, curves.csv,
+summary.json and the algorithm's own files.
+
+  key.path=value  override a config value before validation, e.g. algorithm.gamma=0.95
+                  or environment.map=configs/maps/4x5.txt (values are YAML)
+  --out DIR       write the run into DIR (which must be empty or not exist)
+  --seed N        same as experiment.seed=N
+  --quiet         print nothing but errors
+  --list          show every registered component with its parameters and defaults
+  --help          show this text
+  --version       show the version and source commit
+
+Exit codes: 0 done, 1 the run failed, 2 bad input (the message names file, line and key).
+)";
+
+struct Cli {
+  std::optional<std::string> config;
+  std::vector<std::string> overrides;
+  std::optional<std::string> out;
+  bool quiet = false;
+};
+
+[[noreturn]] void bad_cli(const std::string& message) {
+  throw marl::InputError({"command line", 0, 0}, "", message + " (see marl-run --help)");
+}
+
+Cli parse_cli(const std::vector<std::string>& args) {
+  static const std::vector<std::string> kOptions = {"--out",  "--seed", "--quiet",
+                                                    "--list", "--help", "--version"};
+  Cli cli;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string arg = args[i];
+    std::optional<std::string> inline_value;
+    if (arg.starts_with("--")) {
+      if (const auto eq = arg.find('='); eq != std::string::npos) {
+        inline_value = arg.substr(eq + 1);
+        arg = arg.substr(0, eq);
+      }
+      auto value = [&]() -> std::string {
+        if (inline_value) return *inline_value;
+        if (i + 1 >= args.size()) bad_cli("option " + arg + " needs a value");
+        return args[++i];
+      };
+      if (arg == "--out") {
+        cli.out = value();
+        if (cli.out->empty()) bad_cli("--out needs a folder name");
+      } else if (arg == "--seed") {
+        const std::string text = value();
+        std::uint64_t seed = 0;
+        const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), seed);
+        if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() ||
+            seed > static_cast<std::uint64_t>(INT64_MAX)) {
+          bad_cli("--seed expects a non-negative integer, got '" + text + "'");
+        }
+        cli.overrides.push_back("experiment.seed=" + text);
+      } else if (arg == "--quiet" && !inline_value) {
+        cli.quiet = true;
+      } else {
+        std::string message = "unknown option '" + args[i] + "'";
+        const std::string guess = marl::closest_match(arg, kOptions);
+        if (!guess.empty()) message += "; did you mean '" + guess + "'?";
+        bad_cli(message);
+      }
+    } else if (arg.find('=') != std::string::npos) {
+      cli.overrides.push_back(arg);
+    } else if (!cli.config) {
+      cli.config = arg;
+    } else {
+      bad_cli("unexpected argument '" + arg + "'; give one config file, and overrides as " +
+              "key.path=value");
+    }
+  }
+  return cli;
+}
+
+int run(const std::vector<std::string>& args) {
+  for (const auto& a : args) {
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--version") {
+      std::cout << "marl-run " << marl::version() << " (" << marl::source_commit() << ")\n";
+      return 0;
+    }
+    if (a == "--list") {
+      marl::print_component_list(std::cout);
+      return 0;
+    }
+  }
+  const Cli cli = parse_cli(args);
+  if (!cli.config) bad_cli("no config file given");
+
+  marl::ConfigDocument doc = marl::ConfigDocument::from_file(*cli.config);
+  // --seed lands after the key=value overrides, so it wins over experiment.seed=... as well.
+  for (const auto& o : cli.overrides) doc.apply_override(o);
+  const marl::ExperimentSpec spec =
+      marl::resolve_experiment(doc, std::filesystem::path(*cli.config).stem().string());
+
+  marl::RunOptions options;
+  if (cli.out) options.out_dir = *cli.out;
+  options.console = cli.quiet ? nullptr : &std::cout;
+  if (!cli.quiet) {
+    std::cout << "marl-run: " << spec.algorithm.type << " on " << spec.environment.type
+              << ", experiment '" << spec.name << "', seed " << spec.seed << std::endl;
+  }
+  const marl::RunOutcome outcome = marl::run_experiment(spec, options);
+  if (!cli.quiet) {
+    std::cout << "marl-run: results in " << outcome.run_dir.string() << "/" << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    return run(args);
+  } catch (const marl::InputError& e) {
+    std::cerr << e.what() << std::endl;
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "marl-run: error: " << e.what() << std::endl;
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,19 @@
+# Compiler settings for the project's own targets (never for third-party code).
+add_library(marl_options INTERFACE)
+target_compile_options(marl_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+if(MARL_SANITIZE)
+  set(_marl_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(marl_options INTERFACE ${_marl_san})
+  target_link_options(marl_options INTERFACE ${_marl_san})
+endif()
+
+# Components register themselves with static registrar objects beside their implementation.
+# A static archive would drop those unreferenced objects, so component modules are OBJECT
+# libraries and every program links all of them through marl_link_components().
+set(MARL_COMPONENT_MODULES "" CACHE INTERNAL "")
+function(marl_component_module name)
+  set(MARL_COMPONENT_MODULES ${MARL_COMPONENT_MODULES} ${name} CACHE INTERNAL "")
+endfunction()
+function(marl_link_components target)
+  target_link_libraries(${target} PRIVATE ${MARL_COMPONENT_MODULES} marl_core marl_options)
+endfunction()

@@ -1,0 +1,31 @@
+#include "core/algorithm.hpp"
+
+#include <ostream>
+
+namespace marl {
+
+RunContext::RunContext(Environment& env, const RngStreams& rngs, EvaluationSettings evaluation,
+                       std::filesystem::path run_dir, std::ostream* console)
+    : env_(env),
+      rngs_(rngs),
+      evaluation_(evaluation),
+      run_dir_(std::move(run_dir)),
+      console_(console) {}
+
+void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
+  curve_ = CurveWriter(run_dir_ / "curves.csv", std::move(columns));
+}
+
+void RunContext::write_artifact(std::string_view name, std::string_view content) const {
+  write_file_atomically(run_dir_ / std::string(name), content);
+}
+
+void RunContext::print(std::string_view text) const {
+  if (console_) *console_ << text << (text.ends_with('\n') ? "" : "\n") << std::flush;
+}
+
+void RunContext::finish() {
+  curve_.finish();
+}
+
+}  // namespace marl

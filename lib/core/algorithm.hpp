@@ -1,0 +1,67 @@
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/environment.hpp"
+#include "core/results.hpp"
+#include "core/rng.hpp"
+#include "core/schema.hpp"
+
+namespace marl {
+
+struct EvaluationSettings {
+  int episodes = 100;  // greedy evaluation episodes per evaluation
+  int every = 1;       // evaluate every this many iterations (or steps, for step-based learners)
+};
+
+// Everything an algorithm may touch while it runs. It never opens files itself: curves,
+// artifacts and metrics go through here into the run folder, and randomness comes from the
+// named streams.
+class RunContext {
+ public:
+  RunContext(Environment& env, const RngStreams& rngs, EvaluationSettings evaluation,
+             std::filesystem::path run_dir, std::ostream* console);
+
+  Environment& env() { return env_; }
+  const RngStreams& rngs() const { return rngs_; }
+  const EvaluationSettings& evaluation() const { return evaluation_; }
+
+  // The learning curve (curves.csv): declare the columns once, then append rows.
+  void begin_curve(std::vector<CurveWriter::Column> columns);
+  void log(std::span<const double> row) { curve_.append(row); }
+
+  // A further result file in the run folder (values.csv, policy.txt, a model).
+  void write_artifact(std::string_view name, std::string_view content) const;
+  // A final metric for summary.json.
+  void set_metric(const std::string& key, Value value) { metrics_.set(key, std::move(value)); }
+  // A line for the person watching (nothing when running quietly).
+  void print(std::string_view text) const;
+
+  // Called by the runner after Algorithm::run returns.
+  void finish();
+  const JsonObject& metrics() const { return metrics_; }
+  const std::filesystem::path& run_dir() const { return run_dir_; }
+
+ private:
+  Environment& env_;
+  const RngStreams& rngs_;
+  EvaluationSettings evaluation_;
+  std::filesystem::path run_dir_;
+  std::ostream* console_;
+  CurveWriter curve_;
+  JsonObject metrics_;
+};
+
+// A planning or learning method. It owns its loop (a value-iteration sweep and a DQN step loop
+// differ) and reports through the RunContext.
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+  virtual void run(RunContext& ctx) = 0;
+};
+
+}  // namespace marl

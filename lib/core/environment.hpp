@@ -1,0 +1,48 @@
+#pragma once
+
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "core/tabular_model.hpp"
+
+namespace marl {
+
+struct StepStatus {
+  bool terminated = false;  // reached a terminal state of the task
+  bool truncated = false;   // stopped by the step cap
+};
+
+// A multi-agent environment in the style of PettingZoo's parallel API; a single-agent domain
+// has num_agents() == 1. The constant model (map, dynamics parameters) is shared and never
+// changes; an Environment object holds only the mutable episode state. All randomness comes
+// from the Rng passed in, so any episode can be replayed from a seed.
+class Environment {
+ public:
+  virtual ~Environment() = default;
+
+  virtual int num_agents() const = 0;
+  virtual int num_actions(int agent) const = 0;
+  virtual std::vector<int> observation_shape(int agent) const = 0;
+  virtual std::vector<int> state_shape() const = 0;
+
+  virtual void reset(Rng& rng) = 0;
+  // One action per agent in, one reward per agent out (`rewards` has num_agents() entries).
+  virtual StepStatus step(std::span<const int> joint_action, std::span<double> rewards,
+                          Rng& rng) = 0;
+
+  // The agent's local observation and the global state, written into `out` (sized by the
+  // matching shape).
+  virtual void observe(int agent, std::span<float> out) const = 0;
+  virtual void state(std::span<float> out) const = 0;
+
+  // The explicit model, when the domain has one (nullptr otherwise), and the index of the
+  // current state in it.
+  virtual const TabularModel* tabular_model() const { return nullptr; }
+  virtual int tabular_state() const {
+    throw std::logic_error("this environment has no tabular model");
+  }
+};
+
+}  // namespace marl

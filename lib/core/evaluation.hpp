@@ -1,0 +1,27 @@
+#pragma once
+
+#include <functional>
+#include <span>
+
+#include "core/environment.hpp"
+#include "core/rng.hpp"
+
+namespace marl {
+
+// Fills one action per agent for the environment's current state.
+using JointPolicy = std::function<void(const Environment&, std::span<int>)>;
+
+struct ReturnStats {
+  int episodes = 0;
+  double return_mean = 0;  // undiscounted team return per episode
+  double return_std = 0;   // sample standard deviation (n - 1); 0 for a single episode
+  double discounted_return_mean = 0;
+  double steps_mean = 0;
+};
+
+// Runs `episodes` episodes of `policy` from reset() to termination or the environment's step
+// cap. Returns are team returns (the sum over agents).
+ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
+                            Rng& rng);
+
+}  // namespace marl

@@ -1,0 +1,286 @@
+#include "core/experiment.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+
+#include "core/environment.hpp"
+#include "core/registry.hpp"
+#include "core/text.hpp"
+#include "core/version.hpp"
+
+namespace marl {
+
+namespace fs = std::filesystem;
+
+const Schema& experiment_schema() {
+  static const Schema schema = [] {
+    Schema s;
+    s.string("name", "",
+             "names the results folder results/<name>/; empty means the config file's name");
+    s.integer("seed", 0, "the one seed behind every random stream of the run").at_least(0);
+    return s;
+  }();
+  return schema;
+}
+
+const Schema& evaluation_schema() {
+  static const Schema schema = [] {
+    Schema s;
+    s.integer("episodes", 100, "greedy-policy episodes per evaluation").at_least(1);
+    s.integer("every", 1, "evaluate every this many iterations").at_least(1);
+    return s;
+  }();
+  return schema;
+}
+
+namespace {
+
+const std::vector<std::string>& section_names() {
+  static const std::vector<std::string> names = {"experiment", "environment", "algorithm",
+                                                 "evaluation"};
+  return names;
+}
+
+template <class RegistryT>
+ComponentChoice resolve_component(const ConfigDocument& doc, const std::string& section,
+                                  const RegistryT& registry) {
+  const YAML::Node node = doc.root()[section];
+  if (!node.IsDefined() || node.IsNull()) {
+    throw InputError(doc.location(node, section), section,
+                     "missing required section (expected a mapping with 'type: <one of " +
+                         join_alternatives(registry.names()) + ">')");
+  }
+  YAML::Node type_node;
+  for (const auto& [key, value] : doc.mapping_entries(node, section)) {
+    if (key == "type") type_node = value;
+  }
+  const std::string type_path = section + ".type";
+  if (!type_node.IsDefined()) {
+    throw InputError(
+        doc.location(node, section), type_path,
+        "missing required key (expected one of " + join_alternatives(registry.names()) + ")");
+  }
+  if (!type_node.IsScalar()) {
+    throw InputError(
+        doc.location(type_node, type_path), type_path,
+        "expected the name of a component, one of " + join_alternatives(registry.names()));
+  }
+  const std::string type = type_node.Scalar();
+  const auto* entry = registry.find(type);
+  if (!entry) {
+    std::string message = "unknown " + section + " '" + type + "'";
+    const std::string guess = closest_match(type, registry.names());
+    message += guess.empty() ? "; expected one of " + join_alternatives(registry.names())
+                             : "; did you mean '" + guess + "'?";
+    throw InputError(doc.location(type_node, type_path), type_path, message);
+  }
+  static const std::vector<std::string> reserved = {"type"};
+  return {type, doc.validate_section(node, section, entry->schema, reserved)};
+}
+
+bool is_safe_name(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') {
+      return false;
+    }
+  }
+  return true;
+}
+
+void emit_params(YAML::Emitter& out, const Params& params) {
+  for (const auto& e : params.entries()) {
+    out << YAML::Key << e.name << YAML::Value;
+    if (const bool* b = std::get_if<bool>(&e.value)) {
+      out << (*b ? "true" : "false");
+    } else if (const auto* i = std::get_if<std::int64_t>(&e.value)) {
+      out << *i;
+    } else if (const double* d = std::get_if<double>(&e.value)) {
+      out << format_real(*d);
+    } else {
+      out << std::get<std::string>(e.value);
+    }
+  }
+}
+
+std::string utc_timestamp() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  std::ostringstream s;
+  s << std::put_time(&tm, "%Y%m%d-%H%M%S");
+  return s.str();
+}
+
+fs::path create_run_dir(const ExperimentSpec& spec, const RunOptions& options) {
+  std::error_code ec;
+  if (options.out_dir) {
+    const fs::path dir = *options.out_dir;
+    if (fs::exists(dir, ec)) {
+      if (!fs::is_directory(dir, ec)) {
+        throw InputError({"command line", 0, 0}, "--out",
+                         "'" + dir.string() + "' exists and is not a folder");
+      }
+      if (!fs::is_empty(dir, ec)) {
+        throw InputError(
+            {"command line", 0, 0}, "--out",
+            "'" + dir.string() + "' is not empty; refusing to mix or overwrite results");
+      }
+      return dir;
+    }
+    fs::create_directories(dir, ec);
+    if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+    return dir;
+  }
+  const fs::path parent = options.results_root / spec.name;
+  fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
+  const std::string base = utc_timestamp() + "-seed" + std::to_string(spec.seed);
+  for (int attempt = 1;; ++attempt) {
+    const fs::path dir = parent / (attempt == 1 ? base : base + "-" + std::to_string(attempt));
+    if (fs::create_directory(dir, ec)) return dir;
+    if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  }
+}
+
+}  // namespace
+
+ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& default_name) {
+  for (const auto& [key, value] : doc.mapping_entries(doc.root(), "")) {
+    bool known = false;
+    for (const auto& s : section_names()) known = known || s == key;
+    if (!known) {
+      std::string message = "unknown section '" + key + "'";
+      const std::string guess = closest_match(key, section_names());
+      message += guess.empty() ? "; sections are " + join_alternatives(section_names())
+                               : "; did you mean '" + guess + "'?";
+      YAML::Node key_node;
+      for (const auto& kv : doc.root()) {
+        if (kv.first.IsScalar() && kv.first.Scalar() == key) key_node = kv.first;
+      }
+      throw InputError(doc.location(key_node, key), key, message);
+    }
+  }
+  ExperimentSpec spec;
+  spec.experiment_params =
+      doc.validate_section(doc.root()["experiment"], "experiment", experiment_schema());
+  spec.name = spec.experiment_params.string("name");
+  if (spec.name.empty()) spec.name = default_name;
+  if (!is_safe_name(spec.name)) {
+    spec.experiment_params.fail(
+        "name", "'" + spec.name + "' cannot name a folder; use letters, digits, '-', '_' or '.'");
+  }
+  spec.experiment_params.set("name", spec.name, spec.experiment_params.find("name")->where);
+  spec.seed = static_cast<std::uint64_t>(spec.experiment_params.integer("seed"));
+  spec.environment = resolve_component(doc, "environment", EnvironmentRegistry::global());
+  spec.algorithm = resolve_component(doc, "algorithm", AlgorithmRegistry::global());
+  spec.evaluation_params =
+      doc.validate_section(doc.root()["evaluation"], "evaluation", evaluation_schema());
+  spec.evaluation.episodes = static_cast<int>(spec.evaluation_params.integer("episodes"));
+  spec.evaluation.every = static_cast<int>(spec.evaluation_params.integer("every"));
+  return spec;
+}
+
+std::string ExperimentSpec::resolved_yaml() const {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "experiment" << YAML::Value << YAML::BeginMap;
+  emit_params(out, experiment_params);
+  out << YAML::EndMap;
+  for (const auto* component : {&environment, &algorithm}) {
+    out << YAML::Key << component->params.section() << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "type" << YAML::Value << component->type;
+    emit_params(out, component->params);
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "evaluation" << YAML::Value << YAML::BeginMap;
+  emit_params(out, evaluation_params);
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string("# Resolved by marl-run ") + std::string(version()) + " (" +
+         std::string(source_commit()) + "); run it again with: marl-run <this file>\n" +
+         out.c_str() + "\n";
+}
+
+RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
+  const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
+  const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+  std::unique_ptr<Environment> env = env_entry.build(spec.environment.params);
+  std::unique_ptr<Algorithm> algorithm = algo_entry.build(spec.algorithm.params, *env);
+
+  RunOutcome outcome;
+  outcome.run_dir = create_run_dir(spec, options);
+  write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+
+  JsonObject& summary = outcome.summary;
+  summary.set("experiment", spec.name);
+  summary.set("run_dir", outcome.run_dir.string());
+  summary.set("seed", static_cast<std::int64_t>(spec.seed));
+  summary.set("environment", spec.environment.type);
+  summary.set("algorithm", spec.algorithm.type);
+  summary.set("version", std::string(version()));
+  summary.set("commit", std::string(source_commit()));
+
+  const RngStreams rngs(spec.seed);
+  RunContext ctx(*env, rngs, spec.evaluation, outcome.run_dir, options.console);
+  const auto start = std::chrono::steady_clock::now();
+  auto wall_time = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  try {
+    algorithm->run(ctx);
+    ctx.finish();
+  } catch (const std::exception& e) {
+    summary.set("status", "failed");
+    summary.set("error", e.what());
+    summary.set("wall_time_s", wall_time());
+    summary.set_object("metrics", ctx.metrics());
+    write_file_atomically(outcome.run_dir / "summary.json", summary.dump() + "\n");
+    throw;
+  }
+  summary.set("status", "completed");
+  summary.set("wall_time_s", wall_time());
+  summary.set_object("metrics", ctx.metrics());
+  write_file_atomically(outcome.run_dir / "summary.json", summary.dump() + "\n");
+  return outcome;
+}
+
+namespace {
+void print_schema(std::ostream& out, const Schema& schema, const std::string& indent) {
+  std::size_t width = 4;
+  for (const auto& p : schema.params()) width = std::max(width, p.name.size());
+  for (const auto& p : schema.params()) {
+    out << indent << std::left << std::setw(static_cast<int>(width) + 2) << p.name;
+    out << (p.default_value ? "default " + (p.kind == ParamKind::String &&
+                                                    value_to_string(*p.default_value).empty()
+                                                ? std::string("\"\"")
+                                                : value_to_string(*p.default_value))
+                            : std::string("required"));
+    out << "; " << p.expectation() << "\n"
+        << indent << std::string(width + 2, ' ') << p.doc << "\n";
+  }
+}
+
+template <class RegistryT>
+void print_registry(std::ostream& out, const std::string& section, const RegistryT& registry) {
+  out << section << " (choose with " << section << ".type):\n";
+  for (const auto& e : registry.entries()) {
+    out << "  " << e.name << ": " << e.summary << "\n";
+    print_schema(out, e.schema, "    ");
+  }
+}
+}  // namespace
+
+void print_component_list(std::ostream& out) {
+  out << "experiment:\n";
+  print_schema(out, experiment_schema(), "    ");
+  print_registry(out, "environment", EnvironmentRegistry::global());
+  print_registry(out, "algorithm", AlgorithmRegistry::global());
+  out << "evaluation:\n";
+  print_schema(out, evaluation_schema(), "    ");
+}
+
+}  // namespace marl

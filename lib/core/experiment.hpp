@@ -1,0 +1,63 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "core/algorithm.hpp"
+#include "core/config.hpp"
+#include "core/schema.hpp"
+
+namespace marl {
+
+// A section that names a registered component by `type` and gives its parameters.
+struct ComponentChoice {
+  std::string type;
+  Params params;
+};
+
+// A config after validation: every key known, typed and range-checked, defaults filled in.
+struct ExperimentSpec {
+  std::string name;
+  std::uint64_t seed = 0;
+  ComponentChoice environment;
+  ComponentChoice algorithm;
+  EvaluationSettings evaluation;
+  Params experiment_params;
+  Params evaluation_params;
+
+  // The fully resolved config as YAML; running it reproduces this experiment.
+  std::string resolved_yaml() const;
+};
+
+// The fixed sections' schemas (also shown by `marl-run --list`).
+const Schema& experiment_schema();
+const Schema& evaluation_schema();
+
+// Validates a whole config. `default_name` names the experiment when experiment.name is unset
+// (marl-run passes the config file's stem). Throws InputError.
+ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& default_name);
+
+struct RunOptions {
+  // The run folder itself; by default results_root/<name>/<run-id>/ is created.
+  std::optional<std::filesystem::path> out_dir;
+  std::filesystem::path results_root = "results";
+  std::ostream* console = nullptr;  // progress and the final report; nullptr runs quietly
+};
+
+struct RunOutcome {
+  std::filesystem::path run_dir;
+  JsonObject summary;
+};
+
+// Builds the environment and the algorithm (still an InputError if a component rejects its
+// input), and only then creates the run folder, writes config.resolved.yaml, runs, and writes
+// curves.csv, the algorithm's artifacts and summary.json.
+RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options);
+
+// Prints every registered component and section with its parameters and defaults.
+void print_component_list(std::ostream& out);
+
+}  // namespace marl

@@ -1,0 +1,175 @@
+#include "core/results.hpp"
+
+#include <unistd.h>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "core/text.hpp"
+
+namespace marl {
+
+namespace fs = std::filesystem;
+
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  fs::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + ": " + ec.message());
+}
+
+CurveWriter::CurveWriter(fs::path path, std::vector<Column> columns)
+    : path_(std::move(path)), columns_(std::move(columns)) {
+  fs::path partial = path_;
+  partial += ".partial";
+  file_ = std::fopen(partial.c_str(), "wb");
+  if (!file_) throw std::runtime_error("cannot create " + partial.string());
+  std::string header;
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    header += (i ? "," : "") + columns_[i].name;
+  }
+  header += '\n';
+  std::fwrite(header.data(), 1, header.size(), file_);
+  std::fflush(file_);
+}
+
+CurveWriter::CurveWriter(CurveWriter&& other) noexcept {
+  *this = std::move(other);
+}
+
+CurveWriter& CurveWriter::operator=(CurveWriter&& other) noexcept {
+  if (this != &other) {
+    if (file_) std::fclose(file_);
+    path_ = std::move(other.path_);
+    columns_ = std::move(other.columns_);
+    file_ = std::exchange(other.file_, nullptr);
+  }
+  return *this;
+}
+
+CurveWriter::~CurveWriter() {
+  // An unfinished curve stays as .partial: the run did not complete.
+  if (file_) std::fclose(file_);
+}
+
+void CurveWriter::append(std::span<const double> row) {
+  if (!file_) throw std::logic_error("curve written before it was opened");
+  if (row.size() != columns_.size()) {
+    throw std::logic_error("curve row has " + std::to_string(row.size()) + " values for " +
+                           std::to_string(columns_.size()) + " columns");
+  }
+  line_.clear();
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (i) line_ += ',';
+    const double v = row[i];
+    if (columns_[i].kind == ColumnKind::Int && std::isfinite(v)) {
+      line_ += std::to_string(static_cast<long long>(v));
+    } else {
+      line_ += format_real(v);
+    }
+  }
+  line_ += '\n';
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size() || std::fflush(file_)) {
+    throw std::runtime_error("cannot write " + path_.string() + ".partial");
+  }
+}
+
+void CurveWriter::finish() {
+  if (!file_) return;
+  const bool ok = std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!ok) throw std::runtime_error("cannot write " + path_.string() + ".partial");
+  fs::path partial = path_;
+  partial += ".partial";
+  std::error_code ec;
+  fs::rename(partial, path_, ec);
+  if (ec) throw std::runtime_error("cannot rename " + partial.string() + ": " + ec.message());
+}
+
+std::string json_quote(std::string_view text) {
+  std::string s = "\"";
+  for (char c : text) {
+    switch (c) {
+      case '"':
+        s += "\\\"";
+        break;
+      case '\\':
+        s += "\\\\";
+        break;
+      case '\n':
+        s += "\\n";
+        break;
+      case '\t':
+        s += "\\t";
+        break;
+      case '\r':
+        s += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          s += buf;
+        } else {
+          s += c;
+        }
+    }
+  }
+  return s + "\"";
+}
+
+namespace {
+std::string json_value(const Value& value) {
+  struct Visitor {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    // JSON has no NaN or infinity: those become null.
+    std::string operator()(double d) const { return std::isfinite(d) ? format_real(d) : "null"; }
+    std::string operator()(const std::string& s) const { return json_quote(s); }
+  };
+  return std::visit(Visitor{}, value);
+}
+}  // namespace
+
+void JsonObject::set(const std::string& key, Value value) {
+  for (auto& m : members_) {
+    if (m.first == key) {
+      m.second = json_value(value);
+      return;
+    }
+  }
+  members_.emplace_back(key, json_value(value));
+}
+
+void JsonObject::set_object(const std::string& key, JsonObject object) {
+  const std::string text = object.dump(2);
+  for (auto& m : members_) {
+    if (m.first == key) {
+      m.second = text;
+      return;
+    }
+  }
+  members_.emplace_back(key, text);
+}
+
+std::string JsonObject::dump(int indent) const {
+  if (members_.empty()) return "{}";
+  const std::string pad(static_cast<std::size_t>(indent) + 2, ' ');
+  std::string s = "{\n";
+  for (std::size_t i = 0; i < members_.size(); ++i) {
+    s += pad + json_quote(members_[i].first) + ": " + members_[i].second;
+    s += (i + 1 < members_.size()) ? ",\n" : "\n";
+  }
+  return s + std::string(static_cast<std::size_t>(indent), ' ') + "}";
+}
+
+}  // namespace marl

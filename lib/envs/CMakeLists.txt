@@ -1,0 +1,5 @@
+add_library(marl_envs OBJECT
+  grid_map.cpp
+  gridworld.cpp)
+target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)
+marl_component_module(marl_envs)

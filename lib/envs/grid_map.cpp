@@ -1,0 +1,87 @@
+#include "envs/grid_map.hpp"
+
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+namespace marl {
+
+bool GridMap::has_start() const {
+  for (Cell c : cells) {
+    if (c == Cell::Start) return true;
+  }
+  return false;
+}
+
+GridMap parse_grid_map(std::string_view text, const std::string& file_name) {
+  GridMap map;
+  int line_number = 0;
+  int first_row_line = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    ++line_number;
+    pos = end + 1;
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) {
+      line = line.substr(0, hash);
+    }
+    int cols = 0;
+    for (std::size_t i = 0; i < line.size();) {
+      const char c = line[i];
+      if (c == ' ' || c == '\t' || c == '\r') {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
+      const std::string_view token = line.substr(i, j - i);
+      const SourceLocation where{file_name, line_number, static_cast<int>(i) + 1};
+      if (token.size() != 1 || token[0] < '0' || token[0] > '4') {
+        throw InputError(where, "",
+                         "invalid map cell '" + std::string(token) +
+                             "'; expected 0 (empty), 1 (blocked), 2 (start), 3 (goal) or 4 (pit)");
+      }
+      const auto cell = static_cast<Cell>(token[0] - '0');
+      if (cell == Cell::Start) {
+        if (map.start_where.line > 0) {
+          throw InputError(where, "",
+                           "a second start cell; the first is at line " +
+                               std::to_string(map.start_where.line) + ", column " +
+                               std::to_string(map.start_where.column));
+        }
+        map.start_where = where;
+      }
+      map.cells.push_back(cell);
+      ++cols;
+      i = j;
+    }
+    if (cols == 0) continue;
+    if (map.rows == 0) {
+      map.cols = cols;
+      first_row_line = line_number;
+    } else if (cols != map.cols) {
+      throw InputError({file_name, line_number, 1}, "",
+                       "row has " + std::to_string(cols) + " cells, but the first row (line " +
+                           std::to_string(first_row_line) + ") has " + std::to_string(map.cols));
+    }
+    ++map.rows;
+  }
+  if (map.rows == 0) throw InputError({file_name, 0, 0}, "", "the map has no cells");
+  return map;
+}
+
+GridMap load_grid_map(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError({path.string(), 0, 0}, "",
+                     "cannot read map file: " + std::generic_category().message(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_grid_map(text.str(), path.string());
+}
+
+}  // namespace marl

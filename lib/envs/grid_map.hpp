@@ -1,0 +1,32 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace marl {
+
+enum class Cell : std::uint8_t { Empty = 0, Blocked = 1, Start = 2, Goal = 3, Pit = 4 };
+
+// A grid map in RLPy's numeric format: whitespace-separated digits, one map row per line (row 0
+// is the first line), 0 empty, 1 blocked, 2 start, 3 goal, 4 pit. Blank lines and text after
+// '#' are ignored. Several goals and pits are allowed, at most one start.
+struct GridMap {
+  int rows = 0;
+  int cols = 0;
+  std::vector<Cell> cells;     // row-major
+  SourceLocation start_where;  // where the start cell was written (line 0 if there is none)
+
+  Cell at(int row, int col) const { return cells[static_cast<std::size_t>(row * cols + col)]; }
+  bool has_start() const;
+};
+
+// Throws InputError naming the file, line and column of the first problem.
+GridMap parse_grid_map(std::string_view text, const std::string& file_name);
+GridMap load_grid_map(const std::filesystem::path& path);
+
+}  // namespace marl

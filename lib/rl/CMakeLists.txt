@@ -1,0 +1,5 @@
+add_library(marl_rl OBJECT
+  tabular.cpp
+  value_iteration.cpp)
+target_link_libraries(marl_rl PUBLIC marl_core PRIVATE marl_options)
+marl_component_module(marl_rl)

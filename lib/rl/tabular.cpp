@@ -1,0 +1,84 @@
+#include "rl/tabular.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace marl {
+
+CompiledModel compile_model(const TabularModel& model) {
+  CompiledModel m;
+  m.num_states = model.num_states();
+  m.num_actions = model.num_actions();
+  const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
+  m.row_begin.reserve(rows + 1);
+  m.expected_reward.reserve(rows);
+  m.terminal.resize(static_cast<std::size_t>(m.num_states));
+  std::vector<Transition> out;
+  for (int s = 0; s < m.num_states; ++s) {
+    m.terminal[static_cast<std::size_t>(s)] = model.is_terminal(s) ? 1 : 0;
+    for (int a = 0; a < m.num_actions; ++a) {
+      model.transitions(s, a, out);
+      m.row_begin.push_back(static_cast<int>(m.next_state.size()));
+      double total = 0, reward = 0;
+      for (const auto& t : out) {
+        if (t.next_state < 0 || t.next_state >= m.num_states || !(t.probability >= 0)) {
+          throw std::logic_error("invalid transition from state " + std::to_string(s));
+        }
+        m.next_state.push_back(t.next_state);
+        m.probability.push_back(t.probability);
+        total += t.probability;
+        reward += t.probability * t.reward;
+      }
+      if (std::fabs(total - 1.0) > 1e-9) {
+        throw std::logic_error("transitions of state " + std::to_string(s) + ", action " +
+                               std::to_string(a) + " sum to " + std::to_string(total));
+      }
+      m.expected_reward.push_back(reward);
+    }
+  }
+  m.row_begin.push_back(static_cast<int>(m.next_state.size()));
+  m.initial = model.initial_distribution();
+  return m;
+}
+
+void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v) {
+  const auto A = static_cast<std::size_t>(m.num_actions);
+  for (std::size_t s = 0; s < static_cast<std::size_t>(m.num_states); ++s) {
+    if (m.terminal[s]) {
+      v[s] = 0.0;
+      continue;
+    }
+    const double* row = q.data() + s * A;
+    v[s] = *std::max_element(row, row + A);
+  }
+}
+
+double bellman_sweep(const CompiledModel& m, double gamma, std::span<const double> q,
+                     std::span<double> q_next, std::span<double> v) {
+  state_values(m, q, v);
+  double residual = 0;
+  const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
+  const auto A = static_cast<std::size_t>(m.num_actions);
+  for (std::size_t r = 0; r < rows; ++r) {
+    double value = 0;
+    if (!m.terminal[r / A]) {
+      double expected_next = 0;
+      for (int k = m.row_begin[r]; k < m.row_begin[r + 1]; ++k) {
+        expected_next += m.probability[static_cast<std::size_t>(k)] *
+                         v[static_cast<std::size_t>(m.next_state[static_cast<std::size_t>(k)])];
+      }
+      value = m.expected_reward[r] + gamma * expected_next;
+    }
+    residual = std::max(residual, std::fabs(value - q[r]));
+    q_next[r] = value;
+  }
+  return residual;
+}
+
+int greedy_action(std::span<const double> q_row) {
+  return static_cast<int>(std::max_element(q_row.begin(), q_row.end()) - q_row.begin());
+}
+
+}  // namespace marl

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "core/tabular_model.hpp"
+
+namespace marl {
+
+// A TabularModel flattened once into compressed rows, so a Bellman sweep is a tight loop over
+// arrays instead of a virtual call and a vector per (state, action).
+struct CompiledModel {
+  int num_states = 0;
+  int num_actions = 0;
+  std::vector<int> row_begin;  // (state * num_actions + action) -> first outcome; size S*A + 1
+  std::vector<int> next_state;
+  std::vector<double> probability;
+  std::vector<double> expected_reward;  // sum over outcomes of p * r, per (state, action)
+  std::vector<unsigned char> terminal;  // per state
+  std::vector<std::pair<int, double>> initial;
+
+  std::size_t row(int state, int action) const {
+    return static_cast<std::size_t>(state) * static_cast<std::size_t>(num_actions) +
+           static_cast<std::size_t>(action);
+  }
+};
+
+// Throws std::logic_error if a row is not a probability distribution (a bug in the model).
+CompiledModel compile_model(const TabularModel& model);
+
+// V(s) = max_a Q(s, a), 0 for terminal states.
+void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v);
+
+// One synchronous Bellman optimality backup of every (s, a) (Algorithm 1):
+// q_next(s,a) = sum_s' T(s,a,s') [R(s,a,s') + gamma max_a' q(s',a')], terminal rows 0.
+// `v` is scratch of size num_states. Returns max |q_next - q|.
+double bellman_sweep(const CompiledModel& m, double gamma, std::span<const double> q,
+                     std::span<double> q_next, std::span<double> v);
+
+// The lowest-index action among the maxima of one Q row (ties broken deterministically).
+int greedy_action(std::span<const double> q_row);
+
+}  // namespace marl

@@ -1,0 +1,142 @@
+#include "rl/value_iteration.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/evaluation.hpp"
+#include "core/registry.hpp"
+#include "core/text.hpp"
+
+namespace marl {
+
+ValueIteration::ValueIteration(const TabularModel& model, ValueIterationDef def)
+    : model_(model), def_(def), compiled_(compile_model(model)) {}
+
+void ValueIteration::run(RunContext& ctx) {
+  const CompiledModel& m = compiled_;
+  const auto S = static_cast<std::size_t>(m.num_states);
+  const auto A = static_cast<std::size_t>(m.num_actions);
+  q_.assign(S * A, 0.0);
+  std::vector<double> q_next(S * A), v(S);
+  std::vector<int> per_agent(static_cast<std::size_t>(ctx.env().num_agents()));
+  const JointPolicy greedy = [&](const Environment& env, std::span<int> action) {
+    const std::size_t s = static_cast<std::size_t>(env.tabular_state());
+    model_.joint_action(greedy_action({q_.data() + s * A, A}), action);
+  };
+
+  using Col = CurveWriter::Column;
+  using K = CurveWriter::ColumnKind;
+  ctx.begin_curve({Col{"iteration", K::Int}, Col{"backups", K::Int}, Col{"bellman_residual"},
+                   Col{"q_start"}, Col{"eval_return_mean"}, Col{"eval_return_std"},
+                   Col{"eval_discounted_return_mean"}, Col{"eval_steps_mean"}});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double residual = nan, q_start = 0;
+  ReturnStats last_eval;
+  int iteration = 0;
+  bool converged = false;
+  while (iteration < def_.max_iterations && !converged) {
+    residual = bellman_sweep(m, def_.gamma, q_, q_next, v);
+    q_.swap(q_next);
+    ++iteration;
+    converged = residual < def_.eta;
+    state_values(m, q_, v);
+    q_start = 0;
+    for (const auto& [s, p] : m.initial) q_start += p * v[static_cast<std::size_t>(s)];
+    ReturnStats eval{0, nan, nan, nan, nan};
+    const bool last = converged || iteration == def_.max_iterations;
+    if (iteration % ctx.evaluation().every == 0 || last) {
+      // Every evaluation replays the same random numbers (common random numbers), so the curve
+      // moves with the policy, not with evaluation noise.
+      Rng rng = ctx.rngs().stream("evaluation");
+      eval = evaluate_policy(ctx.env(), greedy, ctx.evaluation().episodes, def_.gamma, rng);
+      last_eval = eval;
+    }
+    const double row[] = {static_cast<double>(iteration),
+                          static_cast<double>(iteration) * static_cast<double>(S * A),
+                          residual,
+                          q_start,
+                          eval.return_mean,
+                          eval.return_std,
+                          eval.discounted_return_mean,
+                          eval.steps_mean};
+    ctx.log(row);
+  }
+
+  // values.csv and policy.txt from the final Q.
+  state_values(m, q_, v);
+  std::vector<int> policy(S, -1);
+  std::ostringstream values;
+  for (const auto& column : model_.state_columns()) values << column << ',';
+  values << "value,greedy_action\n";
+  for (std::size_t s = 0; s < S; ++s) {
+    if (!m.terminal[s]) policy[s] = greedy_action({q_.data() + s * A, A});
+    for (auto coordinate : model_.state_coordinates(static_cast<int>(s))) {
+      values << coordinate << ',';
+    }
+    values << format_real(v[s]) << ','
+           << (policy[s] < 0 ? std::string("none") : model_.action_name(policy[s])) << '\n';
+  }
+  ctx.write_artifact("values.csv", values.str());
+  const std::string picture = model_.render_policy(policy, v);
+  ctx.write_artifact("policy.txt", picture);
+
+  ctx.set_metric("converged", converged);
+  ctx.set_metric("iterations", static_cast<std::int64_t>(iteration));
+  ctx.set_metric("bellman_residual", residual);
+  ctx.set_metric("eta", def_.eta);
+  ctx.set_metric("q_start", q_start);
+  ctx.set_metric("eval_return_mean", last_eval.return_mean);
+  ctx.set_metric("eval_return_std", last_eval.return_std);
+  ctx.set_metric("eval_discounted_return_mean", last_eval.discounted_return_mean);
+  ctx.set_metric("eval_episodes", static_cast<std::int64_t>(last_eval.episodes));
+  ctx.set_metric("num_states", static_cast<std::int64_t>(S));
+  ctx.set_metric("num_actions", static_cast<std::int64_t>(A));
+  ctx.set_metric("backups",
+                 static_cast<std::int64_t>(iteration) * static_cast<std::int64_t>(S * A));
+
+  std::ostringstream report;
+  if (converged) {
+    report << "value_iteration: converged after " << iteration << " iterations (residual "
+           << residual << " < eta " << def_.eta << ")";
+  } else {
+    report << "value_iteration: NOT converged after " << iteration << " iterations (residual "
+           << residual << " >= eta " << def_.eta << ")";
+  }
+  report << "\nvalue of the start state " << q_start << "; greedy policy return "
+         << last_eval.return_mean << " +- " << last_eval.return_std << " (std) over "
+         << last_eval.episodes << " episodes\n"
+         << picture;
+  ctx.print(report.str());
+}
+
+namespace {
+
+Schema value_iteration_schema() {
+  Schema s;
+  s.real("gamma", 0.9, "discount factor").in_range(0, 1);
+  s.real("eta", 1e-6, "stop when max |Q_{l+1} - Q_l| < eta").greater_than(0);
+  s.integer("max_iterations", 1000, "sweep cap; stopping here is reported as not converged")
+      .at_least(1);
+  return s;
+}
+
+std::unique_ptr<Algorithm> build_value_iteration(const Params& p, const Environment& env) {
+  const TabularModel* model = env.tabular_model();
+  if (!model) {
+    throw InputError(p.section_where(), p.section() + ".type",
+                     "value_iteration needs an environment with an explicit tabular model");
+  }
+  ValueIterationDef def;
+  def.gamma = p.real("gamma");
+  def.eta = p.real("eta");
+  def.max_iterations = static_cast<int>(p.integer("max_iterations"));
+  return std::make_unique<ValueIteration>(*model, def);
+}
+
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    {"value_iteration", "tabular Q-value iteration over the explicit model (Algorithm 1)",
+     value_iteration_schema(), &build_value_iteration});
+
+}  // namespace
+}  // namespace marl

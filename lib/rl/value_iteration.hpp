@@ -1,0 +1,35 @@
+#pragma once
+
+#include <vector>
+
+#include "core/algorithm.hpp"
+#include "rl/tabular.hpp"
+
+namespace marl {
+
+struct ValueIterationDef {
+  double gamma = 0.9;
+  double eta = 1e-6;  // stop when max |Q_{l+1} - Q_l| < eta
+  int max_iterations = 1000;
+};
+
+// Q-value iteration over an explicit model (report Algorithm 1). Logs one curve row per sweep:
+// the Bellman residual, the estimated value of the start distribution and the greedy policy's
+// evaluation return; writes values.csv and policy.txt.
+class ValueIteration final : public Algorithm {
+ public:
+  ValueIteration(const TabularModel& model, ValueIterationDef def);
+
+  void run(RunContext& ctx) override;
+
+  // The final Q table, row-major (state, action).
+  const std::vector<double>& q() const { return q_; }
+
+ private:
+  const TabularModel& model_;
+  ValueIterationDef def_;
+  CompiledModel compiled_;
+  std::vector<double> q_;
+};
+
+}  // namespace marl
