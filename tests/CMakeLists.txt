@@ -1,1 +1,16 @@
+include(GoogleTest)
 
+add_executable(marl_tests
+  test_cli.cpp
+  test_config.cpp
+  test_gridworld.cpp
+  test_results.cpp
+  test_rng.cpp
+  test_value_iteration.cpp)
+marl_link_components(marl_tests)
+target_link_libraries(marl_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(marl_tests PRIVATE
+  MARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MARL_RUN_BINARY="$<TARGET_FILE:marl-run>")
+add_dependencies(marl_tests marl-run)
+gtest_discover_tests(marl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

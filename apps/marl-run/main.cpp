@@ -125,10 +125,6 @@ int run(const std::vector<std::string>& args) {
   marl::RunOptions options;
   if (cli.out) options.out_dir = *cli.out;
   options.console = cli.quiet ? nullptr : &std::cout;
-  if (!cli.quiet) {
-    std::cout << "marl-run: " << spec.algorithm.type << " on " << spec.environment.type
-              << ", experiment '" << spec.name << "', seed " << spec.seed << std::endl;
-  }
   const marl::RunOutcome outcome = marl::run_experiment(spec, options);
   if (!cli.quiet) {
     std::cout << "marl-run: results in " << outcome.run_dir.string() << "/" << std::endl;

@@ -54,16 +54,17 @@ ComponentChoice resolve_component(const ConfigDocument& doc, const std::string& 
                      "missing required section (expected a mapping with 'type: <one of " +
                          join_alternatives(registry.names()) + ">')");
   }
-  YAML::Node type_node;
+  std::optional<YAML::Node> found;
   for (const auto& [key, value] : doc.mapping_entries(node, section)) {
-    if (key == "type") type_node = value;
+    if (key == "type") found = value;
   }
   const std::string type_path = section + ".type";
-  if (!type_node.IsDefined()) {
+  if (!found) {
     throw InputError(
         doc.location(node, section), type_path,
         "missing required key (expected one of " + join_alternatives(registry.names()) + ")");
   }
+  const YAML::Node type_node = *found;
   if (!type_node.IsScalar()) {
     throw InputError(
         doc.location(type_node, type_path), type_path,
@@ -213,6 +214,10 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
 
   RunOutcome outcome;
   outcome.run_dir = create_run_dir(spec, options);
+  if (options.console) {
+    *options.console << "marl-run: " << spec.algorithm.type << " on " << spec.environment.type
+                     << ", experiment '" << spec.name << "', seed " << spec.seed << std::endl;
+  }
   write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
 
   JsonObject& summary = outcome.summary;

@@ -1,0 +1,7 @@
+experiment:
+  name: bad
+environment:
+  type: gridworld
+  map: ../../../configs/maps/4x3.txt
+algoritm:
+  type: value_iteration

@@ -1,0 +1,5 @@
+experiment:
+  name: bad
+environment:
+  type: gridworld
+  map: ../../../configs/maps/4x3.txt

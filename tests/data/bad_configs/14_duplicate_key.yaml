@@ -1,0 +1,9 @@
+experiment:
+  name: bad
+environment:
+  type: gridworld
+  map: ../../../configs/maps/4x3.txt
+algorithm:
+  type: value_iteration
+  gamma: 0.9
+  gamma: 0.8

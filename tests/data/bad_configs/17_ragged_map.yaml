@@ -1,0 +1,7 @@
+experiment:
+  name: bad
+environment:
+  type: gridworld
+  map: ../maps/ragged.txt
+algorithm:
+  type: value_iteration

@@ -1,0 +1,7 @@
+experiment:
+  name: a/b
+environment:
+  type: gridworld
+  map: ../../../configs/maps/4x3.txt
+algorithm:
+  type: value_iteration

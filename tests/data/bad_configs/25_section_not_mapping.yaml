@@ -1,0 +1,6 @@
+experiment:
+  name: bad
+environment:
+  type: gridworld
+  map: ../../../configs/maps/4x3.txt
+algorithm: value_iteration

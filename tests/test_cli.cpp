@@ -1,0 +1,269 @@
+// End-to-end tests of the marl-run binary: what a user types and what lands on disk.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace marl {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_text;
+using testing::source_dir;
+using testing::TempDir;
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs marl-run in `cwd` with the given arguments (no shell quoting needed: our paths and
+// arguments have no spaces or quotes).
+Result run_marl(const fs::path& cwd, const std::string& args) {
+  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
+  const std::string command = "cd '" + cwd.string() + "' && '" + MARL_RUN_BINARY + "' " + args +
+                              " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+fs::path quickstart() {
+  return source_dir() / "configs/quickstart.yaml";
+}
+
+TEST(Cli, QuickstartWritesEveryResultFile) {
+  TempDir cwd;
+  const Result r = run_marl(cwd.path(), quickstart().string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const fs::path parent = cwd.path() / "results/quickstart";
+  ASSERT_TRUE(fs::is_directory(parent));
+  const fs::path run_dir = fs::directory_iterator(parent)->path();
+  EXPECT_NE(r.out.find("results in results/quickstart/" + run_dir.filename().string()),
+            std::string::npos)
+      << r.out;
+  for (const char* name :
+       {"config.resolved.yaml", "curves.csv", "summary.json", "values.csv", "policy.txt"}) {
+    EXPECT_TRUE(fs::is_regular_file(run_dir / name)) << name;
+  }
+  for (const auto& entry : fs::directory_iterator(run_dir)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_FALSE(name.ends_with(".tmp") || name.ends_with(".partial")) << name;
+  }
+  const std::string summary = read_text(run_dir / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos);
+  EXPECT_NE(summary.find("\"converged\": true"), std::string::npos);
+  EXPECT_NE(summary.find("\"seed\": 0"), std::string::npos);
+  EXPECT_NE(summary.find("\"wall_time_s\""), std::string::npos);
+  EXPECT_NE(summary.find("\"commit\""), std::string::npos);
+  const std::string curves = read_text(run_dir / "curves.csv");
+  EXPECT_EQ(curves.substr(0, curves.find('\n')),
+            "iteration,backups,bellman_residual,q_start,eval_return_mean,eval_return_std,"
+            "eval_discounted_return_mean,eval_steps_mean");
+  EXPECT_EQ(read_text(run_dir / "values.csv").substr(0, 32), "row,col,value,greedy_action\n0,0,");
+}
+
+// Same config and seed: byte-identical curves and values; the resolved config reproduces the
+// run; another seed changes the evaluation columns.
+TEST(Cli, RunsAreDeterministicAndReproducibleFromTheResolvedConfig) {
+  TempDir cwd;
+  const std::string config = quickstart().string();
+  ASSERT_EQ(run_marl(cwd.path(), config + " --quiet --out a").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), config + " --quiet --out b").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), "a/config.resolved.yaml --quiet --out c").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), config + " --quiet --seed 1 --out d").exit_code, 0);
+  const fs::path d = cwd.path();
+  const std::string curves = read_text(d / "a/curves.csv");
+  ASSERT_GT(curves.size(), 100u);
+  EXPECT_EQ(curves, read_text(d / "b/curves.csv"));
+  EXPECT_EQ(curves, read_text(d / "c/curves.csv"));
+  EXPECT_EQ(read_text(d / "a/values.csv"), read_text(d / "b/values.csv"));
+  EXPECT_EQ(read_text(d / "a/config.resolved.yaml"), read_text(d / "c/config.resolved.yaml"));
+  EXPECT_NE(curves, read_text(d / "d/curves.csv"));
+  // The model-based columns do not depend on the seed, only the evaluation columns do.
+  EXPECT_EQ(read_text(d / "a/values.csv"), read_text(d / "d/values.csv"));
+}
+
+TEST(Cli, OverridesAndSeedReachTheResolvedConfig) {
+  TempDir cwd;
+  const Result r = run_marl(cwd.path(), quickstart().string() +
+                                            " algorithm.gamma=0.8 environment.slip=0.1 "
+                                            "--seed=5 --out run --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  const std::string resolved = read_text(cwd.path() / "run/config.resolved.yaml");
+  EXPECT_NE(resolved.find("gamma: 0.8\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("slip: 0.1\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("seed: 5\n"), std::string::npos) << resolved;
+}
+
+struct BadConfig {
+  std::string file;
+  std::string message;  // the whole stderr line, after the config's folder
+};
+
+// One clear message (one line on stderr) naming file, line, column and key; exit code 2; no
+// results folder created.
+TEST(Cli, BadConfigsFailCleanly) {
+  const std::vector<BadConfig> cases = {
+      {"01_unknown_key.yaml",
+       "01_unknown_key.yaml:8:3: error: algorithm.gama: unknown key 'gama'; did you mean "
+       "'gamma'?"},
+      {"02_unknown_section.yaml",
+       "02_unknown_section.yaml:6:1: error: algoritm: unknown section 'algoritm'; did you mean "
+       "'algorithm'?"},
+      {"03_wrong_type.yaml",
+       "03_wrong_type.yaml:8:10: error: algorithm.gamma: expected a real number in [0, 1], found "
+       "'high'"},
+      {"04_out_of_range.yaml",
+       "04_out_of_range.yaml:8:10: error: algorithm.gamma: 1.5 is out of range; expected a real "
+       "number in [0, 1]"},
+      {"05_not_integer.yaml",
+       "05_not_integer.yaml:8:19: error: algorithm.max_iterations: expected an integer >= 1, "
+       "found '2.5'"},
+      {"06_negative_seed.yaml",
+       "06_negative_seed.yaml:3:9: error: experiment.seed: -1 is out of range; expected an "
+       "integer >= 0"},
+      {"07_missing_map.yaml",
+       "07_missing_map.yaml:5:8: error: environment.map: file 'maps/nope.txt' does not exist "
+       "(looked for " +
+           (source_dir() / "tests/data/bad_configs/maps/nope.txt").string() + ")"},
+      {"08_malformed.yaml",
+       "08_malformed.yaml:7:1: error: malformed YAML: end of sequence flow not found"},
+      {"09_unknown_type.yaml",
+       "09_unknown_type.yaml:4:9: error: environment.type: unknown environment 'gridwold'; did "
+       "you mean 'gridworld'?"},
+      {"10_missing_section.yaml",
+       "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
+       "with 'type: <one of value_iteration>')"},
+      {"11_missing_type.yaml",
+       "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
+       "of gridworld)"},
+      {"12_missing_required.yaml",
+       "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
+       "the path of an existing file)"},
+      {"13_bad_choice.yaml",
+       "13_bad_choice.yaml:6:10: error: environment.start: expected one of map or random, found "
+       "'randm'; did you mean 'random'?"},
+      {"14_duplicate_key.yaml",
+       "14_duplicate_key.yaml:9:3: error: algorithm.gamma: duplicate key (each key may appear "
+       "once)"},
+      {"15_list_for_scalar.yaml",
+       "15_list_for_scalar.yaml:6:9: error: environment.slip: expected a real number in [0, 1], "
+       "found a list"},
+      {"16_bad_map_cell.yaml",
+       (source_dir() / "tests/data/maps/bad_cell.txt").string() +
+           ":3:3: error: environment.map: invalid map cell 'x'; expected 0 (empty), 1 "
+           "(blocked), 2 (start), 3 (goal) or 4 (pit) (map named at 16_bad_map_cell.yaml:5:8)"},
+      {"17_ragged_map.yaml",
+       (source_dir() / "tests/data/maps/ragged.txt").string() +
+           ":2:1: error: environment.map: row has 2 cells, but the first row (line 1) has 3 (map "
+           "named at 17_ragged_map.yaml:5:8)"},
+      {"18_no_start.yaml",
+       "18_no_start.yaml:5:8: error: environment.map: the map has no start cell (2); add one or "
+       "use start: random"},
+      {"19_empty.yaml", "19_empty.yaml: error: the config is empty"},
+      {"20_top_level_list.yaml",
+       "20_top_level_list.yaml:1:1: error: the top level of a config must be a mapping of "
+       "sections, found a list"},
+      {"21_nan.yaml",
+       "21_nan.yaml:8:8: error: algorithm.eta: expected a real number > 0, found '.nan'"},
+      {"22_zero_eta.yaml",
+       "22_zero_eta.yaml:8:8: error: algorithm.eta: 0 is out of range; expected a real number > "
+       "0"},
+      {"23_bad_name.yaml",
+       "23_bad_name.yaml:2:9: error: experiment.name: 'a/b' cannot name a folder; use letters, "
+       "digits, '-', '_' or '.'"},
+      {"24_two_documents.yaml",
+       "24_two_documents.yaml: error: expected one YAML document, found 2"},
+      {"25_section_not_mapping.yaml",
+       "25_section_not_mapping.yaml:6:12: error: algorithm: expected a mapping, found "
+       "'value_iteration'"},
+      {"26_map_is_directory.yaml",
+       "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
+  };
+  const fs::path dir = source_dir() / "tests/data/bad_configs";
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir))
+    files += entry.path().extension() == ".yaml";
+  EXPECT_EQ(files, cases.size()) << "every bad config in " << dir << " has a case here";
+  for (const auto& c : cases) {
+    TempDir cwd;
+    // Run from the config's folder so messages name it relative, as a user would see it.
+    const Result r = run_marl(dir, c.file + " --out " + (cwd.path() / "out").string());
+    EXPECT_EQ(r.exit_code, 2) << c.file;
+    EXPECT_EQ(r.err, c.message + "\n") << c.file;
+    EXPECT_EQ(r.out, "") << c.file;
+    EXPECT_FALSE(fs::exists(cwd.path() / "out")) << c.file << " left an output folder";
+    EXPECT_FALSE(fs::exists(dir / "results")) << c.file << " left a results folder";
+  }
+}
+
+TEST(Cli, BadCommandLinesFailCleanly) {
+  TempDir cwd;
+  const std::string config = quickstart().string();
+  fs::create_directories(cwd.path() / "full");
+  { std::ofstream(cwd.path() / "full/keep.txt") << "earlier results"; }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {config + " algorithm.gamma=abc",
+       "command line override 'algorithm.gamma=abc': error: algorithm.gamma: expected a real "
+       "number in [0, 1], found 'abc'"},
+      {config + " environment.map=configs/maps/missing.txt",
+       "command line override 'environment.map=configs/maps/missing.txt': error: "
+       "environment.map: file 'configs/maps/missing.txt' does not exist (looked for " +
+           (cwd.path() / "configs/maps/missing.txt").string() + ")"},
+      {config + " --sed 3",
+       "command line: error: unknown option '--sed'; did you mean '--seed'? (see marl-run "
+       "--help)"},
+      {config + " --seed -3",
+       "command line: error: --seed expects a non-negative integer, got '-3' (see marl-run "
+       "--help)"},
+      {config + " --seed",
+       "command line: error: option --seed needs a value (see marl-run --help)"},
+      {"", "command line: error: no config file given (see marl-run --help)"},
+      {"nope.yaml", "nope.yaml: error: cannot read config file: No such file or directory"},
+      {config + " extra.yaml",
+       "command line: error: unexpected argument 'extra.yaml'; give one config file, and "
+       "overrides as key.path=value (see marl-run --help)"},
+      {config + " --out full",
+       "command line: error: --out: 'full' is not empty; refusing to mix or overwrite results"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = run_marl(cwd.path(), args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(r.err, message + "\n") << args;
+    EXPECT_FALSE(fs::exists(cwd.path() / "results")) << args;
+  }
+  EXPECT_EQ(read_text(cwd.path() / "full/keep.txt"), "earlier results");
+}
+
+TEST(Cli, ListShowsEveryComponentWithDefaults) {
+  TempDir cwd;
+  const Result r = run_marl(cwd.path(), "--list");
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* expected :
+       {"environment (choose with environment.type):", "  gridworld: ", "slip", "default 0.2",
+        "real number in [0, 1]", "map", "required",
+        "algorithm (choose with algorithm.type):", "  value_iteration: ", "gamma", "default 0.9",
+        "max_iterations", "default 1000", "evaluation:", "episodes", "experiment:", "seed"}) {
+    EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
+  }
+  const Result help = run_marl(cwd.path(), "--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("usage: marl-run CONFIG.yaml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace marl

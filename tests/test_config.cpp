@@ -1,0 +1,111 @@
+#include "core/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/experiment.hpp"
+#include "core/text.hpp"
+#include "test_support.hpp"
+
+namespace marl {
+namespace {
+
+const std::string kValid = R"(experiment:
+  name: unit
+  seed: 3
+environment:
+  type: gridworld
+  map: configs/maps/4x3.txt
+algorithm:
+  type: value_iteration
+  gamma: 0.95
+)";
+
+ConfigDocument document(const std::string& text) {
+  return ConfigDocument::from_string(text, "test.yaml", testing::source_dir());
+}
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    ConfigDocument doc = document(text);
+    for (const auto& o : overrides) doc.apply_override(o);
+    resolve_experiment(doc, "unit");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Config, ResolvesDefaultsAndTypes) {
+  const ExperimentSpec spec = resolve_experiment(document(kValid), "unit");
+  EXPECT_EQ(spec.name, "unit");
+  EXPECT_EQ(spec.seed, 3u);
+  EXPECT_EQ(spec.environment.type, "gridworld");
+  EXPECT_DOUBLE_EQ(spec.environment.params.real("slip"), 0.2);
+  EXPECT_EQ(spec.environment.params.string("map"),
+            (testing::source_dir() / "configs/maps/4x3.txt").lexically_normal().string());
+  EXPECT_DOUBLE_EQ(spec.algorithm.params.real("gamma"), 0.95);
+  EXPECT_EQ(spec.algorithm.params.integer("max_iterations"), 1000);
+  EXPECT_EQ(spec.evaluation.episodes, 100);
+}
+
+TEST(Config, OverridesApplyBeforeValidation) {
+  ConfigDocument doc = document(kValid);
+  doc.apply_override("algorithm.gamma=0.5");
+  doc.apply_override("environment.slip=0");
+  doc.apply_override("evaluation.episodes=1e3");  // integral scientific notation is an integer
+  doc.apply_override("experiment.seed=12");
+  const ExperimentSpec spec = resolve_experiment(doc, "unit");
+  EXPECT_DOUBLE_EQ(spec.algorithm.params.real("gamma"), 0.5);
+  EXPECT_DOUBLE_EQ(spec.environment.params.real("slip"), 0.0);
+  EXPECT_EQ(spec.evaluation.episodes, 1000);
+  EXPECT_EQ(spec.seed, 12u);
+}
+
+TEST(Config, OverrideErrorsNameTheArgument) {
+  EXPECT_EQ(error_of(kValid, {"algorithm.gama=0.5"}),
+            "command line override 'algorithm.gama=0.5': error: algorithm.gama: unknown key "
+            "'gama'; did you mean 'gamma'?");
+  EXPECT_EQ(error_of(kValid, {"algorithm.gamma=2"}),
+            "command line override 'algorithm.gamma=2': error: algorithm.gamma: 2 is out of "
+            "range; expected a real number in [0, 1]");
+  EXPECT_EQ(error_of(kValid, {"algorithm.gamma.x=1"}),
+            "command line override 'algorithm.gamma.x=1': error: algorithm.gamma.x: cannot set a "
+            "key inside 'algorithm.gamma', which is '0.95'");
+  EXPECT_EQ(error_of(kValid, {"algorithm.gamma"}),
+            "command line override 'algorithm.gamma': error: an override must look like "
+            "key.path=value");
+  EXPECT_EQ(error_of(kValid, {"algorithm..gamma=1"}),
+            "command line override 'algorithm..gamma=1': error: algorithm..gamma: empty key in "
+            "the key path");
+}
+
+TEST(Config, ErrorsPointAtLineAndColumn) {
+  EXPECT_EQ(error_of(kValid + "  eta: -1\n"),
+            "test.yaml:10:8: error: algorithm.eta: -1 is out of range; expected a real number > 0");
+  EXPECT_EQ(error_of(kValid + "  max_iterations: many\n"),
+            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer >= 1, found "
+            "'many'");
+  EXPECT_EQ(error_of(kValid + "  max_iterations: 2.5\n"),
+            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer >= 1, found "
+            "'2.5'");
+}
+
+// The resolved config is a complete config: resolving it again gives the same text.
+TEST(Config, ResolvedConfigIsAFixedPoint) {
+  const ExperimentSpec spec = resolve_experiment(document(kValid), "unit");
+  const std::string once = spec.resolved_yaml();
+  const ExperimentSpec again = resolve_experiment(document(once), "other");
+  EXPECT_EQ(again.resolved_yaml(), once);
+  EXPECT_EQ(again.name, "unit");
+}
+
+TEST(ClosestMatch, SuggestsOnlyPlausibleSpellings) {
+  const std::vector<std::string> words = {"gamma", "eta", "max_iterations"};
+  EXPECT_EQ(closest_match("gama", words), "gamma");
+  EXPECT_EQ(closest_match("gmama", words), "gamma");
+  EXPECT_EQ(closest_match("max_iteration", words), "max_iterations");
+  EXPECT_EQ(closest_match("learning_rate", words), "");
+}
+
+}  // namespace
+}  // namespace marl

@@ -1,0 +1,171 @@
+#include "rl/value_iteration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/evaluation.hpp"
+#include "envs/gridworld.hpp"
+#include "test_support.hpp"
+
+namespace marl {
+namespace {
+
+struct Solved {
+  std::shared_ptr<const GridWorldModel> model;
+  std::vector<double> v;  // max_a Q per state
+  std::vector<int> greedy;
+  std::string curves;
+};
+
+Solved solve(GridMap map, GridWorldDef def, ValueIterationDef vi, int episodes = 10) {
+  Solved out;
+  out.model = std::make_shared<const GridWorldModel>(std::move(map), def);
+  GridWorld env(out.model);
+  testing::TempDir dir;
+  const RngStreams rngs(0);
+  RunContext ctx(env, rngs, EvaluationSettings{episodes, 1}, dir.path(), nullptr);
+  ValueIteration algorithm(*out.model, vi);
+  algorithm.run(ctx);
+  ctx.finish();
+  const auto A = static_cast<std::size_t>(out.model->num_actions());
+  for (int s = 0; s < out.model->num_states(); ++s) {
+    const double* row = algorithm.q().data() + static_cast<std::size_t>(s) * A;
+    out.v.push_back(out.model->is_terminal(s) ? 0.0 : *std::max_element(row, row + A));
+    out.greedy.push_back(greedy_action({row, A}));
+  }
+  out.curves = testing::read_text(dir.path() / "curves.csv");
+  return out;
+}
+
+GridMap textbook_map() {
+  return load_grid_map(testing::source_dir() / "configs/maps/4x3.txt");
+}
+
+// Russell & Norvig, AIMA 3rd ed., Figure 17.3: utilities of the 4x3 world with R(s) = -0.04,
+// gamma = 1 and the 0.8/0.1/0.1 motion model. Our convention (every step costs -0.04, entering a
+// terminal adds +1 or -1) gives the same numbers for the non-terminal states.
+TEST(ValueIteration, ReproducesTheTextbookUtilityTable) {
+  ValueIterationDef vi;
+  vi.gamma = 1.0;
+  vi.eta = 1e-12;
+  vi.max_iterations = 10000;
+  const Solved s = solve(textbook_map(), GridWorldDef{}, vi);
+  const struct {
+    int row, col;
+    double utility;
+  } table[] = {{0, 0, 0.812}, {0, 1, 0.868}, {0, 2, 0.918}, {1, 0, 0.762}, {1, 2, 0.660},
+               {2, 0, 0.705}, {2, 1, 0.655}, {2, 2, 0.611}, {2, 3, 0.388}};
+  for (const auto& cell : table) {
+    EXPECT_NEAR(s.v[static_cast<std::size_t>(s.model->state_of(cell.row, cell.col))], cell.utility,
+                1e-3)
+        << "cell (" << cell.row << ", " << cell.col << ")";
+  }
+  // The textbook's optimal policy (Figure 17.2): up the left column, then right along the top;
+  // from (2,3) the long way round, left, rather than risk the pit.
+  auto action_at = [&](int r, int c) {
+    return s.greedy[static_cast<std::size_t>(s.model->state_of(r, c))];
+  };
+  EXPECT_EQ(action_at(2, 0), GridWorldModel::kUp);
+  EXPECT_EQ(action_at(1, 0), GridWorldModel::kUp);
+  EXPECT_EQ(action_at(0, 0), GridWorldModel::kRight);
+  EXPECT_EQ(action_at(0, 1), GridWorldModel::kRight);
+  EXPECT_EQ(action_at(0, 2), GridWorldModel::kRight);
+  EXPECT_EQ(action_at(1, 2), GridWorldModel::kUp);
+  EXPECT_EQ(action_at(2, 3), GridWorldModel::kLeft);
+}
+
+// A corridor "start, empty, goal" in one row with slip 0.2 (the perpendicular moves bump the
+// walls), solved by hand: V(m) = 0.76 / (1 - 0.2 gamma), V(s) = (-0.04 + 0.8 gamma V(m)) /
+// (1 - 0.2 gamma).
+TEST(ValueIteration, MatchesTheClosedFormOfACorridor) {
+  for (double gamma : {0.5, 0.9, 0.99}) {
+    ValueIterationDef vi;
+    vi.gamma = gamma;
+    vi.eta = 1e-13;
+    const Solved s = solve(parse_grid_map("2 0 3\n", "corridor"), GridWorldDef{}, vi);
+    const double vm = 0.76 / (1 - 0.2 * gamma);
+    const double vs = (-0.04 + 0.8 * gamma * vm) / (1 - 0.2 * gamma);
+    EXPECT_NEAR(s.v[static_cast<std::size_t>(s.model->state_of(0, 1))], vm, 1e-11);
+    EXPECT_NEAR(s.v[static_cast<std::size_t>(s.model->state_of(0, 0))], vs, 1e-11);
+  }
+}
+
+// The Bellman operator is a gamma-contraction in the max norm, so successive residuals shrink
+// at least by gamma.
+TEST(ValueIteration, ResidualContractsByGamma) {
+  ValueIterationDef vi;
+  vi.gamma = 0.8;
+  vi.eta = 1e-9;
+  const Solved s = solve(textbook_map(), GridWorldDef{}, vi, 1);
+  std::istringstream lines(s.curves);
+  std::string line;
+  std::getline(lines, line);
+  ASSERT_EQ(line.rfind("iteration,backups,bellman_residual,", 0), 0u);
+  double previous = -1;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    const auto first = line.find(',');
+    const auto second = line.find(',', first + 1);
+    const auto third = line.find(',', second + 1);
+    const double residual = std::stod(line.substr(second + 1, third - second - 1));
+    if (previous >= 0) {
+      EXPECT_LE(residual, 0.8 * previous * (1 + 1e-12));
+    }
+    previous = residual;
+    ++rows;
+  }
+  EXPECT_GT(rows, 10);
+  EXPECT_LT(previous, 1e-9);
+}
+
+// Monte Carlo check of the whole chain (model, environment, greedy policy): the mean discounted
+// return of the greedy policy from the start must agree with V*(start) within 4 standard errors.
+TEST(ValueIteration, GreedyPolicyEarnsTheOptimalValue) {
+  ValueIterationDef vi;
+  vi.gamma = 0.8;
+  vi.eta = 1e-12;
+  const Solved s = solve(textbook_map(), GridWorldDef{}, vi, 1);
+  GridWorld env(s.model);
+  Rng rng(99);
+  const int n = 20000;
+  double sum = 0, sum_sq = 0;
+  double r[1];
+  for (int e = 0; e < n; ++e) {
+    env.reset(rng);
+    double g = 0, discount = 1;
+    StepStatus st;
+    do {
+      const int action[] = {s.greedy[static_cast<std::size_t>(env.position())]};
+      st = env.step(action, r, rng);
+      g += discount * r[0];
+      discount *= vi.gamma;
+    } while (!st.terminated && !st.truncated);
+    sum += g;
+    sum_sq += g * g;
+  }
+  const double mean = sum / n;
+  const double se = std::sqrt((sum_sq / n - mean * mean) / n);
+  const double v_start = s.v[static_cast<std::size_t>(s.model->start_states()[0])];
+  EXPECT_NEAR(mean, v_start, 4 * se) << "standard error " << se;
+}
+
+TEST(ValueIteration, ReportsNotConvergedAtTheIterationCap) {
+  const auto model = std::make_shared<const GridWorldModel>(textbook_map(), GridWorldDef{});
+  GridWorld env(model);
+  testing::TempDir dir;
+  const RngStreams rngs(0);
+  RunContext ctx(env, rngs, EvaluationSettings{5, 1}, dir.path(), nullptr);
+  ValueIterationDef vi;
+  vi.gamma = 0.99;
+  vi.max_iterations = 3;
+  ValueIteration algorithm(*model, vi);
+  algorithm.run(ctx);
+  ctx.finish();
+  const std::string metrics = ctx.metrics().dump();
+  EXPECT_NE(metrics.find("\"converged\": false"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"iterations\": 3"), std::string::npos) << metrics;
+}
+
+}  // namespace
+}  // namespace marl
