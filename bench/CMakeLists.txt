@@ -1,1 +1,3 @@
-
+add_executable(bench_value_iteration bench_value_iteration.cpp)
+marl_link_components(bench_value_iteration)
+target_link_libraries(bench_value_iteration PRIVATE benchmark::benchmark)

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages marl-run needs, skipping those already installed.
+#   scripts/setup-deps.sh          what building and running marl-run needs
+#   scripts/setup-deps.sh --test   also what the test suite, benchmarks and scripts need
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config git
+  libeigen3-dev libyaml-cpp-dev libode-dev
+  # Only the OpenCV modules we use: libopencv-dev would pull in about a hundred more packages.
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+)
+if [[ "${1:-}" == "--test" ]]; then
+  packages+=(libgtest-dev libbenchmark-dev clang-format python3 python3-numpy python3-matplotlib)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+echo "setup-deps: installing ${missing[*]}"
+sudo=()
+if [[ $(id -u) -ne 0 ]]; then
+  sudo=(sudo)
+fi
+"${sudo[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
+  "${missing[@]}"

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs what is missing, checks formatting, builds and runs the whole test suite twice: a
+# Release build (with the benchmarks, which also get a short smoke run) and an
+# AddressSanitizer + UndefinedBehaviorSanitizer build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/setup-deps.sh --test
+jobs=$(nproc)
+
+echo "== clang-format"
+mapfile -t sources < <(git ls-files '*.cpp' '*.hpp')
+clang-format --dry-run --Werror "${sources[@]}"
+
+echo "== Release build and tests"
+cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=ON -DMARL_SANITIZE=OFF > /dev/null
+cmake --build build/test -j "$jobs"
+ctest --test-dir build/test --output-on-failure -j "$jobs"
+
+echo "== Benchmark smoke run"
+for b in build/test/bench/bench_*; do
+  "$b" --benchmark_min_time=0.01 > /dev/null
+done
+
+echo "== AddressSanitizer + UBSan build and tests"
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug \
+  -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=OFF -DMARL_SANITIZE=ON > /dev/null
+cmake --build build/asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$jobs"
