@@ -131,8 +131,8 @@ TEST(Cli, BadConfigsFailCleanly) {
        "04_out_of_range.yaml:8:10: error: algorithm.gamma: 1.5 is out of range; expected a real "
        "number in [0, 1]"},
       {"05_not_integer.yaml",
-       "05_not_integer.yaml:8:19: error: algorithm.max_iterations: expected an integer >= 1, "
-       "found '2.5'"},
+       "05_not_integer.yaml:8:19: error: algorithm.max_iterations: expected an integer in [1, "
+       "1000000000], found '2.5'"},
       {"06_negative_seed.yaml",
        "06_negative_seed.yaml:3:9: error: experiment.seed: -1 is out of range; expected an "
        "integer >= 0"},

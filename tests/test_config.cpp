@@ -83,11 +83,17 @@ TEST(Config, ErrorsPointAtLineAndColumn) {
   EXPECT_EQ(error_of(kValid + "  eta: -1\n"),
             "test.yaml:10:8: error: algorithm.eta: -1 is out of range; expected a real number > 0");
   EXPECT_EQ(error_of(kValid + "  max_iterations: many\n"),
-            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer >= 1, found "
-            "'many'");
+            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer in [1, "
+            "1000000000], found 'many'");
+  EXPECT_EQ(error_of(kValid + "  max_iterations: 1e10\n"),
+            "test.yaml:10:19: error: algorithm.max_iterations: 1e10 is out of range; expected an "
+            "integer in [1, 1000000000]");
+  EXPECT_EQ(error_of(kValid + "  max_iterations: 99999999999999999999999\n"),
+            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer in [1, "
+            "1000000000], found '99999999999999999999999'");
   EXPECT_EQ(error_of(kValid + "  max_iterations: 2.5\n"),
-            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer >= 1, found "
-            "'2.5'");
+            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer in [1, "
+            "1000000000], found '2.5'");
 }
 
 // The resolved config is a complete config: resolving it again gives the same text.

@@ -30,8 +30,8 @@ const Schema& experiment_schema() {
 const Schema& evaluation_schema() {
   static const Schema schema = [] {
     Schema s;
-    s.integer("episodes", 100, "greedy-policy episodes per evaluation").at_least(1);
-    s.integer("every", 1, "evaluate every this many iterations").at_least(1);
+    s.integer("episodes", 100, "greedy-policy episodes per evaluation").in_range(1, 1e9);
+    s.integer("every", 1, "evaluate every this many iterations").in_range(1, 1e9);
     return s;
   }();
   return schema;

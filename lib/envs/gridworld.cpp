@@ -202,7 +202,7 @@ Schema gridworld_schema() {
   s.real("pit_reward", -1.0, "added on entering a pit cell, which ends the episode");
   s.choice("start", "map", {"map", "random"},
            "the map's start cell, or uniform over free non-terminal cells");
-  s.integer("max_steps", 100, "episode step cap; the episode is truncated there").at_least(1);
+  s.integer("max_steps", 100, "episode step cap; the episode is truncated there").in_range(1, 1e9);
   return s;
 }
 

@@ -117,7 +117,7 @@ Schema value_iteration_schema() {
   s.real("gamma", 0.9, "discount factor").in_range(0, 1);
   s.real("eta", 1e-6, "stop when max |Q_{l+1} - Q_l| < eta").greater_than(0);
   s.integer("max_iterations", 1000, "sweep cap; stopping here is reported as not converged")
-      .at_least(1);
+      .in_range(1, 1e9);
   return s;
 }
 
