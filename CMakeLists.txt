@@ -19,6 +19,7 @@ include(MarlTargets)
 include(MarlVersion)
 
 add_subdirectory(lib/core)
+add_subdirectory(lib/nn)
 add_subdirectory(lib/envs)
 add_subdirectory(lib/rl)
 add_subdirectory(apps/marl-run)

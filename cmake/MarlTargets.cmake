@@ -1,6 +1,8 @@
 # Compiler settings for the project's own targets (never for third-party code).
 add_library(marl_options INTERFACE)
 target_compile_options(marl_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# Eigen then asserts (in builds with assertions) when it allocates while a test forbids it.
+target_compile_definitions(marl_options INTERFACE EIGEN_RUNTIME_NO_MALLOC)
 if(MARL_SANITIZE)
   set(_marl_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(marl_options INTERFACE ${_marl_san})

@@ -1,7 +1,11 @@
 include(GoogleTest)
 
 add_executable(marl_tests
+  alloc_counter.cpp
   test_cli.cpp
+  test_nn_gradients.cpp
+  test_nn_model.cpp
+  test_nn_training.cpp
   test_config.cpp
   test_gridworld.cpp
   test_results.cpp

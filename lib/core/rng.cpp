@@ -1,6 +1,7 @@
 #include "core/rng.hpp"
 
 #include <bit>
+#include <cmath>
 
 namespace marl {
 
@@ -43,6 +44,12 @@ std::uint64_t Rng::next_u64() {
 
 double Rng::uniform() {
   return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+}
+
+double Rng::normal() {
+  const double u1 = 1.0 - uniform();  // (0, 1], so the logarithm is finite
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586476925 * u2);
 }
 
 std::uint64_t Rng::below(std::uint64_t n) {

@@ -20,6 +20,8 @@ class Rng {
   // Uniform integer in [0, n); n > 0. Unbiased (Lemire's multiply-and-reject).
   std::uint64_t below(std::uint64_t n);
   bool bernoulli(double p) { return uniform() < p; }
+  // Standard normal (Box-Muller; one draw of two uniforms per value, no hidden cached state).
+  double normal();
   // Index drawn with the given probabilities (which must sum to about 1; the last index absorbs
   // rounding so a draw never falls off the end).
   int categorical(std::span<const double> probabilities);

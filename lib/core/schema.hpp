@@ -41,6 +41,8 @@ struct ParamSpec {
   ParamSpec& at_most(double v) { return max = v, max_exclusive = false, *this; }
   ParamSpec& less_than(double v) { return max = v, max_exclusive = true, *this; }
   ParamSpec& in_range(double lo, double hi) { return at_least(lo).at_most(hi); }
+  // No default: the key must be given.
+  ParamSpec& required() { return default_value.reset(), *this; }
 
   // "a real number in [0, 1]", "an integer >= 1", "one of map or random", ...
   std::string expectation() const;

@@ -1,0 +1,13 @@
+add_library(marl_nn OBJECT
+  activation.cpp
+  conv2d.cpp
+  dense.cpp
+  init.cpp
+  loss.cpp
+  network.cpp
+  optimizer.cpp
+  pooling.cpp
+  serialization.cpp
+  topology.cpp)
+target_link_libraries(marl_nn PUBLIC marl_core Eigen3::Eigen PRIVATE marl_options)
+marl_component_module(marl_nn)

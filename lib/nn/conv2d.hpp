@@ -1,0 +1,52 @@
+#pragma once
+
+#include "nn/activation.hpp"
+#include "nn/layer.hpp"
+
+namespace marl::nn {
+
+// 2-D convolution (cross-correlation, as in every deep-learning library) with square kernels,
+// stride and zero padding, by im2col and one matrix product per sample.
+template <class T>
+class Conv2D final : public Layer<T> {
+ public:
+  struct Def {
+    int filters = 1;
+    int kernel = 3;
+    int stride = 1;
+    int padding = 0;
+    Activation activation = Activation::Linear;
+    T leaky_slope = T(0.01);
+  };
+
+  Conv2D(const Params& options, Shape input);
+  Conv2D(Def def, Shape input);
+  static Shape output_shape(const Params& options, Shape input);
+
+  Shape output_shape() const override { return {def_.filters, out_h_, out_w_}; }
+  int num_params() const override { return def_.filters * patch_ + def_.filters; }
+  long long forward_macs() const override {
+    return static_cast<long long>(def_.filters) * patch_ * out_h_ * out_w_;
+  }
+  void bind(T* params, T* grads) override;
+  void initialize(InitScheme scheme, Rng& rng) override;
+  void reserve(int batch) override;
+  void forward(ConstRef<T> x, MutRef<T> y) override;
+  void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) override;
+
+ private:
+  void im2col(const T* image, T* cols) const;
+  void col2im_add(const T* cols, T* image) const;
+
+  Def def_;
+  Shape input_;
+  int out_h_, out_w_;
+  int patch_;      // channels * kernel * kernel
+  int positions_;  // out_h * out_w
+  T* w_ = nullptr;
+  T* dw_ = nullptr;
+  Matrix<T> cols_;   // patch x (positions * batch), kept from forward for the weight gradient
+  Matrix<T> dcols_;  // patch x positions
+};
+
+}  // namespace marl::nn

@@ -1,0 +1,71 @@
+#include "nn/dense.hpp"
+
+namespace marl::nn {
+
+template <class T>
+Dense<T>::Dense(int inputs, int outputs, Activation activation, T leaky_slope)
+    : inputs_(inputs), outputs_(outputs), activation_(activation), leaky_slope_(leaky_slope) {}
+
+template <class T>
+Dense<T>::Dense(const Params& options, Shape input)
+    : Dense(input.size(), static_cast<int>(options.integer("dense")),
+            activation_from_name(options.string("activation")),
+            static_cast<T>(options.real("leaky_slope"))) {}
+
+template <class T>
+Shape Dense<T>::output_shape(const Params& options, Shape) {
+  return {static_cast<int>(options.integer("dense")), 1, 1};
+}
+
+template <class T>
+void Dense<T>::bind(T* params, T* grads) {
+  w_ = params;
+  dw_ = grads;
+}
+
+template <class T>
+void Dense<T>::initialize(InitScheme scheme, Rng& rng) {
+  const auto weights = static_cast<std::size_t>(outputs_) * inputs_;
+  init_weights(scheme, inputs_, outputs_, w_, weights, rng);
+  std::fill(w_ + weights, w_ + weights + outputs_, T(0));
+}
+
+template <class T>
+void Dense<T>::forward(ConstRef<T> x, MutRef<T> y) {
+  const Map w(w_, outputs_, inputs_);
+  const VecMap b(w_ + static_cast<std::size_t>(outputs_) * inputs_, outputs_);
+  y.noalias() = w * x;
+  y.colwise() += b;
+  apply_activation<T>(activation_, leaky_slope_, y);
+}
+
+template <class T>
+void Dense<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
+  multiply_by_derivative<T>(activation_, leaky_slope_, y, dy);
+  Map dw(dw_, outputs_, inputs_);
+  VecMap db(dw_ + static_cast<std::size_t>(outputs_) * inputs_, outputs_);
+  dw.noalias() += dy * x.transpose();
+  db += dy.rowwise().sum();
+  if (need_dx) {
+    const Map w(w_, outputs_, inputs_);
+    dx.noalias() = w.transpose() * dy;
+  }
+}
+
+template class Dense<float>;
+template class Dense<double>;
+
+namespace {
+Schema dense_schema() {
+  Schema s;
+  s.integer("dense", 0, "number of units").in_range(1, 1e7).required();
+  s.choice("activation", "linear", activation_names(), "activation function");
+  s.real("leaky_slope", 0.01, "slope of leaky_relu below zero").greater_than(0).less_than(1);
+  return s;
+}
+
+[[maybe_unused]] const bool registered = LayerRegistry::global().add(
+    {"dense", "fully connected layer, y = f(W x + b)", dense_schema(), &make_layer_builder<Dense>});
+}  // namespace
+
+}  // namespace marl::nn

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/registry.hpp"
+#include "core/rng.hpp"
+#include "core/schema.hpp"
+#include "nn/tensor.hpp"
+
+namespace marl::nn {
+
+enum class InitScheme { XavierUniform, XavierNormal, HeUniform, HeNormal };
+
+// Fills `weights` for a layer with the given fan-in and fan-out.
+template <class T>
+void init_weights(InitScheme scheme, int fan_in, int fan_out, T* weights, std::size_t count,
+                  Rng& rng);
+
+// One layer of a network. Parameters live in the network's flat arrays (bind() hands the layer
+// its slices), so optimizers, target copies and save/load work on one vector. All buffers are
+// sized by reserve(), so forward and backward allocate nothing for batches up to that size.
+template <class T>
+class Layer {
+ public:
+  virtual ~Layer() = default;
+
+  virtual Shape output_shape() const = 0;
+  virtual int num_params() const { return 0; }
+  // Multiply-adds per sample of one forward pass (for FLOP counts).
+  virtual long long forward_macs() const { return 0; }
+  virtual void bind(T* /*params*/, T* /*grads*/) {}
+  virtual void initialize(InitScheme /*scheme*/, Rng& /*rng*/) {}
+  virtual void reserve(int /*batch*/) {}
+
+  // y = layer(x), one column per sample.
+  virtual void forward(ConstRef<T> x, MutRef<T> y) = 0;
+  // From dy = dL/dy for the last forward(x) -> y: adds the parameter gradients to the bound
+  // gradient slice and, when need_dx, writes dL/dx. dy may be used as scratch.
+  virtual void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) = 0;
+};
+
+// What a topology entry builds: validated options in, layers of either precision out.
+class LayerBuilder {
+ public:
+  virtual ~LayerBuilder() = default;
+  // The output shape for an input shape; throws InputError (through the options' Params) when
+  // the layer cannot take that input.
+  virtual Shape output_shape(Shape input) const = 0;
+  virtual std::unique_ptr<Layer<float>> make_float(Shape input) const = 0;
+  virtual std::unique_ptr<Layer<double>> make_double(Shape input) const = 0;
+
+  template <class T>
+  std::unique_ptr<Layer<T>> make(Shape input) const {
+    if constexpr (std::is_same_v<T, float>) {
+      return make_float(input);
+    } else {
+      return make_double(input);
+    }
+  }
+};
+
+// Layer types by name. A topology entry is a mapping whose one type key names the layer
+// ({dense: 64, activation: relu}); the entry's schema includes that key.
+using LayerRegistry = Registry<LayerBuilder>;
+
+// A builder for a layer template L<T> constructed as L<T>(options, input) with a static
+// L<float>::output_shape(options, input).
+template <template <class> class L>
+class LayerBuilderFor final : public LayerBuilder {
+ public:
+  explicit LayerBuilderFor(Params options) : options_(std::move(options)) {}
+  Shape output_shape(Shape input) const override { return L<float>::output_shape(options_, input); }
+  std::unique_ptr<Layer<float>> make_float(Shape input) const override {
+    return std::make_unique<L<float>>(options_, input);
+  }
+  std::unique_ptr<Layer<double>> make_double(Shape input) const override {
+    return std::make_unique<L<double>>(options_, input);
+  }
+
+ private:
+  Params options_;
+};
+
+template <template <class> class L>
+std::unique_ptr<LayerBuilder> make_layer_builder(const Params& options) {
+  return std::make_unique<LayerBuilderFor<L>>(options);
+}
+
+}  // namespace marl::nn

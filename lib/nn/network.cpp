@@ -1,0 +1,161 @@
+#include "nn/network.hpp"
+
+#include <stdexcept>
+
+#include "nn/dense.hpp"
+
+namespace marl::nn {
+
+LayerEntry dense_entry(int units, Activation activation) {
+  const auto* entry = LayerRegistry::global().find("dense");
+  Params options("network.output", SourceLocation{"<output layer>", 0, 0});
+  for (const auto& p : entry->schema.params()) {
+    if (p.default_value) options.set(p.name, *p.default_value, options.section_where());
+  }
+  options.set("dense", std::int64_t{units}, options.section_where());
+  options.set("activation", activation_name(activation), options.section_where());
+  return {"dense", options, std::shared_ptr<const LayerBuilder>(entry->build(options))};
+}
+
+template <class T>
+Network<T>::Network(const NetworkSpec& spec, Shape input, int outputs)
+    : spec_(spec), input_(input), outputs_(outputs) {
+  if (outputs < 1) throw std::invalid_argument("a network needs at least one output");
+  shapes_.push_back(input);
+  std::size_t total = 0;
+  auto add = [&](const LayerEntry& e) {
+    const Shape in = shapes_.back();
+    shapes_.push_back(e.builder->output_shape(in));  // InputError if the layer cannot take `in`
+    layers_.push_back(e.builder->template make<T>(in));
+    total += static_cast<std::size_t>(layers_.back()->num_params());
+  };
+  for (const auto& e : spec_.layers) add(e);
+  add(dense_entry(outputs, spec_.output_activation));
+  params_ = Vector<T>::Zero(static_cast<Eigen::Index>(total));
+  grads_ = Vector<T>::Zero(static_cast<Eigen::Index>(total));
+  bind_layers();
+  activations_.resize(shapes_.size());
+  deltas_.resize(shapes_.size());
+  // Appends rather than operator+ chains: GCC 12 gives a false -Wrestrict on those (PR 105329).
+  topology_text_ = "input ";
+  topology_text_ += input_.to_string();
+  topology_text_ += '\n';
+  topology_text_ += spec_.to_text();
+  topology_text_ += "outputs ";
+  topology_text_ += std::to_string(outputs_);
+  topology_text_ += '\n';
+}
+
+template <class T>
+void Network<T>::bind_layers() {
+  std::size_t offset = 0;
+  for (auto& layer : layers_) {
+    layer->bind(params_.data() + offset, grads_.data() + offset);
+    offset += static_cast<std::size_t>(layer->num_params());
+  }
+}
+
+template <class T>
+void Network<T>::initialize(Rng& rng) {
+  for (auto& layer : layers_) layer->initialize(spec_.init, rng);
+}
+
+template <class T>
+long long Network<T>::forward_macs() const {
+  long long macs = 0;
+  for (const auto& layer : layers_) macs += layer->forward_macs();
+  return macs;
+}
+
+template <class T>
+std::string Network<T>::describe() const {
+  std::string s = input_.to_string();
+  for (const auto& e : spec_.layers) {
+    s += " -> ";
+    s += e.kind;
+    if (const auto* units = e.options.find(e.kind)) {
+      if (!std::holds_alternative<bool>(units->value)) {
+        s += ' ';
+        s += value_to_string(units->value);
+      }
+    }
+    if (const auto* act = e.options.find("activation")) {
+      s += ' ';
+      s += value_to_string(act->value);
+    }
+  }
+  s += " -> dense ";
+  s += std::to_string(outputs_);
+  s += ' ';
+  s += activation_name(spec_.output_activation);
+  s += " (";
+  s += std::to_string(num_params());
+  s += " parameters)";
+  return s;
+}
+
+template <class T>
+void Network<T>::reserve(int batch) {
+  if (batch <= 0) return;
+  for (std::size_t i = 0; i < shapes_.size(); ++i) {
+    if (activations_[i].cols() < batch) {
+      activations_[i].resize(shapes_[i].size(), batch);
+      deltas_[i].resize(shapes_[i].size(), batch);
+    }
+  }
+  for (auto& layer : layers_) layer->reserve(batch);
+}
+
+template <class T>
+ConstRef<T> Network<T>::forward(ConstRef<T> x) {
+  if (x.rows() != input_.size()) {
+    throw std::invalid_argument("network input has " + std::to_string(x.rows()) +
+                                " rows, expected " + std::to_string(input_.size()));
+  }
+  batch_ = x.cols();
+  reserve(static_cast<int>(batch_));
+  activations_[0].leftCols(batch_) = x;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    layers_[i]->forward(activations_[i].leftCols(batch_), activations_[i + 1].leftCols(batch_));
+  }
+  return activations_.back().leftCols(batch_);
+}
+
+template <class T>
+void Network<T>::backward(ConstRef<T> dy, bool input_gradient) {
+  if (dy.rows() != outputs_ || dy.cols() != batch_) {
+    throw std::invalid_argument("output gradient does not match the last forward batch");
+  }
+  deltas_.back().leftCols(batch_) = dy;
+  for (std::size_t i = layers_.size(); i-- > 0;) {
+    layers_[i]->backward(activations_[i].leftCols(batch_), activations_[i + 1].leftCols(batch_),
+                         deltas_[i + 1].leftCols(batch_), deltas_[i].leftCols(batch_),
+                         i > 0 || input_gradient);
+  }
+}
+
+template <class T>
+ConstRef<T> Network<T>::input_gradient() const {
+  return deltas_[0].leftCols(batch_);
+}
+
+template <class T>
+void Network<T>::copy_params_from(const Network& source) {
+  if (source.topology_text() != topology_text()) {
+    throw std::invalid_argument("copy_params_from: the networks have different topologies");
+  }
+  params_ = source.params_;
+}
+
+template <class T>
+void Network<T>::soft_update_from(const Network& source, T tau) {
+  if (source.topology_text() != topology_text()) {
+    throw std::invalid_argument("soft_update_from: the networks have different topologies");
+  }
+  params_ = tau * source.params_ + (T(1) - tau) * params_;
+}
+
+template class Network<float>;
+template class Network<double>;
+
+}  // namespace marl::nn

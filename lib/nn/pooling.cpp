@@ -1,0 +1,110 @@
+#include "nn/pooling.hpp"
+
+namespace marl::nn {
+
+namespace {
+int pool_stride(const Params& p) {
+  const auto stride = p.integer("stride");
+  return static_cast<int>(stride == 0 ? p.integer("maxpool") : stride);
+}
+}  // namespace
+
+template <class T>
+MaxPool<T>::MaxPool(int size, int stride, Shape input)
+    : size_(size),
+      stride_(stride),
+      input_(input),
+      out_h_((input.height - size) / stride + 1),
+      out_w_((input.width - size) / stride + 1) {}
+
+template <class T>
+MaxPool<T>::MaxPool(const Params& options, Shape input)
+    : MaxPool(static_cast<int>(options.integer("maxpool")), pool_stride(options), input) {}
+
+template <class T>
+Shape MaxPool<T>::output_shape(const Params& options, Shape input) {
+  const int size = static_cast<int>(options.integer("maxpool"));
+  const int stride = pool_stride(options);
+  if (input.height < size || input.width < size) {
+    options.fail("maxpool", "a " + std::to_string(size) + "x" + std::to_string(size) +
+                                " window does not fit the input of shape " + input.to_string() +
+                                " (channels x height x width)");
+  }
+  return {input.channels, (input.height - size) / stride + 1, (input.width - size) / stride + 1};
+}
+
+template <class T>
+void MaxPool<T>::reserve(int batch) {
+  const std::size_t needed =
+      static_cast<std::size_t>(input_.channels) * out_h_ * out_w_ * static_cast<std::size_t>(batch);
+  if (argmax_.size() < needed) argmax_.resize(needed);
+}
+
+template <class T>
+void MaxPool<T>::forward(ConstRef<T> x, MutRef<T> y) {
+  reserve(static_cast<int>(x.cols()));
+  const int H = input_.height, W = input_.width;
+  const std::size_t out_size = static_cast<std::size_t>(input_.channels) * out_h_ * out_w_;
+  for (Eigen::Index s = 0; s < x.cols(); ++s) {
+    const T* in = x.col(s).data();
+    T* out = y.col(s).data();
+    int* arg = argmax_.data() + static_cast<std::size_t>(s) * out_size;
+    int o = 0;
+    for (int c = 0; c < input_.channels; ++c) {
+      for (int oh = 0; oh < out_h_; ++oh) {
+        for (int ow = 0; ow < out_w_; ++ow, ++o) {
+          int best = c * H * W + (oh * stride_) * W + ow * stride_;
+          for (int i = 0; i < size_; ++i) {
+            for (int j = 0; j < size_; ++j) {
+              const int idx = c * H * W + (oh * stride_ + i) * W + (ow * stride_ + j);
+              if (in[idx] > in[best]) best = idx;
+            }
+          }
+          out[o] = in[best];
+          arg[o] = best;
+        }
+      }
+    }
+  }
+}
+
+template <class T>
+void MaxPool<T>::backward(ConstRef<T> x, ConstRef<T>, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
+  if (!need_dx) return;
+  dx.setZero();
+  const std::size_t out_size = static_cast<std::size_t>(input_.channels) * out_h_ * out_w_;
+  for (Eigen::Index s = 0; s < x.cols(); ++s) {
+    const int* arg = argmax_.data() + static_cast<std::size_t>(s) * out_size;
+    for (std::size_t o = 0; o < out_size; ++o) {
+      dx(arg[o], s) += dy(static_cast<Eigen::Index>(o), s);
+    }
+  }
+}
+
+template class MaxPool<float>;
+template class MaxPool<double>;
+template class Flatten<float>;
+template class Flatten<double>;
+
+namespace {
+Schema maxpool_schema() {
+  Schema s;
+  s.integer("maxpool", 0, "window height and width").in_range(1, 1e3).required();
+  s.integer("stride", 0, "step between windows; 0 means the window size").in_range(0, 1e3);
+  return s;
+}
+
+Schema flatten_schema() {
+  Schema s;
+  s.boolean("flatten", true, "write 'flatten' (or flatten: true) in the layer list");
+  return s;
+}
+
+[[maybe_unused]] const bool registered_pool = LayerRegistry::global().add(
+    {"maxpool", "max pooling per channel", maxpool_schema(), &make_layer_builder<MaxPool>});
+[[maybe_unused]] const bool registered_flatten = LayerRegistry::global().add(
+    {"flatten", "channels x height x width to a flat vector (dense layers also flatten)",
+     flatten_schema(), &make_layer_builder<Flatten>});
+}  // namespace
+
+}  // namespace marl::nn

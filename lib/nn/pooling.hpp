@@ -1,0 +1,47 @@
+#pragma once
+
+#include <vector>
+
+#include "nn/layer.hpp"
+
+namespace marl::nn {
+
+// Max pooling per channel over size x size windows (stride defaults to the size: windows do not
+// overlap). The gradient goes to the first maximum of each window.
+template <class T>
+class MaxPool final : public Layer<T> {
+ public:
+  MaxPool(const Params& options, Shape input);
+  MaxPool(int size, int stride, Shape input);
+  static Shape output_shape(const Params& options, Shape input);
+
+  Shape output_shape() const override { return {input_.channels, out_h_, out_w_}; }
+  void reserve(int batch) override;
+  void forward(ConstRef<T> x, MutRef<T> y) override;
+  void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) override;
+
+ private:
+  int size_, stride_;
+  Shape input_;
+  int out_h_, out_w_;
+  std::vector<int> argmax_;  // input index of each output element, per sample
+};
+
+// Marks the change from a spatial to a flat layout; the data is already flat, so it copies.
+template <class T>
+class Flatten final : public Layer<T> {
+ public:
+  Flatten(const Params&, Shape input) : size_(input.size()) {}
+  static Shape output_shape(const Params&, Shape input) { return {input.size(), 1, 1}; }
+
+  Shape output_shape() const override { return {size_, 1, 1}; }
+  void forward(ConstRef<T> x, MutRef<T> y) override { y = x; }
+  void backward(ConstRef<T>, ConstRef<T>, MutRef<T> dy, MutRef<T> dx, bool need_dx) override {
+    if (need_dx) dx = dy;
+  }
+
+ private:
+  int size_;
+};
+
+}  // namespace marl::nn

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/config.hpp"
+#include "nn/activation.hpp"
+#include "nn/layer.hpp"
+
+namespace marl::nn {
+
+struct LayerEntry {
+  std::string kind;
+  Params options;
+  std::shared_ptr<const LayerBuilder> builder;
+};
+
+// A topology T = {L_1, ..., L_m} (report eq. 4.12) as written under `network:`:
+//
+//   network:
+//     layers: [{conv: 8, kernel: 3, activation: relu}, {maxpool: 2}, flatten,
+//              {dense: 64, activation: relu}]
+//     init: he_uniform
+//     output_activation: linear
+//
+// The output layer is not listed: a dense layer with as many units as the problem needs
+// (one per action, say) is appended when the network is built.
+struct NetworkSpec {
+  std::vector<LayerEntry> layers;
+  InitScheme init = InitScheme::XavierUniform;
+  Activation output_activation = Activation::Linear;
+  SourceLocation where;
+
+  // One line per layer with every option, the same text for the same topology.
+  std::string to_text() const;
+};
+
+const Schema& network_schema();  // the keys of `network:` besides `layers`
+std::string init_scheme_name(InitScheme scheme);
+
+// Validates a `network:` mapping; errors name file, line, column and key path
+// ("network.layers[2].kernel"). Throws InputError.
+NetworkSpec parse_network_spec(const ConfigDocument& doc, const YAML::Node& node,
+                               const std::string& path);
+// The same from YAML text, for code and tests: "{layers: [{dense: 64, activation: relu}]}".
+NetworkSpec parse_network_spec(std::string_view yaml);
+
+// The layer types with their options, for `marl-run --list`.
+void print_network_reference(std::ostream& out);
+
+}  // namespace marl::nn
