@@ -1,3 +1,5 @@
-add_executable(bench_value_iteration bench_value_iteration.cpp)
-marl_link_components(bench_value_iteration)
-target_link_libraries(bench_value_iteration PRIVATE benchmark::benchmark)
+foreach(name bench_value_iteration bench_nn)
+  add_executable(${name} ${name}.cpp)
+  marl_link_components(${name})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark)
+endforeach()

@@ -3,6 +3,13 @@ add_library(marl_options INTERFACE)
 target_compile_options(marl_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
 # Eigen then asserts (in builds with assertions) when it allocates while a test forbids it.
 target_compile_definitions(marl_options INTERFACE EIGEN_RUNTIME_NO_MALLOC)
+if(MARL_NATIVE)
+  # Vector width and FMA change floating-point results: runs are reproducible per build, and a
+  # native build's numbers can differ in the last bits from a portable build's.
+  # GCC 12 warns falsely inside its own AVX-512 intrinsic headers when Eigen uses them
+  # (GCC PR 105593), so that one warning is off in native builds.
+  target_compile_options(marl_options INTERFACE -march=native -Wno-maybe-uninitialized)
+endif()
 if(MARL_SANITIZE)
   set(_marl_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(marl_options INTERFACE ${_marl_san})

@@ -10,8 +10,10 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/experiment.hpp"
+#include "core/floating_point.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
+#include "nn/topology.hpp"
 
 namespace {
 
@@ -110,6 +112,7 @@ int run(const std::vector<std::string>& args) {
     }
     if (a == "--list") {
       marl::print_component_list(std::cout);
+      marl::nn::print_network_reference(std::cout);
       return 0;
     }
   }
@@ -135,6 +138,7 @@ int run(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  marl::flush_denormals_to_zero();
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     return run(args);

@@ -4,6 +4,7 @@ add_library(marl_core STATIC
   error.cpp
   evaluation.cpp
   experiment.cpp
+  floating_point.cpp
   results.cpp
   rng.cpp
   schema.cpp

@@ -49,23 +49,28 @@ void apply_activation(Activation a, T leaky_slope, MutRef<T> y) {
 
 template <class T>
 void multiply_by_derivative(Activation a, T leaky_slope, ConstRef<T> y, MutRef<T> d) {
+  if (a == Activation::Linear) return;
+  if (a == Activation::Relu || a == Activation::LeakyRelu) {
+    // Plain loops, so the compiler emits a branch-free vector blend: a data-dependent branch per
+    // element costs more than everything else in a layer.
+    const T below = a == Activation::Relu ? T(0) : leaky_slope;
+    const Eigen::Index rows = y.rows();
+    for (Eigen::Index c = 0; c < y.cols(); ++c) {
+      const T* __restrict out = y.col(c).data();
+      T* __restrict g = d.col(c).data();
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        const T factor = out[i] > T(0) ? T(1) : below;  // selects constants: no trapping op
+        g[i] *= factor;
+      }
+    }
+    return;
+  }
   auto g = d.array();
   const auto out = y.array();
-  switch (a) {
-    case Activation::Linear:
-      return;
-    case Activation::Relu:
-      g = (out > T(0)).select(g, T(0));
-      return;
-    case Activation::LeakyRelu:
-      g = (out > T(0)).select(g, g * leaky_slope);
-      return;
-    case Activation::Tanh:
-      g = g * (T(1) - out * out);
-      return;
-    case Activation::Sigmoid:
-      g = g * out * (T(1) - out);
-      return;
+  if (a == Activation::Tanh) {
+    g = g * (T(1) - out * out);
+  } else {
+    g = g * out * (T(1) - out);
   }
 }
 

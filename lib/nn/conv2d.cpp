@@ -1,5 +1,7 @@
 #include "nn/conv2d.hpp"
 
+#include <algorithm>
+
 namespace marl::nn {
 
 namespace {
@@ -60,27 +62,45 @@ void Conv2D<T>::initialize(InitScheme scheme, Rng& rng) {
 
 template <class T>
 void Conv2D<T>::reserve(int batch) {
-  if (cols_.cols() < static_cast<Eigen::Index>(positions_) * batch) {
-    cols_.resize(patch_, static_cast<Eigen::Index>(positions_) * batch);
+  const Eigen::Index rows = static_cast<Eigen::Index>(positions_) * batch;
+  if (cols_.rows() < rows) {
+    cols_.resize(rows, patch_);
+    z_.resize(rows, def_.filters);
+    dcols_.resize(rows, patch_);
   }
-  if (dcols_.size() == 0) dcols_.resize(patch_, positions_);
 }
 
 template <class T>
-void Conv2D<T>::im2col(const T* image, T* cols) const {
-  const int k = def_.kernel, H = input_.height, W = input_.width;
-  for (int oh = 0; oh < out_h_; ++oh) {
-    for (int ow = 0; ow < out_w_; ++ow) {
-      T* column = cols + static_cast<std::size_t>(oh * out_w_ + ow) * patch_;
-      int r = 0;
-      for (int c = 0; c < input_.channels; ++c) {
-        const T* plane = image + static_cast<std::size_t>(c) * H * W;
-        for (int ki = 0; ki < k; ++ki) {
-          const int ih = oh * def_.stride - def_.padding + ki;
-          for (int kj = 0; kj < k; ++kj, ++r) {
-            const int iw = ow * def_.stride - def_.padding + kj;
-            column[r] = (ih >= 0 && ih < H && iw >= 0 && iw < W) ? plane[ih * W + iw] : T(0);
+void Conv2D<T>::valid_columns(int kj, int& lo, int& hi) const {
+  const int s = def_.stride, first = def_.padding - kj, last = input_.width - 1 + def_.padding - kj;
+  lo = first <= 0 ? 0 : (first + s - 1) / s;
+  hi = last < 0 ? 0 : last / s + 1;
+  hi = std::min(hi, out_w_);
+  lo = std::min(lo, hi);
+}
+
+template <class T>
+void Conv2D<T>::im2col(const T* image, T* cols, Eigen::Index stride) const {
+  const int k = def_.kernel, H = input_.height, W = input_.width, s = def_.stride;
+  int r = 0;
+  for (int c = 0; c < input_.channels; ++c) {
+    const T* plane = image + static_cast<std::size_t>(c) * H * W;
+    for (int ki = 0; ki < k; ++ki) {
+      for (int kj = 0; kj < k; ++kj, ++r) {
+        T* row = cols + r * stride;
+        int lo, hi;
+        valid_columns(kj, lo, hi);
+        for (int oh = 0; oh < out_h_; ++oh) {
+          T* d = row + oh * out_w_;
+          const int ih = oh * s - def_.padding + ki;
+          if (ih < 0 || ih >= H) {
+            std::fill(d, d + out_w_, T(0));
+            continue;
           }
+          const T* src = plane + ih * W - def_.padding + kj;
+          std::fill(d, d + lo, T(0));
+          for (int ow = lo; ow < hi; ++ow) d[ow] = src[ow * s];
+          std::fill(d + hi, d + out_w_, T(0));
         }
       }
     }
@@ -88,20 +108,22 @@ void Conv2D<T>::im2col(const T* image, T* cols) const {
 }
 
 template <class T>
-void Conv2D<T>::col2im_add(const T* cols, T* image) const {
-  const int k = def_.kernel, H = input_.height, W = input_.width;
-  for (int oh = 0; oh < out_h_; ++oh) {
-    for (int ow = 0; ow < out_w_; ++ow) {
-      const T* column = cols + static_cast<std::size_t>(oh * out_w_ + ow) * patch_;
-      int r = 0;
-      for (int c = 0; c < input_.channels; ++c) {
-        T* plane = image + static_cast<std::size_t>(c) * H * W;
-        for (int ki = 0; ki < k; ++ki) {
-          const int ih = oh * def_.stride - def_.padding + ki;
-          for (int kj = 0; kj < k; ++kj, ++r) {
-            const int iw = ow * def_.stride - def_.padding + kj;
-            if (ih >= 0 && ih < H && iw >= 0 && iw < W) plane[ih * W + iw] += column[r];
-          }
+void Conv2D<T>::col2im_add(const T* cols, Eigen::Index stride, T* image) const {
+  const int k = def_.kernel, H = input_.height, W = input_.width, s = def_.stride;
+  int r = 0;
+  for (int c = 0; c < input_.channels; ++c) {
+    T* plane = image + static_cast<std::size_t>(c) * H * W;
+    for (int ki = 0; ki < k; ++ki) {
+      for (int kj = 0; kj < k; ++kj, ++r) {
+        const T* row = cols + r * stride;
+        int lo, hi;
+        valid_columns(kj, lo, hi);
+        for (int oh = 0; oh < out_h_; ++oh) {
+          const int ih = oh * s - def_.padding + ki;
+          if (ih < 0 || ih >= H) continue;
+          const T* g = row + oh * out_w_;
+          T* dst = plane + ih * W - def_.padding + kj;
+          for (int ow = lo; ow < hi; ++ow) dst[ow * s] += g[ow];
         }
       }
     }
@@ -112,16 +134,22 @@ template <class T>
 void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
   const auto batch = x.cols();
   reserve(static_cast<int>(batch));
+  const Eigen::Index rows = positions_ * batch, stride = cols_.rows();
   const Eigen::Map<const Matrix<T>> w(w_, def_.filters, patch_);
-  const Eigen::Map<const Vector<T>> b(w_ + static_cast<std::size_t>(def_.filters) * patch_,
-                                      def_.filters);
+  const T* b = w_ + static_cast<std::size_t>(def_.filters) * patch_;
   for (Eigen::Index s = 0; s < batch; ++s) {
-    auto cols = cols_.middleCols(s * positions_, positions_);
-    im2col(x.col(s).data(), cols.data());
-    // The sample's output, channel-major, is the positions x filters matrix cols^T W^T.
-    Eigen::Map<Matrix<T>> out(y.col(s).data(), positions_, def_.filters);
-    out.noalias() = cols.transpose() * w.transpose();
-    out.rowwise() += b.transpose();
+    im2col(x.col(s).data(), cols_.data() + s * positions_, stride);
+  }
+  auto z = z_.topRows(rows);
+  z.noalias() = cols_.topRows(rows) * w.transpose();
+  // Row s * positions + p of z is position p of sample s; outputs are channel-major.
+  for (Eigen::Index s = 0; s < batch; ++s) {
+    T* out = y.col(s).data();
+    for (int f = 0; f < def_.filters; ++f) {
+      const T* src = z_.col(f).data() + s * positions_;
+      T* dst = out + f * positions_;
+      for (int p = 0; p < positions_; ++p) dst[p] = src[p] + b[f];
+    }
   }
   apply_activation<T>(def_.activation, def_.leaky_slope, y);
 }
@@ -129,18 +157,25 @@ void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
 template <class T>
 void Conv2D<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
   multiply_by_derivative<T>(def_.activation, def_.leaky_slope, y, dy);
-  const Eigen::Map<const Matrix<T>> w(w_, def_.filters, patch_);
+  const auto batch = x.cols();
+  const Eigen::Index rows = positions_ * batch, stride = cols_.rows();
+  for (Eigen::Index s = 0; s < batch; ++s) {
+    const T* g = dy.col(s).data();
+    for (int f = 0; f < def_.filters; ++f) {
+      std::copy(g + f * positions_, g + (f + 1) * positions_, z_.col(f).data() + s * positions_);
+    }
+  }
+  const auto dz = z_.topRows(rows);
   Eigen::Map<Matrix<T>> dw(dw_, def_.filters, patch_);
   Eigen::Map<Vector<T>> db(dw_ + static_cast<std::size_t>(def_.filters) * patch_, def_.filters);
-  if (need_dx) dx.setZero();
-  for (Eigen::Index s = 0; s < x.cols(); ++s) {
-    const auto cols = cols_.middleCols(s * positions_, positions_);
-    const Eigen::Map<const Matrix<T>> g(dy.col(s).data(), positions_, def_.filters);
-    dw.noalias() += g.transpose() * cols.transpose();
-    db += g.colwise().sum().transpose();
-    if (need_dx) {
-      dcols_.noalias() = w.transpose() * g.transpose();
-      col2im_add(dcols_.data(), dx.col(s).data());
+  dw.noalias() += dz.transpose() * cols_.topRows(rows);
+  db += dz.colwise().sum().transpose();
+  if (need_dx) {
+    const Eigen::Map<const Matrix<T>> w(w_, def_.filters, patch_);
+    dcols_.topRows(rows).noalias() = dz * w;
+    dx.setZero();
+    for (Eigen::Index s = 0; s < batch; ++s) {
+      col2im_add(dcols_.data() + s * positions_, stride, dx.col(s).data());
     }
   }
 }

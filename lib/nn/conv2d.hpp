@@ -6,7 +6,10 @@
 namespace marl::nn {
 
 // 2-D convolution (cross-correlation, as in every deep-learning library) with square kernels,
-// stride and zero padding, by im2col and one matrix product per sample.
+// stride and zero padding, by im2col: one matrix product for the whole batch,
+// (positions * batch x patch) times (patch x filters). The patch matrix is stored with positions
+// running fastest, so building it, scattering the products into channel-major outputs and the
+// reverse in backward are all contiguous runs.
 template <class T>
 class Conv2D final : public Layer<T> {
  public:
@@ -35,8 +38,12 @@ class Conv2D final : public Layer<T> {
   void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) override;
 
  private:
-  void im2col(const T* image, T* cols) const;
-  void col2im_add(const T* cols, T* image) const;
+  // Patch matrix rows of one sample: element (p, r) at cols[r * stride + p].
+  void im2col(const T* image, T* cols, Eigen::Index stride) const;
+  void col2im_add(const T* cols, Eigen::Index stride, T* image) const;
+  // The output columns [lo, hi) whose input column ow * stride - padding + kj is inside the
+  // image.
+  void valid_columns(int kj, int& lo, int& hi) const;
 
   Def def_;
   Shape input_;
@@ -45,8 +52,9 @@ class Conv2D final : public Layer<T> {
   int positions_;  // out_h * out_w
   T* w_ = nullptr;
   T* dw_ = nullptr;
-  Matrix<T> cols_;   // patch x (positions * batch), kept from forward for the weight gradient
-  Matrix<T> dcols_;  // patch x positions
+  Matrix<T> cols_;   // (positions * batch) x patch, kept from forward for the weight gradient
+  Matrix<T> z_;      // (positions * batch) x filters: products, then their gradients
+  Matrix<T> dcols_;  // (positions * batch) x patch
 };
 
 }  // namespace marl::nn

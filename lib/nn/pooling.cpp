@@ -49,19 +49,26 @@ void MaxPool<T>::forward(ConstRef<T> x, MutRef<T> y) {
     const T* in = x.col(s).data();
     T* out = y.col(s).data();
     int* arg = argmax_.data() + static_cast<std::size_t>(s) * out_size;
-    int o = 0;
     for (int c = 0; c < input_.channels; ++c) {
       for (int oh = 0; oh < out_h_; ++oh) {
-        for (int ow = 0; ow < out_w_; ++ow, ++o) {
-          int best = c * H * W + (oh * stride_) * W + ow * stride_;
+        const int row_start = c * H * W + oh * stride_ * W;
+        for (int ow = 0; ow < out_w_; ++ow) {
+          const int corner = row_start + ow * stride_;
+          int best = corner;
+          T value = in[corner];
           for (int i = 0; i < size_; ++i) {
+            const int row = corner + i * W;
             for (int j = 0; j < size_; ++j) {
-              const int idx = c * H * W + (oh * stride_ + i) * W + (ow * stride_ + j);
-              if (in[idx] > in[best]) best = idx;
+              // Selects instead of a branch: which element wins is data-dependent and
+              // unpredictable, and a mispredicted branch per element dominated the layer.
+              const T v = in[row + j];
+              const bool larger = v > value;
+              value = larger ? v : value;
+              best = larger ? row + j : best;
             }
           }
-          out[o] = in[best];
-          arg[o] = best;
+          *out++ = value;
+          *arg++ = best;
         }
       }
     }
