@@ -10,6 +10,8 @@ add_executable(marl_tests
   test_gridworld.cpp
   test_results.cpp
   test_rng.cpp
+  test_tabular_models.cpp
+  test_tbvi.cpp
   test_value_iteration.cpp)
 marl_link_components(marl_tests)
 target_link_libraries(marl_tests PRIVATE GTest::gtest_main)

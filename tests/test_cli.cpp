@@ -166,7 +166,8 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"16_bad_map_cell.yaml",
        (source_dir() / "tests/data/maps/bad_cell.txt").string() +
            ":3:3: error: environment.map: invalid map cell 'x'; expected 0 (empty), 1 "
-           "(blocked), 2 (start), 3 (goal) or 4 (pit) (map named at 16_bad_map_cell.yaml:5:8)"},
+           "(blocked), 2 (start), 3 (goal) or 4 (pit), a goal or pit optionally with its reward "
+           "as 3=1.5 (map named at 16_bad_map_cell.yaml:5:8)"},
       {"17_ragged_map.yaml",
        (source_dir() / "tests/data/maps/ragged.txt").string() +
            ":2:1: error: environment.map: row has 2 cells, but the first row (line 1) has 3 (map "

@@ -37,7 +37,7 @@ TEST(GridMap, RejectsBadInputWithItsPosition) {
   };
   EXPECT_EQ(message("0 0\n0 x\n"),
             "m.txt:2:3: error: invalid map cell 'x'; expected 0 (empty), 1 (blocked), 2 (start), "
-            "3 (goal) or 4 (pit)");
+            "3 (goal) or 4 (pit), a goal or pit optionally with its reward as 3=1.5");
   EXPECT_EQ(message("0 0 0\n0 0\n"),
             "m.txt:2:1: error: row has 2 cells, but the first row (line 1) has 3");
   EXPECT_EQ(message("2 0\n0 2\n"),
@@ -45,7 +45,15 @@ TEST(GridMap, RejectsBadInputWithItsPosition) {
   EXPECT_EQ(message("# nothing\n\n"), "m.txt: error: the map has no cells");
   EXPECT_EQ(message("0 12\n"),
             "m.txt:1:3: error: invalid map cell '12'; expected 0 (empty), 1 (blocked), 2 "
-            "(start), 3 (goal) or 4 (pit)");
+            "(start), 3 (goal) or 4 (pit), a goal or pit optionally with its reward as 3=1.5");
+  EXPECT_EQ(message("2 3=abc\n"), "m.txt:1:3: error: invalid reward 'abc' in map cell '3=abc'");
+  EXPECT_EQ(message("2 0=1\n"),
+            "m.txt:1:3: error: invalid map cell '0=1'; expected 0 (empty), 1 (blocked), 2 "
+            "(start), 3 (goal) or 4 (pit), a goal or pit optionally with its reward as 3=1.5");
+  const GridMap rewarded = parse_grid_map("2 3=0.5 4=-2 3\n", "m.txt");
+  EXPECT_EQ(rewarded.cell_reward[1], 0.5);
+  EXPECT_EQ(rewarded.cell_reward[2], -2.0);
+  EXPECT_TRUE(std::isnan(rewarded.cell_reward[3]));
 }
 
 // Every row of the explicit model is a probability distribution, for every state and action of

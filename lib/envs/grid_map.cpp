@@ -1,20 +1,17 @@
 #include "envs/grid_map.hpp"
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <system_error>
 
 namespace marl {
 
-bool GridMap::has_start() const {
-  for (Cell c : cells) {
-    if (c == Cell::Start) return true;
-  }
-  return false;
-}
-
-GridMap parse_grid_map(std::string_view text, const std::string& file_name) {
+GridMap parse_grid_map(std::string_view text, const std::string& file_name,
+                       GridMapOptions options) {
   GridMap map;
   int line_number = 0;
   int first_row_line = 0;
@@ -39,22 +36,39 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name) {
       while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
       const std::string_view token = line.substr(i, j - i);
       const SourceLocation where{file_name, line_number, static_cast<int>(i) + 1};
-      if (token.size() != 1 || token[0] < '0' || token[0] > '4') {
+      const bool rewarded =
+          token.size() > 2 && token[1] == '=' && (token[0] == '3' || token[0] == '4');
+      if ((token.size() != 1 && !rewarded) || token[0] < '0' || token[0] > '4') {
         throw InputError(where, "",
                          "invalid map cell '" + std::string(token) +
-                             "'; expected 0 (empty), 1 (blocked), 2 (start), 3 (goal) or 4 (pit)");
+                             "'; expected 0 (empty), 1 (blocked), 2 (start), 3 (goal) or 4 (pit), "
+                             "a goal or pit optionally with its reward as 3=1.5");
+      }
+      double reward = std::numeric_limits<double>::quiet_NaN();
+      if (rewarded) {
+        const std::string_view number = token.substr(2);
+        const auto [ptr, ec] =
+            std::from_chars(number.data(), number.data() + number.size(), reward);
+        if (ec != std::errc() || ptr != number.data() + number.size() || !std::isfinite(reward)) {
+          throw InputError(where, "",
+                           "invalid reward '" + std::string(number) + "' in map cell '" +
+                               std::string(token) + "'");
+        }
       }
       const auto cell = static_cast<Cell>(token[0] - '0');
       if (cell == Cell::Start) {
-        if (map.start_where.line > 0) {
+        if (!map.starts.empty() && !options.several_starts) {
+          const SourceLocation& first = map.where[static_cast<std::size_t>(map.starts[0])];
           throw InputError(where, "",
                            "a second start cell; the first is at line " +
-                               std::to_string(map.start_where.line) + ", column " +
-                               std::to_string(map.start_where.column));
+                               std::to_string(first.line) + ", column " +
+                               std::to_string(first.column));
         }
-        map.start_where = where;
+        map.starts.push_back(static_cast<int>(map.cells.size()));
       }
       map.cells.push_back(cell);
+      map.cell_reward.push_back(reward);
+      map.where.push_back(where);
       ++cols;
       i = j;
     }
@@ -73,7 +87,7 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name) {
   return map;
 }
 
-GridMap load_grid_map(const std::filesystem::path& path) {
+GridMap load_grid_map(const std::filesystem::path& path, GridMapOptions options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError({path.string(), 0, 0}, "",
@@ -81,7 +95,7 @@ GridMap load_grid_map(const std::filesystem::path& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_grid_map(text.str(), path.string());
+  return parse_grid_map(text.str(), path.string(), options);
 }
 
 }  // namespace marl

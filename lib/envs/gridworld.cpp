@@ -1,5 +1,6 @@
 #include "envs/gridworld.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -33,11 +34,12 @@ bool GridWorldModel::is_terminal(int state) const {
 }
 
 double GridWorldModel::step_reward_into(int next_state) const {
+  const double own = map_.cell_reward[static_cast<std::size_t>(cell_of(next_state))];
   switch (cell_type(next_state)) {
     case Cell::Goal:
-      return def_.step_reward + def_.goal_reward;
+      return def_.step_reward + (std::isnan(own) ? def_.goal_reward : own);
     case Cell::Pit:
-      return def_.step_reward + def_.pit_reward;
+      return def_.step_reward + (std::isnan(own) ? def_.pit_reward : own);
     default:
       return def_.step_reward;
   }
@@ -198,8 +200,10 @@ Schema gridworld_schema() {
   s.real("slip", 0.2, "probability of moving perpendicular instead (half to each side)")
       .in_range(0, 1);
   s.real("step_reward", -0.04, "reward of every step");
-  s.real("goal_reward", 1.0, "added on entering a goal cell, which ends the episode");
-  s.real("pit_reward", -1.0, "added on entering a pit cell, which ends the episode");
+  s.real("goal_reward", 1.0,
+         "added on entering a goal cell, which ends the episode (a map cell 3=r overrides it)");
+  s.real("pit_reward", -1.0,
+         "added on entering a pit cell, which ends the episode (a map cell 4=r overrides it)");
   s.choice("start", "map", {"map", "random"},
            "the map's start cell, or uniform over free non-terminal cells");
   s.integer("max_steps", 100, "episode step cap; the episode is truncated there").in_range(1, 1e9);

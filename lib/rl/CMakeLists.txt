@@ -1,5 +1,7 @@
 add_library(marl_rl OBJECT
+  features.cpp
   tabular.cpp
+  tbvi.cpp
   value_iteration.cpp)
 target_link_libraries(marl_rl PUBLIC marl_core PRIVATE marl_options)
 marl_component_module(marl_rl)

@@ -82,3 +82,30 @@ int greedy_action(std::span<const double> q_row) {
 }
 
 }  // namespace marl
+
+namespace marl {
+
+std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
+                                  double tolerance, int max_sweeps) {
+  const auto S = static_cast<std::size_t>(m.num_states);
+  std::vector<double> v(S, 0.0), next(S, 0.0);
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    double change = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+      if (m.terminal[s]) continue;
+      const std::size_t r = m.row(static_cast<int>(s), policy[s]);
+      double expected = 0;
+      for (int k = m.row_begin[r]; k < m.row_begin[r + 1]; ++k) {
+        expected += m.probability[static_cast<std::size_t>(k)] *
+                    v[static_cast<std::size_t>(m.next_state[static_cast<std::size_t>(k)])];
+      }
+      next[s] = m.expected_reward[r] + gamma * expected;
+      change = std::max(change, std::fabs(next[s] - v[s]));
+    }
+    v.swap(next);
+    if (change < tolerance) break;
+  }
+  return v;
+}
+
+}  // namespace marl

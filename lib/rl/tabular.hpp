@@ -41,3 +41,12 @@ double bellman_sweep(const CompiledModel& m, double gamma, std::span<const doubl
 int greedy_action(std::span<const double> q_row);
 
 }  // namespace marl
+
+namespace marl {
+
+// The exact value of a deterministic policy (policy[s] = action; ignored at terminal states) by
+// iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`).
+std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
+                                  double tolerance = 1e-10, int max_sweeps = 100000);
+
+}  // namespace marl

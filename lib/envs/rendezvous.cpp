@@ -1,0 +1,391 @@
+#include "envs/rendezvous.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "core/registry.hpp"
+
+namespace marl {
+
+RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
+    : map_(std::move(map)), def_(def), cell_of_index_(map_.cells.size(), -1) {
+  if (def_.agents < 1) throw std::invalid_argument("Rendezvous needs at least one agent");
+  for (std::size_t i = 0; i < map_.cells.size(); ++i) {
+    const Cell c = map_.cells[i];
+    if (c == Cell::Blocked) continue;
+    if (c == Cell::Pit) {
+      throw std::invalid_argument("Rendezvous maps have no pits (cell 4 at line " +
+                                  std::to_string(map_.where[i].line) + ", column " +
+                                  std::to_string(map_.where[i].column) + ")");
+    }
+    cell_of_index_[i] = static_cast<int>(cells_.size());
+    cells_.push_back(static_cast<int>(i));
+    const double own = map_.cell_reward[i];
+    meeting_.push_back(c == Cell::Goal ? (std::isnan(own) ? def_.meeting_reward : own)
+                                       : std::numeric_limits<double>::quiet_NaN());
+    if (c != Cell::Goal) random_starts_.push_back(cell_of_index_[i]);
+  }
+  if (std::none_of(meeting_.begin(), meeting_.end(), [](double r) { return !std::isnan(r); })) {
+    throw std::invalid_argument("the map has no meeting point (3)");
+  }
+  if (def_.random_start) {
+    if (random_starts_.empty()) throw std::invalid_argument("the map has no free cell to start on");
+  } else {
+    const auto n = map_.starts.size();
+    if (n != 1 && n != static_cast<std::size_t>(def_.agents)) {
+      throw std::invalid_argument(
+          "with start: map, the map needs one start cell (2) shared by all agents or one per "
+          "agent (" +
+          std::to_string(def_.agents) + "); it has " + std::to_string(n));
+    }
+    for (int a = 0; a < def_.agents; ++a) {
+      fixed_starts_.push_back(cell_of_index_[static_cast<std::size_t>(
+          map_.starts[n == 1 ? 0 : static_cast<std::size_t>(a)])]);
+    }
+  }
+  double states = 1, actions = 1;
+  for (int a = 0; a < def_.agents; ++a) {
+    states *= num_cells();
+    actions *= kMoves;
+  }
+  if (states * actions < 2.0e9 && states < 2.0e9) {
+    joint_states_ = static_cast<int>(states);
+    joint_actions_ = static_cast<int>(actions);
+  }
+}
+
+int RendezvousModel::move(int cell, int direction) const {
+  static constexpr int kDr[] = {-1, 1, 0, 0, 0};
+  static constexpr int kDc[] = {0, 0, -1, 1, 0};
+  const int r = row_of(cell) + kDr[direction], c = col_of(cell) + kDc[direction];
+  if (r < 0 || r >= map_.rows || c < 0 || c >= map_.cols) return cell;
+  const int next = cell_of_index_[static_cast<std::size_t>(r * map_.cols + c)];
+  return next < 0 ? cell : next;
+}
+
+int RendezvousModel::moves(int cell, int direction,
+                           std::array<std::pair<int, double>, 3>& out) const {
+  if (direction == 4 || def_.slip == 0.0) {
+    out[0] = {move(cell, direction), 1.0};
+    return 1;
+  }
+  const bool vertical = direction <= 1;
+  const std::pair<int, double> raw[] = {{move(cell, direction), 1.0 - def_.slip},
+                                        {move(cell, vertical ? 2 : 0), def_.slip / 2},
+                                        {move(cell, vertical ? 3 : 1), def_.slip / 2}};
+  int n = 0;
+  for (const auto& o : raw) {
+    if (o.second == 0.0) continue;
+    auto* same = std::find_if(out.begin(), out.begin() + n,
+                              [&](const auto& x) { return x.first == o.first; });
+    if (same != out.begin() + n) {
+      same->second += o.second;
+    } else {
+      out[static_cast<std::size_t>(n++)] = o;
+    }
+  }
+  return n;
+}
+
+int RendezvousModel::meeting_cell(std::span<const int> cells) const {
+  const int first = cells[0];
+  if (std::isnan(meeting_[static_cast<std::size_t>(first)])) return -1;
+  for (int c : cells) {
+    if (c != first) return -1;
+  }
+  return first;
+}
+
+void RendezvousModel::rewards_for(std::span<const int> cells, std::span<double> rewards) const {
+  const int meet = meeting_cell(cells);
+  const double share = meet < 0 ? 0.0 : meeting_[static_cast<std::size_t>(meet)] / def_.agents;
+  for (auto& r : rewards) r = def_.step_reward + share;
+}
+
+std::vector<int> RendezvousModel::start_cells(int agent) const {
+  if (def_.random_start) return random_starts_;
+  return {fixed_starts_[static_cast<std::size_t>(agent)]};
+}
+
+int RendezvousModel::encode(std::span<const int> cells) const {
+  int s = 0;
+  for (std::size_t i = cells.size(); i-- > 0;) s = s * num_cells() + cells[i];
+  return s;
+}
+
+void RendezvousModel::decode(int state, std::span<int> cells) const {
+  for (auto& c : cells) {
+    c = state % num_cells();
+    state /= num_cells();
+  }
+}
+
+void RendezvousModel::joint_action(int action, std::span<int> per_agent) const {
+  for (auto& a : per_agent) {
+    a = action % kMoves;
+    action /= kMoves;
+  }
+}
+
+bool RendezvousModel::is_terminal(int state) const {
+  std::vector<int> cells(static_cast<std::size_t>(def_.agents));
+  decode(state, cells);
+  return meeting_cell(cells) >= 0;
+}
+
+void RendezvousModel::transitions(int state, int action, std::vector<Transition>& out) const {
+  out.clear();
+  const auto n = static_cast<std::size_t>(def_.agents);
+  std::vector<int> cells(n), moves_of(n), next(n), pick(n, 0);
+  decode(state, cells);
+  if (meeting_cell(cells) >= 0) {
+    out.push_back({state, 1.0, 0.0});
+    return;
+  }
+  joint_action(action, moves_of);
+  std::vector<std::array<std::pair<int, double>, 3>> options(n);
+  std::vector<int> counts(n);
+  for (std::size_t i = 0; i < n; ++i) counts[i] = moves(cells[i], moves_of[i], options[i]);
+  std::vector<double> rewards(n);
+  // Every combination of the agents' outcomes (an odometer over `pick`).
+  while (true) {
+    double p = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      next[i] = options[i][static_cast<std::size_t>(pick[i])].first;
+      p *= options[i][static_cast<std::size_t>(pick[i])].second;
+    }
+    rewards_for(next, rewards);
+    double team = 0;
+    for (double r : rewards) team += r;
+    const int s2 = encode(next);
+    auto same =
+        std::find_if(out.begin(), out.end(), [&](const auto& t) { return t.next_state == s2; });
+    if (same != out.end()) {
+      same->probability += p;
+    } else {
+      out.push_back({s2, p, team});
+    }
+    std::size_t i = 0;
+    while (i < n && ++pick[i] == counts[i]) pick[i++] = 0;
+    if (i == n) break;
+  }
+}
+
+std::vector<std::pair<int, double>> RendezvousModel::initial_distribution() const {
+  const auto n = static_cast<std::size_t>(def_.agents);
+  if (!def_.random_start) return {{encode(fixed_starts_), 1.0}};
+  std::vector<std::pair<int, double>> d;
+  std::vector<int> pick(n, 0), cells(n);
+  const double p = std::pow(1.0 / static_cast<double>(random_starts_.size()), def_.agents);
+  while (true) {
+    for (std::size_t i = 0; i < n; ++i)
+      cells[i] = random_starts_[static_cast<std::size_t>(pick[i])];
+    d.emplace_back(encode(cells), p);
+    std::size_t i = 0;
+    while (i < n && ++pick[i] == static_cast<int>(random_starts_.size())) pick[i++] = 0;
+    if (i == n) break;
+  }
+  return d;
+}
+
+std::vector<std::string> RendezvousModel::state_columns() const {
+  std::vector<std::string> columns;
+  for (int a = 0; a < def_.agents; ++a) {
+    columns.push_back("row" + std::to_string(a));
+    columns.push_back("col" + std::to_string(a));
+  }
+  return columns;
+}
+
+std::vector<std::int64_t> RendezvousModel::state_coordinates(int state) const {
+  std::vector<int> cells(static_cast<std::size_t>(def_.agents));
+  decode(state, cells);
+  std::vector<std::int64_t> coordinates;
+  for (int c : cells) {
+    coordinates.push_back(row_of(c));
+    coordinates.push_back(col_of(c));
+  }
+  return coordinates;
+}
+
+std::string RendezvousModel::action_name(int action) const {
+  static const char* const kNames[] = {"up", "down", "left", "right", "stay"};
+  if (action < 0 || action >= joint_actions_) return "none";
+  std::vector<int> per(static_cast<std::size_t>(def_.agents));
+  joint_action(action, per);
+  std::string name;
+  for (std::size_t i = 0; i < per.size(); ++i) {
+    if (i) name += '+';
+    name += kNames[per[i]];
+  }
+  return name;
+}
+
+std::string RendezvousModel::render_policy(std::span<const int> greedy,
+                                           std::span<const double> values) const {
+  std::string text = "map (# blocked, M meeting point, S start):\n";
+  for (int r = 0; r < map_.rows; ++r) {
+    for (int c = 0; c < map_.cols; ++c) {
+      const Cell cell = map_.at(r, c);
+      text += "  ";
+      text += cell == Cell::Blocked ? "#"
+              : cell == Cell::Goal  ? "M"
+              : cell == Cell::Start ? "S"
+                                    : ".";
+    }
+    text += '\n';
+  }
+  // The greedy joint policy from the most likely start, following each intended move.
+  const auto starts = initial_distribution();
+  int state = starts.front().first;
+  std::vector<int> cells(static_cast<std::size_t>(def_.agents)),
+      per(static_cast<std::size_t>(def_.agents));
+  // Appends only: GCC 12 reports a false -Wrestrict on some operator+ chains (PR 105329).
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f", values[static_cast<std::size_t>(state)]);
+  text += "greedy joint policy from the start (value ";
+  text += buf;
+  text += "), following intended moves:\n";
+  for (int step = 0; step < 4 * (map_.rows + map_.cols); ++step) {
+    decode(state, cells);
+    text += ' ';
+    for (int c : cells) {
+      std::snprintf(buf, sizeof buf, " (%d,%d)", row_of(c), col_of(c));
+      text += buf;
+    }
+    const int a = greedy[static_cast<std::size_t>(state)];
+    if (a < 0) {
+      text += "  met\n";
+      break;
+    }
+    text += "  ";
+    text += action_name(a);
+    text += '\n';
+    joint_action(a, per);
+    for (std::size_t i = 0; i < cells.size(); ++i) cells[i] = move(cells[i], per[i]);
+    state = encode(cells);
+  }
+  return text;
+}
+
+Rendezvous::Rendezvous(std::shared_ptr<const RendezvousModel> model)
+    : model_(std::move(model)), cells_(static_cast<std::size_t>(model_->num_agents())) {}
+
+void Rendezvous::reset(Rng& rng) {
+  for (int a = 0; a < num_agents(); ++a) {
+    const auto starts = model_->start_cells(a);
+    cells_[static_cast<std::size_t>(a)] =
+        starts.size() == 1 ? starts[0] : starts[rng.below(starts.size())];
+  }
+  steps_ = 0;
+  done_ = false;
+}
+
+StepStatus Rendezvous::step(std::span<const int> joint_action, std::span<double> rewards,
+                            Rng& rng) {
+  if (done_) throw std::logic_error("Rendezvous::step called on a finished episode; call reset()");
+  std::array<std::pair<int, double>, 3> o;
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const int a = joint_action[i];
+    if (a < 0 || a >= RendezvousModel::kMoves)
+      throw std::out_of_range("Rendezvous action out of range");
+    const int n = model_->moves(cells_[i], a, o);
+    int pick = n - 1;
+    if (n > 1) {
+      const double u = rng.uniform();
+      double cumulative = 0;
+      for (int k = 0; k < n - 1; ++k) {
+        cumulative += o[static_cast<std::size_t>(k)].second;
+        if (u < cumulative) {
+          pick = k;
+          break;
+        }
+      }
+    }
+    cells_[i] = o[static_cast<std::size_t>(pick)].first;
+  }
+  model_->rewards_for(cells_, rewards);
+  ++steps_;
+  StepStatus status;
+  status.terminated = model_->meeting_cell(cells_) >= 0;
+  status.truncated = !status.terminated && steps_ >= model_->def().max_steps;
+  done_ = status.terminated || status.truncated;
+  return status;
+}
+
+void Rendezvous::observe(int agent, std::span<float> out) const {
+  const int own = cells_[static_cast<std::size_t>(agent)];
+  out[0] = static_cast<float>(model_->row_of(own));
+  out[1] = static_cast<float>(model_->col_of(own));
+  std::size_t k = 2;
+  for (int j = 0; j < num_agents(); ++j) {
+    if (j == agent) continue;
+    const int other = cells_[static_cast<std::size_t>(j)];
+    const int dr = model_->row_of(other) - model_->row_of(own);
+    const int dc = model_->col_of(other) - model_->col_of(own);
+    const bool visible = std::max(std::abs(dr), std::abs(dc)) <= model_->def().view_radius;
+    out[k++] = visible ? 1.0f : 0.0f;
+    out[k++] = visible ? static_cast<float>(dr) : 0.0f;
+    out[k++] = visible ? static_cast<float>(dc) : 0.0f;
+  }
+}
+
+void Rendezvous::state(std::span<float> out) const {
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    out[2 * i] = static_cast<float>(model_->row_of(cells_[i]));
+    out[2 * i + 1] = static_cast<float>(model_->col_of(cells_[i]));
+  }
+}
+
+namespace {
+
+Schema rendezvous_schema() {
+  Schema s;
+  s.input_file("map",
+               "grid map (0 empty, 1 blocked, 2 start, 3 meeting point, 3=r one with reward r)");
+  s.integer("agents", 2, "number of agents").in_range(1, 6);
+  s.real("slip", 0.2, "each agent's probability of moving perpendicular (half to each side)")
+      .in_range(0, 1);
+  s.real("step_reward", -0.04, "reward of every agent on every step");
+  s.real("meeting_reward", 1.0, "team reward of a meeting point written as a bare 3");
+  s.choice("start", "map", {"map", "random"},
+           "the map's start cells (one shared, or one per agent), or uniform over free cells");
+  s.integer("max_steps", 100, "episode step cap; the episode is truncated there").in_range(1, 1e9);
+  s.integer("view_radius", 1, "agents see each other within this many cells (local observation)")
+      .in_range(0, 1000);
+  return s;
+}
+
+std::unique_ptr<Environment> build_rendezvous(const Params& p) {
+  GridMap map;
+  try {
+    map = load_grid_map(p.string("map"), GridMapOptions{.several_starts = true});
+  } catch (const InputError& e) {
+    throw InputError(e.where(), p.section() + ".map",
+                     e.message() + " (map named at " + p.find("map")->where.to_string() + ")");
+  }
+  RendezvousDef def;
+  def.agents = static_cast<int>(p.integer("agents"));
+  def.slip = p.real("slip");
+  def.step_reward = p.real("step_reward");
+  def.meeting_reward = p.real("meeting_reward");
+  def.random_start = p.string("start") == "random";
+  def.max_steps = static_cast<int>(p.integer("max_steps"));
+  def.view_radius = static_cast<int>(p.integer("view_radius"));
+  try {
+    return std::make_unique<Rendezvous>(
+        std::make_shared<const RendezvousModel>(std::move(map), def));
+  } catch (const std::invalid_argument& e) {
+    p.fail("map", e.what());
+  }
+}
+
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    {"rendezvous", "n agents on a grid world meet on the best meeting point (report Figure 5)",
+     rendezvous_schema(), &build_rendezvous});
+
+}  // namespace
+}  // namespace marl

@@ -1,0 +1,268 @@
+#include "rl/tbvi.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/evaluation.hpp"
+#include "core/registry.hpp"
+#include "core/text.hpp"
+#include "rl/tabular.hpp"
+
+namespace marl {
+
+Tbvi::Tbvi(const TabularModel& model, TbviDef def)
+    : model_(model), def_(def), actions_(model.num_actions()) {
+  if (def_.representation == TbviDef::Representation::Linear) {
+    features_ = std::make_unique<StateFeatures>(model, def_.features);
+    const auto F = static_cast<std::size_t>(features_->size());
+    theta_.assign(static_cast<std::size_t>(actions_) * F, 0.0);
+    if (def_.q_init != 0.0) {
+      // Through the bias feature (index 0) when there is one, else through one-hot states.
+      if (def_.features.bias && def_.features.kind != FeatureDef::Kind::State) {
+        for (int a = 0; a < actions_; ++a) theta_[static_cast<std::size_t>(a) * F] = def_.q_init;
+      } else if (def_.features.kind == FeatureDef::Kind::State) {
+        std::fill(theta_.begin(), theta_.end(), def_.q_init);
+      } else {
+        throw std::invalid_argument("q_init needs the bias feature or features: state");
+      }
+    }
+  } else {
+    theta_.assign(static_cast<std::size_t>(model.num_states()) * actions_, def_.q_init);
+  }
+}
+
+double Tbvi::q(int state, int action) const {
+  if (!features_) {
+    return theta_[static_cast<std::size_t>(state) * actions_ + static_cast<std::size_t>(action)];
+  }
+  const std::size_t base = static_cast<std::size_t>(action) * features_->size();
+  double value = 0;
+  for (const auto& [index, x] : features_->of(state)) value += theta_[base + index] * x;
+  return value;
+}
+
+int Tbvi::greedy(int state) const {
+  int best = 0;
+  double best_q = q(state, 0);
+  for (int a = 1; a < actions_; ++a) {
+    const double v = q(state, a);
+    if (v > best_q) {
+      best_q = v;
+      best = a;
+    }
+  }
+  return best;
+}
+
+double Tbvi::max_q(int state) const {
+  if (model_.is_terminal(state)) return 0.0;
+  return q(state, greedy(state));
+}
+
+void Tbvi::update(int state, int action, double step) {
+  if (!features_) {
+    theta_[static_cast<std::size_t>(state) * actions_ + static_cast<std::size_t>(action)] += step;
+    return;
+  }
+  const std::size_t base = static_cast<std::size_t>(action) * features_->size();
+  for (const auto& [index, x] : features_->of(state)) theta_[base + index] += step * x;
+}
+
+void Tbvi::run(RunContext& ctx) {
+  Environment& env = ctx.env();
+  Rng env_rng = ctx.rngs().stream("environment");
+  Rng explore_rng = ctx.rngs().stream("exploration");
+  Rng model_rng = ctx.rngs().stream("planning");
+  const auto agents = static_cast<std::size_t>(env.num_agents());
+  std::vector<int> joint(agents);
+  std::vector<double> rewards(agents);
+  std::vector<Transition> out;
+  std::vector<double> probabilities;
+  const auto initial = model_.initial_distribution();
+  const JointPolicy greedy_policy = [&](const Environment& e, std::span<int> action) {
+    model_.joint_action(greedy(e.tabular_state()), action);
+  };
+
+  using Col = CurveWriter::Column;
+  using K = CurveWriter::ColumnKind;
+  ctx.begin_curve({Col{"trajectory", K::Int}, Col{"backups", K::Int}, Col{"model_calls", K::Int},
+                   Col{"max_delta"}, Col{"q_start"}, Col{"eval_return_mean"},
+                   Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
+                   Col{"eval_steps_mean"}});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  long long backups = 0, model_calls = 0;
+  int trajectory = 0, quiet_trajectories = 0;
+  bool converged = false;
+  double max_delta = nan, q_start = 0;
+  ReturnStats last_eval;
+  while (trajectory < def_.max_trajectories && !converged) {
+    ++trajectory;
+    max_delta = 0;
+    env.reset(env_rng);
+    StepStatus status;
+    do {
+      const int s = env.tabular_state();
+      const int a = explore_rng.bernoulli(def_.epsilon)
+                        ? static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(actions_)))
+                        : greedy(s);
+      model_.transitions(s, a, out);
+      probabilities.resize(out.size());
+      for (std::size_t i = 0; i < out.size(); ++i) probabilities[i] = out[i].probability;
+      double target = 0;
+      if (def_.samples == 0) {
+        // The expectation itself (the limit of many samples), from the transitions just read.
+        for (const auto& t : out) {
+          target += t.probability * (t.reward + def_.gamma * max_q(t.next_state));
+        }
+        model_calls += static_cast<long long>(out.size());
+      } else {
+        for (int j = 0; j < def_.samples; ++j) {
+          const Transition& t =
+              out.size() == 1 ? out[0]
+                              : out[static_cast<std::size_t>(model_rng.categorical(probabilities))];
+          target += t.reward + def_.gamma * max_q(t.next_state);
+        }
+        target /= def_.samples;
+        model_calls += def_.samples;
+      }
+      const double delta = target - q(s, a);
+      update(s, a, def_.alpha * delta);
+      ++backups;
+      max_delta = std::max(max_delta, std::fabs(delta));
+      model_.joint_action(a, joint);
+      status = env.step(joint, rewards, env_rng);
+      ++model_calls;
+    } while (!status.terminated && !status.truncated);
+    quiet_trajectories = max_delta < def_.threshold ? quiet_trajectories + 1 : 0;
+    converged = quiet_trajectories >= def_.consecutive;
+
+    q_start = 0;
+    for (const auto& [s, p] : initial) q_start += p * max_q(s);
+    ReturnStats eval{0, nan, nan, nan, nan};
+    const bool last = converged || trajectory == def_.max_trajectories;
+    if (trajectory % ctx.evaluation().every == 0 || last) {
+      Rng rng = ctx.rngs().stream("evaluation");
+      eval = evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, rng);
+      last_eval = eval;
+    }
+    const double row[] = {static_cast<double>(trajectory),
+                          static_cast<double>(backups),
+                          static_cast<double>(model_calls),
+                          max_delta,
+                          q_start,
+                          eval.return_mean,
+                          eval.return_std,
+                          eval.discounted_return_mean,
+                          eval.steps_mean};
+    ctx.log(row);
+  }
+
+  const int S = model_.num_states();
+  std::vector<int> policy(static_cast<std::size_t>(S), -1);
+  std::vector<double> values(static_cast<std::size_t>(S), 0.0);
+  std::ostringstream table;
+  for (const auto& column : model_.state_columns()) table << column << ',';
+  table << "value,greedy_action\n";
+  for (int s = 0; s < S; ++s) {
+    if (!model_.is_terminal(s)) policy[static_cast<std::size_t>(s)] = greedy(s);
+    values[static_cast<std::size_t>(s)] = max_q(s);
+    for (auto c : model_.state_coordinates(s)) table << c << ',';
+    const int a = policy[static_cast<std::size_t>(s)];
+    table << format_real(values[static_cast<std::size_t>(s)]) << ','
+          << (a < 0 ? std::string("none") : model_.action_name(a)) << '\n';
+  }
+  ctx.write_artifact("values.csv", table.str());
+  const std::string picture = model_.render_policy(policy, values);
+  ctx.write_artifact("policy.txt", picture);
+
+  ctx.set_metric("converged", converged);
+  ctx.set_metric("trajectories", static_cast<std::int64_t>(trajectory));
+  ctx.set_metric("backups", static_cast<std::int64_t>(backups));
+  ctx.set_metric("model_calls", static_cast<std::int64_t>(model_calls));
+  ctx.set_metric("max_delta", max_delta);
+  ctx.set_metric("q_start", q_start);
+  ctx.set_metric("eval_return_mean", last_eval.return_mean);
+  ctx.set_metric("eval_return_std", last_eval.return_std);
+  ctx.set_metric("eval_discounted_return_mean", last_eval.discounted_return_mean);
+  ctx.set_metric("eval_episodes", static_cast<std::int64_t>(last_eval.episodes));
+  ctx.set_metric("parameters", static_cast<std::int64_t>(theta_.size()));
+
+  std::ostringstream report;
+  report << "tbvi: " << (converged ? "converged" : "NOT converged") << " after " << trajectory
+         << " trajectories (" << backups << " backups, " << model_calls
+         << " model calls; last max |delta| " << max_delta << ")\nvalue of the start state "
+         << q_start << "; greedy policy return " << last_eval.return_mean << " +- "
+         << last_eval.return_std << " (std) over " << last_eval.episodes << " episodes\n"
+         << picture;
+  ctx.print(report.str());
+}
+
+namespace {
+
+Schema tbvi_schema() {
+  Schema s;
+  s.real("gamma", 0.9, "discount factor").in_range(0, 1);
+  s.real("epsilon", 0.2, "probability of a random action in the trajectories").in_range(0, 1);
+  s.real("alpha", 1.0, "step size; 1 is exact for the tabular representation").greater_than(0);
+  s.integer("samples", 0,
+            "L1: next states sampled from the model per visited (s, a); 0 takes the exact "
+            "expectation over the model instead (the limit of many samples)")
+      .in_range(0, 1e7);
+  s.real("threshold", 0.005, "a trajectory is quiet when its max |delta| is below this")
+      .greater_than(0);
+  s.integer("consecutive", 100,
+            "stop after this many quiet trajectories in a row (RLPy uses 5, which can stop on a "
+            "path before the states around it are right)")
+      .in_range(1, 1e6);
+  s.integer("max_trajectories", 100000, "trajectory budget; reaching it is not converged")
+      .in_range(1, 1e9);
+  s.choice("representation", "tabular", {"tabular", "linear"},
+           "Q as a table, or linear in state features (one weight block per action)");
+  s.choice("features", "variables", {"state", "variables", "tiles", "rbf"},
+           "linear: one-hot of the state, one-hot per state variable, tile coding or RBFs");
+  s.integer("tilings", 4, "tiles: number of offset tilings").in_range(1, 64);
+  s.real("tile_width", 2.0, "tiles: tile size in cells").greater_than(0);
+  s.integer("rbf_per_variable", 5, "rbf: centres along each state variable").in_range(1, 100);
+  s.boolean("bias", true, "linear: add a constant feature");
+  s.real("q_init", 1.0,
+         "initial Q; optimistic values (at least the best return, as 1 is for the shipped "
+         "domains) make the trajectories explore, while 0 can settle on a poor path");
+  return s;
+}
+
+std::unique_ptr<Algorithm> build_tbvi(const Params& p, const Environment& env) {
+  const TabularModel* model = env.tabular_model();
+  if (!model) {
+    throw InputError(p.section_where(), p.section() + ".type",
+                     "tbvi samples from an explicit model, which this environment does not have");
+  }
+  TbviDef def;
+  def.gamma = p.real("gamma");
+  def.epsilon = p.real("epsilon");
+  def.alpha = p.real("alpha");
+  def.samples = static_cast<int>(p.integer("samples"));
+  def.threshold = p.real("threshold");
+  def.consecutive = static_cast<int>(p.integer("consecutive"));
+  def.max_trajectories = static_cast<int>(p.integer("max_trajectories"));
+  def.representation = p.string("representation") == "linear" ? TbviDef::Representation::Linear
+                                                              : TbviDef::Representation::Tabular;
+  def.features.kind = feature_kind_from_name(p.string("features"));
+  def.features.tilings = static_cast<int>(p.integer("tilings"));
+  def.features.tile_width = p.real("tile_width");
+  def.features.rbf_per_variable = static_cast<int>(p.integer("rbf_per_variable"));
+  def.features.bias = p.boolean("bias");
+  def.q_init = p.real("q_init");
+  try {
+    return std::make_unique<Tbvi>(*model, def);
+  } catch (const std::invalid_argument& e) {
+    p.fail("features", e.what());
+  }
+}
+
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    {"tbvi", "trajectory-based value iteration, tabular or linear (Algorithm 2)", tbvi_schema(),
+     &build_tbvi});
+
+}  // namespace
+}  // namespace marl

@@ -1,0 +1,189 @@
+// Properties every explicit model must have, and the Rendezvous domain.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "envs/gridworld.hpp"
+#include "envs/rendezvous.hpp"
+#include "rl/tabular.hpp"
+#include "rl/value_iteration.hpp"
+#include "test_support.hpp"
+
+namespace marl {
+namespace {
+
+// Every (s, a) row is a distribution over valid states with finite rewards; terminal states are
+// absorbing with reward 0; the initial distribution sums to 1 over non-terminal states.
+void check_tabular_model(const TabularModel& m) {
+  std::vector<Transition> out;
+  for (int s = 0; s < m.num_states(); ++s) {
+    for (int a = 0; a < m.num_actions(); ++a) {
+      m.transitions(s, a, out);
+      ASSERT_FALSE(out.empty());
+      double total = 0;
+      for (const auto& t : out) {
+        ASSERT_GE(t.next_state, 0);
+        ASSERT_LT(t.next_state, m.num_states());
+        ASSERT_GT(t.probability, 0.0);
+        ASSERT_TRUE(std::isfinite(t.reward));
+        total += t.probability;
+      }
+      ASSERT_NEAR(total, 1.0, 1e-12) << "s=" << s << " a=" << a;
+      if (m.is_terminal(s)) {
+        ASSERT_EQ(out.size(), 1u);
+        ASSERT_EQ(out[0].next_state, s);
+        ASSERT_EQ(out[0].reward, 0.0);
+      }
+    }
+  }
+  double total = 0;
+  for (const auto& [s, p] : m.initial_distribution()) {
+    EXPECT_FALSE(m.is_terminal(s));
+    total += p;
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
+}
+
+std::shared_ptr<const RendezvousModel> rendezvous(int agents, bool random_start = false) {
+  RendezvousDef def;
+  def.agents = agents;
+  def.random_start = random_start;
+  return std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      def);
+}
+
+TEST(TabularModels, GridWorldsAreProperModels) {
+  for (const char* map : {"4x3.txt", "4x5.txt"}) {
+    for (bool random : {false, true}) {
+      GridWorldDef def;
+      def.random_start = random;
+      check_tabular_model(
+          GridWorldModel(load_grid_map(testing::source_dir() / "configs/maps" / map), def));
+    }
+  }
+}
+
+TEST(TabularModels, RendezvousIsAProperModel) {
+  check_tabular_model(*rendezvous(1, true));
+  check_tabular_model(*rendezvous(2));
+  check_tabular_model(*rendezvous(2, true));
+}
+
+// With one agent, Rendezvous is a GridWorld whose goals are the meeting points: same values.
+TEST(Rendezvous, OneAgentMatchesGridWorld) {
+  GridMap map = load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                              GridMapOptions{.several_starts = true});
+  // Keep the first start only.
+  for (std::size_t k = 1; k < map.starts.size(); ++k) {
+    map.cells[static_cast<std::size_t>(map.starts[k])] = Cell::Empty;
+  }
+  map.starts.resize(1);
+  RendezvousDef def;
+  def.agents = 1;
+  const auto r = std::make_shared<const RendezvousModel>(map, def);
+  const GridWorldModel g(map, GridWorldDef{});
+  const CompiledModel mr = compile_model(*r), mg = compile_model(g);
+  std::vector<double> qr(static_cast<std::size_t>(mr.num_states) * 5, 0), qg = qr, nr = qr, ng = qr;
+  std::vector<double> vr(static_cast<std::size_t>(mr.num_states)), vg = vr;
+  for (int i = 0; i < 500; ++i) {
+    bellman_sweep(mr, 0.9, qr, nr, vr);
+    bellman_sweep(mg, 0.9, qg, ng, vg);
+    qr.swap(nr);
+    qg.swap(ng);
+  }
+  ASSERT_EQ(mr.num_states, mg.num_states);
+  for (std::size_t k = 0; k < qr.size(); ++k) EXPECT_NEAR(qr[k], qg[k], 1e-12);
+}
+
+TEST(Rendezvous, JointDynamicsAndRewards) {
+  const auto m = rendezvous(2);
+  EXPECT_EQ(m->num_states(), 23 * 23);
+  EXPECT_EQ(m->num_actions(), 25);
+  Rendezvous env(m);
+  Rng rng(3);
+  env.reset(rng);
+  // Starts in reading order: agent 0 at (0, 4), agent 1 at (4, 0).
+  EXPECT_EQ(m->row_of(env.cells()[0]), 0);
+  EXPECT_EQ(m->col_of(env.cells()[0]), 4);
+  EXPECT_EQ(m->row_of(env.cells()[1]), 4);
+  // The joint model of two independent agents: joint probabilities are products.
+  std::vector<Transition> out;
+  const int s = env.tabular_state();
+  m->transitions(s, /*agent 0 left, agent 1 up*/ 2 + 5 * 0, out);
+  double total = 0;
+  for (const auto& t : out) total += t.probability;
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  // Agent 0 at (0,4) left: (0,3), up bumps (stays), down (1,4); agent 1 at (4,0) up: (3,0),
+  // left bumps (stays), right (4,1): 3 x 3 joint outcomes.
+  EXPECT_EQ(out.size(), 9u);
+  // Both on the 1.0 meeting point: each agent gets step + 1.0 / 2.
+  std::vector<double> rewards(2);
+  m->rewards_for(std::vector<int>{0, 0}, rewards);
+  EXPECT_DOUBLE_EQ(rewards[0], -0.04 + 0.5);
+  EXPECT_DOUBLE_EQ(rewards[1], -0.04 + 0.5);
+  m->rewards_for(std::vector<int>{0, 1}, rewards);
+  EXPECT_DOUBLE_EQ(rewards[0], -0.04);
+  EXPECT_TRUE(m->is_terminal(m->encode(std::vector<int>{0, 0})));
+  EXPECT_FALSE(m->is_terminal(m->encode(std::vector<int>{0, 1})));
+  // Local observations: own position, then visible / offset of the other agent.
+  std::vector<float> obs(5);
+  env.observe(0, obs);
+  EXPECT_EQ(obs[0], 0.0f);
+  EXPECT_EQ(obs[1], 4.0f);
+  EXPECT_EQ(obs[2], 0.0f);  // the other agent is 4 cells away: not visible with radius 1
+  std::vector<float> state(4);
+  env.state(state);
+  EXPECT_EQ(state[2], 4.0f);
+  EXPECT_EQ(state[3], 0.0f);
+}
+
+// The generative step samples the joint model (pooled chi-square over the first step).
+TEST(Rendezvous, StepSamplesTheJointModel) {
+  const auto m = rendezvous(2);
+  Rendezvous env(m);
+  Rng rng(4);
+  std::vector<Transition> out;
+  double chi2 = 0, dof = 0;
+  std::vector<double> rewards(2);
+  for (int a = 0; a < m->num_actions(); a += 3) {
+    env.reset(rng);
+    const int s = env.tabular_state();
+    m->transitions(s, a, out);
+    std::map<int, int> counts;
+    const int n = 2000;
+    std::vector<int> joint(2);
+    m->joint_action(a, joint);
+    for (int i = 0; i < n; ++i) {
+      env.reset(rng);
+      env.step(joint, rewards, rng);
+      ++counts[env.tabular_state()];
+    }
+    for (const auto& t : out) {
+      const double e = n * t.probability;
+      chi2 += (counts[t.next_state] - e) * (counts[t.next_state] - e) / e;
+      counts.erase(t.next_state);
+    }
+    EXPECT_TRUE(counts.empty());
+    dof += static_cast<double>(out.size()) - 1;
+  }
+  const double z = 3.0902, c = 2.0 / (9.0 * dof);
+  EXPECT_LT(chi2, dof * std::pow(1.0 - c + z * std::sqrt(c), 3.0));
+}
+
+TEST(Rendezvous, RejectsUnusableMaps) {
+  RendezvousDef def;
+  def.agents = 3;
+  EXPECT_THROW(RendezvousModel(parse_grid_map("2 0 3\n2 0 0\n", "m", {true}), def),
+               std::invalid_argument);  // 2 starts for 3 agents
+  EXPECT_THROW(RendezvousModel(parse_grid_map("2 0 0\n", "m", {true}), def),
+               std::invalid_argument);  // no meeting point
+  EXPECT_THROW(RendezvousModel(parse_grid_map("2 4 3\n", "m", {true}), def),
+               std::invalid_argument);                                            // a pit
+  EXPECT_NO_THROW(RendezvousModel(parse_grid_map("2 0 3\n", "m", {true}), def));  // shared start
+}
+
+}  // namespace
+}  // namespace marl

@@ -1,0 +1,125 @@
+// Trajectory-based value iteration against value iteration's optimum.
+#include "rl/tbvi.hpp"
+
+#include <gtest/gtest.h>
+
+#include "envs/gridworld.hpp"
+#include "envs/rendezvous.hpp"
+#include "rl/tabular.hpp"
+#include "rl/value_iteration.hpp"
+#include "test_support.hpp"
+
+namespace marl {
+namespace {
+
+struct Outcome {
+  double policy_value;  // exact value of TBVI's greedy policy at the start
+  double optimum;       // V*(start) by value iteration
+  std::string metrics;
+};
+
+Outcome run_tbvi(Environment& env, TbviDef def, std::uint64_t seed) {
+  const TabularModel& model = *env.tabular_model();
+  const CompiledModel compiled = compile_model(model);
+  testing::TempDir dir;
+  const RngStreams rngs(seed);
+  RunContext ctx(env, rngs, EvaluationSettings{1, 1000000000}, dir.path(), nullptr);
+  Tbvi tbvi(model, def);
+  tbvi.run(ctx);
+  ctx.finish();
+  std::vector<int> policy(static_cast<std::size_t>(model.num_states()), 0);
+  for (int s = 0; s < model.num_states(); ++s) {
+    if (!model.is_terminal(s)) policy[static_cast<std::size_t>(s)] = tbvi.greedy(s);
+  }
+  const auto v = policy_values(compiled, def.gamma, policy);
+  // The optimum from value iteration.
+  const auto rows = static_cast<std::size_t>(compiled.num_states) * compiled.num_actions;
+  std::vector<double> q(rows, 0.0), next(rows), vs(static_cast<std::size_t>(compiled.num_states));
+  while (bellman_sweep(compiled, def.gamma, q, next, vs) > 1e-12) q.swap(next);
+  state_values(compiled, next, vs);
+  double pv = 0, opt = 0;
+  for (const auto& [s, p] : compiled.initial) {
+    pv += p * v[static_cast<std::size_t>(s)];
+    opt += p * vs[static_cast<std::size_t>(s)];
+  }
+  return {pv, opt, ctx.metrics().dump()};
+}
+
+TEST(Tbvi, TabularReachesTheOptimumOnGridWorld) {
+  GridWorld env(std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  for (std::uint64_t seed : {1, 2, 3}) {
+    TbviDef def;
+    def.gamma = 0.95;
+    const Outcome o = run_tbvi(env, def, seed);
+    EXPECT_NEAR(o.policy_value, o.optimum, 0.02 * std::abs(o.optimum)) << "seed " << seed;
+    EXPECT_NE(o.metrics.find("\"converged\": true"), std::string::npos) << o.metrics;
+  }
+}
+
+// "With enough samples": L1 = 2000 sampled next states per backup.
+TEST(Tbvi, SampledBackupsReachTheOptimumOnGridWorld) {
+  GridWorld env(std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  TbviDef def;
+  def.gamma = 0.95;
+  def.samples = 2000;
+  def.threshold = 0.02;  // sampling noise of the targets is about 0.01 at this L1
+  def.consecutive = 50;
+  const Outcome o = run_tbvi(env, def, 7);
+  EXPECT_NEAR(o.policy_value, o.optimum, 0.02 * std::abs(o.optimum));
+}
+
+TEST(Tbvi, TabularReachesTheOptimumOnTwoAgentRendezvous) {
+  RendezvousDef rd;
+  rd.agents = 2;
+  Rendezvous env(std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      rd));
+  for (std::uint64_t seed : {1, 2, 3}) {
+    TbviDef def;
+    def.gamma = 0.95;
+    const Outcome o = run_tbvi(env, def, seed);
+    EXPECT_NEAR(o.policy_value, o.optimum, 0.02 * std::abs(o.optimum)) << "seed " << seed;
+  }
+}
+
+TEST(Tbvi, LinearFeaturesReachTheOptimumOnGridWorld) {
+  GridWorld env(std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  const struct {
+    FeatureDef::Kind kind;
+    double alpha;
+  } cases[] = {{FeatureDef::Kind::State, 1.0},
+               {FeatureDef::Kind::Tiles, 0.1},
+               {FeatureDef::Kind::Rbf, 0.05}};
+  for (const auto& c : cases) {
+    TbviDef def;
+    def.gamma = 0.95;
+    def.representation = TbviDef::Representation::Linear;
+    def.features.kind = c.kind;
+    def.alpha = c.alpha;
+    const Outcome o = run_tbvi(env, def, 5);
+    EXPECT_NEAR(o.policy_value, o.optimum, 0.02 * std::abs(o.optimum))
+        << "features " << static_cast<int>(c.kind);
+  }
+}
+
+// One-hot-per-variable features cannot represent this problem's values (no interaction between
+// row and column): the test documents that the limitation shows instead of being hidden.
+TEST(Tbvi, VariableFeaturesAreOnlyAnApproximation) {
+  GridWorld env(std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  TbviDef def;
+  def.gamma = 0.95;
+  def.representation = TbviDef::Representation::Linear;
+  def.features.kind = FeatureDef::Kind::Variables;
+  def.alpha = 0.1;
+  def.max_trajectories = 3000;
+  const Outcome o = run_tbvi(env, def, 5);
+  EXPECT_LE(o.policy_value, o.optimum + 1e-9);
+}
+
+}  // namespace
+}  // namespace marl
