@@ -147,10 +147,10 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of value_iteration>')"},
+       "with 'type: <one of tbvi or value_iteration>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of gridworld)"},
+       "of gridworld or rendezvous)"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},
