@@ -1,6 +1,11 @@
 # Compiler settings for the project's own targets (never for third-party code).
 add_library(marl_options INTERFACE)
 target_compile_options(marl_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# GCC 12 at -O2/-O3 reports -Wrestrict falsely on std::string concatenation (GCC PR 105329,
+# fixed in GCC 13); the diagnostic would otherwise reject correct code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(marl_options INTERFACE -Wno-restrict)
+endif()
 # Eigen then asserts (in builds with assertions) when it allocates while a test forbids it.
 target_compile_definitions(marl_options INTERFACE EIGEN_RUNTIME_NO_MALLOC)
 if(MARL_NATIVE)

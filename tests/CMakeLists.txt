@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_executable(marl_tests
   alloc_counter.cpp
+  test_blocksworld.cpp
   test_cli.cpp
   test_nn_gradients.cpp
   test_nn_model.cpp

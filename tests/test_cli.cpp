@@ -69,9 +69,10 @@ TEST(Cli, QuickstartWritesEveryResultFile) {
   EXPECT_NE(summary.find("\"wall_time_s\""), std::string::npos);
   EXPECT_NE(summary.find("\"commit\""), std::string::npos);
   const std::string curves = read_text(run_dir / "curves.csv");
-  EXPECT_EQ(curves.substr(0, curves.find('\n')),
-            "iteration,backups,bellman_residual,q_start,eval_return_mean,eval_return_std,"
-            "eval_discounted_return_mean,eval_steps_mean");
+  EXPECT_EQ(
+      curves.substr(0, curves.find('\n')),
+      "iteration,backups,model_calls,bellman_residual,q_start,eval_return_mean,eval_return_std,"
+      "eval_discounted_return_mean,eval_steps_mean");
   EXPECT_EQ(read_text(run_dir / "values.csv").substr(0, 32), "row,col,value,greedy_action\n0,0,");
 }
 
@@ -150,7 +151,7 @@ TEST(Cli, BadConfigsFailCleanly) {
        "with 'type: <one of tbvi or value_iteration>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of gridworld or rendezvous)"},
+       "of blocksworld, gridworld or rendezvous)"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},

@@ -101,14 +101,13 @@ TEST(ValueIteration, ResidualContractsByGamma) {
   std::istringstream lines(s.curves);
   std::string line;
   std::getline(lines, line);
-  ASSERT_EQ(line.rfind("iteration,backups,bellman_residual,", 0), 0u);
+  ASSERT_EQ(line.rfind("iteration,backups,model_calls,bellman_residual,", 0), 0u);
   double previous = -1;
   int rows = 0;
   while (std::getline(lines, line)) {
-    const auto first = line.find(',');
-    const auto second = line.find(',', first + 1);
-    const auto third = line.find(',', second + 1);
-    const double residual = std::stod(line.substr(second + 1, third - second - 1));
+    std::size_t start = 0;
+    for (int column = 0; column < 3; ++column) start = line.find(',', start) + 1;
+    const double residual = std::stod(line.substr(start, line.find(',', start) - start));
     if (previous >= 0) {
       EXPECT_LE(residual, 0.8 * previous * (1 + 1e-12));
     }

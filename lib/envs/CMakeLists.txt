@@ -1,5 +1,6 @@
 add_library(marl_envs OBJECT
   grid_map.cpp
+  blocksworld.cpp
   gridworld.cpp
   rendezvous.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)

@@ -27,9 +27,13 @@ void ValueIteration::run(RunContext& ctx) {
 
   using Col = CurveWriter::Column;
   using K = CurveWriter::ColumnKind;
-  ctx.begin_curve({Col{"iteration", K::Int}, Col{"backups", K::Int}, Col{"bellman_residual"},
-                   Col{"q_start"}, Col{"eval_return_mean"}, Col{"eval_return_std"},
-                   Col{"eval_discounted_return_mean"}, Col{"eval_steps_mean"}});
+  // backups: Q(s, a) updates; model_calls: transitions read (the compiled model's entries once
+  // when it was built, then once per sweep), the same axes as TBVI's curve.
+  const auto entries = static_cast<double>(m.next_state.size());
+  ctx.begin_curve({Col{"iteration", K::Int}, Col{"backups", K::Int}, Col{"model_calls", K::Int},
+                   Col{"bellman_residual"}, Col{"q_start"}, Col{"eval_return_mean"},
+                   Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
+                   Col{"eval_steps_mean"}});
   const double nan = std::numeric_limits<double>::quiet_NaN();
   double residual = nan, q_start = 0;
   ReturnStats last_eval;
@@ -54,6 +58,7 @@ void ValueIteration::run(RunContext& ctx) {
     }
     const double row[] = {static_cast<double>(iteration),
                           static_cast<double>(iteration) * static_cast<double>(S * A),
+                          entries * (iteration + 1),
                           residual,
                           q_start,
                           eval.return_mean,
@@ -94,6 +99,7 @@ void ValueIteration::run(RunContext& ctx) {
   ctx.set_metric("num_actions", static_cast<std::int64_t>(A));
   ctx.set_metric("backups",
                  static_cast<std::int64_t>(iteration) * static_cast<std::int64_t>(S * A));
+  ctx.set_metric("model_calls", static_cast<std::int64_t>(entries) * (iteration + 1));
 
   std::ostringstream report;
   if (converged) {

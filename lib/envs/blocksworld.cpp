@@ -1,0 +1,589 @@
+#include "envs/blocksworld.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/registry.hpp"
+
+namespace marl {
+
+namespace {
+
+std::uint64_t factorial(int n) {
+  std::uint64_t f = 1;
+  for (int i = 2; i <= n; ++i) f *= static_cast<std::uint64_t>(i);
+  return f;
+}
+
+std::uint64_t binomial(int n, int k) {
+  if (k < 0 || k > n) return 0;
+  std::uint64_t r = 1;
+  for (int i = 1; i <= k; ++i)
+    r = r * static_cast<std::uint64_t>(n - k + i) / static_cast<std::uint64_t>(i);
+  return r;
+}
+
+// Compositions of `total` into `parts` non-negative parts.
+std::uint64_t compositions(int total, int parts) {
+  if (parts == 0) return total == 0 ? 1 : 0;
+  return binomial(total + parts - 1, parts - 1);
+}
+
+// Where block b is: (stack index, level).
+std::pair<int, int> find_block(const Stacks& s, int b) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t l = 0; l < s[i].size(); ++l) {
+      if (s[i][l] == b) return {static_cast<int>(i), static_cast<int>(l)};
+    }
+  }
+  throw std::logic_error("block not found");
+}
+
+// Rlpy canonical form: the non-empty stacks ordered by their bottom block.
+Stacks canonical(Stacks s) {
+  s.erase(std::remove_if(s.begin(), s.end(), [](const auto& x) { return x.empty(); }), s.end());
+  std::sort(s.begin(), s.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+  return s;
+}
+
+// Every set of lists of blocks 0..n-1: insert each block in turn at every position.
+void enumerate_sets_of_lists(int n, int next, Stacks& s, std::vector<Stacks>& out) {
+  if (next == n) {
+    out.push_back(canonical(s));
+    return;
+  }
+  const std::size_t stacks = s.size();
+  for (std::size_t i = 0; i < stacks; ++i) {
+    for (std::size_t pos = 0; pos <= s[i].size(); ++pos) {
+      s[i].insert(s[i].begin() + static_cast<std::ptrdiff_t>(pos), next);
+      enumerate_sets_of_lists(n, next + 1, s, out);
+      s[i].erase(s[i].begin() + static_cast<std::ptrdiff_t>(pos));
+    }
+  }
+  s.push_back({next});
+  enumerate_sets_of_lists(n, next + 1, s, out);
+  s.pop_back();
+}
+
+}  // namespace
+
+std::uint64_t blocksworld_state_count(BlocksWorldDef::Variant variant, int n) {
+  if (variant == BlocksWorldDef::Variant::Report) {
+    return n == 0 ? 1 : factorial(2 * n - 1) / factorial(n - 1);
+  }
+  // Sets of lists: sum over k stacks of the Lah numbers L(n, k) = C(n-1, k-1) n! / k!.
+  std::uint64_t total = n == 0 ? 1 : 0;
+  for (int k = 1; k <= n; ++k) total += binomial(n - 1, k - 1) * factorial(n) / factorial(k);
+  return total;
+}
+
+Stacks parse_stacks(const std::string& text, int blocks, int slots) {
+  Stacks stacks(1);
+  std::vector<int> seen(static_cast<std::size_t>(blocks), 0);
+  std::istringstream in(text);
+  std::string token;
+  while (in >> token) {
+    std::size_t start = 0;
+    while (start < token.size()) {
+      if (token[start] == '|') {
+        stacks.emplace_back();
+        ++start;
+        continue;
+      }
+      std::size_t end = token.find('|', start);
+      if (end == std::string::npos) end = token.size();
+      const std::string number = token.substr(start, end - start);
+      int b = -1;
+      try {
+        std::size_t used = 0;
+        b = std::stoi(number, &used);
+        if (used != number.size()) b = -1;
+      } catch (const std::exception&) {
+        b = -1;
+      }
+      if (b < 0 || b >= blocks) {
+        throw std::invalid_argument("'" + number + "' is not a block number (0 to " +
+                                    std::to_string(blocks - 1) + ")");
+      }
+      if (seen[static_cast<std::size_t>(b)]++) {
+        throw std::invalid_argument("block " + number + " appears twice");
+      }
+      stacks.back().push_back(b);
+      start = end;
+    }
+  }
+  for (int b = 0; b < blocks; ++b) {
+    if (!seen[static_cast<std::size_t>(b)]) {
+      throw std::invalid_argument("block " + std::to_string(b) + " is missing");
+    }
+  }
+  if (slots > 0) {
+    if (static_cast<int>(stacks.size()) > slots) {
+      throw std::invalid_argument("more stacks than the " + std::to_string(slots) + " slots");
+    }
+    stacks.resize(static_cast<std::size_t>(slots));
+  }
+  return stacks;
+}
+
+std::string format_stacks(const Stacks& stacks) {
+  std::string s;
+  for (std::size_t i = 0; i < stacks.size(); ++i) {
+    if (i) s += " |";
+    for (int b : stacks[i]) s += " " + std::to_string(b);
+  }
+  return s.empty() ? s : s.substr(s[0] == ' ' ? 1 : 0);
+}
+
+BlocksWorldModel::BlocksWorldModel(BlocksWorldDef def) : def_(std::move(def)) {
+  const int n = def_.blocks;
+  if (n < 1 || n > 8) throw std::invalid_argument("blocks must be between 1 and 8");
+  const bool report = def_.variant == BlocksWorldDef::Variant::Report;
+  if (report) {
+    num_states_ = static_cast<int>(blocksworld_state_count(def_.variant, n));
+    num_actions_ = 1 + n + n * n;
+  } else {
+    std::vector<Stacks> all;
+    Stacks work;
+    enumerate_sets_of_lists(n, 0, work, all);
+    for (const auto& s : all) rlpy_keys_.push_back(rlpy_key(s));
+    std::sort(rlpy_keys_.begin(), rlpy_keys_.end());
+    num_states_ = static_cast<int>(rlpy_keys_.size());
+    num_actions_ = n * n;
+  }
+  Stacks goal = def_.goal;
+  if (goal.empty()) {
+    goal = report ? Stacks(static_cast<std::size_t>(n)) : Stacks(1);
+    for (int b = 0; b < n; ++b) goal[0].push_back(b);
+  }
+  goal_ = rank(goal);
+  if (!def_.random_start) {
+    start_ = rank(def_.start);
+    if (start_ == goal_) throw std::invalid_argument("the start is the goal");
+  }
+}
+
+std::uint64_t BlocksWorldModel::rlpy_key(const Stacks& stacks) const {
+  // on[b] = the block under b, or b itself on the table; base-n digits.
+  std::vector<int> on(static_cast<std::size_t>(def_.blocks));
+  for (const auto& stack : stacks) {
+    for (std::size_t l = 0; l < stack.size(); ++l) {
+      on[static_cast<std::size_t>(stack[l])] = l == 0 ? stack[l] : stack[l - 1];
+    }
+  }
+  std::uint64_t key = 0;
+  for (int b = def_.blocks; b-- > 0;)
+    key = key * static_cast<std::uint64_t>(def_.blocks) + on[static_cast<std::size_t>(b)];
+  return key;
+}
+
+int BlocksWorldModel::rank(const Stacks& stacks) const {
+  const int n = def_.blocks;
+  if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
+    const std::uint64_t key = rlpy_key(stacks);
+    const auto it = std::lower_bound(rlpy_keys_.begin(), rlpy_keys_.end(), key);
+    if (it == rlpy_keys_.end() || *it != key) throw std::logic_error("not a BlocksWorld state");
+    return static_cast<int>(it - rlpy_keys_.begin());
+  }
+  // Heights as a composition of n into n parts, in lexicographic order...
+  std::uint64_t composition = 0;
+  int remaining = n;
+  for (int i = 0; i + 1 < n; ++i) {
+    const int h = static_cast<int>(stacks[static_cast<std::size_t>(i)].size());
+    for (int smaller = 0; smaller < h; ++smaller) {
+      composition += compositions(remaining - smaller, n - i - 1);
+    }
+    remaining -= h;
+  }
+  // ...times the permutation read slot by slot, bottom to top (Lehmer code).
+  std::vector<int> order;
+  for (const auto& stack : stacks) order.insert(order.end(), stack.begin(), stack.end());
+  std::uint64_t permutation = 0;
+  std::vector<char> used(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    const int b = order[static_cast<std::size_t>(i)];
+    int smaller_unused = 0;
+    for (int c = 0; c < b; ++c) smaller_unused += !used[static_cast<std::size_t>(c)];
+    used[static_cast<std::size_t>(b)] = 1;
+    permutation += static_cast<std::uint64_t>(smaller_unused) * factorial(n - 1 - i);
+  }
+  return static_cast<int>(composition * factorial(n) + permutation);
+}
+
+Stacks BlocksWorldModel::unrank(int state) const {
+  const int n = def_.blocks;
+  if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
+    std::uint64_t key = rlpy_keys_.at(static_cast<std::size_t>(state));
+    std::vector<int> on(static_cast<std::size_t>(n));
+    for (int b = 0; b < n; ++b) {
+      on[static_cast<std::size_t>(b)] = static_cast<int>(key % static_cast<std::uint64_t>(n));
+      key /= static_cast<std::uint64_t>(n);
+    }
+    Stacks stacks;
+    for (int b = 0; b < n; ++b) {
+      if (on[static_cast<std::size_t>(b)] != b) continue;  // bottoms first
+      std::vector<int> stack{b};
+      for (bool grew = true; grew;) {
+        grew = false;
+        for (int c = 0; c < n; ++c) {
+          if (c != stack.back() && on[static_cast<std::size_t>(c)] == stack.back() &&
+              on[static_cast<std::size_t>(c)] != c) {
+            stack.push_back(c);
+            grew = true;
+            break;
+          }
+        }
+      }
+      stacks.push_back(stack);
+    }
+    return stacks;
+  }
+  const std::uint64_t f = factorial(n);
+  std::uint64_t composition = static_cast<std::uint64_t>(state) / f;
+  std::uint64_t permutation = static_cast<std::uint64_t>(state) % f;
+  std::vector<int> heights(static_cast<std::size_t>(n), 0);
+  int remaining = n;
+  for (int i = 0; i + 1 < n; ++i) {
+    int h = 0;
+    while (true) {
+      const std::uint64_t c = compositions(remaining - h, n - i - 1);
+      if (composition < c) break;
+      composition -= c;
+      ++h;
+    }
+    heights[static_cast<std::size_t>(i)] = h;
+    remaining -= h;
+  }
+  heights[static_cast<std::size_t>(n - 1)] = remaining;
+  std::vector<int> unused(static_cast<std::size_t>(n));
+  for (int b = 0; b < n; ++b) unused[static_cast<std::size_t>(b)] = b;
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t weight = factorial(n - 1 - i);
+    const auto k = static_cast<std::size_t>(permutation / weight);
+    permutation %= weight;
+    order.push_back(unused[k]);
+    unused.erase(unused.begin() + static_cast<std::ptrdiff_t>(k));
+  }
+  Stacks stacks(static_cast<std::size_t>(n));
+  std::size_t next = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int l = 0; l < heights[static_cast<std::size_t>(i)]; ++l) {
+      stacks[static_cast<std::size_t>(i)].push_back(order[next++]);
+    }
+  }
+  return stacks;
+}
+
+void BlocksWorldModel::outcomes(const Stacks& s, int action,
+                                std::vector<std::pair<Stacks, double>>& out) const {
+  out.clear();
+  const int n = def_.blocks;
+  if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
+    const int a = action / n, b = action % n;
+    const auto [sa, la] = find_block(s, a);
+    const bool clear_a = la + 1 == static_cast<int>(s[static_cast<std::size_t>(sa)].size());
+    auto moved = [&](int onto) {  // onto == a: the table
+      Stacks t = s;
+      t[static_cast<std::size_t>(sa)].pop_back();
+      if (onto == a) {
+        t.push_back({a});
+      } else {
+        t[static_cast<std::size_t>(find_block(t, onto).first)].push_back(a);
+      }
+      return canonical(t);
+    };
+    if (a == b) {
+      if (!clear_a || la == 0) {
+        out.emplace_back(s, 1.0);
+      } else {
+        out.emplace_back(moved(a), 1.0);
+      }
+      return;
+    }
+    const auto [sb, lb] = find_block(s, b);
+    const bool clear_b = lb + 1 == static_cast<int>(s[static_cast<std::size_t>(sb)].size());
+    if (!clear_a || !clear_b) {
+      out.emplace_back(s, 1.0);
+      return;
+    }
+    out.emplace_back(moved(b), 1.0 - def_.drop);
+    if (def_.drop > 0) out.emplace_back(moved(a), def_.drop);
+    return;
+  }
+  if (action == 0) {
+    out.emplace_back(s, 1.0);
+    return;
+  }
+  int b, target;
+  if (action <= n) {
+    b = action - 1;
+    target = -1;
+  } else {
+    b = (action - n - 1) / n;
+    target = (action - n - 1) % n;
+  }
+  const auto [from, level] = find_block(s, b);
+  const auto& stack = s[static_cast<std::size_t>(from)];
+  const bool top = level + 1 == static_cast<int>(stack.size());
+  if (!top) {
+    out.emplace_back(s, 1.0);
+    return;
+  }
+  if (target < 0) {  // unstack: to the nearest free slot
+    if (stack.size() < 2) {
+      out.emplace_back(s, 1.0);
+      return;
+    }
+    for (int d = 1; d < n && target < 0; ++d) {
+      for (int t : {from - d, from + d}) {
+        if (t >= 0 && t < n && s[static_cast<std::size_t>(t)].empty()) {
+          target = t;
+          break;
+        }
+      }
+    }
+  } else if (target == from) {
+    out.emplace_back(s, 1.0);
+    return;
+  }
+  auto landed = [&](int slot) {
+    Stacks t = s;
+    t[static_cast<std::size_t>(from)].pop_back();
+    t[static_cast<std::size_t>(slot)].push_back(b);
+    return t;
+  };
+  std::vector<int> neighbours;
+  if (target > 0) neighbours.push_back(target - 1);
+  if (target + 1 < n) neighbours.push_back(target + 1);
+  const double drop = neighbours.empty() ? 0.0 : def_.drop;
+  out.emplace_back(landed(target), 1.0 - drop);
+  for (int nb : neighbours) {
+    if (drop > 0) out.emplace_back(landed(nb), drop / static_cast<double>(neighbours.size()));
+  }
+}
+
+bool BlocksWorldModel::action_valid(int state, int action) const {
+  std::vector<std::pair<Stacks, double>> out;
+  const Stacks s = unrank(state);
+  outcomes(s, action, out);
+  return !(out.size() == 1 && out[0].first == s);
+}
+
+void BlocksWorldModel::transitions(int state, int action, std::vector<Transition>& out) const {
+  out.clear();
+  if (state == goal_) {
+    out.push_back({state, 1.0, 0.0});
+    return;
+  }
+  std::vector<std::pair<Stacks, double>> raw;
+  outcomes(unrank(state), action, raw);
+  const bool rlpy = def_.variant == BlocksWorldDef::Variant::Rlpy;
+  for (const auto& [stacks, p] : raw) {
+    const int next = rank(stacks);
+    const double reward = next == goal_
+                              ? (rlpy ? def_.goal_reward : def_.step_reward + def_.goal_reward)
+                              : def_.step_reward;
+    auto same =
+        std::find_if(out.begin(), out.end(), [&](const auto& t) { return t.next_state == next; });
+    if (same != out.end()) {
+      same->probability += p;
+    } else {
+      out.push_back({next, p, reward});
+    }
+  }
+}
+
+std::vector<std::pair<int, double>> BlocksWorldModel::initial_distribution() const {
+  if (!def_.random_start) return {{start_, 1.0}};
+  std::vector<std::pair<int, double>> d;
+  const double p = 1.0 / (num_states_ - 1);
+  for (int s = 0; s < num_states_; ++s) {
+    if (s != goal_) d.emplace_back(s, p);
+  }
+  return d;
+}
+
+std::vector<std::string> BlocksWorldModel::state_columns() const {
+  std::vector<std::string> columns;
+  const bool rlpy = def_.variant == BlocksWorldDef::Variant::Rlpy;
+  for (int b = 0; b < def_.blocks; ++b) {
+    columns.push_back((rlpy ? "on" : "slot") + std::to_string(b));
+    columns.push_back("level" + std::to_string(b));
+  }
+  return columns;
+}
+
+std::vector<std::int64_t> BlocksWorldModel::state_coordinates(int state) const {
+  const Stacks s = unrank(state);
+  const bool rlpy = def_.variant == BlocksWorldDef::Variant::Rlpy;
+  std::vector<std::int64_t> c(2 * static_cast<std::size_t>(def_.blocks));
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t l = 0; l < s[i].size(); ++l) {
+      const auto b = static_cast<std::size_t>(s[i][l]);
+      c[2 * b] = rlpy ? (l == 0 ? -1 : s[i][l - 1]) : static_cast<std::int64_t>(i);
+      c[2 * b + 1] = static_cast<std::int64_t>(l);
+    }
+  }
+  return c;
+}
+
+std::string BlocksWorldModel::action_name(int action) const {
+  const int n = def_.blocks;
+  if (action < 0 || action >= num_actions_) return "none";
+  if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
+    const int a = action / n, b = action % n;
+    return a == b ? "move " + std::to_string(a) + " to table"
+                  : "move " + std::to_string(a) + " onto " + std::to_string(b);
+  }
+  if (action == 0) return "do-nothing";
+  if (action <= n) return "unstack " + std::to_string(action - 1);
+  return "stack " + std::to_string((action - n - 1) / n) + " on slot " +
+         std::to_string((action - n - 1) % n);
+}
+
+std::string BlocksWorldModel::render_policy(std::span<const int> greedy,
+                                            std::span<const double> values) const {
+  std::string text = "goal: " + format_stacks(unrank(goal_)) + "\n";
+  int state = start_;
+  if (state < 0) {
+    // A representative start: every block alone (Report) or all on the table (Rlpy).
+    Stacks s(def_.variant == BlocksWorldDef::Variant::Report ? static_cast<std::size_t>(def_.blocks)
+                                                             : 0);
+    for (int b = 0; b < def_.blocks; ++b) {
+      if (s.empty() || def_.variant == BlocksWorldDef::Variant::Rlpy) {
+        if (def_.variant == BlocksWorldDef::Variant::Rlpy) s.push_back({b});
+      } else {
+        s[static_cast<std::size_t>(b)].push_back(b);
+      }
+    }
+    state = rank(def_.variant == BlocksWorldDef::Variant::Rlpy ? canonical(s) : s);
+    if (state == goal_) state = goal_ == 0 ? 1 : 0;
+  }
+  text += "greedy plan from " + format_stacks(unrank(state)) + " (value " +
+          std::to_string(values[static_cast<std::size_t>(state)]) + "), nominal outcomes:\n";
+  std::vector<std::pair<Stacks, double>> raw;
+  for (int step = 0; step < 4 * def_.blocks && state != goal_; ++step) {
+    const int a = greedy[static_cast<std::size_t>(state)];
+    text += "  " + action_name(a);
+    outcomes(unrank(state), a, raw);
+    state = rank(raw.front().first);
+    text += " -> " + format_stacks(unrank(state)) + "\n";
+  }
+  if (state == goal_) text += "  goal reached\n";
+  return text;
+}
+
+BlocksWorld::BlocksWorld(std::shared_ptr<const BlocksWorldModel> model)
+    : model_(std::move(model)) {}
+
+void BlocksWorld::reset(Rng& rng) {
+  const auto& def = model_->def();
+  if (def.random_start) {
+    // Uniform over the states other than the goal.
+    state_ = static_cast<int>(rng.below(static_cast<std::uint64_t>(model_->num_states() - 1)));
+    if (state_ >= model_->goal_state()) ++state_;
+  } else {
+    state_ = model_->initial_distribution().front().first;
+  }
+  steps_ = 0;
+  done_ = false;
+}
+
+StepStatus BlocksWorld::step(std::span<const int> joint_action, std::span<double> rewards,
+                             Rng& rng) {
+  if (done_) throw std::logic_error("BlocksWorld::step called on a finished episode; call reset()");
+  const int a = joint_action[0];
+  if (a < 0 || a >= model_->num_actions())
+    throw std::out_of_range("BlocksWorld action out of range");
+  std::vector<Transition> out;
+  model_->transitions(state_, a, out);
+  std::size_t pick = out.size() - 1;
+  if (out.size() > 1) {
+    const double u = rng.uniform();
+    double cumulative = 0;
+    for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+      cumulative += out[i].probability;
+      if (u < cumulative) {
+        pick = i;
+        break;
+      }
+    }
+  }
+  state_ = out[pick].next_state;
+  rewards[0] = out[pick].reward;
+  ++steps_;
+  StepStatus status;
+  status.terminated = model_->is_terminal(state_);
+  status.truncated = !status.terminated && steps_ >= model_->def().max_steps;
+  done_ = status.terminated || status.truncated;
+  return status;
+}
+
+void BlocksWorld::observe(int, std::span<float> out) const {
+  const auto c = model_->state_coordinates(state_);
+  for (std::size_t i = 0; i < c.size(); ++i) out[i] = static_cast<float>(c[i]);
+}
+
+void BlocksWorld::action_mask(std::span<std::uint8_t> mask) const {
+  for (int a = 0; a < model_->num_actions(); ++a) {
+    mask[static_cast<std::size_t>(a)] = model_->action_valid(state_, a) ? 1 : 0;
+  }
+}
+
+namespace {
+
+Schema blocksworld_schema() {
+  Schema s;
+  s.choice("variant", "report", {"report", "rlpy"},
+           "report: n blocks on n slots, unstack/stack/do-nothing, drops to a neighbouring slot; "
+           "rlpy: RLPy's 'move A onto B', drops onto the table");
+  s.integer("blocks", 4, "number of blocks (and of slots in the report variant)").in_range(1, 8);
+  s.real("drop", 0.1, "probability that the moved block is dropped (RLPy uses 0.3)").in_range(0, 1);
+  s.real("goal_reward", 1.0, "reward for reaching the goal");
+  s.real("step_reward", -0.01, "reward of every other step (RLPy uses -0.001)");
+  s.string("goal", "",
+           "goal stacks, bottom to top, separated by '|' (\"0 1 | | 2\"); empty: one tower 0..n-1 "
+           "on the first slot");
+  s.string("start", "random",
+           "start stacks in the same form, or random (uniform over non-goal states)");
+  s.integer("max_steps", 100, "episode step cap (RLPy uses 1000)").in_range(1, 1e9);
+  return s;
+}
+
+std::unique_ptr<Environment> build_blocksworld(const Params& p) {
+  BlocksWorldDef def;
+  def.variant = p.string("variant") == "rlpy" ? BlocksWorldDef::Variant::Rlpy
+                                              : BlocksWorldDef::Variant::Report;
+  def.blocks = static_cast<int>(p.integer("blocks"));
+  def.drop = p.real("drop");
+  def.goal_reward = p.real("goal_reward");
+  def.step_reward = p.real("step_reward");
+  def.max_steps = static_cast<int>(p.integer("max_steps"));
+  const int slots = def.variant == BlocksWorldDef::Variant::Report ? def.blocks : 0;
+  try {
+    if (!p.string("goal").empty()) def.goal = parse_stacks(p.string("goal"), def.blocks, slots);
+  } catch (const std::invalid_argument& e) {
+    p.fail("goal", e.what());
+  }
+  def.random_start = p.string("start") == "random";
+  try {
+    if (!def.random_start) def.start = parse_stacks(p.string("start"), def.blocks, slots);
+  } catch (const std::invalid_argument& e) {
+    p.fail("start", e.what());
+  }
+  try {
+    return std::make_unique<BlocksWorld>(std::make_shared<const BlocksWorldModel>(def));
+  } catch (const std::invalid_argument& e) {
+    p.fail("start", e.what());
+  }
+}
+
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    {"blocksworld", "stacking numbered blocks with uncertain moves (report Figures 2 and 3)",
+     blocksworld_schema(), &build_blocksworld});
+
+}  // namespace
+}  // namespace marl
