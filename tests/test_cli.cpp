@@ -97,6 +97,30 @@ TEST(Cli, RunsAreDeterministicAndReproducibleFromTheResolvedConfig) {
   EXPECT_EQ(read_text(d / "a/values.csv"), read_text(d / "d/values.csv"));
 }
 
+// A network-based planner too: byte-identical curves and model file for one seed, and the
+// resolved config (with its network and optimizer sections) reproduces them.
+TEST(Cli, NetworkRunsAreDeterministic) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/tbvi_network.yaml").string();
+  const std::string fast = " --quiet algorithm.max_trajectories=200 evaluation.every=50";
+  ASSERT_EQ(run_marl(cwd.path(), config + fast + " --out a").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), config + fast + " --out b").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), "a/config.resolved.yaml --quiet --out c").exit_code, 0);
+  const fs::path d = cwd.path();
+  EXPECT_EQ(read_text(d / "a/curves.csv"), read_text(d / "b/curves.csv"));
+  EXPECT_EQ(read_text(d / "a/curves.csv"), read_text(d / "c/curves.csv"));
+  EXPECT_EQ(read_text(d / "a/model.bin"), read_text(d / "b/model.bin"));
+  EXPECT_EQ(read_text(d / "a/model.bin"), read_text(d / "c/model.bin"));
+  const std::string resolved = read_text(d / "a/config.resolved.yaml");
+  EXPECT_NE(resolved.find("network:\n  layers:\n    - {dense: 32, activation: relu"),
+            std::string::npos)
+      << resolved;
+  EXPECT_NE(resolved.find("optimizer:\n  type: adam"), std::string::npos) << resolved;
+  const std::string summary = read_text(d / "a/summary.json");
+  EXPECT_NE(summary.find("\"network_input\": \"2\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"parameters\": 1317"), std::string::npos) << summary;
+}
+
 TEST(Cli, OverridesAndSeedReachTheResolvedConfig) {
   TempDir cwd;
   const Result r = run_marl(cwd.path(), quickstart().string() +
@@ -193,6 +217,12 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"25_section_not_mapping.yaml",
        "25_section_not_mapping.yaml:6:12: error: algorithm: expected a mapping, found "
        "'value_iteration'"},
+      {"27_unused_section.yaml",
+       "27_unused_section.yaml:9:3: error: network: algorithm 'value_iteration' with these "
+       "settings does not use this section; remove it"},
+      {"28_bad_layer_key.yaml",
+       "28_bad_layer_key.yaml:10:53: error: network.layers[1].activaton: unknown key "
+       "'activaton'; did you mean 'activation'?"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
   };

@@ -1,6 +1,8 @@
 // Trajectory-based value iteration against value iteration's optimum.
 #include "rl/tbvi.hpp"
 
+#include "nn/topology.hpp"
+
 #include <gtest/gtest.h>
 
 #include "envs/gridworld.hpp"
@@ -119,6 +121,32 @@ TEST(Tbvi, VariableFeaturesAreOnlyAnApproximation) {
   def.max_trajectories = 3000;
   const Outcome o = run_tbvi(env, def, 5);
   EXPECT_LE(o.policy_value, o.optimum + 1e-9);
+}
+
+}  // namespace
+}  // namespace marl
+
+namespace marl {
+namespace {
+
+// The network version: Q(s, .) from a 2-32-32-5 relu network on the scaled coordinates.
+TEST(Tbvi, NetworkReachesTheOptimumOnGridWorld) {
+  GridWorld env(std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  TbviDef def;
+  def.gamma = 0.95;
+  def.representation = TbviDef::Representation::Network;
+  def.network = nn::parse_network_spec(
+      "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
+  def.optimizer.learning_rate = 0.003;
+  def.epochs = 5;
+  def.max_trajectories = 3000;
+  const Outcome o = run_tbvi(env, def, 0);
+  EXPECT_NEAR(o.policy_value, o.optimum, 0.02 * std::abs(o.optimum));
+  EXPECT_NE(o.metrics.find("\"network\": \"2 -> dense 32 relu -> dense 32 relu -> dense 5 linear "
+                           "(1317 parameters)\""),
+            std::string::npos)
+      << o.metrics;
 }
 
 }  // namespace

@@ -13,7 +13,6 @@
 #include "core/floating_point.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
-#include "nn/topology.hpp"
 
 namespace {
 
@@ -112,7 +111,6 @@ int run(const std::vector<std::string>& args) {
     }
     if (a == "--list") {
       marl::print_component_list(std::cout);
-      marl::nn::print_network_reference(std::cout);
       return 0;
     }
   }

@@ -8,6 +8,7 @@ add_library(marl_core STATIC
   results.cpp
   rng.cpp
   schema.cpp
+  sections.cpp
   text.cpp
   ${MARL_VERSION_CPP})
 add_dependencies(marl_core marl_version_stamp)

@@ -169,7 +169,14 @@ const std::string* ConfigDocument::override_for(std::string_view path) const {
 
 SourceLocation ConfigDocument::location(const YAML::Node& node, std::string_view path) const {
   if (const std::string* origin = override_for(path)) return {*origin, 0, 0};
-  if (!node.IsDefined()) return {display_name_, 0, 0};
+  if (!node.IsDefined() || node.Mark().is_null()) {
+    // A mapping that only an override of one of its keys created.
+    const std::string prefix = std::string(path) + ".";
+    for (const auto& [key, origin] : overrides_) {
+      if (key.starts_with(prefix)) return {origin, 0, 0};
+    }
+    return {display_name_, 0, 0};
+  }
   return at_mark(display_name_, node.Mark());
 }
 

@@ -39,9 +39,9 @@ const Schema& evaluation_schema() {
 
 namespace {
 
-const std::vector<std::string>& section_names() {
-  static const std::vector<std::string> names = {"experiment", "environment", "algorithm",
-                                                 "evaluation"};
+std::vector<std::string> section_names() {
+  std::vector<std::string> names = {"experiment", "environment", "algorithm", "evaluation"};
+  for (const auto& s : SectionRegistry::global().entries()) names.push_back(s.name);
   return names;
 }
 
@@ -151,13 +151,14 @@ fs::path create_run_dir(const ExperimentSpec& spec, const RunOptions& options) {
 }  // namespace
 
 ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& default_name) {
+  const std::vector<std::string> known_sections = section_names();
   for (const auto& [key, value] : doc.mapping_entries(doc.root(), "")) {
     bool known = false;
-    for (const auto& s : section_names()) known = known || s == key;
+    for (const auto& s : known_sections) known = known || s == key;
     if (!known) {
       std::string message = "unknown section '" + key + "'";
-      const std::string guess = closest_match(key, section_names());
-      message += guess.empty() ? "; sections are " + join_alternatives(section_names())
+      const std::string guess = closest_match(key, known_sections);
+      message += guess.empty() ? "; sections are " + join_alternatives(known_sections)
                                : "; did you mean '" + guess + "'?";
       YAML::Node key_node;
       for (const auto& kv : doc.root()) {
@@ -183,6 +184,14 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
       doc.validate_section(doc.root()["evaluation"], "evaluation", evaluation_schema());
   spec.evaluation.episodes = static_cast<int>(spec.evaluation_params.integer("episodes"));
   spec.evaluation.every = static_cast<int>(spec.evaluation_params.integer("every"));
+  for (const auto& def : SectionRegistry::global().entries()) {
+    const YAML::Node node = doc.root()[def.name];
+    SectionValues::Entry entry;
+    entry.present = node.IsDefined() && !node.IsNull();
+    entry.where = doc.location(node, def.name);
+    entry.value = def.parse(doc, node, def.name);
+    spec.sections.set(def.name, std::move(entry));
+  }
   return spec;
 }
 
@@ -200,7 +209,13 @@ std::string ExperimentSpec::resolved_yaml() const {
   }
   out << YAML::Key << "evaluation" << YAML::Value << YAML::BeginMap;
   emit_params(out, evaluation_params);
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndMap;
+  for (const auto& [name, entry] : sections.entries()) {
+    if (!entry.used) continue;
+    out << YAML::Key << name << YAML::Value;
+    SectionRegistry::global().find(name)->emit(out, entry.value);
+  }
+  out << YAML::EndMap;
   return std::string("# Resolved by marl-run ") + std::string(version()) + " (" +
          std::string(source_commit()) + "); run it again with: marl-run <this file>\n" +
          out.c_str() + "\n";
@@ -210,7 +225,16 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
   std::unique_ptr<Environment> env = env_entry.build(spec.environment.params);
-  std::unique_ptr<Algorithm> algorithm = algo_entry.build(spec.algorithm.params, *env);
+  spec.sections.reset_use();
+  std::unique_ptr<Algorithm> algorithm =
+      algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
+  for (const auto& [name, entry] : spec.sections.entries()) {
+    if (entry.present && !entry.used) {
+      throw InputError(entry.where, name,
+                       "algorithm '" + spec.algorithm.type +
+                           "' with these settings does not use this section; remove it");
+    }
+  }
 
   RunOutcome outcome;
   outcome.run_dir = create_run_dir(spec, options);
@@ -286,6 +310,7 @@ void print_component_list(std::ostream& out) {
   print_registry(out, "algorithm", AlgorithmRegistry::global());
   out << "evaluation:\n";
   print_schema(out, evaluation_schema(), "    ");
+  for (const auto& def : SectionRegistry::global().entries()) def.describe(out);
 }
 
 }  // namespace marl

@@ -9,6 +9,7 @@
 #include "core/algorithm.hpp"
 #include "core/config.hpp"
 #include "core/schema.hpp"
+#include "core/sections.hpp"
 
 namespace marl {
 
@@ -27,8 +28,10 @@ struct ExperimentSpec {
   EvaluationSettings evaluation;
   Params experiment_params;
   Params evaluation_params;
+  SectionValues sections;  // module sections (network, optimizer, ...)
 
-  // The fully resolved config as YAML; running it reproduces this experiment.
+  // The fully resolved config as YAML; running it reproduces this experiment. Module sections
+  // appear when a component used them.
   std::string resolved_yaml() const;
 };
 

@@ -65,9 +65,17 @@ class Registry {
 
 class Environment;
 class Algorithm;
+class SectionValues;
+
+// What an algorithm is built from besides its own parameters: the environment, so that it can
+// check before any output is written that the environment offers what it needs (a tabular
+// model, discrete actions, ...), and the module sections of the config (network, optimizer).
+struct AlgorithmContext {
+  const Environment& env;
+  const SectionValues& sections;
+};
+
 using EnvironmentRegistry = Registry<Environment>;
-// An algorithm is built for a given environment so that it can check, before any output is
-// written, that the environment offers what it needs (a tabular model, discrete actions, ...).
-using AlgorithmRegistry = Registry<Algorithm, const Environment&>;
+using AlgorithmRegistry = Registry<Algorithm, const AlgorithmContext&>;
 
 }  // namespace marl

@@ -7,6 +7,7 @@ add_library(marl_nn OBJECT
   network.cpp
   optimizer.cpp
   pooling.cpp
+  sections.cpp
   serialization.cpp
   topology.cpp)
 target_link_libraries(marl_nn PUBLIC marl_core Eigen3::Eigen PRIVATE marl_options)

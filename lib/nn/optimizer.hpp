@@ -6,6 +6,10 @@
 #include "core/schema.hpp"
 #include "nn/tensor.hpp"
 
+namespace marl {
+class SectionValues;
+}  // namespace marl
+
 namespace marl::nn {
 
 enum class OptimizerKind { Sgd, RmsProp, Adam };
@@ -22,6 +26,8 @@ struct OptimizerDef {
 };
 
 const Schema& optimizer_schema();
+// The config's `optimizer:` section (its defaults when absent); marks it used.
+const OptimizerDef& optimizer_section(const marl::SectionValues& sections);
 OptimizerDef optimizer_def_from(const Params& params);
 std::string optimizer_name(OptimizerKind kind);
 

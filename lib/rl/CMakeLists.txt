@@ -3,5 +3,5 @@ add_library(marl_rl OBJECT
   tabular.cpp
   tbvi.cpp
   value_iteration.cpp)
-target_link_libraries(marl_rl PUBLIC marl_core PRIVATE marl_options)
+target_link_libraries(marl_rl PUBLIC marl_core marl_nn PRIVATE marl_options)
 marl_component_module(marl_rl)

@@ -6,7 +6,10 @@
 
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
+#include "core/sections.hpp"
 #include "core/text.hpp"
+#include "nn/loss.hpp"
+#include "nn/serialization.hpp"
 #include "rl/tabular.hpp"
 
 namespace marl {
@@ -27,12 +30,64 @@ Tbvi::Tbvi(const TabularModel& model, TbviDef def)
         throw std::invalid_argument("q_init needs the bias feature or features: state");
       }
     }
+  } else if (def_.representation == TbviDef::Representation::Network) {
+    const int S = model.num_states();
+    std::vector<std::vector<std::int64_t>> coordinates;
+    for (int s = 0; s < S; ++s) coordinates.push_back(model.state_coordinates(s));
+    const auto d = static_cast<Eigen::Index>(coordinates.at(0).size());
+    inputs_.resize(d, S);
+    for (Eigen::Index k = 0; k < d; ++k) {
+      std::int64_t lo = coordinates[0][static_cast<std::size_t>(k)], hi = lo;
+      for (const auto& c : coordinates) {
+        lo = std::min(lo, c[static_cast<std::size_t>(k)]);
+        hi = std::max(hi, c[static_cast<std::size_t>(k)]);
+      }
+      for (int s = 0; s < S; ++s) {
+        const auto x = coordinates[static_cast<std::size_t>(s)][static_cast<std::size_t>(k)];
+        inputs_(k, s) = hi > lo ? static_cast<float>(x - lo) / static_cast<float>(hi - lo) : 0.0f;
+      }
+    }
+    net_ = std::make_unique<nn::Network<float>>(def_.network, nn::Shape{static_cast<int>(d), 1, 1},
+                                                actions_);
+    optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, net_->num_params());
   } else {
     theta_.assign(static_cast<std::size_t>(model.num_states()) * actions_, def_.q_init);
   }
 }
 
+void Tbvi::max_q_many(std::span<const int> states, std::span<double> out) const {
+  if (!net_) {
+    for (std::size_t i = 0; i < states.size(); ++i) out[i] = max_q(states[i]);
+    return;
+  }
+  batch_.resize(inputs_.rows(), static_cast<Eigen::Index>(states.size()));
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    batch_.col(static_cast<Eigen::Index>(i)) = inputs_.col(states[i]);
+  }
+  const auto q = net_->forward(batch_);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    out[i] = model_.is_terminal(states[i]) ? 0.0 : q.col(static_cast<Eigen::Index>(i)).maxCoeff();
+  }
+}
+
+void Tbvi::fit_network(std::span<const int> states, std::span<const int> actions,
+                       std::span<const double> targets) {
+  const auto n = static_cast<Eigen::Index>(states.size());
+  nn::Matrix<float> x(inputs_.rows(), n), y(1, n), grad(actions_, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    x.col(i) = inputs_.col(states[static_cast<std::size_t>(i)]);
+    y(0, i) = static_cast<float>(targets[static_cast<std::size_t>(i)]);
+  }
+  for (int e = 0; e < def_.epochs; ++e) {
+    net_->zero_grad();
+    nn::loss_and_gradient<float>({}, net_->forward(x), y, {}, actions, grad);
+    net_->backward(grad);
+    optimizer_->step(net_->params(), net_->grads());
+  }
+}
+
 double Tbvi::q(int state, int action) const {
+  if (net_) return net_->forward(inputs_.col(state))(action, 0);
   if (!features_) {
     return theta_[static_cast<std::size_t>(state) * actions_ + static_cast<std::size_t>(action)];
   }
@@ -43,6 +98,12 @@ double Tbvi::q(int state, int action) const {
 }
 
 int Tbvi::greedy(int state) const {
+  if (net_) {
+    const auto q = net_->forward(inputs_.col(state));
+    Eigen::Index best = 0;
+    q.col(0).maxCoeff(&best);
+    return static_cast<int>(best);
+  }
   int best = 0;
   double best_q = q(state, 0);
   for (int a = 1; a < actions_; ++a) {
@@ -78,8 +139,13 @@ void Tbvi::run(RunContext& ctx) {
   std::vector<int> joint(agents);
   std::vector<double> rewards(agents);
   std::vector<Transition> out;
-  std::vector<double> probabilities;
+  std::vector<double> probabilities, weights, next_values, targets;
+  std::vector<int> next_states, sampled, visited_states, visited_actions;
   const auto initial = model_.initial_distribution();
+  if (net_) {
+    Rng init_rng = ctx.rngs().stream("init");
+    net_->initialize(init_rng);
+  }
   const JointPolicy greedy_policy = [&](const Environment& e, std::span<int> action) {
     model_.joint_action(greedy(e.tabular_state()), action);
   };
@@ -107,33 +173,60 @@ void Tbvi::run(RunContext& ctx) {
                         ? static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(actions_)))
                         : greedy(s);
       model_.transitions(s, a, out);
-      probabilities.resize(out.size());
-      for (std::size_t i = 0; i < out.size(); ++i) probabilities[i] = out[i].probability;
-      double target = 0;
+      // The next states whose values the target needs, with their weights.
+      next_states.clear();
+      weights.clear();
       if (def_.samples == 0) {
         // The expectation itself (the limit of many samples), from the transitions just read.
         for (const auto& t : out) {
-          target += t.probability * (t.reward + def_.gamma * max_q(t.next_state));
+          next_states.push_back(t.next_state);
+          weights.push_back(t.probability);
         }
         model_calls += static_cast<long long>(out.size());
       } else {
+        probabilities.resize(out.size());
+        for (std::size_t i = 0; i < out.size(); ++i) probabilities[i] = out[i].probability;
+        sampled.assign(out.size(), 0);
         for (int j = 0; j < def_.samples; ++j) {
-          const Transition& t =
-              out.size() == 1 ? out[0]
-                              : out[static_cast<std::size_t>(model_rng.categorical(probabilities))];
-          target += t.reward + def_.gamma * max_q(t.next_state);
+          ++sampled[out.size() == 1
+                        ? 0
+                        : static_cast<std::size_t>(model_rng.categorical(probabilities))];
         }
-        target /= def_.samples;
+        for (std::size_t i = 0; i < out.size(); ++i) {
+          if (sampled[i] == 0) continue;
+          next_states.push_back(out[i].next_state);
+          weights.push_back(static_cast<double>(sampled[i]) / def_.samples);
+        }
         model_calls += def_.samples;
       }
+      next_values.resize(next_states.size());
+      max_q_many(next_states, next_values);
+      double target = 0;
+      for (std::size_t i = 0, k = 0; i < out.size() && k < next_states.size(); ++i) {
+        if (out[i].next_state != next_states[k]) continue;
+        target += weights[k] * (out[i].reward + def_.gamma * next_values[k]);
+        ++k;
+      }
       const double delta = target - q(s, a);
-      update(s, a, def_.alpha * delta);
+      if (net_) {
+        visited_states.push_back(s);
+        visited_actions.push_back(a);
+        targets.push_back(target);
+      } else {
+        update(s, a, def_.alpha * delta);
+      }
       ++backups;
       max_delta = std::max(max_delta, std::fabs(delta));
       model_.joint_action(a, joint);
       status = env.step(joint, rewards, env_rng);
       ++model_calls;
     } while (!status.terminated && !status.truncated);
+    if (net_) {
+      fit_network(visited_states, visited_actions, targets);
+      visited_states.clear();
+      visited_actions.clear();
+      targets.clear();
+    }
     quiet_trajectories = max_delta < def_.threshold ? quiet_trajectories + 1 : 0;
     converged = quiet_trajectories >= def_.consecutive;
 
@@ -186,7 +279,14 @@ void Tbvi::run(RunContext& ctx) {
   ctx.set_metric("eval_return_std", last_eval.return_std);
   ctx.set_metric("eval_discounted_return_mean", last_eval.discounted_return_mean);
   ctx.set_metric("eval_episodes", static_cast<std::int64_t>(last_eval.episodes));
-  ctx.set_metric("parameters", static_cast<std::int64_t>(theta_.size()));
+  if (net_) {
+    ctx.set_metric("network", net_->describe());
+    ctx.set_metric("network_input", net_->input_shape().to_string());
+    ctx.set_metric("parameters", static_cast<std::int64_t>(net_->num_params()));
+    nn::save_network(ctx.run_dir() / "model.bin", *net_, optimizer_.get());
+  } else {
+    ctx.set_metric("parameters", static_cast<std::int64_t>(theta_.size()));
+  }
 
   std::ostringstream report;
   report << "tbvi: " << (converged ? "converged" : "NOT converged") << " after " << trajectory
@@ -217,8 +317,10 @@ Schema tbvi_schema() {
       .in_range(1, 1e6);
   s.integer("max_trajectories", 100000, "trajectory budget; reaching it is not converged")
       .in_range(1, 1e9);
-  s.choice("representation", "tabular", {"tabular", "linear"},
-           "Q as a table, or linear in state features (one weight block per action)");
+  s.choice("representation", "tabular", {"tabular", "linear", "network"},
+           "Q as a table, linear in state features (one weight block per action), or a network "
+           "(the network: and optimizer: sections) on the state coordinates");
+  s.integer("epochs", 10, "network: gradient steps on each trajectory's targets").in_range(1, 1e6);
   s.choice("features", "variables", {"state", "variables", "tiles", "rbf"},
            "linear: one-hot of the state, one-hot per state variable, tile coding or RBFs");
   s.integer("tilings", 4, "tiles: number of offset tilings").in_range(1, 64);
@@ -231,7 +333,8 @@ Schema tbvi_schema() {
   return s;
 }
 
-std::unique_ptr<Algorithm> build_tbvi(const Params& p, const Environment& env) {
+std::unique_ptr<Algorithm> build_tbvi(const Params& p, const AlgorithmContext& context) {
+  const Environment& env = context.env;
   const TabularModel* model = env.tabular_model();
   if (!model) {
     throw InputError(p.section_where(), p.section() + ".type",
@@ -245,8 +348,15 @@ std::unique_ptr<Algorithm> build_tbvi(const Params& p, const Environment& env) {
   def.threshold = p.real("threshold");
   def.consecutive = static_cast<int>(p.integer("consecutive"));
   def.max_trajectories = static_cast<int>(p.integer("max_trajectories"));
-  def.representation = p.string("representation") == "linear" ? TbviDef::Representation::Linear
-                                                              : TbviDef::Representation::Tabular;
+  const std::string& representation = p.string("representation");
+  def.representation = representation == "linear"    ? TbviDef::Representation::Linear
+                       : representation == "network" ? TbviDef::Representation::Network
+                                                     : TbviDef::Representation::Tabular;
+  def.epochs = static_cast<int>(p.integer("epochs"));
+  if (def.representation == TbviDef::Representation::Network) {
+    def.network = context.sections.get<nn::NetworkSpec>("network");
+    def.optimizer = nn::optimizer_section(context.sections);
+  }
   def.features.kind = feature_kind_from_name(p.string("features"));
   def.features.tilings = static_cast<int>(p.integer("tilings"));
   def.features.tile_width = p.real("tile_width");

@@ -4,12 +4,14 @@
 #include <vector>
 
 #include "core/algorithm.hpp"
+#include "nn/network.hpp"
+#include "nn/optimizer.hpp"
 #include "rl/features.hpp"
 
 namespace marl {
 
 struct TbviDef {
-  enum class Representation { Tabular, Linear };
+  enum class Representation { Tabular, Linear, Network };
   double gamma = 0.9;
   double epsilon = 0.2;      // exploration of the trajectories
   double alpha = 1.0;        // step size (1 is exact for the tabular representation)
@@ -23,16 +25,24 @@ struct TbviDef {
   double q_init = 1.0;
   Representation representation = Representation::Tabular;
   FeatureDef features;  // for Linear
+  // For Network: Q(s, .) = net(state coordinates scaled to [0, 1]); the (s, Q+) pairs of each
+  // trajectory are fitted with `epochs` gradient steps of the masked squared loss.
+  nn::NetworkSpec network;
+  nn::OptimizerDef optimizer;
+  int epochs = 10;
 };
 
 // Trajectory-based value iteration (report Algorithm 2): epsilon-greedy trajectories through the
 // environment; at each visited (s, a), L1 next states s'_j ~ T(s, a, .) from the explicit model,
 // Q+ = mean_j [r_j + gamma max_a' Q(s'_j, a')], delta = Q+ - Q(s, a) and
-// theta <- theta + alpha delta phi(s, a). Tabular, or linear over StateFeatures with one weight
-// block per action.
+// theta <- theta + alpha delta phi(s, a). Tabular, linear over StateFeatures with one weight
+// block per action, or a network fitted to the trajectory's targets.
 class Tbvi final : public Algorithm {
  public:
   Tbvi(const TabularModel& model, TbviDef def);
+
+  // The network of the Network representation (nullptr otherwise).
+  const nn::Network<float>* network() const { return net_.get(); }
 
   void run(RunContext& ctx) override;
 
@@ -42,12 +52,20 @@ class Tbvi final : public Algorithm {
  private:
   double max_q(int state) const;
   void update(int state, int action, double step);
+  // max_a Q(s, a) of several states at once (one network forward for all of them).
+  void max_q_many(std::span<const int> states, std::span<double> out) const;
+  void fit_network(std::span<const int> states, std::span<const int> actions,
+                   std::span<const double> targets);
 
   const TabularModel& model_;
   TbviDef def_;
   int actions_;
   std::unique_ptr<StateFeatures> features_;  // Linear only
   std::vector<double> theta_;                // Tabular: S x A; Linear: A x F
+  std::unique_ptr<nn::Network<float>> net_;  // Network
+  std::unique_ptr<nn::Optimizer<float>> optimizer_;
+  nn::Matrix<float> inputs_;  // scaled state coordinates, one column per state
+  mutable nn::Matrix<float> batch_;
 };
 
 }  // namespace marl

@@ -127,7 +127,8 @@ Schema value_iteration_schema() {
   return s;
 }
 
-std::unique_ptr<Algorithm> build_value_iteration(const Params& p, const Environment& env) {
+std::unique_ptr<Algorithm> build_value_iteration(const Params& p, const AlgorithmContext& context) {
+  const Environment& env = context.env;
   const TabularModel* model = env.tabular_model();
   if (!model) {
     throw InputError(p.section_where(), p.section() + ".type",
