@@ -269,6 +269,11 @@ TEST(Cli, BadCommandLinesFailCleanly) {
       {config + " extra.yaml",
        "command line: error: unexpected argument 'extra.yaml'; give one config file, and "
        "overrides as key.path=value (see marl-run --help)"},
+      {(source_dir() / "configs/rendezvous3.yaml").string() + " environment.agents=4",
+       (source_dir() / "configs/rendezvous3.yaml").string() +
+           ":9:12: error: algorithm.type: the explicit model has 174900625 state-action pairs, "
+           "more than value iteration's limit of 50 million; use tbvi, which samples it along "
+           "trajectories"},
       {config + " --out full",
        "command line: error: --out: 'full' is not empty; refusing to mix or overwrite results"},
   };

@@ -134,6 +134,15 @@ std::unique_ptr<Algorithm> build_value_iteration(const Params& p, const Algorith
     throw InputError(p.section_where(), p.section() + ".type",
                      "value_iteration needs an environment with an explicit tabular model");
   }
+  // The compiled model holds every (s, a) row; past this it would exhaust memory rather than
+  // fail cleanly (4-agent Rendezvous on 5x5 has 175 million rows).
+  const double rows = static_cast<double>(model->num_states()) * model->num_actions();
+  if (rows > 5.0e7) {
+    throw InputError(p.section_where(), p.section() + ".type",
+                     "the explicit model has " + std::to_string(static_cast<long long>(rows)) +
+                         " state-action pairs, more than value iteration's limit of 50 million; "
+                         "use tbvi, which samples it along trajectories");
+  }
   ValueIterationDef def;
   def.gamma = p.real("gamma");
   def.eta = p.real("eta");
