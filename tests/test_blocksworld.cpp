@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <set>
@@ -181,6 +182,26 @@ TEST(BlocksWorld, RlpyDynamicsMatchRlpy) {
   EXPECT_FALSE(m.action_valid(all_on_table, 0 * 3 + 0));
   EXPECT_FALSE(m.action_valid(almost, 0 * 3 + 2));
   EXPECT_TRUE(m.action_valid(almost, 1 * 3 + 1));  // 1 to the table
+}
+
+TEST(BlocksWorld, EnvironmentExposesTheActionMask) {
+  BlocksWorldDef def;
+  def.blocks = 3;
+  def.random_start = false;
+  def.start = parse_stacks("0 1 | 2 |", 3, 3);
+  BlocksWorld env(std::make_shared<const BlocksWorldModel>(def));
+  Rng rng(1);
+  env.reset(rng);
+  std::vector<std::uint8_t> mask(13);
+  const Environment& generic = env;
+  generic.action_mask(0, mask);
+  // Valid: unstack 1; stack 1 on slots 1, 2; stack 2 on slots 0, 2. Nothing else.
+  const std::vector<int> valid = {1 + 1, 4 + 1 * 3 + 1, 4 + 1 * 3 + 2, 4 + 2 * 3 + 0,
+                                  4 + 2 * 3 + 2};
+  for (int a = 0; a < 13; ++a) {
+    const bool expected = std::find(valid.begin(), valid.end(), a) != valid.end();
+    EXPECT_EQ(mask[static_cast<std::size_t>(a)], expected ? 1 : 0) << a;
+  }
 }
 
 TEST(BlocksWorld, ParsesStacksWithClearErrors) {

@@ -29,3 +29,14 @@ void RunContext::finish() {
 }
 
 }  // namespace marl
+
+namespace marl {
+
+void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats) {
+  ctx.set_metric("eval_return_mean", stats.return_mean);
+  ctx.set_metric("eval_return_std", stats.return_std);
+  ctx.set_metric("eval_discounted_return_mean", stats.discounted_return_mean);
+  ctx.set_metric("eval_episodes", static_cast<std::int64_t>(stats.episodes));
+}
+
+}  // namespace marl

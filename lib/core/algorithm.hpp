@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/environment.hpp"
+#include "core/evaluation.hpp"
 #include "core/results.hpp"
 #include "core/rng.hpp"
 #include "core/schema.hpp"
@@ -55,6 +56,10 @@ class RunContext {
   CurveWriter curve_;
   JsonObject metrics_;
 };
+
+// The final greedy evaluation as summary metrics (eval_return_mean, eval_return_std,
+// eval_discounted_return_mean, eval_episodes).
+void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats);
 
 // A planning or learning method. It owns its loop (a value-iteration sweep and a DQN step loop
 // differ) and reports through the RunContext.

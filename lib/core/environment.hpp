@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <span>
 #include <stdexcept>
 #include <vector>
@@ -36,6 +38,12 @@ class Environment {
   // matching shape).
   virtual void observe(int agent, std::span<float> out) const = 0;
   virtual void state(std::span<float> out) const = 0;
+
+  // Which of the agent's actions can change the state in the current state (1) and which leave
+  // it unchanged (0); domains without invalid actions keep the default, all 1.
+  virtual void action_mask(int /*agent*/, std::span<std::uint8_t> mask) const {
+    std::fill(mask.begin(), mask.end(), std::uint8_t{1});
+  }
 
   // The explicit model, when the domain has one (nullptr otherwise), and the index of the
   // current state in it.

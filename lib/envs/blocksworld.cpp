@@ -500,17 +500,11 @@ StepStatus BlocksWorld::step(std::span<const int> joint_action, std::span<double
     throw std::out_of_range("BlocksWorld action out of range");
   std::vector<Transition> out;
   model_->transitions(state_, a, out);
-  std::size_t pick = out.size() - 1;
+  std::size_t pick = 0;
   if (out.size() > 1) {
-    const double u = rng.uniform();
-    double cumulative = 0;
-    for (std::size_t i = 0; i + 1 < out.size(); ++i) {
-      cumulative += out[i].probability;
-      if (u < cumulative) {
-        pick = i;
-        break;
-      }
-    }
+    std::vector<double> p(out.size());
+    for (std::size_t k = 0; k < out.size(); ++k) p[k] = out[k].probability;
+    pick = static_cast<std::size_t>(rng.categorical(p));
   }
   state_ = out[pick].next_state;
   rewards[0] = out[pick].reward;
@@ -527,7 +521,7 @@ void BlocksWorld::observe(int, std::span<float> out) const {
   for (std::size_t i = 0; i < c.size(); ++i) out[i] = static_cast<float>(c[i]);
 }
 
-void BlocksWorld::action_mask(std::span<std::uint8_t> mask) const {
+void BlocksWorld::action_mask(int, std::span<std::uint8_t> mask) const {
   for (int a = 0; a < model_->num_actions(); ++a) {
     mask[static_cast<std::size_t>(a)] = model_->action_valid(state_, a) ? 1 : 0;
   }

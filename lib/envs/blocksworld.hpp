@@ -105,7 +105,7 @@ class BlocksWorld final : public Environment {
   const TabularModel* tabular_model() const override { return model_.get(); }
   int tabular_state() const override { return state_; }
   // 1 where the action can change the configuration; invalid actions leave it unchanged.
-  void action_mask(std::span<std::uint8_t> mask) const;
+  void action_mask(int agent, std::span<std::uint8_t> mask) const override;
 
  private:
   std::shared_ptr<const BlocksWorldModel> model_;

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/schema.hpp"
+
 namespace marl {
 
 GridMap parse_grid_map(std::string_view text, const std::string& file_name,
@@ -96,6 +98,19 @@ GridMap load_grid_map(const std::filesystem::path& path, GridMapOptions options)
   std::ostringstream text;
   text << in.rdbuf();
   return parse_grid_map(text.str(), path.string(), options);
+}
+
+}  // namespace marl
+
+namespace marl {
+
+GridMap load_grid_map_param(const Params& params, const std::string& key, GridMapOptions options) {
+  try {
+    return load_grid_map(params.string(key), options);
+  } catch (const InputError& e) {
+    throw InputError(e.where(), params.section() + "." + key,
+                     e.message() + " (map named at " + params.find(key)->where.to_string() + ")");
+  }
 }
 
 }  // namespace marl

@@ -38,4 +38,10 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name,
                        GridMapOptions options = {});
 GridMap load_grid_map(const std::filesystem::path& path, GridMapOptions options = {});
 
+class Params;
+// The map named by the parameter `key` of a component's section; errors in the map file name its
+// line and column, the key, and where the config names the map.
+GridMap load_grid_map_param(const Params& params, const std::string& key,
+                            GridMapOptions options = {});
+
 }  // namespace marl

@@ -165,16 +165,10 @@ StepStatus GridWorld::step(std::span<const int> joint_action, std::span<double> 
   const int n = model_->outcomes(state_, action, o);
   int pick = 0;
   if (n > 1) {
-    const double u = rng.uniform();
-    double cumulative = 0;
-    pick = n - 1;
-    for (int i = 0; i < n - 1; ++i) {
-      cumulative += o[static_cast<std::size_t>(i)].probability;
-      if (u < cumulative) {
-        pick = i;
-        break;
-      }
-    }
+    std::array<double, 3> p{};
+    for (int i = 0; i < n; ++i)
+      p[static_cast<std::size_t>(i)] = o[static_cast<std::size_t>(i)].probability;
+    pick = rng.categorical({p.data(), static_cast<std::size_t>(n)});
   }
   state_ = o[static_cast<std::size_t>(pick)].next_state;
   rewards[0] = model_->step_reward_into(state_);
@@ -211,14 +205,7 @@ Schema gridworld_schema() {
 }
 
 std::unique_ptr<Environment> build_gridworld(const Params& p) {
-  GridMap map;
-  try {
-    map = load_grid_map(p.string("map"));
-  } catch (const InputError& e) {
-    const auto* entry = p.find("map");
-    throw InputError(e.where(), p.section() + ".map",
-                     e.message() + " (map named at " + entry->where.to_string() + ")");
-  }
+  GridMap map = load_grid_map_param(p, "map");
   GridWorldDef def;
   def.slip = p.real("slip");
   def.step_reward = p.real("step_reward");

@@ -293,17 +293,12 @@ StepStatus Rendezvous::step(std::span<const int> joint_action, std::span<double>
     if (a < 0 || a >= RendezvousModel::kMoves)
       throw std::out_of_range("Rendezvous action out of range");
     const int n = model_->moves(cells_[i], a, o);
-    int pick = n - 1;
+    int pick = 0;
     if (n > 1) {
-      const double u = rng.uniform();
-      double cumulative = 0;
-      for (int k = 0; k < n - 1; ++k) {
-        cumulative += o[static_cast<std::size_t>(k)].second;
-        if (u < cumulative) {
-          pick = k;
-          break;
-        }
-      }
+      std::array<double, 3> p{};
+      for (int k = 0; k < n; ++k)
+        p[static_cast<std::size_t>(k)] = o[static_cast<std::size_t>(k)].second;
+      pick = rng.categorical({p.data(), static_cast<std::size_t>(n)});
     }
     cells_[i] = o[static_cast<std::size_t>(pick)].first;
   }
@@ -360,13 +355,7 @@ Schema rendezvous_schema() {
 }
 
 std::unique_ptr<Environment> build_rendezvous(const Params& p) {
-  GridMap map;
-  try {
-    map = load_grid_map(p.string("map"), GridMapOptions{.several_starts = true});
-  } catch (const InputError& e) {
-    throw InputError(e.where(), p.section() + ".map",
-                     e.message() + " (map named at " + p.find("map")->where.to_string() + ")");
-  }
+  GridMap map = load_grid_map_param(p, "map", GridMapOptions{.several_starts = true});
   RendezvousDef def;
   def.agents = static_cast<int>(p.integer("agents"));
   def.slip = p.real("slip");

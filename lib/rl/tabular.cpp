@@ -1,9 +1,13 @@
 #include "rl/tabular.hpp"
 
 #include <algorithm>
+#include <sstream>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "core/algorithm.hpp"
+#include "core/text.hpp"
 
 namespace marl {
 
@@ -106,6 +110,27 @@ std::vector<double> policy_values(const CompiledModel& m, double gamma, std::spa
     if (change < tolerance) break;
   }
   return v;
+}
+
+}  // namespace marl
+
+namespace marl {
+
+std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
+                                  std::span<const int> policy, std::span<const double> values) {
+  std::ostringstream table;
+  for (const auto& column : model.state_columns()) table << column << ',';
+  table << "value,greedy_action\n";
+  for (int s = 0; s < model.num_states(); ++s) {
+    for (auto c : model.state_coordinates(s)) table << c << ',';
+    const int a = policy[static_cast<std::size_t>(s)];
+    table << format_real(values[static_cast<std::size_t>(s)]) << ','
+          << (a < 0 ? std::string("none") : model.action_name(a)) << '\n';
+  }
+  ctx.write_artifact("values.csv", table.str());
+  std::string picture = model.render_policy(policy, values);
+  ctx.write_artifact("policy.txt", picture);
+  return picture;
 }
 
 }  // namespace marl

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/tabular_model.hpp"
@@ -48,5 +49,16 @@ namespace marl {
 // iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`).
 std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
                                   double tolerance = 1e-10, int max_sweeps = 100000);
+
+}  // namespace marl
+
+namespace marl {
+
+class RunContext;
+
+// values.csv (the state's own columns, then value and greedy_action; "none" at terminal states,
+// where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture.
+std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
+                                  std::span<const int> policy, std::span<const double> values);
 
 }  // namespace marl

@@ -254,20 +254,11 @@ void Tbvi::run(RunContext& ctx) {
   const int S = model_.num_states();
   std::vector<int> policy(static_cast<std::size_t>(S), -1);
   std::vector<double> values(static_cast<std::size_t>(S), 0.0);
-  std::ostringstream table;
-  for (const auto& column : model_.state_columns()) table << column << ',';
-  table << "value,greedy_action\n";
   for (int s = 0; s < S; ++s) {
     if (!model_.is_terminal(s)) policy[static_cast<std::size_t>(s)] = greedy(s);
     values[static_cast<std::size_t>(s)] = max_q(s);
-    for (auto c : model_.state_coordinates(s)) table << c << ',';
-    const int a = policy[static_cast<std::size_t>(s)];
-    table << format_real(values[static_cast<std::size_t>(s)]) << ','
-          << (a < 0 ? std::string("none") : model_.action_name(a)) << '\n';
   }
-  ctx.write_artifact("values.csv", table.str());
-  const std::string picture = model_.render_policy(policy, values);
-  ctx.write_artifact("policy.txt", picture);
+  const std::string picture = write_tabular_results(ctx, model_, policy, values);
 
   ctx.set_metric("converged", converged);
   ctx.set_metric("trajectories", static_cast<std::int64_t>(trajectory));
@@ -275,10 +266,7 @@ void Tbvi::run(RunContext& ctx) {
   ctx.set_metric("model_calls", static_cast<std::int64_t>(model_calls));
   ctx.set_metric("max_delta", max_delta);
   ctx.set_metric("q_start", q_start);
-  ctx.set_metric("eval_return_mean", last_eval.return_mean);
-  ctx.set_metric("eval_return_std", last_eval.return_std);
-  ctx.set_metric("eval_discounted_return_mean", last_eval.discounted_return_mean);
-  ctx.set_metric("eval_episodes", static_cast<std::int64_t>(last_eval.episodes));
+  set_evaluation_metrics(ctx, last_eval);
   if (net_) {
     ctx.set_metric("network", net_->describe());
     ctx.set_metric("network_input", net_->input_shape().to_string());

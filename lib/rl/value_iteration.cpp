@@ -71,30 +71,17 @@ void ValueIteration::run(RunContext& ctx) {
   // values.csv and policy.txt from the final Q.
   state_values(m, q_, v);
   std::vector<int> policy(S, -1);
-  std::ostringstream values;
-  for (const auto& column : model_.state_columns()) values << column << ',';
-  values << "value,greedy_action\n";
   for (std::size_t s = 0; s < S; ++s) {
     if (!m.terminal[s]) policy[s] = greedy_action({q_.data() + s * A, A});
-    for (auto coordinate : model_.state_coordinates(static_cast<int>(s))) {
-      values << coordinate << ',';
-    }
-    values << format_real(v[s]) << ','
-           << (policy[s] < 0 ? std::string("none") : model_.action_name(policy[s])) << '\n';
   }
-  ctx.write_artifact("values.csv", values.str());
-  const std::string picture = model_.render_policy(policy, v);
-  ctx.write_artifact("policy.txt", picture);
+  const std::string picture = write_tabular_results(ctx, model_, policy, v);
 
   ctx.set_metric("converged", converged);
   ctx.set_metric("iterations", static_cast<std::int64_t>(iteration));
   ctx.set_metric("bellman_residual", residual);
   ctx.set_metric("eta", def_.eta);
   ctx.set_metric("q_start", q_start);
-  ctx.set_metric("eval_return_mean", last_eval.return_mean);
-  ctx.set_metric("eval_return_std", last_eval.return_std);
-  ctx.set_metric("eval_discounted_return_mean", last_eval.discounted_return_mean);
-  ctx.set_metric("eval_episodes", static_cast<std::int64_t>(last_eval.episodes));
+  set_evaluation_metrics(ctx, last_eval);
   ctx.set_metric("num_states", static_cast<std::int64_t>(S));
   ctx.set_metric("num_actions", static_cast<std::int64_t>(A));
   ctx.set_metric("backups",
