@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages marl-run needs, skipping those already installed.
 #   scripts/setup-deps.sh          what building and running marl-run needs
-#   scripts/setup-deps.sh --test   also what the test suite, benchmarks and scripts need
+#   scripts/setup-deps.sh --test   also what the test suite, benchmarks and the Python scripts
+#                                  (plot, sweep, regress) need
 set -euo pipefail
 
 packages=(
@@ -11,7 +12,10 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
 )
 if [[ "${1:-}" == "--test" ]]; then
-  packages+=(libgtest-dev libbenchmark-dev clang-format python3 python3-numpy python3-matplotlib)
+  packages+=(libgtest-dev libbenchmark-dev clang-format
+             python3 python3-numpy python3-matplotlib python3-yaml
+             # a real one-node Slurm cluster for the sweep backend's test
+             slurmctld slurmd slurm-client munge)
 fi
 
 missing=()

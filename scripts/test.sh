@@ -18,6 +18,12 @@ cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=Release \
 cmake --build build/test -j "$jobs"
 ctest --test-dir build/test --output-on-failure -j "$jobs"
 
+echo "== Script tests (plot, sweep with local and Slurm backends, regress)"
+MARL_RUN=build/test/marl-run /usr/bin/python3 -m unittest discover -s tests/python -v
+
+echo "== Convergence regression"
+MARL_RUN=build/test/marl-run /usr/bin/python3 scripts/regress.py
+
 echo "== Benchmark smoke run"
 for b in build/test/bench/bench_*; do
   "$b" --benchmark_min_time=0.01 > /dev/null

@@ -54,8 +54,8 @@ TEST(Cli, QuickstartWritesEveryResultFile) {
   EXPECT_NE(r.out.find("results in results/quickstart/" + run_dir.filename().string()),
             std::string::npos)
       << r.out;
-  for (const char* name :
-       {"config.resolved.yaml", "curves.csv", "summary.json", "values.csv", "policy.txt"}) {
+  for (const char* name : {"config.resolved.yaml", "curves.csv", "curves_wall.csv", "summary.json",
+                           "values.csv", "policy.txt"}) {
     EXPECT_TRUE(fs::is_regular_file(run_dir / name)) << name;
   }
   for (const auto& entry : fs::directory_iterator(run_dir)) {
@@ -264,6 +264,9 @@ TEST(Cli, BadCommandLinesFailCleanly) {
        "--help)"},
       {config + " --seed",
        "command line: error: option --seed needs a value (see marl-run --help)"},
+      {config + " --progress-interval soon",
+       "command line: error: --progress-interval expects seconds (a number >= 0), got 'soon' (see "
+       "marl-run --help)"},
       {"", "command line: error: no config file given (see marl-run --help)"},
       {"nope.yaml", "nope.yaml: error: cannot read config file: No such file or directory"},
       {config + " extra.yaml",
@@ -284,6 +287,29 @@ TEST(Cli, BadCommandLinesFailCleanly) {
     EXPECT_FALSE(fs::exists(cwd.path() / "results")) << args;
   }
   EXPECT_EQ(read_text(cwd.path() / "full/keep.txt"), "earlier results");
+}
+
+// Off a terminal: plain "progress:" lines (here at every iteration), no control characters; on a
+// terminal (emulated with script(1)): one line redrawn in place; --quiet: nothing.
+TEST(Cli, ProgressFollowsTheOutput) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/figure9.yaml").string();
+  const Result plain = run_marl(cwd.path(), config + " --out a --progress-interval 0");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("progress: tbvi 1/100000 (0.0%)"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find(" eval "), std::string::npos);
+  EXPECT_EQ(plain.out.find('\r'), std::string::npos);
+  EXPECT_EQ(plain.err, "");
+  const Result quiet = run_marl(cwd.path(), config + " --out b --quiet --progress-interval 0");
+  EXPECT_EQ(quiet.out, "");
+  const std::string tty = cwd.path().string() + "/tty.txt";
+  const std::string command = "script -qfc \"'" + std::string(MARL_RUN_BINARY) + "' " + config +
+                              " --out " + cwd.path().string() + "/c --progress-interval 0\" " +
+                              tty + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string screen = read_text(tty);
+  EXPECT_NE(screen.find("\r\033[Ktbvi "), std::string::npos) << screen.substr(0, 300);
+  EXPECT_EQ(screen.find("progress: "), std::string::npos);
 }
 
 TEST(Cli, ListShowsEveryComponentWithDefaults) {

@@ -1,6 +1,8 @@
 // marl-run: command line -> config -> build -> run -> exit code.
 // Exit codes: 0 success, 1 the run failed, 2 bad input (config, map, command line).
+#include <unistd.h>
 #include <charconv>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -32,6 +34,8 @@ summary.json and the algorithm's own files.
   --out DIR       write the run into DIR (which must be empty or not exist)
   --seed N        same as experiment.seed=N
   --quiet         print nothing but errors
+  --progress-interval S
+                  seconds between progress lines when not on a terminal (default 5)
   --list          show every registered component with its parameters and defaults
   --help          show this text
   --version       show the version and source commit
@@ -44,6 +48,7 @@ struct Cli {
   std::vector<std::string> overrides;
   std::optional<std::string> out;
   bool quiet = false;
+  double progress_interval = 5.0;
 };
 
 [[noreturn]] void bad_cli(const std::string& message) {
@@ -51,8 +56,8 @@ struct Cli {
 }
 
 Cli parse_cli(const std::vector<std::string>& args) {
-  static const std::vector<std::string> kOptions = {"--out",  "--seed", "--quiet",
-                                                    "--list", "--help", "--version"};
+  static const std::vector<std::string> kOptions = {
+      "--out", "--seed", "--quiet", "--progress-interval", "--list", "--help", "--version"};
   Cli cli;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string arg = args[i];
@@ -79,6 +84,14 @@ Cli parse_cli(const std::vector<std::string>& args) {
           bad_cli("--seed expects a non-negative integer, got '" + text + "'");
         }
         cli.overrides.push_back("experiment.seed=" + text);
+      } else if (arg == "--progress-interval") {
+        const std::string text = value();
+        char* end = nullptr;
+        const double seconds = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(seconds >= 0) || seconds > 1e6) {
+          bad_cli("--progress-interval expects seconds (a number >= 0), got '" + text + "'");
+        }
+        cli.progress_interval = seconds;
       } else if (arg == "--quiet" && !inline_value) {
         cli.quiet = true;
       } else {
@@ -126,6 +139,10 @@ int run(const std::vector<std::string>& args) {
   marl::RunOptions options;
   if (cli.out) options.out_dir = *cli.out;
   options.console = cli.quiet ? nullptr : &std::cout;
+  options.progress.mode = cli.quiet                 ? marl::ProgressSettings::Mode::Off
+                          : ::isatty(STDOUT_FILENO) ? marl::ProgressSettings::Mode::Terminal
+                                                    : marl::ProgressSettings::Mode::Plain;
+  options.progress.interval_s = cli.progress_interval;
   const marl::RunOutcome outcome = marl::run_experiment(spec, options);
   if (!cli.quiet) {
     std::cout << "marl-run: results in " << outcome.run_dir.string() << "/" << std::endl;

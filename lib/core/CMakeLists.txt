@@ -5,6 +5,7 @@ add_library(marl_core STATIC
   evaluation.cpp
   experiment.cpp
   floating_point.cpp
+  progress.cpp
   results.cpp
   rng.cpp
   schema.cpp

@@ -5,15 +5,27 @@
 namespace marl {
 
 RunContext::RunContext(Environment& env, const RngStreams& rngs, EvaluationSettings evaluation,
-                       std::filesystem::path run_dir, std::ostream* console)
+                       std::filesystem::path run_dir, std::ostream* console,
+                       ProgressSettings progress)
     : env_(env),
       rngs_(rngs),
       evaluation_(evaluation),
       run_dir_(std::move(run_dir)),
-      console_(console) {}
+      console_(console),
+      progress_(progress, console, progress.label) {}
 
 void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
   curve_ = CurveWriter(run_dir_ / "curves.csv", std::move(columns));
+  wall_ = CurveWriter(run_dir_ / "curves_wall.csv",
+                      {{"row", CurveWriter::ColumnKind::Int}, {"wall_time_s"}});
+}
+
+void RunContext::log(std::span<const double> row) {
+  curve_.append(row);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double wall[] = {static_cast<double>(rows_++), elapsed};
+  wall_.append(wall);
 }
 
 void RunContext::write_artifact(std::string_view name, std::string_view content) const {
@@ -21,11 +33,13 @@ void RunContext::write_artifact(std::string_view name, std::string_view content)
 }
 
 void RunContext::print(std::string_view text) const {
+  progress_.finish();
   if (console_) *console_ << text << (text.ends_with('\n') ? "" : "\n") << std::flush;
 }
 
 void RunContext::finish() {
   curve_.finish();
+  wall_.finish();
 }
 
 }  // namespace marl

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include "core/environment.hpp"
 #include "core/evaluation.hpp"
+#include "core/progress.hpp"
 #include "core/results.hpp"
 #include "core/rng.hpp"
 #include "core/schema.hpp"
@@ -25,15 +27,16 @@ struct EvaluationSettings {
 class RunContext {
  public:
   RunContext(Environment& env, const RngStreams& rngs, EvaluationSettings evaluation,
-             std::filesystem::path run_dir, std::ostream* console);
+             std::filesystem::path run_dir, std::ostream* console, ProgressSettings progress = {});
 
   Environment& env() { return env_; }
   const RngStreams& rngs() const { return rngs_; }
   const EvaluationSettings& evaluation() const { return evaluation_; }
 
-  // The learning curve (curves.csv): declare the columns once, then append rows.
+  // The learning curve (curves.csv): declare the columns once, then append rows. The wall-clock
+  // time of each row goes to curves_wall.csv, so curves.csv stays identical between runs.
   void begin_curve(std::vector<CurveWriter::Column> columns);
-  void log(std::span<const double> row) { curve_.append(row); }
+  void log(std::span<const double> row);
 
   // A further result file in the run folder (values.csv, policy.txt, a model).
   void write_artifact(std::string_view name, std::string_view content) const;
@@ -41,6 +44,10 @@ class RunContext {
   void set_metric(const std::string& key, Value value) { metrics_.set(key, std::move(value)); }
   // A line for the person watching (nothing when running quietly).
   void print(std::string_view text) const;
+  // `done` of `total` units of work so far, and the latest evaluation return (NaN if none).
+  void progress(long long done, long long total, double latest_eval) {
+    progress_.update(done, total, latest_eval);
+  }
 
   // Called by the runner after Algorithm::run returns.
   void finish();
@@ -53,7 +60,11 @@ class RunContext {
   EvaluationSettings evaluation_;
   std::filesystem::path run_dir_;
   std::ostream* console_;
+  mutable Progress progress_;
   CurveWriter curve_;
+  CurveWriter wall_;
+  long long rows_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   JsonObject metrics_;
 };
 

@@ -254,7 +254,9 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   summary.set("commit", std::string(source_commit()));
 
   const RngStreams rngs(spec.seed);
-  RunContext ctx(*env, rngs, spec.evaluation, outcome.run_dir, options.console);
+  ProgressSettings progress = options.progress;
+  if (progress.label.empty()) progress.label = spec.algorithm.type;
+  RunContext ctx(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
   const auto start = std::chrono::steady_clock::now();
   auto wall_time = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

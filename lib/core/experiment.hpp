@@ -48,6 +48,7 @@ struct RunOptions {
   std::optional<std::filesystem::path> out_dir;
   std::filesystem::path results_root = "results";
   std::ostream* console = nullptr;  // progress and the final report; nullptr runs quietly
+  ProgressSettings progress;
 };
 
 struct RunOutcome {

@@ -249,6 +249,7 @@ void Tbvi::run(RunContext& ctx) {
                           eval.discounted_return_mean,
                           eval.steps_mean};
     ctx.log(row);
+    ctx.progress(trajectory, converged ? trajectory : def_.max_trajectories, last_eval.return_mean);
   }
 
   const int S = model_.num_states();

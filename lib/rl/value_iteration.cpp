@@ -66,6 +66,7 @@ void ValueIteration::run(RunContext& ctx) {
                           eval.discounted_return_mean,
                           eval.steps_mean};
     ctx.log(row);
+    ctx.progress(iteration, converged ? iteration : def_.max_iterations, last_eval.return_mean);
   }
 
   // values.csv and policy.txt from the final Q.

@@ -1,0 +1,231 @@
+#!/usr/bin/python3
+"""Plot learning curves over seeds, with confidence intervals, and tabulate the results.
+
+    scripts/plot.py RUN_OR_SWEEP_DIR ... [--x iteration] [--y eval_return_mean]
+                    [--group-by algorithm.gamma,environment.slip] [--ci bootstrap|t]
+                    [--smooth K] [--out plots/name] [--convergence-key steps_to_convergence]
+
+Every folder below the given paths that holds a summary.json and a curves.csv is a run. Runs are
+grouped by the values of the chosen dotted config keys (read from config.resolved.yaml; the seed
+is never a group key, so each group's runs are its seeds). For each group the mean over seeds is
+drawn with a shaded 95% interval: Student t (mean +- t_{0.975, n-1} s / sqrt(n)) or a percentile
+bootstrap over seeds (2000 resamples, fixed random seed), named in the legend. Curves of
+different runs are put on the union of their x values by linear interpolation, never beyond a
+run's own range. --x wall_time uses the seconds in curves_wall.csv.
+
+Writes OUT.png, OUT.pdf and a summary table OUT.md and OUT.csv: per group the number of seeds,
+the final value of --y and the convergence key from summary.json (mean and 95% interval), with
+runs that did not converge counted and shown, not dropped.
+"""
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+# Two-sided 95% Student t quantiles t_{0.975, df}, df = 1..30.
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def t975(df):
+    if df < 1:
+        return math.nan
+    if df <= 30:
+        return T975[df - 1]
+    # Cornish-Fisher expansion around the normal quantile; within 1e-3 for df > 30.
+    z = 1.959964
+    return z + (z ** 3 + z) / (4 * df) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * df ** 2)
+
+
+def interval(values, method, rng_seed=0):
+    """Mean and 95% interval (low, high) of the values; NaN bounds for fewer than two."""
+    values = np.asarray([v for v in values if np.isfinite(v)], dtype=float)
+    n = len(values)
+    if n == 0:
+        return math.nan, math.nan, math.nan
+    mean = float(values.mean())
+    if n < 2:
+        return mean, math.nan, math.nan
+    if method == "t":
+        half = t975(n - 1) * float(values.std(ddof=1)) / math.sqrt(n)
+        return mean, mean - half, mean + half
+    rng = np.random.default_rng(rng_seed)
+    means = values[rng.integers(0, n, size=(2000, n))].mean(axis=1)
+    return mean, float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
+
+
+def find_runs(paths):
+    runs = []
+    for path in paths:
+        path = Path(path)
+        if not path.exists():
+            raise SystemExit(f"plot: error: {path} does not exist")
+        candidates = [path] + sorted(p.parent for p in path.rglob("summary.json"))
+        for run in dict.fromkeys(candidates):
+            if (run / "summary.json").is_file() and (run / "curves.csv").is_file():
+                runs.append(run)
+    if not runs:
+        raise SystemExit("plot: error: no run folders (summary.json and curves.csv) found")
+    return runs
+
+
+def config_value(config, dotted):
+    node = config
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def read_curve(run, x, y):
+    with open(run / "curves.csv") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return np.array([]), np.array([])
+    if y not in rows[0]:
+        raise SystemExit(f"plot: error: {run}/curves.csv has no column '{y}'; it has "
+                         f"{', '.join(rows[0])}")
+    ys = np.array([float(r[y]) for r in rows])
+    if x == "wall_time":
+        with open(run / "curves_wall.csv") as f:
+            xs = np.array([float(r["wall_time_s"]) for r in csv.DictReader(f)])[:len(ys)]
+    else:
+        if x not in rows[0]:
+            raise SystemExit(f"plot: error: {run}/curves.csv has no column '{x}'")
+        xs = np.array([float(r[x]) for r in rows])
+    keep = np.isfinite(ys) & np.isfinite(xs)
+    return xs[keep], ys[keep]
+
+
+def smooth(values, k):
+    if k <= 1 or len(values) == 0:
+        return values
+    kernel = np.ones(k)
+    sums = np.convolve(values, kernel)[: len(values)]
+    counts = np.convolve(np.ones(len(values)), kernel)[: len(values)]
+    return sums / counts  # trailing mean over up to k points
+
+
+def group_runs(runs, keys):
+    groups = {}
+    for run in runs:
+        config = yaml.safe_load((run / "config.resolved.yaml").read_text())
+        label = ", ".join(f"{k}={config_value(config, k)}" for k in keys) or "all runs"
+        groups.setdefault(label, []).append(run)
+    return groups
+
+
+def convergence(summary, key):
+    """The run's convergence value, or None when it did not converge."""
+    metrics = summary.get("metrics", {})
+    if metrics.get("converged") is False:
+        return None
+    value = metrics.get(key)
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+def fmt(mean, low, high):
+    if not math.isfinite(mean):
+        return "n/a"
+    if not math.isfinite(low):
+        return f"{mean:.6g}"
+    return f"{mean:.6g} [{low:.6g}, {high:.6g}]"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("paths", nargs="+", help="run folders or sweep folders")
+    parser.add_argument("--x", default="iteration", help="x column, or wall_time")
+    parser.add_argument("--y", default="eval_return_mean", help="y column of curves.csv")
+    parser.add_argument("--group-by", default="", help="comma-separated dotted config keys")
+    parser.add_argument("--ci", choices=["bootstrap", "t"], default="t")
+    parser.add_argument("--smooth", type=int, default=1, help="trailing moving-average window")
+    parser.add_argument("--convergence-key", default="steps_to_convergence")
+    parser.add_argument("--out", default="plot", help="output path without extension")
+    parser.add_argument("--title", default="")
+    args = parser.parse_args(argv)
+    keys = [k for k in args.group_by.split(",") if k]
+    for k in keys:
+        if k == "seed" or k.endswith(".seed"):
+            raise SystemExit("plot: error: the seed is never a group key; seeds are what a "
+                             "group averages over")
+    if args.smooth < 1:
+        raise SystemExit("plot: error: --smooth must be at least 1")
+    groups = group_runs(find_runs(args.paths), keys)
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ci_name = "95% CI, Student t" if args.ci == "t" else "95% CI, bootstrap"
+    table = []
+    for label, runs in sorted(groups.items()):
+        curves = [read_curve(run, args.x, args.y) for run in runs]
+        grid = np.unique(np.concatenate([xs for xs, _ in curves]))
+        stacked = np.full((len(curves), len(grid)), np.nan)
+        for i, (xs, ys) in enumerate(curves):
+            if len(xs) == 0:
+                continue
+            ys = smooth(ys, args.smooth)
+            inside = (grid >= xs.min()) & (grid <= xs.max())
+            stacked[i, inside] = np.interp(grid[inside], xs, ys)
+        stats = [interval(stacked[:, j], args.ci) for j in range(len(grid))]
+        mean = np.array([s[0] for s in stats])
+        low = np.array([s[1] for s in stats])
+        high = np.array([s[2] for s in stats])
+        line, = ax.plot(grid, mean, label=f"{label} (n={len(runs)})")
+        ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+
+        finals = [ys[-1] if len(ys) else math.nan for _, ys in curves]
+        summaries = [json.loads((run / "summary.json").read_text()) for run in runs]
+        conv = [convergence(s, args.convergence_key) for s in summaries]
+        converged = [c for c in conv if c is not None]
+        table.append({
+            "group": label,
+            "seeds": len(runs),
+            "final": interval(finals, args.ci),
+            "convergence": interval(converged, args.ci),
+            "converged": len(converged),
+        })
+    ax.set_xlabel(args.x)
+    ax.set_ylabel(args.y + (f" (smoothed over {args.smooth})" if args.smooth > 1 else ""))
+    ax.set_title(args.title or f"{args.y}: mean over seeds, shaded {ci_name}")
+    ax.legend(title=ci_name, fontsize="small")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out.with_suffix(".png"), dpi=120)
+    fig.savefig(out.with_suffix(".pdf"))
+
+    ck = args.convergence_key
+    md = [f"| group | seeds | final {args.y} (mean [95% CI]) | {ck} (mean [95% CI]) | not converged |",
+          "| --- | --- | --- | --- | --- |"]
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["group", "seeds", "final_mean", "final_low", "final_high",
+                         f"{ck}_mean", f"{ck}_low", f"{ck}_high", "converged", "not_converged"])
+        for row in table:
+            fm, fl, fh = row["final"]
+            cm, cl, chi = row["convergence"]
+            missing = row["seeds"] - row["converged"]
+            writer.writerow([row["group"], row["seeds"], fm, fl, fh, cm, cl, chi,
+                             row["converged"], missing])
+            md.append(f"| {row['group']} | {row['seeds']} | {fmt(fm, fl, fh)} | "
+                      f"{fmt(cm, cl, chi)} | {missing} of {row['seeds']} |")
+    out.with_suffix(".md").write_text("\n".join(md) + f"\n\nIntervals: {ci_name} over seeds.\n")
+    print(f"plot: wrote {out.with_suffix('.png')}, .pdf, .md and .csv for {len(groups)} groups")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

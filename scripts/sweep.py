@@ -1,0 +1,351 @@
+#!/usr/bin/python3
+"""Run a grid of marl-run configs over seeds, on this machine or on a Slurm cluster.
+
+A sweep file (YAML):
+
+    name: gamma_study            # default: the sweep file's name
+    base: ../quickstart.yaml      # relative to the sweep file
+    grid:                         # every combination of these dotted keys
+      algorithm.gamma: [0.8, 0.95]
+    groups:                       # keys that vary together (zipped, not crossed)
+      - {environment.slip: [0.1, 0.2], evaluation.episodes: [100, 200]}
+    seeds: [0, 1, 2]              # or a count: seeds: 3 means 0, 1, 2
+    slurm: {partition: debug, time: "00:10:00", cpus_per_task: 1, mem: 1G}
+
+expands into one run folder per combination and seed,
+<out>/<key=value,...>/seed=N/ (out defaults to results/sweeps/<name>), and records the expansion
+in <out>/sweep.json. Each run's stdout and stderr go to <out>/logs/<combination>/seed=N.out/.err.
+
+    scripts/sweep.py SWEEP.yaml [--out DIR] [--workers N]          # local, N parallel runs
+    scripts/sweep.py SWEEP.yaml --backend slurm [--wait] [--dry-run] [--partition P] ...
+
+A finished run (summary.json with status completed) is skipped, so an interrupted sweep resumes
+where it stopped; an unfinished run folder is cleared and run again. A failed run is reported and
+the others carry on; the exit status is 1 if any run failed, 2 for a bad sweep file.
+"""
+
+import argparse
+import itertools
+import json
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+KNOWN_KEYS = {"name", "base", "grid", "groups", "seeds", "slurm"}
+SLURM_KEYS = {"partition", "time", "cpus_per_task", "mem", "extra"}
+
+
+class SweepError(Exception):
+    """A bad sweep file or command line: one message, exit code 2."""
+
+
+def fail(where, message):
+    raise SweepError(f"{where}: error: {message}")
+
+
+def format_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def load_sweep(path):
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        fail(path, f"cannot read sweep file: {e.strerror}")
+    try:
+        spec = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
+        fail(where, f"malformed YAML: {getattr(e, 'problem', e)}")
+    if not isinstance(spec, dict):
+        fail(path, "a sweep file is a mapping with base, grid, groups and seeds")
+    for key in spec:
+        if key not in KNOWN_KEYS:
+            fail(path, f"unknown key '{key}'; valid keys are {', '.join(sorted(KNOWN_KEYS))}")
+    if "base" not in spec:
+        fail(path, "missing required key 'base' (the config every run starts from)")
+    base = (path.parent / str(spec["base"])).resolve()
+    if not base.is_file():
+        fail(path, f"base: config '{spec['base']}' does not exist (looked for {base})")
+    grid = spec.get("grid") or {}
+    if not isinstance(grid, dict):
+        fail(path, "grid: expected a mapping of dotted keys to lists of values")
+    for key, values in grid.items():
+        if not isinstance(values, list) or not values:
+            fail(path, f"grid.{key}: expected a non-empty list of values")
+    groups = spec.get("groups") or []
+    if not isinstance(groups, list):
+        fail(path, "groups: expected a list of mappings of keys that vary together")
+    for i, group in enumerate(groups):
+        if not isinstance(group, dict) or not group:
+            fail(path, f"groups[{i}]: expected a mapping of dotted keys to lists of values")
+        lengths = {len(v) if isinstance(v, list) else -1 for v in group.values()}
+        if len(lengths) != 1 or -1 in lengths:
+            fail(path, f"groups[{i}]: every key needs a list, all of the same length")
+    seeds = spec.get("seeds", [0])
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        if seeds < 1:
+            fail(path, "seeds: a count must be at least 1")
+        seeds = list(range(seeds))
+    if not isinstance(seeds, list) or not all(isinstance(s, int) and s >= 0 for s in seeds):
+        fail(path, "seeds: expected a count or a list of non-negative integers")
+    keys = list(grid) + [k for g in groups for k in g]
+    if len(keys) != len(set(keys)):
+        fail(path, "a key appears more than once in grid and groups")
+    for key in keys:
+        if key.split(".")[-1] == "seed" or key == "experiment.seed":
+            fail(path, f"{key}: seeds are given by 'seeds', never as a grid key")
+    slurm = spec.get("slurm") or {}
+    if not isinstance(slurm, dict):
+        fail(path, "slurm: expected a mapping")
+    for key in slurm:
+        if key not in SLURM_KEYS:
+            fail(path, f"slurm: unknown key '{key}'; valid keys are {', '.join(sorted(SLURM_KEYS))}")
+    return {
+        "name": str(spec.get("name") or path.stem),
+        "base": str(base),
+        "grid": grid,
+        "groups": groups,
+        "seeds": seeds,
+        "slurm": slurm,
+    }
+
+
+def expand(sweep):
+    """Every combination: a list of (label, overrides) in a stable order."""
+    axes = [[[(key, v)] for v in values] for key, values in sweep["grid"].items()]
+    for group in sweep["groups"]:
+        keys = list(group)
+        axes.append([[(k, group[k][i]) for k in keys] for i in range(len(group[keys[0]]))])
+    combinations = []
+    for choice in itertools.product(*axes) if axes else [()]:
+        pairs = [pair for part in choice for pair in part]
+        label = ",".join(f"{k}={format_value(v)}" for k, v in pairs) or "base"
+        combinations.append((label, [f"{k}={format_value(v)}" for k, v in pairs]))
+    return combinations
+
+
+def plan_runs(sweep, out):
+    runs = []
+    for label, overrides in expand(sweep):
+        for seed in sweep["seeds"]:
+            run_dir = out / label / f"seed={seed}"
+            logs = out / "logs" / label
+            runs.append({
+                "combination": label,
+                "seed": seed,
+                "overrides": overrides,
+                "dir": str(run_dir),
+                "stdout": str(logs / f"seed={seed}.out"),
+                "stderr": str(logs / f"seed={seed}.err"),
+            })
+    return runs
+
+
+def command(run, sweep, marl_run):
+    return ([marl_run, sweep["base"]] + run["overrides"] +
+            ["--seed", str(run["seed"]), "--out", run["dir"], "--quiet"])
+
+
+def finished(run):
+    try:
+        summary = json.loads((Path(run["dir"]) / "summary.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return summary.get("status") == "completed"
+
+
+def prepare(run):
+    """Clear an unfinished run folder so that marl-run starts it afresh."""
+    run_dir = Path(run["dir"])
+    if run_dir.exists():
+        shutil.rmtree(run_dir)
+    run_dir.parent.mkdir(parents=True, exist_ok=True)
+    Path(run["stdout"]).parent.mkdir(parents=True, exist_ok=True)
+
+
+def write_expansion(sweep, out, runs):
+    out.mkdir(parents=True, exist_ok=True)
+    record = {"sweep": sweep, "runs": runs}
+    tmp = out / "sweep.json.tmp"
+    tmp.write_text(json.dumps(record, indent=2) + "\n")
+    tmp.replace(out / "sweep.json")
+
+
+def run_local(sweep, runs, marl_run, workers, quiet):
+    todo = [r for r in runs if not finished(r)]
+    skipped = len(runs) - len(todo)
+    lock = threading.Lock()
+    done, failed = [0], []
+    start = time.monotonic()
+    last_line = [0.0]
+
+    def report(final=False):
+        if quiet:
+            return
+        now = time.monotonic()
+        # Off a terminal: a plain line every few seconds, not one per run.
+        if not sys.stdout.isatty() and not final and now - last_line[0] < 5 and done[0]:
+            return
+        last_line[0] = now
+        elapsed = now - start
+        line = (f"sweep: {done[0]}/{len(todo)} runs done, {len(failed)} failed, "
+                f"{skipped} already finished, {elapsed:.0f} s")
+        if sys.stdout.isatty():
+            print("\r" + line, end="", flush=True)
+        else:
+            print(line, flush=True)
+
+    def one(run):
+        prepare(run)
+        with open(run["stdout"], "w") as out, open(run["stderr"], "w") as err:
+            rc = subprocess.call(command(run, sweep, marl_run), stdout=out, stderr=err,
+                                 stdin=subprocess.DEVNULL)
+        with lock:
+            done[0] += 1
+            if rc != 0 or not finished(run):
+                failed.append((run, rc))
+            report()
+
+    report()
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(one, todo))
+    report(final=True)
+    if not quiet and sys.stdout.isatty():
+        print()
+    for run, rc in failed:
+        message = Path(run["stderr"]).read_text().strip().splitlines()
+        print(f"sweep: FAILED (exit {rc}): {run['combination']} seed={run['seed']}: "
+              f"{message[-1] if message else 'no message'} (log {run['stderr']})",
+              file=sys.stderr)
+    return 1 if failed else 0
+
+
+def slurm_script(sweep, out, runs, marl_run, options):
+    lines = "\n".join(shlex.join(command(r, sweep, marl_run)) + " > " + shlex.quote(r["stdout"]) +
+                      " 2> " + shlex.quote(r["stderr"]) for r in runs)
+    resources = []
+    for key, flag in (("partition", "--partition"), ("time", "--time"),
+                      ("cpus_per_task", "--cpus-per-task"), ("mem", "--mem")):
+        value = options.get(key)
+        if value not in (None, ""):
+            resources.append(f"#SBATCH {flag}={value}")
+    for extra in options.get("extra") or []:
+        resources.append(f"#SBATCH {extra}")
+    header = "\n".join([
+        "#!/bin/bash",
+        f"#SBATCH --job-name={sweep['name']}",
+        f"#SBATCH --array=0-{len(runs) - 1}",
+        f"#SBATCH --output={out}/logs/slurm-%A_%a.out",
+    ] + resources)
+    return f"""{header}
+# One array task per run of sweep '{sweep['name']}' ({len(runs)} runs); task i runs line i + 1.
+set -u
+commands=$(cat <<'MARL_RUNS'
+{lines}
+MARL_RUNS
+)
+line=$(printf '%s\\n' "$commands" | sed -n "$((SLURM_ARRAY_TASK_ID + 1))p")
+run_dir=$(printf '%s\\n' "$line" | sed -E 's/.* --out ([^ ]+) --quiet.*/\\1/')
+if [ -f "$run_dir/summary.json" ] && grep -q '"status": "completed"' "$run_dir/summary.json"; then
+  exit 0
+fi
+rm -rf "$run_dir"
+mkdir -p "$(dirname "$run_dir")"
+eval "$line"
+"""
+
+
+def run_slurm(sweep, out, runs, marl_run, options, dry_run, wait, quiet):
+    todo = [r for r in runs if not finished(r)]
+    if not todo:
+        print("sweep: every run has already finished")
+        return 0
+    for run in todo:
+        Path(run["stdout"]).parent.mkdir(parents=True, exist_ok=True)
+    script = slurm_script(sweep, out, todo, marl_run, options)
+    if dry_run:
+        print(script, end="")
+        return 0
+    path = out / "sweep.sbatch"
+    path.write_text(script)
+    result = subprocess.run(["sbatch", "--parsable", str(path)], capture_output=True, text=True)
+    if result.returncode != 0:
+        print(f"sweep: sbatch failed: {result.stderr.strip()}", file=sys.stderr)
+        return 1
+    job = result.stdout.strip().split(";")[0]
+    print(f"sweep: submitted job array {job} with {len(todo)} runs ({path})")
+    if not wait:
+        return 0
+    while True:
+        queue = subprocess.run(["squeue", "-h", "-j", job], capture_output=True, text=True)
+        if queue.returncode != 0 or not queue.stdout.strip():
+            break
+        if not quiet:
+            print(f"sweep: {len(queue.stdout.strip().splitlines())} tasks of job {job} queued or "
+                  "running", flush=True)
+        time.sleep(2)
+    failed = [r for r in todo if not finished(r)]
+    for run in failed:
+        print(f"sweep: FAILED: {run['combination']} seed={run['seed']} (log {run['stderr']})",
+              file=sys.stderr)
+    print(f"sweep: job {job} done, {len(todo) - len(failed)}/{len(todo)} runs completed")
+    return 1 if failed else 0
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("sweep", help="sweep file (YAML)")
+    parser.add_argument("--out", help="sweep folder (default results/sweeps/<name>)")
+    parser.add_argument("--backend", choices=["local", "slurm"], default="local")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="parallel runs for the local backend (default: cores)")
+    parser.add_argument("--marl-run", default=os.environ.get("MARL_RUN"),
+                        help="the marl-run binary (default $MARL_RUN or build/release/marl-run)")
+    parser.add_argument("--dry-run", action="store_true", help="slurm: print the batch script")
+    parser.add_argument("--wait", action="store_true", help="slurm: wait for the job and report")
+    parser.add_argument("--quiet", action="store_true")
+    for key in sorted(SLURM_KEYS - {"extra"}):
+        parser.add_argument("--" + key.replace("_", "-"), dest=key, help=f"slurm {key}")
+    args = parser.parse_args(argv)
+    try:
+        sweep = load_sweep(args.sweep)
+        if args.workers < 1:
+            fail("command line", "--workers must be at least 1")
+        marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
+        if not marl_run.is_file():
+            fail("command line", f"marl-run binary not found at {marl_run} (build it with "
+                 "scripts/quickstart.sh or pass --marl-run)")
+    except SweepError as e:
+        print(e, file=sys.stderr)
+        return 2
+    out = Path(args.out or ROOT / "results/sweeps" / sweep["name"]).resolve()
+    runs = plan_runs(sweep, out)
+    write_expansion(sweep, out, runs)
+    if args.backend == "local":
+        return run_local(sweep, runs, str(marl_run), args.workers, args.quiet)
+    options = dict(sweep["slurm"])
+    for key in SLURM_KEYS - {"extra"}:
+        if getattr(args, key):
+            options[key] = getattr(args, key)
+    return run_slurm(sweep, out, runs, str(marl_run), options, args.dry_run, args.wait,
+                     args.quiet)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,86 @@
+import csv
+import math
+import tempfile
+import unittest
+from pathlib import Path
+
+from helpers import make_run, run_script
+
+COLUMNS = ["iteration", "eval_return_mean"]
+
+
+def config(gamma):
+    return f"experiment:\n  name: t\n  seed: 0\nalgorithm:\n  type: x\n  gamma: {gamma}\n"
+
+
+class PlotTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = Path(self.tmp.name)
+        # Group gamma=0.9: final values 1, 2, 3 (mean 2, sample sd 1); one run of gamma=0.5
+        # did not converge.
+        for seed, final in enumerate([1.0, 2.0, 3.0]):
+            make_run(self.dir / "sweep" / "g9" / f"seed={seed}", config(0.9),
+                     [(1, 0.0), (2, final / 2), (3, final)], COLUMNS,
+                     {"converged": True, "steps_to_convergence": 100 * (seed + 1)})
+        for seed, final in enumerate([0.5, 0.7]):
+            make_run(self.dir / "sweep" / "g5" / f"seed={seed}", config(0.5),
+                     [(1, 0.0), (3, final)], COLUMNS,
+                     {"converged": seed == 0, "steps_to_convergence": 50})
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def read_table(self, out):
+        with open(out.with_suffix(".csv")) as f:
+            return {row["group"]: row for row in csv.DictReader(f)}
+
+    def test_student_t_interval_and_non_converged_runs(self):
+        out = self.dir / "plots" / "p"
+        r = run_script("plot.py", self.dir / "sweep", "--group-by", "algorithm.gamma",
+                       "--ci", "t", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for ext in (".png", ".pdf", ".md", ".csv"):
+            self.assertTrue(out.with_suffix(ext).is_file(), ext)
+        table = self.read_table(out)
+        g9 = table["algorithm.gamma=0.9"]
+        self.assertEqual(int(g9["seeds"]), 3)
+        # mean 2, half-width t_{0.975,2} * 1 / sqrt(3) = 4.303 / 1.7320508
+        half = 4.303 / math.sqrt(3)
+        self.assertAlmostEqual(float(g9["final_mean"]), 2.0)
+        self.assertAlmostEqual(float(g9["final_low"]), 2.0 - half, places=9)
+        self.assertAlmostEqual(float(g9["final_high"]), 2.0 + half, places=9)
+        self.assertAlmostEqual(float(g9["steps_to_convergence_mean"]), 200.0)
+        g5 = table["algorithm.gamma=0.5"]
+        self.assertEqual(int(g5["not_converged"]), 1)
+        self.assertEqual(int(g5["converged"]), 1)
+        md = out.with_suffix(".md").read_text()
+        self.assertIn("| algorithm.gamma=0.5 | 2 |", md)
+        self.assertIn("1 of 2 |", md)
+        self.assertIn("Student t", md)
+
+    def test_bootstrap_interval_is_inside_the_data(self):
+        out = self.dir / "b"
+        r = run_script("plot.py", self.dir / "sweep" / "g9", "--ci", "bootstrap", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        row = self.read_table(out)["all runs"]
+        self.assertAlmostEqual(float(row["final_mean"]), 2.0)
+        self.assertGreaterEqual(float(row["final_low"]), 1.0)
+        self.assertLessEqual(float(row["final_high"]), 3.0)
+        self.assertLess(float(row["final_low"]), 2.0)
+        self.assertIn("bootstrap", out.with_suffix(".md").read_text())
+
+    def test_seed_is_never_a_group_key(self):
+        r = run_script("plot.py", self.dir / "sweep", "--group-by", "experiment.seed",
+                       "--out", self.dir / "x")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("the seed is never a group key", r.stderr)
+
+    def test_unknown_column_is_named(self):
+        r = run_script("plot.py", self.dir / "sweep", "--y", "loss", "--out", self.dir / "x")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("has no column 'loss'", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,21 @@
+import unittest
+
+from helpers import run_script
+
+
+class RegressTest(unittest.TestCase):
+    def test_goldens_pass(self):
+        r = run_script("regress.py")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn(" 0 failed", r.stdout)
+
+    # Prove that it can fail: a step size of 1e-6 stops the linear TBVI case from converging.
+    def test_a_broken_setting_is_a_regression(self):
+        r = run_script("regress.py", "--only", "tbvi_linear", "--override", "algorithm.alpha=1e-6")
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("REGRESSION", r.stdout)
+        self.assertIn("not converged", r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,107 @@
+import json
+import tempfile
+import unittest
+from pathlib import Path
+
+from helpers import ROOT, run_script
+from slurm_cluster import SlurmCluster, available
+
+SWEEP = f"""name: t
+base: {ROOT}/configs/quickstart.yaml
+grid:
+  algorithm.gamma: [0.8, 0.9]
+groups:
+  - {{environment.slip: [0.1, 0.2], evaluation.episodes: [20, 30]}}
+seeds: 2
+"""
+
+
+class SweepTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = Path(self.tmp.name)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write(self, text, name="sweep.yaml"):
+        path = self.dir / name
+        path.write_text(text)
+        return path
+
+    def completed(self, out):
+        return sorted(str(p.parent.relative_to(out)) for p in out.rglob("summary.json")
+                      if json.loads(p.read_text())["status"] == "completed")
+
+    def test_expands_runs_and_resumes(self):
+        out = self.dir / "out"
+        r = run_script("sweep.py", self.write(SWEEP), "--out", out, "--workers", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        runs = self.completed(out)
+        self.assertEqual(len(runs), 2 * 2 * 2)
+        self.assertIn("algorithm.gamma=0.8,environment.slip=0.1,evaluation.episodes=20/seed=0",
+                      runs)
+        self.assertIn("algorithm.gamma=0.9,environment.slip=0.2,evaluation.episodes=30/seed=1",
+                      runs)
+        record = json.loads((out / "sweep.json").read_text())
+        self.assertEqual(len(record["runs"]), 8)
+        resolved = (out / "algorithm.gamma=0.9,environment.slip=0.2,evaluation.episodes=30" /
+                    "seed=1" / "config.resolved.yaml").read_text()
+        self.assertIn("gamma: 0.9\n", resolved)
+        self.assertIn("slip: 0.2\n", resolved)
+        self.assertIn("seed: 1\n", resolved)
+        # A rerun skips everything; an interrupted run (no summary) is redone alone.
+        r = run_script("sweep.py", self.write(SWEEP), "--out", out)
+        self.assertIn("8 already finished", r.stdout)
+        victim = out / runs[0]
+        (victim / "summary.json").unlink()
+        r = run_script("sweep.py", self.write(SWEEP), "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("1/1 runs done, 0 failed, 7 already finished", r.stdout)
+        self.assertEqual(len(self.completed(out)), 8)
+
+    def test_failed_runs_are_reported_and_the_rest_carry_on(self):
+        text = SWEEP.replace("[0.8, 0.9]", "[0.8, 2.0]")  # gamma 2 is out of range
+        out = self.dir / "out"
+        r = run_script("sweep.py", self.write(text), "--out", out)
+        self.assertEqual(r.returncode, 1)
+        self.assertEqual(len(self.completed(out)), 4)
+        self.assertEqual(r.stderr.count("FAILED (exit 2)"), 4)
+        self.assertIn("algorithm.gamma: 2.0 is out of range", r.stderr)
+
+    def test_bad_sweep_files(self):
+        cases = [("grid: {a: [1]}\n", "missing required key 'base'"),
+                 (SWEEP + "gird: {}\n", "unknown key 'gird'"),
+                 (SWEEP.replace("seeds: 2", "seeds: [-1]"), "seeds: expected"),
+                 (SWEEP.replace("algorithm.gamma", "experiment.seed"), "never as a grid key"),
+                 ("base: nope.yaml\n", "does not exist"),
+                 ("base: [unclosed\n", "malformed YAML")]
+        for text, message in cases:
+            r = run_script("sweep.py", self.write(text), "--out", self.dir / "o")
+            self.assertEqual(r.returncode, 2, text)
+            self.assertIn(message, r.stderr, text)
+
+    def test_slurm_dry_run_prints_a_job_array(self):
+        r = run_script("sweep.py", self.write(SWEEP + "slurm: {time: '00:05:00', mem: 1G}\n"),
+                       "--out", self.dir / "out", "--backend", "slurm", "--dry-run",
+                       "--partition", "debug")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("#SBATCH --array=0-7", r.stdout)
+        self.assertIn("#SBATCH --partition=debug", r.stdout)
+        self.assertIn("#SBATCH --time=00:05:00", r.stdout)
+        self.assertIn("#SBATCH --mem=1G", r.stdout)
+        self.assertEqual(r.stdout.count("--seed"), 8)
+
+    @unittest.skipUnless(available(), "needs root and Debian's slurmctld, slurmd and munge")
+    def test_slurm_backend_runs_every_run_on_a_real_cluster(self):
+        with SlurmCluster(self.dir / "slurm") as cluster:
+            out = self.dir / "out"
+            r = run_script("sweep.py", self.write(SWEEP), "--out", out, "--backend", "slurm",
+                           "--wait", env=cluster.env)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertIn("8/8 runs completed", r.stdout)
+            self.assertEqual(len(self.completed(out)), 8)
+
+
+if __name__ == "__main__":
+    unittest.main()
