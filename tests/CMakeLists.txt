@@ -9,6 +9,7 @@ add_executable(marl_tests
   test_nn_training.cpp
   test_config.cpp
   test_gridworld.cpp
+  test_replay.cpp
   test_results.cpp
   test_rng.cpp
   test_tabular_models.cpp

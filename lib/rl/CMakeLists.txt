@@ -1,5 +1,7 @@
 add_library(marl_rl OBJECT
   features.cpp
+  replay.cpp
+  sum_tree.cpp
   tabular.cpp
   tbvi.cpp
   value_iteration.cpp)

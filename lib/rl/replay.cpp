@@ -1,0 +1,83 @@
+#include "rl/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace marl {
+
+Replay::Replay(ReplayDef def)
+    : def_(def),
+      stride_(static_cast<std::size_t>(def.observation_size)),
+      observations_(def.capacity * stride_),
+      next_observations_(def.capacity * stride_),
+      rewards_(def.capacity),
+      actions_(def.capacity),
+      terminals_(def.capacity),
+      tree_(std::max<std::size_t>(def.capacity, 1)) {
+  if (def.capacity == 0) throw std::invalid_argument("replay capacity must be at least 1");
+}
+
+void Replay::add(std::span<const float> observation, int action, float reward,
+                 std::span<const float> next_observation, bool terminal) {
+  std::copy(observation.begin(), observation.end(), observations_.begin() + next_ * stride_);
+  std::copy(next_observation.begin(), next_observation.end(),
+            next_observations_.begin() + next_ * stride_);
+  actions_[next_] = action;
+  rewards_[next_] = reward;
+  terminals_[next_] = terminal ? 1 : 0;
+  // A new transition gets the largest priority so far, so it is replayed at least once soon.
+  tree_.set(next_, def_.prioritized ? max_priority_ : 1.0);
+  next_ = (next_ + 1) % def_.capacity;
+  size_ = std::min(size_ + 1, def_.capacity);
+}
+
+double Replay::beta() const {
+  if (def_.beta_steps <= 0) return 1.0;
+  const double progress =
+      std::min(1.0, static_cast<double>(samples_drawn_) / static_cast<double>(def_.beta_steps));
+  return def_.beta0 + (1.0 - def_.beta0) * progress;
+}
+
+void Replay::sample(std::size_t batch, Rng& rng, ReplaySample& out) {
+  if (size_ == 0) throw std::logic_error("sampling an empty replay memory");
+  out.indices.resize(batch);
+  out.weights.assign(batch, 1.0f);
+  if (!def_.prioritized) {
+    for (auto& i : out.indices) i = static_cast<std::size_t>(rng.below(size_));
+    ++samples_drawn_;
+    return;
+  }
+  const double total = tree_.total();
+  const double segment = total / static_cast<double>(batch);
+  const double b = beta();
+  const double n = static_cast<double>(size_);
+  double largest = 0;
+  for (std::size_t k = 0; k < batch; ++k) {
+    const double mass = segment * (static_cast<double>(k) + rng.uniform());
+    const std::size_t i = tree_.find(mass);
+    out.indices[k] = i;
+    const double p = tree_.get(i) / total;
+    const double w = std::pow(n * p, -b);
+    out.weights[k] = static_cast<float>(w);
+    largest = std::max(largest, w);
+  }
+  if (def_.normalize == ReplayDef::Normalize::Memory) {
+    // The largest weight any stored transition could get: that of the smallest priority.
+    largest = std::pow(n * tree_.min() / total, -b);
+  }
+  for (auto& w : out.weights) w = static_cast<float>(w / largest);
+  ++samples_drawn_;
+}
+
+void Replay::update_priorities(std::span<const std::size_t> indices,
+                               std::span<const double> td_errors) {
+  if (!def_.prioritized) return;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const double p = std::pow(std::abs(td_errors[k]) + def_.eps, def_.alpha);
+    tree_.set(indices[k], p);
+    max_priority_ = std::max(max_priority_, p);
+  }
+}
+
+}  // namespace marl

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "rl/sum_tree.hpp"
+
+namespace marl {
+
+struct ReplayDef {
+  std::size_t capacity = 10000;  // the report's memory size; FIFO beyond it
+  int observation_size = 1;
+  bool prioritized = false;
+  // Proportional prioritization (Schaul et al. 2016): p_i = (|delta_i| + eps)^alpha, sampled with
+  // P(i) = p_i / sum_k p_k, weights w_i = (N P(i))^-beta normalised by the largest weight.
+  double alpha = 0.6;
+  double beta0 = 0.4;  // annealed linearly to 1 over beta_steps samples, then held
+  long long beta_steps = 100000;
+  double eps = 1e-6;
+  enum class Normalize { Memory, Batch } normalize = Normalize::Memory;
+};
+
+struct ReplaySample {
+  std::vector<std::size_t> indices;
+  std::vector<float> weights;  // importance-sampling weights (1 for uniform replay)
+};
+
+// Experience replay (report sections 4.12 and 4.14): a FIFO memory of transitions
+// (s, a, r, s', terminal), sampled uniformly or by priority from a sum tree (new transitions get
+// the current maximum priority; stratified sampling over `batch` equal ranges of the total).
+class Replay {
+ public:
+  explicit Replay(ReplayDef def);
+
+  const ReplayDef& def() const { return def_; }
+  std::size_t size() const { return size_; }
+  void add(std::span<const float> observation, int action, float reward,
+           std::span<const float> next_observation, bool terminal);
+  // Draws `batch` indices (with replacement); advances beta's annealing by one step.
+  void sample(std::size_t batch, Rng& rng, ReplaySample& out);
+  // p_i = (|delta_i| + eps)^alpha for the sampled indices (prioritized replay only).
+  void update_priorities(std::span<const std::size_t> indices, std::span<const double> td_errors);
+  double beta() const;
+  double priority(std::size_t index) const { return tree_.get(index); }
+
+  std::span<const float> observation(std::size_t i) const {
+    return {observations_.data() + i * stride_, stride_};
+  }
+  std::span<const float> next_observation(std::size_t i) const {
+    return {next_observations_.data() + i * stride_, stride_};
+  }
+  int action(std::size_t i) const { return actions_[i]; }
+  float reward(std::size_t i) const { return rewards_[i]; }
+  bool terminal(std::size_t i) const { return terminals_[i] != 0; }
+
+ private:
+  ReplayDef def_;
+  std::size_t stride_;
+  std::size_t next_ = 0, size_ = 0;
+  long long samples_drawn_ = 0;
+  double max_priority_ = 1.0;
+  std::vector<float> observations_, next_observations_, rewards_;
+  std::vector<int> actions_;
+  std::vector<std::uint8_t> terminals_;
+  SumTree tree_;
+};
+
+}  // namespace marl

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace marl {
+
+// A binary tree over `capacity` non-negative leaf values in which every inner node holds the sum
+// (and, for importance-sampling normalisation, the minimum) of its children: O(log N) update and
+// O(log N) prefix-sum search, as prioritized replay needs (report section 4.14, Figure 15).
+class SumTree {
+ public:
+  explicit SumTree(std::size_t capacity);
+
+  std::size_t capacity() const { return capacity_; }
+  void set(std::size_t leaf, double value);
+  double get(std::size_t leaf) const { return sum_[base_ + leaf]; }
+  double total() const { return sum_[1]; }
+  // The smallest value among the leaves that were ever set (the others count as +infinity).
+  double min() const { return min_[1]; }
+  // The leaf i with prefix(i) <= mass < prefix(i) + value(i), where prefix(i) is the sum of the
+  // leaves before i; mass is clamped into [0, total). Leaves with value 0 are never returned
+  // while any leaf is positive.
+  std::size_t find(double mass) const;
+
+ private:
+  std::size_t capacity_;
+  std::size_t base_;  // leaves live at [base_, base_ + capacity_)
+  std::vector<double> sum_;
+  std::vector<double> min_;
+};
+
+}  // namespace marl
