@@ -8,6 +8,7 @@ add_executable(marl_tests
   test_nn_model.cpp
   test_nn_training.cpp
   test_config.cpp
+  test_dqn.cpp
   test_gridworld.cpp
   test_replay.cpp
   test_results.cpp

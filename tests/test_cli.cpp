@@ -121,6 +121,36 @@ TEST(Cli, NetworkRunsAreDeterministic) {
   EXPECT_NE(summary.find("\"parameters\": 1317"), std::string::npos) << summary;
 }
 
+// DQN: the same seed gives the same curves and model; eval of the saved model repeats the run's
+// last evaluation exactly; eval refuses folders without a run or a model.
+TEST(Cli, DqnIsDeterministicAndEvalReproducesTheLastEvaluation) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/dqn_gridworld.yaml").string();
+  const std::string fast = " --quiet algorithm.total_steps=3000 evaluation.every=1000";
+  ASSERT_EQ(run_marl(cwd.path(), config + fast + " --out a").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), config + fast + " --out b").exit_code, 0);
+  const fs::path d = cwd.path();
+  EXPECT_EQ(read_text(d / "a/curves.csv"), read_text(d / "b/curves.csv"));
+  EXPECT_EQ(read_text(d / "a/model.bin"), read_text(d / "b/model.bin"));
+  const std::string summary = read_text(d / "a/summary.json");
+  const auto at = summary.find("\"eval_return_mean\": ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string last = summary.substr(at + 20, summary.find(',', at) - at - 20);
+  const Result eval = run_marl(cwd.path(), "eval a");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last + " +- ", 0), 0u)
+      << eval.out << " vs " << last;
+  const Result other = run_marl(cwd.path(), "eval a --episodes 3");
+  EXPECT_NE(other.out.find("over 3 episodes"), std::string::npos) << other.out;
+  const Result no_run = run_marl(cwd.path(), "eval nowhere");
+  EXPECT_EQ(no_run.exit_code, 2);
+  EXPECT_EQ(no_run.err, "nowhere: error: not a run folder (it has no config.resolved.yaml)\n");
+  ASSERT_EQ(run_marl(cwd.path(), quickstart().string() + " --quiet --out vi").exit_code, 0);
+  const Result no_model = run_marl(cwd.path(), "eval vi");
+  EXPECT_EQ(no_model.exit_code, 2);
+  EXPECT_EQ(no_model.err, "vi: error: this run's algorithm saves no model; nothing to evaluate\n");
+}
+
 TEST(Cli, OverridesAndSeedReachTheResolvedConfig) {
   TempDir cwd;
   const Result r = run_marl(cwd.path(), quickstart().string() +
@@ -172,10 +202,10 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of tbvi or value_iteration>')"},
+       "with 'type: <one of dqn, tbvi or value_iteration>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of blocksworld, gridworld or rendezvous)"},
+       "of blocksworld, cartpole, gridworld or rendezvous)"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},

@@ -23,12 +23,15 @@ constexpr int kExitBadInput = 2;
 
 const char* const kUsage =
     R"(usage: marl-run CONFIG.yaml [key.path=value ...] [--out DIR] [--seed N] [--quiet]
+       marl-run eval RUN_DIR [--episodes N]
        marl-run --list | --help | --version
 
 Runs the experiment described by CONFIG.yaml and writes its results to
 results/<experiment.name>/<run-id>/ (or DIR): config.resolved.yaml, curves.csv,
 summary.json and the algorithm's own files.
 
+  eval RUN_DIR    reload the model a run saved and evaluate its greedy policy (the run's
+                  seed and evaluation stream, so it repeats the run's last evaluation)
   key.path=value  override a config value before validation, e.g. algorithm.gamma=0.95
                   or environment.map=configs/maps/4x5.txt (values are YAML)
   --out DIR       write the run into DIR (which must be empty or not exist)
@@ -112,7 +115,41 @@ Cli parse_cli(const std::vector<std::string>& args) {
   return cli;
 }
 
+int evaluate(const std::vector<std::string>& args) {
+  std::optional<std::string> run_dir;
+  std::optional<int> episodes;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--episodes" || args[i].starts_with("--episodes=")) {
+      std::string text;
+      if (args[i] == "--episodes") {
+        if (i + 1 >= args.size()) bad_cli("option --episodes needs a value");
+        text = args[++i];
+      } else {
+        text = args[i].substr(11);
+      }
+      int n = 0;
+      const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+      if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || n < 1) {
+        bad_cli("--episodes expects a positive integer, got '" + text + "'");
+      }
+      episodes = n;
+    } else if (!run_dir && !args[i].starts_with("--")) {
+      run_dir = args[i];
+    } else {
+      bad_cli("unexpected argument '" + args[i] + "' for eval");
+    }
+  }
+  if (!run_dir) bad_cli("eval needs a run folder");
+  const marl::ReturnStats stats = marl::evaluate_saved_run(*run_dir, episodes);
+  std::cout << "eval: greedy return " << marl::format_real(stats.return_mean) << " +- "
+            << marl::format_real(stats.return_std) << " (std) over " << stats.episodes
+            << " episodes, " << marl::format_real(stats.steps_mean) << " steps on average"
+            << std::endl;
+  return 0;
+}
+
 int run(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "eval") return evaluate(args);
   for (const auto& a : args) {
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;

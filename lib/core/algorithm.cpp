@@ -2,6 +2,8 @@
 
 #include <ostream>
 
+#include "core/error.hpp"
+
 namespace marl {
 
 RunContext::RunContext(Environment& env, const RngStreams& rngs, EvaluationSettings evaluation,
@@ -51,6 +53,16 @@ void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats) {
   ctx.set_metric("eval_return_std", stats.return_std);
   ctx.set_metric("eval_discounted_return_mean", stats.discounted_return_mean);
   ctx.set_metric("eval_episodes", static_cast<std::int64_t>(stats.episodes));
+}
+
+}  // namespace marl
+
+namespace marl {
+
+ReturnStats Algorithm::evaluate_saved(const std::filesystem::path& run_dir, Environment&,
+                                      const RngStreams&, int) {
+  throw InputError({run_dir.string(), 0, 0}, "",
+                   "this run's algorithm saves no model; nothing to evaluate");
 }
 
 }  // namespace marl

@@ -78,6 +78,11 @@ class Algorithm {
  public:
   virtual ~Algorithm() = default;
   virtual void run(RunContext& ctx) = 0;
+  // Reloads the model that run() saved in `run_dir` and evaluates its greedy policy for
+  // `episodes` episodes from the "evaluation" stream (marl-run eval). Algorithms that save no
+  // model refuse with an InputError.
+  virtual ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                                     const RngStreams& rngs, int episodes);
 };
 
 }  // namespace marl

@@ -161,9 +161,13 @@ const std::string* ConfigDocument::override_for(std::string_view path) const {
   while (true) {
     auto it = overrides_.find(p);
     if (it != overrides_.end()) return &it->second;
-    const std::size_t dot = p.rfind('.');
-    if (dot == std::string_view::npos) return nullptr;
-    p = p.substr(0, dot);
+    // Parents of "a.b[2].c" are "a.b[2]", "a.b" and "a".
+    const std::size_t dot = p.rfind('.'), bracket = p.rfind('[');
+    const std::size_t cut = dot == std::string_view::npos       ? bracket
+                            : bracket == std::string_view::npos ? dot
+                                                                : std::max(dot, bracket);
+    if (cut == std::string_view::npos || cut == 0) return nullptr;
+    p = p.substr(0, cut);
   }
 }
 

@@ -279,6 +279,24 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   return outcome;
 }
 
+ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes) {
+  const fs::path config = run_dir / "config.resolved.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(config, ec)) {
+    throw InputError({run_dir.string(), 0, 0}, "",
+                     "not a run folder (it has no config.resolved.yaml)");
+  }
+  const ConfigDocument doc = ConfigDocument::from_file(config);
+  const ExperimentSpec spec = resolve_experiment(doc, run_dir.filename().string());
+  const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
+  const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+  std::unique_ptr<Environment> env = env_entry.build(spec.environment.params);
+  std::unique_ptr<Algorithm> algorithm =
+      algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
+  return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed),
+                                   episodes.value_or(spec.evaluation.episodes));
+}
+
 namespace {
 void print_schema(std::ostream& out, const Schema& schema, const std::string& indent) {
   std::size_t width = 4;

@@ -61,6 +61,12 @@ struct RunOutcome {
 // curves.csv, the algorithm's artifacts and summary.json.
 RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options);
 
+// Rebuilds the run in `run_dir` from its config.resolved.yaml, reloads the model it saved and
+// evaluates the greedy policy for `episodes` episodes (the run's evaluation.episodes when
+// absent), with the run's seed and evaluation stream. Throws InputError for a folder that holds
+// no run or a run without a model.
+ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes);
+
 // Prints every registered component and section with its parameters and defaults.
 void print_component_list(std::ostream& out);
 

@@ -1,4 +1,5 @@
 add_library(marl_rl OBJECT
+  dqn.cpp
   features.cpp
   replay.cpp
   sum_tree.cpp

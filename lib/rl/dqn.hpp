@@ -1,0 +1,69 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/algorithm.hpp"
+#include "nn/loss.hpp"
+#include "nn/network.hpp"
+#include "nn/optimizer.hpp"
+#include "rl/replay.hpp"
+
+namespace marl {
+
+struct DqnDef {
+  double gamma = 0.99;
+  long long total_steps = 50000;
+  long long learning_starts = 1000;
+  int train_frequency = 1;  // environment steps per update
+  int batch_size = 32;
+  int epochs = 1;                 // gradient passes over each sampled batch (report Figure 12)
+  long long target_update = 500;  // hard copy every this many steps (when tau is 0)
+  double tau = 0.0;               // Polyak averaging per update instead, when > 0
+  bool double_dqn = false;
+  double epsilon_start = 1.0, epsilon_end = 0.05;
+  long long epsilon_decay_steps = 10000;
+  bool exponential_epsilon = false;
+  nn::LossDef loss;
+  bool one_hot_input = false;  // one-hot of the tabular state instead of the global state
+  enum class Reference { None, Optimum, Value } reference = Reference::None;
+  double reference_value = 0;
+  double tolerance = 0.01;
+  nn::NetworkSpec network;
+  nn::OptimizerDef optimizer;
+  ReplayDef replay;
+};
+
+// Deep Q-learning (report sections 4.11-4.15): epsilon-greedy steps into a replay memory,
+// minibatch updates of the online network towards r + gamma max_a' Q_target(s', a') (double DQN:
+// Q_target(s', argmax_a' Q_online(s', a'))), target network by hard copies or Polyak averaging.
+// Multi-agent environments are learned centrally over the joint action (agent 0 fastest).
+class Dqn final : public Algorithm {
+ public:
+  Dqn(const Environment& env, DqnDef def);
+
+  void run(RunContext& ctx) override;
+  ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                             const RngStreams& rngs, int episodes) override;
+
+  int joint_actions() const { return joint_actions_; }
+  const nn::Network<float>& network() const { return *online_; }
+
+ private:
+  void encode(const Environment& env, std::span<float> out) const;
+  void decode_action(int joint, std::span<int> per_agent) const;
+  int greedy(const Environment& env);
+  double epsilon(long long step) const;
+  double optimum_return(Environment& env, const RngStreams& rngs, int episodes) const;
+
+  DqnDef def_;
+  std::vector<int> actions_per_agent_;
+  int joint_actions_ = 1;
+  int input_size_ = 0;
+  std::unique_ptr<nn::Network<float>> online_, target_;
+  std::unique_ptr<nn::Optimizer<float>> optimizer_;
+  nn::Matrix<float> single_;
+};
+
+}  // namespace marl
