@@ -17,7 +17,9 @@ if(MARL_NATIVE)
 endif()
 if(MARL_SANITIZE)
   set(_marl_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_compile_options(marl_options INTERFACE ${_marl_san})
+  # -O1: unoptimised Eigen is two orders of magnitude slower, too slow for the learning tests;
+  # assertions (and Eigen's no-malloc guard) stay on, since the build type is still Debug.
+  target_compile_options(marl_options INTERFACE ${_marl_san} -O1)
   target_link_options(marl_options INTERFACE ${_marl_san})
 endif()
 
