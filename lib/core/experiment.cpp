@@ -298,21 +298,6 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
 }
 
 namespace {
-void print_schema(std::ostream& out, const Schema& schema, const std::string& indent) {
-  std::size_t width = 4;
-  for (const auto& p : schema.params()) width = std::max(width, p.name.size());
-  for (const auto& p : schema.params()) {
-    out << indent << std::left << std::setw(static_cast<int>(width) + 2) << p.name;
-    out << (p.default_value ? "default " + (p.kind == ParamKind::String &&
-                                                    value_to_string(*p.default_value).empty()
-                                                ? std::string("\"\"")
-                                                : value_to_string(*p.default_value))
-                            : std::string("required"));
-    out << "; " << p.expectation() << "\n"
-        << indent << std::string(width + 2, ' ') << p.doc << "\n";
-  }
-}
-
 template <class RegistryT>
 void print_registry(std::ostream& out, const std::string& section, const RegistryT& registry) {
   out << section << " (choose with " << section << ".type):\n";

@@ -1,5 +1,7 @@
 #include "core/schema.hpp"
 
+#include <iomanip>
+#include <ostream>
 #include <stdexcept>
 
 #include "core/text.hpp"
@@ -163,6 +165,21 @@ void Params::set(std::string name, Value value, SourceLocation where) {
     }
   }
   entries_.push_back({std::move(name), std::move(value), std::move(where)});
+}
+
+void print_schema(std::ostream& out, const Schema& schema, const std::string& indent) {
+  std::size_t width = 4;
+  for (const auto& p : schema.params()) width = std::max(width, p.name.size());
+  for (const auto& p : schema.params()) {
+    out << indent << std::left << std::setw(static_cast<int>(width) + 2) << p.name;
+    out << (p.default_value ? "default " + (p.kind == ParamKind::String &&
+                                                    value_to_string(*p.default_value).empty()
+                                                ? std::string("\"\"")
+                                                : value_to_string(*p.default_value))
+                            : std::string("required"));
+    out << "; " << p.expectation() << "\n"
+        << indent << std::string(width + 2, ' ') << p.doc << "\n";
+  }
 }
 
 }  // namespace marl

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,6 +48,11 @@ struct ParamSpec {
   // "a real number in [0, 1]", "an integer >= 1", "one of map or random", ...
   std::string expectation() const;
 };
+
+class Schema;
+// One entry per parameter: name, default (or "required"), admissible values, then the doc line
+// (marl-run --list).
+void print_schema(std::ostream& out, const Schema& schema, const std::string& indent);
 
 class Schema {
  public:

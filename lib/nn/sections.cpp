@@ -57,10 +57,7 @@ void emit_optimizer(YAML::Emitter& out, const std::any& value) {
 
 void describe_optimizer(std::ostream& out) {
   out << "optimizer (for algorithms that train a network):\n";
-  for (const auto& p : optimizer_schema().params()) {
-    out << "    " << p.name << ": default " << value_to_string(*p.default_value) << "; "
-        << p.expectation() << "; " << p.doc << "\n";
-  }
+  print_schema(out, optimizer_schema(), "    ");
 }
 
 [[maybe_unused]] const bool registered_network = SectionRegistry::global().add(

@@ -134,19 +134,12 @@ NetworkSpec parse_network_spec(std::string_view yaml) {
 
 void print_network_reference(std::ostream& out) {
   out << "network (for algorithms that use one; the output layer is added to fit the problem):\n";
-  out << "    layers: a list of entries such as {dense: 64, activation: relu}\n";
-  for (const auto& p : network_schema().params()) {
-    out << "    " << p.name << ": default " << value_to_string(*p.default_value) << "; "
-        << p.expectation() << "\n";
-  }
-  out << "  layer types:\n";
+  out << "    layers    a list of entries such as {dense: 64, activation: relu}\n";
+  print_schema(out, network_schema(), "    ");
+  out << "  layer types (one type key per entry):\n";
   for (const auto& e : LayerRegistry::global().entries()) {
     out << "    " << e.name << ": " << e.summary << "\n";
-    for (const auto& p : e.schema.params()) {
-      out << "      " << p.name << ": "
-          << (p.default_value ? "default " + value_to_string(*p.default_value) : "required") << "; "
-          << p.expectation() << "; " << p.doc << "\n";
-    }
+    print_schema(out, e.schema, "      ");
   }
 }
 

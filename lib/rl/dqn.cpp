@@ -366,10 +366,7 @@ struct ReplaySection {
      },
      [](std::ostream& out) {
        out << "replay (for algorithms with a replay memory):\n";
-       for (const auto& p : replay_schema().params()) {
-         out << "    " << p.name << ": default " << value_to_string(*p.default_value) << "; "
-             << p.expectation() << "; " << p.doc << "\n";
-       }
+       print_schema(out, replay_schema(), "    ");
      }});
 
 std::unique_ptr<Algorithm> build_dqn(const Params& p, const AlgorithmContext& context) {
