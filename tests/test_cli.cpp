@@ -202,7 +202,7 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of dqn, tbvi or value_iteration>')"},
+       "with 'type: <one of dqn, nfq, tbvi or value_iteration>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
        "of blocksworld, cartpole, gridworld or rendezvous)"},

@@ -1,5 +1,6 @@
 // DQN against value iteration's optimum, determinism, and save -> eval.
 #include "rl/dqn.hpp"
+#include "rl/nfq.hpp"
 
 #include <gtest/gtest.h>
 
@@ -33,15 +34,15 @@ DqnDef small_dqn() {
 
 // The exact value at the start of DQN's final greedy policy, and the optimum, from the model.
 std::pair<double, double> policy_and_optimum(
-    Dqn& dqn, const TabularModel& model, double gamma,
+    const nn::Network<float>& network, const TabularModel& model, double gamma,
     const std::function<void(int, std::span<float>)>& obs) {
   const CompiledModel m = compile_model(model);
   std::vector<int> policy(static_cast<std::size_t>(m.num_states), 0);
-  nn::Matrix<float> x(dqn.network().input_shape().size(), 1);
+  nn::Matrix<float> x(network.input_shape().size(), 1);
   for (int s = 0; s < m.num_states; ++s) {
     obs(s, {x.data(), static_cast<std::size_t>(x.rows())});
     Eigen::Index best = 0;
-    const_cast<nn::Network<float>&>(dqn.network()).forward(x).col(0).maxCoeff(&best);
+    const_cast<nn::Network<float>&>(network).forward(x).col(0).maxCoeff(&best);
     policy[static_cast<std::size_t>(s)] = static_cast<int>(best);
   }
   const auto v = policy_values(m, gamma, policy);
@@ -69,10 +70,11 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
     RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir.path(), nullptr);
     dqn.run(ctx);
     ctx.finish();
-    const auto [value, optimum] = policy_and_optimum(dqn, *model, 0.95, [&](int s, auto out) {
-      out[0] = static_cast<float>(model->row_of(s));
-      out[1] = static_cast<float>(model->col_of(s));
-    });
+    const auto [value, optimum] =
+        policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
+          out[0] = static_cast<float>(model->row_of(s));
+          out[1] = static_cast<float>(model->col_of(s));
+        });
     reached += std::abs(value - optimum) <= 0.02 * std::abs(optimum);
     EXPECT_GT(value, 0.7 * optimum) << "seed " << seed;
   }
@@ -121,6 +123,36 @@ TEST(CartPole, FollowsGymnasiumDynamicsBoundsAndCap) {
   } while (!s.terminated && !s.truncated);
   EXPECT_TRUE(s.truncated);
   EXPECT_EQ(steps, 500);
+}
+
+}  // namespace
+}  // namespace marl
+
+namespace marl {
+namespace {
+
+TEST(Nfq, ReachesTheOptimumOnGridWorld) {
+  auto model = std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  for (std::uint64_t seed : {0, 1}) {
+    GridWorld env(model);
+    NfqDef def;
+    def.gamma = 0.95;
+    def.network = nn::parse_network_spec(
+        "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
+    Nfq nfq(env, def);
+    testing::TempDir dir;
+    const RngStreams rngs(seed);
+    RunContext ctx(env, rngs, EvaluationSettings{20, 1}, dir.path(), nullptr);
+    nfq.run(ctx);
+    ctx.finish();
+    const auto [value, optimum] =
+        policy_and_optimum(nfq.network(), *model, 0.95, [&](int s, std::span<float> out) {
+          out[0] = static_cast<float>(model->row_of(s));
+          out[1] = static_cast<float>(model->col_of(s));
+        });
+    EXPECT_NEAR(value, optimum, 0.02 * optimum) << "seed " << seed;
+  }
 }
 
 }  // namespace

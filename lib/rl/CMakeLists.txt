@@ -1,6 +1,7 @@
 add_library(marl_rl OBJECT
   dqn.cpp
   features.cpp
+  nfq.cpp
   replay.cpp
   sum_tree.cpp
   tabular.cpp

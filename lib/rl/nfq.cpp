@@ -1,0 +1,212 @@
+#include "rl/nfq.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "core/evaluation.hpp"
+#include "core/registry.hpp"
+#include "core/sections.hpp"
+#include "nn/loss.hpp"
+#include "nn/serialization.hpp"
+
+namespace marl {
+
+Nfq::Nfq(const Environment& env, NfqDef def) : def_(std::move(def)) {
+  for (int i = 0; i < env.num_agents(); ++i) {
+    actions_per_agent_.push_back(env.num_actions(i));
+    joint_actions_ *= env.num_actions(i);
+  }
+  if (def_.one_hot_input) {
+    input_size_ = env.tabular_model()->num_states();
+  } else {
+    input_size_ = 1;
+    for (int d : env.state_shape()) input_size_ *= d;
+  }
+  net_ = std::make_unique<nn::Network<float>>(def_.network, nn::Shape{input_size_, 1, 1},
+                                              joint_actions_);
+  optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, net_->num_params());
+  single_.resize(input_size_, 1);
+}
+
+void Nfq::encode(const Environment& env, std::span<float> out) const {
+  if (def_.one_hot_input) {
+    std::fill(out.begin(), out.end(), 0.0f);
+    out[static_cast<std::size_t>(env.tabular_state())] = 1.0f;
+  } else {
+    env.state(out);
+  }
+}
+
+void Nfq::decode_action(int joint, std::span<int> per_agent) const {
+  for (std::size_t i = 0; i < per_agent.size(); ++i) {
+    per_agent[i] = joint % actions_per_agent_[i];
+    joint /= actions_per_agent_[i];
+  }
+}
+
+int Nfq::greedy(const Environment& env) {
+  encode(env, {single_.data(), static_cast<std::size_t>(input_size_)});
+  Eigen::Index best = 0;
+  net_->forward(single_).col(0).maxCoeff(&best);
+  return static_cast<int>(best);
+}
+
+void Nfq::run(RunContext& ctx) {
+  Environment& env = ctx.env();
+  Rng init_rng = ctx.rngs().stream("init");
+  Rng env_rng = ctx.rngs().stream("environment");
+  Rng explore_rng = ctx.rngs().stream("exploration");
+  Rng shuffle_rng = ctx.rngs().stream("replay");
+  net_->initialize(init_rng);
+  const auto d = static_cast<std::size_t>(input_size_);
+  std::vector<float> states, next_states, rewards_all;
+  std::vector<int> actions;
+  std::vector<std::uint8_t> terminals;
+  std::vector<int> joint(static_cast<std::size_t>(env.num_agents()));
+  std::vector<double> rewards(joint.size());
+  std::vector<float> obs(d);
+  const JointPolicy greedy_policy = [&](const Environment& e, std::span<int> action) {
+    decode_action(greedy(e), action);
+  };
+
+  using Col = CurveWriter::Column;
+  using K = CurveWriter::ColumnKind;
+  ctx.begin_curve({Col{"iteration", K::Int}, Col{"transitions", K::Int}, Col{"loss"},
+                   Col{"eval_return_mean"}, Col{"eval_return_std"}});
+  ReturnStats last_eval;
+  const auto B = static_cast<Eigen::Index>(def_.batch_size);
+  nn::Matrix<float> x(input_size_, B), y(1, B), grad(joint_actions_, B);
+  std::vector<int> batch_actions(static_cast<std::size_t>(B));
+  std::vector<float> targets;
+  for (int it = 1; it <= def_.iterations; ++it) {
+    for (int e = 0; e < def_.episodes_per_iteration; ++e) {
+      env.reset(env_rng);
+      StepStatus status;
+      do {
+        encode(env, obs);
+        const bool random = it == 1 || explore_rng.bernoulli(def_.epsilon);
+        const int a =
+            random ? static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(joint_actions_)))
+                   : greedy(env);
+        decode_action(a, joint);
+        status = env.step(joint, rewards, env_rng);
+        states.insert(states.end(), obs.begin(), obs.end());
+        encode(env, obs);
+        next_states.insert(next_states.end(), obs.begin(), obs.end());
+        rewards_all.push_back(
+            static_cast<float>(std::accumulate(rewards.begin(), rewards.end(), 0.0)));
+        actions.push_back(a);
+        terminals.push_back(status.terminated ? 1 : 0);
+      } while (!status.terminated && !status.truncated);
+    }
+    // Frozen targets for the whole set under the current network.
+    const std::size_t n = actions.size();
+    targets.resize(n);
+    for (std::size_t i0 = 0; i0 < n; i0 += static_cast<std::size_t>(B)) {
+      const auto count =
+          static_cast<Eigen::Index>(std::min<std::size_t>(static_cast<std::size_t>(B), n - i0));
+      nn::Matrix<float> batch(input_size_, count);
+      for (Eigen::Index k = 0; k < count; ++k) {
+        std::copy_n(next_states.data() + (i0 + static_cast<std::size_t>(k)) * d, d,
+                    batch.col(k).data());
+      }
+      const auto q = net_->forward(batch);
+      for (Eigen::Index k = 0; k < count; ++k) {
+        const std::size_t i = i0 + static_cast<std::size_t>(k);
+        targets[i] = rewards_all[i] +
+                     (terminals[i] ? 0.0f : static_cast<float>(def_.gamma) * q.col(k).maxCoeff());
+      }
+    }
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    double loss = 0;
+    long long steps = 0;
+    for (int epoch = 0; epoch < def_.fit_epochs; ++epoch) {
+      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[shuffle_rng.below(i)]);
+      for (std::size_t i0 = 0; i0 + static_cast<std::size_t>(B) <= n;
+           i0 += static_cast<std::size_t>(B)) {
+        for (Eigen::Index k = 0; k < B; ++k) {
+          const std::size_t i = order[i0 + static_cast<std::size_t>(k)];
+          std::copy_n(states.data() + i * d, d, x.col(k).data());
+          y(0, k) = targets[i];
+          batch_actions[static_cast<std::size_t>(k)] = actions[i];
+        }
+        net_->zero_grad();
+        loss += nn::loss_and_gradient<float>({}, net_->forward(x), y, {}, batch_actions, grad);
+        net_->backward(grad);
+        optimizer_->step(net_->params(), net_->grads());
+        ++steps;
+      }
+    }
+    Rng eval_rng = ctx.rngs().stream("evaluation");
+    last_eval =
+        evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
+    const double row[] = {
+        static_cast<double>(it), static_cast<double>(n),
+        steps > 0 ? loss / static_cast<double>(steps) : std::numeric_limits<double>::quiet_NaN(),
+        last_eval.return_mean, last_eval.return_std};
+    ctx.log(row);
+    ctx.progress(it, def_.iterations, last_eval.return_mean);
+  }
+  nn::save_network(ctx.run_dir() / "model.bin", *net_, optimizer_.get());
+  ctx.set_metric("iterations", static_cast<std::int64_t>(def_.iterations));
+  ctx.set_metric("transitions", static_cast<std::int64_t>(actions.size()));
+  set_evaluation_metrics(ctx, last_eval);
+  ctx.set_metric("network", net_->describe());
+  ctx.set_metric("parameters", static_cast<std::int64_t>(net_->num_params()));
+  std::ostringstream report;
+  report << "nfq: " << def_.iterations << " rounds, " << actions.size()
+         << " transitions; greedy return " << last_eval.return_mean << " +- "
+         << last_eval.return_std << " over " << last_eval.episodes << " episodes";
+  ctx.print(report.str());
+}
+
+ReturnStats Nfq::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                                const RngStreams& rngs, int episodes) {
+  nn::load_network(run_dir / "model.bin", *net_);
+  const JointPolicy policy = [&](const Environment& e, std::span<int> action) {
+    decode_action(greedy(e), action);
+  };
+  Rng rng = rngs.stream("evaluation");
+  return evaluate_policy(env, policy, episodes, def_.gamma, rng);
+}
+
+namespace {
+
+Schema nfq_schema() {
+  Schema s;
+  s.real("gamma", 0.95, "discount factor").in_range(0, 1);
+  s.integer("iterations", 20, "collect-then-refit rounds").in_range(1, 1e6);
+  s.integer("episodes_per_iteration", 20, "episodes collected per round").in_range(1, 1e6);
+  s.real("epsilon", 0.2, "exploration while collecting; the first round is random").in_range(0, 1);
+  s.integer("fit_epochs", 20, "passes over the whole transition set per round").in_range(1, 1e6);
+  s.integer("batch_size", 64, "minibatch size of the fit").in_range(1, 1e6);
+  s.choice("input", "state", {"state", "one_hot"},
+           "the environment's global state, or a one-hot of its tabular state");
+  return s;
+}
+
+std::unique_ptr<Algorithm> build_nfq(const Params& p, const AlgorithmContext& context) {
+  NfqDef def;
+  def.gamma = p.real("gamma");
+  def.iterations = static_cast<int>(p.integer("iterations"));
+  def.episodes_per_iteration = static_cast<int>(p.integer("episodes_per_iteration"));
+  def.epsilon = p.real("epsilon");
+  def.fit_epochs = static_cast<int>(p.integer("fit_epochs"));
+  def.batch_size = static_cast<int>(p.integer("batch_size"));
+  def.one_hot_input = p.string("input") == "one_hot";
+  if (def.one_hot_input && !context.env.tabular_model()) {
+    p.fail("input", "one_hot needs an environment with a tabular model");
+  }
+  def.network = context.sections.get<nn::NetworkSpec>("network");
+  def.optimizer = nn::optimizer_section(context.sections);
+  return std::make_unique<Nfq>(context.env, def);
+}
+
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    {"nfq", "neural fitted Q iteration over a growing transition set", nfq_schema(), &build_nfq});
+
+}  // namespace
+}  // namespace marl

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <memory>
+
+#include "core/algorithm.hpp"
+#include "nn/network.hpp"
+#include "nn/optimizer.hpp"
+
+namespace marl {
+
+struct NfqDef {
+  double gamma = 0.95;
+  int iterations = 20;  // collect-then-refit rounds
+  int episodes_per_iteration = 20;
+  double epsilon = 0.2;  // exploration while collecting (the first round is random)
+  int fit_epochs = 20;   // passes over the whole stored set per round
+  int batch_size = 64;
+  bool one_hot_input = false;
+  nn::NetworkSpec network;
+  nn::OptimizerDef optimizer;
+};
+
+// Neural fitted Q iteration (Riedmiller 2005; report section 4.11): every round collects episodes
+// into a growing set of transitions, freezes the targets r + gamma max_a' Q(s', a') of the whole
+// set under the current network, and refits the network to them for `fit_epochs` passes of
+// shuffled minibatches (masked squared error, eq. 4.14).
+class Nfq final : public Algorithm {
+ public:
+  Nfq(const Environment& env, NfqDef def);
+
+  void run(RunContext& ctx) override;
+  ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                             const RngStreams& rngs, int episodes) override;
+  const nn::Network<float>& network() const { return *net_; }
+
+ private:
+  void encode(const Environment& env, std::span<float> out) const;
+  int greedy(const Environment& env);
+  void decode_action(int joint, std::span<int> per_agent) const;
+
+  NfqDef def_;
+  std::vector<int> actions_per_agent_;
+  int joint_actions_ = 1;
+  int input_size_ = 0;
+  std::unique_ptr<nn::Network<float>> net_;
+  std::unique_ptr<nn::Optimizer<float>> optimizer_;
+  nn::Matrix<float> single_;
+};
+
+}  // namespace marl
