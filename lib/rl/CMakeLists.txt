@@ -2,6 +2,7 @@ add_library(marl_rl OBJECT
   dqn.cpp
   features.cpp
   nfq.cpp
+  q_network.cpp
   replay.cpp
   sum_tree.cpp
   tabular.cpp

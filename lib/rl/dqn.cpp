@@ -12,47 +12,12 @@
 
 namespace marl {
 
-Dqn::Dqn(const Environment& env, DqnDef def) : def_(std::move(def)) {
-  for (int i = 0; i < env.num_agents(); ++i) {
-    actions_per_agent_.push_back(env.num_actions(i));
-    joint_actions_ *= env.num_actions(i);
-  }
-  if (def_.one_hot_input) {
-    input_size_ = env.tabular_model()->num_states();
-  } else {
-    input_size_ = 1;
-    for (int d : env.state_shape()) input_size_ *= d;
-  }
-  def_.replay.observation_size = input_size_;
-  online_ = std::make_unique<nn::Network<float>>(def_.network, nn::Shape{input_size_, 1, 1},
-                                                 joint_actions_);
-  target_ = std::make_unique<nn::Network<float>>(def_.network, nn::Shape{input_size_, 1, 1},
-                                                 joint_actions_);
-  optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_->num_params());
-  single_.resize(input_size_, 1);
-}
-
-void Dqn::encode(const Environment& env, std::span<float> out) const {
-  if (def_.one_hot_input) {
-    std::fill(out.begin(), out.end(), 0.0f);
-    out[static_cast<std::size_t>(env.tabular_state())] = 1.0f;
-  } else {
-    env.state(out);
-  }
-}
-
-void Dqn::decode_action(int joint, std::span<int> per_agent) const {
-  for (std::size_t i = 0; i < per_agent.size(); ++i) {
-    per_agent[i] = joint % actions_per_agent_[i];
-    joint /= actions_per_agent_[i];
-  }
-}
-
-int Dqn::greedy(const Environment& env) {
-  encode(env, {single_.data(), static_cast<std::size_t>(input_size_)});
-  Eigen::Index best = 0;
-  online_->forward(single_).col(0).maxCoeff(&best);
-  return static_cast<int>(best);
+Dqn::Dqn(const Environment& env, DqnDef def)
+    : def_(std::move(def)), online_(env, def_.network, def_.one_hot_input) {
+  def_.replay.observation_size = online_.input_size();
+  target_ = std::make_unique<nn::Network<float>>(
+      def_.network, nn::Shape{online_.input_size(), 1, 1}, online_.joint_actions());
+  optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
 }
 
 double Dqn::epsilon(long long step) const {
@@ -90,25 +55,23 @@ void Dqn::run(RunContext& ctx) {
   Rng env_rng = ctx.rngs().stream("environment");
   Rng explore_rng = ctx.rngs().stream("exploration");
   Rng replay_rng = ctx.rngs().stream("replay");
-  online_->initialize(init_rng);
-  target_->copy_params_from(*online_);
+  online_.net().initialize(init_rng);
+  target_->copy_params_from(online_.net());
   Replay replay(def_.replay);
 
   const auto agents = static_cast<std::size_t>(env.num_agents());
-  const auto d = static_cast<std::size_t>(input_size_);
+  const auto d = static_cast<std::size_t>(online_.input_size());
   const auto B = static_cast<Eigen::Index>(def_.batch_size);
   std::vector<int> joint(agents);
   std::vector<double> rewards(agents);
   std::vector<float> obs(d), next_obs(d);
-  nn::Matrix<float> s_batch(input_size_, B), next_batch(input_size_, B), y(1, B),
-      grad(joint_actions_, B);
+  nn::Matrix<float> s_batch(online_.input_size(), B), next_batch(online_.input_size(), B), y(1, B),
+      grad(online_.joint_actions(), B);
   std::vector<int> batch_actions(static_cast<std::size_t>(B)),
       online_best(static_cast<std::size_t>(B));
   std::vector<double> td(static_cast<std::size_t>(B));
   ReplaySample sample;
-  const JointPolicy greedy_policy = [&](const Environment& e, std::span<int> action) {
-    decode_action(greedy(e), action);
-  };
+  const JointPolicy greedy_policy = online_.greedy_policy();
 
   double reference = std::numeric_limits<double>::quiet_NaN();
   if (def_.reference == DqnDef::Reference::Optimum) {
@@ -128,19 +91,19 @@ void Dqn::run(RunContext& ctx) {
   std::vector<std::pair<long long, double>> evaluations;
   ReturnStats last_eval;
   env.reset(env_rng);
-  encode(env, obs);
+  online_.encode(env, obs);
   for (long long step = 1; step <= def_.total_steps; ++step) {
     const double eps = epsilon(step);
-    const int a =
-        explore_rng.bernoulli(eps)
-            ? static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(joint_actions_)))
-            : greedy(env);
-    decode_action(a, joint);
+    const int a = explore_rng.bernoulli(eps)
+                      ? static_cast<int>(
+                            explore_rng.below(static_cast<std::uint64_t>(online_.joint_actions())))
+                      : online_.greedy(env);
+    online_.decode_action(a, joint);
     const StepStatus status = env.step(joint, rewards, env_rng);
     double team = 0;
     for (double r : rewards) team += r;
     episode_return += team;
-    encode(env, next_obs);
+    online_.encode(env, next_obs);
     // Truncation is not termination: the target still bootstraps from s'.
     replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated);
     if (status.terminated || status.truncated) {
@@ -148,7 +111,7 @@ void Dqn::run(RunContext& ctx) {
       episode_return = 0;
       ++episode;
       env.reset(env_rng);
-      encode(env, obs);
+      online_.encode(env, obs);
     } else {
       obs.swap(next_obs);
     }
@@ -163,7 +126,7 @@ void Dqn::run(RunContext& ctx) {
         batch_actions[static_cast<std::size_t>(k)] = replay.action(i);
       }
       if (def_.double_dqn) {
-        const auto q_online = online_->forward(next_batch);
+        const auto q_online = online_.net().forward(next_batch);
         for (Eigen::Index k = 0; k < B; ++k) {
           Eigen::Index best = 0;
           q_online.col(k).maxCoeff(&best);
@@ -180,8 +143,8 @@ void Dqn::run(RunContext& ctx) {
                                      (replay.terminal(i) ? 0.0 : def_.gamma * bootstrap));
       }
       for (int e = 0; e < def_.epochs; ++e) {
-        online_->zero_grad();
-        const auto q = online_->forward(s_batch);
+        online_.net().zero_grad();
+        const auto q = online_.net().forward(s_batch);
         if (e == 0) {
           for (Eigen::Index k = 0; k < B; ++k) {
             const double qa = q(batch_actions[static_cast<std::size_t>(k)], k);
@@ -193,17 +156,17 @@ void Dqn::run(RunContext& ctx) {
         loss_sum +=
             nn::loss_and_gradient<float>(def_.loss, q, y, sample.weights, batch_actions, grad) /
             def_.epochs;
-        online_->backward(grad);
-        optimizer_->step(online_->params(), online_->grads());
+        online_.net().backward(grad);
+        optimizer_->step(online_.net().params(), online_.net().grads());
       }
       replay.update_priorities(sample.indices, td);
       ++updates_since;
       if (def_.tau > 0) {
-        target_->soft_update_from(*online_, static_cast<float>(def_.tau));
+        target_->soft_update_from(online_.net(), static_cast<float>(def_.tau));
       }
     }
     if (def_.tau <= 0 && def_.target_update > 0 && step % def_.target_update == 0) {
-      target_->copy_params_from(*online_);
+      target_->copy_params_from(online_.net());
     }
 
     if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
@@ -215,7 +178,7 @@ void Dqn::run(RunContext& ctx) {
           evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
       evaluations.emplace_back(step, last_eval.return_mean);
       env.reset(env_rng);
-      encode(env, obs);
+      online_.encode(env, obs);
       episode_return = 0;
       const double per_update = updates_since > 0 ? 1.0 / static_cast<double>(updates_since) : nan;
       const double row[] = {static_cast<double>(step),
@@ -243,7 +206,7 @@ void Dqn::run(RunContext& ctx) {
       converged_at = evaluations[k].first;
     }
   }
-  nn::save_network(ctx.run_dir() / "model.bin", *online_, optimizer_.get());
+  nn::save_network(ctx.run_dir() / "model.bin", online_.net(), optimizer_.get());
   if (std::isfinite(reference)) {
     ctx.set_metric("reference_return", reference);
     if (converged_at >= 0) {
@@ -256,9 +219,9 @@ void Dqn::run(RunContext& ctx) {
   ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
   ctx.set_metric("episodes", static_cast<std::int64_t>(episode));
   set_evaluation_metrics(ctx, last_eval);
-  ctx.set_metric("network", online_->describe());
-  ctx.set_metric("network_input", online_->input_shape().to_string());
-  ctx.set_metric("parameters", static_cast<std::int64_t>(online_->num_params()));
+  ctx.set_metric("network", online_.net().describe());
+  ctx.set_metric("network_input", online_.net().input_shape().to_string());
+  ctx.set_metric("parameters", static_cast<std::int64_t>(online_.net().num_params()));
   if (const TabularModel* m = env.tabular_model()) {
     ctx.set_metric("tabular_parameters",
                    static_cast<std::int64_t>(m->num_states()) * m->num_actions());
@@ -274,18 +237,13 @@ void Dqn::run(RunContext& ctx) {
                                  : std::string("not converged"))
            << ")";
   }
-  report << "\nnetwork " << online_->describe();
+  report << "\nnetwork " << online_.net().describe();
   ctx.print(report.str());
 }
 
 ReturnStats Dqn::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                 const RngStreams& rngs, int episodes) {
-  nn::load_network(run_dir / "model.bin", *online_);
-  const JointPolicy policy = [&](const Environment& e, std::span<int> action) {
-    decode_action(greedy(e), action);
-  };
-  Rng rng = rngs.stream("evaluation");
-  return evaluate_policy(env, policy, episodes, def_.gamma, rng);
+  return online_.evaluate_saved(run_dir, env, rngs, episodes, def_.gamma);
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
+#include "rl/q_network.hpp"
 #include "rl/replay.hpp"
 
 namespace marl {
@@ -47,23 +48,17 @@ class Dqn final : public Algorithm {
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 
-  int joint_actions() const { return joint_actions_; }
-  const nn::Network<float>& network() const { return *online_; }
+  int joint_actions() const { return online_.joint_actions(); }
+  const nn::Network<float>& network() const { return online_.net(); }
 
  private:
-  void encode(const Environment& env, std::span<float> out) const;
-  void decode_action(int joint, std::span<int> per_agent) const;
-  int greedy(const Environment& env);
   double epsilon(long long step) const;
   double optimum_return(Environment& env, const RngStreams& rngs, int episodes) const;
 
   DqnDef def_;
-  std::vector<int> actions_per_agent_;
-  int joint_actions_ = 1;
-  int input_size_ = 0;
-  std::unique_ptr<nn::Network<float>> online_, target_;
+  QNetwork online_;
+  std::unique_ptr<nn::Network<float>> target_;
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
-  nn::Matrix<float> single_;
 };
 
 }  // namespace marl

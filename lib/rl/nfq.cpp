@@ -13,44 +13,9 @@
 
 namespace marl {
 
-Nfq::Nfq(const Environment& env, NfqDef def) : def_(std::move(def)) {
-  for (int i = 0; i < env.num_agents(); ++i) {
-    actions_per_agent_.push_back(env.num_actions(i));
-    joint_actions_ *= env.num_actions(i);
-  }
-  if (def_.one_hot_input) {
-    input_size_ = env.tabular_model()->num_states();
-  } else {
-    input_size_ = 1;
-    for (int d : env.state_shape()) input_size_ *= d;
-  }
-  net_ = std::make_unique<nn::Network<float>>(def_.network, nn::Shape{input_size_, 1, 1},
-                                              joint_actions_);
-  optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, net_->num_params());
-  single_.resize(input_size_, 1);
-}
-
-void Nfq::encode(const Environment& env, std::span<float> out) const {
-  if (def_.one_hot_input) {
-    std::fill(out.begin(), out.end(), 0.0f);
-    out[static_cast<std::size_t>(env.tabular_state())] = 1.0f;
-  } else {
-    env.state(out);
-  }
-}
-
-void Nfq::decode_action(int joint, std::span<int> per_agent) const {
-  for (std::size_t i = 0; i < per_agent.size(); ++i) {
-    per_agent[i] = joint % actions_per_agent_[i];
-    joint /= actions_per_agent_[i];
-  }
-}
-
-int Nfq::greedy(const Environment& env) {
-  encode(env, {single_.data(), static_cast<std::size_t>(input_size_)});
-  Eigen::Index best = 0;
-  net_->forward(single_).col(0).maxCoeff(&best);
-  return static_cast<int>(best);
+Nfq::Nfq(const Environment& env, NfqDef def)
+    : def_(std::move(def)), q_(env, def_.network, def_.one_hot_input) {
+  optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, q_.net().num_params());
 }
 
 void Nfq::run(RunContext& ctx) {
@@ -59,17 +24,15 @@ void Nfq::run(RunContext& ctx) {
   Rng env_rng = ctx.rngs().stream("environment");
   Rng explore_rng = ctx.rngs().stream("exploration");
   Rng shuffle_rng = ctx.rngs().stream("replay");
-  net_->initialize(init_rng);
-  const auto d = static_cast<std::size_t>(input_size_);
+  q_.net().initialize(init_rng);
+  const auto d = static_cast<std::size_t>(q_.input_size());
   std::vector<float> states, next_states, rewards_all;
   std::vector<int> actions;
   std::vector<std::uint8_t> terminals;
   std::vector<int> joint(static_cast<std::size_t>(env.num_agents()));
   std::vector<double> rewards(joint.size());
   std::vector<float> obs(d);
-  const JointPolicy greedy_policy = [&](const Environment& e, std::span<int> action) {
-    decode_action(greedy(e), action);
-  };
+  const JointPolicy greedy_policy = q_.greedy_policy();
 
   using Col = CurveWriter::Column;
   using K = CurveWriter::ColumnKind;
@@ -77,7 +40,7 @@ void Nfq::run(RunContext& ctx) {
                    Col{"eval_return_mean"}, Col{"eval_return_std"}});
   ReturnStats last_eval;
   const auto B = static_cast<Eigen::Index>(def_.batch_size);
-  nn::Matrix<float> x(input_size_, B), y(1, B), grad(joint_actions_, B);
+  nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
   std::vector<int> batch_actions(static_cast<std::size_t>(B));
   std::vector<float> targets;
   for (int it = 1; it <= def_.iterations; ++it) {
@@ -85,15 +48,15 @@ void Nfq::run(RunContext& ctx) {
       env.reset(env_rng);
       StepStatus status;
       do {
-        encode(env, obs);
+        q_.encode(env, obs);
         const bool random = it == 1 || explore_rng.bernoulli(def_.epsilon);
-        const int a =
-            random ? static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(joint_actions_)))
-                   : greedy(env);
-        decode_action(a, joint);
+        const int a = random ? static_cast<int>(explore_rng.below(
+                                   static_cast<std::uint64_t>(q_.joint_actions())))
+                             : q_.greedy(env);
+        q_.decode_action(a, joint);
         status = env.step(joint, rewards, env_rng);
         states.insert(states.end(), obs.begin(), obs.end());
-        encode(env, obs);
+        q_.encode(env, obs);
         next_states.insert(next_states.end(), obs.begin(), obs.end());
         rewards_all.push_back(
             static_cast<float>(std::accumulate(rewards.begin(), rewards.end(), 0.0)));
@@ -107,12 +70,12 @@ void Nfq::run(RunContext& ctx) {
     for (std::size_t i0 = 0; i0 < n; i0 += static_cast<std::size_t>(B)) {
       const auto count =
           static_cast<Eigen::Index>(std::min<std::size_t>(static_cast<std::size_t>(B), n - i0));
-      nn::Matrix<float> batch(input_size_, count);
+      nn::Matrix<float> batch(q_.input_size(), count);
       for (Eigen::Index k = 0; k < count; ++k) {
         std::copy_n(next_states.data() + (i0 + static_cast<std::size_t>(k)) * d, d,
                     batch.col(k).data());
       }
-      const auto q = net_->forward(batch);
+      const auto q = q_.net().forward(batch);
       for (Eigen::Index k = 0; k < count; ++k) {
         const std::size_t i = i0 + static_cast<std::size_t>(k);
         targets[i] = rewards_all[i] +
@@ -133,10 +96,10 @@ void Nfq::run(RunContext& ctx) {
           y(0, k) = targets[i];
           batch_actions[static_cast<std::size_t>(k)] = actions[i];
         }
-        net_->zero_grad();
-        loss += nn::loss_and_gradient<float>({}, net_->forward(x), y, {}, batch_actions, grad);
-        net_->backward(grad);
-        optimizer_->step(net_->params(), net_->grads());
+        q_.net().zero_grad();
+        loss += nn::loss_and_gradient<float>({}, q_.net().forward(x), y, {}, batch_actions, grad);
+        q_.net().backward(grad);
+        optimizer_->step(q_.net().params(), q_.net().grads());
         ++steps;
       }
     }
@@ -150,12 +113,12 @@ void Nfq::run(RunContext& ctx) {
     ctx.log(row);
     ctx.progress(it, def_.iterations, last_eval.return_mean);
   }
-  nn::save_network(ctx.run_dir() / "model.bin", *net_, optimizer_.get());
+  nn::save_network(ctx.run_dir() / "model.bin", q_.net(), optimizer_.get());
   ctx.set_metric("iterations", static_cast<std::int64_t>(def_.iterations));
   ctx.set_metric("transitions", static_cast<std::int64_t>(actions.size()));
   set_evaluation_metrics(ctx, last_eval);
-  ctx.set_metric("network", net_->describe());
-  ctx.set_metric("parameters", static_cast<std::int64_t>(net_->num_params()));
+  ctx.set_metric("network", q_.net().describe());
+  ctx.set_metric("parameters", static_cast<std::int64_t>(q_.net().num_params()));
   std::ostringstream report;
   report << "nfq: " << def_.iterations << " rounds, " << actions.size()
          << " transitions; greedy return " << last_eval.return_mean << " +- "
@@ -165,12 +128,7 @@ void Nfq::run(RunContext& ctx) {
 
 ReturnStats Nfq::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                 const RngStreams& rngs, int episodes) {
-  nn::load_network(run_dir / "model.bin", *net_);
-  const JointPolicy policy = [&](const Environment& e, std::span<int> action) {
-    decode_action(greedy(e), action);
-  };
-  Rng rng = rngs.stream("evaluation");
-  return evaluate_policy(env, policy, episodes, def_.gamma, rng);
+  return q_.evaluate_saved(run_dir, env, rngs, episodes, def_.gamma);
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include "core/algorithm.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
+#include "rl/q_network.hpp"
 
 namespace marl {
 
@@ -31,20 +32,12 @@ class Nfq final : public Algorithm {
   void run(RunContext& ctx) override;
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
-  const nn::Network<float>& network() const { return *net_; }
+  const nn::Network<float>& network() const { return q_.net(); }
 
  private:
-  void encode(const Environment& env, std::span<float> out) const;
-  int greedy(const Environment& env);
-  void decode_action(int joint, std::span<int> per_agent) const;
-
   NfqDef def_;
-  std::vector<int> actions_per_agent_;
-  int joint_actions_ = 1;
-  int input_size_ = 0;
-  std::unique_ptr<nn::Network<float>> net_;
+  QNetwork q_;
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
-  nn::Matrix<float> single_;
 };
 
 }  // namespace marl

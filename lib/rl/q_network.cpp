@@ -1,0 +1,58 @@
+#include "rl/q_network.hpp"
+
+#include <algorithm>
+
+#include "nn/serialization.hpp"
+
+namespace marl {
+
+QNetwork::QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input)
+    : one_hot_input_(one_hot_input) {
+  for (int i = 0; i < env.num_agents(); ++i) {
+    actions_per_agent_.push_back(env.num_actions(i));
+    joint_actions_ *= env.num_actions(i);
+  }
+  if (one_hot_input_) {
+    input_size_ = env.tabular_model()->num_states();
+  } else {
+    for (int d : env.state_shape()) input_size_ *= d;
+  }
+  net_ = std::make_unique<nn::Network<float>>(spec, nn::Shape{input_size_, 1, 1}, joint_actions_);
+  single_.resize(input_size_, 1);
+}
+
+void QNetwork::encode(const Environment& env, std::span<float> out) const {
+  if (one_hot_input_) {
+    std::fill(out.begin(), out.end(), 0.0f);
+    out[static_cast<std::size_t>(env.tabular_state())] = 1.0f;
+  } else {
+    env.state(out);
+  }
+}
+
+void QNetwork::decode_action(int joint, std::span<int> per_agent) const {
+  for (std::size_t i = 0; i < per_agent.size(); ++i) {
+    per_agent[i] = joint % actions_per_agent_[i];
+    joint /= actions_per_agent_[i];
+  }
+}
+
+int QNetwork::greedy(const Environment& env) {
+  encode(env, {single_.data(), static_cast<std::size_t>(input_size_)});
+  Eigen::Index best = 0;
+  net_->forward(single_).col(0).maxCoeff(&best);
+  return static_cast<int>(best);
+}
+
+JointPolicy QNetwork::greedy_policy() {
+  return [this](const Environment& e, std::span<int> action) { decode_action(greedy(e), action); };
+}
+
+ReturnStats QNetwork::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                                     const RngStreams& rngs, int episodes, double gamma) {
+  nn::load_network(run_dir / "model.bin", *net_);
+  Rng rng = rngs.stream("evaluation");
+  return evaluate_policy(env, greedy_policy(), episodes, gamma, rng);
+}
+
+}  // namespace marl

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/environment.hpp"
+#include "core/evaluation.hpp"
+#include "core/rng.hpp"
+#include "nn/network.hpp"
+#include "nn/topology.hpp"
+
+namespace marl {
+
+// A network that gives Q over an environment's joint action, shared by the deep learners: the
+// encoding of the environment as network input (its global state, or a one-hot of its tabular
+// state), the decoding of a joint action into one action per agent (agent 0 fastest, as in the
+// tabular models), and the greedy policy.
+class QNetwork {
+ public:
+  QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input);
+
+  int input_size() const { return input_size_; }
+  int joint_actions() const { return joint_actions_; }
+  nn::Network<float>& net() { return *net_; }
+  const nn::Network<float>& net() const { return *net_; }
+
+  void encode(const Environment& env, std::span<float> out) const;
+  void decode_action(int joint, std::span<int> per_agent) const;
+  int greedy(const Environment& env);
+  JointPolicy greedy_policy();
+
+  // Loads run_dir/model.bin and evaluates the greedy policy on the "evaluation" stream.
+  ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                             const RngStreams& rngs, int episodes, double gamma);
+
+ private:
+  bool one_hot_input_;
+  std::vector<int> actions_per_agent_;
+  int joint_actions_ = 1;
+  int input_size_ = 1;
+  std::unique_ptr<nn::Network<float>> net_;
+  nn::Matrix<float> single_;
+};
+
+}  // namespace marl
