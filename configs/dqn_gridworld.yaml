@@ -1,5 +1,5 @@
-# DQN on the 4x3 grid world, from the (row, col) state; the value-iteration optimum is the
-# reference for steps_to_convergence.
+# DQN on the 4x3 grid world, from the (row, col) state. Converged when the exact discounted value
+# of the greedy policy from the start stays within 0.01 (2%) of V*(start) = 0.501.
 experiment: {name: dqn_gridworld, seed: 0}
 environment:
   type: gridworld
@@ -16,6 +16,6 @@ algorithm:
   tolerance: 0.01
 network:
   layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]
-optimizer: {type: adam, learning_rate: 0.0005}
+optimizer: {type: adam, learning_rate: 0.0005, decay_steps: 30000, final_learning_rate: 0.00002}
 replay: {capacity: 10000}
 evaluation: {episodes: 200, every: 1000}

@@ -253,6 +253,9 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"28_bad_layer_key.yaml",
        "28_bad_layer_key.yaml:10:53: error: network.layers[1].activaton: unknown key "
        "'activaton'; did you mean 'activation'?"},
+      {"29_rate_without_decay.yaml",
+       "29_rate_without_decay.yaml:10:24: error: optimizer.final_learning_rate: has no effect "
+       "without decay_steps > 0"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
   };

@@ -10,6 +10,7 @@
 #include "envs/gridworld.hpp"
 #include "envs/rendezvous.hpp"
 #include "nn/topology.hpp"
+#include "rl/exact_policy_value.hpp"
 #include "rl/tabular.hpp"
 #include "test_support.hpp"
 
@@ -26,6 +27,8 @@ DqnDef small_dqn() {
   def.double_dqn = true;
   def.tau = 0.01;
   def.optimizer.learning_rate = 5e-4;
+  def.optimizer.decay_steps = 30000;
+  def.optimizer.final_learning_rate = 2e-5;
   def.network = nn::parse_network_spec(
       "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
   def.reference = DqnDef::Reference::Optimum;
@@ -76,11 +79,9 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
           out[1] = static_cast<float>(model->col_of(s));
         });
     reached += std::abs(value - optimum) <= 0.02 * std::abs(optimum);
-    EXPECT_GT(value, 0.7 * optimum) << "seed " << seed;
+    EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << "seed " << seed;
   }
-  // With 30,000 steps the final greedy policy is optimal to 2% on two of these three seeds; the
-  // third ends on a policy that detours from one state (value 0.39 of 0.50).
-  EXPECT_GE(reached, 2);
+  EXPECT_EQ(reached, 3);
 }
 
 }  // namespace
@@ -153,6 +154,98 @@ TEST(Nfq, ReachesTheOptimumOnGridWorld) {
         });
     EXPECT_NEAR(value, optimum, 0.02 * optimum) << "seed " << seed;
   }
+}
+
+}  // namespace
+}  // namespace marl
+
+namespace marl {
+namespace {
+
+// The short Rendezvous setting of configs/dqn_rendezvous.yaml: a network of 12% of the tabular
+// parameter count reaches the optimum within 0.02 and stays there, on both seeds.
+TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
+  auto model = std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{});
+  for (std::uint64_t seed : {0, 1}) {
+    Rendezvous env(model);
+    DqnDef def;
+    def.gamma = 0.95;
+    def.total_steps = 40000;
+    def.learning_starts = 1000;
+    def.double_dqn = true;
+    def.tau = 0.01;
+    def.optimizer.learning_rate = 1e-3;
+    def.optimizer.decay_steps = 40000;
+    def.optimizer.final_learning_rate = 2e-5;
+    def.network = nn::parse_network_spec(
+        "{layers: [{dense: 32, activation: relu}, {dense: 24, activation: relu}]}");
+    def.reference = DqnDef::Reference::Optimum;
+    def.tolerance = 0.02;
+    Dqn dqn(env, def);
+    EXPECT_LE(dqn.network().num_params(), 0.15 * model->num_states() * model->num_actions());
+    testing::TempDir dir;
+    const RngStreams rngs(seed);
+    RunContext ctx(env, rngs, EvaluationSettings{50, 1000}, dir.path(), nullptr);
+    dqn.run(ctx);
+    ctx.finish();
+    const std::string summary = ctx.metrics().dump();
+    EXPECT_EQ(summary.find("not converged"), std::string::npos) << summary;
+    Rendezvous probe(model);
+    const auto [value, optimum] =
+        policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, std::span<float> out) {
+          probe.set_tabular_state(s);
+          probe.state(out);
+        });
+    EXPECT_NEAR(optimum, 0.3277, 1e-4);
+    EXPECT_NEAR(value, optimum, 0.02) << "seed " << seed;
+  }
+}
+
+TEST(Rendezvous, SetTabularStateRoundTrips) {
+  auto model = std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{});
+  Rendezvous env(model);
+  for (int s = 0; s < model->num_states(); ++s) {
+    env.set_tabular_state(s);
+    ASSERT_EQ(env.tabular_state(), s);
+  }
+  EXPECT_THROW(env.set_tabular_state(model->num_states()), std::out_of_range);
+}
+
+// The exact policy value against an independent Monte-Carlo estimate, and the optimum against
+// the optimal policy's own value.
+TEST(ExactPolicyValue, MatchesMonteCarloAndTheOptimum) {
+  const auto map = load_grid_map(testing::source_dir() / "configs/maps/4x3.txt");
+  GridWorldDef long_episodes;
+  long_episodes.max_steps = 1000;  // so truncation does not bias the Monte-Carlo estimate
+  auto model = std::make_shared<const GridWorldModel>(map, long_episodes);
+  const double gamma = 0.9;
+  const ExactPolicyValue exact(*model, gamma);
+  const CompiledModel m = compile_model(*model);
+  const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
+  std::vector<double> q(rows, 0.0), next(rows), v(static_cast<std::size_t>(m.num_states));
+  while (bellman_sweep(m, gamma, q, next, v) > 1e-12) q.swap(next);
+  std::vector<int> optimal(static_cast<std::size_t>(m.num_states));
+  for (int s = 0; s < m.num_states; ++s) {
+    optimal[static_cast<std::size_t>(s)] =
+        greedy_action({next.data() + m.row(s, 0), static_cast<std::size_t>(m.num_actions)});
+  }
+  EXPECT_NEAR(exact.value(optimal), exact.optimal_value(), 1e-9);
+  // "Always up" is worse than optimal; its exact value agrees with the mean discounted return
+  // of 20,000 simulated episodes to four standard errors (the return's spread is below 1).
+  const std::vector<int> up(static_cast<std::size_t>(m.num_states), 0);
+  const double value = exact.value(up);
+  EXPECT_LT(value, exact.optimal_value() - 0.05);
+  GridWorld env(model);
+  Rng rng(7);
+  const JointPolicy policy = [](const Environment&, std::span<int> a) { a[0] = 0; };
+  const ReturnStats mc = evaluate_policy(env, policy, 20000, gamma, rng);
+  EXPECT_NEAR(mc.discounted_return_mean, value, 4.0 / std::sqrt(20000.0));
 }
 
 }  // namespace

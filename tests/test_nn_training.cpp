@@ -72,6 +72,33 @@ TEST(Optimizer, ClipsTheGlobalGradientNorm) {
   EXPECT_NEAR(p[1], -0.08, 1e-15);
 }
 
+TEST(Optimizer, DecaysTheRateLinearlyThenHoldsIt) {
+  // The rate of update t is lr + (final - lr) min(1, t / decay_steps); SGD on a constant
+  // gradient 1 moves by exactly that rate each update.
+  OptimizerDef def;
+  def.kind = OptimizerKind::Sgd;
+  def.learning_rate = 1.0;
+  def.decay_steps = 4;
+  def.final_learning_rate = 0.0;
+  EXPECT_DOUBLE_EQ(def.learning_rate_at(1), 0.75);
+  EXPECT_DOUBLE_EQ(def.learning_rate_at(2), 0.5);
+  EXPECT_DOUBLE_EQ(def.learning_rate_at(4), 0.0);
+  def.final_learning_rate = 0.2;
+  EXPECT_DOUBLE_EQ(def.learning_rate_at(100), 0.2);
+  Optimizer<double> opt(def, 1);
+  Vector<double> p = Vector<double>::Zero(1);
+  double expected = 0;
+  for (long long t = 1; t <= 6; ++t) {
+    Vector<double> g = Vector<double>::Ones(1);
+    opt.step(p, g);
+    expected -= def.learning_rate_at(t);
+    EXPECT_NEAR(p[0], expected, 1e-15) << "update " << t;
+  }
+  EXPECT_NEAR(p[0], -(0.8 + 0.6 + 0.4 + 0.2 + 0.2 + 0.2), 1e-15);
+  def.decay_steps = 0;
+  EXPECT_DOUBLE_EQ(def.learning_rate_at(10), 1.0);
+}
+
 // y = sin(x) on [-3, 3] with a 1-32-32-1 tanh network and Adam, minibatches of 64.
 TEST(Training, FitsSinToSmallError) {
   Network<float> net(parse_network_spec("{layers: [{dense: 32, activation: tanh}, "

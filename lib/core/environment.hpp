@@ -51,6 +51,11 @@ class Environment {
   virtual int tabular_state() const {
     throw std::logic_error("this environment has no tabular model");
   }
+  // Puts the episode in tabular state `state` with a fresh step count, so a learner's policy can
+  // be read off in every state and evaluated exactly against the model.
+  virtual void set_tabular_state(int /*state*/) {
+    throw std::logic_error("this environment has no tabular model");
+  }
 };
 
 }  // namespace marl

@@ -492,6 +492,15 @@ void BlocksWorld::reset(Rng& rng) {
   done_ = false;
 }
 
+void BlocksWorld::set_tabular_state(int state) {
+  if (state < 0 || state >= model_->num_states()) {
+    throw std::out_of_range("BlocksWorld state " + std::to_string(state) + " out of range");
+  }
+  state_ = state;
+  steps_ = 0;
+  done_ = model_->is_terminal(state);
+}
+
 StepStatus BlocksWorld::step(std::span<const int> joint_action, std::span<double> rewards,
                              Rng& rng) {
   if (done_) throw std::logic_error("BlocksWorld::step called on a finished episode; call reset()");

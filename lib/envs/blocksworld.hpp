@@ -104,6 +104,7 @@ class BlocksWorld final : public Environment {
   void state(std::span<float> out) const override { observe(0, out); }
   const TabularModel* tabular_model() const override { return model_.get(); }
   int tabular_state() const override { return state_; }
+  void set_tabular_state(int state) override;
   // 1 where the action can change the configuration; invalid actions leave it unchanged.
   void action_mask(int agent, std::span<std::uint8_t> mask) const override;
 

@@ -155,6 +155,15 @@ void GridWorld::reset(Rng& rng) {
   done_ = false;
 }
 
+void GridWorld::set_tabular_state(int state) {
+  if (state < 0 || state >= model_->num_states()) {
+    throw std::out_of_range("GridWorld state " + std::to_string(state) + " out of range");
+  }
+  state_ = state;
+  steps_ = 0;
+  done_ = model_->is_terminal(state);
+}
+
 StepStatus GridWorld::step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) {
   if (done_) throw std::logic_error("GridWorld::step called on a finished episode; call reset()");
   const int action = joint_action[0];

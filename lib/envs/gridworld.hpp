@@ -98,6 +98,7 @@ class GridWorld final : public Environment {
   void state(std::span<float> out) const override { observe(0, out); }
   const TabularModel* tabular_model() const override { return model_.get(); }
   int tabular_state() const override { return state_; }
+  void set_tabular_state(int state) override;
 
  private:
   std::shared_ptr<const GridWorldModel> model_;

@@ -284,6 +284,15 @@ void Rendezvous::reset(Rng& rng) {
   done_ = false;
 }
 
+void Rendezvous::set_tabular_state(int state) {
+  if (!model_->has_tabular_model() || state < 0 || state >= model_->num_states()) {
+    throw std::out_of_range("Rendezvous state " + std::to_string(state) + " out of range");
+  }
+  model_->decode(state, cells_);
+  steps_ = 0;
+  done_ = model_->is_terminal(state);
+}
+
 StepStatus Rendezvous::step(std::span<const int> joint_action, std::span<double> rewards,
                             Rng& rng) {
   if (done_) throw std::logic_error("Rendezvous::step called on a finished episode; call reset()");

@@ -105,6 +105,7 @@ class Rendezvous final : public Environment {
     return model_->has_tabular_model() ? model_.get() : nullptr;
   }
   int tabular_state() const override { return model_->encode(cells_); }
+  void set_tabular_state(int state) override;
 
  private:
   std::shared_ptr<const RendezvousModel> model_;

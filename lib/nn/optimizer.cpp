@@ -28,6 +28,10 @@ const Schema& optimizer_schema() {
     s.real("beta2", 0.999, "adam: decay of the second moment").at_least(0).less_than(1);
     s.real("epsilon", 1e-8, "rmsprop and adam: added to the root").greater_than(0);
     s.real("clip_norm", 0.0, "clip the gradient's global L2 norm to this; 0 is off").at_least(0);
+    s.integer("decay_steps", 0,
+              "updates over which the rate falls linearly to final_learning_rate; 0 is constant")
+        .in_range(0, 1e12);
+    s.real("final_learning_rate", 0.0, "the rate after decay_steps updates").at_least(0);
     return s;
   }();
   return schema;
@@ -46,7 +50,19 @@ OptimizerDef optimizer_def_from(const Params& p) {
   d.beta2 = p.real("beta2");
   d.epsilon = p.real("epsilon");
   d.clip_norm = p.real("clip_norm");
+  d.decay_steps = p.integer("decay_steps");
+  d.final_learning_rate = p.real("final_learning_rate");
+  if (d.decay_steps == 0 && d.final_learning_rate != 0) {
+    p.fail("final_learning_rate", "has no effect without decay_steps > 0");
+  }
   return d;
+}
+
+double OptimizerDef::learning_rate_at(long long update) const {
+  if (decay_steps <= 0) return learning_rate;
+  const double progress =
+      std::min(1.0, static_cast<double>(update) / static_cast<double>(decay_steps));
+  return learning_rate + (final_learning_rate - learning_rate) * progress;
 }
 
 template <class T>
@@ -69,8 +85,8 @@ T Optimizer<T>::step(Vector<T>& params, Vector<T>& grads) {
                                 " parameters, got " + std::to_string(params.size()));
   }
   const T norm = clip_gradient_norm(grads, static_cast<T>(def_.clip_norm));
-  const T lr = static_cast<T>(def_.learning_rate);
   ++t_;
+  const T lr = static_cast<T>(def_.learning_rate_at(t_));
   switch (def_.kind) {
     case OptimizerKind::Sgd:
       if (def_.momentum > 0) {

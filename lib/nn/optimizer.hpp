@@ -23,6 +23,13 @@ struct OptimizerDef {
   double beta2 = 0.999;
   double epsilon = 1e-8;  // RMSProp and Adam: added to the root, outside it
   double clip_norm = 0;   // clip the global gradient L2 norm to this; 0 turns clipping off
+  // Linear decay from learning_rate to final_learning_rate over the first decay_steps updates,
+  // then held; 0 keeps the rate constant. A decaying rate lets a value learner settle on the
+  // argmax of nearly tied actions instead of flipping between them.
+  long long decay_steps = 0;
+  double final_learning_rate = 0;
+
+  double learning_rate_at(long long update) const;  // update counts from 1
 };
 
 const Schema& optimizer_schema();

@@ -1,5 +1,6 @@
 add_library(marl_rl OBJECT
   dqn.cpp
+  exact_policy_value.cpp
   features.cpp
   nfq.cpp
   q_network.cpp

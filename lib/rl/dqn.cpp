@@ -8,7 +8,8 @@
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "nn/serialization.hpp"
-#include "rl/tabular.hpp"
+#include "rl/convergence.hpp"
+#include "rl/exact_policy_value.hpp"
 
 namespace marl {
 
@@ -29,24 +30,6 @@ double Dqn::epsilon(long long step) const {
     return def_.epsilon_start * std::pow(def_.epsilon_end / def_.epsilon_start, progress);
   }
   return def_.epsilon_start + (def_.epsilon_end - def_.epsilon_start) * progress;
-}
-
-// The evaluation return of the value-iteration optimal policy over the same evaluation episodes
-// (the same random numbers), so a DQN that has learned an optimal policy matches it exactly.
-double Dqn::optimum_return(Environment& env, const RngStreams& rngs, int episodes) const {
-  const TabularModel& model = *env.tabular_model();
-  const CompiledModel m = compile_model(model);
-  const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
-  std::vector<double> q(rows, 0.0), next(rows), v(static_cast<std::size_t>(m.num_states));
-  for (int i = 0; i < 100000 && bellman_sweep(m, def_.gamma, q, next, v) > 1e-10; ++i) q.swap(next);
-  q.swap(next);
-  const auto A = static_cast<std::size_t>(m.num_actions);
-  const JointPolicy policy = [&](const Environment& e, std::span<int> action) {
-    const auto s = static_cast<std::size_t>(e.tabular_state());
-    model.joint_action(greedy_action({q.data() + s * A, A}), action);
-  };
-  Rng rng = rngs.stream("evaluation");
-  return evaluate_policy(env, policy, episodes, def_.gamma, rng).return_mean;
 }
 
 void Dqn::run(RunContext& ctx) {
@@ -73,9 +56,14 @@ void Dqn::run(RunContext& ctx) {
   ReplaySample sample;
   const JointPolicy greedy_policy = online_.greedy_policy();
 
+  // The exact value of the greedy policy where the model allows; convergence is judged on it
+  // (reference: optimum) or on the Monte-Carlo return (reference: value).
+  const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
+  std::vector<int> greedy_table;
   double reference = std::numeric_limits<double>::quiet_NaN();
   if (def_.reference == DqnDef::Reference::Optimum) {
-    reference = optimum_return(env, ctx.rngs(), ctx.evaluation().episodes);
+    if (!exact) throw std::logic_error("dqn: reference optimum without an exact model");
+    reference = exact->optimal_value();
   } else if (def_.reference == DqnDef::Reference::Value) {
     reference = def_.reference_value;
   }
@@ -84,12 +72,13 @@ void Dqn::run(RunContext& ctx) {
   using K = CurveWriter::ColumnKind;
   ctx.begin_curve({Col{"step", K::Int}, Col{"episode", K::Int}, Col{"eval_return_mean"},
                    Col{"eval_return_std"}, Col{"train_return"}, Col{"loss"}, Col{"epsilon"},
-                   Col{"td_error_abs_mean"}, Col{"q_mean"}, Col{"beta"}});
+                   Col{"td_error_abs_mean"}, Col{"q_mean"}, Col{"beta"}, Col{"policy_value"}});
   const double nan = std::numeric_limits<double>::quiet_NaN();
   long long episode = 0, updates_since = 0;
   double loss_sum = 0, td_sum = 0, q_sum = 0, train_return = nan, episode_return = 0;
-  std::vector<std::pair<long long, double>> evaluations;
+  ConvergenceRecord evaluations;
   ReturnStats last_eval;
+  double policy_value = nan;
   env.reset(env_rng);
   online_.encode(env, obs);
   for (long long step = 1; step <= def_.total_steps; ++step) {
@@ -176,7 +165,12 @@ void Dqn::run(RunContext& ctx) {
       // it, and training restarts a fresh episode afterwards.
       last_eval =
           evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
-      evaluations.emplace_back(step, last_eval.return_mean);
+      if (exact) {
+        exact->greedy_policy(online_, env, greedy_table);
+        policy_value = exact->value(greedy_table);
+      }
+      evaluations.add(step, def_.reference == DqnDef::Reference::Optimum ? policy_value
+                                                                         : last_eval.return_mean);
       env.reset(env_rng);
       online_.encode(env, obs);
       episode_return = 0;
@@ -190,7 +184,8 @@ void Dqn::run(RunContext& ctx) {
                             eps,
                             td_sum * per_update / static_cast<double>(B),
                             q_sum * per_update / static_cast<double>(B),
-                            def_.replay.prioritized ? replay.beta() : nan};
+                            def_.replay.prioritized ? replay.beta() : nan,
+                            policy_value};
       ctx.log(row);
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       loss_sum = td_sum = q_sum = 0;
@@ -199,16 +194,13 @@ void Dqn::run(RunContext& ctx) {
   }
 
   // The first evaluation after which every evaluation stays within tolerance of the reference.
-  long long converged_at = -1;
-  if (std::isfinite(reference)) {
-    for (std::size_t k = evaluations.size(); k-- > 0;) {
-      if (std::abs(evaluations[k].second - reference) > def_.tolerance) break;
-      converged_at = evaluations[k].first;
-    }
-  }
+  const long long converged_at =
+      std::isfinite(reference) ? evaluations.steps_to_convergence(reference, def_.tolerance) : -1;
   nn::save_network(ctx.run_dir() / "model.bin", online_.net(), optimizer_.get());
   if (std::isfinite(reference)) {
-    ctx.set_metric("reference_return", reference);
+    ctx.set_metric(def_.reference == DqnDef::Reference::Optimum ? "optimal_value"
+                                                                : "reference_return",
+                   reference);
     if (converged_at >= 0) {
       ctx.set_metric("steps_to_convergence", static_cast<std::int64_t>(converged_at));
     } else {
@@ -219,6 +211,7 @@ void Dqn::run(RunContext& ctx) {
   ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
   ctx.set_metric("episodes", static_cast<std::int64_t>(episode));
   set_evaluation_metrics(ctx, last_eval);
+  if (exact) ctx.set_metric("policy_value", policy_value);
   ctx.set_metric("network", online_.net().describe());
   ctx.set_metric("network_input", online_.net().input_shape().to_string());
   ctx.set_metric("parameters", static_cast<std::int64_t>(online_.net().num_params()));
@@ -231,6 +224,7 @@ void Dqn::run(RunContext& ctx) {
          << last_eval.return_mean << " +- " << last_eval.return_std << " over "
          << last_eval.episodes << " episodes";
   if (std::isfinite(reference)) {
+    if (exact) report << "; policy value " << policy_value;
     report << " (reference " << reference << "; "
            << (converged_at >= 0 ? "within " + std::to_string(def_.tolerance) + " from step " +
                                        std::to_string(converged_at)
@@ -270,10 +264,12 @@ Schema dqn_schema() {
   s.choice("input", "state", {"state", "one_hot"},
            "the environment's global state, or a one-hot of its tabular state");
   s.choice("reference", "auto", {"auto", "optimum", "value", "none"},
-           "what steps_to_convergence compares the evaluation return with: auto is the "
-           "value-iteration optimum where the environment has a tabular model");
+           "what steps_to_convergence judges: optimum compares the exact discounted value of "
+           "the greedy policy from the start with V*(start) of value iteration; value compares "
+           "eval_return_mean with reference_value; auto is optimum where the environment has a "
+           "tabular model of at most 5e6 (state, action) pairs, else none");
   s.real("reference_value", 0.0, "reference: value, the return to reach");
-  s.real("tolerance", 0.01, "converged while |eval_return_mean - reference| <= tolerance")
+  s.real("tolerance", 0.01, "converged while |judged value - reference| <= tolerance")
       .at_least(0);
   return s;
 }
@@ -353,9 +349,14 @@ std::unique_ptr<Algorithm> build_dqn(const Params& p, const AlgorithmContext& co
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
   const std::string& reference = p.string("reference");
-  const bool tabular = env.tabular_model() != nullptr;
+  const TabularModel* model = env.tabular_model();
+  const bool tabular = model != nullptr && static_cast<double>(model->num_states()) *
+                                                   model->num_actions() <=
+                                               ExactPolicyValue::kMaxRows;
   if (reference == "optimum" && !tabular) {
-    p.fail("reference", "the optimum needs an environment with a tabular model");
+    p.fail("reference",
+           "the optimum needs an environment with a tabular model of at most 5e6 (state, "
+           "action) pairs");
   }
   def.reference = reference == "value"     ? DqnDef::Reference::Value
                   : reference == "none"    ? DqnDef::Reference::None

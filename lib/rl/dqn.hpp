@@ -53,7 +53,6 @@ class Dqn final : public Algorithm {
 
  private:
   double epsilon(long long step) const;
-  double optimum_return(Environment& env, const RngStreams& rngs, int episodes) const;
 
   DqnDef def_;
   QNetwork online_;

@@ -10,6 +10,7 @@
 #include "core/sections.hpp"
 #include "nn/loss.hpp"
 #include "nn/serialization.hpp"
+#include "rl/exact_policy_value.hpp"
 
 namespace marl {
 
@@ -37,7 +38,11 @@ void Nfq::run(RunContext& ctx) {
   using Col = CurveWriter::Column;
   using K = CurveWriter::ColumnKind;
   ctx.begin_curve({Col{"iteration", K::Int}, Col{"transitions", K::Int}, Col{"loss"},
-                   Col{"eval_return_mean"}, Col{"eval_return_std"}});
+                   Col{"eval_return_mean"}, Col{"eval_return_std"}, Col{"policy_value"}});
+  // Where the model allows, the exact value of each round's greedy policy (see ExactPolicyValue).
+  const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
+  std::vector<int> greedy_table;
+  double policy_value = std::numeric_limits<double>::quiet_NaN();
   ReturnStats last_eval;
   const auto B = static_cast<Eigen::Index>(def_.batch_size);
   nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
@@ -106,10 +111,17 @@ void Nfq::run(RunContext& ctx) {
     Rng eval_rng = ctx.rngs().stream("evaluation");
     last_eval =
         evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
+    if (exact) {
+      exact->greedy_policy(q_, env, greedy_table);
+      policy_value = exact->value(greedy_table);
+    }
     const double row[] = {
-        static_cast<double>(it), static_cast<double>(n),
+        static_cast<double>(it),
+        static_cast<double>(n),
         steps > 0 ? loss / static_cast<double>(steps) : std::numeric_limits<double>::quiet_NaN(),
-        last_eval.return_mean, last_eval.return_std};
+        last_eval.return_mean,
+        last_eval.return_std,
+        policy_value};
     ctx.log(row);
     ctx.progress(it, def_.iterations, last_eval.return_mean);
   }
@@ -117,6 +129,10 @@ void Nfq::run(RunContext& ctx) {
   ctx.set_metric("iterations", static_cast<std::int64_t>(def_.iterations));
   ctx.set_metric("transitions", static_cast<std::int64_t>(actions.size()));
   set_evaluation_metrics(ctx, last_eval);
+  if (exact) {
+    ctx.set_metric("policy_value", policy_value);
+    ctx.set_metric("optimal_value", exact->optimal_value());
+  }
   ctx.set_metric("network", q_.net().describe());
   ctx.set_metric("parameters", static_cast<std::int64_t>(q_.net().num_params()));
   std::ostringstream report;

@@ -16,6 +16,15 @@ class RegressTest(unittest.TestCase):
         self.assertIn("REGRESSION", r.stdout)
         self.assertIn("not converged", r.stdout)
 
+    # And for DQN: a rate held at 0.01 (20x the decayed schedule's start) keeps the Rendezvous
+    # policy from reaching the optimum.
+    def test_a_broken_dqn_is_a_regression(self):
+        r = run_script("regress.py", "--only", "dqn_rendezvous",
+                       "--override", "optimizer.learning_rate=0.01",
+                       "--override", "optimizer.final_learning_rate=0.01")
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("REGRESSION", r.stdout)
+
 
 if __name__ == "__main__":
     unittest.main()

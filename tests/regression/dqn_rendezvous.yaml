@@ -1,0 +1,7 @@
+# Centralized DQN on 2-agent Rendezvous (configs/dqn_rendezvous.yaml), three seeds.
+name: dqn_rendezvous
+config: ../../configs/dqn_rendezvous.yaml
+overrides: [evaluation.episodes=20]
+seeds: [0, 1, 2]
+convergence: {key: steps_to_convergence, max_ratio: 1.25}
+final: {key: policy_value, band: 0.01}
