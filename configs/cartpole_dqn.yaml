@@ -1,5 +1,6 @@
 # DQN with prioritized replay on Gymnasium's CartPole-v1: 4-64-64-2 relu, batch 32, capacity
-# 10,000, Adam, one update per environment step.
+# 10,000, Adam, one update per environment step. steps_to_convergence is the step from which
+# the greedy return (10 episodes) stays at 475 or more to the end.
 experiment: {name: cartpole_dqn, seed: 0}
 environment: {type: cartpole}
 algorithm:
@@ -13,8 +14,11 @@ algorithm:
   double_dqn: true
   epsilon_decay_steps: 20000
   loss: huber
+  reference: value
+  reference_value: 500
+  tolerance: 25
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]
 optimizer: {type: adam, learning_rate: 0.0005}
 replay: {capacity: 10000, prioritized: true}
-evaluation: {episodes: 10, every: 5000}
+evaluation: {episodes: 10, every: 2000}

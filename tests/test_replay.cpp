@@ -152,7 +152,9 @@ TEST(Replay, NewTransitionsGetTheMaximumPriority) {
   const std::vector<double> big = {9.0};
   replay.update_priorities(i0, big);
   replay.add(o, 1, 0, o, false);
-  EXPECT_DOUBLE_EQ(replay.priority(1), std::pow(9.0 + def.eps, def.alpha));
+  EXPECT_EQ(replay.priority(1), replay.priority(0));
+  // Priorities are powers taken in single precision.
+  EXPECT_NEAR(replay.priority(1), std::pow(9.0 + def.eps, def.alpha), 1e-6 * replay.priority(1));
 }
 
 }  // namespace

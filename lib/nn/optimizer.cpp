@@ -1,6 +1,7 @@
 #include "nn/optimizer.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace marl::nn {
@@ -84,7 +85,9 @@ T Optimizer<T>::step(Vector<T>& params, Vector<T>& grads) {
     throw std::invalid_argument("optimizer built for " + std::to_string(a_.size()) +
                                 " parameters, got " + std::to_string(params.size()));
   }
-  const T norm = clip_gradient_norm(grads, static_cast<T>(def_.clip_norm));
+  // The norm costs a pass over the gradient; it is only taken when clipping needs it.
+  const T norm = def_.clip_norm > 0 ? clip_gradient_norm(grads, static_cast<T>(def_.clip_norm))
+                                    : std::numeric_limits<T>::quiet_NaN();
   ++t_;
   const T lr = static_cast<T>(def_.learning_rate_at(t_));
   switch (def_.kind) {
@@ -104,10 +107,10 @@ T Optimizer<T>::step(Vector<T>& params, Vector<T>& grads) {
     }
     case OptimizerKind::Adam: {
       const T b1 = static_cast<T>(def_.beta1), b2 = static_cast<T>(def_.beta2);
-      a_ = b1 * a_ + (T(1) - b1) * grads;
-      b_.array() = b2 * b_.array() + (T(1) - b2) * grads.array().square();
       const T c1 = T(1) - static_cast<T>(std::pow(def_.beta1, static_cast<double>(t_)));
       const T c2 = T(1) - static_cast<T>(std::pow(def_.beta2, static_cast<double>(t_)));
+      a_ = b1 * a_ + (T(1) - b1) * grads;
+      b_.array() = b2 * b_.array() + (T(1) - b2) * grads.array().square();
       params.array() -=
           lr * (a_.array() / c1) / ((b_.array() / c2).sqrt() + static_cast<T>(def_.epsilon));
       break;

@@ -49,7 +49,8 @@ class Optimizer {
  public:
   Optimizer(OptimizerDef def, Eigen::Index num_params);
 
-  // Clips (if configured) and applies one update; returns the gradient norm before clipping.
+  // Clips (if configured) and applies one update; returns the gradient norm before clipping,
+  // or NaN when clipping is off (the norm is then not computed).
   T step(Vector<T>& params, Vector<T>& grads);
 
   const OptimizerDef& def() const { return def_; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace marl {
@@ -50,31 +51,32 @@ void Replay::sample(std::size_t batch, Rng& rng, ReplaySample& out) {
   }
   const double total = tree_.total();
   const double segment = total / static_cast<double>(batch);
-  const double b = beta();
-  const double n = static_cast<double>(size_);
-  double largest = 0;
+  const auto minus_beta = static_cast<float>(-beta());
+  // w_i = (N P(i))^-beta divided by the largest weight, which belongs to the smallest priority
+  // (over the memory or in the batch): w_i / w_max = (p_i / p_min)^-beta, one single-precision
+  // power per sample (the weights are single precision anyway).
+  double smallest = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < batch; ++k) {
     const double mass = segment * (static_cast<double>(k) + rng.uniform());
     const std::size_t i = tree_.find(mass);
     out.indices[k] = i;
-    const double p = tree_.get(i) / total;
-    const double w = std::pow(n * p, -b);
-    out.weights[k] = static_cast<float>(w);
-    largest = std::max(largest, w);
+    smallest = std::min(smallest, tree_.get(i));
   }
-  if (def_.normalize == ReplayDef::Normalize::Memory) {
-    // The largest weight any stored transition could get: that of the smallest priority.
-    largest = std::pow(n * tree_.min() / total, -b);
+  if (def_.normalize == ReplayDef::Normalize::Memory) smallest = tree_.min();
+  for (std::size_t k = 0; k < batch; ++k) {
+    const auto ratio = static_cast<float>(tree_.get(out.indices[k]) / smallest);
+    out.weights[k] = std::pow(ratio, minus_beta);
   }
-  for (auto& w : out.weights) w = static_cast<float>(w / largest);
   ++samples_drawn_;
 }
 
 void Replay::update_priorities(std::span<const std::size_t> indices,
                                std::span<const double> td_errors) {
   if (!def_.prioritized) return;
+  const auto alpha = static_cast<float>(def_.alpha);
   for (std::size_t k = 0; k < indices.size(); ++k) {
-    const double p = std::pow(std::abs(td_errors[k]) + def_.eps, def_.alpha);
+    // Single precision is ample for a sampling weight and its power is several times cheaper.
+    const double p = std::pow(static_cast<float>(std::abs(td_errors[k]) + def_.eps), alpha);
     tree_.set(indices[k], p);
     max_priority_ = std::max(max_priority_, p);
   }

@@ -14,10 +14,10 @@ class SumTree {
 
   std::size_t capacity() const { return capacity_; }
   void set(std::size_t leaf, double value);
-  double get(std::size_t leaf) const { return sum_[base_ + leaf]; }
-  double total() const { return sum_[1]; }
+  double get(std::size_t leaf) const { return nodes_[base_ + leaf].sum; }
+  double total() const { return nodes_[1].sum; }
   // The smallest value among the leaves that were ever set (the others count as +infinity).
-  double min() const { return min_[1]; }
+  double min() const { return nodes_[1].min; }
   // The leaf i with prefix(i) <= mass < prefix(i) + value(i), where prefix(i) is the sum of the
   // leaves before i; mass is clamped into [0, total). Leaves with value 0 are never returned
   // while any leaf is positive.
@@ -26,8 +26,13 @@ class SumTree {
  private:
   std::size_t capacity_;
   std::size_t base_;  // leaves live at [base_, base_ + capacity_)
-  std::vector<double> sum_;
-  std::vector<double> min_;
+  // Sum and minimum side by side, so an update touches one cache line per level, and the two
+  // children a search compares share one.
+  struct Node {
+    double sum;
+    double min;
+  };
+  std::vector<Node> nodes_;
 };
 
 }  // namespace marl
