@@ -155,6 +155,9 @@ def main(argv=None):
     parser.add_argument("--convergence-key", default="steps_to_convergence")
     parser.add_argument("--out", default="plot", help="output path without extension")
     parser.add_argument("--title", default="")
+    parser.add_argument("--label-metric", default="",
+                        help="name each group by this summary.json metric of its first run "
+                             "(for group keys with long values, such as network.layers)")
     args = parser.parse_args(argv)
     keys = [k for k in args.group_by.split(",") if k]
     for k in keys:
@@ -182,7 +185,11 @@ def main(argv=None):
         mean = np.array([s[0] for s in stats])
         low = np.array([s[1] for s in stats])
         high = np.array([s[2] for s in stats])
-        line, = ax.plot(grid, mean, label=f"{label} (n={len(runs)})")
+        shown = label
+        if args.label_metric:
+            metrics = json.loads((runs[0] / "summary.json").read_text()).get("metrics", {})
+            shown = f"{args.label_metric}={metrics.get(args.label_metric, '?')}"
+        line, = ax.plot(grid, mean, label=f"{shown} (n={len(runs)})")
         ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
 
         finals = [ys[-1] if len(ys) else math.nan for _, ys in curves]

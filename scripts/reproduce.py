@@ -166,8 +166,10 @@ def welch_interval(a, b):
     return d, d - half, d + half
 
 
-def make_plot(paths, out_base, x, y, group_by="", title=""):
+def make_plot(paths, out_base, x, y, group_by="", title="", label_metric=""):
     args = [str(p) for p in paths] + ["--x", x, "--y", y, "--out", str(out_base), "--ci", "t"]
+    if label_metric:
+        args += ["--label-metric", label_metric]
     if group_by:
         args += ["--group-by", group_by]
     if title:
@@ -301,7 +303,8 @@ def section_deep(runs, out, figures, doc):
               "algorithm.batch_size,replay.capacity,algorithm.epochs",
               "Figure 12: exact value of the greedy policy (V* = %.4f)" % opt)
     make_plot([out / "sweeps/figure13", out / "sweeps/figure14"], figures / "figure13_14", "step",
-              "policy_value", "network.layers", "Figures 13-14: deep and small networks")
+              "policy_value", "network.layers", "Figures 13-14: deep and small networks",
+              "parameters")
     make_plot([out / "sweeps/figure16"], figures / "figure16", "step", "policy_value",
               "replay.alpha", "Figure 16: prioritization exponent alpha")
     make_plot([out / "sweeps/figure17"], figures / "figure17", "step", "policy_value",
@@ -319,6 +322,20 @@ def section_deep(runs, out, figures, doc):
             f"{steps_cell([first_within(r, opt, 0.05) for r in group])} | "
             f"{steps_cell([stays_within(r, opt, 0.05) for r in group])} | "
             f"{steps_cell([steps(r) for r in group])} | {final_text} |")
+
+    small_memory = [r for label, group in g12.items() for r in group
+                    if group[0]["config"]["replay"]["capacity"] <= 256]
+    large_memory = [r for label, group in g12.items() for r in group
+                    if group[0]["config"]["replay"]["capacity"] > 256]
+    small_held = sum(steps(r) is not None for r in small_memory)
+    large_held = sum(steps(r) is not None for r in large_memory)
+    memory_text = (
+        f"With the report's memories of 1 to 256 transitions, {small_held} of {len(small_memory)} "
+        f"runs hold the optimum to 0.02 at the end of 50k steps: the minibatches come from the "
+        f"last few episodes only, and the greedy policy keeps moving with them. With a memory of "
+        f"10,000 and one pass per batch, {large_held} of {len(large_memory)} do. The direction "
+        f"\"more memory is more stable\" holds; the report's particular numbers (9k steps for "
+        f"32/128/10, 7.5k for 32/128/25) are not reproduced on this problem.")
 
     def net_row(group, name):
         m = group[0]["metrics"]
@@ -402,11 +419,7 @@ seeds that reached it; seeds that never did are counted.
 
 ![Figure 12]({fig_link(figures, doc, 'figure12')})
 
-With the report's memories of 1 to 256 transitions the learner approaches the optimum but does
-not hold it: the minibatches come from the last few episodes only, and the greedy policy keeps
-moving with them. Batch 1 with memory 1 never finds the meeting point. A memory of 10,000 with
-one pass per batch converges on every seed. So the ordering "more memory is more stable" holds;
-the report's particular numbers (9k for 32/128/10) could not be reproduced on this problem.
+{memory_text}
 
 ## Figures 13-14: deep and small networks on 2-agent Rendezvous
 
@@ -426,7 +439,9 @@ greedy value stays within 0.01 (3%) of V*(start) = {num(opt)}.
 ![Figures 13-14]({fig_link(figures, doc, 'figure13_14')})
 
 The small network, at {100.0 * g14[0]['metrics']['parameters'] / tabular:.1f}% of the tabular
-parameter count (the report's bound is 15%), reaches and keeps the optimum on every seed.
+parameter count (the report's bound is 15%), reaches and keeps the optimum to 0.01 on
+{sum(steps(r) is not None for r in g14)} of {len(g14)} seeds; the deep one on
+{sum(steps(r) is not None for r in g13)} of {len(g13)}.
 
 ## Figures 16-17: prioritized replay
 
@@ -454,8 +469,8 @@ the memory; converged = stays within 0.02 of V*. Ten seeds per setting.
 
 ![Figure 17]({fig_link(figures, doc, 'figure17')})
 
-The report finds prioritized replay "highly efficient" here; these runs do not confirm it. One
-reason is known from the paper (Schaul et al. 2016, who lower the step size fourfold with
+The report finds prioritized replay "highly efficient" here; the comparison above is the
+evidence these runs give. One effect to keep in mind is known from the paper (Schaul et al. 2016, who lower the step size fourfold with
 prioritization): the importance-sampling weights, normalized by the largest weight over the
 memory, scale the updates down, so prioritized runs learn with a smaller effective rate.
 

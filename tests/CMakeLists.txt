@@ -13,6 +13,7 @@ add_executable(marl_tests
   test_replay.cpp
   test_results.cpp
   test_rng.cpp
+  test_sim.cpp
   test_tabular_models.cpp
   test_tbvi.cpp
   test_value_iteration.cpp)

@@ -198,9 +198,9 @@ void Dqn::run(RunContext& ctx) {
       std::isfinite(reference) ? evaluations.steps_to_convergence(reference, def_.tolerance) : -1;
   nn::save_network(ctx.run_dir() / "model.bin", online_.net(), optimizer_.get());
   if (std::isfinite(reference)) {
-    ctx.set_metric(def_.reference == DqnDef::Reference::Optimum ? "optimal_value"
-                                                                : "reference_return",
-                   reference);
+    ctx.set_metric(
+        def_.reference == DqnDef::Reference::Optimum ? "optimal_value" : "reference_return",
+        reference);
     if (converged_at >= 0) {
       ctx.set_metric("steps_to_convergence", static_cast<std::int64_t>(converged_at));
     } else {
@@ -269,8 +269,7 @@ Schema dqn_schema() {
            "eval_return_mean with reference_value; auto is optimum where the environment has a "
            "tabular model of at most 5e6 (state, action) pairs, else none");
   s.real("reference_value", 0.0, "reference: value, the return to reach");
-  s.real("tolerance", 0.01, "converged while |judged value - reference| <= tolerance")
-      .at_least(0);
+  s.real("tolerance", 0.01, "converged while |judged value - reference| <= tolerance").at_least(0);
   return s;
 }
 
@@ -350,9 +349,9 @@ std::unique_ptr<Algorithm> build_dqn(const Params& p, const AlgorithmContext& co
   }
   const std::string& reference = p.string("reference");
   const TabularModel* model = env.tabular_model();
-  const bool tabular = model != nullptr && static_cast<double>(model->num_states()) *
-                                                   model->num_actions() <=
-                                               ExactPolicyValue::kMaxRows;
+  const bool tabular =
+      model != nullptr &&
+      static_cast<double>(model->num_states()) * model->num_actions() <= ExactPolicyValue::kMaxRows;
   if (reference == "optimum" && !tabular) {
     p.fail("reference",
            "the optimum needs an environment with a tabular model of at most 5e6 (state, "

@@ -1,0 +1,10 @@
+add_library(marl_sim OBJECT
+  attitude.cpp
+  fixed_wing.cpp
+  helicopter.cpp
+  multirotor.cpp
+  vehicle.cpp
+  world.cpp)
+target_link_libraries(marl_sim PUBLIC marl_core marl_envs PkgConfig::ODE Eigen3::Eigen
+                      PRIVATE marl_options)
+marl_component_module(marl_sim)

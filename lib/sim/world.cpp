@@ -1,0 +1,187 @@
+#include "sim/world.hpp"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <mutex>
+#include <stdexcept>
+
+namespace marl::sim {
+
+const char* crash_name(Crash crash) {
+  switch (crash) {
+    case Crash::None:
+      return "none";
+    case Crash::Ground:
+      return "ground";
+    case Crash::Collision:
+      return "collision";
+    case Crash::Energy:
+      return "energy";
+  }
+  return "?";
+}
+
+// ODE handles: the library needs one process-wide initialisation; everything else is per world,
+// including its threading implementation, so worlds in different threads never share state.
+struct World::Ode {
+  dWorldID world = nullptr;
+  dThreadingImplementationID threading = nullptr;
+  std::vector<dBodyID> bodies;
+
+  Ode() {
+    static std::once_flag init;
+    std::call_once(init, [] { dInitODE2(0); });
+    world = dWorldCreate();
+    threading = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
+                                         threading);
+    dWorldSetGravity(world, 0, 0, -9.81);
+  }
+  ~Ode() {
+    dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
+    dThreadingFreeImplementation(threading);
+    dWorldDestroy(world);  // destroys the bodies too
+  }
+};
+
+World::World(std::shared_ptr<const TeamModel> model)
+    : model_(std::move(model)), ode_(std::make_unique<Ode>()) {
+  if (model_->vehicles.empty()) throw std::invalid_argument("a team needs at least one vehicle");
+  if (!(model_->physics_dt > 0)) throw std::invalid_argument("physics_dt must be positive");
+  const std::size_t n = model_->vehicles.size();
+  for (const VehicleModel& v : model_->vehicles) {
+    dBodyID b = dBodyCreate(ode_->world);
+    dMass m;
+    const Vec3 j = v.inertia();
+    dMassSetParameters(&m, v.mass(), 0, 0, 0, j.x(), j.y(), j.z(), 0, 0, 0);
+    dBodySetMass(b, &m);
+    ode_->bodies.push_back(b);
+  }
+  bodies_.resize(n);
+  multirotor_.resize(n);
+  helicopter_.resize(n);
+  fixed_wing_.resize(n);
+  energy_.assign(n, 0.0);
+  used_.assign(n, 0.0);
+  crash_.assign(n, Crash::None);
+}
+
+World::~World() = default;
+
+void World::reset(std::span<const BodyState> starts) {
+  if (starts.size() != bodies_.size()) throw std::invalid_argument("one start per vehicle");
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const VehicleModel& v = model_->vehicles[i];
+    const BodyState& s = starts[i];
+    dBodyID b = ode_->bodies[i];
+    dBodyEnable(b);
+    dBodySetPosition(b, s.position.x(), s.position.y(), s.position.z());
+    dMatrix3 r;
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) r[4 * row + col] = s.rotation(row, col);
+      r[4 * row + 3] = 0;
+    }
+    dBodySetRotation(b, r);
+    dBodySetLinearVel(b, s.velocity.x(), s.velocity.y(), s.velocity.z());
+    const Vec3 w = s.rotation * s.rates;
+    dBodySetAngularVel(b, w.x(), w.y(), w.z());
+    dBodySetForce(b, 0, 0, 0);
+    dBodySetTorque(b, 0, 0, 0);
+    multirotor_[i] = MultiRotorActuators::hovering(v.multirotor);
+    helicopter_[i] = HelicopterActuators::hovering(v.helicopter);
+    fixed_wing_[i] = FixedWingActuators{};
+    energy_[i] = v.energy_capacity;
+    used_[i] = 0;
+    crash_[i] = Crash::None;
+  }
+  time_ = 0;
+  read_bodies();
+}
+
+void World::read_bodies() {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    dBodyID b = ode_->bodies[i];
+    const dReal* p = dBodyGetPosition(b);
+    const dReal* v = dBodyGetLinearVel(b);
+    const dReal* w = dBodyGetAngularVel(b);
+    const dReal* r = dBodyGetRotation(b);
+    BodyState& s = bodies_[i];
+    s.position = Vec3(p[0], p[1], p[2]);
+    s.velocity = Vec3(v[0], v[1], v[2]);
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) s.rotation(row, col) = r[4 * row + col];
+    }
+    s.rates = s.rotation.transpose() * Vec3(w[0], w[1], w[2]);
+  }
+}
+
+bool World::at_base(int i) const {
+  const Vec3& p = body(i).position;
+  return (p.head<2>() - model_->base.head<2>()).norm() <= model_->base_radius;
+}
+
+double World::energy_fraction(int i) const {
+  return energy(i) / model_->vehicles[static_cast<std::size_t>(i)].energy_capacity;
+}
+
+bool World::any_crash() const {
+  return std::any_of(crash_.begin(), crash_.end(), [](Crash c) { return c != Crash::None; });
+}
+
+void World::step(std::span<const Goal> goals) {
+  if (goals.size() != bodies_.size()) throw std::invalid_argument("one goal per vehicle");
+  const double dt = model_->physics_dt;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (crash_[i] != Crash::None) continue;
+    const VehicleModel& v = model_->vehicles[i];
+    Wrench w;
+    switch (v.type) {
+      case VehicleType::MultiRotor:
+        w = multirotor_step(v.multirotor, multirotor_[i], bodies_[i], goals[i], dt);
+        break;
+      case VehicleType::Helicopter:
+        w = helicopter_step(v.helicopter, helicopter_[i], bodies_[i], goals[i], dt);
+        break;
+      case VehicleType::FixedWing:
+        w = fixed_wing_step(v.fixed_wing, fixed_wing_[i], bodies_[i], goals[i], dt);
+        break;
+    }
+    if (energy_[i] <= 0) w = Wrench{};  // an empty tank produces nothing
+    dBodyAddForce(ode_->bodies[i], w.force.x(), w.force.y(), w.force.z());
+    dBodyAddRelTorque(ode_->bodies[i], w.torque.x(), w.torque.y(), w.torque.z());
+    energy_[i] = std::max(0.0, energy_[i] - w.power * dt);
+    used_[i] += w.power * dt;
+  }
+  dWorldStep(ode_->world, dt);
+  time_ += dt;
+  read_bodies();
+
+  const std::size_t n = bodies_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (crash_[i] != Crash::None) continue;
+    const VehicleModel& v = model_->vehicles[i];
+    const BodyState& s = bodies_[i];
+    if (at_base(static_cast<int>(i))) {
+      energy_[i] = std::min(v.energy_capacity, energy_[i] + v.refuel_power * dt);
+    }
+    if (s.position.z() <= 0 &&
+        (v.type == VehicleType::FixedWing || s.velocity.norm() > model_->crash_speed)) {
+      crash_[i] = Crash::Ground;
+    } else if (energy_[i] <= 0 && !at_base(static_cast<int>(i))) {
+      crash_[i] = Crash::Energy;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if ((bodies_[i].position - bodies_[j].position).norm() < model_->safety_radius) {
+        crash_[i] = crash_[j] = Crash::Collision;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (crash_[i] != Crash::None) dBodyDisable(ode_->bodies[i]);
+  }
+}
+
+}  // namespace marl::sim

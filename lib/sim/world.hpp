@@ -1,0 +1,72 @@
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "sim/fixed_wing.hpp"
+#include "sim/helicopter.hpp"
+#include "sim/multirotor.hpp"
+#include "sim/vehicle.hpp"
+
+namespace marl::sim {
+
+// The constant part of a UAV team world (MuJoCo's mjModel): the vehicles and the rules.
+struct TeamModel {
+  std::vector<VehicleModel> vehicles;
+  double physics_dt = 0.01;    // s (100 Hz)
+  double safety_radius = 3.0;  // m: two vehicles closer than this collide
+  double crash_speed = 2.0;    // m/s: touching the ground faster is a crash (always, fixed-wing)
+  Vec3 base = Vec3::Zero();    // refuelling point on the ground
+  double base_radius = 20.0;   // m, horizontal: within it a vehicle refuels
+};
+
+enum class Crash { None, Ground, Collision, Energy };
+const char* crash_name(Crash crash);
+
+// The mutable state of one team world (mjData): an ODE world with one rigid body per vehicle,
+// the actuator states, energy and crash flags. Forces and torques are re-applied before every
+// physics step (ODE clears them), and the world is advanced with dWorldStep, which draws no
+// random numbers, so the same starts and goals give the same trajectory bit for bit.
+class World {
+ public:
+  explicit World(std::shared_ptr<const TeamModel> model);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const TeamModel& model() const { return *model_; }
+  int size() const { return static_cast<int>(model_->vehicles.size()); }
+
+  // Places vehicle i at starts[i] with its actuators trimmed (rotorcraft hovering, fixed-wing
+  // at cruise throttle), full energy, no crash, time 0.
+  void reset(std::span<const BodyState> starts);
+  // One physics step with goal i for vehicle i. Crashed vehicles are frozen.
+  void step(std::span<const Goal> goals);
+
+  const BodyState& body(int i) const { return bodies_[static_cast<std::size_t>(i)]; }
+  double energy(int i) const { return energy_[static_cast<std::size_t>(i)]; }
+  double energy_fraction(int i) const;
+  Crash crash(int i) const { return crash_[static_cast<std::size_t>(i)]; }
+  bool any_crash() const;
+  bool at_base(int i) const;
+  double time() const { return time_; }
+  // Energy drawn by vehicle i since reset (J), refuelling not subtracted.
+  double energy_used(int i) const { return used_[static_cast<std::size_t>(i)]; }
+
+ private:
+  void read_bodies();
+
+  std::shared_ptr<const TeamModel> model_;
+  struct Ode;
+  std::unique_ptr<Ode> ode_;
+  std::vector<BodyState> bodies_;
+  std::vector<MultiRotorActuators> multirotor_;
+  std::vector<HelicopterActuators> helicopter_;
+  std::vector<FixedWingActuators> fixed_wing_;
+  std::vector<double> energy_, used_;
+  std::vector<Crash> crash_;
+  double time_ = 0;
+};
+
+}  // namespace marl::sim

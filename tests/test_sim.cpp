@@ -1,0 +1,224 @@
+// The ODE rigid-body UAV world: physics against closed forms, each vehicle's controller, energy
+// and crash rules.
+#include "sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/attitude.hpp"
+
+namespace marl::sim {
+namespace {
+
+std::shared_ptr<const TeamModel> team(std::vector<VehicleType> types) {
+  auto m = std::make_shared<TeamModel>();
+  for (VehicleType t : types) m->vehicles.push_back(default_vehicle(t));
+  m->base = Vec3(-1000, -1000, 0);  // out of the way unless a test needs it
+  return m;
+}
+
+BodyState at(Vec3 p, Vec3 v = Vec3::Zero(), double yaw = 0) {
+  BodyState s;
+  s.position = p;
+  s.velocity = v;
+  s.rotation = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  return s;
+}
+
+// A fixed-wing in level flight at cruise: trimmed at the angle of attack that carries its weight.
+BodyState cruising(const FixedWingParams& p, Vec3 position, double course) {
+  const double v = p.cruise_speed;
+  const double cl = 2 * p.mass * kGravity / (p.air_density * v * v * p.wing_area);
+  const double alpha = (cl - p.cl0) / p.cl_alpha;
+  BodyState s = at(position, v * Vec3(std::cos(course), std::sin(course), 0), course);
+  s.rotation = s.rotation * Eigen::AngleAxisd(-alpha, Vec3::UnitY()).toRotationMatrix();
+  return s;
+}
+
+TEST(World, FreeFallMatchesGravity) {
+  // With an empty tank the vehicle produces no force: z(t) = z0 - g t^2 / 2 under ODE's
+  // semi-implicit Euler, which is exact in velocity and off by g dt t / 2 in position.
+  auto m = std::make_shared<TeamModel>(*team({VehicleType::MultiRotor}));
+  auto model = std::const_pointer_cast<TeamModel>(m);
+  model->vehicles[0].energy_capacity = 0;
+  model->base = Vec3(0, 0, 0);  // at base: an empty tank here is not a crash
+  model->base_radius = 1e9;
+  model->vehicles[0].refuel_power = 0;
+  World w(model);
+  const BodyState start = at(Vec3(0, 0, 100));
+  w.reset({&start, 1});
+  const Goal g{Vec3(0, 0, 100), 0};
+  for (int k = 0; k < 200; ++k) w.step({&g, 1});
+  const double t = 2.0, dt = model->physics_dt;
+  EXPECT_NEAR(w.body(0).velocity.z(), -kGravity * t, 1e-9);
+  EXPECT_NEAR(w.body(0).position.z(), 100 - kGravity * t * t / 2 - kGravity * dt * t / 2, 1e-9);
+  EXPECT_NEAR(w.body(0).position.x(), 0, 1e-12);
+}
+
+TEST(World, MultiRotorHoldsHoverWithinTwoCentimetres) {
+  World w(team({VehicleType::MultiRotor}));
+  const Vec3 hover(0, 0, 30);
+  const BodyState start = at(hover);
+  w.reset({&start, 1});
+  const Goal g{hover, 0};
+  double worst = 0;
+  for (int k = 0; k < 1000; ++k) {  // 10 s at 100 Hz
+    w.step({&g, 1});
+    worst = std::max(worst, (w.body(0).position - hover).norm());
+  }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_EQ(w.crash(0), Crash::None);
+}
+
+TEST(World, MultiRotorRecoversFromAKick) {
+  World w(team({VehicleType::MultiRotor}));
+  const Vec3 hover(0, 0, 30);
+  BodyState start = at(hover, Vec3(2, -1, 0.5));
+  start.rates = Vec3(1.0, -0.5, 0.3);
+  w.reset({&start, 1});
+  const Goal g{hover, 0};
+  for (int k = 0; k < 1000; ++k) w.step({&g, 1});
+  EXPECT_LT((w.body(0).position - hover).norm(), 0.05);
+  EXPECT_LT(w.body(0).velocity.norm(), 0.05);
+}
+
+// Each type reaches a waypoint 50 m away at its altitude without crashing, within a stated time:
+// multi-rotor and helicopter come within 1 m, the fixed-wing passes within its loiter circle
+// (it cannot stop there).
+struct WaypointCase {
+  VehicleType type;
+  double seconds;  // stated time
+  double radius;   // how close counts as reached
+};
+
+class Waypoint : public ::testing::TestWithParam<WaypointCase> {};
+
+TEST_P(Waypoint, ReachesAWaypointFiftyMetresAway) {
+  const WaypointCase c = GetParam();
+  auto model = team({c.type});
+  World w(model);
+  const Vec3 start_position(0, 0, 40);
+  const BodyState start = c.type == VehicleType::FixedWing
+                              ? cruising(model->vehicles[0].fixed_wing, start_position, 0)
+                              : at(start_position);
+  w.reset({&start, 1});
+  // The fixed-wing's waypoint is 50 m ahead and to the side; it must turn to it.
+  const Vec3 target = start_position + Vec3(30, 40, 0);
+  const Goal g{target, 0};
+  double reached_at = -1;
+  for (int k = 0; k < static_cast<int>(c.seconds * 100); ++k) {
+    w.step({&g, 1});
+    ASSERT_EQ(w.crash(0), Crash::None) << "at " << w.time() << " s";
+    if (reached_at < 0 && (w.body(0).position - target).norm() < c.radius) reached_at = w.time();
+  }
+  EXPECT_GT(reached_at, 0) << vehicle_type_name(c.type) << " never came within " << c.radius;
+  if (c.type != VehicleType::FixedWing) {
+    EXPECT_LT((w.body(0).position - target).norm(), 0.1) << "holds the waypoint at the end";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryType, Waypoint,
+                         ::testing::Values(WaypointCase{VehicleType::MultiRotor, 15.0, 1.0},
+                                           WaypointCase{VehicleType::Helicopter, 15.0, 1.0},
+                                           WaypointCase{VehicleType::FixedWing, 30.0, 125.0}),
+                         [](const auto& info) { return vehicle_type_name(info.param.type); });
+
+TEST(World, FixedWingNeverDropsBelowStallSpeed) {
+  auto model = team({VehicleType::FixedWing});
+  const FixedWingParams& p = model->vehicles[0].fixed_wing;
+  const double stall = p.stall_speed();
+  EXPECT_GT(stall, 12);
+  EXPECT_LT(stall, p.min_speed);
+  World w(model);
+  const BodyState start = cruising(p, Vec3(0, 0, 60), 0);
+  w.reset({&start, 1});
+  // A hard sequence: a climb of 40 m, a reversal and a loiter, three minutes.
+  const Goal goals[] = {{Vec3(300, 0, 100), 0}, {Vec3(-200, 50, 100), 0}, {Vec3(0, 0, 60), 0}};
+  double slowest = 1e9, lowest = 1e9;
+  for (int k = 0; k < 18000; ++k) {
+    const Goal& g = goals[std::min(2, k / 4000)];
+    w.step({&g, 1});
+    ASSERT_EQ(w.crash(0), Crash::None) << "at " << w.time() << " s";
+    slowest = std::min(slowest, air_data(w.body(0)).airspeed);
+    lowest = std::min(lowest, w.body(0).position.z());
+  }
+  EXPECT_GT(slowest, stall);
+  EXPECT_GT(lowest, 40);
+  // It ends on the loiter circle.
+  const double r = (w.body(0).position.head<2>() - Eigen::Vector2d(0, 0)).norm();
+  EXPECT_NEAR(r, p.loiter_radius, 10);
+}
+
+TEST(World, EnergyDecreasesWhileFlyingAndRefillsAtBase) {
+  auto m = std::make_shared<TeamModel>(*team({VehicleType::MultiRotor}));
+  m->base = Vec3(0, 0, 0);
+  m->base_radius = 10;
+  World w(m);
+  const BodyState start = at(Vec3(100, 0, 20));
+  w.reset({&start, 1});
+  const Goal away{Vec3(100, 0, 20), 0};
+  for (int k = 0; k < 1000; ++k) w.step({&away, 1});
+  const double full = m->vehicles[0].energy_capacity;
+  const double drawn = full - w.energy(0);
+  // Hover power of the 1.5 kg frame by momentum theory: 4 (mg/4)^1.5 / sqrt(2 rho A) / eta.
+  const double f = 1.5 * kGravity / 4;
+  const double hover_power =
+      4 * std::pow(f, 1.5) / std::sqrt(2 * 1.225 * std::numbers::pi * 0.127 * 0.127) / 0.7;
+  EXPECT_NEAR(drawn / 10.0, hover_power, 0.02 * hover_power);
+  EXPECT_NEAR(w.energy_used(0), drawn, 1e-6);
+  const Goal home{Vec3(0, 0, 5), 0};
+  for (int k = 0; k < 6000; ++k) w.step({&home, 1});
+  EXPECT_TRUE(w.at_base(0));
+  EXPECT_DOUBLE_EQ(w.energy(0), full);
+}
+
+TEST(World, AnEmptyTankAwayFromBaseIsACrash) {
+  auto m = std::make_shared<TeamModel>(*team({VehicleType::MultiRotor}));
+  m->vehicles[0].energy_capacity = 500;  // J: under 5 s of hover
+  World w(m);
+  const BodyState start = at(Vec3(0, 0, 20));
+  w.reset({&start, 1});
+  const Goal g{Vec3(0, 0, 20), 0};
+  int steps = 0;
+  while (w.crash(0) == Crash::None && steps < 2000) {
+    w.step({&g, 1});
+    ++steps;
+  }
+  EXPECT_EQ(w.crash(0), Crash::Energy);
+  EXPECT_NEAR(steps, 500 / 116.0 * 100, 40);
+}
+
+TEST(World, CloseVehiclesCollideAndFastGroundContactCrashes) {
+  World w(team({VehicleType::MultiRotor, VehicleType::Helicopter}));
+  const BodyState starts[] = {at(Vec3(0, 0, 20)), at(Vec3(20, 0, 20))};
+  w.reset(starts);
+  // Both fly to the same point.
+  const Goal goals[] = {{Vec3(10, 0, 20), 0}, {Vec3(10, 0, 20), 0}};
+  for (int k = 0; k < 1000 && !w.any_crash(); ++k) w.step(goals);
+  EXPECT_EQ(w.crash(0), Crash::Collision);
+  EXPECT_EQ(w.crash(1), Crash::Collision);
+  EXPECT_GT((w.body(0).position - w.body(1).position).norm(), 2.0);
+
+  World fall(team({VehicleType::MultiRotor}));
+  const BodyState high = at(Vec3(0, 0, 20));
+  fall.reset({&high, 1});
+  const Goal into_ground{Vec3(0, 0, -50), 0};  // descends at the speed limit
+  for (int k = 0; k < 2000 && !fall.any_crash(); ++k) fall.step({&into_ground, 1});
+  EXPECT_EQ(fall.crash(0), Crash::Ground);
+  EXPECT_LT(fall.body(0).position.z(), 0.5);
+}
+
+TEST(World, FixedWingTouchingTheGroundCrashes) {
+  auto model = team({VehicleType::FixedWing});
+  World w(model);
+  const BodyState start = cruising(model->vehicles[0].fixed_wing, Vec3(0, 0, 30), 0);
+  w.reset({&start, 1});
+  const Goal below{Vec3(2000, 0, -100), 0};
+  for (int k = 0; k < 10000 && !w.any_crash(); ++k) w.step({&below, 1});
+  EXPECT_EQ(w.crash(0), Crash::Ground);
+}
+
+}  // namespace
+}  // namespace marl::sim
