@@ -51,6 +51,14 @@ class Environment {
   virtual int tabular_state() const {
     throw std::logic_error("this environment has no tabular model");
   }
+  // A hand-written policy of the domain (a scripted patrol, say) for baselines: whether there is
+  // one, and its joint action in the current state. It may keep its own state, which reset()
+  // clears.
+  virtual bool has_heuristic() const { return false; }
+  virtual void heuristic_action(std::span<int> /*joint_action*/) {
+    throw std::logic_error("this environment has no heuristic policy");
+  }
+
   // Puts the episode in tabular state `state` with a fresh step count, so a learner's policy can
   // be read off in every state and evaluated exactly against the model.
   virtual void set_tabular_state(int /*state*/) {

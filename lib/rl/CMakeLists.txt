@@ -1,4 +1,5 @@
 add_library(marl_rl OBJECT
+  baseline.cpp
   dqn.cpp
   exact_policy_value.cpp
   features.cpp

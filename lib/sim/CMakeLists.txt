@@ -3,7 +3,9 @@ add_library(marl_sim OBJECT
   fixed_wing.cpp
   helicopter.cpp
   multirotor.cpp
+  uav_team.cpp
   vehicle.cpp
+  vehicle_file.cpp
   world.cpp)
 target_link_libraries(marl_sim PUBLIC marl_core marl_envs PkgConfig::ODE Eigen3::Eigen
                       PRIVATE marl_options)

@@ -1,0 +1,76 @@
+// Fixed policies as baselines for learners: uniformly random joint actions, or the domain's own
+// hand-written heuristic (a scripted patrol, say), evaluated on the same "evaluation" stream as
+// the learners' greedy policies, so all see the same episodes' randomness.
+#include <sstream>
+
+#include "core/algorithm.hpp"
+#include "core/evaluation.hpp"
+#include "core/registry.hpp"
+
+namespace marl {
+namespace {
+
+class Baseline final : public Algorithm {
+ public:
+  Baseline(bool heuristic, double gamma) : heuristic_(heuristic), gamma_(gamma) {}
+
+  void run(RunContext& ctx) override {
+    Environment& env = ctx.env();
+    Rng choice = ctx.rngs().stream("exploration");
+    std::vector<int> actions_per_agent;
+    for (int i = 0; i < env.num_agents(); ++i) actions_per_agent.push_back(env.num_actions(i));
+    const JointPolicy policy = [&](const Environment&, std::span<int> action) {
+      if (heuristic_) {
+        env.heuristic_action(action);
+        return;
+      }
+      for (std::size_t i = 0; i < action.size(); ++i) {
+        action[i] =
+            static_cast<int>(choice.below(static_cast<std::uint64_t>(actions_per_agent[i])));
+      }
+    };
+    using Col = CurveWriter::Column;
+    ctx.begin_curve({Col{"episodes", CurveWriter::ColumnKind::Int}, Col{"eval_return_mean"},
+                     Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
+                     Col{"eval_steps_mean"}});
+    Rng rng = ctx.rngs().stream("evaluation");
+    const ReturnStats stats = evaluate_policy(env, policy, ctx.evaluation().episodes, gamma_, rng);
+    const double row[] = {static_cast<double>(stats.episodes), stats.return_mean, stats.return_std,
+                          stats.discounted_return_mean, stats.steps_mean};
+    ctx.log(row);
+    set_evaluation_metrics(ctx, stats);
+    ctx.set_metric("policy", std::string(heuristic_ ? "heuristic" : "random"));
+    std::ostringstream report;
+    report << "baseline (" << (heuristic_ ? "heuristic" : "random") << "): return "
+           << stats.return_mean << " +- " << stats.return_std << " over " << stats.episodes
+           << " episodes";
+    ctx.print(report.str());
+  }
+
+ private:
+  bool heuristic_;
+  double gamma_;
+};
+
+Schema baseline_schema() {
+  Schema s;
+  s.choice("policy", "random", {"random", "heuristic"},
+           "uniformly random joint actions, or the environment's hand-written policy");
+  s.real("gamma", 0.99, "discount of the reported discounted return").in_range(0, 1);
+  return s;
+}
+
+std::unique_ptr<Algorithm> build_baseline(const Params& p, const AlgorithmContext& context) {
+  const bool heuristic = p.string("policy") == "heuristic";
+  if (heuristic && !context.env.has_heuristic()) {
+    p.fail("policy", "this environment has no heuristic policy");
+  }
+  return std::make_unique<Baseline>(heuristic, p.real("gamma"));
+}
+
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    {"baseline", "evaluates a random or the domain's heuristic policy (no learning)",
+     baseline_schema(), &build_baseline});
+
+}  // namespace
+}  // namespace marl
