@@ -1,4 +1,4 @@
-foreach(name bench_value_iteration bench_nn bench_replay)
+foreach(name bench_value_iteration bench_nn bench_replay bench_sim)
   add_executable(${name} ${name}.cpp)
   marl_link_components(${name})
   target_link_libraries(${name} PRIVATE benchmark::benchmark)

@@ -14,6 +14,7 @@ if(MARL_NATIVE)
   # GCC 12 warns falsely inside its own AVX-512 intrinsic headers when Eigen uses them
   # (GCC PR 105593), so that one warning is off in native builds.
   target_compile_options(marl_options INTERFACE -march=native -Wno-maybe-uninitialized)
+  target_compile_definitions(marl_options INTERFACE MARL_NATIVE_BUILD)
 endif()
 if(MARL_SANITIZE)
   set(_marl_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

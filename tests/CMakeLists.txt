@@ -14,6 +14,7 @@ add_executable(marl_tests
   test_results.cpp
   test_rng.cpp
   test_sim.cpp
+  test_uav_team.cpp
   test_tabular_models.cpp
   test_tbvi.cpp
   test_value_iteration.cpp)
