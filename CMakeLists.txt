@@ -24,6 +24,7 @@ add_subdirectory(lib/nn)
 add_subdirectory(lib/envs)
 add_subdirectory(lib/rl)
 add_subdirectory(lib/sim)
+add_subdirectory(lib/render)
 add_subdirectory(apps/marl-run)
 add_subdirectory(apps/blocksworld-states)
 

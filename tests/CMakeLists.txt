@@ -11,6 +11,7 @@ add_executable(marl_tests
   test_dqn.cpp
   test_gridworld.cpp
   test_replay.cpp
+  test_render.cpp
   test_results.cpp
   test_rng.cpp
   test_sim.cpp

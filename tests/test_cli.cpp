@@ -145,10 +145,55 @@ TEST(Cli, DqnIsDeterministicAndEvalReproducesTheLastEvaluation) {
   const Result no_run = run_marl(cwd.path(), "eval nowhere");
   EXPECT_EQ(no_run.exit_code, 2);
   EXPECT_EQ(no_run.err, "nowhere: error: not a run folder (it has no config.resolved.yaml)\n");
+  // A tabular run replays the greedy policy of its values.csv, and repeats its evaluation too.
   ASSERT_EQ(run_marl(cwd.path(), quickstart().string() + " --quiet --out vi").exit_code, 0);
+  const std::string vi_summary = read_text(d / "vi/summary.json");
+  const auto vi_at = vi_summary.find("\"eval_return_mean\": ");
+  const std::string vi_last =
+      vi_summary.substr(vi_at + 20, vi_summary.find(',', vi_at) - vi_at - 20);
+  const Result vi = run_marl(cwd.path(), "eval vi");
+  ASSERT_EQ(vi.exit_code, 0) << vi.err;
+  EXPECT_EQ(vi.out.rfind("eval: greedy return " + vi_last + " +- ", 0), 0u) << vi.out;
+  fs::remove(d / "vi/values.csv");
   const Result no_model = run_marl(cwd.path(), "eval vi");
   EXPECT_EQ(no_model.exit_code, 2);
-  EXPECT_EQ(no_model.err, "vi: error: this run's algorithm saves no model; nothing to evaluate\n");
+  EXPECT_EQ(no_model.err, "vi/values.csv: error: cannot read the run's values.csv\n");
+}
+
+// evaluation.video replays the saved policy into an MJPG file and a PNG after the run; eval
+// --video does the same for a saved run, and the same run gives the same bytes.
+TEST(Cli, VideoOfTheEvaluationAndOfASavedRun) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/uav_team_patrol.yaml").string();
+  const std::string fast = " --quiet evaluation.episodes=2 environment.max_decisions=5";
+  ASSERT_EQ(run_marl(cwd.path(), config + fast + " evaluation.video=true --out a").exit_code, 0);
+  ASSERT_EQ(run_marl(cwd.path(), config + fast + " evaluation.video=true --out b").exit_code, 0);
+  const fs::path d = cwd.path();
+  const std::string avi = read_text(d / "a/evaluation.avi");
+  EXPECT_EQ(avi.substr(0, 4), "RIFF");
+  EXPECT_EQ(avi.substr(8, 4), "AVI ");
+  EXPECT_EQ(avi, read_text(d / "b/evaluation.avi"));
+  EXPECT_EQ(read_text(d / "a/evaluation.png").substr(1, 3), "PNG");
+  const Result eval = run_marl(cwd.path(), "eval a --video --episodes 1");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("eval: video " + (fs::path("a") / "eval.avi").string()),
+            std::string::npos)
+      << eval.out;
+  EXPECT_EQ(read_text(d / "a/eval.avi"), avi) << "one episode, as recorded after the run";
+}
+
+// A pixel observation feeds a convolutional DQN (the resolved config keeps the section).
+TEST(Cli, PixelObservationsFeedAConvolutionalNetwork) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/dqn_gridworld_pixels.yaml").string();
+  const Result r = run_marl(cwd.path(), config +
+                                            " --quiet algorithm.total_steps=600 "
+                                            "evaluation.every=300 evaluation.episodes=2 --out p");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = read_text(cwd.path() / "p/summary.json");
+  EXPECT_NE(summary.find("\"network_input\": \"1x16x16\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("conv 8 relu -> maxpool 2"), std::string::npos) << summary;
+  EXPECT_NE(read_text(cwd.path() / "p/config.resolved.yaml").find("pixels:"), std::string::npos);
 }
 
 TEST(Cli, OverridesAndSeedReachTheResolvedConfig) {
@@ -202,10 +247,10 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of dqn, nfq, tbvi or value_iteration>')"},
+       "with 'type: <one of baseline, dqn, nfq, tbvi or value_iteration>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of blocksworld, cartpole, gridworld or rendezvous)"},
+       "of blocksworld, cartpole, gridworld, rendezvous or uav_team)"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},
@@ -256,6 +301,16 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"29_rate_without_decay.yaml",
        "29_rate_without_decay.yaml:10:24: error: optimizer.final_learning_rate: has no effect "
        "without decay_steps > 0"},
+      {"30_pixels_larger_than_render.yaml",
+       "30_pixels_larger_than_render.yaml:8:16: error: pixels.render_size: must be at least the "
+       "width and height"},
+      {"31_bad_vehicle_file.yaml",
+       (source_dir() / "tests/data/bad_vehicles.yaml").string() +
+           ":3:3: error: multirotor.max_sped: unknown key 'max_sped'; did you mean 'max_speed'? "
+           "(vehicles named at 31_bad_vehicle_file.yaml:5:13)"},
+      {"32_unknown_vehicle_type.yaml",
+       "32_unknown_vehicle_type.yaml:6:9: error: environment.team: unknown vehicle type 'blimp'; "
+       "expected multirotor, helicopter or fixed_wing"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
   };

@@ -23,7 +23,7 @@ constexpr int kExitBadInput = 2;
 
 const char* const kUsage =
     R"(usage: marl-run CONFIG.yaml [key.path=value ...] [--out DIR] [--seed N] [--quiet]
-       marl-run eval RUN_DIR [--episodes N]
+       marl-run eval RUN_DIR [--episodes N] [--video]
        marl-run --list | --help | --version
 
 Runs the experiment described by CONFIG.yaml and writes its results to
@@ -31,7 +31,8 @@ results/<experiment.name>/<run-id>/ (or DIR): config.resolved.yaml, curves.csv,
 summary.json and the algorithm's own files.
 
   eval RUN_DIR    reload the model a run saved and evaluate its greedy policy (the run's
-                  seed and evaluation stream, so it repeats the run's last evaluation)
+                  seed and evaluation stream, so it repeats the run's last evaluation);
+                  --video also writes RUN_DIR/eval.avi (MJPG) and eval.png
   key.path=value  override a config value before validation, e.g. algorithm.gamma=0.95
                   or environment.map=configs/maps/4x5.txt (values are YAML)
   --out DIR       write the run into DIR (which must be empty or not exist)
@@ -118,8 +119,11 @@ Cli parse_cli(const std::vector<std::string>& args) {
 int evaluate(const std::vector<std::string>& args) {
   std::optional<std::string> run_dir;
   std::optional<int> episodes;
+  bool video = false;
   for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--episodes" || args[i].starts_with("--episodes=")) {
+    if (args[i] == "--video") {
+      video = true;
+    } else if (args[i] == "--episodes" || args[i].starts_with("--episodes=")) {
       std::string text;
       if (args[i] == "--episodes") {
         if (i + 1 >= args.size()) bad_cli("option --episodes needs a value");
@@ -140,11 +144,16 @@ int evaluate(const std::vector<std::string>& args) {
     }
   }
   if (!run_dir) bad_cli("eval needs a run folder");
-  const marl::ReturnStats stats = marl::evaluate_saved_run(*run_dir, episodes);
+  const marl::ReturnStats stats = marl::evaluate_saved_run(*run_dir, episodes, video);
   std::cout << "eval: greedy return " << marl::format_real(stats.return_mean) << " +- "
             << marl::format_real(stats.return_std) << " (std) over " << stats.episodes
             << " episodes, " << marl::format_real(stats.steps_mean) << " steps on average"
             << std::endl;
+  if (video) {
+    std::cout << "eval: video " << (std::filesystem::path(*run_dir) / "eval.avi").string()
+              << ", last frame " << (std::filesystem::path(*run_dir) / "eval.png").string()
+              << std::endl;
+  }
   return 0;
 }
 

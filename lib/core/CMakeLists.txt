@@ -1,6 +1,7 @@
 add_library(marl_core STATIC
   algorithm.cpp
   config.cpp
+  decorators.cpp
   error.cpp
   evaluation.cpp
   experiment.cpp

@@ -19,6 +19,9 @@ namespace marl {
 struct EvaluationSettings {
   int episodes = 100;  // greedy evaluation episodes per evaluation
   int every = 1;       // evaluate every this many iterations (or steps, for step-based learners)
+  bool video = false;  // after the run, replay the saved policy into evaluation.avi
+  int video_episodes = 1;
+  int frame_size = 480;  // pixels
 };
 
 // Everything an algorithm may touch while it runs. It never opens files itself: curves,
@@ -81,6 +84,8 @@ class Algorithm {
   // Reloads the model that run() saved in `run_dir` and evaluates its greedy policy for
   // `episodes` episodes from the "evaluation" stream (marl-run eval). Algorithms that save no
   // model refuse with an InputError.
+  // Whether evaluate_saved works for this algorithm (checked before a run that needs it).
+  virtual bool can_evaluate_saved() const { return false; }
   virtual ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                      const RngStreams& rngs, int episodes);
 };

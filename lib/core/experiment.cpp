@@ -1,5 +1,7 @@
 #include "core/experiment.hpp"
 
+#include "core/decorators.hpp"
+
 #include <chrono>
 #include <ctime>
 #include <iomanip>
@@ -32,6 +34,11 @@ const Schema& evaluation_schema() {
     Schema s;
     s.integer("episodes", 100, "greedy-policy episodes per evaluation").in_range(1, 1e9);
     s.integer("every", 1, "evaluate every this many iterations").in_range(1, 1e9);
+    s.boolean("video", false,
+              "after the run, replay the saved policy and write evaluation.avi (MJPG) and "
+              "evaluation.png");
+    s.integer("video_episodes", 1, "episodes in the video").in_range(1, 1000);
+    s.integer("frame_size", 480, "video frame width and height, pixels").in_range(64, 4096);
     return s;
   }();
   return schema;
@@ -184,6 +191,10 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
       doc.validate_section(doc.root()["evaluation"], "evaluation", evaluation_schema());
   spec.evaluation.episodes = static_cast<int>(spec.evaluation_params.integer("episodes"));
   spec.evaluation.every = static_cast<int>(spec.evaluation_params.integer("every"));
+  spec.evaluation.video = spec.evaluation_params.boolean("video");
+  spec.evaluation.video_episodes =
+      static_cast<int>(spec.evaluation_params.integer("video_episodes"));
+  spec.evaluation.frame_size = static_cast<int>(spec.evaluation_params.integer("frame_size"));
   for (const auto& def : SectionRegistry::global().entries()) {
     const YAML::Node node = doc.root()[def.name];
     SectionValues::Entry entry;
@@ -221,13 +232,44 @@ std::string ExperimentSpec::resolved_yaml() const {
          out.c_str() + "\n";
 }
 
-RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
+namespace {
+
+std::unique_ptr<Environment> build_environment(const ExperimentSpec& spec) {
   const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
-  const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
-  std::unique_ptr<Environment> env = env_entry.build(spec.environment.params);
   spec.sections.reset_use();
+  return EnvironmentHooks::global().decorate(env_entry.build(spec.environment.params),
+                                             spec.sections);
+}
+
+// A video needs a policy to replay and a picture of the domain; both are checked before
+// training, so a night's run does not end without its video.
+void check_video(const ExperimentSpec& spec, const Environment& env, const Algorithm& algorithm,
+                 const SourceLocation& where) {
+  const EnvironmentHooks& hooks = EnvironmentHooks::global();
+  if (!hooks.video_recorder()) {
+    throw InputError(where, "evaluation.video", "this build has no video recorder");
+  }
+  if (!hooks.can_render(env)) {
+    throw InputError(where, "evaluation.video",
+                     "environment '" + spec.environment.type + "' has no renderer");
+  }
+  if (!algorithm.can_evaluate_saved()) {
+    throw InputError(
+        where, "evaluation.video",
+        "algorithm '" + spec.algorithm.type + "' saves no policy to replay into a video");
+  }
+}
+
+}  // namespace
+
+RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
+  const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+  std::unique_ptr<Environment> env = build_environment(spec);
   std::unique_ptr<Algorithm> algorithm =
       algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
+  if (spec.evaluation.video) {
+    check_video(spec, *env, *algorithm, spec.evaluation_params.find("video")->where);
+  }
   for (const auto& [name, entry] : spec.sections.entries()) {
     if (entry.present && !entry.used) {
       throw InputError(entry.where, name,
@@ -264,6 +306,14 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   try {
     algorithm->run(ctx);
     ctx.finish();
+    if (spec.evaluation.video) {
+      const VideoRequest request{outcome.run_dir / "evaluation.avi",
+                                 outcome.run_dir / "evaluation.png", spec.evaluation.frame_size,
+                                 spec.evaluation.video_episodes};
+      EnvironmentHooks::global().video_recorder()(*env, request, [&](Environment& recording) {
+        algorithm->evaluate_saved(outcome.run_dir, recording, rngs, request.episodes);
+      });
+    }
   } catch (const std::exception& e) {
     summary.set("status", "failed");
     summary.set("error", e.what());
@@ -279,7 +329,7 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   return outcome;
 }
 
-ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes) {
+ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes, bool video) {
   const fs::path config = run_dir / "config.resolved.yaml";
   std::error_code ec;
   if (!fs::is_regular_file(config, ec)) {
@@ -288,13 +338,21 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   }
   const ConfigDocument doc = ConfigDocument::from_file(config);
   const ExperimentSpec spec = resolve_experiment(doc, run_dir.filename().string());
-  const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
-  std::unique_ptr<Environment> env = env_entry.build(spec.environment.params);
+  std::unique_ptr<Environment> env = build_environment(spec);
   std::unique_ptr<Algorithm> algorithm =
       algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
-  return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed),
-                                   episodes.value_or(spec.evaluation.episodes));
+  const int n = episodes.value_or(spec.evaluation.episodes);
+  if (!video) return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
+  check_video(spec, *env, *algorithm, {(run_dir / "config.resolved.yaml").string(), 0, 0});
+  // The statistics come from a plain evaluation; the video replays its first episodes.
+  const ReturnStats stats = algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
+  const VideoRequest request{run_dir / "eval.avi", run_dir / "eval.png", spec.evaluation.frame_size,
+                             std::min(n, spec.evaluation.video_episodes)};
+  EnvironmentHooks::global().video_recorder()(*env, request, [&](Environment& recording) {
+    algorithm->evaluate_saved(run_dir, recording, RngStreams(spec.seed), request.episodes);
+  });
+  return stats;
 }
 
 namespace {

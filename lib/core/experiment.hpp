@@ -65,7 +65,8 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
 // evaluates the greedy policy for `episodes` episodes (the run's evaluation.episodes when
 // absent), with the run's seed and evaluation stream. Throws InputError for a folder that holds
 // no run or a run without a model.
-ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes);
+ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
+                               bool video = false);
 
 // Prints every registered component and section with its parameters and defaults.
 void print_component_list(std::ostream& out);

@@ -93,6 +93,8 @@ class BlocksWorld final : public Environment {
  public:
   explicit BlocksWorld(std::shared_ptr<const BlocksWorldModel> model);
 
+  const BlocksWorldModel& model() const { return *model_; }
+
   int num_agents() const override { return 1; }
   int num_actions(int) const override { return model_->num_actions(); }
   // Per block its slot (Report) or the block it is on (Rlpy), then its level; -1 for the table.

@@ -15,26 +15,11 @@ class Baseline final : public Algorithm {
   Baseline(bool heuristic, double gamma) : heuristic_(heuristic), gamma_(gamma) {}
 
   void run(RunContext& ctx) override {
-    Environment& env = ctx.env();
-    Rng choice = ctx.rngs().stream("exploration");
-    std::vector<int> actions_per_agent;
-    for (int i = 0; i < env.num_agents(); ++i) actions_per_agent.push_back(env.num_actions(i));
-    const JointPolicy policy = [&](const Environment&, std::span<int> action) {
-      if (heuristic_) {
-        env.heuristic_action(action);
-        return;
-      }
-      for (std::size_t i = 0; i < action.size(); ++i) {
-        action[i] =
-            static_cast<int>(choice.below(static_cast<std::uint64_t>(actions_per_agent[i])));
-      }
-    };
     using Col = CurveWriter::Column;
     ctx.begin_curve({Col{"episodes", CurveWriter::ColumnKind::Int}, Col{"eval_return_mean"},
                      Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
                      Col{"eval_steps_mean"}});
-    Rng rng = ctx.rngs().stream("evaluation");
-    const ReturnStats stats = evaluate_policy(env, policy, ctx.evaluation().episodes, gamma_, rng);
+    const ReturnStats stats = evaluate(ctx.env(), ctx.rngs(), ctx.evaluation().episodes);
     const double row[] = {static_cast<double>(stats.episodes), stats.return_mean, stats.return_std,
                           stats.discounted_return_mean, stats.steps_mean};
     ctx.log(row);
@@ -47,7 +32,32 @@ class Baseline final : public Algorithm {
     ctx.print(report.str());
   }
 
+  // The policy is its own definition: replaying "the saved policy" is running it again.
+  bool can_evaluate_saved() const override { return true; }
+  ReturnStats evaluate_saved(const std::filesystem::path&, Environment& env, const RngStreams& rngs,
+                             int episodes) override {
+    return evaluate(env, rngs, episodes);
+  }
+
  private:
+  ReturnStats evaluate(Environment& env, const RngStreams& rngs, int episodes) const {
+    Rng choice = rngs.stream("exploration");
+    std::vector<int> actions_per_agent;
+    for (int i = 0; i < env.num_agents(); ++i) actions_per_agent.push_back(env.num_actions(i));
+    const JointPolicy policy = [&](const Environment&, std::span<int> action) {
+      if (heuristic_) {
+        env.heuristic_action(action);
+        return;
+      }
+      for (std::size_t i = 0; i < action.size(); ++i) {
+        action[i] =
+            static_cast<int>(choice.below(static_cast<std::uint64_t>(actions_per_agent[i])));
+      }
+    };
+    Rng rng = rngs.stream("evaluation");
+    return evaluate_policy(env, policy, episodes, gamma_, rng);
+  }
+
   bool heuristic_;
   double gamma_;
 };

@@ -16,8 +16,8 @@ namespace marl {
 Dqn::Dqn(const Environment& env, DqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.one_hot_input) {
   def_.replay.observation_size = online_.input_size();
-  target_ = std::make_unique<nn::Network<float>>(
-      def_.network, nn::Shape{online_.input_size(), 1, 1}, online_.joint_actions());
+  target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
+                                                 online_.joint_actions());
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
 }
 

@@ -30,6 +30,7 @@ class Nfq final : public Algorithm {
   Nfq(const Environment& env, NfqDef def);
 
   void run(RunContext& ctx) override;
+  bool can_evaluate_saved() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
   const nn::Network<float>& network() const { return q_.net(); }

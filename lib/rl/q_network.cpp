@@ -17,7 +17,10 @@ QNetwork::QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one
   } else {
     for (int d : env.state_shape()) input_size_ *= d;
   }
-  net_ = std::make_unique<nn::Network<float>>(spec, nn::Shape{input_size_, 1, 1}, joint_actions_);
+  const std::vector<int> shape = env.state_shape();
+  input_shape_ = !one_hot_input_ && shape.size() == 3 ? nn::Shape{shape[0], shape[1], shape[2]}
+                                                      : nn::Shape{input_size_, 1, 1};
+  net_ = std::make_unique<nn::Network<float>>(spec, input_shape_, joint_actions_);
   single_.resize(input_size_, 1);
 }
 

@@ -22,6 +22,8 @@ class QNetwork {
   QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input);
 
   int input_size() const { return input_size_; }
+  // (channels, height, width) of a 3-dimensional state (pixels), else (input_size, 1, 1).
+  const nn::Shape& input_shape() const { return input_shape_; }
   int joint_actions() const { return joint_actions_; }
   nn::Network<float>& net() { return *net_; }
   const nn::Network<float>& net() const { return *net_; }
@@ -40,6 +42,7 @@ class QNetwork {
   std::vector<int> actions_per_agent_;
   int joint_actions_ = 1;
   int input_size_ = 1;
+  nn::Shape input_shape_;
   std::unique_ptr<nn::Network<float>> net_;
   nn::Matrix<float> single_;
 };

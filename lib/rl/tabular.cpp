@@ -1,5 +1,10 @@
 #include "rl/tabular.hpp"
 
+#include <fstream>
+#include <map>
+
+#include "core/error.hpp"
+
 #include <algorithm>
 #include <sstream>
 
@@ -131,6 +136,55 @@ std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
   std::string picture = model.render_policy(policy, values);
   ctx.write_artifact("policy.txt", picture);
   return picture;
+}
+
+}  // namespace marl
+
+namespace marl {
+
+std::vector<int> read_tabular_policy(const std::filesystem::path& run_dir,
+                                     const TabularModel& model) {
+  const std::filesystem::path path = run_dir / "values.csv";
+  std::ifstream in(path);
+  if (!in) throw InputError({path.string(), 0, 0}, "", "cannot read the run's values.csv");
+  std::map<std::string, int> actions;
+  for (int a = 0; a < model.num_actions(); ++a) actions[model.action_name(a)] = a;
+  std::vector<int> policy;
+  std::string line;
+  std::getline(in, line);  // header
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    const std::string name = line.substr(line.rfind(',') + 1);
+    if (name == "none") {
+      policy.push_back(-1);
+      continue;
+    }
+    const auto it = actions.find(name);
+    if (it == actions.end()) {
+      throw InputError({path.string(), line_number, 1}, "greedy_action",
+                       "'" + name + "' is not an action of this domain");
+    }
+    policy.push_back(it->second);
+  }
+  if (static_cast<int>(policy.size()) != model.num_states()) {
+    throw InputError({path.string(), line_number, 1}, "",
+                     "has " + std::to_string(policy.size()) + " states; the model has " +
+                         std::to_string(model.num_states()));
+  }
+  return policy;
+}
+
+ReturnStats evaluate_tabular_policy(const TabularModel& model, std::span<const int> policy,
+                                    Environment& env, const RngStreams& rngs, int episodes,
+                                    double gamma) {
+  const JointPolicy greedy = [&](const Environment& e, std::span<int> action) {
+    const int a = policy[static_cast<std::size_t>(e.tabular_state())];
+    model.joint_action(std::max(a, 0), action);
+  };
+  Rng rng = rngs.stream("evaluation");
+  return evaluate_policy(env, greedy, episodes, gamma, rng);
 }
 
 }  // namespace marl

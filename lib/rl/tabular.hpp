@@ -1,9 +1,12 @@
 #pragma once
 
+#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "core/environment.hpp"
+#include "core/evaluation.hpp"
 #include "core/tabular_model.hpp"
 
 namespace marl {
@@ -60,5 +63,19 @@ class RunContext;
 // where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture.
 std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
                                   std::span<const int> policy, std::span<const double> values);
+
+}  // namespace marl
+
+namespace marl {
+
+// The greedy policy a tabular run wrote to run_dir/values.csv, one action per state (-1 at
+// terminal states), and its evaluation on the "evaluation" stream, so that a saved tabular run
+// replays like a saved network. A missing, short or foreign values.csv is an InputError naming
+// the file and line.
+std::vector<int> read_tabular_policy(const std::filesystem::path& run_dir,
+                                     const TabularModel& model);
+ReturnStats evaluate_tabular_policy(const TabularModel& model, std::span<const int> policy,
+                                    Environment& env, const RngStreams& rngs, int episodes,
+                                    double gamma);
 
 }  // namespace marl

@@ -7,6 +7,7 @@
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
 #include "rl/features.hpp"
+#include "rl/tabular.hpp"
 
 namespace marl {
 
@@ -45,6 +46,13 @@ class Tbvi final : public Algorithm {
   const nn::Network<float>* network() const { return net_.get(); }
 
   void run(RunContext& ctx) override;
+  // The greedy policy saved in values.csv.
+  bool can_evaluate_saved() const override { return true; }
+  ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                             const RngStreams& rngs, int episodes) override {
+    return evaluate_tabular_policy(model_, read_tabular_policy(run_dir, model_), env, rngs,
+                                   episodes, def_.gamma);
+  }
 
   double q(int state, int action) const;
   int greedy(int state) const;

@@ -21,6 +21,13 @@ class ValueIteration final : public Algorithm {
   ValueIteration(const TabularModel& model, ValueIterationDef def);
 
   void run(RunContext& ctx) override;
+  // The greedy policy saved in values.csv.
+  bool can_evaluate_saved() const override { return true; }
+  ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                             const RngStreams& rngs, int episodes) override {
+    return evaluate_tabular_policy(model_, read_tabular_policy(run_dir, model_), env, rngs,
+                                   episodes, def_.gamma);
+  }
 
   // The final Q table, row-major (state, action).
   const std::vector<double>& q() const { return q_; }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/registry.hpp"
 #include "core/schema.hpp"
 #include "sim/attitude.hpp"
@@ -56,6 +57,7 @@ UavTeam::UavTeam(std::shared_ptr<const UavTeamModel> model)
   linked_.assign(n, 1);
   route_index_.assign(n, 0);
   refuelling_.assign(n, 0);
+  trails_.resize(n);
   ages_.assign(static_cast<std::size_t>(model_->num_cells()), 0.0);
   const UavTeamDef& d = model_->def();
   for (int r = 0; r < d.rows; ++r) {
@@ -92,6 +94,8 @@ void UavTeam::reset(Rng& rng) {
     refuelling_[i] = 0;
   }
   world_.reset(starts);
+  for (std::size_t i = 0; i < n; ++i)
+    trails_[i].assign(1, world_.body(static_cast<int>(i)).position);
   std::fill(ages_.begin(), ages_.end(), 0.0);
   decisions_ = 0;
   done_ = false;
@@ -178,6 +182,13 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
     world_.step(goals_);
     for (double& a : ages_) a += dt;
     observe_cells();
+    if (std::fmod(world_.time() + 0.5 * dt, 1.0) < dt) {
+      for (int i = 0; i < n; ++i) {
+        auto& trail = trails_[static_cast<std::size_t>(i)];
+        trail.push_back(world_.body(i).position);
+        if (trail.size() > 60) trail.pop_front();
+      }
+    }
   }
   update_links();
   ++decisions_;
@@ -316,7 +327,13 @@ Schema uav_team_schema() {
 
 std::unique_ptr<Environment> build_uav_team(const Params& p) {
   UavTeamDef d;
-  d.vehicles = load_vehicle_file(p.string("vehicles"));
+  try {
+    d.vehicles = load_vehicle_file(p.string("vehicles"));
+  } catch (const InputError& e) {
+    throw InputError(
+        e.where(), e.key(),
+        e.message() + " (vehicles named at " + p.find("vehicles")->where.to_string() + ")");
+  }
   d.team.clear();
   const std::string& team = p.string("team");
   std::size_t start = 0;

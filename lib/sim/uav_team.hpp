@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <deque>
 #include <memory>
 #include <vector>
 
@@ -73,6 +74,10 @@ class UavTeam final : public Environment {
   }
   const Vec3& waypoint(int agent) const { return goals_[static_cast<std::size_t>(agent)].target; }
   int decisions() const { return decisions_; }
+  // Where vehicle i was over the last minute, one point per second, oldest first (for drawing).
+  const std::deque<Vec3>& trail(int agent) const {
+    return trails_[static_cast<std::size_t>(agent)];
+  }
   // Whether vehicle i has a link to the base, directly or relayed (always, without comm_range).
   bool linked(int agent) const { return linked_[static_cast<std::size_t>(agent)] != 0; }
 
@@ -111,6 +116,7 @@ class UavTeam final : public Environment {
   std::vector<int> route_;                // cell indices of the patrol route
   std::vector<std::size_t> route_index_;  // per agent
   std::vector<std::uint8_t> refuelling_;  // per agent, heuristic state
+  std::vector<std::deque<Vec3>> trails_;
   int decisions_ = 0;
   bool done_ = true;
 };

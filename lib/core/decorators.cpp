@@ -1,0 +1,35 @@
+#include "core/decorators.hpp"
+
+namespace marl {
+
+EnvironmentHooks& EnvironmentHooks::global() {
+  static EnvironmentHooks hooks;
+  return hooks;
+}
+
+bool EnvironmentHooks::add_decorator(EnvironmentDecorator decorator) {
+  decorators_.push_back(std::move(decorator));
+  return true;
+}
+
+bool EnvironmentHooks::set_video_recorder(VideoRecorderHook hook) {
+  video_ = std::move(hook);
+  return true;
+}
+
+bool EnvironmentHooks::set_render_check(std::function<bool(const Environment&)> check) {
+  render_check_ = std::move(check);
+  return true;
+}
+
+std::unique_ptr<Environment> EnvironmentHooks::decorate(std::unique_ptr<Environment> env,
+                                                        const SectionValues& sections) const {
+  for (const EnvironmentDecorator& d : decorators_) {
+    const auto it = sections.entries().find(d.section);
+    if (it != sections.entries().end() && it->second.present)
+      env = d.wrap(std::move(env), sections);
+  }
+  return env;
+}
+
+}  // namespace marl

@@ -1,0 +1,80 @@
+#include "render/video.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <stdexcept>
+
+namespace marl::render {
+
+const Environment& unwrap(const Environment& env) {
+  const Environment* e = &env;
+  while (const auto* w = dynamic_cast<const EnvironmentWrapper*>(e)) e = &w->inner();
+  return *e;
+}
+
+VideoFile::VideoFile(std::filesystem::path path, int size, double fps)
+    : path_(std::move(path)), size_(size, size) {
+  temporary_ = path_;
+  temporary_ += ".partial.avi";
+  writer_ = std::make_unique<cv::VideoWriter>();
+  if (!writer_->open(temporary_.string(), cv::CAP_OPENCV_MJPEG,
+                     cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size_, true)) {
+    throw std::runtime_error("cannot open video file " + temporary_.string());
+  }
+}
+
+VideoFile::~VideoFile() {
+  if (writer_) {
+    writer_->release();
+    std::error_code ec;
+    std::filesystem::remove(temporary_, ec);
+  }
+}
+
+void VideoFile::write(const cv::Mat& frame) {
+  if (!writer_) throw std::logic_error("video file already closed");
+  if (frame.size() != size_ || frame.type() != CV_8UC3) {
+    throw std::invalid_argument("video frames must be " + std::to_string(size_.width) + "x" +
+                                std::to_string(size_.height) + " BGR images");
+  }
+  writer_->write(frame);
+  ++frames_;
+}
+
+void VideoFile::close() {
+  if (!writer_) return;
+  writer_->release();
+  writer_.reset();
+  std::filesystem::rename(temporary_, path_);
+}
+
+VideoRecorder::VideoRecorder(Environment& inner, VideoFile& video, FrameOptions options,
+                             int max_episodes)
+    : EnvironmentWrapper(inner), video_(video), options_(options), max_episodes_(max_episodes) {}
+
+void VideoRecorder::reset(Rng& rng) {
+  EnvironmentWrapper::reset(rng);
+  ++episodes_;
+  if (episodes_ <= max_episodes_) video_.write(render_frame(unwrap(*this), options_));
+}
+
+StepStatus VideoRecorder::step(std::span<const int> joint_action, std::span<double> rewards,
+                               Rng& rng) {
+  const StepStatus s = EnvironmentWrapper::step(joint_action, rewards, rng);
+  if (episodes_ <= max_episodes_) video_.write(render_frame(unwrap(*this), options_));
+  return s;
+}
+
+void write_png(const Environment& env, const std::filesystem::path& path,
+               const FrameOptions& options) {
+  const cv::Mat frame = render_frame(unwrap(env), options);
+  std::filesystem::path temporary = path;
+  temporary += ".partial.png";
+  if (!cv::imwrite(temporary.string(), frame)) {
+    throw std::runtime_error("cannot write " + path.string());
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace marl::render

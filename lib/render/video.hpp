@@ -1,0 +1,58 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "render/frame.hpp"
+#include "render/wrapper.hpp"
+
+namespace cv {
+class VideoWriter;
+}  // namespace cv
+
+namespace marl::render {
+
+// An MJPG .avi written with OpenCV's built-in writer (no FFmpeg needed; the same frames give
+// the same bytes). Written under a temporary name and renamed by close(), so a killed run
+// leaves no half file under the final name.
+class VideoFile {
+ public:
+  VideoFile(std::filesystem::path path, int size, double fps);
+  ~VideoFile();
+  VideoFile(const VideoFile&) = delete;
+  VideoFile& operator=(const VideoFile&) = delete;
+
+  void write(const cv::Mat& frame);
+  void close();
+  int frames() const { return frames_; }
+
+ private:
+  std::filesystem::path path_, temporary_;
+  cv::Size size_;
+  std::unique_ptr<cv::VideoWriter> writer_;
+  int frames_ = 0;
+};
+
+// Records a frame of the wrapped environment after every reset and step into a VideoFile,
+// for up to `max_episodes` episodes; later episodes pass through unrecorded.
+class VideoRecorder final : public EnvironmentWrapper {
+ public:
+  VideoRecorder(Environment& inner, VideoFile& video, FrameOptions options, int max_episodes);
+
+  void reset(Rng& rng) override;
+  StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override;
+  int episodes_recorded() const { return episodes_; }
+
+ private:
+  VideoFile& video_;
+  FrameOptions options_;
+  int max_episodes_;
+  int episodes_ = 0;
+};
+
+// A PNG snapshot of the environment's current state.
+void write_png(const Environment& env, const std::filesystem::path& path,
+               const FrameOptions& options = {});
+
+}  // namespace marl::render

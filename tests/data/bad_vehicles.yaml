@@ -1,0 +1,3 @@
+multirotor:
+  mass: 1.5
+  max_sped: 12

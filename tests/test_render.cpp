@@ -1,0 +1,161 @@
+// Frames of every domain, MJPG video files, PNG snapshots and pixel observations.
+#include "render/frame.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/videoio.hpp>
+
+#include "envs/blocksworld.hpp"
+#include "envs/cartpole.hpp"
+#include "envs/gridworld.hpp"
+#include "envs/rendezvous.hpp"
+#include "render/pixels.hpp"
+#include "render/video.hpp"
+#include "sim/uav_team.hpp"
+#include "test_support.hpp"
+
+namespace marl::render {
+namespace {
+
+std::unique_ptr<Environment> make(const std::string& domain) {
+  const auto dir = testing::source_dir() / "configs/maps";
+  if (domain == "gridworld") {
+    return std::make_unique<GridWorld>(
+        std::make_shared<const GridWorldModel>(load_grid_map(dir / "4x3.txt"), GridWorldDef{}));
+  }
+  if (domain == "rendezvous") {
+    return std::make_unique<Rendezvous>(std::make_shared<const RendezvousModel>(
+        load_grid_map(dir / "rendezvous5x5.txt", GridMapOptions{.several_starts = true}),
+        RendezvousDef{}));
+  }
+  if (domain == "blocksworld") {
+    BlocksWorldDef d;
+    d.blocks = 4;
+    d.random_start = true;
+    return std::make_unique<BlocksWorld>(std::make_shared<const BlocksWorldModel>(d));
+  }
+  if (domain == "cartpole") return std::make_unique<CartPole>();
+  sim::UavTeamDef d;
+  d.team = {sim::VehicleType::MultiRotor, sim::VehicleType::Helicopter,
+            sim::VehicleType::FixedWing};
+  d.rows = 2;
+  d.cols = 3;
+  d.cell_size = 250;
+  d.comm_range = 300;
+  return std::make_unique<sim::UavTeam>(std::make_shared<const sim::UavTeamModel>(d));
+}
+
+// Steps cycling every agent through its actions, so that something moves in every domain.
+void advance(Environment& env, Rng& rng, int steps) {
+  std::vector<int> a(static_cast<std::size_t>(env.num_agents()));
+  std::vector<double> r(a.size());
+  for (int k = 0; k < steps; ++k) {
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = k % env.num_actions(static_cast<int>(i));
+    const StepStatus s = env.step(a, r, rng);
+    if (s.terminated || s.truncated) env.reset(rng);
+  }
+}
+
+class EveryDomain : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryDomain, FramesHaveTheRequestedSizeAndFollowTheState) {
+  auto env = make(GetParam());
+  ASSERT_TRUE(can_render(*env));
+  Rng rng(3);
+  env->reset(rng);
+  const cv::Mat first = render_frame(*env, FrameOptions{200});
+  EXPECT_EQ(first.rows, 200);
+  EXPECT_EQ(first.cols, 200);
+  EXPECT_EQ(first.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(first, render_frame(*env, FrameOptions{200}), cv::NORM_INF), 0)
+      << "a frame is a function of the state";
+  advance(*env, rng, 6);
+  const cv::Mat later = render_frame(*env, FrameOptions{200});
+  EXPECT_GT(cv::norm(first, later, cv::NORM_L1), 0) << "the picture moves with the state";
+}
+
+INSTANTIATE_TEST_SUITE_P(Render, EveryDomain,
+                         ::testing::Values("gridworld", "rendezvous", "blocksworld", "cartpole",
+                                           "uav_team"));
+
+std::string bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(Video, WritesAReadableMjpgFileByteForByte) {
+  testing::TempDir dir;
+  const auto record = [&](const std::filesystem::path& path) {
+    auto env = make("uav_team");
+    VideoFile video(path, 160, 4.0);
+    VideoRecorder recorder(*env, video, FrameOptions{160}, 1);
+    Rng rng(5);
+    recorder.reset(rng);
+    advance(recorder, rng, 6);
+    video.close();
+    return video.frames();
+  };
+  EXPECT_EQ(record(dir.path() / "a.avi"), 7);
+  record(dir.path() / "b.avi");
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.avi.partial.avi"));
+  EXPECT_EQ(bytes(dir.path() / "a.avi"), bytes(dir.path() / "b.avi"));
+  cv::VideoCapture in((dir.path() / "a.avi").string(), cv::CAP_OPENCV_MJPEG);
+  ASSERT_TRUE(in.isOpened());
+  EXPECT_EQ(static_cast<int>(in.get(cv::CAP_PROP_FRAME_COUNT)), 7);
+  cv::Mat frame;
+  int frames = 0;
+  while (in.read(frame)) {
+    EXPECT_EQ(frame.rows, 160);
+    EXPECT_EQ(frame.cols, 160);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 7);
+}
+
+TEST(Video, RecordsOnlyTheFirstEpisodes) {
+  testing::TempDir dir;
+  auto env = make("gridworld");
+  VideoFile video(dir.path() / "g.avi", 96, 4.0);
+  VideoRecorder recorder(*env, video, FrameOptions{96}, 1);
+  Rng rng(1);
+  recorder.reset(rng);
+  advance(recorder, rng, 2);
+  recorder.reset(rng);  // a second episode: not recorded
+  advance(recorder, rng, 2);
+  video.close();
+  EXPECT_EQ(video.frames(), 3);
+  write_png(recorder, dir.path() / "last.png", FrameOptions{96});
+  EXPECT_EQ(bytes(dir.path() / "last.png").substr(1, 3), "PNG");
+}
+
+TEST(PixelObservation, IsTheDownsampledFrame) {
+  PixelObservation env(make("gridworld"), PixelOptions{12, 9, true, 96});
+  EXPECT_EQ(env.state_shape(), (std::vector<int>{1, 9, 12}));
+  Rng rng(0);
+  env.reset(rng);
+  std::vector<float> a(9 * 12), b(9 * 12);
+  env.state(a);
+  for (float v : a) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 1.0f);
+  }
+  advance(env, rng, 1);  // the agent moves (or slips): the picture changes or not, the range holds
+  std::vector<int> up = {0};
+  std::vector<double> r(1);
+  for (int k = 0; k < 3; ++k) env.step(up, r, rng);
+  env.state(b);
+  EXPECT_NE(a, b);
+  // RGB has three planes; a white pixel is 1 in each.
+  PixelObservation rgb(make("gridworld"), PixelOptions{8, 8, false, 64});
+  EXPECT_EQ(rgb.state_shape(), (std::vector<int>{3, 8, 8}));
+  rgb.reset(rng);
+  std::vector<float> c(3 * 64);
+  rgb.state(c);
+  EXPECT_FLOAT_EQ(c[0], 1.0f);  // the corner is the white margin
+  EXPECT_FLOAT_EQ(c[64], 1.0f);
+  EXPECT_FLOAT_EQ(c[128], 1.0f);
+}
+
+}  // namespace
+}  // namespace marl::render
