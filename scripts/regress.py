@@ -12,6 +12,8 @@ Each case in tests/regression/*.yaml names a config, overrides, seeds and rules:
     convergence: {key: iterations, max_ratio: 1.25}  # mean over seeds <= 1.25 x golden
     final: {key: eval_return_mean, band: 0.02}      # |mean over seeds - golden| <= band
 
+The convergence rule is optional (a fixed policy has no convergence, only a final value).
+
 Its golden file (<name>.golden.json beside it) holds the golden means and the mean curve. A run
 that does not converge (summary metric converged false, or no convergence value) fails the
 convergence rule. Prints a table of what moved and exits 1 on any regression; --update re-blesses
@@ -54,9 +56,10 @@ def run_case(case, path, marl_run, extra, workdir):
 
 
 def summarise(case, results):
-    ckey, fkey = case["convergence"]["key"], case["final"]["key"]
+    ckey = case["convergence"]["key"] if "convergence" in case else None
+    fkey = case["final"]["key"]
     conv = []
-    for metrics, _ in results:
+    for metrics, _ in results if ckey else []:
         value = metrics.get(ckey)
         ok = metrics.get("converged", True) is not False and isinstance(value, (int, float))
         conv.append(float(value) if ok else math.nan)
@@ -67,7 +70,7 @@ def summarise(case, results):
         vals = [c[min(i, len(c) - 1)] for _, c in results if c]
         curve.append(sum(vals) / len(vals))
     mean = lambda xs: sum(xs) / len(xs) if xs else math.nan  # noqa: E731
-    return {"convergence": mean(conv), "final": mean(finals), "not_converged":
+    return {"convergence": mean(conv) if ckey else None, "final": mean(finals), "not_converged":
             sum(1 for c in conv if math.isnan(c)), "seeds": len(results), "curve": curve}
 
 
@@ -93,11 +96,19 @@ def main(argv=None):
             golden_path = path.with_name(case["name"] + ".golden.json")
             if args.update:
                 golden_path.write_text(json.dumps(now, indent=1) + "\n")
-                rows.append((case["name"], "updated", "", f"{now['convergence']:.6g}", "", "ok"))
+                shown = now["convergence"] if "convergence" in case else now["final"]
+                rows.append((case["name"], "updated", "", f"{shown:.6g}", "", "ok"))
                 continue
             if not golden_path.is_file():
                 raise SystemExit(f"regress: error: {golden_path} is missing; run with --update")
             golden = json.loads(golden_path.read_text())
+            if "convergence" not in case:
+                band = case["final"]["band"]
+                ok = abs(now["final"] - golden["final"]) <= band
+                rows.append((case["name"], case["final"]["key"], f"{golden['final']:.6g}",
+                             f"{now['final']:.6g}", f"+- {band:g}", "ok" if ok else "REGRESSION"))
+                regressions += not ok
+                continue
             ratio = case["convergence"]["max_ratio"]
             limit = golden["convergence"] * ratio
             ok = now["not_converged"] == 0 and now["convergence"] <= limit

@@ -27,14 +27,8 @@ BodyState at(Vec3 p, Vec3 v = Vec3::Zero(), double yaw = 0) {
   return s;
 }
 
-// A fixed-wing in level flight at cruise: trimmed at the angle of attack that carries its weight.
 BodyState cruising(const FixedWingParams& p, Vec3 position, double course) {
-  const double v = p.cruise_speed;
-  const double cl = 2 * p.mass * kGravity / (p.air_density * v * v * p.wing_area);
-  const double alpha = (cl - p.cl0) / p.cl_alpha;
-  BodyState s = at(position, v * Vec3(std::cos(course), std::sin(course), 0), course);
-  s.rotation = s.rotation * Eigen::AngleAxisd(-alpha, Vec3::UnitY()).toRotationMatrix();
-  return s;
+  return level_cruise(p, position, course);
 }
 
 TEST(World, FreeFallMatchesGravity) {
@@ -92,6 +86,10 @@ struct WaypointCase {
   double seconds;  // stated time
   double radius;   // how close counts as reached
 };
+
+void PrintTo(const WaypointCase& c, std::ostream* os) {
+  *os << vehicle_type_name(c.type) << " within " << c.radius << " m in " << c.seconds << " s";
+}
 
 class Waypoint : public ::testing::TestWithParam<WaypointCase> {};
 
@@ -208,6 +206,17 @@ TEST(World, CloseVehiclesCollideAndFastGroundContactCrashes) {
   for (int k = 0; k < 2000 && !fall.any_crash(); ++k) fall.step({&into_ground, 1});
   EXPECT_EQ(fall.crash(0), Crash::Ground);
   EXPECT_LT(fall.body(0).position.z(), 0.5);
+}
+
+TEST(World, ASlowTouchdownLands) {
+  World w(team({VehicleType::MultiRotor}));
+  const BodyState start = at(Vec3(0, 0, 5));
+  w.reset({&start, 1});
+  const Goal ground{Vec3(0, 0, -0.5), 0};  // half a metre below the ground: it touches down
+  for (int k = 0; k < 2000; ++k) w.step({&ground, 1});
+  EXPECT_EQ(w.crash(0), Crash::None);
+  EXPECT_GE(w.body(0).position.z(), 0.0);
+  EXPECT_LT(w.body(0).position.z(), 0.05);
 }
 
 TEST(World, FixedWingTouchingTheGroundCrashes) {

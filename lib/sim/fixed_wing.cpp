@@ -35,6 +35,18 @@ AirData air_data(const BodyState& body) {
   return a;
 }
 
+BodyState level_cruise(const FixedWingParams& p, const Vec3& position, double course) {
+  const double v = p.cruise_speed;
+  const double cl = 2 * p.mass * kGravity / (p.air_density * v * v * p.wing_area);
+  const double alpha = (cl - p.cl0) / p.cl_alpha;
+  BodyState s;
+  s.position = position;
+  s.velocity = v * Vec3(std::cos(course), std::sin(course), 0);
+  s.rotation = (Eigen::AngleAxisd(course, Vec3::UnitZ()) * Eigen::AngleAxisd(-alpha, Vec3::UnitY()))
+                   .toRotationMatrix();
+  return s;
+}
+
 Wrench fixed_wing_step(const FixedWingParams& p, FixedWingActuators& act, const BodyState& body,
                        const Goal& goal, double dt) {
   (void)dt;

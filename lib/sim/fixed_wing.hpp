@@ -17,6 +17,10 @@ struct AirData {
 };
 AirData air_data(const BodyState& body);
 
+// Level flight at cruise speed along `course` (rad from east), pitched up by the angle of
+// attack whose lift carries the weight: the state a fixed-wing starts an episode in.
+BodyState level_cruise(const FixedWingParams& p, const Vec3& position, double course);
+
 // One physics step: guidance (straight to the target when far, a counter-clockwise orbit of
 // loiter_radius around it when near: it cannot hover), bank-limited coordinated turns, altitude
 // by pitch, airspeed by throttle with a floor at min_speed that takes priority over climbing;

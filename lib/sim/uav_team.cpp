@@ -81,13 +81,7 @@ void UavTeam::reset(Rng& rng) {
     BodyState& s = starts[i];
     s.position = p;
     if (d.team[i] == VehicleType::FixedWing) {
-      // Airborne at cruise, heading east, trimmed for level flight.
-      const FixedWingParams& f = model_->team()->vehicles[i].fixed_wing;
-      const double v = f.cruise_speed;
-      const double cl = 2 * f.mass * kGravity / (f.air_density * v * v * f.wing_area);
-      const double alpha = (cl - f.cl0) / f.cl_alpha;
-      s.velocity = Vec3(v, 0, 0);
-      s.rotation = Eigen::AngleAxisd(-alpha, Vec3::UnitY()).toRotationMatrix();
+      s = level_cruise(model_->team()->vehicles[i].fixed_wing, p, 0.0);  // heading east
     }
     goals_[i] = Goal{p, 0.0};
     route_index_[i] = (i * route_.size()) / n;

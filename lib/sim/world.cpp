@@ -168,6 +168,16 @@ void World::step(std::span<const Goal> goals) {
     if (s.position.z() <= 0 &&
         (v.type == VehicleType::FixedWing || s.velocity.norm() > model_->crash_speed)) {
       crash_[i] = Crash::Ground;
+    } else if (s.position.z() < 0) {
+      // A slow touchdown lands: the ground stops the descent (there is no collision geometry;
+      // the ground is the plane z = 0).
+      dBodyID b = ode_->bodies[i];
+      dBodySetPosition(b, s.position.x(), s.position.y(), 0.0);
+      dBodySetLinearVel(b, 0, 0, 0);
+      dBodySetAngularVel(b, 0, 0, 0);
+      bodies_[i].position.z() = 0;
+      bodies_[i].velocity.setZero();
+      bodies_[i].rates.setZero();
     } else if (energy_[i] <= 0 && !at_base(static_cast<int>(i))) {
       crash_[i] = Crash::Energy;
     }
