@@ -311,6 +311,10 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"32_unknown_vehicle_type.yaml",
        "32_unknown_vehicle_type.yaml:6:9: error: environment.team: unknown vehicle type 'blimp'; "
        "expected multirotor, helicopter or fixed_wing"},
+      {"33_pixels_unused.yaml",
+       "33_pixels_unused.yaml:7:3: error: pixels: algorithm 'value_iteration' with these "
+       "settings does not learn from the global state, so this section would be ignored; "
+       "remove it"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
   };

@@ -84,6 +84,9 @@ class Algorithm {
   // Reloads the model that run() saved in `run_dir` and evaluates its greedy policy for
   // `episodes` episodes from the "evaluation" stream (marl-run eval). Algorithms that save no
   // model refuse with an InputError.
+  // Whether the algorithm learns from Environment::state() (a decorator that replaces the global
+  // state, such as pixels:, is refused for the others: its section would be silently ignored).
+  virtual bool reads_state() const { return false; }
   // Whether evaluate_saved works for this algorithm (checked before a run that needs it).
   virtual bool can_evaluate_saved() const { return false; }
   virtual ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,

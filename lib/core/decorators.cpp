@@ -32,4 +32,15 @@ std::unique_ptr<Environment> EnvironmentHooks::decorate(std::unique_ptr<Environm
   return env;
 }
 
+std::vector<std::string> EnvironmentHooks::state_sections(const SectionValues& sections) const {
+  std::vector<std::string> out;
+  for (const EnvironmentDecorator& d : decorators_) {
+    const auto it = sections.entries().find(d.section);
+    if (d.replaces_state && it != sections.entries().end() && it->second.present) {
+      out.push_back(d.section);
+    }
+  }
+  return out;
+}
+
 }  // namespace marl

@@ -18,6 +18,7 @@ namespace marl {
 // registries.
 struct EnvironmentDecorator {
   std::string section;
+  bool replaces_state = false;  // only algorithms that read Environment::state() see it
   std::function<std::unique_ptr<Environment>(std::unique_ptr<Environment>, const SectionValues&)>
       wrap;
 };
@@ -45,6 +46,8 @@ class EnvironmentHooks {
   // The environment with every decorator whose section is present applied (marking it used).
   std::unique_ptr<Environment> decorate(std::unique_ptr<Environment> env,
                                         const SectionValues& sections) const;
+  // The present sections whose decorators replace the global state.
+  std::vector<std::string> state_sections(const SectionValues& sections) const;
   const VideoRecorderHook& video_recorder() const { return video_; }
   bool can_render(const Environment& env) const { return render_check_ && render_check_(env); }
 

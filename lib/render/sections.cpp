@@ -61,7 +61,7 @@ struct PixelsSection {
      }});
 
 [[maybe_unused]] const bool registered_decorator = EnvironmentHooks::global().add_decorator(
-    {"pixels",
+    {"pixels", true,
      [](std::unique_ptr<Environment> env,
         const SectionValues& sections) -> std::unique_ptr<Environment> {
        const auto& s = sections.get<PixelsSection>("pixels");

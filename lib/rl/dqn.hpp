@@ -45,6 +45,7 @@ class Dqn final : public Algorithm {
   Dqn(const Environment& env, DqnDef def);
 
   void run(RunContext& ctx) override;
+  bool reads_state() const override { return !def_.one_hot_input; }
   bool can_evaluate_saved() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;

@@ -30,6 +30,7 @@ class Nfq final : public Algorithm {
   Nfq(const Environment& env, NfqDef def);
 
   void run(RunContext& ctx) override;
+  bool reads_state() const override { return !def_.one_hot_input; }
   bool can_evaluate_saved() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
