@@ -40,10 +40,9 @@ SINGLES = [
     ("dqn_gridworld", "configs/dqn_gridworld.yaml", []),
     ("dqn_gridworld_pixels", "configs/dqn_gridworld_pixels.yaml", []),
     ("uav_dqn", "configs/uav_team.yaml", ["evaluation.video=true"]),
-    ("uav_patrol", "configs/uav_team_patrol.yaml", []),
-    ("uav_random", "configs/uav_team_patrol.yaml", ["algorithm.policy=random"]),
 ]
-SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"]
+SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
+          "uav_baselines"]
 
 
 def log(message):
@@ -499,35 +498,50 @@ for the rest of the run: evaluations dip and recover.
 ![CartPole](""" + fig_link(figures, doc, "cartpole") + ")\n"
 
 
-def section_uav(runs, figures, doc):
-    dqn, patrol, rand = (runs[k]["metrics"] for k in ("uav_dqn", "uav_patrol", "uav_random"))
+def section_uav(runs, out, figures, doc):
+    dqn_runs = sweep_groups(out, "uav_team")["base"]
+    baselines = sweep_groups(out, "uav_baselines")
+    patrol_runs = baselines["algorithm.policy=heuristic"]
+    random_runs = baselines["algorithm.policy=random"]
     pix = runs["dqn_gridworld_pixels"]["metrics"]
-    cfg = runs["uav_dqn"]["config"]
+    cfg = dqn_runs[0]["config"]
     env = cfg["environment"]
 
-    def row(name, m):
-        return (f"| {name} | {m['eval_return_mean']:.1f} ± {m['eval_return_std']:.1f} | "
-                f"{m['eval_episodes']} |")
+    def returns(group):
+        return [r["metrics"]["eval_return_mean"] for r in group]
+
+    rows = []
+    for d, p, r in zip(dqn_runs, patrol_runs, random_runs):
+        rows.append(f"| {d['summary']['seed']} | {d['metrics']['eval_return_mean']:.1f} | "
+                    f"{p['metrics']['eval_return_mean']:.1f} | "
+                    f"{r['metrics']['eval_return_mean']:.1f} |")
+    wins = sum(d["metrics"]["eval_return_mean"] > max(p["metrics"]["eval_return_mean"],
+                                                       r["metrics"]["eval_return_mean"])
+               for d, p, r in zip(dqn_runs, patrol_runs, random_runs))
+    mean_row = (f"| mean [95% t] | {ci(returns(dqn_runs))[0]} | {ci(returns(patrol_runs))[0]} | "
+                f"{ci(returns(random_runs))[0]} |")
 
     return f"""## The UAV team world
 
 ```sh
-build/release/marl-run configs/uav_team.yaml                 # centralized DQN, with video
-build/release/marl-run configs/uav_team_patrol.yaml          # the scripted patrol
-build/release/marl-run configs/uav_team_patrol.yaml algorithm.policy=random
+scripts/sweep.py configs/sweeps/uav_team.yaml        # centralized DQN, 3 seeds
+scripts/sweep.py configs/sweeps/uav_baselines.yaml   # scripted patrol and random, same seeds
+build/release/marl-run configs/uav_team.yaml evaluation.video=true   # one run with its video
 ```
 
 A {env['team'].replace(',', ' and a ')} surveil a {env['rows']} x {env['cols']} area of
 {env['cell_size']:g} m cells in the ODE world, one decision per {env['decision_seconds']:g} s of
 flight, {env['max_decisions']} decisions per episode, 36 joint actions; DQN trains for
-{intc(cfg['algorithm']['total_steps'])} decisions. All three are evaluated on the same
-{dqn['eval_episodes']} episodes (the same start jitter).
+{intc(cfg['algorithm']['total_steps'])} decisions. Per seed, the three policies are evaluated on
+the same {dqn_runs[0]['metrics']['eval_episodes']} episodes (the same start jitter); team return
+per episode, mean over the episodes:
 
-| policy | team return (mean ± std) | episodes |
-| --- | --- | --- |
-{row('centralized DQN', dqn)}
-{row('scripted patrol', patrol)}
-{row('random', rand)}
+| seed | centralized DQN | scripted patrol | random |
+| --- | --- | --- | --- |
+{chr(10).join(rows)}
+{mean_row}
+
+DQN beats both baselines on {wins} of {len(dqn_runs)} seeds.
 
 ![UAV team, last frame of the evaluation video]({fig_link(figures, doc, 'uav_team')})
 
@@ -577,7 +591,7 @@ page and `docs/figures/`. Every number below comes from a run's
 `summary.json` or `curves.csv`; intervals are 95% Student t over seeds.
 
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
-        "\n" + section_uav(runs, figures, doc)
+        "\n" + section_uav(runs, out, figures, doc)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0
