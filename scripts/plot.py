@@ -212,7 +212,8 @@ def main(argv=None):
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out.with_suffix(".png"), dpi=120)
-    fig.savefig(out.with_suffix(".pdf"))
+    # No creation date, so the same runs give the same bytes.
+    fig.savefig(out.with_suffix(".pdf"), metadata={"CreationDate": None})
 
     ck = args.convergence_key
     md = [f"| group | seeds | final {args.y} (mean [95% CI]) | {ck} (mean [95% CI]) | not converged |",
