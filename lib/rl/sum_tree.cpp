@@ -7,38 +7,45 @@
 
 namespace marl {
 
-SumTree::SumTree(std::size_t capacity) : capacity_(capacity), base_(1) {
+SumTree::SumTree(std::size_t capacity) : capacity_(capacity) {
   if (capacity == 0) throw std::invalid_argument("a sum tree needs a capacity of at least 1");
-  while (base_ < capacity) base_ *= 2;
-  nodes_.assign(2 * base_, Node{0.0, std::numeric_limits<double>::infinity()});
+  std::size_t leaves = 1;
+  while (leaves < capacity) leaves *= 4;
+  first_leaf_ = (leaves - 1) / 3;
+  nodes_.assign(first_leaf_ + leaves, Node{0.0, std::numeric_limits<double>::infinity()});
 }
 
 void SumTree::set(std::size_t leaf, double value) {
   if (leaf >= capacity_) throw std::out_of_range("sum tree leaf out of range");
   if (!(value >= 0)) throw std::invalid_argument("sum tree values must be non-negative");
-  std::size_t node = base_ + leaf;
+  std::size_t node = first_leaf_ + leaf;
   nodes_[node] = Node{value, value};
-  for (node /= 2; node >= 1; node /= 2) {
-    const Node& left = nodes_[2 * node];
-    const Node& right = nodes_[2 * node + 1];
-    nodes_[node] = Node{left.sum + right.sum, std::min(left.min, right.min)};
+  while (node > 0) {
+    node = (node - 1) / 4;
+    const Node* c = &nodes_[4 * node + 1];
+    nodes_[node] = Node{(c[0].sum + c[1].sum) + (c[2].sum + c[3].sum),
+                        std::min(std::min(c[0].min, c[1].min), std::min(c[2].min, c[3].min))};
   }
 }
 
 std::size_t SumTree::find(double mass) const {
   mass = std::clamp(mass, 0.0, std::nextafter(total(), 0.0));
-  std::size_t node = 1;
-  // Branch-free descent: which child a random mass falls into is a coin flip the branch
-  // predictor cannot learn, and mispredictions cost more than the loads.
-  while (node < base_) {
-    const double left = nodes_[2 * node].sum;
-    const bool go_right = !(mass < left) && nodes_[2 * node + 1].sum != 0.0;
-    mass -= go_right ? left : 0.0;
-    node = 2 * node + static_cast<std::size_t>(go_right);
+  std::size_t node = 0;
+  while (node < first_leaf_) {
+    const Node* c = &nodes_[4 * node + 1];
+    // The child whose prefix range [p_k, p_k+1) holds the mass, counted without branches (which
+    // child a random mass falls into is a coin flip the branch predictor cannot learn).
+    const double p[4] = {0.0, c[0].sum, c[0].sum + c[1].sum, c[0].sum + c[1].sum + c[2].sum};
+    std::size_t k = static_cast<std::size_t>(mass >= p[1]) +
+                    static_cast<std::size_t>(mass >= p[2]) + static_cast<std::size_t>(mass >= p[3]);
+    // Rounding can point past the last positive child; step back to it.
+    while (k > 0 && c[k].sum == 0.0) --k;
+    mass -= p[k];
+    node = 4 * node + 1 + k;
   }
-  std::size_t leaf = node - base_;
+  std::size_t leaf = node - first_leaf_;
   // Rounding can land on an empty leaf at a boundary; step back to the nearest positive one.
-  while (leaf > 0 && nodes_[base_ + leaf].sum == 0.0) --leaf;
+  while (leaf > 0 && nodes_[first_leaf_ + leaf].sum == 0.0) --leaf;
   return leaf;
 }
 
