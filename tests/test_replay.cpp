@@ -37,6 +37,14 @@ TEST(SumTree, PrefixSearchMatchesALinearScan) {
       ASSERT_EQ(tree.find(mass), expected) << "capacity " << capacity << " mass " << mass;
     }
     EXPECT_EQ(tree.min(), *std::min_element(values.begin(), values.end()));
+    // The batched search gives the single search's answer for every mass, edges included.
+    std::vector<double> masses = {0.0, total, total * 2, -1.0};
+    while (masses.size() < 64) masses.push_back(rng.uniform() * total);
+    std::vector<std::size_t> leaves(masses.size());
+    tree.find_many(masses, leaves);
+    for (std::size_t i = 0; i < masses.size(); ++i) {
+      ASSERT_EQ(leaves[i], tree.find(masses[i])) << "mass " << masses[i];
+    }
   }
 }
 

@@ -56,12 +56,15 @@ void Replay::sample(std::size_t batch, Rng& rng, ReplaySample& out) {
   // (over the memory or in the batch): w_i / w_max = (p_i / p_min)^-beta, one single-precision
   // power per sample (the weights are single precision anyway).
   double smallest = std::numeric_limits<double>::infinity();
+  out.masses.resize(batch);
   for (std::size_t k = 0; k < batch; ++k) {
-    const double mass = segment * (static_cast<double>(k) + rng.uniform());
-    const std::size_t i = tree_.find(mass);
-    out.indices[k] = i;
-    smallest = std::min(smallest, tree_.get(i));
+    out.masses[k] = segment * (static_cast<double>(k) + rng.uniform());
   }
+  for (std::size_t k0 = 0; k0 < batch; k0 += 64) {
+    const std::size_t count = std::min<std::size_t>(64, batch - k0);
+    tree_.find_many({out.masses.data() + k0, count}, {out.indices.data() + k0, count});
+  }
+  for (std::size_t k = 0; k < batch; ++k) smallest = std::min(smallest, tree_.get(out.indices[k]));
   if (def_.normalize == ReplayDef::Normalize::Memory) smallest = tree_.min();
   for (std::size_t k = 0; k < batch; ++k) {
     const auto ratio = static_cast<float>(tree_.get(out.indices[k]) / smallest);

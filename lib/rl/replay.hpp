@@ -26,6 +26,7 @@ struct ReplayDef {
 struct ReplaySample {
   std::vector<std::size_t> indices;
   std::vector<float> weights;  // importance-sampling weights (1 for uniform replay)
+  std::vector<double> masses;  // scratch: the stratified draws of prioritized sampling
 };
 
 // Experience replay (report sections 4.12 and 4.14): a FIFO memory of transitions

@@ -28,25 +28,51 @@ void SumTree::set(std::size_t leaf, double value) {
   }
 }
 
-std::size_t SumTree::find(double mass) const {
-  mass = std::clamp(mass, 0.0, std::nextafter(total(), 0.0));
-  std::size_t node = 0;
-  while (node < first_leaf_) {
-    const Node* c = &nodes_[4 * node + 1];
-    // The child whose prefix range [p_k, p_k+1) holds the mass, counted without branches (which
-    // child a random mass falls into is a coin flip the branch predictor cannot learn).
-    const double p[4] = {0.0, c[0].sum, c[0].sum + c[1].sum, c[0].sum + c[1].sum + c[2].sum};
-    std::size_t k = static_cast<std::size_t>(mass >= p[1]) +
-                    static_cast<std::size_t>(mass >= p[2]) + static_cast<std::size_t>(mass >= p[3]);
-    // Rounding can point past the last positive child; step back to it.
-    while (k > 0 && c[k].sum == 0.0) --k;
-    mass -= p[k];
-    node = 4 * node + 1 + k;
-  }
+// One level of the descent: the child of `node` whose prefix range [p_k, p_k+1) holds the mass,
+// counted without branches (which child a random mass falls into is a coin flip the branch
+// predictor cannot learn); rounding that points past the last positive child steps back to it.
+inline void SumTree::descend(std::size_t& node, double& mass) const {
+  const Node* c = &nodes_[4 * node + 1];
+  const double p[4] = {0.0, c[0].sum, c[0].sum + c[1].sum, c[0].sum + c[1].sum + c[2].sum};
+  std::size_t k = static_cast<std::size_t>(mass >= p[1]) + static_cast<std::size_t>(mass >= p[2]) +
+                  static_cast<std::size_t>(mass >= p[3]);
+  while (k > 0 && c[k].sum == 0.0) --k;
+  mass -= p[k];
+  node = 4 * node + 1 + k;
+}
+
+std::size_t SumTree::leaf_of(std::size_t node) const {
   std::size_t leaf = node - first_leaf_;
   // Rounding can land on an empty leaf at a boundary; step back to the nearest positive one.
   while (leaf > 0 && nodes_[first_leaf_ + leaf].sum == 0.0) --leaf;
   return leaf;
+}
+
+std::size_t SumTree::find(double mass) const {
+  mass = std::clamp(mass, 0.0, std::nextafter(total(), 0.0));
+  std::size_t node = 0;
+  while (node < first_leaf_) descend(node, mass);
+  return leaf_of(node);
+}
+
+void SumTree::find_many(std::span<const double> masses, std::span<std::size_t> leaves) const {
+  constexpr std::size_t kMax = 64;
+  if (masses.size() > kMax || leaves.size() != masses.size()) {
+    throw std::invalid_argument("find_many takes at most 64 masses and as many leaves");
+  }
+  const std::size_t n = masses.size();
+  double mass[kMax];
+  std::size_t node[kMax];
+  const double top = std::nextafter(total(), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    mass[i] = std::clamp(masses[i], 0.0, top);
+    node[i] = 0;
+  }
+  // Every leaf is at the same depth, so all searches step down together.
+  for (std::size_t level = 0; node[0] < first_leaf_ && n > 0; ++level) {
+    for (std::size_t i = 0; i < n; ++i) descend(node[i], mass[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) leaves[i] = leaf_of(node[i]);
 }
 
 }  // namespace marl

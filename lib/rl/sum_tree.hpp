@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 namespace marl {
@@ -24,8 +25,14 @@ class SumTree {
   // leaves before i; mass is clamped into [0, total). Leaves with value 0 are never returned
   // while any leaf is positive.
   std::size_t find(double mass) const;
+  // find() for many masses at once (at most 64), level by level, so that the independent
+  // searches' memory accesses overlap instead of queueing one after another.
+  void find_many(std::span<const double> masses, std::span<std::size_t> leaves) const;
 
  private:
+  void descend(std::size_t& node, double& mass) const;
+  std::size_t leaf_of(std::size_t node) const;
+
   std::size_t capacity_;
   std::size_t first_leaf_;  // node i has children 4i+1..4i+4; leaves from here on
   // Sum and minimum side by side, so an update touches one cache line per level, and the four
