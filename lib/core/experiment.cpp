@@ -356,12 +356,12 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   const int n = episodes.value_or(spec.evaluation.episodes);
   if (!video) return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
   check_video(spec, *env, *algorithm, {(run_dir / "config.resolved.yaml").string(), 0, 0});
-  // The statistics come from a plain evaluation; the video replays its first episodes.
-  const ReturnStats stats = algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
+  // One evaluation gives the statistics; the recorder draws its first video_episodes episodes.
+  ReturnStats stats;
   const VideoRequest request{run_dir / "eval.avi", run_dir / "eval.png", spec.evaluation.frame_size,
                              std::min(n, spec.evaluation.video_episodes)};
   EnvironmentHooks::global().video_recorder()(*env, request, [&](Environment& recording) {
-    algorithm->evaluate_saved(run_dir, recording, RngStreams(spec.seed), request.episodes);
+    stats = algorithm->evaluate_saved(run_dir, recording, RngStreams(spec.seed), n);
   });
   return stats;
 }

@@ -59,7 +59,6 @@ void Dqn::run(RunContext& ctx) {
   // The exact value of the greedy policy where the model allows; convergence is judged on it
   // (reference: optimum) or on the Monte-Carlo return (reference: value).
   const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
-  std::vector<int> greedy_table;
   double reference = std::numeric_limits<double>::quiet_NaN();
   if (def_.reference == DqnDef::Reference::Optimum) {
     if (!exact) throw std::logic_error("dqn: reference optimum without an exact model");
@@ -166,8 +165,7 @@ void Dqn::run(RunContext& ctx) {
       last_eval =
           evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
       if (exact) {
-        exact->greedy_policy(online_, env, greedy_table);
-        policy_value = exact->value(greedy_table);
+        policy_value = exact->greedy_value(online_, env);
       }
       evaluations.add(step, def_.reference == DqnDef::Reference::Optimum ? policy_value
                                                                          : last_eval.return_mean);

@@ -34,6 +34,11 @@ double ExactPolicyValue::value(std::span<const int> policy) const {
   return start_value(policy_values(model_, gamma_, policy, 1e-12));
 }
 
+double ExactPolicyValue::greedy_value(QNetwork& q, Environment& env) {
+  greedy_policy(q, env, policy_);
+  return value(policy_);
+}
+
 void ExactPolicyValue::greedy_policy(QNetwork& q, Environment& env,
                                      std::vector<int>& policy) const {
   constexpr int kChunk = 256;

@@ -34,6 +34,8 @@ class ExactPolicyValue {
   // The network's greedy joint action in every state. Moves `env` through the states, so the
   // caller resets it afterwards.
   void greedy_policy(QNetwork& q, Environment& env, std::vector<int>& policy) const;
+  // value() of that greedy policy (same caveat about `env`).
+  double greedy_value(QNetwork& q, Environment& env);
 
  private:
   double start_value(std::span<const double> v) const;
@@ -41,6 +43,7 @@ class ExactPolicyValue {
   CompiledModel model_;
   double gamma_;
   double optimal_value_ = 0;
+  std::vector<int> policy_;  // scratch of greedy_value
 };
 
 }  // namespace marl

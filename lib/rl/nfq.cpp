@@ -41,7 +41,6 @@ void Nfq::run(RunContext& ctx) {
                    Col{"eval_return_mean"}, Col{"eval_return_std"}, Col{"policy_value"}});
   // Where the model allows, the exact value of each round's greedy policy (see ExactPolicyValue).
   const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
-  std::vector<int> greedy_table;
   double policy_value = std::numeric_limits<double>::quiet_NaN();
   ReturnStats last_eval;
   const auto B = static_cast<Eigen::Index>(def_.batch_size);
@@ -112,8 +111,7 @@ void Nfq::run(RunContext& ctx) {
     last_eval =
         evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
     if (exact) {
-      exact->greedy_policy(q_, env, greedy_table);
-      policy_value = exact->value(greedy_table);
+      policy_value = exact->greedy_value(q_, env);
     }
     const double row[] = {
         static_cast<double>(it),

@@ -28,7 +28,8 @@ void Replay::add(std::span<const float> observation, int action, float reward,
   rewards_[next_] = reward;
   terminals_[next_] = terminal ? 1 : 0;
   // A new transition gets the largest priority so far, so it is replayed at least once soon.
-  tree_.set(next_, def_.prioritized ? max_priority_ : 1.0);
+  // Uniform replay never reads the tree.
+  if (def_.prioritized) tree_.set(next_, max_priority_);
   next_ = (next_ + 1) % def_.capacity;
   size_ = std::min(size_ + 1, def_.capacity);
 }

@@ -45,6 +45,7 @@ class Replay {
   // p_i = (|delta_i| + eps)^alpha for the sampled indices (prioritized replay only).
   void update_priorities(std::span<const std::size_t> indices, std::span<const double> td_errors);
   double beta() const;
+  // Prioritized replay only (uniform replay keeps no priorities).
   double priority(std::size_t index) const { return tree_.get(index); }
 
   std::span<const float> observation(std::size_t i) const {

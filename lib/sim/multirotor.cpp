@@ -8,33 +8,25 @@
 
 namespace marl::sim {
 namespace {
-
 constexpr double kAirDensity = 1.225;  // kg/m^3, sea level
+}  // namespace
 
 // Rotor i sits at 45 + 90 i degrees; s_i alternates so that opposite rotors spin alike.
-struct Geometry {
-  std::array<double, 4> x, y, spin;
-  Eigen::Matrix4d unmix;  // [T, tau_x, tau_y, tau_z] -> rotor thrusts
-};
-
-Geometry geometry(const MultiRotorParams& p) {
-  Geometry g;
+MultiRotorMixer::MultiRotorMixer(const MultiRotorParams& p) {
   Eigen::Matrix4d mix;
-  for (int i = 0; i < 4; ++i) {
-    const double angle = std::numbers::pi / 4 + i * std::numbers::pi / 2;
-    g.x[static_cast<std::size_t>(i)] = p.arm * std::cos(angle);
-    g.y[static_cast<std::size_t>(i)] = p.arm * std::sin(angle);
-    g.spin[static_cast<std::size_t>(i)] = i % 2 == 0 ? 1.0 : -1.0;
-    mix(0, i) = 1;
-    mix(1, i) = g.y[static_cast<std::size_t>(i)];
-    mix(2, i) = -g.x[static_cast<std::size_t>(i)];
-    mix(3, i) = g.spin[static_cast<std::size_t>(i)] * p.k_torque / p.k_thrust;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double angle = std::numbers::pi / 4 + static_cast<double>(i) * std::numbers::pi / 2;
+    x[i] = p.arm * std::cos(angle);
+    y[i] = p.arm * std::sin(angle);
+    spin[i] = i % 2 == 0 ? 1.0 : -1.0;
+    const auto c = static_cast<Eigen::Index>(i);
+    mix(0, c) = 1;
+    mix(1, c) = y[i];
+    mix(2, c) = -x[i];
+    mix(3, c) = spin[i] * p.k_torque / p.k_thrust;
   }
-  g.unmix = mix.inverse();
-  return g;
+  unmix = mix.inverse();
 }
-
-}  // namespace
 
 MultiRotorActuators MultiRotorActuators::hovering(const MultiRotorParams& p) {
   MultiRotorActuators a;
@@ -42,9 +34,9 @@ MultiRotorActuators MultiRotorActuators::hovering(const MultiRotorParams& p) {
   return a;
 }
 
-Wrench multirotor_step(const MultiRotorParams& p, MultiRotorActuators& actuators,
-                       const BodyState& body, const Goal& goal, double dt) {
-  const Geometry g = geometry(p);
+Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
+                       MultiRotorActuators& actuators, const BodyState& body, const Goal& goal,
+                       double dt) {
   const Vec3 force_cmd = rotorcraft_force_command(
       body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain, p.max_speed, p.max_tilt);
   const Vec3 z_body = body.rotation.col(2);

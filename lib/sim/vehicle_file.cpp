@@ -12,6 +12,11 @@ void energy_params(Schema& s, const VehicleModel& v) {
   s.real("refuel_power", v.refuel_power, "J/s regained while within the base radius").at_least(0);
 }
 
+void read_energy(const Params& p, VehicleModel& v) {
+  v.energy_capacity = p.real("energy_capacity");
+  v.refuel_power = p.real("refuel_power");
+}
+
 const Schema& multirotor_schema() {
   static const Schema schema = [] {
     const VehicleModel d = default_vehicle(VehicleType::MultiRotor);
@@ -103,8 +108,7 @@ std::array<VehicleModel, 3> load_vehicle_file(const std::filesystem::path& path)
     m.linear_drag = p.real("linear_drag");
     m.max_speed = p.real("max_speed");
     m.max_tilt = p.real("max_tilt");
-    v[0].energy_capacity = p.real("energy_capacity");
-    v[0].refuel_power = p.real("refuel_power");
+    read_energy(p, v[0]);
     const double max_thrust = 4 * m.k_thrust * m.max_rotor_speed * m.max_rotor_speed;
     if (max_thrust < 1.2 * m.mass * 9.81) {
       p.fail("max_rotor_speed",
@@ -121,8 +125,7 @@ std::array<VehicleModel, 3> load_vehicle_file(const std::filesystem::path& path)
     h.flapping_time_constant = p.real("flapping_time_constant");
     h.linear_drag = p.real("linear_drag");
     h.max_speed = p.real("max_speed");
-    v[1].energy_capacity = p.real("energy_capacity");
-    v[1].refuel_power = p.real("refuel_power");
+    read_energy(p, v[1]);
     if (h.max_thrust < 1.2 * h.mass * 9.81) {
       p.fail("max_thrust", "the main rotor cannot lift 1.2 times the weight");
     }
@@ -137,8 +140,7 @@ std::array<VehicleModel, 3> load_vehicle_file(const std::filesystem::path& path)
     f.min_speed = p.real("min_speed");
     f.max_bank = p.real("max_bank");
     f.loiter_radius = p.real("loiter_radius");
-    v[2].energy_capacity = p.real("energy_capacity");
-    v[2].refuel_power = p.real("refuel_power");
+    read_energy(p, v[2]);
     if (f.min_speed <= f.stall_speed()) {
       p.fail("min_speed",
              "must be above the stall speed of " + std::to_string(f.stall_speed()) + " m/s");

@@ -57,6 +57,7 @@ World::World(std::shared_ptr<const TeamModel> model)
     dMassSetParameters(&m, v.mass(), 0, 0, 0, j.x(), j.y(), j.z(), 0, 0, 0);
     dBodySetMass(b, &m);
     ode_->bodies.push_back(b);
+    mixers_.emplace_back(v.multirotor);
   }
   bodies_.resize(n);
   multirotor_.resize(n);
@@ -138,7 +139,7 @@ void World::step(std::span<const Goal> goals) {
     Wrench w;
     switch (v.type) {
       case VehicleType::MultiRotor:
-        w = multirotor_step(v.multirotor, multirotor_[i], bodies_[i], goals[i], dt);
+        w = multirotor_step(v.multirotor, mixers_[i], multirotor_[i], bodies_[i], goals[i], dt);
         break;
       case VehicleType::Helicopter:
         w = helicopter_step(v.helicopter, helicopter_[i], bodies_[i], goals[i], dt);

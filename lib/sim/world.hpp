@@ -61,6 +61,7 @@ class World {
   struct Ode;
   std::unique_ptr<Ode> ode_;
   std::vector<BodyState> bodies_;
+  std::vector<MultiRotorMixer> mixers_;  // per vehicle (used by multi-rotors)
   std::vector<MultiRotorActuators> multirotor_;
   std::vector<HelicopterActuators> helicopter_;
   std::vector<FixedWingActuators> fixed_wing_;
