@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <sstream>
 
 #include "envs/cartpole.hpp"
 #include "envs/gridworld.hpp"
 #include "envs/rendezvous.hpp"
+#include "nn/serialization.hpp"
 #include "nn/topology.hpp"
 #include "rl/exact_policy_value.hpp"
 #include "rl/tabular.hpp"
@@ -246,6 +249,139 @@ TEST(ExactPolicyValue, MatchesMonteCarloAndTheOptimum) {
   const JointPolicy policy = [](const Environment&, std::span<int> a) { a[0] = 0; };
   const ReturnStats mc = evaluate_policy(env, policy, 20000, gamma, rng);
   EXPECT_NEAR(mc.discounted_return_mean, value, 4.0 / std::sqrt(20000.0));
+}
+
+}  // namespace
+}  // namespace marl
+
+namespace marl {
+namespace {
+
+std::vector<std::map<std::string, double>> read_curve(const std::filesystem::path& file) {
+  std::istringstream in(testing::read_text(file));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::istringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    std::map<std::string, double> row;
+    std::istringstream cells(line);
+    std::string cell;
+    for (const auto& name : names) {
+      std::getline(cells, cell, ',');
+      row[name] = cell == "nan" ? std::nan("") : std::stod(cell);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The curve has every column the issue names; epsilon follows its linear or exponential
+// schedule, there is no loss before learning_starts, beta anneals to 1 and stays there (and is
+// NaN without prioritized replay).
+TEST(Dqn, CurveColumnsAndSchedules) {
+  auto model = std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  for (const bool exponential : {false, true}) {
+    GridWorld env(model);
+    DqnDef def = small_dqn();
+    def.total_steps = 3000;
+    def.learning_starts = 1200;
+    def.epsilon_start = 1.0;
+    def.epsilon_end = 0.05;
+    def.epsilon_decay_steps = 2000;
+    def.exponential_epsilon = exponential;
+    def.replay.prioritized = exponential;  // one run of each replay
+    def.replay.beta0 = 0.4;
+    def.replay.beta_steps = 1000;  // updates: from step 1200 on, beta reaches 1 at step 2200
+    def.optimizer.decay_steps = 0;
+    def.optimizer.final_learning_rate = 0;
+    Dqn dqn(env, def);
+    testing::TempDir dir;
+    const RngStreams rngs(0);
+    RunContext ctx(env, rngs, EvaluationSettings{5, 500}, dir.path(), nullptr);
+    dqn.run(ctx);
+    ctx.finish();
+    const auto rows = read_curve(dir.path() / "curves.csv");
+    ASSERT_EQ(rows.size(), 6u);
+    for (const char* column :
+         {"step", "episode", "eval_return_mean", "eval_return_std", "train_return", "loss",
+          "epsilon", "td_error_abs_mean", "q_mean", "beta", "policy_value"}) {
+      EXPECT_EQ(rows[0].count(column), 1u) << column;
+    }
+    for (const auto& r : rows) {
+      const double step = r.at("step"), progress = std::min(1.0, step / 2000);
+      const double eps = exponential ? std::pow(0.05, progress) : 1.0 - 0.95 * progress;
+      EXPECT_NEAR(r.at("epsilon"), eps, 1e-12) << "step " << step;
+      EXPECT_EQ(std::isnan(r.at("loss")), step < 1200) << "step " << step;
+      if (exponential) {
+        const double updates = std::max(0.0, step - 1200 + 1);
+        EXPECT_NEAR(r.at("beta"), std::min(1.0, 0.4 + 0.6 * updates / 1000), 1e-12) << step;
+      } else {
+        EXPECT_TRUE(std::isnan(r.at("beta")));
+      }
+      EXPECT_TRUE(std::isfinite(r.at("policy_value")));
+    }
+  }
+}
+
+// Every update makes `epochs` gradient passes over its minibatch, one every train_frequency
+// steps from learning_starts on: the saved optimizer counts (3000 - 1000) / 2 + 1 updates x 3.
+TEST(Dqn, EpochsAndTrainFrequencyCountGradientSteps) {
+  auto model = std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  GridWorld env(model);
+  DqnDef def = small_dqn();
+  def.total_steps = 3000;
+  def.learning_starts = 1000;
+  def.train_frequency = 2;
+  def.epochs = 3;
+  Dqn dqn(env, def);
+  testing::TempDir dir;
+  const RngStreams rngs(0);
+  RunContext ctx(env, rngs, EvaluationSettings{2, 1000}, dir.path(), nullptr);
+  dqn.run(ctx);
+  ctx.finish();
+  nn::Network<float> net(def.network, nn::Shape{2, 1, 1}, 5);
+  nn::Optimizer<float> opt(def.optimizer, net.num_params());
+  nn::load_network(dir.path() / "model.bin", net, &opt);
+  EXPECT_EQ(opt.steps(), 3 * ((3000 - 1000) / 2 + 1));
+}
+
+// The other target and loss variants learn too: hard target copies without double DQN and
+// squared error, and Polyak targets with double DQN, Huber loss, gradient clipping and one
+// update every second step. Both end within 2% of the optimum.
+TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
+  auto model = std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  for (int variant = 0; variant < 2; ++variant) {
+    GridWorld env(model);
+    DqnDef def = small_dqn();
+    if (variant == 0) {
+      def.double_dqn = false;
+      def.tau = 0;
+      def.target_update = 250;
+    } else {
+      def.loss.kind = nn::LossKind::Huber;
+      def.optimizer.clip_norm = 10;
+      def.train_frequency = 2;
+      def.total_steps = 40000;
+      def.optimizer.decay_steps = 20000;
+    }
+    Dqn dqn(env, def);
+    testing::TempDir dir;
+    const RngStreams rngs(0);
+    RunContext ctx(env, rngs, EvaluationSettings{10, 1000}, dir.path(), nullptr);
+    dqn.run(ctx);
+    ctx.finish();
+    const auto [value, optimum] =
+        policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, std::span<float> out) {
+          out[0] = static_cast<float>(model->row_of(s));
+          out[1] = static_cast<float>(model->col_of(s));
+        });
+    EXPECT_NEAR(value, optimum, 0.02 * optimum) << "variant " << variant;
+  }
 }
 
 }  // namespace
