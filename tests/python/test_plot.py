@@ -1,10 +1,16 @@
 import csv
 import math
+import sys
 import tempfile
 import unittest
 from pathlib import Path
 
-from helpers import make_run, run_script
+import numpy as np
+
+from helpers import ROOT, make_run, run_script
+
+sys.path.insert(0, str(ROOT / "scripts"))
+import plot  # noqa: E402
 
 COLUMNS = ["iteration", "eval_return_mean"]
 
@@ -84,3 +90,24 @@ class PlotTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class CurveHelpersTest(unittest.TestCase):
+    """The smoothing window and the wall-time axis, on values checked by hand."""
+
+    def test_trailing_mean_over_the_window(self):
+        self.assertEqual(list(plot.smooth(np.array([1.0, 3.0, 5.0, 7.0]), 2)), [1.0, 2.0, 4.0, 6.0])
+        self.assertEqual(list(plot.smooth(np.array([1.0, 3.0, 5.0]), 1)), [1.0, 3.0, 5.0])
+
+    def test_wall_time_axis_reads_curves_wall(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            run = Path(tmp) / "r"
+            make_run(run, config(0.9), [(1, 0.5), (2, 0.75)], COLUMNS, {})
+            (run / "curves_wall.csv").write_text("wall_time_s\n0.25\n1.5\n")
+            xs, ys = plot.read_curve(run, "wall_time", "eval_return_mean")
+            self.assertEqual(list(xs), [0.25, 1.5])
+            self.assertEqual(list(ys), [0.5, 0.75])
+            r = run_script("plot.py", str(run), "--x", "wall_time", "--smooth", "2",
+                           "--out", str(Path(tmp) / "p"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertTrue((Path(tmp) / "p.png").is_file())
