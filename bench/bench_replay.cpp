@@ -15,7 +15,7 @@ marl::Replay& filled() {
     marl::ReplayDef def;
     def.capacity = kCapacity;
     def.prioritized = true;
-    marl::Replay r(def);
+    marl::Replay r(def, 1);
     const float o[] = {0.0f};
     for (std::size_t i = 0; i < kCapacity; ++i) r.add(o, 0, 0.0f, o, false);
     marl::Rng rng(1);

@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_executable(marl_tests
   alloc_counter.cpp
+  core/test_fields.cpp
   test_blocksworld.cpp
   test_cli.cpp
   test_nn_gradients.cpp
@@ -20,6 +21,7 @@ add_executable(marl_tests
   test_tbvi.cpp
   test_value_iteration.cpp)
 marl_link_components(marl_tests)
+target_include_directories(marl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(marl_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(marl_tests PRIVATE
   MARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

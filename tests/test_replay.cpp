@@ -53,7 +53,7 @@ TEST(Replay, PrioritizedSamplingFollowsThePriorities) {
   ReplayDef def;
   def.capacity = 50;
   def.prioritized = true;
-  Replay replay(def);
+  Replay replay(def, 1);
   const float obs[] = {0.0f};
   for (int i = 0; i < 50; ++i) replay.add(obs, 0, 0.0f, obs, false);
   std::vector<std::size_t> indices(50);
@@ -93,7 +93,7 @@ TEST(Replay, ImportanceWeightsMatchTheDefinition) {
     def.beta0 = 0.5;
     def.beta_steps = 4;
     def.normalize = normalize;
-    Replay replay(def);
+    Replay replay(def, 1);
     const float obs[] = {0.0f};
     for (int i = 0; i < 8; ++i) replay.add(obs, i, 0.0f, obs, false);
     const std::vector<std::size_t> idx = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -127,8 +127,7 @@ TEST(Replay, ImportanceWeightsMatchTheDefinition) {
 TEST(Replay, CapacityWrapsAroundFirstInFirstOut) {
   ReplayDef def;
   def.capacity = 3;
-  def.observation_size = 2;
-  Replay replay(def);
+  Replay replay(def, 2);
   for (int i = 0; i < 5; ++i) {
     const float o[] = {static_cast<float>(i), 0.5f}, n[] = {static_cast<float>(i + 1), 0.5f};
     replay.add(o, i, static_cast<float>(10 * i), n, i == 4);
@@ -153,7 +152,7 @@ TEST(Replay, NewTransitionsGetTheMaximumPriority) {
   ReplayDef def;
   def.capacity = 4;
   def.prioritized = true;
-  Replay replay(def);
+  Replay replay(def, 1);
   const float o[] = {0.0f};
   replay.add(o, 0, 0, o, false);
   const std::vector<std::size_t> i0 = {0};

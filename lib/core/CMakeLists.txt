@@ -5,6 +5,7 @@ add_library(marl_core STATIC
   error.cpp
   evaluation.cpp
   experiment.cpp
+  fields.cpp
   floating_point.cpp
   progress.cpp
   results.cpp

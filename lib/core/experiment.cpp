@@ -18,30 +18,35 @@ namespace marl {
 
 namespace fs = std::filesystem;
 
-const Schema& experiment_schema() {
-  static const Schema schema = [] {
-    Schema s;
-    s.string("name", "",
-             "names the results folder results/<name>/; empty means the config file's name");
-    s.integer("seed", 0, "the one seed behind every random stream of the run").at_least(0);
-    return s;
+const Fields<ExperimentDef>& experiment_fields() {
+  static const Fields<ExperimentDef> fields = [] {
+    Fields<ExperimentDef> f;
+    f.add("name", &ExperimentDef::name,
+          "names the results folder results/<name>/; empty means the config file's name");
+    f.add("seed", &ExperimentDef::seed, "the one seed behind every random stream of the run")
+        .at_least(0);
+    return f;
   }();
-  return schema;
+  return fields;
 }
 
-const Schema& evaluation_schema() {
-  static const Schema schema = [] {
-    Schema s;
-    s.integer("episodes", 100, "greedy-policy episodes per evaluation").in_range(1, 1e9);
-    s.integer("every", 1, "evaluate every this many iterations").in_range(1, 1e9);
-    s.boolean("video", false,
-              "after the run, replay the saved policy and write evaluation.avi (MJPG) and "
-              "evaluation.png");
-    s.integer("video_episodes", 1, "episodes in the video").in_range(1, 1000);
-    s.integer("frame_size", 480, "video frame width and height, pixels").in_range(64, 4096);
-    return s;
+const Fields<EvaluationSettings>& evaluation_fields() {
+  static const Fields<EvaluationSettings> fields = [] {
+    Fields<EvaluationSettings> f;
+    f.add("episodes", &EvaluationSettings::episodes, "greedy-policy episodes per evaluation")
+        .in_range(1, 1e9);
+    f.add("every", &EvaluationSettings::every, "evaluate every this many iterations")
+        .in_range(1, 1e9);
+    f.add("video", &EvaluationSettings::video,
+          "after the run, replay the saved policy and write evaluation.avi (MJPG) and "
+          "evaluation.png");
+    f.add("video_episodes", &EvaluationSettings::video_episodes, "episodes in the video")
+        .in_range(1, 1000);
+    f.add("frame_size", &EvaluationSettings::frame_size, "video frame width and height, pixels")
+        .in_range(64, 4096);
+    return f;
   }();
-  return schema;
+  return fields;
 }
 
 namespace {
@@ -98,21 +103,6 @@ bool is_safe_name(const std::string& name) {
     }
   }
   return true;
-}
-
-void emit_params(YAML::Emitter& out, const Params& params) {
-  for (const auto& e : params.entries()) {
-    out << YAML::Key << e.name << YAML::Value;
-    if (const bool* b = std::get_if<bool>(&e.value)) {
-      out << (*b ? "true" : "false");
-    } else if (const auto* i = std::get_if<std::int64_t>(&e.value)) {
-      out << *i;
-    } else if (const double* d = std::get_if<double>(&e.value)) {
-      out << format_real(*d);
-    } else {
-      out << std::get<std::string>(e.value);
-    }
-  }
 }
 
 std::string utc_timestamp() {
@@ -176,25 +166,20 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
   }
   ExperimentSpec spec;
   spec.experiment_params =
-      doc.validate_section(doc.root()["experiment"], "experiment", experiment_schema());
-  spec.name = spec.experiment_params.string("name");
-  if (spec.name.empty()) spec.name = default_name;
+      doc.validate_section(doc.root()["experiment"], "experiment", experiment_fields().schema());
+  ExperimentDef experiment = experiment_fields().read(spec.experiment_params);
+  spec.name = experiment.name.empty() ? default_name : experiment.name;
   if (!is_safe_name(spec.name)) {
     spec.experiment_params.fail(
         "name", "'" + spec.name + "' cannot name a folder; use letters, digits, '-', '_' or '.'");
   }
   spec.experiment_params.set("name", spec.name, spec.experiment_params.find("name")->where);
-  spec.seed = static_cast<std::uint64_t>(spec.experiment_params.integer("seed"));
+  spec.seed = experiment.seed;
   spec.environment = resolve_component(doc, "environment", EnvironmentRegistry::global());
   spec.algorithm = resolve_component(doc, "algorithm", AlgorithmRegistry::global());
   spec.evaluation_params =
-      doc.validate_section(doc.root()["evaluation"], "evaluation", evaluation_schema());
-  spec.evaluation.episodes = static_cast<int>(spec.evaluation_params.integer("episodes"));
-  spec.evaluation.every = static_cast<int>(spec.evaluation_params.integer("every"));
-  spec.evaluation.video = spec.evaluation_params.boolean("video");
-  spec.evaluation.video_episodes =
-      static_cast<int>(spec.evaluation_params.integer("video_episodes"));
-  spec.evaluation.frame_size = static_cast<int>(spec.evaluation_params.integer("frame_size"));
+      doc.validate_section(doc.root()["evaluation"], "evaluation", evaluation_fields().schema());
+  spec.evaluation = evaluation_fields().read(spec.evaluation_params);
   for (const auto& def : SectionRegistry::global().entries()) {
     const YAML::Node node = doc.root()[def.name];
     SectionValues::Entry entry;
@@ -210,16 +195,18 @@ std::string ExperimentSpec::resolved_yaml() const {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "experiment" << YAML::Value << YAML::BeginMap;
-  emit_params(out, experiment_params);
+  emit_field_values(out, experiment_fields().write(experiment_fields().read(experiment_params)));
   out << YAML::EndMap;
-  for (const auto* component : {&environment, &algorithm}) {
-    out << YAML::Key << component->params.section() << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "type" << YAML::Value << component->type;
-    emit_params(out, component->params);
+  const auto emit_component = [&](const ComponentChoice& component, const auto& registry) {
+    out << YAML::Key << component.params.section() << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "type" << YAML::Value << component.type;
+    emit_field_values(out, registry.find(component.type)->resolve(component.params));
     out << YAML::EndMap;
-  }
+  };
+  emit_component(environment, EnvironmentRegistry::global());
+  emit_component(algorithm, AlgorithmRegistry::global());
   out << YAML::Key << "evaluation" << YAML::Value << YAML::BeginMap;
-  emit_params(out, evaluation_params);
+  emit_field_values(out, evaluation_fields().write(evaluation));
   out << YAML::EndMap;
   for (const auto& [name, entry] : sections.entries()) {
     if (!entry.used) continue;
@@ -379,11 +366,11 @@ void print_registry(std::ostream& out, const std::string& section, const Registr
 
 void print_component_list(std::ostream& out) {
   out << "experiment:\n";
-  print_schema(out, experiment_schema(), "    ");
+  print_schema(out, experiment_fields().schema(), "    ");
   print_registry(out, "environment", EnvironmentRegistry::global());
   print_registry(out, "algorithm", AlgorithmRegistry::global());
   out << "evaluation:\n";
-  print_schema(out, evaluation_schema(), "    ");
+  print_schema(out, evaluation_fields().schema(), "    ");
   for (const auto& def : SectionRegistry::global().entries()) def.describe(out);
 }
 

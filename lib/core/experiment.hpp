@@ -8,6 +8,7 @@
 
 #include "core/algorithm.hpp"
 #include "core/config.hpp"
+#include "core/fields.hpp"
 #include "core/schema.hpp"
 #include "core/sections.hpp"
 
@@ -35,9 +36,15 @@ struct ExperimentSpec {
   std::string resolved_yaml() const;
 };
 
-// The fixed sections' schemas (also shown by `marl-run --list`).
-const Schema& experiment_schema();
-const Schema& evaluation_schema();
+// The `experiment:` section.
+struct ExperimentDef {
+  std::string name;  // empty: the config file's name
+  std::uint64_t seed = 0;
+};
+
+// The fixed sections' key tables (also shown by `marl-run --list`).
+const Fields<ExperimentDef>& experiment_fields();
+const Fields<EvaluationSettings>& evaluation_fields();
 
 // Validates a whole config. `default_name` names the experiment when experiment.name is unset
 // (marl-run passes the config file's stem). Throws InputError.

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "core/schema.hpp"
 
 namespace marl {
@@ -15,8 +16,11 @@ namespace marl {
 // Components of one kind (environments, algorithms, ...) by name. Each implementation file adds
 // itself with one static registration, so adding a component touches no central list:
 //
-//   const bool registered = EnvironmentRegistry::global().add({"gridworld", "...", schema(),
-//                                                              &build});
+//   const bool registered = EnvironmentRegistry::global().add(
+//       EnvironmentRegistry::component("gridworld", "...", fields(), &build));
+//
+// where fields() is the component's key table (a Fields<Def>) and build(def, params, ...) makes
+// it from the Def the table read.
 //
 // The registry is filled during static initialisation and only read afterwards.
 template <class Product, class... BuildArgs>
@@ -29,7 +33,28 @@ class Registry {
     std::string summary;
     Schema schema;
     Factory build;
+    // The section as a resolved config writes it: the Def the table reads from `params`, written
+    // back by the same table.
+    std::function<FieldValues(const Params&)> resolve;
+    // Whether two validated sections read into equal Defs (the round-trip check of the tables).
+    std::function<bool(const Params&, const Params&)> same_def;
   };
+
+  // An entry whose schema, reader and writer are one key table; `build(def, params, args...)`
+  // makes the product (params is there for errors that name a key: params.fail(key, why)).
+  // `fields` must outlive the registry (a function-local static).
+  template <class Def, class Build>
+  static Entry component(std::string name, std::string summary, const Fields<Def>& fields,
+                         Build build) {
+    const Fields<Def>* f = &fields;
+    return {
+        std::move(name),
+        std::move(summary),
+        fields.schema(),
+        [f, build](const Params& p, BuildArgs... args) { return build(f->read(p), p, args...); },
+        [f](const Params& p) { return f->write(f->read(p)); },
+        [f](const Params& a, const Params& b) { return f->equal(f->read(a), f->read(b)); }};
+  }
 
   static Registry& global() {
     static Registry registry;
@@ -38,6 +63,9 @@ class Registry {
 
   bool add(Entry entry) {
     if (find(entry.name)) throw std::logic_error("component '" + entry.name + "' registered twice");
+    if (!entry.resolve || !entry.same_def) {
+      throw std::logic_error("component '" + entry.name + "' registered without a key table");
+    }
     entries_.push_back(std::move(entry));
     std::sort(entries_.begin(), entries_.end(),
               [](const Entry& a, const Entry& b) { return a.name < b.name; });

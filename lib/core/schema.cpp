@@ -56,47 +56,6 @@ ParamSpec& Schema::add(ParamSpec spec) {
   return params_.back();
 }
 
-namespace {
-ParamSpec make_spec(std::string name, ParamKind kind, std::string doc,
-                    std::optional<Value> default_value) {
-  ParamSpec spec;
-  spec.name = std::move(name);
-  spec.kind = kind;
-  spec.doc = std::move(doc);
-  spec.default_value = std::move(default_value);
-  return spec;
-}
-}  // namespace
-
-ParamSpec& Schema::real(std::string name, double default_value, std::string doc) {
-  return add(make_spec(std::move(name), ParamKind::Real, std::move(doc), default_value));
-}
-
-ParamSpec& Schema::integer(std::string name, std::int64_t default_value, std::string doc) {
-  return add(make_spec(std::move(name), ParamKind::Int, std::move(doc), default_value));
-}
-
-ParamSpec& Schema::boolean(std::string name, bool default_value, std::string doc) {
-  return add(make_spec(std::move(name), ParamKind::Bool, std::move(doc), default_value));
-}
-
-ParamSpec& Schema::string(std::string name, std::string default_value, std::string doc) {
-  return add(
-      make_spec(std::move(name), ParamKind::String, std::move(doc), std::move(default_value)));
-}
-
-ParamSpec& Schema::choice(std::string name, std::string default_value,
-                          std::vector<std::string> choices, std::string doc) {
-  ParamSpec spec =
-      make_spec(std::move(name), ParamKind::Choice, std::move(doc), std::move(default_value));
-  spec.choices = std::move(choices);
-  return add(std::move(spec));
-}
-
-ParamSpec& Schema::input_file(std::string name, std::string doc) {
-  return add(make_spec(std::move(name), ParamKind::InputFile, std::move(doc), std::nullopt));
-}
-
 const ParamSpec* Schema::find(std::string_view name) const {
   for (const auto& p : params_) {
     if (p.name == name) return &p;

@@ -27,7 +27,7 @@ enum class ParamKind {
 };
 
 // One parameter of a component: name, type, default, admissible range. The same spec drives
-// validation, the resolved config and `marl-run --list`.
+// validation and `marl-run --list`; components declare it in their Fields table.
 struct ParamSpec {
   std::string name;
   ParamKind kind = ParamKind::Real;
@@ -56,20 +56,13 @@ void print_schema(std::ostream& out, const Schema& schema, const std::string& in
 
 class Schema {
  public:
-  ParamSpec& real(std::string name, double default_value, std::string doc);
-  ParamSpec& integer(std::string name, std::int64_t default_value, std::string doc);
-  ParamSpec& boolean(std::string name, bool default_value, std::string doc);
-  ParamSpec& string(std::string name, std::string default_value, std::string doc);
-  ParamSpec& choice(std::string name, std::string default_value, std::vector<std::string> choices,
-                    std::string doc);
-  ParamSpec& input_file(std::string name, std::string doc);
-
+  // Adds a parameter; a name may appear once.
+  ParamSpec& add(ParamSpec spec);
   const std::vector<ParamSpec>& params() const { return params_; }
   const ParamSpec* find(std::string_view name) const;
   std::vector<std::string> names() const;
 
  private:
-  ParamSpec& add(ParamSpec spec);
   std::vector<ParamSpec> params_;
 };
 

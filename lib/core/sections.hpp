@@ -2,8 +2,8 @@
 
 #include <any>
 #include <functional>
-#include <iosfwd>
 #include <map>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/config.hpp"
+#include "core/fields.hpp"
 
 namespace marl {
 
@@ -23,7 +24,37 @@ struct SectionDef {
   std::function<std::any(const ConfigDocument&, const YAML::Node&, const std::string& path)> parse;
   std::function<void(YAML::Emitter&, const std::any&)> emit;
   std::function<void(std::ostream&)> describe;  // for marl-run --list
+  // Whether two parsed values are the same definition (the round-trip check of the tables).
+  std::function<bool(const std::any&, const std::any&)> same;
+  // The section's scalar keys (for the round-trip checks of its choices).
+  const Schema* schema = nullptr;
 };
+
+// A section that is one key table: it parses into a Def (held in the std::any), writes the Def
+// back, and lists the table under `heading`. `fields` must outlive the registry.
+template <class Def>
+SectionDef table_section(std::string name, std::string summary, std::string heading,
+                         const Fields<Def>& fields) {
+  const Fields<Def>* f = &fields;
+  return {std::move(name),
+          std::move(summary),
+          [f](const ConfigDocument& doc, const YAML::Node& node, const std::string& path) {
+            return std::any(f->read(doc.validate_section(node, path, f->schema())));
+          },
+          [f](YAML::Emitter& out, const std::any& value) {
+            out << YAML::BeginMap;
+            emit_field_values(out, f->write(std::any_cast<const Def&>(value)));
+            out << YAML::EndMap;
+          },
+          [f, heading](std::ostream& out) {
+            out << heading << ":\n";
+            print_schema(out, f->schema(), "    ");
+          },
+          [f](const std::any& a, const std::any& b) {
+            return f->equal(std::any_cast<const Def&>(a), std::any_cast<const Def&>(b));
+          },
+          &f->schema()};
+}
 
 class SectionRegistry {
  public:
@@ -55,6 +86,8 @@ class SectionValues {
     return std::any_cast<const T&>(it->second.value);
   }
 
+  // Where the config wrote the section (its own location when it was left out).
+  const SourceLocation& where(const std::string& name) const { return entries_.at(name).where; }
   void set(const std::string& name, Entry entry) { entries_[name] = std::move(entry); }
   const std::map<std::string, Entry>& entries() const { return entries_; }
   void reset_use() const {

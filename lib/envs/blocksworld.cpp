@@ -538,42 +538,61 @@ void BlocksWorld::action_mask(int, std::span<std::uint8_t> mask) const {
 
 namespace {
 
-Schema blocksworld_schema() {
-  Schema s;
-  s.choice("variant", "report", {"report", "rlpy"},
-           "report: n blocks on n slots, unstack/stack/do-nothing, drops to a neighbouring slot; "
-           "rlpy: RLPy's 'move A onto B', drops onto the table");
-  s.integer("blocks", 4, "number of blocks (and of slots in the report variant)").in_range(1, 8);
-  s.real("drop", 0.1, "probability that the moved block is dropped (RLPy uses 0.3)").in_range(0, 1);
-  s.real("goal_reward", 1.0, "reward for reaching the goal");
-  s.real("step_reward", -0.01, "reward of every other step (RLPy uses -0.001)");
-  s.string("goal", "",
-           "goal stacks, bottom to top, separated by '|' (\"0 1 | | 2\"); empty: one tower 0..n-1 "
-           "on the first slot");
-  s.string("start", "random",
-           "start stacks in the same form, or random (uniform over non-goal states)");
-  s.integer("max_steps", 100, "episode step cap (RLPy uses 1000)").in_range(1, 1e9);
-  return s;
+// The `environment:` section: the definition, with the goal and start stacks as written.
+struct BlocksWorldConfig {
+  BlocksWorldDef def;
+  std::string goal;              // empty: one tower 0..n-1 on the first slot
+  std::string start = "random";  // stacks, or random
+};
+
+const Fields<BlocksWorldConfig>& blocksworld_fields() {
+  static const Fields<BlocksWorldConfig> fields = [] {
+    using Variant = BlocksWorldDef::Variant;
+    Fields<BlocksWorldConfig> f;
+    f.choice(
+        "variant", [](BlocksWorldConfig & c) -> auto& { return c.def.variant; },
+        {{"report", Variant::Report}, {"rlpy", Variant::Rlpy}},
+        "report: n blocks on n slots, unstack/stack/do-nothing, drops to a neighbouring "
+        "slot; rlpy: RLPy's 'move A onto B', drops onto the table");
+    f.add(
+         "blocks", [](BlocksWorldConfig & c) -> auto& { return c.def.blocks; },
+         "number of blocks (and of slots in the report variant)")
+        .in_range(1, 8);
+    f.add(
+         "drop", [](BlocksWorldConfig & c) -> auto& { return c.def.drop; },
+         "probability that the moved block is dropped (RLPy uses 0.3)")
+        .in_range(0, 1);
+    f.add(
+        "goal_reward", [](BlocksWorldConfig & c) -> auto& { return c.def.goal_reward; },
+        "reward for reaching the goal");
+    f.add(
+        "step_reward", [](BlocksWorldConfig & c) -> auto& { return c.def.step_reward; },
+        "reward of every other step (RLPy uses -0.001)");
+    f.add("goal", &BlocksWorldConfig::goal,
+          "goal stacks, bottom to top, separated by '|' (\"0 1 | | 2\"); empty: one tower "
+          "0..n-1 on the first slot");
+    f.add("start", &BlocksWorldConfig::start,
+          "start stacks in the same form, or random (uniform over non-goal states)");
+    f.add(
+         "max_steps", [](BlocksWorldConfig & c) -> auto& { return c.def.max_steps; },
+         "episode step cap (RLPy uses 1000)")
+        .in_range(1, 1e9);
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Environment> build_blocksworld(const Params& p) {
-  BlocksWorldDef def;
-  def.variant = p.string("variant") == "rlpy" ? BlocksWorldDef::Variant::Rlpy
-                                              : BlocksWorldDef::Variant::Report;
-  def.blocks = static_cast<int>(p.integer("blocks"));
-  def.drop = p.real("drop");
-  def.goal_reward = p.real("goal_reward");
-  def.step_reward = p.real("step_reward");
-  def.max_steps = static_cast<int>(p.integer("max_steps"));
+std::unique_ptr<Environment> build_blocksworld(const BlocksWorldConfig& config, const Params& p) {
+  BlocksWorldDef def = config.def;
   const int slots = def.variant == BlocksWorldDef::Variant::Report ? def.blocks : 0;
   try {
-    if (!p.string("goal").empty()) def.goal = parse_stacks(p.string("goal"), def.blocks, slots);
+    if (!config.goal.empty()) def.goal = parse_stacks(config.goal, def.blocks, slots);
   } catch (const std::invalid_argument& e) {
     p.fail("goal", e.what());
   }
-  def.random_start = p.string("start") == "random";
+  def.random_start = config.start == "random";
   try {
-    if (!def.random_start) def.start = parse_stacks(p.string("start"), def.blocks, slots);
+    if (!def.random_start) def.start = parse_stacks(config.start, def.blocks, slots);
   } catch (const std::invalid_argument& e) {
     p.fail("start", e.what());
   }
@@ -584,9 +603,10 @@ std::unique_ptr<Environment> build_blocksworld(const Params& p) {
   }
 }
 
-[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
-    {"blocksworld", "stacking numbered blocks with uncertain moves (report Figures 2 and 3)",
-     blocksworld_schema(), &build_blocksworld});
+[[maybe_unused]] const bool registered =
+    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+        "blocksworld", "stacking numbered blocks with uncertain moves (report Figures 2 and 3)",
+        blocksworld_fields(), &build_blocksworld));
 
 }  // namespace
 }  // namespace marl

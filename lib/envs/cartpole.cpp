@@ -57,17 +57,27 @@ void CartPole::observe(int, std::span<float> out) const {
 }
 
 namespace {
-Schema cartpole_schema() {
-  Schema s;
-  s.integer("max_steps", 500, "episode step cap (CartPole-v1: 500)").in_range(1, 1e9);
-  return s;
+struct CartPoleConfig {
+  int max_steps = 500;
+};
+
+const Fields<CartPoleConfig>& cartpole_fields() {
+  static const Fields<CartPoleConfig> fields = [] {
+    Fields<CartPoleConfig> f;
+    f.add("max_steps", &CartPoleConfig::max_steps, "episode step cap (CartPole-v1: 500)")
+        .in_range(1, 1e9);
+    return f;
+  }();
+  return fields;
 }
 
-[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
-    {"cartpole", "Gymnasium's CartPole-v1 with its exact dynamics, bounds, reward and cap",
-     cartpole_schema(), [](const Params& p) -> std::unique_ptr<Environment> {
-       return std::make_unique<CartPole>(static_cast<int>(p.integer("max_steps")));
-     }});
+[[maybe_unused]] const bool registered =
+    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+        "cartpole", "Gymnasium's CartPole-v1 with its exact dynamics, bounds, reward and cap",
+        cartpole_fields(),
+        [](const CartPoleConfig& c, const Params&) -> std::unique_ptr<Environment> {
+          return std::make_unique<CartPole>(c.max_steps);
+        }));
 }  // namespace
 
 }  // namespace marl

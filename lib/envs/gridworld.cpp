@@ -196,42 +196,57 @@ void GridWorld::observe(int, std::span<float> out) const {
 
 namespace {
 
-Schema gridworld_schema() {
-  Schema s;
-  s.input_file("map",
-               "grid map (RLPy format: 0 empty, 1 blocked, 2 start, 3 goal, 4 pit; row 0 first)");
-  s.real("slip", 0.2, "probability of moving perpendicular instead (half to each side)")
-      .in_range(0, 1);
-  s.real("step_reward", -0.04, "reward of every step");
-  s.real("goal_reward", 1.0,
-         "added on entering a goal cell, which ends the episode (a map cell 3=r overrides it)");
-  s.real("pit_reward", -1.0,
-         "added on entering a pit cell, which ends the episode (a map cell 4=r overrides it)");
-  s.choice("start", "map", {"map", "random"},
-           "the map's start cell, or uniform over free non-terminal cells");
-  s.integer("max_steps", 100, "episode step cap; the episode is truncated there").in_range(1, 1e9);
-  return s;
+// The `environment:` section: the map file and the model's definition.
+struct GridWorldConfig {
+  std::string map;
+  GridWorldDef def;
+};
+
+const Fields<GridWorldConfig>& gridworld_fields() {
+  static const Fields<GridWorldConfig> fields = [] {
+    Fields<GridWorldConfig> f;
+    f.input_file("map", &GridWorldConfig::map,
+                 "grid map (RLPy format: 0 empty, 1 blocked, 2 start, 3 goal, 4 pit; row 0 first)");
+    f.add(
+         "slip", [](GridWorldConfig & c) -> auto& { return c.def.slip; },
+         "probability of moving perpendicular instead (half to each side)")
+        .in_range(0, 1);
+    f.add(
+        "step_reward", [](GridWorldConfig & c) -> auto& { return c.def.step_reward; },
+        "reward of every step");
+    f.add(
+        "goal_reward", [](GridWorldConfig & c) -> auto& { return c.def.goal_reward; },
+        "added on entering a goal cell, which ends the episode (a map cell 3=r overrides it)");
+    f.add(
+        "pit_reward", [](GridWorldConfig & c) -> auto& { return c.def.pit_reward; },
+        "added on entering a pit cell, which ends the episode (a map cell 4=r overrides it)");
+    f.choice(
+        "start", [](GridWorldConfig & c) -> auto& { return c.def.random_start; },
+        {{"map", false}, {"random", true}},
+        "the map's start cell, or uniform over free non-terminal cells");
+    f.add(
+         "max_steps", [](GridWorldConfig & c) -> auto& { return c.def.max_steps; },
+         "episode step cap; the episode is truncated there")
+        .in_range(1, 1e9);
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Environment> build_gridworld(const Params& p) {
+std::unique_ptr<Environment> build_gridworld(const GridWorldConfig& config, const Params& p) {
   GridMap map = load_grid_map_param(p, "map");
-  GridWorldDef def;
-  def.slip = p.real("slip");
-  def.step_reward = p.real("step_reward");
-  def.goal_reward = p.real("goal_reward");
-  def.pit_reward = p.real("pit_reward");
-  def.random_start = p.string("start") == "random";
-  def.max_steps = static_cast<int>(p.integer("max_steps"));
   try {
-    return std::make_unique<GridWorld>(std::make_shared<const GridWorldModel>(std::move(map), def));
+    return std::make_unique<GridWorld>(
+        std::make_shared<const GridWorldModel>(std::move(map), config.def));
   } catch (const std::invalid_argument& e) {
     p.fail("map", e.what());
   }
 }
 
-[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
-    {"gridworld", "stochastic grid world with slip, goals and pits (report section 4.1)",
-     gridworld_schema(), &build_gridworld});
+[[maybe_unused]] const bool registered =
+    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+        "gridworld", "stochastic grid world with slip, goals and pits (report section 4.1)",
+        gridworld_fields(), &build_gridworld));
 
 }  // namespace
 }  // namespace marl

@@ -346,44 +346,60 @@ void Rendezvous::state(std::span<float> out) const {
 
 namespace {
 
-Schema rendezvous_schema() {
-  Schema s;
-  s.input_file("map",
-               "grid map (0 empty, 1 blocked, 2 start, 3 meeting point, 3=r one with reward r)");
-  s.integer("agents", 2, "number of agents").in_range(1, 6);
-  s.real("slip", 0.2, "each agent's probability of moving perpendicular (half to each side)")
-      .in_range(0, 1);
-  s.real("step_reward", -0.04, "reward of every agent on every step");
-  s.real("meeting_reward", 1.0, "team reward of a meeting point written as a bare 3");
-  s.choice("start", "map", {"map", "random"},
-           "the map's start cells (one shared, or one per agent), or uniform over free cells");
-  s.integer("max_steps", 100, "episode step cap; the episode is truncated there").in_range(1, 1e9);
-  s.integer("view_radius", 1, "agents see each other within this many cells (local observation)")
-      .in_range(0, 1000);
-  return s;
+struct RendezvousConfig {
+  std::string map;
+  RendezvousDef def;
+};
+
+const Fields<RendezvousConfig>& rendezvous_fields() {
+  static const Fields<RendezvousConfig> fields = [] {
+    Fields<RendezvousConfig> f;
+    f.input_file("map", &RendezvousConfig::map,
+                 "grid map (0 empty, 1 blocked, 2 start, 3 meeting point, 3=r one with reward r)");
+    f.add(
+         "agents", [](RendezvousConfig & c) -> auto& { return c.def.agents; }, "number of agents")
+        .in_range(1, 6);
+    f.add(
+         "slip", [](RendezvousConfig & c) -> auto& { return c.def.slip; },
+         "each agent's probability of moving perpendicular (half to each side)")
+        .in_range(0, 1);
+    f.add(
+        "step_reward", [](RendezvousConfig & c) -> auto& { return c.def.step_reward; },
+        "reward of every agent on every step");
+    f.add(
+        "meeting_reward", [](RendezvousConfig & c) -> auto& { return c.def.meeting_reward; },
+        "team reward of a meeting point written as a bare 3");
+    f.choice(
+        "start", [](RendezvousConfig & c) -> auto& { return c.def.random_start; },
+        {{"map", false}, {"random", true}},
+        "the map's start cells (one shared, or one per agent), or uniform over free cells");
+    f.add(
+         "max_steps", [](RendezvousConfig & c) -> auto& { return c.def.max_steps; },
+         "episode step cap; the episode is truncated there")
+        .in_range(1, 1e9);
+    f.add(
+         "view_radius", [](RendezvousConfig & c) -> auto& { return c.def.view_radius; },
+         "agents see each other within this many cells (local observation)")
+        .in_range(0, 1000);
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Environment> build_rendezvous(const Params& p) {
+std::unique_ptr<Environment> build_rendezvous(const RendezvousConfig& config, const Params& p) {
   GridMap map = load_grid_map_param(p, "map", GridMapOptions{.several_starts = true});
-  RendezvousDef def;
-  def.agents = static_cast<int>(p.integer("agents"));
-  def.slip = p.real("slip");
-  def.step_reward = p.real("step_reward");
-  def.meeting_reward = p.real("meeting_reward");
-  def.random_start = p.string("start") == "random";
-  def.max_steps = static_cast<int>(p.integer("max_steps"));
-  def.view_radius = static_cast<int>(p.integer("view_radius"));
   try {
     return std::make_unique<Rendezvous>(
-        std::make_shared<const RendezvousModel>(std::move(map), def));
+        std::make_shared<const RendezvousModel>(std::move(map), config.def));
   } catch (const std::invalid_argument& e) {
     p.fail("map", e.what());
   }
 }
 
-[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
-    {"rendezvous", "n agents on a grid world meet on the best meeting point (report Figure 5)",
-     rendezvous_schema(), &build_rendezvous});
+[[maybe_unused]] const bool registered =
+    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+        "rendezvous", "n agents on a grid world meet on the best meeting point (report Figure 5)",
+        rendezvous_fields(), &build_rendezvous));
 
 }  // namespace
 }  // namespace marl

@@ -18,6 +18,15 @@ std::string activation_name(Activation a) {
   return activation_names()[static_cast<std::size_t>(a)];
 }
 
+ChoiceNames<Activation> activation_choices() {
+  ChoiceNames<Activation> choices;
+  const auto& names = activation_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    choices.emplace_back(names[i], static_cast<Activation>(i));
+  }
+  return choices;
+}
+
 Activation activation_from_name(const std::string& name) {
   const auto& names = activation_names();
   for (std::size_t i = 0; i < names.size(); ++i) {

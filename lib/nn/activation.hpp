@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "nn/tensor.hpp"
 
 namespace marl::nn {
@@ -12,6 +13,8 @@ enum class Activation { Linear, Relu, LeakyRelu, Tanh, Sigmoid };
 std::string activation_name(Activation a);
 Activation activation_from_name(const std::string& name);  // throws std::invalid_argument
 const std::vector<std::string>& activation_names();
+// The names of the activations, for a choice key of a Fields table.
+ChoiceNames<Activation> activation_choices();
 
 // In place: y = f(y).
 template <class T>

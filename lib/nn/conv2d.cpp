@@ -9,17 +9,6 @@ int conv_extent(int size, int kernel, int stride, int padding) {
   return (size + 2 * padding - kernel) / stride + 1;
 }
 
-template <class T>
-typename Conv2D<T>::Def def_from(const Params& p) {
-  typename Conv2D<T>::Def d;
-  d.filters = static_cast<int>(p.integer("conv"));
-  d.kernel = static_cast<int>(p.integer("kernel"));
-  d.stride = static_cast<int>(p.integer("stride"));
-  d.padding = static_cast<int>(p.integer("padding"));
-  d.activation = activation_from_name(p.string("activation"));
-  d.leaky_slope = static_cast<T>(p.real("leaky_slope"));
-  return d;
-}
 }  // namespace
 
 template <class T>
@@ -32,11 +21,7 @@ Conv2D<T>::Conv2D(Def def, Shape input)
       positions_(out_h_ * out_w_) {}
 
 template <class T>
-Conv2D<T>::Conv2D(const Params& options, Shape input) : Conv2D(def_from<T>(options), input) {}
-
-template <class T>
-Shape Conv2D<T>::output_shape(const Params& options, Shape input) {
-  const auto d = def_from<T>(options);
+Shape Conv2D<T>::output_shape(const Def& d, const Params& options, Shape input) {
   if (input.height + 2 * d.padding < d.kernel || input.width + 2 * d.padding < d.kernel) {
     options.fail("kernel", "a " + std::to_string(d.kernel) + "x" + std::to_string(d.kernel) +
                                " kernel does not fit the input of shape " + input.to_string() +
@@ -151,12 +136,12 @@ void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
       for (int p = 0; p < positions_; ++p) dst[p] = src[p] + b[f];
     }
   }
-  apply_activation<T>(def_.activation, def_.leaky_slope, y);
+  apply_activation<T>(def_.activation, static_cast<T>(def_.leaky_slope), y);
 }
 
 template <class T>
 void Conv2D<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
-  multiply_by_derivative<T>(def_.activation, def_.leaky_slope, y, dy);
+  multiply_by_derivative<T>(def_.activation, static_cast<T>(def_.leaky_slope), y, dy);
   const auto batch = x.cols();
   const Eigen::Index rows = positions_ * batch, stride = cols_.rows();
   for (Eigen::Index s = 0; s < batch; ++s) {
@@ -184,20 +169,25 @@ template class Conv2D<float>;
 template class Conv2D<double>;
 
 namespace {
-Schema conv_schema() {
-  Schema s;
-  s.integer("conv", 0, "number of filters").in_range(1, 1e5).required();
-  s.integer("kernel", 3, "kernel height and width").in_range(1, 1e3);
-  s.integer("stride", 1, "step between kernel positions").in_range(1, 1e3);
-  s.integer("padding", 0, "zero padding on every side").in_range(0, 1e3);
-  s.choice("activation", "linear", activation_names(), "activation function");
-  s.real("leaky_slope", 0.01, "slope of leaky_relu below zero").greater_than(0).less_than(1);
-  return s;
+const Fields<ConvDef>& conv_fields() {
+  static const Fields<ConvDef> fields = [] {
+    Fields<ConvDef> f;
+    f.add("conv", &ConvDef::filters, "number of filters").in_range(1, 1e5).required();
+    f.add("kernel", &ConvDef::kernel, "kernel height and width").in_range(1, 1e3);
+    f.add("stride", &ConvDef::stride, "step between kernel positions").in_range(1, 1e3);
+    f.add("padding", &ConvDef::padding, "zero padding on every side").in_range(0, 1e3);
+    f.choice("activation", &ConvDef::activation, activation_choices(), "activation function");
+    f.add("leaky_slope", &ConvDef::leaky_slope, "slope of leaky_relu below zero")
+        .greater_than(0)
+        .less_than(1);
+    return f;
+  }();
+  return fields;
 }
 
-[[maybe_unused]] const bool registered =
-    LayerRegistry::global().add({"conv", "2-D convolution over a channels x height x width input",
-                                 conv_schema(), &make_layer_builder<Conv2D>});
+[[maybe_unused]] const bool registered = LayerRegistry::global().add(
+    LayerRegistry::component("conv", "2-D convolution over a channels x height x width input",
+                             conv_fields(), &make_layer_builder<Conv2D, ConvDef>));
 }  // namespace
 
 }  // namespace marl::nn

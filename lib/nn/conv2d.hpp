@@ -10,21 +10,22 @@ namespace marl::nn {
 // (positions * batch x patch) times (patch x filters). The patch matrix is stored with positions
 // running fastest, so building it, scattering the products into channel-major outputs and the
 // reverse in backward are all contiguous runs.
+struct ConvDef {
+  int filters = 1;
+  int kernel = 3;
+  int stride = 1;
+  int padding = 0;
+  Activation activation = Activation::Linear;
+  double leaky_slope = 0.01;
+};
+
 template <class T>
 class Conv2D final : public Layer<T> {
  public:
-  struct Def {
-    int filters = 1;
-    int kernel = 3;
-    int stride = 1;
-    int padding = 0;
-    Activation activation = Activation::Linear;
-    T leaky_slope = T(0.01);
-  };
+  using Def = ConvDef;
 
-  Conv2D(const Params& options, Shape input);
   Conv2D(Def def, Shape input);
-  static Shape output_shape(const Params& options, Shape input);
+  static Shape output_shape(const Def& def, const Params& options, Shape input);
 
   Shape output_shape() const override { return {def_.filters, out_h_, out_w_}; }
   int num_params() const override { return def_.filters * patch_ + def_.filters; }

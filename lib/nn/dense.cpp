@@ -7,14 +7,12 @@ Dense<T>::Dense(int inputs, int outputs, Activation activation, T leaky_slope)
     : inputs_(inputs), outputs_(outputs), activation_(activation), leaky_slope_(leaky_slope) {}
 
 template <class T>
-Dense<T>::Dense(const Params& options, Shape input)
-    : Dense(input.size(), static_cast<int>(options.integer("dense")),
-            activation_from_name(options.string("activation")),
-            static_cast<T>(options.real("leaky_slope"))) {}
+Dense<T>::Dense(const DenseDef& def, Shape input)
+    : Dense(input.size(), def.units, def.activation, static_cast<T>(def.leaky_slope)) {}
 
 template <class T>
-Shape Dense<T>::output_shape(const Params& options, Shape) {
-  return {static_cast<int>(options.integer("dense")), 1, 1};
+Shape Dense<T>::output_shape(const DenseDef& def, const Params&, Shape) {
+  return {def.units, 1, 1};
 }
 
 template <class T>
@@ -56,16 +54,22 @@ template class Dense<float>;
 template class Dense<double>;
 
 namespace {
-Schema dense_schema() {
-  Schema s;
-  s.integer("dense", 0, "number of units").in_range(1, 1e7).required();
-  s.choice("activation", "linear", activation_names(), "activation function");
-  s.real("leaky_slope", 0.01, "slope of leaky_relu below zero").greater_than(0).less_than(1);
-  return s;
+const Fields<DenseDef>& dense_fields() {
+  static const Fields<DenseDef> fields = [] {
+    Fields<DenseDef> f;
+    f.add("dense", &DenseDef::units, "number of units").in_range(1, 1e7).required();
+    f.choice("activation", &DenseDef::activation, activation_choices(), "activation function");
+    f.add("leaky_slope", &DenseDef::leaky_slope, "slope of leaky_relu below zero")
+        .greater_than(0)
+        .less_than(1);
+    return f;
+  }();
+  return fields;
 }
 
 [[maybe_unused]] const bool registered = LayerRegistry::global().add(
-    {"dense", "fully connected layer, y = f(W x + b)", dense_schema(), &make_layer_builder<Dense>});
+    LayerRegistry::component("dense", "fully connected layer, y = f(W x + b)", dense_fields(),
+                             &make_layer_builder<Dense, DenseDef>));
 }  // namespace
 
 }  // namespace marl::nn

@@ -5,13 +5,20 @@
 
 namespace marl::nn {
 
+// A `{dense: units, ...}` entry of a topology.
+struct DenseDef {
+  int units = 0;
+  Activation activation = Activation::Linear;
+  double leaky_slope = 0.01;
+};
+
 // Fully connected: y = f(W x + b). Any input shape is taken as a flat vector.
 template <class T>
 class Dense final : public Layer<T> {
  public:
-  Dense(const Params& options, Shape input);
+  Dense(const DenseDef& def, Shape input);
   Dense(int inputs, int outputs, Activation activation, T leaky_slope = T(0.01));
-  static Shape output_shape(const Params& options, Shape input);
+  static Shape output_shape(const DenseDef& def, const Params& options, Shape input);
 
   Shape output_shape() const override { return {outputs_, 1, 1}; }
   int num_params() const override { return outputs_ * inputs_ + outputs_; }

@@ -64,27 +64,31 @@ class LayerBuilder {
 // ({dense: 64, activation: relu}); the entry's schema includes that key.
 using LayerRegistry = Registry<LayerBuilder>;
 
-// A builder for a layer template L<T> constructed as L<T>(options, input) with a static
-// L<float>::output_shape(options, input).
-template <template <class> class L>
+// A builder for a layer template L<T> constructed as L<T>(def, input), with a static
+// L<float>::output_shape(def, options, input) that names the offending key through `options`.
+template <template <class> class L, class Def>
 class LayerBuilderFor final : public LayerBuilder {
  public:
-  explicit LayerBuilderFor(Params options) : options_(std::move(options)) {}
-  Shape output_shape(Shape input) const override { return L<float>::output_shape(options_, input); }
+  LayerBuilderFor(Def def, Params options) : def_(std::move(def)), options_(std::move(options)) {}
+  Shape output_shape(Shape input) const override {
+    return L<float>::output_shape(def_, options_, input);
+  }
   std::unique_ptr<Layer<float>> make_float(Shape input) const override {
-    return std::make_unique<L<float>>(options_, input);
+    return std::make_unique<L<float>>(def_, input);
   }
   std::unique_ptr<Layer<double>> make_double(Shape input) const override {
-    return std::make_unique<L<double>>(options_, input);
+    return std::make_unique<L<double>>(def_, input);
   }
 
  private:
+  Def def_;
   Params options_;
 };
 
-template <template <class> class L>
-std::unique_ptr<LayerBuilder> make_layer_builder(const Params& options) {
-  return std::make_unique<LayerBuilderFor<L>>(options);
+// The build function of a layer type's registry entry (LayerRegistry::component).
+template <template <class> class L, class Def>
+std::unique_ptr<LayerBuilder> make_layer_builder(const Def& def, const Params& options) {
+  return std::make_unique<LayerBuilderFor<L, Def>>(def, options);
 }
 
 }  // namespace marl::nn

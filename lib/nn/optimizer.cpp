@@ -18,45 +18,41 @@ std::string optimizer_name(OptimizerKind kind) {
   return "unknown";
 }
 
-const Schema& optimizer_schema() {
-  static const Schema schema = [] {
-    Schema s;
-    s.choice("type", "adam", {"sgd", "rmsprop", "adam"}, "update rule");
-    s.real("learning_rate", 1e-3, "step size").greater_than(0);
-    s.real("momentum", 0.0, "sgd: heavy-ball momentum").at_least(0).less_than(1);
-    s.real("rho", 0.99, "rmsprop: decay of the mean square").at_least(0).less_than(1);
-    s.real("beta1", 0.9, "adam: decay of the first moment").at_least(0).less_than(1);
-    s.real("beta2", 0.999, "adam: decay of the second moment").at_least(0).less_than(1);
-    s.real("epsilon", 1e-8, "rmsprop and adam: added to the root").greater_than(0);
-    s.real("clip_norm", 0.0, "clip the gradient's global L2 norm to this; 0 is off").at_least(0);
-    s.integer("decay_steps", 0,
-              "updates over which the rate falls linearly to final_learning_rate; 0 is constant")
+const Fields<OptimizerDef>& optimizer_fields() {
+  static const Fields<OptimizerDef> fields = [] {
+    Fields<OptimizerDef> f;
+    f.choice("type", &OptimizerDef::kind,
+             {{"sgd", OptimizerKind::Sgd},
+              {"rmsprop", OptimizerKind::RmsProp},
+              {"adam", OptimizerKind::Adam}},
+             "update rule");
+    f.add("learning_rate", &OptimizerDef::learning_rate, "step size").greater_than(0);
+    f.add("momentum", &OptimizerDef::momentum, "sgd: heavy-ball momentum").at_least(0).less_than(1);
+    f.add("rho", &OptimizerDef::rho, "rmsprop: decay of the mean square").at_least(0).less_than(1);
+    f.add("beta1", &OptimizerDef::beta1, "adam: decay of the first moment")
+        .at_least(0)
+        .less_than(1);
+    f.add("beta2", &OptimizerDef::beta2, "adam: decay of the second moment")
+        .at_least(0)
+        .less_than(1);
+    f.add("epsilon", &OptimizerDef::epsilon, "rmsprop and adam: added to the root").greater_than(0);
+    f.add("clip_norm", &OptimizerDef::clip_norm,
+          "clip the gradient's global L2 norm to this; 0 is off")
+        .at_least(0);
+    f.add("decay_steps", &OptimizerDef::decay_steps,
+          "updates over which the rate falls linearly to final_learning_rate; 0 is constant")
         .in_range(0, 1e12);
-    s.real("final_learning_rate", 0.0, "the rate after decay_steps updates").at_least(0);
-    return s;
+    f.add("final_learning_rate", &OptimizerDef::final_learning_rate,
+          "the rate after decay_steps updates")
+        .at_least(0);
+    f.check([](const OptimizerDef& d, const Params& p) {
+      if (d.decay_steps == 0 && d.final_learning_rate != 0) {
+        p.fail("final_learning_rate", "has no effect without decay_steps > 0");
+      }
+    });
+    return f;
   }();
-  return schema;
-}
-
-OptimizerDef optimizer_def_from(const Params& p) {
-  OptimizerDef d;
-  const std::string& type = p.string("type");
-  d.kind = type == "sgd"       ? OptimizerKind::Sgd
-           : type == "rmsprop" ? OptimizerKind::RmsProp
-                               : OptimizerKind::Adam;
-  d.learning_rate = p.real("learning_rate");
-  d.momentum = p.real("momentum");
-  d.rho = p.real("rho");
-  d.beta1 = p.real("beta1");
-  d.beta2 = p.real("beta2");
-  d.epsilon = p.real("epsilon");
-  d.clip_norm = p.real("clip_norm");
-  d.decay_steps = p.integer("decay_steps");
-  d.final_learning_rate = p.real("final_learning_rate");
-  if (d.decay_steps == 0 && d.final_learning_rate != 0) {
-    p.fail("final_learning_rate", "has no effect without decay_steps > 0");
-  }
-  return d;
+  return fields;
 }
 
 double OptimizerDef::learning_rate_at(long long update) const {

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "core/schema.hpp"
+#include "core/fields.hpp"
 #include "nn/tensor.hpp"
 
 namespace marl {
@@ -32,10 +32,10 @@ struct OptimizerDef {
   double learning_rate_at(long long update) const;  // update counts from 1
 };
 
-const Schema& optimizer_schema();
+// The `optimizer:` section's key table.
+const Fields<OptimizerDef>& optimizer_fields();
 // The config's `optimizer:` section (its defaults when absent); marks it used.
 const OptimizerDef& optimizer_section(const marl::SectionValues& sections);
-OptimizerDef optimizer_def_from(const Params& params);
 std::string optimizer_name(OptimizerKind kind);
 
 // Scales `grads` so that its L2 norm is at most max_norm; returns the norm before clipping.

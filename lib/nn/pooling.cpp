@@ -3,9 +3,8 @@
 namespace marl::nn {
 
 namespace {
-int pool_stride(const Params& p) {
-  const auto stride = p.integer("stride");
-  return static_cast<int>(stride == 0 ? p.integer("maxpool") : stride);
+int pool_stride(const MaxPoolDef& d) {
+  return d.stride == 0 ? d.size : d.stride;
 }
 }  // namespace
 
@@ -18,13 +17,13 @@ MaxPool<T>::MaxPool(int size, int stride, Shape input)
       out_w_((input.width - size) / stride + 1) {}
 
 template <class T>
-MaxPool<T>::MaxPool(const Params& options, Shape input)
-    : MaxPool(static_cast<int>(options.integer("maxpool")), pool_stride(options), input) {}
+MaxPool<T>::MaxPool(const MaxPoolDef& def, Shape input)
+    : MaxPool(def.size, pool_stride(def), input) {}
 
 template <class T>
-Shape MaxPool<T>::output_shape(const Params& options, Shape input) {
-  const int size = static_cast<int>(options.integer("maxpool"));
-  const int stride = pool_stride(options);
+Shape MaxPool<T>::output_shape(const MaxPoolDef& def, const Params& options, Shape input) {
+  const int size = def.size;
+  const int stride = pool_stride(def);
   if (input.height < size || input.width < size) {
     options.fail("maxpool", "a " + std::to_string(size) + "x" + std::to_string(size) +
                                 " window does not fit the input of shape " + input.to_string() +
@@ -94,24 +93,33 @@ template class Flatten<float>;
 template class Flatten<double>;
 
 namespace {
-Schema maxpool_schema() {
-  Schema s;
-  s.integer("maxpool", 0, "window height and width").in_range(1, 1e3).required();
-  s.integer("stride", 0, "step between windows; 0 means the window size").in_range(0, 1e3);
-  return s;
+const Fields<MaxPoolDef>& maxpool_fields() {
+  static const Fields<MaxPoolDef> fields = [] {
+    Fields<MaxPoolDef> f;
+    f.add("maxpool", &MaxPoolDef::size, "window height and width").in_range(1, 1e3).required();
+    f.add("stride", &MaxPoolDef::stride, "step between windows; 0 means the window size")
+        .in_range(0, 1e3);
+    return f;
+  }();
+  return fields;
 }
 
-Schema flatten_schema() {
-  Schema s;
-  s.boolean("flatten", true, "write 'flatten' (or flatten: true) in the layer list");
-  return s;
+const Fields<FlattenDef>& flatten_fields() {
+  static const Fields<FlattenDef> fields = [] {
+    Fields<FlattenDef> f;
+    f.add("flatten", &FlattenDef::flatten, "write 'flatten' (or flatten: true) in the layer list");
+    return f;
+  }();
+  return fields;
 }
 
 [[maybe_unused]] const bool registered_pool = LayerRegistry::global().add(
-    {"maxpool", "max pooling per channel", maxpool_schema(), &make_layer_builder<MaxPool>});
-[[maybe_unused]] const bool registered_flatten = LayerRegistry::global().add(
-    {"flatten", "channels x height x width to a flat vector (dense layers also flatten)",
-     flatten_schema(), &make_layer_builder<Flatten>});
+    LayerRegistry::component("maxpool", "max pooling per channel", maxpool_fields(),
+                             &make_layer_builder<MaxPool, MaxPoolDef>));
+[[maybe_unused]] const bool registered_flatten =
+    LayerRegistry::global().add(LayerRegistry::component(
+        "flatten", "channels x height x width to a flat vector (dense layers also flatten)",
+        flatten_fields(), &make_layer_builder<Flatten, FlattenDef>));
 }  // namespace
 
 }  // namespace marl::nn

@@ -8,12 +8,17 @@ namespace marl::nn {
 
 // Max pooling per channel over size x size windows (stride defaults to the size: windows do not
 // overlap). The gradient goes to the first maximum of each window.
+struct MaxPoolDef {
+  int size = 0;
+  int stride = 0;  // 0: the window size
+};
+
 template <class T>
 class MaxPool final : public Layer<T> {
  public:
-  MaxPool(const Params& options, Shape input);
+  MaxPool(const MaxPoolDef& def, Shape input);
   MaxPool(int size, int stride, Shape input);
-  static Shape output_shape(const Params& options, Shape input);
+  static Shape output_shape(const MaxPoolDef& def, const Params& options, Shape input);
 
   Shape output_shape() const override { return {input_.channels, out_h_, out_w_}; }
   void reserve(int batch) override;
@@ -27,12 +32,18 @@ class MaxPool final : public Layer<T> {
   std::vector<int> argmax_;  // input index of each output element, per sample
 };
 
+struct FlattenDef {
+  bool flatten = true;
+};
+
 // Marks the change from a spatial to a flat layout; the data is already flat, so it copies.
 template <class T>
 class Flatten final : public Layer<T> {
  public:
-  Flatten(const Params&, Shape input) : size_(input.size()) {}
-  static Shape output_shape(const Params&, Shape input) { return {input.size(), 1, 1}; }
+  Flatten(const FlattenDef&, Shape input) : size_(input.size()) {}
+  static Shape output_shape(const FlattenDef&, const Params&, Shape input) {
+    return {input.size(), 1, 1};
+  }
 
   Shape output_shape() const override { return {size_, 1, 1}; }
   void forward(ConstRef<T> x, MutRef<T> y) override { y = x; }

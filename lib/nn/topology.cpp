@@ -7,27 +7,32 @@
 namespace marl::nn {
 
 namespace {
-const std::vector<std::string>& init_names() {
-  static const std::vector<std::string> names = {"xavier_uniform", "xavier_normal", "he_uniform",
-                                                 "he_normal"};
-  return names;
+const ChoiceNames<InitScheme>& init_choices() {
+  static const ChoiceNames<InitScheme> choices = {{"xavier_uniform", InitScheme::XavierUniform},
+                                                  {"xavier_normal", InitScheme::XavierNormal},
+                                                  {"he_uniform", InitScheme::HeUniform},
+                                                  {"he_normal", InitScheme::HeNormal}};
+  return choices;
 }
 }  // namespace
 
 std::string init_scheme_name(InitScheme scheme) {
-  return init_names()[static_cast<std::size_t>(scheme)];
+  for (const auto& [name, value] : init_choices()) {
+    if (value == scheme) return name;
+  }
+  throw std::logic_error("an initialisation scheme without a name");
 }
 
-const Schema& network_schema() {
-  static const Schema schema = [] {
-    Schema s;
-    s.choice("init", "xavier_uniform", init_names(),
+const Fields<NetworkSpec>& network_fields() {
+  static const Fields<NetworkSpec> fields = [] {
+    Fields<NetworkSpec> f;
+    f.choice("init", &NetworkSpec::init, init_choices(),
              "weight initialisation (biases start at 0), drawn from the 'init' random stream");
-    s.choice("output_activation", "linear", activation_names(),
+    f.choice("output_activation", &NetworkSpec::output_activation, activation_choices(),
              "activation of the output layer the problem adds");
-    return s;
+    return f;
   }();
-  return schema;
+  return fields;
 }
 
 std::string NetworkSpec::to_text() const {
@@ -47,14 +52,9 @@ std::string NetworkSpec::to_text() const {
 NetworkSpec parse_network_spec(const ConfigDocument& doc, const YAML::Node& node,
                                const std::string& path) {
   static const std::vector<std::string> reserved = {"layers"};
-  const Params params = doc.validate_section(node, path, network_schema(), reserved);
-  NetworkSpec spec;
+  const Params params = doc.validate_section(node, path, network_fields().schema(), reserved);
+  NetworkSpec spec = network_fields().read(params);
   spec.where = params.section_where();
-  const std::string init = params.string("init");
-  for (std::size_t i = 0; i < init_names().size(); ++i) {
-    if (init_names()[i] == init) spec.init = static_cast<InitScheme>(i);
-  }
-  spec.output_activation = activation_from_name(params.string("output_activation"));
 
   const auto& registry = LayerRegistry::global();
   YAML::Node layers;
@@ -135,7 +135,7 @@ NetworkSpec parse_network_spec(std::string_view yaml) {
 void print_network_reference(std::ostream& out) {
   out << "network (for algorithms that use one; the output layer is added to fit the problem):\n";
   out << "    layers    a list of entries such as {dense: 64, activation: relu}\n";
-  print_schema(out, network_schema(), "    ");
+  print_schema(out, network_fields().schema(), "    ");
   out << "  layer types (one type key per entry):\n";
   for (const auto& e : LayerRegistry::global().entries()) {
     out << "    " << e.name << ": " << e.summary << "\n";

@@ -38,7 +38,8 @@ struct NetworkSpec {
   std::string to_text() const;
 };
 
-const Schema& network_schema();  // the keys of `network:` besides `layers`
+// The keys of `network:` besides `layers` (init, output_activation).
+const Fields<NetworkSpec>& network_fields();
 std::string init_scheme_name(InitScheme scheme);
 
 // Validates a `network:` mapping; errors name file, line, column and key path

@@ -1,6 +1,7 @@
 // The render module's hooks into experiments: the `pixels:` section (rendered frames as the
 // global state), the video recorder behind `evaluation.video` and `marl-run eval --video`, and
 // the check that a domain can be drawn.
+#include <algorithm>
 #include <ostream>
 
 #include "core/config.hpp"
@@ -12,63 +13,39 @@
 namespace marl::render {
 namespace {
 
-const Schema& pixels_schema() {
-  static const Schema schema = [] {
-    Schema s;
-    s.integer("width", 32, "pixels").in_range(4, 1024);
-    s.integer("height", 32, "pixels").in_range(4, 1024);
-    s.choice("channels", "gray", {"gray", "rgb"}, "one gray channel, or three (B, G, R)");
-    s.integer("render_size", 256, "the frame is drawn this large, then area-averaged down")
+const Fields<PixelOptions>& pixels_fields() {
+  static const Fields<PixelOptions> fields = [] {
+    Fields<PixelOptions> f;
+    f.add("width", &PixelOptions::width, "pixels").in_range(4, 1024);
+    f.add("height", &PixelOptions::height, "pixels").in_range(4, 1024);
+    f.choice("channels", &PixelOptions::grayscale, {{"gray", true}, {"rgb", false}},
+             "one gray channel, or three (B, G, R)");
+    f.add("render_size", &PixelOptions::render_size,
+          "the frame is drawn this large, then area-averaged down")
         .in_range(16, 4096);
-    return s;
+    f.check([](const PixelOptions& o, const Params& p) {
+      if (o.render_size < std::max(o.width, o.height)) {
+        p.fail("render_size", "must be at least the width and height");
+      }
+    });
+    return f;
   }();
-  return schema;
+  return fields;
 }
 
-struct PixelsSection {
-  PixelOptions options;
-  Params params;
-  SourceLocation where;
-};
-
 [[maybe_unused]] const bool registered_section = SectionRegistry::global().add(
-    {"pixels", "rendered frames as the global state (observation option)",
-     [](const ConfigDocument& doc, const YAML::Node& node, const std::string& path) -> std::any {
-       Params p = doc.validate_section(node, path, pixels_schema());
-       PixelsSection s;
-       s.options.width = static_cast<int>(p.integer("width"));
-       s.options.height = static_cast<int>(p.integer("height"));
-       s.options.grayscale = p.string("channels") == "gray";
-       s.options.render_size = static_cast<int>(p.integer("render_size"));
-       if (s.options.render_size < std::max(s.options.width, s.options.height)) {
-         p.fail("render_size", "must be at least the width and height");
-       }
-       s.where = p.section_where();
-       s.params = std::move(p);
-       return s;
-     },
-     [](YAML::Emitter& out, const std::any& value) {
-       const auto& s = std::any_cast<const PixelsSection&>(value);
-       out << YAML::BeginMap;
-       for (const auto& e : s.params.entries()) {
-         out << YAML::Key << e.name << YAML::Value << value_to_string(e.value);
-       }
-       out << YAML::EndMap;
-     },
-     [](std::ostream& out) {
-       out << "pixels (replaces the global state with the rendered frame):\n";
-       print_schema(out, pixels_schema(), "    ");
-     }});
+    table_section("pixels", "rendered frames as the global state (observation option)",
+                  "pixels (replaces the global state with the rendered frame)", pixels_fields()));
 
 [[maybe_unused]] const bool registered_decorator = EnvironmentHooks::global().add_decorator(
     {"pixels", true,
      [](std::unique_ptr<Environment> env,
         const SectionValues& sections) -> std::unique_ptr<Environment> {
-       const auto& s = sections.get<PixelsSection>("pixels");
+       const auto& options = sections.get<PixelOptions>("pixels");
        if (!can_render(*env)) {
-         throw InputError(s.where, "pixels", "this environment has no renderer");
+         throw InputError(sections.where("pixels"), "pixels", "this environment has no renderer");
        }
-       return std::make_unique<PixelObservation>(std::move(env), s.options);
+       return std::make_unique<PixelObservation>(std::move(env), options);
      }});
 
 [[maybe_unused]] const bool registered_video = EnvironmentHooks::global().set_video_recorder(

@@ -62,25 +62,35 @@ class Baseline final : public Algorithm {
   double gamma_;
 };
 
-Schema baseline_schema() {
-  Schema s;
-  s.choice("policy", "random", {"random", "heuristic"},
-           "uniformly random joint actions, or the environment's hand-written policy");
-  s.real("gamma", 0.99, "discount of the reported discounted return").in_range(0, 1);
-  return s;
+struct BaselineDef {
+  bool heuristic = false;
+  double gamma = 0.99;
+};
+
+const Fields<BaselineDef>& baseline_fields() {
+  static const Fields<BaselineDef> fields = [] {
+    Fields<BaselineDef> f;
+    f.choice("policy", &BaselineDef::heuristic, {{"random", false}, {"heuristic", true}},
+             "uniformly random joint actions, or the environment's hand-written policy");
+    f.add("gamma", &BaselineDef::gamma, "discount of the reported discounted return")
+        .in_range(0, 1);
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Algorithm> build_baseline(const Params& p, const AlgorithmContext& context) {
-  const bool heuristic = p.string("policy") == "heuristic";
-  if (heuristic && !context.env.has_heuristic()) {
+std::unique_ptr<Algorithm> build_baseline(const BaselineDef& def, const Params& p,
+                                          const AlgorithmContext& context) {
+  if (def.heuristic && !context.env.has_heuristic()) {
     p.fail("policy", "this environment has no heuristic policy");
   }
-  return std::make_unique<Baseline>(heuristic, p.real("gamma"));
+  return std::make_unique<Baseline>(def.heuristic, def.gamma);
 }
 
-[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
-    {"baseline", "evaluates a random or the domain's heuristic policy (no learning)",
-     baseline_schema(), &build_baseline});
+[[maybe_unused]] const bool registered =
+    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+        "baseline", "evaluates a random or the domain's heuristic policy (no learning)",
+        baseline_fields(), &build_baseline));
 
 }  // namespace
 }  // namespace marl

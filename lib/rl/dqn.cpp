@@ -15,7 +15,10 @@ namespace marl {
 
 Dqn::Dqn(const Environment& env, DqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.one_hot_input) {
-  def_.replay.observation_size = online_.input_size();
+  if (def_.reference == DqnDef::Reference::Auto) {
+    def_.reference =
+        ExactPolicyValue::available(env) ? DqnDef::Reference::Optimum : DqnDef::Reference::None;
+  }
   target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
                                                  online_.joint_actions());
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
@@ -40,7 +43,7 @@ void Dqn::run(RunContext& ctx) {
   Rng replay_rng = ctx.rngs().stream("replay");
   online_.net().initialize(init_rng);
   target_->copy_params_from(online_.net());
-  Replay replay(def_.replay);
+  Replay replay(def_.replay, online_.input_size());
 
   const auto agents = static_cast<std::size_t>(env.num_agents());
   const auto d = static_cast<std::size_t>(online_.input_size());
@@ -240,137 +243,85 @@ ReturnStats Dqn::evaluate_saved(const std::filesystem::path& run_dir, Environmen
 
 namespace {
 
-Schema dqn_schema() {
-  Schema s;
-  s.real("gamma", 0.99, "discount factor").in_range(0, 1);
-  s.integer("total_steps", 50000, "environment steps to train").in_range(1, 1e10);
-  s.integer("learning_starts", 1000, "steps before the first update").in_range(0, 1e10);
-  s.integer("train_frequency", 1, "environment steps per update").in_range(1, 1e6);
-  s.integer("batch_size", 32, "transitions per minibatch").in_range(1, 1e5);
-  s.integer("epochs", 1, "gradient passes over each sampled minibatch").in_range(1, 1e4);
-  s.integer("target_update", 500, "hard target copy every this many steps (tau 0)")
-      .in_range(0, 1e10);
-  s.real("tau", 0.0, "Polyak averaging of the target per update instead, when > 0").in_range(0, 1);
-  s.boolean("double_dqn", false, "double DQN targets");
-  s.real("epsilon_start", 1.0, "exploration at the first step").in_range(0, 1);
-  s.real("epsilon_end", 0.05, "exploration after the decay").in_range(0, 1);
-  s.integer("epsilon_decay_steps", 10000, "steps from epsilon_start to epsilon_end")
-      .in_range(0, 1e10);
-  s.choice("epsilon_schedule", "linear", {"linear", "exponential"}, "shape of the decay");
-  s.choice("loss", "mse", {"mse", "huber"}, "squared error (eq. 4.14) or Huber");
-  s.real("huber_delta", 1.0, "huber: where the loss turns linear").greater_than(0);
-  s.choice("input", "state", {"state", "one_hot"},
-           "the environment's global state, or a one-hot of its tabular state");
-  s.choice("reference", "auto", {"auto", "optimum", "value", "none"},
-           "what steps_to_convergence judges: optimum compares the exact discounted value of "
-           "the greedy policy from the start with V*(start) of value iteration; value compares "
-           "eval_return_mean with reference_value; auto is optimum where the environment has a "
-           "tabular model of at most 5e6 (state, action) pairs, else none");
-  s.real("reference_value", 0.0, "reference: value, the return to reach");
-  s.real("tolerance", 0.01, "converged while |judged value - reference| <= tolerance").at_least(0);
-  return s;
-}
-
-const Schema& replay_schema() {
-  static const Schema schema = [] {
-    Schema s;
-    s.integer("capacity", 10000, "memory size (FIFO)").in_range(1, 1e8);
-    s.boolean("prioritized", false, "proportional prioritized replay on a sum tree");
-    s.real("alpha", 0.6, "priority exponent; 0 is uniform").in_range(0, 10);
-    s.real("beta0", 0.4, "initial importance-sampling exponent, annealed to 1").in_range(0, 1);
-    s.integer("beta_steps", 100000, "updates over which beta grows to 1").in_range(0, 1e10);
-    s.real("eps", 1e-6, "added to |delta| so no transition is never replayed").greater_than(0);
-    s.choice("normalize", "memory", {"memory", "batch"},
-             "divide the weights by the largest possible over the memory, or in the batch");
-    return s;
+const Fields<DqnDef>& dqn_fields() {
+  static const Fields<DqnDef> fields = [] {
+    using Reference = DqnDef::Reference;
+    Fields<DqnDef> f;
+    f.add("gamma", &DqnDef::gamma, "discount factor").in_range(0, 1);
+    f.add("total_steps", &DqnDef::total_steps, "environment steps to train").in_range(1, 1e10);
+    f.add("learning_starts", &DqnDef::learning_starts, "steps before the first update")
+        .in_range(0, 1e10);
+    f.add("train_frequency", &DqnDef::train_frequency, "environment steps per update")
+        .in_range(1, 1e6);
+    f.add("batch_size", &DqnDef::batch_size, "transitions per minibatch").in_range(1, 1e5);
+    f.add("epochs", &DqnDef::epochs, "gradient passes over each sampled minibatch")
+        .in_range(1, 1e4);
+    f.add("target_update", &DqnDef::target_update, "hard target copy every this many steps (tau 0)")
+        .in_range(0, 1e10);
+    f.add("tau", &DqnDef::tau, "Polyak averaging of the target per update instead, when > 0")
+        .in_range(0, 1);
+    f.add("double_dqn", &DqnDef::double_dqn, "double DQN targets");
+    f.add("epsilon_start", &DqnDef::epsilon_start, "exploration at the first step").in_range(0, 1);
+    f.add("epsilon_end", &DqnDef::epsilon_end, "exploration after the decay").in_range(0, 1);
+    f.add("epsilon_decay_steps", &DqnDef::epsilon_decay_steps,
+          "steps from epsilon_start to epsilon_end")
+        .in_range(0, 1e10);
+    f.choice("epsilon_schedule", &DqnDef::exponential_epsilon,
+             {{"linear", false}, {"exponential", true}}, "shape of the decay");
+    f.choice(
+        "loss", [](DqnDef & d) -> auto& { return d.loss.kind; },
+        {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
+        "squared error (eq. 4.14) or Huber");
+    f.add(
+         "huber_delta", [](DqnDef & d) -> auto& { return d.loss.huber_delta; },
+         "huber: where the loss turns linear")
+        .greater_than(0);
+    f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
+             "the environment's global state, or a one-hot of its tabular state");
+    f.choice("reference", &DqnDef::reference,
+             {{"auto", Reference::Auto},
+              {"optimum", Reference::Optimum},
+              {"value", Reference::Value},
+              {"none", Reference::None}},
+             "what steps_to_convergence judges: optimum compares the exact discounted value of "
+             "the greedy policy from the start with V*(start) of value iteration; value compares "
+             "eval_return_mean with reference_value; auto is optimum where the environment has a "
+             "tabular model of at most 5e6 (state, action) pairs, else none");
+    f.add("reference_value", &DqnDef::reference_value, "reference: value, the return to reach");
+    f.add("tolerance", &DqnDef::tolerance,
+          "converged while |judged value - reference| <= tolerance")
+        .at_least(0);
+    f.check([](const DqnDef& d, const Params& p) {
+      if (d.exponential_epsilon && (d.epsilon_start <= 0 || d.epsilon_end <= 0)) {
+        p.fail("epsilon_schedule",
+               "an exponential schedule needs epsilon_start and epsilon_end > 0");
+      }
+    });
+    return f;
   }();
-  return schema;
+  return fields;
 }
 
-struct ReplaySection {
-  ReplayDef def;
-  Params params;
-};
-
-[[maybe_unused]] const bool registered_replay = SectionRegistry::global().add(
-    {"replay", "experience replay memory",
-     [](const ConfigDocument& doc, const YAML::Node& node, const std::string& path) -> std::any {
-       Params p = doc.validate_section(node, path, replay_schema());
-       ReplayDef d;
-       d.capacity = static_cast<std::size_t>(p.integer("capacity"));
-       d.prioritized = p.boolean("prioritized");
-       d.alpha = p.real("alpha");
-       d.beta0 = p.real("beta0");
-       d.beta_steps = p.integer("beta_steps");
-       d.eps = p.real("eps");
-       d.normalize = p.string("normalize") == "batch" ? ReplayDef::Normalize::Batch
-                                                      : ReplayDef::Normalize::Memory;
-       return ReplaySection{d, p};
-     },
-     [](YAML::Emitter& out, const std::any& value) {
-       const auto& section = std::any_cast<const ReplaySection&>(value);
-       out << YAML::BeginMap;
-       for (const auto& e : section.params.entries()) {
-         out << YAML::Key << e.name << YAML::Value << value_to_string(e.value);
-       }
-       out << YAML::EndMap;
-     },
-     [](std::ostream& out) {
-       out << "replay (for algorithms with a replay memory):\n";
-       print_schema(out, replay_schema(), "    ");
-     }});
-
-std::unique_ptr<Algorithm> build_dqn(const Params& p, const AlgorithmContext& context) {
+std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const AlgorithmContext& context) {
   const Environment& env = context.env;
-  DqnDef def;
-  def.gamma = p.real("gamma");
-  def.total_steps = p.integer("total_steps");
-  def.learning_starts = p.integer("learning_starts");
-  def.train_frequency = static_cast<int>(p.integer("train_frequency"));
-  def.batch_size = static_cast<int>(p.integer("batch_size"));
-  def.epochs = static_cast<int>(p.integer("epochs"));
-  def.target_update = p.integer("target_update");
-  def.tau = p.real("tau");
-  def.double_dqn = p.boolean("double_dqn");
-  def.epsilon_start = p.real("epsilon_start");
-  def.epsilon_end = p.real("epsilon_end");
-  def.epsilon_decay_steps = p.integer("epsilon_decay_steps");
-  def.exponential_epsilon = p.string("epsilon_schedule") == "exponential";
-  if (def.exponential_epsilon && (def.epsilon_start <= 0 || def.epsilon_end <= 0)) {
-    p.fail("epsilon_schedule", "an exponential schedule needs epsilon_start and epsilon_end > 0");
-  }
-  def.loss.kind = p.string("loss") == "huber" ? nn::LossKind::Huber : nn::LossKind::SquaredError;
-  def.loss.huber_delta = p.real("huber_delta");
-  def.one_hot_input = p.string("input") == "one_hot";
   if (def.one_hot_input && !env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
-  const std::string& reference = p.string("reference");
-  const TabularModel* model = env.tabular_model();
-  const bool tabular =
-      model != nullptr &&
-      static_cast<double>(model->num_states()) * model->num_actions() <= ExactPolicyValue::kMaxRows;
-  if (reference == "optimum" && !tabular) {
+  if (def.reference == DqnDef::Reference::Optimum && !ExactPolicyValue::available(env)) {
     p.fail("reference",
            "the optimum needs an environment with a tabular model of at most 5e6 (state, "
            "action) pairs");
   }
-  def.reference = reference == "value"     ? DqnDef::Reference::Value
-                  : reference == "none"    ? DqnDef::Reference::None
-                  : reference == "optimum" ? DqnDef::Reference::Optimum
-                  : tabular                ? DqnDef::Reference::Optimum
-                                           : DqnDef::Reference::None;
-  def.reference_value = p.real("reference_value");
-  def.tolerance = p.real("tolerance");
   def.network = context.sections.get<nn::NetworkSpec>("network");
   def.optimizer = nn::optimizer_section(context.sections);
-  def.replay = context.sections.get<ReplaySection>("replay").def;
+  def.replay = replay_section(context.sections);
   return std::make_unique<Dqn>(env, def);
 }
 
-[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
-    {"dqn", "deep Q-learning with target network and uniform or prioritized replay", dqn_schema(),
-     &build_dqn});
+[[maybe_unused]] const bool registered =
+    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+        "dqn", "deep Q-learning with target network and uniform or prioritized replay",
+        dqn_fields(), &build_dqn));
 
 }  // namespace
 }  // namespace marl

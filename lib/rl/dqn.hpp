@@ -28,7 +28,9 @@ struct DqnDef {
   bool exponential_epsilon = false;
   nn::LossDef loss;
   bool one_hot_input = false;  // one-hot of the tabular state instead of the global state
-  enum class Reference { None, Optimum, Value } reference = Reference::None;
+  // What steps_to_convergence judges; Auto is Optimum where the exact value can be computed,
+  // else None (resolved when the learner is built).
+  enum class Reference { Auto, None, Optimum, Value } reference = Reference::Auto;
   double reference_value = 0;
   double tolerance = 0.01;
   nn::NetworkSpec network;

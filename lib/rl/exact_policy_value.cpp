@@ -4,13 +4,15 @@
 
 namespace marl {
 
-std::unique_ptr<ExactPolicyValue> ExactPolicyValue::create(const Environment& env, double gamma) {
+bool ExactPolicyValue::available(const Environment& env) {
   const TabularModel* model = env.tabular_model();
-  if (model == nullptr ||
-      static_cast<double>(model->num_states()) * model->num_actions() > kMaxRows) {
-    return nullptr;
-  }
-  return std::make_unique<ExactPolicyValue>(*model, gamma);
+  return model != nullptr &&
+         static_cast<double>(model->num_states()) * model->num_actions() <= kMaxRows;
+}
+
+std::unique_ptr<ExactPolicyValue> ExactPolicyValue::create(const Environment& env, double gamma) {
+  if (!available(env)) return nullptr;
+  return std::make_unique<ExactPolicyValue>(*env.tabular_model(), gamma);
 }
 
 ExactPolicyValue::ExactPolicyValue(const TabularModel& model, double gamma)

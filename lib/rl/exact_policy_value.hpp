@@ -20,7 +20,9 @@ class ExactPolicyValue {
   // then costs more than the training between two evaluations.
   static constexpr double kMaxRows = 5e6;
 
-  // nullptr when the environment has no tabular model or it is too large.
+  // Whether the environment has a tabular model small enough to compile.
+  static bool available(const Environment& env);
+  // nullptr when it is not available().
   static std::unique_ptr<ExactPolicyValue> create(const Environment& env, double gamma);
 
   ExactPolicyValue(const TabularModel& model, double gamma);

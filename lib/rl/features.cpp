@@ -6,14 +6,6 @@
 
 namespace marl {
 
-FeatureDef::Kind feature_kind_from_name(const std::string& name) {
-  if (name == "state") return FeatureDef::Kind::State;
-  if (name == "variables") return FeatureDef::Kind::Variables;
-  if (name == "tiles") return FeatureDef::Kind::Tiles;
-  if (name == "rbf") return FeatureDef::Kind::Rbf;
-  throw std::invalid_argument("unknown feature set '" + name + "'");
-}
-
 StateFeatures::StateFeatures(const TabularModel& model, FeatureDef def) {
   const int S = model.num_states();
   rows_.resize(static_cast<std::size_t>(S));

@@ -24,8 +24,6 @@ struct FeatureDef {
   bool bias = true;          // a constant feature (not for State)
 };
 
-FeatureDef::Kind feature_kind_from_name(const std::string& name);
-
 // Sparse features of every state, precomputed.
 class StateFeatures {
  public:

@@ -147,28 +147,26 @@ ReturnStats Nfq::evaluate_saved(const std::filesystem::path& run_dir, Environmen
 
 namespace {
 
-Schema nfq_schema() {
-  Schema s;
-  s.real("gamma", 0.95, "discount factor").in_range(0, 1);
-  s.integer("iterations", 20, "collect-then-refit rounds").in_range(1, 1e6);
-  s.integer("episodes_per_iteration", 20, "episodes collected per round").in_range(1, 1e6);
-  s.real("epsilon", 0.2, "exploration while collecting; the first round is random").in_range(0, 1);
-  s.integer("fit_epochs", 20, "passes over the whole transition set per round").in_range(1, 1e6);
-  s.integer("batch_size", 64, "minibatch size of the fit").in_range(1, 1e6);
-  s.choice("input", "state", {"state", "one_hot"},
-           "the environment's global state, or a one-hot of its tabular state");
-  return s;
+const Fields<NfqDef>& nfq_fields() {
+  static const Fields<NfqDef> fields = [] {
+    Fields<NfqDef> f;
+    f.add("gamma", &NfqDef::gamma, "discount factor").in_range(0, 1);
+    f.add("iterations", &NfqDef::iterations, "collect-then-refit rounds").in_range(1, 1e6);
+    f.add("episodes_per_iteration", &NfqDef::episodes_per_iteration, "episodes collected per round")
+        .in_range(1, 1e6);
+    f.add("epsilon", &NfqDef::epsilon, "exploration while collecting; the first round is random")
+        .in_range(0, 1);
+    f.add("fit_epochs", &NfqDef::fit_epochs, "passes over the whole transition set per round")
+        .in_range(1, 1e6);
+    f.add("batch_size", &NfqDef::batch_size, "minibatch size of the fit").in_range(1, 1e6);
+    f.choice("input", &NfqDef::one_hot_input, {{"state", false}, {"one_hot", true}},
+             "the environment's global state, or a one-hot of its tabular state");
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Algorithm> build_nfq(const Params& p, const AlgorithmContext& context) {
-  NfqDef def;
-  def.gamma = p.real("gamma");
-  def.iterations = static_cast<int>(p.integer("iterations"));
-  def.episodes_per_iteration = static_cast<int>(p.integer("episodes_per_iteration"));
-  def.epsilon = p.real("epsilon");
-  def.fit_epochs = static_cast<int>(p.integer("fit_epochs"));
-  def.batch_size = static_cast<int>(p.integer("batch_size"));
-  def.one_hot_input = p.string("input") == "one_hot";
+std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const AlgorithmContext& context) {
   if (def.one_hot_input && !context.env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
@@ -178,7 +176,8 @@ std::unique_ptr<Algorithm> build_nfq(const Params& p, const AlgorithmContext& co
 }
 
 [[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
-    {"nfq", "neural fitted Q iteration over a growing transition set", nfq_schema(), &build_nfq});
+    AlgorithmRegistry::component("nfq", "neural fitted Q iteration over a growing transition set",
+                                 nfq_fields(), &build_nfq));
 
 }  // namespace
 }  // namespace marl

@@ -5,11 +5,43 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/sections.hpp"
+
 namespace marl {
 
-Replay::Replay(ReplayDef def)
+const Fields<ReplayDef>& replay_fields() {
+  static const Fields<ReplayDef> fields = [] {
+    Fields<ReplayDef> f;
+    f.add("capacity", &ReplayDef::capacity, "memory size (FIFO)").in_range(1, 1e8);
+    f.add("prioritized", &ReplayDef::prioritized, "proportional prioritized replay on a sum tree");
+    f.add("alpha", &ReplayDef::alpha, "priority exponent; 0 is uniform").in_range(0, 10);
+    f.add("beta0", &ReplayDef::beta0, "initial importance-sampling exponent, annealed to 1")
+        .in_range(0, 1);
+    f.add("beta_steps", &ReplayDef::beta_steps, "updates over which beta grows to 1")
+        .in_range(0, 1e10);
+    f.add("eps", &ReplayDef::eps, "added to |delta| so no transition is never replayed")
+        .greater_than(0);
+    f.choice("normalize", &ReplayDef::normalize,
+             {{"memory", ReplayDef::Normalize::Memory}, {"batch", ReplayDef::Normalize::Batch}},
+             "divide the weights by the largest possible over the memory, or in the batch");
+    return f;
+  }();
+  return fields;
+}
+
+const ReplayDef& replay_section(const SectionValues& sections) {
+  return sections.get<ReplayDef>("replay");
+}
+
+namespace {
+[[maybe_unused]] const bool registered = SectionRegistry::global().add(
+    table_section("replay", "experience replay memory",
+                  "replay (for algorithms with a replay memory)", replay_fields()));
+}  // namespace
+
+Replay::Replay(ReplayDef def, int observation_size)
     : def_(def),
-      stride_(static_cast<std::size_t>(def.observation_size)),
+      stride_(static_cast<std::size_t>(observation_size)),
       observations_(def.capacity * stride_),
       next_observations_(def.capacity * stride_),
       rewards_(def.capacity),

@@ -5,14 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "core/rng.hpp"
 #include "rl/sum_tree.hpp"
 
 namespace marl {
 
+class SectionValues;
+
 struct ReplayDef {
   std::size_t capacity = 10000;  // the report's memory size; FIFO beyond it
-  int observation_size = 1;
   bool prioritized = false;
   // Proportional prioritization (Schaul et al. 2016): p_i = (|delta_i| + eps)^alpha, sampled with
   // P(i) = p_i / sum_k p_k, weights w_i = (N P(i))^-beta normalised by the largest weight.
@@ -22,6 +24,11 @@ struct ReplayDef {
   double eps = 1e-6;
   enum class Normalize { Memory, Batch } normalize = Normalize::Memory;
 };
+
+// The `replay:` section, for any learner with a replay memory; `replay_section(sections)` reads
+// it (its defaults when the config leaves it out) and marks it used.
+const Fields<ReplayDef>& replay_fields();
+const ReplayDef& replay_section(const SectionValues& sections);
 
 struct ReplaySample {
   std::vector<std::size_t> indices;
@@ -34,7 +41,8 @@ struct ReplaySample {
 // the current maximum priority; stratified sampling over `batch` equal ranges of the total).
 class Replay {
  public:
-  explicit Replay(ReplayDef def);
+  // Transitions whose observations have `observation_size` numbers.
+  Replay(ReplayDef def, int observation_size);
 
   const ReplayDef& def() const { return def_; }
   std::size_t size() const { return size_; }

@@ -289,69 +289,80 @@ void Tbvi::run(RunContext& ctx) {
 
 namespace {
 
-Schema tbvi_schema() {
-  Schema s;
-  s.real("gamma", 0.9, "discount factor").in_range(0, 1);
-  s.real("epsilon", 0.2, "probability of a random action in the trajectories").in_range(0, 1);
-  s.real("alpha", 1.0, "step size; 1 is exact for the tabular representation").greater_than(0);
-  s.integer("samples", 0,
-            "L1: next states sampled from the model per visited (s, a); 0 takes the exact "
-            "expectation over the model instead (the limit of many samples)")
-      .in_range(0, 1e7);
-  s.real("threshold", 0.005, "a trajectory is quiet when its max |delta| is below this")
-      .greater_than(0);
-  s.integer("consecutive", 100,
-            "stop after this many quiet trajectories in a row (RLPy uses 5, which can stop on a "
-            "path before the states around it are right)")
-      .in_range(1, 1e6);
-  s.integer("max_trajectories", 100000, "trajectory budget; reaching it is not converged")
-      .in_range(1, 1e9);
-  s.choice("representation", "tabular", {"tabular", "linear", "network"},
-           "Q as a table, linear in state features (one weight block per action), or a network "
-           "(the network: and optimizer: sections) on the state coordinates");
-  s.integer("epochs", 10, "network: gradient steps on each trajectory's targets").in_range(1, 1e6);
-  s.choice("features", "variables", {"state", "variables", "tiles", "rbf"},
-           "linear: one-hot of the state, one-hot per state variable, tile coding or RBFs");
-  s.integer("tilings", 4, "tiles: number of offset tilings").in_range(1, 64);
-  s.real("tile_width", 2.0, "tiles: tile size in cells").greater_than(0);
-  s.integer("rbf_per_variable", 5, "rbf: centres along each state variable").in_range(1, 100);
-  s.boolean("bias", true, "linear: add a constant feature");
-  s.real("q_init", 1.0,
-         "initial Q; optimistic values (at least the best return, as 1 is for the shipped "
-         "domains) make the trajectories explore, while 0 can settle on a poor path");
-  return s;
+const Fields<TbviDef>& tbvi_fields() {
+  static const Fields<TbviDef> fields = [] {
+    using Representation = TbviDef::Representation;
+    using Kind = FeatureDef::Kind;
+    Fields<TbviDef> f;
+    f.add("gamma", &TbviDef::gamma, "discount factor").in_range(0, 1);
+    f.add("epsilon", &TbviDef::epsilon, "probability of a random action in the trajectories")
+        .in_range(0, 1);
+    f.add("alpha", &TbviDef::alpha, "step size; 1 is exact for the tabular representation")
+        .greater_than(0);
+    f.add("samples", &TbviDef::samples,
+          "L1: next states sampled from the model per visited (s, a); 0 takes the exact "
+          "expectation over the model instead (the limit of many samples)")
+        .in_range(0, 1e7);
+    f.add("threshold", &TbviDef::threshold,
+          "a trajectory is quiet when its max |delta| is below this")
+        .greater_than(0);
+    f.add("consecutive", &TbviDef::consecutive,
+          "stop after this many quiet trajectories in a row (RLPy uses 5, which can stop on a "
+          "path before the states around it are right)")
+        .in_range(1, 1e6);
+    f.add("max_trajectories", &TbviDef::max_trajectories,
+          "trajectory budget; reaching it is not converged")
+        .in_range(1, 1e9);
+    f.choice("representation", &TbviDef::representation,
+             {{"tabular", Representation::Tabular},
+              {"linear", Representation::Linear},
+              {"network", Representation::Network}},
+             "Q as a table, linear in state features (one weight block per action), or a network "
+             "(the network: and optimizer: sections) on the state coordinates");
+    f.add("epochs", &TbviDef::epochs, "network: gradient steps on each trajectory's targets")
+        .in_range(1, 1e6);
+    f.choice(
+        "features", [](TbviDef & d) -> auto& { return d.features.kind; },
+        {{"state", Kind::State},
+         {"variables", Kind::Variables},
+         {"tiles", Kind::Tiles},
+         {"rbf", Kind::Rbf}},
+        "linear: one-hot of the state, one-hot per state variable, tile coding or RBFs");
+    f.add(
+         "tilings", [](TbviDef & d) -> auto& { return d.features.tilings; },
+         "tiles: number of offset tilings")
+        .in_range(1, 64);
+    f.add(
+         "tile_width", [](TbviDef & d) -> auto& { return d.features.tile_width; },
+         "tiles: tile size in cells")
+        .greater_than(0);
+    f.add(
+         "rbf_per_variable", [](TbviDef & d) -> auto& { return d.features.rbf_per_variable; },
+         "rbf: centres along each state variable")
+        .in_range(1, 100);
+    f.add(
+        "bias", [](TbviDef & d) -> auto& { return d.features.bias; },
+        "linear: add a constant feature");
+    f.add("q_init", &TbviDef::q_init,
+          "initial Q; optimistic values (at least the best return, as 1 is for the shipped "
+          "domains) make the trajectories explore, while 0 can settle on a poor path");
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Algorithm> build_tbvi(const Params& p, const AlgorithmContext& context) {
+std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
+                                      const AlgorithmContext& context) {
   const Environment& env = context.env;
   const TabularModel* model = env.tabular_model();
   if (!model) {
     throw InputError(p.section_where(), p.section() + ".type",
                      "tbvi samples from an explicit model, which this environment does not have");
   }
-  TbviDef def;
-  def.gamma = p.real("gamma");
-  def.epsilon = p.real("epsilon");
-  def.alpha = p.real("alpha");
-  def.samples = static_cast<int>(p.integer("samples"));
-  def.threshold = p.real("threshold");
-  def.consecutive = static_cast<int>(p.integer("consecutive"));
-  def.max_trajectories = static_cast<int>(p.integer("max_trajectories"));
-  const std::string& representation = p.string("representation");
-  def.representation = representation == "linear"    ? TbviDef::Representation::Linear
-                       : representation == "network" ? TbviDef::Representation::Network
-                                                     : TbviDef::Representation::Tabular;
-  def.epochs = static_cast<int>(p.integer("epochs"));
   if (def.representation == TbviDef::Representation::Network) {
     def.network = context.sections.get<nn::NetworkSpec>("network");
     def.optimizer = nn::optimizer_section(context.sections);
   }
-  def.features.kind = feature_kind_from_name(p.string("features"));
-  def.features.tilings = static_cast<int>(p.integer("tilings"));
-  def.features.tile_width = p.real("tile_width");
-  def.features.rbf_per_variable = static_cast<int>(p.integer("rbf_per_variable"));
-  def.features.bias = p.boolean("bias");
-  def.q_init = p.real("q_init");
   try {
     return std::make_unique<Tbvi>(*model, def);
   } catch (const std::invalid_argument& e) {
@@ -359,9 +370,10 @@ std::unique_ptr<Algorithm> build_tbvi(const Params& p, const AlgorithmContext& c
   }
 }
 
-[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
-    {"tbvi", "trajectory-based value iteration, tabular or linear (Algorithm 2)", tbvi_schema(),
-     &build_tbvi});
+[[maybe_unused]] const bool registered =
+    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+        "tbvi", "trajectory-based value iteration, tabular or linear (Algorithm 2)", tbvi_fields(),
+        &build_tbvi));
 
 }  // namespace
 }  // namespace marl

@@ -106,16 +106,21 @@ void ValueIteration::run(RunContext& ctx) {
 
 namespace {
 
-Schema value_iteration_schema() {
-  Schema s;
-  s.real("gamma", 0.9, "discount factor").in_range(0, 1);
-  s.real("eta", 1e-6, "stop when max |Q_{l+1} - Q_l| < eta").greater_than(0);
-  s.integer("max_iterations", 1000, "sweep cap; stopping here is reported as not converged")
-      .in_range(1, 1e9);
-  return s;
+const Fields<ValueIterationDef>& value_iteration_fields() {
+  static const Fields<ValueIterationDef> fields = [] {
+    Fields<ValueIterationDef> f;
+    f.add("gamma", &ValueIterationDef::gamma, "discount factor").in_range(0, 1);
+    f.add("eta", &ValueIterationDef::eta, "stop when max |Q_{l+1} - Q_l| < eta").greater_than(0);
+    f.add("max_iterations", &ValueIterationDef::max_iterations,
+          "sweep cap; stopping here is reported as not converged")
+        .in_range(1, 1e9);
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Algorithm> build_value_iteration(const Params& p, const AlgorithmContext& context) {
+std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, const Params& p,
+                                                 const AlgorithmContext& context) {
   const Environment& env = context.env;
   const TabularModel* model = env.tabular_model();
   if (!model) {
@@ -131,16 +136,13 @@ std::unique_ptr<Algorithm> build_value_iteration(const Params& p, const Algorith
                          " state-action pairs, more than value iteration's limit of 50 million; "
                          "use tbvi, which samples it along trajectories");
   }
-  ValueIterationDef def;
-  def.gamma = p.real("gamma");
-  def.eta = p.real("eta");
-  def.max_iterations = static_cast<int>(p.integer("max_iterations"));
   return std::make_unique<ValueIteration>(*model, def);
 }
 
-[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
-    {"value_iteration", "tabular Q-value iteration over the explicit model (Algorithm 1)",
-     value_iteration_schema(), &build_value_iteration});
+[[maybe_unused]] const bool registered =
+    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+        "value_iteration", "tabular Q-value iteration over the explicit model (Algorithm 1)",
+        value_iteration_fields(), &build_value_iteration));
 
 }  // namespace
 }  // namespace marl

@@ -293,43 +293,103 @@ void UavTeam::heuristic_action(std::span<int> joint_action) {
 
 namespace {
 
-Schema uav_team_schema() {
-  const UavTeamDef d;
-  Schema s;
-  s.input_file("vehicles", "vehicle models (configs/vehicles.yaml)");
-  s.string("team", "multirotor,multirotor",
-           "comma-separated vehicle types, one per agent: multirotor, helicopter, fixed_wing");
-  s.integer("rows", d.rows, "cells north-south").in_range(1, 100);
-  s.integer("cols", d.cols, "cells east-west").in_range(1, 100);
-  s.real("cell_size", d.cell_size, "m").greater_than(0);
-  s.real("altitude", d.altitude, "m, agent 0's flight altitude").greater_than(0);
-  s.real("altitude_step", d.altitude_step, "m higher per agent index").at_least(0);
-  s.real("sensor_radius", d.sensor_radius, "m, ground footprint").greater_than(0);
-  s.integer("base_row", d.base_row, "base cell row").in_range(0, 99);
-  s.integer("base_col", d.base_col, "base cell column").in_range(0, 99);
-  s.real("decision_seconds", d.decision_seconds, "s of flight per decision").greater_than(0);
-  s.integer("max_decisions", d.max_decisions, "decisions per episode").in_range(1, 1e7);
-  s.real("physics_dt", d.physics_dt, "s, physics step").in_range(1e-4, 0.05);
-  s.real("age_weight", d.age_weight, "reward weight of the mean cell age").at_least(0);
-  s.real("energy_weight", d.energy_weight, "reward weight of the energy drawn").at_least(0);
-  s.real("crash_penalty", d.crash_penalty, "paid once when a crash ends the episode").at_least(0);
-  s.real("comm_range", d.comm_range, "m; 0 is off, else vehicles must link to base").at_least(0);
-  s.real("comm_penalty", d.comm_penalty, "per decision and unlinked vehicle").at_least(0);
-  s.real("start_jitter", d.start_jitter, "m, uniform offset of the starts").at_least(0);
-  return s;
+// The `environment:` section: the vehicle file and the team as written, and the mission.
+struct UavTeamConfig {
+  std::string vehicles;
+  std::string team = "multirotor,multirotor";
+  UavTeamDef def;
+};
+
+const Fields<UavTeamConfig>& uav_team_fields() {
+  static const Fields<UavTeamConfig> fields = [] {
+    Fields<UavTeamConfig> f;
+    f.input_file("vehicles", &UavTeamConfig::vehicles, "vehicle models (configs/vehicles.yaml)");
+    f.add("team", &UavTeamConfig::team,
+          "comma-separated vehicle types, one per agent: multirotor, helicopter, fixed_wing");
+    f.add(
+         "rows", [](UavTeamConfig & c) -> auto& { return c.def.rows; }, "cells north-south")
+        .in_range(1, 100);
+    f.add(
+         "cols", [](UavTeamConfig & c) -> auto& { return c.def.cols; }, "cells east-west")
+        .in_range(1, 100);
+    f.add(
+         "cell_size", [](UavTeamConfig & c) -> auto& { return c.def.cell_size; }, "m")
+        .greater_than(0);
+    f.add(
+         "altitude", [](UavTeamConfig & c) -> auto& { return c.def.altitude; },
+         "m, agent 0's flight altitude")
+        .greater_than(0);
+    f.add(
+         "altitude_step", [](UavTeamConfig & c) -> auto& { return c.def.altitude_step; },
+         "m higher per agent index")
+        .at_least(0);
+    f.add(
+         "sensor_radius", [](UavTeamConfig & c) -> auto& { return c.def.sensor_radius; },
+         "m, ground footprint")
+        .greater_than(0);
+    f.add(
+         "base_row", [](UavTeamConfig & c) -> auto& { return c.def.base_row; }, "base cell row")
+        .in_range(0, 99);
+    f.add(
+         "base_col", [](UavTeamConfig & c) -> auto& { return c.def.base_col; }, "base cell column")
+        .in_range(0, 99);
+    f.add(
+         "decision_seconds", [](UavTeamConfig & c) -> auto& { return c.def.decision_seconds; },
+         "s of flight per decision")
+        .greater_than(0);
+    f.add(
+         "max_decisions", [](UavTeamConfig & c) -> auto& { return c.def.max_decisions; },
+         "decisions per episode")
+        .in_range(1, 1e7);
+    f.add(
+         "physics_dt", [](UavTeamConfig & c) -> auto& { return c.def.physics_dt; },
+         "s, physics step")
+        .in_range(1e-4, 0.05);
+    f.add(
+         "age_weight", [](UavTeamConfig & c) -> auto& { return c.def.age_weight; },
+         "reward weight of the mean cell age")
+        .at_least(0);
+    f.add(
+         "energy_weight", [](UavTeamConfig & c) -> auto& { return c.def.energy_weight; },
+         "reward weight of the energy drawn")
+        .at_least(0);
+    f.add(
+         "crash_penalty", [](UavTeamConfig & c) -> auto& { return c.def.crash_penalty; },
+         "paid once when a crash ends the episode")
+        .at_least(0);
+    f.add(
+         "comm_range", [](UavTeamConfig & c) -> auto& { return c.def.comm_range; },
+         "m; 0 is off, else vehicles must link to base")
+        .at_least(0);
+    f.add(
+         "comm_penalty", [](UavTeamConfig & c) -> auto& { return c.def.comm_penalty; },
+         "per decision and unlinked vehicle")
+        .at_least(0);
+    f.add(
+         "start_jitter", [](UavTeamConfig & c) -> auto& { return c.def.start_jitter; },
+         "m, uniform offset of the starts")
+        .at_least(0);
+    f.check([](const UavTeamConfig& c, const Params& p) {
+      const UavTeamDef& d = c.def;
+      if (d.base_row >= d.rows) p.fail("base_row", "outside the area's rows");
+      if (d.base_col >= d.cols) p.fail("base_col", "outside the area's columns");
+    });
+    return f;
+  }();
+  return fields;
 }
 
-std::unique_ptr<Environment> build_uav_team(const Params& p) {
-  UavTeamDef d;
+std::unique_ptr<Environment> build_uav_team(const UavTeamConfig& config, const Params& p) {
+  UavTeamDef d = config.def;
   try {
-    d.vehicles = load_vehicle_file(p.string("vehicles"));
+    d.vehicles = load_vehicle_file(config.vehicles);
   } catch (const InputError& e) {
     throw InputError(
         e.where(), e.key(),
         e.message() + " (vehicles named at " + p.find("vehicles")->where.to_string() + ")");
   }
   d.team.clear();
-  const std::string& team = p.string("team");
+  const std::string& team = config.team;
   std::size_t start = 0;
   while (start <= team.size()) {
     const std::size_t end = std::min(team.find(',', start), team.size());
@@ -349,25 +409,6 @@ std::unique_ptr<Environment> build_uav_team(const Params& p) {
     start = end + 1;
   }
   if (d.team.size() > 8) p.fail("team", "at most 8 vehicles");
-  d.rows = static_cast<int>(p.integer("rows"));
-  d.cols = static_cast<int>(p.integer("cols"));
-  d.cell_size = p.real("cell_size");
-  d.altitude = p.real("altitude");
-  d.altitude_step = p.real("altitude_step");
-  d.sensor_radius = p.real("sensor_radius");
-  d.base_row = static_cast<int>(p.integer("base_row"));
-  d.base_col = static_cast<int>(p.integer("base_col"));
-  d.decision_seconds = p.real("decision_seconds");
-  d.max_decisions = static_cast<int>(p.integer("max_decisions"));
-  d.physics_dt = p.real("physics_dt");
-  d.age_weight = p.real("age_weight");
-  d.energy_weight = p.real("energy_weight");
-  d.crash_penalty = p.real("crash_penalty");
-  d.comm_range = p.real("comm_range");
-  d.comm_penalty = p.real("comm_penalty");
-  d.start_jitter = p.real("start_jitter");
-  if (d.base_row >= d.rows) p.fail("base_row", "outside the area's rows");
-  if (d.base_col >= d.cols) p.fail("base_col", "outside the area's columns");
   if (d.team.size() > 1 && d.altitude_step < 5) {
     p.fail("altitude_step", "vehicles closer than 5 m in altitude would collide at the base");
   }
@@ -378,9 +419,10 @@ std::unique_ptr<Environment> build_uav_team(const Params& p) {
   }
 }
 
-[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
-    {"uav_team", "persistent surveillance by a UAV team in the ODE rigid-body world",
-     uav_team_schema(), &build_uav_team});
+[[maybe_unused]] const bool registered =
+    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+        "uav_team", "persistent surveillance by a UAV team in the ODE rigid-body world",
+        uav_team_fields(), &build_uav_team));
 
 }  // namespace
 }  // namespace marl::sim
