@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(marl_tests
   alloc_counter.cpp
   core/test_fields.cpp
+  rl/test_learner_parts.cpp
   test_blocksworld.cpp
   test_cli.cpp
   test_nn_gradients.cpp

@@ -25,10 +25,10 @@ DqnDef small_dqn() {
   def.gamma = 0.95;
   def.total_steps = 30000;
   def.learning_starts = 500;
-  def.epsilon_decay_steps = 5000;
+  def.epsilon.decay_steps = 5000;
   def.batch_size = 64;
   def.double_dqn = true;
-  def.tau = 0.01;
+  def.target.tau = 0.01;
   def.optimizer.learning_rate = 5e-4;
   def.optimizer.decay_steps = 30000;
   def.optimizer.final_learning_rate = 2e-5;
@@ -179,7 +179,7 @@ TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
     def.total_steps = 40000;
     def.learning_starts = 1000;
     def.double_dqn = true;
-    def.tau = 0.01;
+    def.target.tau = 0.01;
     def.optimizer.learning_rate = 1e-3;
     def.optimizer.decay_steps = 40000;
     def.optimizer.final_learning_rate = 2e-5;
@@ -288,10 +288,10 @@ TEST(Dqn, CurveColumnsAndSchedules) {
     DqnDef def = small_dqn();
     def.total_steps = 3000;
     def.learning_starts = 1200;
-    def.epsilon_start = 1.0;
-    def.epsilon_end = 0.05;
-    def.epsilon_decay_steps = 2000;
-    def.exponential_epsilon = exponential;
+    def.epsilon.start = 1.0;
+    def.epsilon.end = 0.05;
+    def.epsilon.decay_steps = 2000;
+    def.epsilon.exponential = exponential;
     def.replay.prioritized = exponential;  // one run of each replay
     def.replay.beta0 = 0.4;
     def.replay.beta_steps = 1000;  // updates: from step 1200 on, beta reaches 1 at step 2200
@@ -360,8 +360,8 @@ TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
     DqnDef def = small_dqn();
     if (variant == 0) {
       def.double_dqn = false;
-      def.tau = 0;
-      def.target_update = 250;
+      def.target.tau = 0;
+      def.target.hard_every = 250;
     } else {
       def.loss.kind = nn::LossKind::Huber;
       def.optimizer.clip_norm = 10;

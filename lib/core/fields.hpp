@@ -32,6 +32,13 @@ void emit_field_values(YAML::Emitter& out, const FieldValues& values);
 template <class T>
 using ChoiceNames = std::vector<std::pair<std::string, T>>;
 
+/// An accessor of a member of a member, for keys bound inside nested structs:
+/// `nested(&DqnDef::loss, &LossDef::huber_delta)`.
+template <class Outer, class Inner, class T>
+auto nested(Inner Outer::*outer, T Inner::*inner) {
+  return [outer, inner](Outer& o) -> T& { return (o.*outer).*inner; };
+}
+
 /// The key table of one config section, bound to the members of `Def`.
 template <class Def>
 class Fields {
@@ -46,8 +53,8 @@ class Fields {
   explicit Fields(Def prototype) : prototype_(std::move(prototype)) {}
 
   /// A key bound to a bool, integer, floating-point or string member. `access` is a member
-  /// pointer (`&Def::gamma`) or a callable returning a reference into the Def (for members of
-  /// nested structs). The returned spec is for chaining a range: `.in_range(0, 1)`.
+  /// pointer (`&Def::gamma`) or a callable returning a reference into the Def (`nested(...)`
+  /// for members of nested structs). The returned spec is for chaining a range: `.in_range(0, 1)`.
   template <class Access>
   ParamSpec& add(std::string name, Access access, std::string doc) {
     using T = Member<Access>;

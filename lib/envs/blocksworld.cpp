@@ -549,33 +549,27 @@ const Fields<BlocksWorldConfig>& blocksworld_fields() {
   static const Fields<BlocksWorldConfig> fields = [] {
     using Variant = BlocksWorldDef::Variant;
     Fields<BlocksWorldConfig> f;
-    f.choice(
-        "variant", [](BlocksWorldConfig & c) -> auto& { return c.def.variant; },
-        {{"report", Variant::Report}, {"rlpy", Variant::Rlpy}},
-        "report: n blocks on n slots, unstack/stack/do-nothing, drops to a neighbouring "
-        "slot; rlpy: RLPy's 'move A onto B', drops onto the table");
-    f.add(
-         "blocks", [](BlocksWorldConfig & c) -> auto& { return c.def.blocks; },
-         "number of blocks (and of slots in the report variant)")
+    f.choice("variant", nested(&BlocksWorldConfig::def, &BlocksWorldDef::variant),
+             {{"report", Variant::Report}, {"rlpy", Variant::Rlpy}},
+             "report: n blocks on n slots, unstack/stack/do-nothing, drops to a neighbouring "
+             "slot; rlpy: RLPy's 'move A onto B', drops onto the table");
+    f.add("blocks", nested(&BlocksWorldConfig::def, &BlocksWorldDef::blocks),
+          "number of blocks (and of slots in the report variant)")
         .in_range(1, 8);
-    f.add(
-         "drop", [](BlocksWorldConfig & c) -> auto& { return c.def.drop; },
-         "probability that the moved block is dropped (RLPy uses 0.3)")
+    f.add("drop", nested(&BlocksWorldConfig::def, &BlocksWorldDef::drop),
+          "probability that the moved block is dropped (RLPy uses 0.3)")
         .in_range(0, 1);
-    f.add(
-        "goal_reward", [](BlocksWorldConfig & c) -> auto& { return c.def.goal_reward; },
-        "reward for reaching the goal");
-    f.add(
-        "step_reward", [](BlocksWorldConfig & c) -> auto& { return c.def.step_reward; },
-        "reward of every other step (RLPy uses -0.001)");
+    f.add("goal_reward", nested(&BlocksWorldConfig::def, &BlocksWorldDef::goal_reward),
+          "reward for reaching the goal");
+    f.add("step_reward", nested(&BlocksWorldConfig::def, &BlocksWorldDef::step_reward),
+          "reward of every other step (RLPy uses -0.001)");
     f.add("goal", &BlocksWorldConfig::goal,
           "goal stacks, bottom to top, separated by '|' (\"0 1 | | 2\"); empty: one tower "
           "0..n-1 on the first slot");
     f.add("start", &BlocksWorldConfig::start,
           "start stacks in the same form, or random (uniform over non-goal states)");
-    f.add(
-         "max_steps", [](BlocksWorldConfig & c) -> auto& { return c.def.max_steps; },
-         "episode step cap (RLPy uses 1000)")
+    f.add("max_steps", nested(&BlocksWorldConfig::def, &BlocksWorldDef::max_steps),
+          "episode step cap (RLPy uses 1000)")
         .in_range(1, 1e9);
     return f;
   }();

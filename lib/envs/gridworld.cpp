@@ -207,26 +207,20 @@ const Fields<GridWorldConfig>& gridworld_fields() {
     Fields<GridWorldConfig> f;
     f.input_file("map", &GridWorldConfig::map,
                  "grid map (RLPy format: 0 empty, 1 blocked, 2 start, 3 goal, 4 pit; row 0 first)");
-    f.add(
-         "slip", [](GridWorldConfig & c) -> auto& { return c.def.slip; },
-         "probability of moving perpendicular instead (half to each side)")
+    f.add("slip", nested(&GridWorldConfig::def, &GridWorldDef::slip),
+          "probability of moving perpendicular instead (half to each side)")
         .in_range(0, 1);
-    f.add(
-        "step_reward", [](GridWorldConfig & c) -> auto& { return c.def.step_reward; },
-        "reward of every step");
-    f.add(
-        "goal_reward", [](GridWorldConfig & c) -> auto& { return c.def.goal_reward; },
-        "added on entering a goal cell, which ends the episode (a map cell 3=r overrides it)");
-    f.add(
-        "pit_reward", [](GridWorldConfig & c) -> auto& { return c.def.pit_reward; },
-        "added on entering a pit cell, which ends the episode (a map cell 4=r overrides it)");
-    f.choice(
-        "start", [](GridWorldConfig & c) -> auto& { return c.def.random_start; },
-        {{"map", false}, {"random", true}},
-        "the map's start cell, or uniform over free non-terminal cells");
-    f.add(
-         "max_steps", [](GridWorldConfig & c) -> auto& { return c.def.max_steps; },
-         "episode step cap; the episode is truncated there")
+    f.add("step_reward", nested(&GridWorldConfig::def, &GridWorldDef::step_reward),
+          "reward of every step");
+    f.add("goal_reward", nested(&GridWorldConfig::def, &GridWorldDef::goal_reward),
+          "added on entering a goal cell, which ends the episode (a map cell 3=r overrides it)");
+    f.add("pit_reward", nested(&GridWorldConfig::def, &GridWorldDef::pit_reward),
+          "added on entering a pit cell, which ends the episode (a map cell 4=r overrides it)");
+    f.choice("start", nested(&GridWorldConfig::def, &GridWorldDef::random_start),
+             {{"map", false}, {"random", true}},
+             "the map's start cell, or uniform over free non-terminal cells");
+    f.add("max_steps", nested(&GridWorldConfig::def, &GridWorldDef::max_steps),
+          "episode step cap; the episode is truncated there")
         .in_range(1, 1e9);
     return f;
   }();

@@ -356,30 +356,23 @@ const Fields<RendezvousConfig>& rendezvous_fields() {
     Fields<RendezvousConfig> f;
     f.input_file("map", &RendezvousConfig::map,
                  "grid map (0 empty, 1 blocked, 2 start, 3 meeting point, 3=r one with reward r)");
-    f.add(
-         "agents", [](RendezvousConfig & c) -> auto& { return c.def.agents; }, "number of agents")
+    f.add("agents", nested(&RendezvousConfig::def, &RendezvousDef::agents), "number of agents")
         .in_range(1, 6);
-    f.add(
-         "slip", [](RendezvousConfig & c) -> auto& { return c.def.slip; },
-         "each agent's probability of moving perpendicular (half to each side)")
+    f.add("slip", nested(&RendezvousConfig::def, &RendezvousDef::slip),
+          "each agent's probability of moving perpendicular (half to each side)")
         .in_range(0, 1);
-    f.add(
-        "step_reward", [](RendezvousConfig & c) -> auto& { return c.def.step_reward; },
-        "reward of every agent on every step");
-    f.add(
-        "meeting_reward", [](RendezvousConfig & c) -> auto& { return c.def.meeting_reward; },
-        "team reward of a meeting point written as a bare 3");
-    f.choice(
-        "start", [](RendezvousConfig & c) -> auto& { return c.def.random_start; },
-        {{"map", false}, {"random", true}},
-        "the map's start cells (one shared, or one per agent), or uniform over free cells");
-    f.add(
-         "max_steps", [](RendezvousConfig & c) -> auto& { return c.def.max_steps; },
-         "episode step cap; the episode is truncated there")
+    f.add("step_reward", nested(&RendezvousConfig::def, &RendezvousDef::step_reward),
+          "reward of every agent on every step");
+    f.add("meeting_reward", nested(&RendezvousConfig::def, &RendezvousDef::meeting_reward),
+          "team reward of a meeting point written as a bare 3");
+    f.choice("start", nested(&RendezvousConfig::def, &RendezvousDef::random_start),
+             {{"map", false}, {"random", true}},
+             "the map's start cells (one shared, or one per agent), or uniform over free cells");
+    f.add("max_steps", nested(&RendezvousConfig::def, &RendezvousDef::max_steps),
+          "episode step cap; the episode is truncated there")
         .in_range(1, 1e9);
-    f.add(
-         "view_radius", [](RendezvousConfig & c) -> auto& { return c.def.view_radius; },
-         "agents see each other within this many cells (local observation)")
+    f.add("view_radius", nested(&RendezvousConfig::def, &RendezvousDef::view_radius),
+          "agents see each other within this many cells (local observation)")
         .in_range(0, 1000);
     return f;
   }();

@@ -3,6 +3,7 @@ add_library(marl_rl OBJECT
   dqn.cpp
   exact_policy_value.cpp
   features.cpp
+  learner_parts.cpp
   nfq.cpp
   q_network.cpp
   replay.cpp

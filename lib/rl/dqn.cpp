@@ -24,17 +24,6 @@ Dqn::Dqn(const Environment& env, DqnDef def)
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
 }
 
-double Dqn::epsilon(long long step) const {
-  const double progress =
-      def_.epsilon_decay_steps > 0
-          ? std::min(1.0, static_cast<double>(step) / static_cast<double>(def_.epsilon_decay_steps))
-          : 1.0;
-  if (def_.exponential_epsilon) {
-    return def_.epsilon_start * std::pow(def_.epsilon_end / def_.epsilon_start, progress);
-  }
-  return def_.epsilon_start + (def_.epsilon_end - def_.epsilon_start) * progress;
-}
-
 void Dqn::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
@@ -47,16 +36,15 @@ void Dqn::run(RunContext& ctx) {
 
   const auto agents = static_cast<std::size_t>(env.num_agents());
   const auto d = static_cast<std::size_t>(online_.input_size());
-  const auto B = static_cast<Eigen::Index>(def_.batch_size);
+  const int B = def_.batch_size;
   std::vector<int> joint(agents);
   std::vector<double> rewards(agents);
   std::vector<float> obs(d), next_obs(d);
-  nn::Matrix<float> s_batch(online_.input_size(), B), next_batch(online_.input_size(), B), y(1, B),
-      grad(online_.joint_actions(), B);
-  std::vector<int> batch_actions(static_cast<std::size_t>(B)),
-      online_best(static_cast<std::size_t>(B));
+  TransitionBatch batch(online_.input_size(), B);
+  nn::Matrix<float> y(1, B), grad(online_.joint_actions(), B);
   std::vector<double> td(static_cast<std::size_t>(B));
   ReplaySample sample;
+  const TdTarget td_target(def_.gamma, def_.double_dqn);
   const JointPolicy greedy_policy = online_.greedy_policy();
 
   // The exact value of the greedy policy where the model allows; convergence is judged on it
@@ -76,19 +64,17 @@ void Dqn::run(RunContext& ctx) {
                    Col{"eval_return_std"}, Col{"train_return"}, Col{"loss"}, Col{"epsilon"},
                    Col{"td_error_abs_mean"}, Col{"q_mean"}, Col{"beta"}, Col{"policy_value"}});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  long long episode = 0, updates_since = 0;
-  double loss_sum = 0, td_sum = 0, q_sum = 0, train_return = nan, episode_return = 0;
+  long long episode = 0;
+  double train_return = nan, episode_return = 0;
+  UpdateStats stats;
   ConvergenceRecord evaluations;
   ReturnStats last_eval;
   double policy_value = nan;
   env.reset(env_rng);
   online_.encode(env, obs);
   for (long long step = 1; step <= def_.total_steps; ++step) {
-    const double eps = epsilon(step);
-    const int a = explore_rng.bernoulli(eps)
-                      ? static_cast<int>(
-                            explore_rng.below(static_cast<std::uint64_t>(online_.joint_actions())))
-                      : online_.greedy(env);
+    const double eps = def_.epsilon.at(step);
+    const int a = epsilon_greedy(online_, env, eps, explore_rng);
     online_.decode_action(a, joint);
     const StepStatus status = env.step(joint, rewards, env_rng);
     double team = 0;
@@ -109,56 +95,29 @@ void Dqn::run(RunContext& ctx) {
 
     if (step >= def_.learning_starts && step % def_.train_frequency == 0 && replay.size() > 0) {
       replay.sample(static_cast<std::size_t>(B), replay_rng, sample);
-      for (Eigen::Index k = 0; k < B; ++k) {
-        const std::size_t i = sample.indices[static_cast<std::size_t>(k)];
-        const auto o = replay.observation(i), n = replay.next_observation(i);
-        std::copy(o.begin(), o.end(), s_batch.col(k).data());
-        std::copy(n.begin(), n.end(), next_batch.col(k).data());
-        batch_actions[static_cast<std::size_t>(k)] = replay.action(i);
-      }
-      if (def_.double_dqn) {
-        const auto q_online = online_.net().forward(next_batch);
-        for (Eigen::Index k = 0; k < B; ++k) {
-          Eigen::Index best = 0;
-          q_online.col(k).maxCoeff(&best);
-          online_best[static_cast<std::size_t>(k)] = static_cast<int>(best);
-        }
-      }
-      const auto q_next = target_->forward(next_batch);
-      for (Eigen::Index k = 0; k < B; ++k) {
-        const std::size_t i = sample.indices[static_cast<std::size_t>(k)];
-        const double bootstrap = def_.double_dqn
-                                     ? q_next(online_best[static_cast<std::size_t>(k)], k)
-                                     : q_next.col(k).maxCoeff();
-        y(0, k) = static_cast<float>(replay.reward(i) +
-                                     (replay.terminal(i) ? 0.0 : def_.gamma * bootstrap));
-      }
+      batch.gather(replay, sample.indices);
+      td_target.compute(online_.net(), *target_, batch, y);
       for (int e = 0; e < def_.epochs; ++e) {
         online_.net().zero_grad();
-        const auto q = online_.net().forward(s_batch);
+        const auto q = online_.net().forward(batch.observations);
         if (e == 0) {
           for (Eigen::Index k = 0; k < B; ++k) {
-            const double qa = q(batch_actions[static_cast<std::size_t>(k)], k);
+            const double qa = q(batch.actions[static_cast<std::size_t>(k)], k);
             td[static_cast<std::size_t>(k)] = y(0, k) - qa;
-            td_sum += std::abs(td[static_cast<std::size_t>(k)]);
-            q_sum += qa;
+            stats.add_sample(td[static_cast<std::size_t>(k)], qa);
           }
         }
-        loss_sum +=
-            nn::loss_and_gradient<float>(def_.loss, q, y, sample.weights, batch_actions, grad) /
-            def_.epochs;
+        stats.add_loss(
+            nn::loss_and_gradient<float>(def_.loss, q, y, sample.weights, batch.actions, grad) /
+            def_.epochs);
         online_.net().backward(grad);
         optimizer_->step(online_.net().params(), online_.net().grads());
       }
       replay.update_priorities(sample.indices, td);
-      ++updates_since;
-      if (def_.tau > 0) {
-        target_->soft_update_from(online_.net(), static_cast<float>(def_.tau));
-      }
+      stats.count_update();
+      def_.target.after_update(online_.net(), *target_);
     }
-    if (def_.tau <= 0 && def_.target_update > 0 && step % def_.target_update == 0) {
-      target_->copy_params_from(online_.net());
-    }
+    def_.target.after_tick(step, online_.net(), *target_);
 
     if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
       Rng eval_rng = ctx.rngs().stream("evaluation");
@@ -175,22 +134,20 @@ void Dqn::run(RunContext& ctx) {
       env.reset(env_rng);
       online_.encode(env, obs);
       episode_return = 0;
-      const double per_update = updates_since > 0 ? 1.0 / static_cast<double>(updates_since) : nan;
       const double row[] = {static_cast<double>(step),
                             static_cast<double>(episode),
                             last_eval.return_mean,
                             last_eval.return_std,
                             train_return,
-                            loss_sum * per_update,
+                            stats.mean_loss(),
                             eps,
-                            td_sum * per_update / static_cast<double>(B),
-                            q_sum * per_update / static_cast<double>(B),
+                            stats.mean_td_error(B),
+                            stats.mean_q(B),
                             def_.replay.prioritized ? replay.beta() : nan,
                             policy_value};
       ctx.log(row);
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
-      loss_sum = td_sum = q_sum = 0;
-      updates_since = 0;
+      stats.reset();
     }
   }
 
@@ -256,25 +213,29 @@ const Fields<DqnDef>& dqn_fields() {
     f.add("batch_size", &DqnDef::batch_size, "transitions per minibatch").in_range(1, 1e5);
     f.add("epochs", &DqnDef::epochs, "gradient passes over each sampled minibatch")
         .in_range(1, 1e4);
-    f.add("target_update", &DqnDef::target_update, "hard target copy every this many steps (tau 0)")
+    f.add("target_update", nested(&DqnDef::target, &TargetUpdater::hard_every),
+          "hard target copy every this many steps (tau 0)")
         .in_range(0, 1e10);
-    f.add("tau", &DqnDef::tau, "Polyak averaging of the target per update instead, when > 0")
+    f.add("tau", nested(&DqnDef::target, &TargetUpdater::tau),
+          "Polyak averaging of the target per update instead, when > 0")
         .in_range(0, 1);
     f.add("double_dqn", &DqnDef::double_dqn, "double DQN targets");
-    f.add("epsilon_start", &DqnDef::epsilon_start, "exploration at the first step").in_range(0, 1);
-    f.add("epsilon_end", &DqnDef::epsilon_end, "exploration after the decay").in_range(0, 1);
-    f.add("epsilon_decay_steps", &DqnDef::epsilon_decay_steps,
+    f.add("epsilon_start", nested(&DqnDef::epsilon, &EpsilonSchedule::start),
+          "exploration at the first step")
+        .in_range(0, 1);
+    f.add("epsilon_end", nested(&DqnDef::epsilon, &EpsilonSchedule::end),
+          "exploration after the decay")
+        .in_range(0, 1);
+    f.add("epsilon_decay_steps", nested(&DqnDef::epsilon, &EpsilonSchedule::decay_steps),
           "steps from epsilon_start to epsilon_end")
         .in_range(0, 1e10);
-    f.choice("epsilon_schedule", &DqnDef::exponential_epsilon,
+    f.choice("epsilon_schedule", nested(&DqnDef::epsilon, &EpsilonSchedule::exponential),
              {{"linear", false}, {"exponential", true}}, "shape of the decay");
-    f.choice(
-        "loss", [](DqnDef & d) -> auto& { return d.loss.kind; },
-        {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
-        "squared error (eq. 4.14) or Huber");
-    f.add(
-         "huber_delta", [](DqnDef & d) -> auto& { return d.loss.huber_delta; },
-         "huber: where the loss turns linear")
+    f.choice("loss", nested(&DqnDef::loss, &nn::LossDef::kind),
+             {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
+             "squared error (eq. 4.14) or Huber");
+    f.add("huber_delta", nested(&DqnDef::loss, &nn::LossDef::huber_delta),
+          "huber: where the loss turns linear")
         .greater_than(0);
     f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
              "the environment's global state, or a one-hot of its tabular state");
@@ -292,7 +253,7 @@ const Fields<DqnDef>& dqn_fields() {
           "converged while |judged value - reference| <= tolerance")
         .at_least(0);
     f.check([](const DqnDef& d, const Params& p) {
-      if (d.exponential_epsilon && (d.epsilon_start <= 0 || d.epsilon_end <= 0)) {
+      if (d.epsilon.exponential && (d.epsilon.start <= 0 || d.epsilon.end <= 0)) {
         p.fail("epsilon_schedule",
                "an exponential schedule needs epsilon_start and epsilon_end > 0");
       }

@@ -8,6 +8,7 @@
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
+#include "rl/learner_parts.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
 
@@ -19,13 +20,10 @@ struct DqnDef {
   long long learning_starts = 1000;
   int train_frequency = 1;  // environment steps per update
   int batch_size = 32;
-  int epochs = 1;                 // gradient passes over each sampled batch (report Figure 12)
-  long long target_update = 500;  // hard copy every this many steps (when tau is 0)
-  double tau = 0.0;               // Polyak averaging per update instead, when > 0
+  int epochs = 1;        // gradient passes over each sampled batch (report Figure 12)
+  TargetUpdater target;  // hard copy every hard_every steps, or Polyak averaging per update
   bool double_dqn = false;
-  double epsilon_start = 1.0, epsilon_end = 0.05;
-  long long epsilon_decay_steps = 10000;
-  bool exponential_epsilon = false;
+  EpsilonSchedule epsilon;
   nn::LossDef loss;
   bool one_hot_input = false;  // one-hot of the tabular state instead of the global state
   // What steps_to_convergence judges; Auto is Optimum where the exact value can be computed,
@@ -56,8 +54,6 @@ class Dqn final : public Algorithm {
   const nn::Network<float>& network() const { return online_.net(); }
 
  private:
-  double epsilon(long long step) const;
-
   DqnDef def_;
   QNetwork online_;
   std::unique_ptr<nn::Network<float>> target_;

@@ -1,5 +1,7 @@
 #include "rl/nfq.hpp"
 
+#include "rl/learner_parts.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -53,10 +55,9 @@ void Nfq::run(RunContext& ctx) {
       StepStatus status;
       do {
         q_.encode(env, obs);
-        const bool random = it == 1 || explore_rng.bernoulli(def_.epsilon);
-        const int a = random ? static_cast<int>(explore_rng.below(
-                                   static_cast<std::uint64_t>(q_.joint_actions())))
-                             : q_.greedy(env);
+        // The first round explores at random: the network knows nothing yet.
+        const int a = it == 1 ? random_joint_action(q_, explore_rng)
+                              : epsilon_greedy(q_, env, def_.epsilon, explore_rng);
         q_.decode_action(a, joint);
         status = env.step(joint, rewards, env_rng);
         states.insert(states.end(), obs.begin(), obs.end());

@@ -321,28 +321,22 @@ const Fields<TbviDef>& tbvi_fields() {
              "(the network: and optimizer: sections) on the state coordinates");
     f.add("epochs", &TbviDef::epochs, "network: gradient steps on each trajectory's targets")
         .in_range(1, 1e6);
-    f.choice(
-        "features", [](TbviDef & d) -> auto& { return d.features.kind; },
-        {{"state", Kind::State},
-         {"variables", Kind::Variables},
-         {"tiles", Kind::Tiles},
-         {"rbf", Kind::Rbf}},
-        "linear: one-hot of the state, one-hot per state variable, tile coding or RBFs");
-    f.add(
-         "tilings", [](TbviDef & d) -> auto& { return d.features.tilings; },
-         "tiles: number of offset tilings")
+    f.choice("features", nested(&TbviDef::features, &FeatureDef::kind),
+             {{"state", Kind::State},
+              {"variables", Kind::Variables},
+              {"tiles", Kind::Tiles},
+              {"rbf", Kind::Rbf}},
+             "linear: one-hot of the state, one-hot per state variable, tile coding or RBFs");
+    f.add("tilings", nested(&TbviDef::features, &FeatureDef::tilings),
+          "tiles: number of offset tilings")
         .in_range(1, 64);
-    f.add(
-         "tile_width", [](TbviDef & d) -> auto& { return d.features.tile_width; },
-         "tiles: tile size in cells")
+    f.add("tile_width", nested(&TbviDef::features, &FeatureDef::tile_width),
+          "tiles: tile size in cells")
         .greater_than(0);
-    f.add(
-         "rbf_per_variable", [](TbviDef & d) -> auto& { return d.features.rbf_per_variable; },
-         "rbf: centres along each state variable")
+    f.add("rbf_per_variable", nested(&TbviDef::features, &FeatureDef::rbf_per_variable),
+          "rbf: centres along each state variable")
         .in_range(1, 100);
-    f.add(
-        "bias", [](TbviDef & d) -> auto& { return d.features.bias; },
-        "linear: add a constant feature");
+    f.add("bias", nested(&TbviDef::features, &FeatureDef::bias), "linear: add a constant feature");
     f.add("q_init", &TbviDef::q_init,
           "initial Q; optimistic values (at least the best return, as 1 is for the shipped "
           "domains) make the trajectories explore, while 0 can settle on a poor path");

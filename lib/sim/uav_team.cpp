@@ -306,68 +306,49 @@ const Fields<UavTeamConfig>& uav_team_fields() {
     f.input_file("vehicles", &UavTeamConfig::vehicles, "vehicle models (configs/vehicles.yaml)");
     f.add("team", &UavTeamConfig::team,
           "comma-separated vehicle types, one per agent: multirotor, helicopter, fixed_wing");
-    f.add(
-         "rows", [](UavTeamConfig & c) -> auto& { return c.def.rows; }, "cells north-south")
+    f.add("rows", nested(&UavTeamConfig::def, &UavTeamDef::rows), "cells north-south")
         .in_range(1, 100);
-    f.add(
-         "cols", [](UavTeamConfig & c) -> auto& { return c.def.cols; }, "cells east-west")
+    f.add("cols", nested(&UavTeamConfig::def, &UavTeamDef::cols), "cells east-west")
         .in_range(1, 100);
-    f.add(
-         "cell_size", [](UavTeamConfig & c) -> auto& { return c.def.cell_size; }, "m")
+    f.add("cell_size", nested(&UavTeamConfig::def, &UavTeamDef::cell_size), "m").greater_than(0);
+    f.add("altitude", nested(&UavTeamConfig::def, &UavTeamDef::altitude),
+          "m, agent 0's flight altitude")
         .greater_than(0);
-    f.add(
-         "altitude", [](UavTeamConfig & c) -> auto& { return c.def.altitude; },
-         "m, agent 0's flight altitude")
-        .greater_than(0);
-    f.add(
-         "altitude_step", [](UavTeamConfig & c) -> auto& { return c.def.altitude_step; },
-         "m higher per agent index")
+    f.add("altitude_step", nested(&UavTeamConfig::def, &UavTeamDef::altitude_step),
+          "m higher per agent index")
         .at_least(0);
-    f.add(
-         "sensor_radius", [](UavTeamConfig & c) -> auto& { return c.def.sensor_radius; },
-         "m, ground footprint")
+    f.add("sensor_radius", nested(&UavTeamConfig::def, &UavTeamDef::sensor_radius),
+          "m, ground footprint")
         .greater_than(0);
-    f.add(
-         "base_row", [](UavTeamConfig & c) -> auto& { return c.def.base_row; }, "base cell row")
+    f.add("base_row", nested(&UavTeamConfig::def, &UavTeamDef::base_row), "base cell row")
         .in_range(0, 99);
-    f.add(
-         "base_col", [](UavTeamConfig & c) -> auto& { return c.def.base_col; }, "base cell column")
+    f.add("base_col", nested(&UavTeamConfig::def, &UavTeamDef::base_col), "base cell column")
         .in_range(0, 99);
-    f.add(
-         "decision_seconds", [](UavTeamConfig & c) -> auto& { return c.def.decision_seconds; },
-         "s of flight per decision")
+    f.add("decision_seconds", nested(&UavTeamConfig::def, &UavTeamDef::decision_seconds),
+          "s of flight per decision")
         .greater_than(0);
-    f.add(
-         "max_decisions", [](UavTeamConfig & c) -> auto& { return c.def.max_decisions; },
-         "decisions per episode")
+    f.add("max_decisions", nested(&UavTeamConfig::def, &UavTeamDef::max_decisions),
+          "decisions per episode")
         .in_range(1, 1e7);
-    f.add(
-         "physics_dt", [](UavTeamConfig & c) -> auto& { return c.def.physics_dt; },
-         "s, physics step")
+    f.add("physics_dt", nested(&UavTeamConfig::def, &UavTeamDef::physics_dt), "s, physics step")
         .in_range(1e-4, 0.05);
-    f.add(
-         "age_weight", [](UavTeamConfig & c) -> auto& { return c.def.age_weight; },
-         "reward weight of the mean cell age")
+    f.add("age_weight", nested(&UavTeamConfig::def, &UavTeamDef::age_weight),
+          "reward weight of the mean cell age")
         .at_least(0);
-    f.add(
-         "energy_weight", [](UavTeamConfig & c) -> auto& { return c.def.energy_weight; },
-         "reward weight of the energy drawn")
+    f.add("energy_weight", nested(&UavTeamConfig::def, &UavTeamDef::energy_weight),
+          "reward weight of the energy drawn")
         .at_least(0);
-    f.add(
-         "crash_penalty", [](UavTeamConfig & c) -> auto& { return c.def.crash_penalty; },
-         "paid once when a crash ends the episode")
+    f.add("crash_penalty", nested(&UavTeamConfig::def, &UavTeamDef::crash_penalty),
+          "paid once when a crash ends the episode")
         .at_least(0);
-    f.add(
-         "comm_range", [](UavTeamConfig & c) -> auto& { return c.def.comm_range; },
-         "m; 0 is off, else vehicles must link to base")
+    f.add("comm_range", nested(&UavTeamConfig::def, &UavTeamDef::comm_range),
+          "m; 0 is off, else vehicles must link to base")
         .at_least(0);
-    f.add(
-         "comm_penalty", [](UavTeamConfig & c) -> auto& { return c.def.comm_penalty; },
-         "per decision and unlinked vehicle")
+    f.add("comm_penalty", nested(&UavTeamConfig::def, &UavTeamDef::comm_penalty),
+          "per decision and unlinked vehicle")
         .at_least(0);
-    f.add(
-         "start_jitter", [](UavTeamConfig & c) -> auto& { return c.def.start_jitter; },
-         "m, uniform offset of the starts")
+    f.add("start_jitter", nested(&UavTeamConfig::def, &UavTeamDef::start_jitter),
+          "m, uniform offset of the starts")
         .at_least(0);
     f.check([](const UavTeamConfig& c, const Params& p) {
       const UavTeamDef& d = c.def;

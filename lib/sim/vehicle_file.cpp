@@ -19,40 +19,30 @@ void add_energy(Fields<VehicleModel>& f) {
 const Fields<VehicleModel>& multirotor_fields() {
   static const Fields<VehicleModel> fields = [] {
     Fields<VehicleModel> f(default_vehicle(VehicleType::MultiRotor));
-    f.add(
-         "mass", [](VehicleModel & v) -> auto& { return v.multirotor.mass; }, "kg")
+    f.add("mass", nested(&VehicleModel::multirotor, &MultiRotorParams::mass), "kg").greater_than(0);
+    f.add("arm", nested(&VehicleModel::multirotor, &MultiRotorParams::arm), "m, centre to rotor")
         .greater_than(0);
-    f.add(
-         "arm", [](VehicleModel & v) -> auto& { return v.multirotor.arm; }, "m, centre to rotor")
+    f.add("k_thrust", nested(&VehicleModel::multirotor, &MultiRotorParams::k_thrust),
+          "N/(rad/s)^2, rotor thrust k_f w^2")
         .greater_than(0);
-    f.add(
-         "k_thrust", [](VehicleModel & v) -> auto& { return v.multirotor.k_thrust; },
-         "N/(rad/s)^2, rotor thrust k_f w^2")
+    f.add("k_torque", nested(&VehicleModel::multirotor, &MultiRotorParams::k_torque),
+          "N m/(rad/s)^2, rotor drag torque k_m w^2")
         .greater_than(0);
-    f.add(
-         "k_torque", [](VehicleModel & v) -> auto& { return v.multirotor.k_torque; },
-         "N m/(rad/s)^2, rotor drag torque k_m w^2")
+    f.add("max_rotor_speed", nested(&VehicleModel::multirotor, &MultiRotorParams::max_rotor_speed),
+          "rad/s")
         .greater_than(0);
-    f.add(
-         "max_rotor_speed", [](VehicleModel & v) -> auto& { return v.multirotor.max_rotor_speed; },
-         "rad/s")
+    f.add("motor_time_constant",
+          nested(&VehicleModel::multirotor, &MultiRotorParams::motor_time_constant),
+          "s, first-order motor lag")
         .greater_than(0);
-    f.add(
-         "motor_time_constant",
-         [](VehicleModel & v) -> auto& { return v.multirotor.motor_time_constant; },
-         "s, first-order motor lag")
-        .greater_than(0);
-    f.add(
-         "linear_drag", [](VehicleModel & v) -> auto& { return v.multirotor.linear_drag; },
-         "N/(m/s)")
+    f.add("linear_drag", nested(&VehicleModel::multirotor, &MultiRotorParams::linear_drag),
+          "N/(m/s)")
         .at_least(0);
-    f.add(
-         "max_speed", [](VehicleModel & v) -> auto& { return v.multirotor.max_speed; },
-         "m/s, controller's speed limit")
+    f.add("max_speed", nested(&VehicleModel::multirotor, &MultiRotorParams::max_speed),
+          "m/s, controller's speed limit")
         .greater_than(0);
-    f.add(
-         "max_tilt", [](VehicleModel & v) -> auto& { return v.multirotor.max_tilt; },
-         "rad, controller's tilt limit")
+    f.add("max_tilt", nested(&VehicleModel::multirotor, &MultiRotorParams::max_tilt),
+          "rad, controller's tilt limit")
         .in_range(0.05, 1.2);
     add_energy(f);
     f.check([](const VehicleModel& v, const Params& p) {
@@ -71,31 +61,23 @@ const Fields<VehicleModel>& multirotor_fields() {
 const Fields<VehicleModel>& helicopter_fields() {
   static const Fields<VehicleModel> fields = [] {
     Fields<VehicleModel> f(default_vehicle(VehicleType::Helicopter));
-    f.add(
-         "mass", [](VehicleModel & v) -> auto& { return v.helicopter.mass; }, "kg")
+    f.add("mass", nested(&VehicleModel::helicopter, &HelicopterParams::mass), "kg").greater_than(0);
+    f.add("max_thrust", nested(&VehicleModel::helicopter, &HelicopterParams::max_thrust),
+          "N, main rotor")
         .greater_than(0);
-    f.add(
-         "max_thrust", [](VehicleModel & v) -> auto& { return v.helicopter.max_thrust; },
-         "N, main rotor")
+    f.add("hub_height", nested(&VehicleModel::helicopter, &HelicopterParams::hub_height),
+          "m, rotor hub above the centre of mass")
+        .at_least(0);
+    f.add("hub_stiffness", nested(&VehicleModel::helicopter, &HelicopterParams::hub_stiffness),
+          "N m/rad of tip-path-plane tilt")
+        .at_least(0);
+    f.add("flapping_time_constant",
+          nested(&VehicleModel::helicopter, &HelicopterParams::flapping_time_constant), "s")
         .greater_than(0);
-    f.add(
-         "hub_height", [](VehicleModel & v) -> auto& { return v.helicopter.hub_height; },
-         "m, rotor hub above the centre of mass")
+    f.add("linear_drag", nested(&VehicleModel::helicopter, &HelicopterParams::linear_drag),
+          "N/(m/s)")
         .at_least(0);
-    f.add(
-         "hub_stiffness", [](VehicleModel & v) -> auto& { return v.helicopter.hub_stiffness; },
-         "N m/rad of tip-path-plane tilt")
-        .at_least(0);
-    f.add(
-         "flapping_time_constant",
-         [](VehicleModel & v) -> auto& { return v.helicopter.flapping_time_constant; }, "s")
-        .greater_than(0);
-    f.add(
-         "linear_drag", [](VehicleModel & v) -> auto& { return v.helicopter.linear_drag; },
-         "N/(m/s)")
-        .at_least(0);
-    f.add(
-         "max_speed", [](VehicleModel & v) -> auto& { return v.helicopter.max_speed; }, "m/s")
+    f.add("max_speed", nested(&VehicleModel::helicopter, &HelicopterParams::max_speed), "m/s")
         .greater_than(0);
     add_energy(f);
     f.check([](const VehicleModel& v, const Params& p) {
@@ -112,29 +94,21 @@ const Fields<VehicleModel>& helicopter_fields() {
 const Fields<VehicleModel>& fixed_wing_fields() {
   static const Fields<VehicleModel> fields = [] {
     Fields<VehicleModel> f(default_vehicle(VehicleType::FixedWing));
-    f.add(
-         "mass", [](VehicleModel & v) -> auto& { return v.fixed_wing.mass; }, "kg")
+    f.add("mass", nested(&VehicleModel::fixed_wing, &FixedWingParams::mass), "kg").greater_than(0);
+    f.add("wing_area", nested(&VehicleModel::fixed_wing, &FixedWingParams::wing_area), "m^2")
         .greater_than(0);
-    f.add(
-         "wing_area", [](VehicleModel & v) -> auto& { return v.fixed_wing.wing_area; }, "m^2")
+    f.add("max_thrust", nested(&VehicleModel::fixed_wing, &FixedWingParams::max_thrust),
+          "N at full throttle")
         .greater_than(0);
-    f.add(
-         "max_thrust", [](VehicleModel & v) -> auto& { return v.fixed_wing.max_thrust; },
-         "N at full throttle")
+    f.add("cruise_speed", nested(&VehicleModel::fixed_wing, &FixedWingParams::cruise_speed), "m/s")
         .greater_than(0);
-    f.add(
-         "cruise_speed", [](VehicleModel & v) -> auto& { return v.fixed_wing.cruise_speed; }, "m/s")
+    f.add("min_speed", nested(&VehicleModel::fixed_wing, &FixedWingParams::min_speed),
+          "m/s, must be above the stall speed")
         .greater_than(0);
-    f.add(
-         "min_speed", [](VehicleModel & v) -> auto& { return v.fixed_wing.min_speed; },
-         "m/s, must be above the stall speed")
-        .greater_than(0);
-    f.add(
-         "max_bank", [](VehicleModel & v) -> auto& { return v.fixed_wing.max_bank; }, "rad")
+    f.add("max_bank", nested(&VehicleModel::fixed_wing, &FixedWingParams::max_bank), "rad")
         .in_range(0.05, 1.2);
-    f.add(
-         "loiter_radius", [](VehicleModel & v) -> auto& { return v.fixed_wing.loiter_radius; },
-         "m, must be a turn the bank limit allows")
+    f.add("loiter_radius", nested(&VehicleModel::fixed_wing, &FixedWingParams::loiter_radius),
+          "m, must be a turn the bank limit allows")
         .greater_than(0);
     add_energy(f);
     f.check([](const VehicleModel& v, const Params& p) {

@@ -1,0 +1,90 @@
+#include "rl/learner_parts.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace marl {
+
+double EpsilonSchedule::at(long long step) const {
+  const double progress =
+      decay_steps > 0 ? std::min(1.0, static_cast<double>(step) / static_cast<double>(decay_steps))
+                      : 1.0;
+  if (exponential) return start * std::pow(end / start, progress);
+  return start + (end - start) * progress;
+}
+
+int random_joint_action(const QNetwork& q, Rng& rng) {
+  return static_cast<int>(rng.below(static_cast<std::uint64_t>(q.joint_actions())));
+}
+
+int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng) {
+  return rng.bernoulli(epsilon) ? random_joint_action(q, rng) : q.greedy(env);
+}
+
+TransitionBatch::TransitionBatch(int observation_size, int batch_size)
+    : observations(observation_size, batch_size),
+      next_observations(observation_size, batch_size),
+      actions(static_cast<std::size_t>(batch_size)),
+      rewards(static_cast<std::size_t>(batch_size)),
+      terminal(static_cast<std::size_t>(batch_size)) {}
+
+void TransitionBatch::gather(const Replay& replay, std::span<const std::size_t> indices) {
+  for (Eigen::Index k = 0; k < size(); ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const std::size_t i = indices[uk];
+    const auto o = replay.observation(i), n = replay.next_observation(i);
+    std::copy(o.begin(), o.end(), observations.col(k).data());
+    std::copy(n.begin(), n.end(), next_observations.col(k).data());
+    actions[uk] = replay.action(i);
+    rewards[uk] = replay.reward(i);
+    terminal[uk] = replay.terminal(i) ? 1 : 0;
+  }
+}
+
+void TdTarget::compute(nn::Network<float>& online, nn::Network<float>& target,
+                       const TransitionBatch& batch, nn::Matrix<float>& y) const {
+  const Eigen::Index B = batch.size();
+  online_best_.resize(static_cast<std::size_t>(B));
+  if (double_q_) {
+    const auto q_online = online.forward(batch.next_observations);
+    for (Eigen::Index k = 0; k < B; ++k) {
+      Eigen::Index best = 0;
+      q_online.col(k).maxCoeff(&best);
+      online_best_[static_cast<std::size_t>(k)] = static_cast<int>(best);
+    }
+  }
+  const auto q_next = target.forward(batch.next_observations);
+  for (Eigen::Index k = 0; k < B; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const double bootstrap = double_q_ ? q_next(online_best_[uk], k) : q_next.col(k).maxCoeff();
+    y(0, k) =
+        static_cast<float>(batch.rewards[uk] + (batch.terminal[uk] ? 0.0 : discount_ * bootstrap));
+  }
+}
+
+void TargetUpdater::after_update(const nn::Network<float>& online,
+                                 nn::Network<float>& target) const {
+  if (tau > 0) target.soft_update_from(online, static_cast<float>(tau));
+}
+
+void TargetUpdater::after_tick(long long tick, const nn::Network<float>& online,
+                               nn::Network<float>& target) const {
+  if (tau <= 0 && hard_every > 0 && tick % hard_every == 0) target.copy_params_from(online);
+}
+
+double UpdateStats::mean_loss() const {
+  if (updates_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  return loss_sum_ * (1.0 / static_cast<double>(updates_));
+}
+
+double UpdateStats::mean_td_error(int batch_size) const {
+  if (updates_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  return td_sum_ * (1.0 / static_cast<double>(updates_)) / static_cast<double>(batch_size);
+}
+
+double UpdateStats::mean_q(int batch_size) const {
+  if (updates_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  return q_sum_ * (1.0 / static_cast<double>(updates_)) / static_cast<double>(batch_size);
+}
+
+}  // namespace marl

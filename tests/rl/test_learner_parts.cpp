@@ -1,0 +1,114 @@
+#include "rl/learner_parts.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace marl {
+namespace {
+
+TEST(EpsilonSchedule, LinearAndExponentialFollowTheirFormulas) {
+  const EpsilonSchedule linear{1.0, 0.1, 100, false};
+  EXPECT_DOUBLE_EQ(linear.at(0), 1.0);
+  EXPECT_DOUBLE_EQ(linear.at(50), 0.55);
+  EXPECT_DOUBLE_EQ(linear.at(100), 0.1);
+  EXPECT_DOUBLE_EQ(linear.at(1000), 0.1);
+  const EpsilonSchedule exponential{1.0, 0.01, 100, true};
+  EXPECT_NEAR(exponential.at(50), 0.1, 1e-12);  // the geometric midpoint of 1 and 0.01
+  EXPECT_NEAR(exponential.at(100), 0.01, 1e-12);
+  const EpsilonSchedule constant{0.3, 0.3, 0, false};
+  EXPECT_DOUBLE_EQ(constant.at(7), 0.3);
+}
+
+// A linear network (no hidden layer) on a 1-number input: Q_a(x) = w_a x + b_a.
+std::unique_ptr<nn::Network<float>> linear_q(std::vector<float> weights, std::vector<float> bias) {
+  auto net = std::make_unique<nn::Network<float>>(nn::NetworkSpec{}, nn::Shape{1, 1, 1},
+                                                  static_cast<int>(weights.size()));
+  auto& p = net->params();
+  for (std::size_t a = 0; a < weights.size(); ++a) {
+    p[static_cast<Eigen::Index>(a)] = weights[a];
+    p[static_cast<Eigen::Index>(weights.size() + a)] = bias[a];
+  }
+  return net;
+}
+
+TransitionBatch two_transitions() {
+  TransitionBatch batch(1, 2);
+  batch.next_observations(0, 0) = 1.0f;
+  batch.next_observations(0, 1) = 2.0f;
+  batch.rewards = {0.5f, -1.0f};
+  batch.terminal = {0, 1};
+  batch.actions = {0, 1};
+  return batch;
+}
+
+// Targets by hand: online Q(s') = (x, -x + 3), target Q(s') = (2x, x).
+TEST(TdTarget, PlainAndDoubleTargetsMatchTheirDefinitions) {
+  auto online = linear_q({1.0f, -1.0f}, {0.0f, 3.0f});
+  auto target = linear_q({2.0f, 1.0f}, {0.0f, 0.0f});
+  const TransitionBatch batch = two_transitions();
+  nn::Matrix<float> y(1, 2);
+  TdTarget(0.9, false).compute(*online, *target, batch, y);
+  EXPECT_FLOAT_EQ(y(0, 0), 0.5f + 0.9f * 2.0f);  // max(2, 1)
+  EXPECT_FLOAT_EQ(y(0, 1), -1.0f);               // terminal: no bootstrap
+  // Double DQN: a* = argmax online = action 1 (-1 + 3 = 2 > 1), valued by the target: 1.
+  TdTarget(0.9, true).compute(*online, *target, batch, y);
+  EXPECT_FLOAT_EQ(y(0, 0), 0.5f + 0.9f * 1.0f);
+  EXPECT_FLOAT_EQ(y(0, 1), -1.0f);
+}
+
+TEST(TargetUpdater, HardCopiesOnTheTickAndPolyakAveragesPerUpdate) {
+  auto online = linear_q({1.0f, 1.0f}, {1.0f, 1.0f});
+  auto target = linear_q({0.0f, 0.0f}, {0.0f, 0.0f});
+  const TargetUpdater hard{0.0, 10};
+  hard.after_update(*online, *target);
+  hard.after_tick(9, *online, *target);
+  EXPECT_FLOAT_EQ(target->params()[0], 0.0f);
+  hard.after_tick(10, *online, *target);
+  EXPECT_FLOAT_EQ(target->params()[0], 1.0f);
+
+  auto soft_target = linear_q({0.0f, 0.0f}, {0.0f, 0.0f});
+  const TargetUpdater polyak{0.25, 10};
+  polyak.after_tick(10, *online, *soft_target);  // no hard copies with tau > 0
+  EXPECT_FLOAT_EQ(soft_target->params()[0], 0.0f);
+  polyak.after_update(*online, *soft_target);
+  polyak.after_update(*online, *soft_target);
+  EXPECT_FLOAT_EQ(soft_target->params()[0], 1.0f - 0.75f * 0.75f);
+}
+
+TEST(TransitionBatch, GathersTheSampledTransitions) {
+  ReplayDef def;
+  def.capacity = 4;
+  Replay replay(def, 2);
+  for (int i = 0; i < 4; ++i) {
+    const float o[] = {static_cast<float>(i), 10.0f + i}, n[] = {-1.0f * i, 0.5f};
+    replay.add(o, i, 0.25f * i, n, i == 2);
+  }
+  TransitionBatch batch(2, 2);
+  const std::size_t indices[] = {2, 0};
+  batch.gather(replay, indices);
+  EXPECT_EQ(batch.observations(1, 0), 12.0f);
+  EXPECT_EQ(batch.next_observations(0, 0), -2.0f);
+  EXPECT_EQ(batch.actions, (std::vector<int>{2, 0}));
+  EXPECT_EQ(batch.rewards, (std::vector<float>{0.5f, 0.0f}));
+  EXPECT_EQ(batch.terminal, (std::vector<std::uint8_t>{1, 0}));
+}
+
+TEST(UpdateStats, MeansPerUpdateAndPerSample) {
+  UpdateStats stats;
+  EXPECT_TRUE(std::isnan(stats.mean_loss()));
+  stats.add_loss(1.0);
+  stats.add_sample(-2.0, 4.0);
+  stats.add_sample(1.0, 2.0);
+  stats.count_update();
+  stats.add_loss(3.0);
+  stats.count_update();
+  EXPECT_DOUBLE_EQ(stats.mean_loss(), 2.0);
+  EXPECT_DOUBLE_EQ(stats.mean_td_error(2), 3.0 / 2 / 2);
+  EXPECT_DOUBLE_EQ(stats.mean_q(2), 6.0 / 2 / 2);
+  stats.reset();
+  EXPECT_EQ(stats.updates(), 0);
+}
+
+}  // namespace
+}  // namespace marl
