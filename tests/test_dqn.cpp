@@ -74,6 +74,7 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
     testing::TempDir dir;
     const RngStreams rngs(seed);
     RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
     dqn.run(ctx);
     ctx.finish();
     const auto [value, optimum] =
@@ -148,6 +149,7 @@ TEST(Nfq, ReachesTheOptimumOnGridWorld) {
     testing::TempDir dir;
     const RngStreams rngs(seed);
     RunContext ctx(env, rngs, EvaluationSettings{20, 1}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
     nfq.run(ctx);
     ctx.finish();
     const auto [value, optimum] =
@@ -192,6 +194,7 @@ TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
     testing::TempDir dir;
     const RngStreams rngs(seed);
     RunContext ctx(env, rngs, EvaluationSettings{50, 1000}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
     dqn.run(ctx);
     ctx.finish();
     const std::string summary = ctx.metrics().dump();
@@ -301,6 +304,7 @@ TEST(Dqn, CurveColumnsAndSchedules) {
     testing::TempDir dir;
     const RngStreams rngs(0);
     RunContext ctx(env, rngs, EvaluationSettings{5, 500}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
     dqn.run(ctx);
     ctx.finish();
     const auto rows = read_curve(dir.path() / "curves.csv");
@@ -341,12 +345,47 @@ TEST(Dqn, EpochsAndTrainFrequencyCountGradientSteps) {
   testing::TempDir dir;
   const RngStreams rngs(0);
   RunContext ctx(env, rngs, EvaluationSettings{2, 1000}, dir.path(), nullptr);
+  ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
   dqn.run(ctx);
   ctx.finish();
   nn::Network<float> net(def.network, nn::Shape{2, 1, 1}, 5);
   nn::Optimizer<float> opt(def.optimizer, net.num_params());
   nn::load_network(dir.path() / "model.bin", net, &opt);
   EXPECT_EQ(opt.steps(), 3 * ((3000 - 1000) / 2 + 1));
+}
+
+// Evaluations run on their own environment: training (its episodes, updates and the model it
+// saves) is the same whether it is evaluated every 7 steps or only at the end, and the training
+// episode goes on across an evaluation.
+TEST(Dqn, EvaluationsDoNotDisturbTraining) {
+  auto model = std::make_shared<const GridWorldModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  std::vector<std::string> models, last_rows;
+  for (int every : {7, 2000}) {
+    GridWorld env(model);
+    DqnDef def = small_dqn();
+    def.total_steps = 2000;
+    Dqn dqn(env, def);
+    testing::TempDir dir;
+    const RngStreams rngs(3);
+    RunContext ctx(env, rngs, EvaluationSettings{3, every}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<GridWorld>(model); });
+    dqn.run(ctx);
+    ctx.finish();
+    models.push_back(testing::read_text(dir.path() / "model.bin"));
+    const std::string curve = testing::read_text(dir.path() / "curves.csv");
+    std::istringstream last_row(curve.substr(curve.rfind('\n', curve.size() - 2) + 1));
+    std::vector<std::string> cells;
+    for (std::string cell; std::getline(last_row, cell, ',');) cells.push_back(cell);
+    ASSERT_GE(cells.size(), 5u);
+    // step, episode and train_return of the final row
+    last_rows.push_back(cells[0] + " " + cells[1] + " " + cells[4]);
+    if (every == 7) {
+      EXPECT_GT(std::stoll(cells[1]), 20) << "episodes were cut short";
+    }
+  }
+  EXPECT_EQ(last_rows[0], last_rows[1]);
+  EXPECT_TRUE(models[0] == models[1]) << "evaluating changed what was trained";
 }
 
 // The other target and loss variants learn too: hard target copies without double DQN and
@@ -373,6 +412,7 @@ TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
     testing::TempDir dir;
     const RngStreams rngs(0);
     RunContext ctx(env, rngs, EvaluationSettings{10, 1000}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
     dqn.run(ctx);
     ctx.finish();
     const auto [value, optimum] =

@@ -1,5 +1,7 @@
 #include "core/algorithm.hpp"
 
+#include <stdexcept>
+
 #include <ostream>
 
 #include "core/error.hpp"
@@ -15,6 +17,14 @@ RunContext::RunContext(Environment& env, const RngStreams& rngs, EvaluationSetti
       run_dir_(std::move(run_dir)),
       console_(console),
       progress_(progress, console, progress.label) {}
+
+Environment& RunContext::evaluation_env() {
+  if (!evaluation_env_) {
+    if (!factory_) throw std::logic_error("this run cannot build an evaluation environment");
+    evaluation_env_ = factory_();
+  }
+  return *evaluation_env_;
+}
 
 void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
   curve_ = CurveWriter(run_dir_ / "curves.csv", std::move(columns));

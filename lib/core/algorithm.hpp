@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +35,13 @@ class RunContext {
              std::filesystem::path run_dir, std::ostream* console, ProgressSettings progress = {});
 
   Environment& env() { return env_; }
+  // A second instance of the environment for evaluations during training, so that an
+  // evaluation never cuts the training episode short. Built on first use by the factory the
+  // runner provides (set_environment_factory); a logic error without one.
+  Environment& evaluation_env();
+  void set_environment_factory(std::function<std::unique_ptr<Environment>()> factory) {
+    factory_ = std::move(factory);
+  }
   const RngStreams& rngs() const { return rngs_; }
   const EvaluationSettings& evaluation() const { return evaluation_; }
 
@@ -59,6 +68,8 @@ class RunContext {
 
  private:
   Environment& env_;
+  std::function<std::unique_ptr<Environment>()> factory_;
+  std::unique_ptr<Environment> evaluation_env_;
   const RngStreams& rngs_;
   EvaluationSettings evaluation_;
   std::filesystem::path run_dir_;

@@ -228,6 +228,14 @@ std::unique_ptr<Environment> build_environment(const ExperimentSpec& spec) {
                                              spec.sections);
 }
 
+// Another instance of the same environment, decorated the same way (after the first one was
+// built, so the sections' use is already recorded).
+std::unique_ptr<Environment> build_another_environment(const ExperimentSpec& spec) {
+  const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
+  return EnvironmentHooks::global().decorate(env_entry.build(spec.environment.params),
+                                             spec.sections);
+}
+
 // A video needs a policy to replay and a picture of the domain; both are checked before
 // training, so a night's run does not end without its video.
 void check_state_sections(const ExperimentSpec& spec, const Algorithm& algorithm) {
@@ -297,6 +305,7 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   ProgressSettings progress = options.progress;
   if (progress.label.empty()) progress.label = spec.algorithm.type;
   RunContext ctx(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
+  ctx.set_environment_factory([&spec] { return build_another_environment(spec); });
   const auto start = std::chrono::steady_clock::now();
   auto wall_time = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -120,20 +120,15 @@ void Dqn::run(RunContext& ctx) {
     def_.target.after_tick(step, online_.net(), *target_);
 
     if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
+      // Evaluations run on their own instance of the environment, so the training episode
+      // goes on where it was.
+      Environment& eval_env = ctx.evaluation_env();
       Rng eval_rng = ctx.rngs().stream("evaluation");
-      // Evaluate on a separate episode, then continue training where it was: the environment
-      // holds one episode, so save and restore is done by replaying nothing; evaluation resets
-      // it, and training restarts a fresh episode afterwards.
       last_eval =
-          evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
-      if (exact) {
-        policy_value = exact->greedy_value(online_, env);
-      }
+          evaluate_policy(eval_env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
+      if (exact) policy_value = exact->greedy_value(online_, eval_env);
       evaluations.add(step, def_.reference == DqnDef::Reference::Optimum ? policy_value
                                                                          : last_eval.return_mean);
-      env.reset(env_rng);
-      online_.encode(env, obs);
-      episode_return = 0;
       const double row[] = {static_cast<double>(step),
                             static_cast<double>(episode),
                             last_eval.return_mean,
