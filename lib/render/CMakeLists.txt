@@ -1,4 +1,9 @@
 add_library(marl_render OBJECT
+  draw_blocksworld.cpp
+  draw_cartpole.cpp
+  draw_gridworld.cpp
+  draw_rendezvous.cpp
+  draw_uav_team.cpp
   frame.cpp
   pixels.cpp
   sections.cpp

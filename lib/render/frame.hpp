@@ -2,6 +2,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "core/environment.hpp"
 
 namespace marl::render {
@@ -12,6 +16,36 @@ namespace marl::render {
 struct FrameOptions {
   int size = 480;
 };
+
+// How one domain is drawn. Each domain's drawer lives in its own file (draw_<domain>.cpp) and
+// registers itself, so a new environment touches no central file:
+//
+//   const bool registered = DrawerRegistry::global().add(drawer_for<GridWorld>("gridworld", &f));
+struct Drawer {
+  std::string name;
+  std::function<bool(const Environment&)> draws;  // whether this drawer is for `env`
+  std::function<cv::Mat(const Environment&, int size)> draw;
+};
+
+class DrawerRegistry {
+ public:
+  static DrawerRegistry& global();
+  bool add(Drawer drawer);
+  // The drawer of an (unwrapped) environment, or nullptr.
+  const Drawer* find(const Environment& env) const;
+
+ private:
+  std::vector<Drawer> drawers_;
+};
+
+// The drawer of the domain type T, drawn by `draw(env, size)`.
+template <class T>
+Drawer drawer_for(std::string name, cv::Mat (*draw)(const T&, int)) {
+  return {
+      std::move(name),
+      [](const Environment& env) { return dynamic_cast<const T*>(&env) != nullptr; },
+      [draw](const Environment& env, int size) { return draw(dynamic_cast<const T&>(env), size); }};
+}
 
 // Whether there is a renderer for this environment's domain.
 bool can_render(const Environment& env);

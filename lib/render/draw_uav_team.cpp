@@ -1,0 +1,104 @@
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "render/drawing.hpp"
+#include "render/frame.hpp"
+#include "sim/attitude.hpp"
+#include "sim/uav_team.hpp"
+
+namespace marl::render {
+namespace {
+
+cv::Mat uav_team(const sim::UavTeam& env, int size) {
+  cv::Mat img(size, size, CV_8UC3, kWhite);
+  const sim::UavTeamDef& d = env.model().def();
+  const double extent = d.cell_size * std::max(d.rows, d.cols);
+  const double scale = 0.9 * size / extent, x0 = 0.05 * size, y0 = 0.05 * size;
+  // World (x east, y north) to pixels (y down).
+  const auto px = [&](const sim::Vec3& p) {
+    return cv::Point(static_cast<int>(x0 + p.x() * scale),
+                     static_cast<int>(y0 + (d.rows * d.cell_size - p.y()) * scale));
+  };
+  const double full_age = d.decision_seconds * env.model().num_cells();
+  for (int r = 0; r < d.rows; ++r) {
+    for (int c = 0; c < d.cols; ++c) {
+      const double a = std::min(1.0, env.age(r, c) / full_age);
+      const cv::Scalar shade(255 * (1 - a), 255 * (1 - 0.8 * a), 255);
+      const cv::Point top_left = px(sim::Vec3(c * d.cell_size, (r + 1) * d.cell_size, 0));
+      const cv::Point bottom_right = px(sim::Vec3((c + 1) * d.cell_size, r * d.cell_size, 0));
+      cv::rectangle(img, top_left, bottom_right, shade, cv::FILLED);
+      cv::rectangle(img, top_left, bottom_right, kGrid, 1);
+    }
+  }
+  const sim::Vec3 base = env.model().team()->base;
+  const int base_px = std::max(4, static_cast<int>(env.model().team()->base_radius * scale));
+  cv::rectangle(img, px(base) - cv::Point(base_px, base_px), px(base) + cv::Point(base_px, base_px),
+                kGoal, 2);
+  const sim::World& w = env.world();
+  // Links: each linked vehicle to the base or to a linked vehicle in range.
+  if (d.comm_range > 0) {
+    for (int i = 0; i < w.size(); ++i) {
+      if (!env.linked(i)) continue;
+      const sim::Vec3& p = w.body(i).position;
+      if ((p - base).norm() <= d.comm_range) cv::line(img, px(p), px(base), kGoal, 1, cv::LINE_AA);
+      for (int j = i + 1; j < w.size(); ++j) {
+        if (env.linked(j) && (p - w.body(j).position).norm() <= d.comm_range) {
+          cv::line(img, px(p), px(w.body(j).position), kGoal, 1, cv::LINE_AA);
+        }
+      }
+    }
+  }
+  for (int i = 0; i < w.size(); ++i) {
+    const cv::Scalar colour = agent_colour(i);
+    const auto& trail = env.trail(i);
+    for (std::size_t k = 1; k < trail.size(); ++k) {
+      cv::line(img, px(trail[k - 1]), px(trail[k]), colour, 1, cv::LINE_AA);
+    }
+    const sim::BodyState& b = w.body(i);
+    const cv::Point c = px(b.position);
+    const double h = sim::heading(b.rotation);
+    const auto dir = [&](double angle, double length) {
+      return c + cv::Point(static_cast<int>(length * std::cos(angle)),
+                           static_cast<int>(-length * std::sin(angle)));
+    };
+    const int r = std::max(6, size / 60);
+    switch (w.model().vehicles[static_cast<std::size_t>(i)].type) {
+      case sim::VehicleType::MultiRotor:  // an X of four rotors
+        for (int k = 0; k < 4; ++k) {
+          const cv::Point tip = dir(h + std::numbers::pi / 4 + k * std::numbers::pi / 2, r);
+          cv::line(img, c, tip, colour, 2, cv::LINE_AA);
+          cv::circle(img, tip, r / 3, colour, 1, cv::LINE_AA);
+        }
+        break;
+      case sim::VehicleType::Helicopter:  // a rotor disc and a tail boom
+        cv::circle(img, c, r, colour, 2, cv::LINE_AA);
+        cv::line(img, c, dir(h + std::numbers::pi, 1.6 * r), colour, 2, cv::LINE_AA);
+        break;
+      case sim::VehicleType::FixedWing: {  // a triangle pointing along the heading
+        const cv::Point pts[] = {dir(h, 1.5 * r), dir(h + 2.5, r), dir(h - 2.5, r)};
+        cv::fillConvexPoly(img, pts, 3, colour, cv::LINE_AA);
+        break;
+      }
+    }
+    cv::line(img, c, dir(h, 2 * r), kBlack, 1, cv::LINE_AA);  // heading
+    // Energy bar under the vehicle; red when a crash ended the episode.
+    const double e = w.energy_fraction(i);
+    const cv::Point bar(c.x - r, c.y + r + 3);
+    cv::rectangle(img, bar, bar + cv::Point(2 * r, 4), kBlack, 1);
+    cv::rectangle(img, bar, bar + cv::Point(static_cast<int>(2 * r * e), 4),
+                  w.crash(i) == sim::Crash::None ? kGoal : kPit, cv::FILLED);
+  }
+  char caption[64];
+  std::snprintf(caption, sizeof caption, "t = %.0f s", w.time());
+  text(img, caption, {5, size - 6}, 0.4, kBlack);
+  return img;
+}
+
+[[maybe_unused]] const bool registered =
+    DrawerRegistry::global().add(drawer_for<sim::UavTeam>("uav_team", &uav_team));
+
+}  // namespace
+}  // namespace marl::render
