@@ -1,5 +1,10 @@
+# Each benchmark links the modules it measures.
+set(bench_value_iteration_modules marl_envs marl_rl marl_nn)
+set(bench_nn_modules marl_nn)
+set(bench_replay_modules marl_rl marl_nn)
+set(bench_sim_modules marl_sim)
 foreach(name bench_value_iteration bench_nn bench_replay bench_sim)
   add_executable(${name} ${name}.cpp)
-  marl_link_components(${name})
+  marl_program(${name} ${${name}_modules})
   target_link_libraries(${name} PRIVATE benchmark::benchmark)
 endforeach()

@@ -26,11 +26,14 @@ endif()
 
 # Components register themselves with static registrar objects beside their implementation.
 # A static archive would drop those unreferenced objects, so component modules are OBJECT
-# libraries and every program links all of them through marl_link_components().
-set(MARL_COMPONENT_MODULES "" CACHE INTERNAL "")
-function(marl_component_module name)
-  set(MARL_COMPONENT_MODULES ${MARL_COMPONENT_MODULES} ${name} CACHE INTERNAL "")
+# libraries. An OBJECT library's objects reach only the targets that name it directly (not
+# through another module), so a program names every module it uses, dependencies included:
+#   marl_program(bench_replay marl_nn marl_rl)
+# A module left out shows as an undefined symbol at link time, never as a silently missing
+# component.
+function(marl_program target)
+  target_link_libraries(${target} PRIVATE ${ARGN} marl_core marl_options)
 endfunction()
-function(marl_link_components target)
-  target_link_libraries(${target} PRIVATE ${MARL_COMPONENT_MODULES} marl_core marl_options)
-endfunction()
+
+# Every component module, for the programs that offer all of them (marl-run, the tests).
+set(MARL_ALL_MODULES marl_nn marl_envs marl_rl marl_sim marl_render)

@@ -1,27 +1,32 @@
 include(GoogleTest)
 
+# The tests mirror the source tree: tests/<module>/ holds the tests of lib/<module>/ (apps/
+# the command line). test_support.hpp is the one helper header.
 add_executable(marl_tests
   alloc_counter.cpp
+  apps/test_marl_run.cpp
+  core/test_config.cpp
   core/test_fields.cpp
+  core/test_results.cpp
+  core/test_rng.cpp
+  envs/test_blocksworld.cpp
+  envs/test_cartpole.cpp
+  envs/test_gridworld.cpp
+  envs/test_rendezvous.cpp
+  nn/test_gradients.cpp
+  nn/test_model.cpp
+  nn/test_training.cpp
+  render/test_render.cpp
+  rl/test_dqn.cpp
+  rl/test_exact_policy_value.cpp
   rl/test_learner_parts.cpp
-  test_blocksworld.cpp
-  test_cli.cpp
-  test_nn_gradients.cpp
-  test_nn_model.cpp
-  test_nn_training.cpp
-  test_config.cpp
-  test_dqn.cpp
-  test_gridworld.cpp
-  test_replay.cpp
-  test_render.cpp
-  test_results.cpp
-  test_rng.cpp
-  test_sim.cpp
-  test_uav_team.cpp
-  test_tabular_models.cpp
-  test_tbvi.cpp
-  test_value_iteration.cpp)
-marl_link_components(marl_tests)
+  rl/test_nfq.cpp
+  rl/test_replay.cpp
+  rl/test_tbvi.cpp
+  rl/test_value_iteration.cpp
+  sim/test_uav_team.cpp
+  sim/test_world.cpp)
+marl_program(marl_tests ${MARL_ALL_MODULES})
 target_include_directories(marl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(marl_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(marl_tests PRIVATE

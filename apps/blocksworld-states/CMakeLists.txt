@@ -1,3 +1,3 @@
 add_executable(blocksworld-states main.cpp)
-marl_link_components(blocksworld-states)
+marl_program(blocksworld-states marl_envs)
 set_target_properties(blocksworld-states PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,3 +1,3 @@
 add_executable(marl-run main.cpp)
-marl_link_components(marl-run)
+marl_program(marl-run ${MARL_ALL_MODULES})
 set_target_properties(marl-run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

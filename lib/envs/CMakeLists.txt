@@ -5,4 +5,3 @@ add_library(marl_envs OBJECT
   gridworld.cpp
   rendezvous.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)
-marl_component_module(marl_envs)

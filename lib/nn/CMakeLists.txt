@@ -11,4 +11,3 @@ add_library(marl_nn OBJECT
   serialization.cpp
   topology.cpp)
 target_link_libraries(marl_nn PUBLIC marl_core Eigen3::Eigen PRIVATE marl_options)
-marl_component_module(marl_nn)

@@ -12,4 +12,3 @@ add_library(marl_rl OBJECT
   tbvi.cpp
   value_iteration.cpp)
 target_link_libraries(marl_rl PUBLIC marl_core marl_nn PRIVATE marl_options)
-marl_component_module(marl_rl)

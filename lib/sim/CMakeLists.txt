@@ -7,6 +7,5 @@ add_library(marl_sim OBJECT
   vehicle.cpp
   vehicle_file.cpp
   world.cpp)
-target_link_libraries(marl_sim PUBLIC marl_core marl_envs PkgConfig::ODE Eigen3::Eigen
+target_link_libraries(marl_sim PUBLIC marl_core PkgConfig::ODE Eigen3::Eigen
                       PRIVATE marl_options)
-marl_component_module(marl_sim)

@@ -1,6 +1,5 @@
-// DQN against value iteration's optimum, determinism, and save -> eval.
+// DQN against value iteration's optimum, determinism, and its curve.
 #include "rl/dqn.hpp"
-#include "rl/nfq.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,13 +7,10 @@
 #include <map>
 #include <sstream>
 
-#include "envs/cartpole.hpp"
 #include "envs/gridworld.hpp"
 #include "envs/rendezvous.hpp"
 #include "nn/serialization.hpp"
 #include "nn/topology.hpp"
-#include "rl/exact_policy_value.hpp"
-#include "rl/tabular.hpp"
 #include "test_support.hpp"
 
 namespace marl {
@@ -38,35 +34,8 @@ DqnDef small_dqn() {
   return def;
 }
 
-// The exact value at the start of DQN's final greedy policy, and the optimum, from the model.
-std::pair<double, double> policy_and_optimum(
-    const nn::Network<float>& network, const TabularModel& model, double gamma,
-    const std::function<void(int, std::span<float>)>& obs) {
-  const CompiledModel m = compile_model(model);
-  std::vector<int> policy(static_cast<std::size_t>(m.num_states), 0);
-  nn::Matrix<float> x(network.input_shape().size(), 1);
-  for (int s = 0; s < m.num_states; ++s) {
-    obs(s, {x.data(), static_cast<std::size_t>(x.rows())});
-    Eigen::Index best = 0;
-    const_cast<nn::Network<float>&>(network).forward(x).col(0).maxCoeff(&best);
-    policy[static_cast<std::size_t>(s)] = static_cast<int>(best);
-  }
-  const auto v = policy_values(m, gamma, policy);
-  const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
-  std::vector<double> q(rows, 0.0), next(rows), vs(static_cast<std::size_t>(m.num_states));
-  while (bellman_sweep(m, gamma, q, next, vs) > 1e-12) q.swap(next);
-  state_values(m, next, vs);
-  double pv = 0, opt = 0;
-  for (const auto& [s, p] : m.initial) {
-    pv += p * v[static_cast<std::size_t>(s)];
-    opt += p * vs[static_cast<std::size_t>(s)];
-  }
-  return {pv, opt};
-}
-
 TEST(Dqn, ReachesTheOptimumOnGridWorld) {
-  auto model = std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  auto model = testing::textbook_world();
   int reached = 0;
   for (std::uint64_t seed : {0, 1, 2}) {
     GridWorld env(model);
@@ -78,7 +47,7 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
     dqn.run(ctx);
     ctx.finish();
     const auto [value, optimum] =
-        policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
+        testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
           out[0] = static_cast<float>(model->row_of(s));
           out[1] = static_cast<float>(model->col_of(s));
         });
@@ -87,85 +56,6 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
   }
   EXPECT_EQ(reached, 3);
 }
-
-}  // namespace
-}  // namespace marl
-
-namespace marl {
-namespace {
-
-// Gymnasium CartPole-v1 from the upright rest state, pushed right once: x_dot = 0.19512,
-// theta_dot = -0.29268 (Euler step of the published equations), position unchanged.
-TEST(CartPole, FollowsGymnasiumDynamicsBoundsAndCap) {
-  CartPole env(500);
-  env.set_physics({});
-  Rng rng(1);
-  env.reset(rng);
-  env.set_physics({});
-  double r[1];
-  const int right[] = {1};
-  const StepStatus st = env.step(right, r, rng);
-  EXPECT_EQ(r[0], 1.0);
-  EXPECT_FALSE(st.terminated);
-  EXPECT_NEAR(env.physics().x, 0.0, 1e-12);
-  EXPECT_NEAR(env.physics().x_dot, 0.195121951, 1e-8);
-  EXPECT_NEAR(env.physics().theta, 0.0, 1e-12);
-  EXPECT_NEAR(env.physics().theta_dot, -0.292682927, 1e-8);
-  // Beyond 12 degrees the episode terminates, with reward 1 for that step too.
-  env.set_physics({0, 0, 12 * 2 * M_PI / 360 - 1e-9, 1.0});
-  const StepStatus fell = env.step(right, r, rng);
-  EXPECT_TRUE(fell.terminated);
-  EXPECT_EQ(r[0], 1.0);
-  // An upright pole that is kept balanced is truncated at 500 steps.
-  CartPole capped(500);
-  capped.reset(rng);
-  int steps = 0;
-  StepStatus s;
-  do {
-    const int a[] = {capped.physics().theta + 0.5 * capped.physics().theta_dot > 0 ? 1 : 0};
-    s = capped.step(a, r, rng);
-    ++steps;
-  } while (!s.terminated && !s.truncated);
-  EXPECT_TRUE(s.truncated);
-  EXPECT_EQ(steps, 500);
-}
-
-}  // namespace
-}  // namespace marl
-
-namespace marl {
-namespace {
-
-TEST(Nfq, ReachesTheOptimumOnGridWorld) {
-  auto model = std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
-  for (std::uint64_t seed : {0, 1}) {
-    GridWorld env(model);
-    NfqDef def;
-    def.gamma = 0.95;
-    def.network = nn::parse_network_spec(
-        "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
-    Nfq nfq(env, def);
-    testing::TempDir dir;
-    const RngStreams rngs(seed);
-    RunContext ctx(env, rngs, EvaluationSettings{20, 1}, dir.path(), nullptr);
-    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
-    nfq.run(ctx);
-    ctx.finish();
-    const auto [value, optimum] =
-        policy_and_optimum(nfq.network(), *model, 0.95, [&](int s, std::span<float> out) {
-          out[0] = static_cast<float>(model->row_of(s));
-          out[1] = static_cast<float>(model->col_of(s));
-        });
-    EXPECT_NEAR(value, optimum, 0.02 * optimum) << "seed " << seed;
-  }
-}
-
-}  // namespace
-}  // namespace marl
-
-namespace marl {
-namespace {
 
 // The short Rendezvous setting of configs/dqn_rendezvous.yaml: a network of 12% of the tabular
 // parameter count reaches the optimum within 0.02 and stays there, on both seeds.
@@ -201,7 +91,7 @@ TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
     EXPECT_EQ(summary.find("not converged"), std::string::npos) << summary;
     Rendezvous probe(model);
     const auto [value, optimum] =
-        policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, std::span<float> out) {
+        testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, std::span<float> out) {
           probe.set_tabular_state(s);
           probe.state(out);
         });
@@ -210,82 +100,11 @@ TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
   }
 }
 
-TEST(Rendezvous, SetTabularStateRoundTrips) {
-  auto model = std::make_shared<const RendezvousModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
-                    GridMapOptions{.several_starts = true}),
-      RendezvousDef{});
-  Rendezvous env(model);
-  for (int s = 0; s < model->num_states(); ++s) {
-    env.set_tabular_state(s);
-    ASSERT_EQ(env.tabular_state(), s);
-  }
-  EXPECT_THROW(env.set_tabular_state(model->num_states()), std::out_of_range);
-}
-
-// The exact policy value against an independent Monte-Carlo estimate, and the optimum against
-// the optimal policy's own value.
-TEST(ExactPolicyValue, MatchesMonteCarloAndTheOptimum) {
-  const auto map = load_grid_map(testing::source_dir() / "configs/maps/4x3.txt");
-  GridWorldDef long_episodes;
-  long_episodes.max_steps = 1000;  // so truncation does not bias the Monte-Carlo estimate
-  auto model = std::make_shared<const GridWorldModel>(map, long_episodes);
-  const double gamma = 0.9;
-  const ExactPolicyValue exact(*model, gamma);
-  const CompiledModel m = compile_model(*model);
-  const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
-  std::vector<double> q(rows, 0.0), next(rows), v(static_cast<std::size_t>(m.num_states));
-  while (bellman_sweep(m, gamma, q, next, v) > 1e-12) q.swap(next);
-  std::vector<int> optimal(static_cast<std::size_t>(m.num_states));
-  for (int s = 0; s < m.num_states; ++s) {
-    optimal[static_cast<std::size_t>(s)] =
-        greedy_action({next.data() + m.row(s, 0), static_cast<std::size_t>(m.num_actions)});
-  }
-  EXPECT_NEAR(exact.value(optimal), exact.optimal_value(), 1e-9);
-  // "Always up" is worse than optimal; its exact value agrees with the mean discounted return
-  // of 20,000 simulated episodes to four standard errors (the return's spread is below 1).
-  const std::vector<int> up(static_cast<std::size_t>(m.num_states), 0);
-  const double value = exact.value(up);
-  EXPECT_LT(value, exact.optimal_value() - 0.05);
-  GridWorld env(model);
-  Rng rng(7);
-  const JointPolicy policy = [](const Environment&, std::span<int> a) { a[0] = 0; };
-  const ReturnStats mc = evaluate_policy(env, policy, 20000, gamma, rng);
-  EXPECT_NEAR(mc.discounted_return_mean, value, 4.0 / std::sqrt(20000.0));
-}
-
-}  // namespace
-}  // namespace marl
-
-namespace marl {
-namespace {
-
-std::vector<std::map<std::string, double>> read_curve(const std::filesystem::path& file) {
-  std::istringstream in(testing::read_text(file));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  for (std::istringstream h(line); std::getline(h, line, ',');) names.push_back(line);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    std::map<std::string, double> row;
-    std::istringstream cells(line);
-    std::string cell;
-    for (const auto& name : names) {
-      std::getline(cells, cell, ',');
-      row[name] = cell == "nan" ? std::nan("") : std::stod(cell);
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 // The curve has every column the issue names; epsilon follows its linear or exponential
 // schedule, there is no loss before learning_starts, beta anneals to 1 and stays there (and is
 // NaN without prioritized replay).
 TEST(Dqn, CurveColumnsAndSchedules) {
-  auto model = std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  auto model = testing::textbook_world();
   for (const bool exponential : {false, true}) {
     GridWorld env(model);
     DqnDef def = small_dqn();
@@ -307,7 +126,7 @@ TEST(Dqn, CurveColumnsAndSchedules) {
     ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
     dqn.run(ctx);
     ctx.finish();
-    const auto rows = read_curve(dir.path() / "curves.csv");
+    const auto rows = testing::read_curve(dir.path() / "curves.csv");
     ASSERT_EQ(rows.size(), 6u);
     for (const char* column :
          {"step", "episode", "eval_return_mean", "eval_return_std", "train_return", "loss",
@@ -333,8 +152,7 @@ TEST(Dqn, CurveColumnsAndSchedules) {
 // Every update makes `epochs` gradient passes over its minibatch, one every train_frequency
 // steps from learning_starts on: the saved optimizer counts (3000 - 1000) / 2 + 1 updates x 3.
 TEST(Dqn, EpochsAndTrainFrequencyCountGradientSteps) {
-  auto model = std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  auto model = testing::textbook_world();
   GridWorld env(model);
   DqnDef def = small_dqn();
   def.total_steps = 3000;
@@ -358,8 +176,7 @@ TEST(Dqn, EpochsAndTrainFrequencyCountGradientSteps) {
 // saves) is the same whether it is evaluated every 7 steps or only at the end, and the training
 // episode goes on across an evaluation.
 TEST(Dqn, EvaluationsDoNotDisturbTraining) {
-  auto model = std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  auto model = testing::textbook_world();
   std::vector<std::string> models, last_rows;
   for (int every : {7, 2000}) {
     GridWorld env(model);
@@ -392,8 +209,7 @@ TEST(Dqn, EvaluationsDoNotDisturbTraining) {
 // squared error, and Polyak targets with double DQN, Huber loss, gradient clipping and one
 // update every second step. Both end within 2% of the optimum.
 TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
-  auto model = std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{});
+  auto model = testing::textbook_world();
   for (int variant = 0; variant < 2; ++variant) {
     GridWorld env(model);
     DqnDef def = small_dqn();
@@ -416,7 +232,7 @@ TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
     dqn.run(ctx);
     ctx.finish();
     const auto [value, optimum] =
-        policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, std::span<float> out) {
+        testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, std::span<float> out) {
           out[0] = static_cast<float>(model->row_of(s));
           out[1] = static_cast<float>(model->col_of(s));
         });

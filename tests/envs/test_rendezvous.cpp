@@ -185,5 +185,18 @@ TEST(Rendezvous, RejectsUnusableMaps) {
   EXPECT_NO_THROW(RendezvousModel(parse_grid_map("2 0 3\n", "m", {true}), def));  // shared start
 }
 
+TEST(Rendezvous, SetTabularStateRoundTrips) {
+  auto model = std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{});
+  Rendezvous env(model);
+  for (int s = 0; s < model->num_states(); ++s) {
+    env.set_tabular_state(s);
+    ASSERT_EQ(env.tabular_state(), s);
+  }
+  EXPECT_THROW(env.set_tabular_state(model->num_states()), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace marl

@@ -48,8 +48,7 @@ Outcome run_tbvi(Environment& env, TbviDef def, std::uint64_t seed) {
 }
 
 TEST(Tbvi, TabularReachesTheOptimumOnGridWorld) {
-  GridWorld env(std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  GridWorld env(testing::textbook_world());
   for (std::uint64_t seed : {1, 2, 3}) {
     TbviDef def;
     def.gamma = 0.95;
@@ -61,8 +60,7 @@ TEST(Tbvi, TabularReachesTheOptimumOnGridWorld) {
 
 // "With enough samples": L1 = 2000 sampled next states per backup.
 TEST(Tbvi, SampledBackupsReachTheOptimumOnGridWorld) {
-  GridWorld env(std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  GridWorld env(testing::textbook_world());
   TbviDef def;
   def.gamma = 0.95;
   def.samples = 2000;
@@ -88,8 +86,7 @@ TEST(Tbvi, TabularReachesTheOptimumOnTwoAgentRendezvous) {
 }
 
 TEST(Tbvi, LinearFeaturesReachTheOptimumOnGridWorld) {
-  GridWorld env(std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  GridWorld env(testing::textbook_world());
   const struct {
     FeatureDef::Kind kind;
     double alpha;
@@ -111,8 +108,7 @@ TEST(Tbvi, LinearFeaturesReachTheOptimumOnGridWorld) {
 // One-hot-per-variable features cannot represent this problem's values (no interaction between
 // row and column): the test documents that the limitation shows instead of being hidden.
 TEST(Tbvi, VariableFeaturesAreOnlyAnApproximation) {
-  GridWorld env(std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  GridWorld env(testing::textbook_world());
   TbviDef def;
   def.gamma = 0.95;
   def.representation = TbviDef::Representation::Linear;
@@ -131,8 +127,7 @@ namespace {
 
 // The network version: Q(s, .) from a 2-32-32-5 relu network on the scaled coordinates.
 TEST(Tbvi, NetworkReachesTheOptimumOnGridWorld) {
-  GridWorld env(std::make_shared<const GridWorldModel>(
-      load_grid_map(testing::source_dir() / "configs/maps/4x3.txt"), GridWorldDef{}));
+  GridWorld env(testing::textbook_world());
   TbviDef def;
   def.gamma = 0.95;
   def.representation = TbviDef::Representation::Network;
