@@ -14,8 +14,8 @@ using namespace marl::sim;
 
 std::shared_ptr<const TeamModel> team() {
   auto m = std::make_shared<TeamModel>();
-  for (VehicleType t : {VehicleType::MultiRotor, VehicleType::Helicopter, VehicleType::FixedWing}) {
-    m->vehicles.push_back(default_vehicle(t));
+  for (const char* kind : {"multirotor", "helicopter", "fixed_wing"}) {
+    m->vehicles.push_back(default_vehicle(kind));
   }
   return m;
 }
@@ -43,7 +43,7 @@ BENCHMARK(BM_TeamWorld)->MinTime(1.0);
 
 void BM_MissionEnvironment(benchmark::State& state) {
   UavTeamDef d;
-  d.team = {VehicleType::MultiRotor, VehicleType::Helicopter, VehicleType::FixedWing};
+  d.team = {"multirotor", "helicopter", "fixed_wing"};
   d.rows = 3;
   d.cols = 4;
   d.cell_size = 250;
@@ -77,8 +77,8 @@ void BM_BareOde(benchmark::State& state) {
   for (int i = 0; i < 3; ++i) {
     bodies[i] = dBodyCreate(world);
     dMass m;
-    const Vec3 j = t->vehicles[static_cast<std::size_t>(i)].inertia();
-    dMassSetParameters(&m, t->vehicles[static_cast<std::size_t>(i)].mass(), 0, 0, 0, j.x(), j.y(),
+    const Vec3 j = t->vehicles[static_cast<std::size_t>(i)]->inertia;
+    dMassSetParameters(&m, t->vehicles[static_cast<std::size_t>(i)]->mass, 0, 0, 0, j.x(), j.y(),
                        j.z(), 0, 0, 0);
     dBodySetMass(bodies[i], &m);
   }
@@ -86,7 +86,7 @@ void BM_BareOde(benchmark::State& state) {
   for (auto _ : state) {
     for (int i = 0; i < 3; ++i) {
       // A constant force and torque, so the integrator does the same work as with vehicles.
-      dBodyAddForce(bodies[i], 0, 0, 9.81 * t->vehicles[static_cast<std::size_t>(i)].mass());
+      dBodyAddForce(bodies[i], 0, 0, kGravity * t->vehicles[static_cast<std::size_t>(i)]->mass);
       dBodyAddRelTorque(bodies[i], 0.01, 0, 0);
     }
     dWorldStep(world, 0.01);

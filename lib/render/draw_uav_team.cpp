@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
+#include <string>
 
 #include "render/drawing.hpp"
 #include "render/frame.hpp"
@@ -11,6 +13,50 @@
 
 namespace marl::render {
 namespace {
+
+// The top-down icon of a vehicle at `c`, heading h (rad, counter-clockwise from east), size r.
+using VehicleIcon = void (*)(cv::Mat& img, cv::Point c, double h, int r, cv::Scalar colour);
+
+cv::Point towards(cv::Point c, double angle, double length) {
+  return c + cv::Point(static_cast<int>(length * std::cos(angle)),
+                       static_cast<int>(-length * std::sin(angle)));
+}
+
+// One icon per vehicle kind; a kind without one is drawn as a dot.
+const std::map<std::string, VehicleIcon>& vehicle_icons() {
+  static const std::map<std::string, VehicleIcon> icons = {
+      {"multirotor",  // an X of four rotors
+       [](cv::Mat& img, cv::Point c, double h, int r, cv::Scalar colour) {
+         for (int k = 0; k < 4; ++k) {
+           const cv::Point tip = towards(c, h + std::numbers::pi / 4 + k * std::numbers::pi / 2, r);
+           cv::line(img, c, tip, colour, 2, cv::LINE_AA);
+           cv::circle(img, tip, r / 3, colour, 1, cv::LINE_AA);
+         }
+       }},
+      {"helicopter",  // a rotor disc and a tail boom
+       [](cv::Mat& img, cv::Point c, double h, int r, cv::Scalar colour) {
+         cv::circle(img, c, r, colour, 2, cv::LINE_AA);
+         cv::line(img, c, towards(c, h + std::numbers::pi, 1.6 * r), colour, 2, cv::LINE_AA);
+       }},
+      {"fixed_wing",  // a triangle pointing along the heading
+       [](cv::Mat& img, cv::Point c, double h, int r, cv::Scalar colour) {
+         const cv::Point pts[] = {towards(c, h, 1.5 * r), towards(c, h + 2.5, r),
+                                  towards(c, h - 2.5, r)};
+         cv::fillConvexPoly(img, pts, 3, colour, cv::LINE_AA);
+       }},
+  };
+  return icons;
+}
+
+void draw_vehicle_icon(const std::string& kind, cv::Mat& img, cv::Point c, double h, int r,
+                       cv::Scalar colour) {
+  const auto it = vehicle_icons().find(kind);
+  if (it != vehicle_icons().end()) {
+    it->second(img, c, h, r, colour);
+  } else {
+    cv::circle(img, c, r / 2, colour, cv::FILLED, cv::LINE_AA);
+  }
+}
 
 cv::Mat uav_team(const sim::UavTeam& env, int size) {
   cv::Mat img(size, size, CV_8UC3, kWhite);
@@ -60,30 +106,10 @@ cv::Mat uav_team(const sim::UavTeam& env, int size) {
     const sim::BodyState& b = w.body(i);
     const cv::Point c = px(b.position);
     const double h = sim::heading(b.rotation);
-    const auto dir = [&](double angle, double length) {
-      return c + cv::Point(static_cast<int>(length * std::cos(angle)),
-                           static_cast<int>(-length * std::sin(angle)));
-    };
     const int r = std::max(6, size / 60);
-    switch (w.model().vehicles[static_cast<std::size_t>(i)].type) {
-      case sim::VehicleType::MultiRotor:  // an X of four rotors
-        for (int k = 0; k < 4; ++k) {
-          const cv::Point tip = dir(h + std::numbers::pi / 4 + k * std::numbers::pi / 2, r);
-          cv::line(img, c, tip, colour, 2, cv::LINE_AA);
-          cv::circle(img, tip, r / 3, colour, 1, cv::LINE_AA);
-        }
-        break;
-      case sim::VehicleType::Helicopter:  // a rotor disc and a tail boom
-        cv::circle(img, c, r, colour, 2, cv::LINE_AA);
-        cv::line(img, c, dir(h + std::numbers::pi, 1.6 * r), colour, 2, cv::LINE_AA);
-        break;
-      case sim::VehicleType::FixedWing: {  // a triangle pointing along the heading
-        const cv::Point pts[] = {dir(h, 1.5 * r), dir(h + 2.5, r), dir(h - 2.5, r)};
-        cv::fillConvexPoly(img, pts, 3, colour, cv::LINE_AA);
-        break;
-      }
-    }
-    cv::line(img, c, dir(h, 2 * r), kBlack, 1, cv::LINE_AA);  // heading
+    draw_vehicle_icon(w.model().vehicles[static_cast<std::size_t>(i)]->kind(), img, c, h, r,
+                      colour);
+    cv::line(img, c, towards(c, h, 2 * r), kBlack, 1, cv::LINE_AA);  // heading
     // Energy bar under the vehicle; red when a crash ended the episode.
     const double e = w.energy_fraction(i);
     const cv::Point bar(c.x - r, c.y + r + 3);

@@ -4,8 +4,6 @@
 
 namespace marl::sim {
 
-inline constexpr double kGravity = 9.81;  // m/s^2
-
 // The rotation whose z axis is `thrust_direction` and whose x axis points as close to `yaw`
 // as that allows (Lee, Leok & McClamroch 2010).
 Mat3 rotation_from_thrust(const Vec3& thrust_direction, double yaw);

@@ -125,4 +125,61 @@ Wrench fixed_wing_step(const FixedWingParams& p, FixedWingActuators& act, const 
   return w;
 }
 
+namespace {
+
+class FixedWingDynamics final : public VehicleDynamics {
+ public:
+  explicit FixedWingDynamics(const FixedWingParams& p) : p_(p) {}
+  Wrench step(const BodyState& body, const Goal& goal, double dt) override {
+    return fixed_wing_step(p_, actuators_, body, goal, dt);
+  }
+
+ private:
+  const FixedWingParams& p_;
+  FixedWingActuators actuators_;
+};
+
+const Fields<FixedWingParams>& fixed_wing_fields() {
+  static const Fields<FixedWingParams> fields = [] {
+    Fields<FixedWingParams> f;
+    add_common_vehicle_fields(f);
+    f.add("wing_area", &FixedWingParams::wing_area, "m^2").greater_than(0);
+    f.add("max_thrust", &FixedWingParams::max_thrust, "N at full throttle").greater_than(0);
+    f.add("cruise_speed", &FixedWingParams::cruise_speed, "m/s").greater_than(0);
+    f.add("min_speed", &FixedWingParams::min_speed, "m/s, must be above the stall speed")
+        .greater_than(0);
+    f.add("max_bank", &FixedWingParams::max_bank, "rad").in_range(0.05, 1.2);
+    f.add("loiter_radius", &FixedWingParams::loiter_radius,
+          "m, must be a turn the bank limit allows")
+        .greater_than(0);
+    f.check([](const FixedWingParams& w, const Params& p) {
+      if (w.min_speed <= w.stall_speed()) {
+        p.fail("min_speed",
+               "must be above the stall speed of " + std::to_string(w.stall_speed()) + " m/s");
+      }
+      if (w.cruise_speed < w.min_speed) p.fail("cruise_speed", "must be at least min_speed");
+      const double turn = w.cruise_speed * w.cruise_speed / (kGravity * std::tan(w.max_bank));
+      if (w.loiter_radius < turn) {
+        p.fail("loiter_radius", "tighter than the " + std::to_string(turn) +
+                                    " m turn the bank limit allows at cruise speed");
+      }
+    });
+    return f;
+  }();
+  return fields;
+}
+
+[[maybe_unused]] const bool registered = VehicleKindRegistry::global().add(
+    vehicle_kind("fixed_wing", "fixed-wing aircraft (Aerosonde)", fixed_wing_fields()));
+
+}  // namespace
+
+std::unique_ptr<VehicleDynamics> FixedWingParams::make_dynamics() const {
+  return std::make_unique<FixedWingDynamics>(*this);
+}
+
+BodyState FixedWingParams::start_state(const Vec3& position) const {
+  return level_cruise(*this, position, 0.0);
+}
+
 }  // namespace marl::sim

@@ -60,4 +60,50 @@ Wrench helicopter_step(const HelicopterParams& p, HelicopterActuators& a, const 
   return w;
 }
 
+namespace {
+
+class HelicopterDynamics final : public VehicleDynamics {
+ public:
+  explicit HelicopterDynamics(const HelicopterParams& p)
+      : p_(p), actuators_(HelicopterActuators::hovering(p)) {}
+  Wrench step(const BodyState& body, const Goal& goal, double dt) override {
+    return helicopter_step(p_, actuators_, body, goal, dt);
+  }
+
+ private:
+  const HelicopterParams& p_;
+  HelicopterActuators actuators_;
+};
+
+const Fields<HelicopterParams>& helicopter_fields() {
+  static const Fields<HelicopterParams> fields = [] {
+    Fields<HelicopterParams> f;
+    add_common_vehicle_fields(f);
+    f.add("max_thrust", &HelicopterParams::max_thrust, "N, main rotor").greater_than(0);
+    f.add("hub_height", &HelicopterParams::hub_height, "m, rotor hub above the centre of mass")
+        .at_least(0);
+    f.add("hub_stiffness", &HelicopterParams::hub_stiffness, "N m/rad of tip-path-plane tilt")
+        .at_least(0);
+    f.add("flapping_time_constant", &HelicopterParams::flapping_time_constant, "s").greater_than(0);
+    f.add("linear_drag", &HelicopterParams::linear_drag, "N/(m/s)").at_least(0);
+    f.add("max_speed", &HelicopterParams::max_speed, "m/s").greater_than(0);
+    f.check([](const HelicopterParams& h, const Params& p) {
+      if (h.max_thrust < 1.2 * h.mass * kGravity) {
+        p.fail("max_thrust", "the main rotor cannot lift 1.2 times the weight");
+      }
+    });
+    return f;
+  }();
+  return fields;
+}
+
+[[maybe_unused]] const bool registered = VehicleKindRegistry::global().add(
+    vehicle_kind("helicopter", "single-rotor helicopter with a tail rotor", helicopter_fields()));
+
+}  // namespace
+
+std::unique_ptr<VehicleDynamics> HelicopterParams::make_dynamics() const {
+  return std::make_unique<HelicopterDynamics>(*this);
+}
+
 }  // namespace marl::sim

@@ -66,4 +66,58 @@ Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
   return w;
 }
 
+namespace {
+
+class MultiRotorDynamics final : public VehicleDynamics {
+ public:
+  explicit MultiRotorDynamics(const MultiRotorParams& p)
+      : p_(p), mixer_(p), actuators_(MultiRotorActuators::hovering(p)) {}
+  Wrench step(const BodyState& body, const Goal& goal, double dt) override {
+    return multirotor_step(p_, mixer_, actuators_, body, goal, dt);
+  }
+
+ private:
+  const MultiRotorParams& p_;
+  MultiRotorMixer mixer_;
+  MultiRotorActuators actuators_;
+};
+
+const Fields<MultiRotorParams>& multirotor_fields() {
+  static const Fields<MultiRotorParams> fields = [] {
+    Fields<MultiRotorParams> f;
+    add_common_vehicle_fields(f);
+    f.add("arm", &MultiRotorParams::arm, "m, centre to rotor").greater_than(0);
+    f.add("k_thrust", &MultiRotorParams::k_thrust, "N/(rad/s)^2, rotor thrust k_f w^2")
+        .greater_than(0);
+    f.add("k_torque", &MultiRotorParams::k_torque, "N m/(rad/s)^2, rotor drag torque k_m w^2")
+        .greater_than(0);
+    f.add("max_rotor_speed", &MultiRotorParams::max_rotor_speed, "rad/s").greater_than(0);
+    f.add("motor_time_constant", &MultiRotorParams::motor_time_constant, "s, first-order motor lag")
+        .greater_than(0);
+    f.add("linear_drag", &MultiRotorParams::linear_drag, "N/(m/s)").at_least(0);
+    f.add("max_speed", &MultiRotorParams::max_speed, "m/s, controller's speed limit")
+        .greater_than(0);
+    f.add("max_tilt", &MultiRotorParams::max_tilt, "rad, controller's tilt limit")
+        .in_range(0.05, 1.2);
+    f.check([](const MultiRotorParams& m, const Params& p) {
+      const double max_thrust = 4 * m.k_thrust * m.max_rotor_speed * m.max_rotor_speed;
+      if (max_thrust < 1.2 * m.mass * kGravity) {
+        p.fail("max_rotor_speed", "the rotors cannot lift 1.2 times the weight (" +
+                                      std::to_string(max_thrust) + " N)");
+      }
+    });
+    return f;
+  }();
+  return fields;
+}
+
+[[maybe_unused]] const bool registered = VehicleKindRegistry::global().add(
+    vehicle_kind("multirotor", "quadrotor in X configuration", multirotor_fields()));
+
+}  // namespace
+
+std::unique_ptr<VehicleDynamics> MultiRotorParams::make_dynamics() const {
+  return std::make_unique<MultiRotorDynamics>(*this);
+}
+
 }  // namespace marl::sim

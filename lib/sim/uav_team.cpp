@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "core/schema.hpp"
+#include "core/text.hpp"
 #include "sim/attitude.hpp"
 #include "sim/vehicle_file.hpp"
 
@@ -25,8 +26,10 @@ UavTeamModel::UavTeamModel(UavTeamDef def) : def_(std::move(def)) {
   }
   steps_per_decision_ = static_cast<int>(std::round(steps));
   team_ = std::make_shared<TeamModel>();
-  for (VehicleType t : def_.team) {
-    team_->vehicles.push_back(def_.vehicles[static_cast<std::size_t>(t)]);
+  for (const std::string& kind : def_.team) {
+    const auto it = def_.vehicles.find(kind);
+    if (it == def_.vehicles.end()) throw std::invalid_argument("no model of kind '" + kind + "'");
+    team_->vehicles.push_back(it->second);
   }
   team_->physics_dt = def_.physics_dt;
   team_->base = cell_centre(def_.base_row, def_.base_col);
@@ -78,11 +81,7 @@ void UavTeam::reset(Rng& rng) {
       p.y() += d.start_jitter * (2 * rng.uniform() - 1);
     }
     p.z() = model_->flight_altitude(static_cast<int>(i));
-    BodyState& s = starts[i];
-    s.position = p;
-    if (d.team[i] == VehicleType::FixedWing) {
-      s = level_cruise(model_->team()->vehicles[i].fixed_wing, p, 0.0);  // heading east
-    }
+    starts[i] = model_->team()->vehicles[i]->start_state(p);
     goals_[i] = Goal{p, 0.0};
     route_index_[i] = (i * route_.size()) / n;
     refuelling_[i] = 0;
@@ -194,7 +193,7 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
   int unlinked = 0;
   for (int i = 0; i < n; ++i) {
     energy += (world_.energy_used(i) - used_before[static_cast<std::size_t>(i)]) /
-              model_->team()->vehicles[static_cast<std::size_t>(i)].energy_capacity;
+              model_->team()->vehicles[static_cast<std::size_t>(i)]->energy_capacity;
     unlinked += linked_[static_cast<std::size_t>(i)] ? 0 : 1;
   }
   const bool crashed = world_.any_crash();
@@ -377,16 +376,11 @@ std::unique_ptr<Environment> build_uav_team(const UavTeamConfig& config, const P
     std::string name = team.substr(start, end - start);
     name.erase(0, name.find_first_not_of(' '));
     name.erase(name.find_last_not_of(' ') + 1);
-    if (name == "multirotor") {
-      d.team.push_back(VehicleType::MultiRotor);
-    } else if (name == "helicopter") {
-      d.team.push_back(VehicleType::Helicopter);
-    } else if (name == "fixed_wing") {
-      d.team.push_back(VehicleType::FixedWing);
-    } else {
-      p.fail("team",
-             "unknown vehicle type '" + name + "'; expected multirotor, helicopter or fixed_wing");
+    if (!VehicleKindRegistry::global().find(name)) {
+      p.fail("team", "unknown vehicle type '" + name + "'; expected " +
+                         join_alternatives(VehicleKindRegistry::global().names()));
     }
+    d.team.push_back(name);
     start = end + 1;
   }
   if (d.team.size() > 8) p.fail("team", "at most 8 vehicles");

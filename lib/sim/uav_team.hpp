@@ -11,12 +11,10 @@
 namespace marl::sim {
 
 struct UavTeamDef {
-  std::vector<VehicleType> team{VehicleType::MultiRotor, VehicleType::MultiRotor};
-  std::array<VehicleModel, 3> vehicles = {default_vehicle(VehicleType::MultiRotor),
-                                          default_vehicle(VehicleType::Helicopter),
-                                          default_vehicle(VehicleType::FixedWing)};
-  int rows = 3, cols = 3;     // the surveilled area, in cells
-  double cell_size = 150;     // m; waypoints are the cell centres
+  std::vector<std::string> team{"multirotor", "multirotor"};  // vehicle kinds, one per agent
+  VehicleSet vehicles = default_vehicles();                   // the model of each kind
+  int rows = 3, cols = 3;                                     // the surveilled area, in cells
+  double cell_size = 150;                                     // m; waypoints are the cell centres
   double altitude = 40;       // m, agent 0; agent i flies altitude_step higher per index
   double altitude_step = 10;  // m: altitude separation keeps the team apart
   double sensor_radius = 80;  // m: a cell whose centre is this close (horizontally) is seen

@@ -1,61 +1,55 @@
 #include "sim/vehicle.hpp"
 
+#include "core/text.hpp"
+
 namespace marl::sim {
 
-std::string vehicle_type_name(VehicleType type) {
-  switch (type) {
-    case VehicleType::MultiRotor:
-      return "multirotor";
-    case VehicleType::Helicopter:
-      return "helicopter";
-    case VehicleType::FixedWing:
-      return "fixed_wing";
-  }
-  return "?";
+BodyState VehicleParams::start_state(const Vec3& position) const {
+  BodyState s;
+  s.position = position;
+  return s;
 }
 
-double VehicleModel::mass() const {
-  switch (type) {
-    case VehicleType::MultiRotor:
-      return multirotor.mass;
-    case VehicleType::Helicopter:
-      return helicopter.mass;
-    case VehicleType::FixedWing:
-      return fixed_wing.mass;
-  }
-  return 0;
+VehicleKindRegistry& VehicleKindRegistry::global() {
+  static VehicleKindRegistry registry;
+  return registry;
 }
 
-Vec3 VehicleModel::inertia() const {
-  switch (type) {
-    case VehicleType::MultiRotor:
-      return multirotor.inertia;
-    case VehicleType::Helicopter:
-      return helicopter.inertia;
-    case VehicleType::FixedWing:
-      return fixed_wing.inertia;
-  }
-  return Vec3::Ones();
+bool VehicleKindRegistry::add(VehicleKind kind) {
+  if (find(kind.name)) throw std::logic_error("vehicle kind '" + kind.name + "' registered twice");
+  kinds_.push_back(std::move(kind));
+  std::sort(kinds_.begin(), kinds_.end(),
+            [](const VehicleKind& a, const VehicleKind& b) { return a.name < b.name; });
+  return true;
 }
 
-VehicleModel default_vehicle(VehicleType type) {
-  VehicleModel v;
-  v.type = type;
-  switch (type) {
-    case VehicleType::MultiRotor:
-      v.energy_capacity = 5.0 * 14.8 * 3600;  // 5 Ah, 4S lithium-polymer: 266 kJ
-      v.refuel_power = 2000;
-      break;
-    case VehicleType::Helicopter:
-      v.energy_capacity = 10.0 * 22.2 * 3600;  // 10 Ah, 6S: 799 kJ
-      v.refuel_power = 4000;
-      break;
-    case VehicleType::FixedWing:
-      v.energy_capacity = 4.0 * 0.25 * 43e6;  // 4 kg of fuel at 43 MJ/kg, 25% engine efficiency
-      v.refuel_power = 40000;
-      break;
+const VehicleKind* VehicleKindRegistry::find(std::string_view name) const {
+  for (const auto& k : kinds_) {
+    if (k.name == name) return &k;
   }
-  return v;
+  return nullptr;
+}
+
+std::vector<std::string> VehicleKindRegistry::names() const {
+  std::vector<std::string> names;
+  for (const auto& k : kinds_) names.push_back(k.name);
+  return names;
+}
+
+VehicleModel default_vehicle(std::string_view kind) {
+  const VehicleKind* k = VehicleKindRegistry::global().find(kind);
+  if (!k) {
+    throw std::invalid_argument("unknown vehicle kind '" + std::string(kind) + "'; expected " +
+                                join_alternatives(VehicleKindRegistry::global().names()));
+  }
+  return k->make_default();
+}
+
+VehicleSet default_vehicles() {
+  VehicleSet set;
+  for (const auto& k : VehicleKindRegistry::global().entries())
+    set.emplace(k.name, k.make_default());
+  return set;
 }
 
 }  // namespace marl::sim

@@ -36,7 +36,7 @@ struct World::Ode {
     threading = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
                                          threading);
-    dWorldSetGravity(world, 0, 0, -9.81);
+    dWorldSetGravity(world, 0, 0, -kGravity);
   }
   ~Ode() {
     dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
@@ -53,16 +53,13 @@ World::World(std::shared_ptr<const TeamModel> model)
   for (const VehicleModel& v : model_->vehicles) {
     dBodyID b = dBodyCreate(ode_->world);
     dMass m;
-    const Vec3 j = v.inertia();
-    dMassSetParameters(&m, v.mass(), 0, 0, 0, j.x(), j.y(), j.z(), 0, 0, 0);
+    const Vec3 j = v->inertia;
+    dMassSetParameters(&m, v->mass, 0, 0, 0, j.x(), j.y(), j.z(), 0, 0, 0);
     dBodySetMass(b, &m);
     ode_->bodies.push_back(b);
-    mixers_.emplace_back(v.multirotor);
   }
   bodies_.resize(n);
-  multirotor_.resize(n);
-  helicopter_.resize(n);
-  fixed_wing_.resize(n);
+  dynamics_.resize(n);
   energy_.assign(n, 0.0);
   used_.assign(n, 0.0);
   crash_.assign(n, Crash::None);
@@ -89,10 +86,8 @@ void World::reset(std::span<const BodyState> starts) {
     dBodySetAngularVel(b, w.x(), w.y(), w.z());
     dBodySetForce(b, 0, 0, 0);
     dBodySetTorque(b, 0, 0, 0);
-    multirotor_[i] = MultiRotorActuators::hovering(v.multirotor);
-    helicopter_[i] = HelicopterActuators::hovering(v.helicopter);
-    fixed_wing_[i] = FixedWingActuators{};
-    energy_[i] = v.energy_capacity;
+    dynamics_[i] = v->make_dynamics();
+    energy_[i] = v->energy_capacity;
     used_[i] = 0;
     crash_[i] = Crash::None;
   }
@@ -123,7 +118,7 @@ bool World::at_base(int i) const {
 }
 
 double World::energy_fraction(int i) const {
-  return energy(i) / model_->vehicles[static_cast<std::size_t>(i)].energy_capacity;
+  return energy(i) / model_->vehicles[static_cast<std::size_t>(i)]->energy_capacity;
 }
 
 bool World::any_crash() const {
@@ -135,19 +130,7 @@ void World::step(std::span<const Goal> goals) {
   const double dt = model_->physics_dt;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (crash_[i] != Crash::None) continue;
-    const VehicleModel& v = model_->vehicles[i];
-    Wrench w;
-    switch (v.type) {
-      case VehicleType::MultiRotor:
-        w = multirotor_step(v.multirotor, mixers_[i], multirotor_[i], bodies_[i], goals[i], dt);
-        break;
-      case VehicleType::Helicopter:
-        w = helicopter_step(v.helicopter, helicopter_[i], bodies_[i], goals[i], dt);
-        break;
-      case VehicleType::FixedWing:
-        w = fixed_wing_step(v.fixed_wing, fixed_wing_[i], bodies_[i], goals[i], dt);
-        break;
-    }
+    Wrench w = dynamics_[i]->step(bodies_[i], goals[i], dt);
     if (energy_[i] <= 0) w = Wrench{};  // an empty tank produces nothing
     dBodyAddForce(ode_->bodies[i], w.force.x(), w.force.y(), w.force.z());
     dBodyAddRelTorque(ode_->bodies[i], w.torque.x(), w.torque.y(), w.torque.z());
@@ -164,10 +147,10 @@ void World::step(std::span<const Goal> goals) {
     const VehicleModel& v = model_->vehicles[i];
     const BodyState& s = bodies_[i];
     if (at_base(static_cast<int>(i))) {
-      energy_[i] = std::min(v.energy_capacity, energy_[i] + v.refuel_power * dt);
+      energy_[i] = std::min(v->energy_capacity, energy_[i] + v->refuel_power * dt);
     }
     if (s.position.z() <= 0 &&
-        (v.type == VehicleType::FixedWing || s.velocity.norm() > model_->crash_speed)) {
+        (v->crashes_on_ground_contact() || s.velocity.norm() > model_->crash_speed)) {
       crash_[i] = Crash::Ground;
     } else if (s.position.z() < 0) {
       // A slow touchdown lands: the ground stops the descent (there is no collision geometry;

@@ -4,9 +4,6 @@
 #include <span>
 #include <vector>
 
-#include "sim/fixed_wing.hpp"
-#include "sim/helicopter.hpp"
-#include "sim/multirotor.hpp"
 #include "sim/vehicle.hpp"
 
 namespace marl::sim {
@@ -61,10 +58,7 @@ class World {
   struct Ode;
   std::unique_ptr<Ode> ode_;
   std::vector<BodyState> bodies_;
-  std::vector<MultiRotorMixer> mixers_;  // per vehicle (used by multi-rotors)
-  std::vector<MultiRotorActuators> multirotor_;
-  std::vector<HelicopterActuators> helicopter_;
-  std::vector<FixedWingActuators> fixed_wing_;
+  std::vector<std::unique_ptr<VehicleDynamics>> dynamics_;  // per vehicle, made by its kind
   std::vector<double> energy_, used_;
   std::vector<Crash> crash_;
   double time_ = 0;

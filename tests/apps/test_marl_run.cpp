@@ -310,7 +310,7 @@ TEST(Cli, BadConfigsFailCleanly) {
            "(vehicles named at 31_bad_vehicle_file.yaml:5:13)"},
       {"32_unknown_vehicle_type.yaml",
        "32_unknown_vehicle_type.yaml:6:9: error: environment.team: unknown vehicle type 'blimp'; "
-       "expected multirotor, helicopter or fixed_wing"},
+       "expected fixed_wing, helicopter or multirotor"},
       {"33_pixels_unused.yaml",
        "33_pixels_unused.yaml:7:3: error: pixels: algorithm 'value_iteration' with these "
        "settings does not learn from the global state, so this section would be ignored; "

@@ -37,8 +37,7 @@ std::unique_ptr<Environment> make(const std::string& domain) {
   }
   if (domain == "cartpole") return std::make_unique<CartPole>();
   sim::UavTeamDef d;
-  d.team = {sim::VehicleType::MultiRotor, sim::VehicleType::Helicopter,
-            sim::VehicleType::FixedWing};
+  d.team = {"multirotor", "helicopter", "fixed_wing"};
   d.rows = 2;
   d.cols = 3;
   d.cell_size = 250;

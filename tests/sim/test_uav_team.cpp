@@ -1,5 +1,8 @@
 // The UAV team mission: golden-hash determinism, observations, surveillance ages, relays,
 // crashes and the vehicle file.
+#include "sim/fixed_wing.hpp"
+#include "sim/helicopter.hpp"
+#include "sim/multirotor.hpp"
 #include "sim/uav_team.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +11,9 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "sim/fixed_wing.hpp"
+#include "sim/helicopter.hpp"
+#include "sim/multirotor.hpp"
 #include "sim/vehicle_file.hpp"
 #include "test_support.hpp"
 
@@ -26,7 +32,7 @@ struct Fnv {
 
 UavTeamDef three_types() {
   UavTeamDef d;
-  d.team = {VehicleType::MultiRotor, VehicleType::Helicopter, VehicleType::FixedWing};
+  d.team = {"multirotor", "helicopter", "fixed_wing"};
   d.rows = 3;
   d.cols = 4;
   d.cell_size = 250;
@@ -103,7 +109,7 @@ TEST(UavTeam, ShapesAndFeatures) {
 
 TEST(UavTeam, AgesGrowAndThePatrolSeesEveryCell) {
   UavTeamDef d;
-  d.team = {VehicleType::MultiRotor};
+  d.team = {"multirotor"};
   d.rows = 3;
   d.cols = 3;
   d.cell_size = 100;
@@ -119,7 +125,8 @@ TEST(UavTeam, AgesGrowAndThePatrolSeesEveryCell) {
   EXPECT_DOUBLE_EQ(env.age(0, 0), 0.0);
   EXPECT_NEAR(env.age(2, 2), 10.0, 1e-9);
   EXPECT_NEAR(r[0],
-              -(8 * 10.0 / 9) / 10.0 - (env.world().energy_used(0) / d.vehicles[0].energy_capacity),
+              -(8 * 10.0 / 9) / 10.0 -
+                  (env.world().energy_used(0) / d.vehicles.at("multirotor")->energy_capacity),
               1e-9);
   std::vector<double> last_seen(9, -1);
   for (int k = 0; k < 30; ++k) {
@@ -134,7 +141,7 @@ TEST(UavTeam, AgesGrowAndThePatrolSeesEveryCell) {
 
 TEST(UavTeam, RelaysLinkVehiclesBeyondRangeToTheBase) {
   UavTeamDef d;
-  d.team = {VehicleType::MultiRotor, VehicleType::MultiRotor};
+  d.team = {"multirotor", "multirotor"};
   d.rows = 1;
   d.cols = 3;
   d.cell_size = 100;
@@ -172,7 +179,7 @@ TEST(UavTeam, RelaysLinkVehiclesBeyondRangeToTheBase) {
 
 TEST(UavTeam, ACrashEndsTheEpisodeWithThePenalty) {
   UavTeamDef d;
-  d.team = {VehicleType::MultiRotor, VehicleType::MultiRotor};
+  d.team = {"multirotor", "multirotor"};
   d.altitude_step = 0;  // same start, same altitude: they collide at once
   d.crash_penalty = 50;
   UavTeam env(std::make_shared<const UavTeamModel>(d));
@@ -188,18 +195,25 @@ TEST(UavTeam, ACrashEndsTheEpisodeWithThePenalty) {
 
 TEST(VehicleFile, TheShippedFileHoldsTheBuiltInModels) {
   const auto v = load_vehicle_file(testing::source_dir() / "configs/vehicles.yaml");
-  for (VehicleType t : {VehicleType::MultiRotor, VehicleType::Helicopter, VehicleType::FixedWing}) {
-    const VehicleModel d = default_vehicle(t);
-    const VehicleModel& f = v[static_cast<std::size_t>(t)];
-    EXPECT_EQ(f.type, t);
-    EXPECT_DOUBLE_EQ(f.mass(), d.mass());
-    EXPECT_DOUBLE_EQ(f.energy_capacity, d.energy_capacity) << vehicle_type_name(t);
-    EXPECT_DOUBLE_EQ(f.refuel_power, d.refuel_power);
+  ASSERT_EQ(v.size(), VehicleKindRegistry::global().entries().size());
+  for (const std::string kind : {"multirotor", "helicopter", "fixed_wing"}) {
+    const VehicleModel d = default_vehicle(kind);
+    const VehicleModel& f = v.at(kind);
+    EXPECT_EQ(f->kind(), kind);
+    EXPECT_DOUBLE_EQ(f->mass, d->mass);
+    EXPECT_DOUBLE_EQ(f->energy_capacity, d->energy_capacity) << kind;
+    EXPECT_DOUBLE_EQ(f->refuel_power, d->refuel_power);
   }
-  EXPECT_DOUBLE_EQ(v[0].multirotor.k_thrust, MultiRotorParams{}.k_thrust);
-  EXPECT_DOUBLE_EQ(v[1].helicopter.hub_stiffness, HelicopterParams{}.hub_stiffness);
-  EXPECT_DOUBLE_EQ(v[2].fixed_wing.min_speed, FixedWingParams{}.min_speed);
-  EXPECT_DOUBLE_EQ(v[2].fixed_wing.loiter_radius, FixedWingParams{}.loiter_radius);
+  EXPECT_DOUBLE_EQ(params_of<MultiRotorParams>(v.at("multirotor")).k_thrust,
+                   MultiRotorParams{}.k_thrust);
+  EXPECT_DOUBLE_EQ(params_of<HelicopterParams>(v.at("helicopter")).hub_stiffness,
+                   HelicopterParams{}.hub_stiffness);
+  EXPECT_DOUBLE_EQ(params_of<FixedWingParams>(v.at("fixed_wing")).min_speed,
+                   FixedWingParams{}.min_speed);
+  EXPECT_DOUBLE_EQ(params_of<FixedWingParams>(v.at("fixed_wing")).loiter_radius,
+                   FixedWingParams{}.loiter_radius);
+  EXPECT_THROW(params_of<FixedWingParams>(v.at("multirotor")), std::logic_error);
+  EXPECT_THROW(default_vehicle("blimp"), std::invalid_argument);
 }
 
 TEST(VehicleFile, BadFilesNameTheLineAndKey) {

@@ -8,13 +8,15 @@
 #include <numbers>
 
 #include "sim/attitude.hpp"
+#include "sim/fixed_wing.hpp"
+#include "sim/multirotor.hpp"
 
 namespace marl::sim {
 namespace {
 
-std::shared_ptr<const TeamModel> team(std::vector<VehicleType> types) {
+std::shared_ptr<const TeamModel> team(std::vector<std::string> kinds) {
   auto m = std::make_shared<TeamModel>();
-  for (VehicleType t : types) m->vehicles.push_back(default_vehicle(t));
+  for (const auto& kind : kinds) m->vehicles.push_back(default_vehicle(kind));
   m->base = Vec3(-1000, -1000, 0);  // out of the way unless a test needs it
   return m;
 }
@@ -34,12 +36,14 @@ BodyState cruising(const FixedWingParams& p, Vec3 position, double course) {
 TEST(World, FreeFallMatchesGravity) {
   // With an empty tank the vehicle produces no force: z(t) = z0 - g t^2 / 2 under ODE's
   // semi-implicit Euler, which is exact in velocity and off by g dt t / 2 in position.
-  auto m = std::make_shared<TeamModel>(*team({VehicleType::MultiRotor}));
+  auto m = std::make_shared<TeamModel>(*team({"multirotor"}));
   auto model = std::const_pointer_cast<TeamModel>(m);
-  model->vehicles[0].energy_capacity = 0;
+  auto empty = std::make_shared<MultiRotorParams>();
+  empty->energy_capacity = 0;
+  empty->refuel_power = 0;
+  model->vehicles[0] = empty;
   model->base = Vec3(0, 0, 0);  // at base: an empty tank here is not a crash
   model->base_radius = 1e9;
-  model->vehicles[0].refuel_power = 0;
   World w(model);
   const BodyState start = at(Vec3(0, 0, 100));
   w.reset({&start, 1});
@@ -52,7 +56,7 @@ TEST(World, FreeFallMatchesGravity) {
 }
 
 TEST(World, MultiRotorHoldsHoverWithinTwoCentimetres) {
-  World w(team({VehicleType::MultiRotor}));
+  World w(team({"multirotor"}));
   const Vec3 hover(0, 0, 30);
   const BodyState start = at(hover);
   w.reset({&start, 1});
@@ -67,7 +71,7 @@ TEST(World, MultiRotorHoldsHoverWithinTwoCentimetres) {
 }
 
 TEST(World, MultiRotorRecoversFromAKick) {
-  World w(team({VehicleType::MultiRotor}));
+  World w(team({"multirotor"}));
   const Vec3 hover(0, 0, 30);
   BodyState start = at(hover, Vec3(2, -1, 0.5));
   start.rates = Vec3(1.0, -0.5, 0.3);
@@ -82,13 +86,13 @@ TEST(World, MultiRotorRecoversFromAKick) {
 // multi-rotor and helicopter come within 1 m, the fixed-wing passes within its loiter circle
 // (it cannot stop there).
 struct WaypointCase {
-  VehicleType type;
+  std::string type;
   double seconds;  // stated time
   double radius;   // how close counts as reached
 };
 
 void PrintTo(const WaypointCase& c, std::ostream* os) {
-  *os << vehicle_type_name(c.type) << " within " << c.radius << " m in " << c.seconds << " s";
+  *os << c.type << " within " << c.radius << " m in " << c.seconds << " s";
 }
 
 class Waypoint : public ::testing::TestWithParam<WaypointCase> {};
@@ -98,9 +102,10 @@ TEST_P(Waypoint, ReachesAWaypointFiftyMetresAway) {
   auto model = team({c.type});
   World w(model);
   const Vec3 start_position(0, 0, 40);
-  const BodyState start = c.type == VehicleType::FixedWing
-                              ? cruising(model->vehicles[0].fixed_wing, start_position, 0)
-                              : at(start_position);
+  const BodyState start =
+      c.type == "fixed_wing"
+          ? cruising(params_of<FixedWingParams>(model->vehicles[0]), start_position, 0)
+          : at(start_position);
   w.reset({&start, 1});
   // The fixed-wing's waypoint is 50 m ahead and to the side; it must turn to it.
   const Vec3 target = start_position + Vec3(30, 40, 0);
@@ -111,21 +116,21 @@ TEST_P(Waypoint, ReachesAWaypointFiftyMetresAway) {
     ASSERT_EQ(w.crash(0), Crash::None) << "at " << w.time() << " s";
     if (reached_at < 0 && (w.body(0).position - target).norm() < c.radius) reached_at = w.time();
   }
-  EXPECT_GT(reached_at, 0) << vehicle_type_name(c.type) << " never came within " << c.radius;
-  if (c.type != VehicleType::FixedWing) {
+  EXPECT_GT(reached_at, 0) << c.type << " never came within " << c.radius;
+  if (c.type != "fixed_wing") {
     EXPECT_LT((w.body(0).position - target).norm(), 0.1) << "holds the waypoint at the end";
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryType, Waypoint,
-                         ::testing::Values(WaypointCase{VehicleType::MultiRotor, 15.0, 1.0},
-                                           WaypointCase{VehicleType::Helicopter, 15.0, 1.0},
-                                           WaypointCase{VehicleType::FixedWing, 30.0, 125.0}),
-                         [](const auto& info) { return vehicle_type_name(info.param.type); });
+                         ::testing::Values(WaypointCase{"multirotor", 15.0, 1.0},
+                                           WaypointCase{"helicopter", 15.0, 1.0},
+                                           WaypointCase{"fixed_wing", 30.0, 125.0}),
+                         [](const auto& info) { return info.param.type; });
 
 TEST(World, FixedWingNeverDropsBelowStallSpeed) {
-  auto model = team({VehicleType::FixedWing});
-  const FixedWingParams& p = model->vehicles[0].fixed_wing;
+  auto model = team({"fixed_wing"});
+  const FixedWingParams& p = params_of<FixedWingParams>(model->vehicles[0]);
   const double stall = p.stall_speed();
   EXPECT_GT(stall, 12);
   EXPECT_LT(stall, p.min_speed);
@@ -150,7 +155,7 @@ TEST(World, FixedWingNeverDropsBelowStallSpeed) {
 }
 
 TEST(World, EnergyDecreasesWhileFlyingAndRefillsAtBase) {
-  auto m = std::make_shared<TeamModel>(*team({VehicleType::MultiRotor}));
+  auto m = std::make_shared<TeamModel>(*team({"multirotor"}));
   m->base = Vec3(0, 0, 0);
   m->base_radius = 10;
   World w(m);
@@ -158,7 +163,7 @@ TEST(World, EnergyDecreasesWhileFlyingAndRefillsAtBase) {
   w.reset({&start, 1});
   const Goal away{Vec3(100, 0, 20), 0};
   for (int k = 0; k < 1000; ++k) w.step({&away, 1});
-  const double full = m->vehicles[0].energy_capacity;
+  const double full = m->vehicles[0]->energy_capacity;
   const double drawn = full - w.energy(0);
   // Hover power of the 1.5 kg frame by momentum theory: 4 (mg/4)^1.5 / sqrt(2 rho A) / eta.
   const double f = 1.5 * kGravity / 4;
@@ -173,8 +178,10 @@ TEST(World, EnergyDecreasesWhileFlyingAndRefillsAtBase) {
 }
 
 TEST(World, AnEmptyTankAwayFromBaseIsACrash) {
-  auto m = std::make_shared<TeamModel>(*team({VehicleType::MultiRotor}));
-  m->vehicles[0].energy_capacity = 500;  // J: under 5 s of hover
+  auto m = std::make_shared<TeamModel>(*team({"multirotor"}));
+  auto small = std::make_shared<MultiRotorParams>();
+  small->energy_capacity = 500;  // J: under 5 s of hover
+  m->vehicles[0] = small;
   World w(m);
   const BodyState start = at(Vec3(0, 0, 20));
   w.reset({&start, 1});
@@ -189,7 +196,7 @@ TEST(World, AnEmptyTankAwayFromBaseIsACrash) {
 }
 
 TEST(World, CloseVehiclesCollideAndFastGroundContactCrashes) {
-  World w(team({VehicleType::MultiRotor, VehicleType::Helicopter}));
+  World w(team({"multirotor", "helicopter"}));
   const BodyState starts[] = {at(Vec3(0, 0, 20)), at(Vec3(20, 0, 20))};
   w.reset(starts);
   // Both fly to the same point.
@@ -199,7 +206,7 @@ TEST(World, CloseVehiclesCollideAndFastGroundContactCrashes) {
   EXPECT_EQ(w.crash(1), Crash::Collision);
   EXPECT_GT((w.body(0).position - w.body(1).position).norm(), 2.0);
 
-  World fall(team({VehicleType::MultiRotor}));
+  World fall(team({"multirotor"}));
   const BodyState high = at(Vec3(0, 0, 20));
   fall.reset({&high, 1});
   const Goal into_ground{Vec3(0, 0, -50), 0};  // descends at the speed limit
@@ -209,7 +216,7 @@ TEST(World, CloseVehiclesCollideAndFastGroundContactCrashes) {
 }
 
 TEST(World, ASlowTouchdownLands) {
-  World w(team({VehicleType::MultiRotor}));
+  World w(team({"multirotor"}));
   const BodyState start = at(Vec3(0, 0, 5));
   w.reset({&start, 1});
   const Goal ground{Vec3(0, 0, -0.5), 0};  // half a metre below the ground: it touches down
@@ -220,9 +227,10 @@ TEST(World, ASlowTouchdownLands) {
 }
 
 TEST(World, FixedWingTouchingTheGroundCrashes) {
-  auto model = team({VehicleType::FixedWing});
+  auto model = team({"fixed_wing"});
   World w(model);
-  const BodyState start = cruising(model->vehicles[0].fixed_wing, Vec3(0, 0, 30), 0);
+  const BodyState start =
+      cruising(params_of<FixedWingParams>(model->vehicles[0]), Vec3(0, 0, 30), 0);
   w.reset({&start, 1});
   const Goal below{Vec3(2000, 0, -100), 0};
   for (int k = 0; k < 10000 && !w.any_crash(); ++k) w.step({&below, 1});
