@@ -20,7 +20,6 @@ runs that did not converge counted and shown, not dropped.
 
 import argparse
 import csv
-import json
 import math
 import sys
 from pathlib import Path
@@ -30,7 +29,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import runs as runs_lib  # noqa: E402
 
 # Two-sided 95% Student t quantiles t_{0.975, df}, df = 1..30.
 T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
@@ -66,32 +67,20 @@ def interval(values, method, rng_seed=0):
 
 
 def find_runs(paths):
-    runs = []
     for path in paths:
-        path = Path(path)
-        if not path.exists():
+        if not Path(path).exists():
             raise SystemExit(f"plot: error: {path} does not exist")
-        candidates = [path] + sorted(p.parent for p in path.rglob("summary.json"))
-        for run in dict.fromkeys(candidates):
-            if (run / "summary.json").is_file() and (run / "curves.csv").is_file():
-                runs.append(run)
+    runs = runs_lib.find(paths)
     if not runs:
         raise SystemExit("plot: error: no run folders (summary.json and curves.csv) found")
     return runs
 
 
-def config_value(config, dotted):
-    node = config
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return None
-        node = node[part]
-    return node
+config_value = runs_lib.config_value
 
 
 def read_curve(run, x, y):
-    with open(run / "curves.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = runs_lib.curve_rows(run)
     if not rows:
         return np.array([]), np.array([])
     if y not in rows[0]:
@@ -99,8 +88,7 @@ def read_curve(run, x, y):
                          f"{', '.join(rows[0])}")
     ys = np.array([float(r[y]) for r in rows])
     if x == "wall_time":
-        with open(run / "curves_wall.csv") as f:
-            xs = np.array([float(r["wall_time_s"]) for r in csv.DictReader(f)])[:len(ys)]
+        xs = np.array(runs_lib.wall_times(run))[:len(ys)]
     else:
         if x not in rows[0]:
             raise SystemExit(f"plot: error: {run}/curves.csv has no column '{x}'")
@@ -121,7 +109,7 @@ def smooth(values, k):
 def group_runs(runs, keys):
     groups = {}
     for run in runs:
-        config = yaml.safe_load((run / "config.resolved.yaml").read_text())
+        config = runs_lib.config(run)
         label = ", ".join(f"{k}={config_value(config, k)}" for k in keys) or "all runs"
         groups.setdefault(label, []).append(run)
     return groups
@@ -187,13 +175,13 @@ def main(argv=None):
         high = np.array([s[2] for s in stats])
         shown = label
         if args.label_metric:
-            metrics = json.loads((runs[0] / "summary.json").read_text()).get("metrics", {})
+            metrics = runs_lib.metrics(runs[0])
             shown = f"{args.label_metric}={metrics.get(args.label_metric, '?')}"
         line, = ax.plot(grid, mean, label=f"{shown} (n={len(runs)})")
         ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
 
         finals = [ys[-1] if len(ys) else math.nan for _, ys in curves]
-        summaries = [json.loads((run / "summary.json").read_text()) for run in runs]
+        summaries = [runs_lib.summary(run) for run in runs]
         conv = [convergence(s, args.convergence_key) for s in summaries]
         converged = [c for c in conv if c is not None]
         table.append({

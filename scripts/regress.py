@@ -22,7 +22,6 @@ setting is caught).
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -32,6 +31,9 @@ import tempfile
 from pathlib import Path
 
 import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import runs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -47,11 +49,7 @@ def run_case(case, path, marl_run, extra, workdir):
         if proc.returncode != 0:
             raise SystemExit(f"regress: {case['name']} seed {seed} failed (exit "
                              f"{proc.returncode}): {proc.stderr.strip()}")
-        summary = json.loads((out / "summary.json").read_text())
-        with open(out / "curves.csv") as f:
-            curve = [float(r[case["final"]["key"]]) for r in csv.DictReader(f)
-                     if r[case["final"]["key"]] not in ("nan", "")]
-        results.append((summary["metrics"], curve))
+        results.append((runs.metrics(out), runs.column(out, case["final"]["key"])))
     return results
 
 

@@ -13,7 +13,6 @@ the whole set takes about 25 minutes.
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -23,11 +22,11 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 import plot  # noqa: E402
+import runs  # noqa: E402
 
 SINGLES = [
     ("figure8", "configs/figure8.yaml", []),
@@ -49,21 +48,8 @@ def log(message):
     print(f"reproduce: {message}", flush=True)
 
 
-def load_run(run_dir):
-    run_dir = Path(run_dir)
-    summary = json.loads((run_dir / "summary.json").read_text())
-    with open(run_dir / "curves.csv") as f:
-        rows = list(csv.DictReader(f))
-    config = yaml.safe_load((run_dir / "config.resolved.yaml").read_text())
-    return {"dir": run_dir, "summary": summary, "metrics": summary["metrics"], "rows": rows,
-            "config": config}
-
-
-def completed(run_dir):
-    try:
-        return json.loads((Path(run_dir) / "summary.json").read_text())["status"] == "completed"
-    except (OSError, ValueError, KeyError):
-        return False
+load_run = runs.load
+completed = runs.completed
 
 
 def run_single(marl_run, out, name, config, overrides):

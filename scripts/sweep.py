@@ -39,6 +39,9 @@ from pathlib import Path
 
 import yaml
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import runs  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 KNOWN_KEYS = {"name", "base", "grid", "groups", "seeds", "slurm"}
 SLURM_KEYS = {"partition", "time", "cpus_per_task", "mem", "extra"}
@@ -163,11 +166,7 @@ def command(run, sweep, marl_run):
 
 
 def finished(run):
-    try:
-        summary = json.loads((Path(run["dir"]) / "summary.json").read_text())
-    except (OSError, ValueError):
-        return False
-    return summary.get("status") == "completed"
+    return runs.completed(run["dir"])
 
 
 def prepare(run):

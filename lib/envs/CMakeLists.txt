@@ -1,7 +1,8 @@
 add_library(marl_envs OBJECT
-  grid_map.cpp
   blocksworld.cpp
   cartpole.cpp
+  grid_map.cpp
   gridworld.cpp
-  rendezvous.cpp)
+  rendezvous.cpp
+  stacks.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)

@@ -7,11 +7,9 @@
 
 #include "core/environment.hpp"
 #include "core/tabular_model.hpp"
+#include "envs/stacks.hpp"
 
 namespace marl {
-
-// Blocks bottom to top, one list per stack.
-using Stacks = std::vector<std::vector<int>>;
 
 struct BlocksWorldDef {
   enum class Variant {
@@ -39,11 +37,6 @@ struct BlocksWorldDef {
   Stacks start;              // when not random
   int max_steps = 100;
 };
-
-// Parses "0 1 2 | | 3": stacks separated by '|', blocks bottom to top. Throws
-// std::invalid_argument naming what is wrong.
-Stacks parse_stacks(const std::string& text, int blocks, int slots);
-std::string format_stacks(const Stacks& stacks);
 
 // Number of states: Report (2n - 1)! / (n - 1)! (n labelled blocks in n ordered stacks on
 // distinguishable slots); Rlpy the number of sets of lists of n labelled blocks (OEIS A000262).
