@@ -12,7 +12,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
 )
 if [[ "${1:-}" == "--test" ]]; then
-  packages+=(libgtest-dev libbenchmark-dev clang-format
+  packages+=(libgtest-dev libbenchmark-dev clang-format doxygen
              python3 python3-numpy python3-matplotlib python3-yaml
              # a real one-node Slurm cluster for the sweep backend's test
              slurmctld slurmd slurm-client munge)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing, checks formatting, builds and runs the whole test suite twice: a
+# Installs what is missing, checks formatting, builds the API reference (failing on undocumented
+# public interfaces of lib/core), builds and runs the whole test suite twice: a
 # Release build (with the benchmarks, which also get a short smoke run) and an
 # AddressSanitizer + UndefinedBehaviorSanitizer build.
 set -euo pipefail
@@ -11,6 +12,9 @@ jobs=$(nproc)
 echo "== clang-format"
 mapfile -t sources < <(git ls-files '*.cpp' '*.hpp')
 clang-format --dry-run --Werror "${sources[@]}"
+
+echo "== API reference (doxygen; every public interface of lib/core documented)"
+scripts/api-docs.sh build/api
 
 echo "== Release build and tests"
 cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=Release \

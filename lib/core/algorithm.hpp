@@ -18,52 +18,61 @@
 
 namespace marl {
 
+/// The `evaluation:` section: how often and how long the greedy policy is evaluated, and its video.
 struct EvaluationSettings {
-  int episodes = 100;  // greedy evaluation episodes per evaluation
-  int every = 1;       // evaluate every this many iterations (or steps, for step-based learners)
-  bool video = false;  // after the run, replay the saved policy into evaluation.avi
-  int video_episodes = 1;
-  int frame_size = 480;  // pixels
+  int episodes = 100;  ///< greedy evaluation episodes per evaluation
+  int every = 1;       ///< evaluate every this many iterations (or steps, for step-based learners)
+  bool video = false;  ///< after the run, replay the saved policy into evaluation.avi
+  int video_episodes = 1;  ///< episodes in the video
+  int frame_size = 480;    ///< pixels
 };
 
-// Everything an algorithm may touch while it runs. It never opens files itself: curves,
-// artifacts and metrics go through here into the run folder, and randomness comes from the
-// named streams.
+/// Everything an algorithm may touch while it runs. It never opens files itself: curves,
+/// artifacts and metrics go through here into the run folder, and randomness comes from the
+/// named streams.
 class RunContext {
  public:
+  /// A context over the run folder `run_dir`; `console` may be nullptr (a quiet run).
   RunContext(Environment& env, const RngStreams& rngs, EvaluationSettings evaluation,
              std::filesystem::path run_dir, std::ostream* console, ProgressSettings progress = {});
 
+  /// The environment to train on.
   Environment& env() { return env_; }
-  // A second instance of the environment for evaluations during training, so that an
-  // evaluation never cuts the training episode short. Built on first use by the factory the
-  // runner provides (set_environment_factory); a logic error without one.
+  /// A second instance of the environment for evaluations during training, so that an
+  /// evaluation never cuts the training episode short. Built on first use by the factory the
+  /// runner provides (set_environment_factory); a logic error without one.
   Environment& evaluation_env();
+  /// How to build evaluation_env() (the runner sets it).
   void set_environment_factory(std::function<std::unique_ptr<Environment>()> factory) {
     factory_ = std::move(factory);
   }
+  /// The run's named random streams.
   const RngStreams& rngs() const { return rngs_; }
+  /// The evaluation settings of the config.
   const EvaluationSettings& evaluation() const { return evaluation_; }
 
-  // The learning curve (curves.csv): declare the columns once, then append rows. The wall-clock
-  // time of each row goes to curves_wall.csv, so curves.csv stays identical between runs.
+  /// The learning curve (curves.csv): declare the columns once, then append rows. The wall-clock
+  /// time of each row goes to curves_wall.csv, so curves.csv stays identical between runs.
   void begin_curve(std::vector<CurveWriter::Column> columns);
+  /// Appends one row, a value per declared column.
   void log(std::span<const double> row);
 
-  // A further result file in the run folder (values.csv, policy.txt, a model).
+  /// A further result file in the run folder (values.csv, policy.txt, a model).
   void write_artifact(std::string_view name, std::string_view content) const;
-  // A final metric for summary.json.
+  /// A final metric for summary.json.
   void set_metric(const std::string& key, Value value) { metrics_.set(key, std::move(value)); }
-  // A line for the person watching (nothing when running quietly).
+  /// A line for the person watching (nothing when running quietly).
   void print(std::string_view text) const;
-  // `done` of `total` units of work so far, and the latest evaluation return (NaN if none).
+  /// `done` of `total` units of work so far, and the latest evaluation return (NaN if none).
   void progress(long long done, long long total, double latest_eval) {
     progress_.update(done, total, latest_eval);
   }
 
-  // Called by the runner after Algorithm::run returns.
+  /// Called by the runner after Algorithm::run returns.
   void finish();
+  /// The metrics set so far.
   const JsonObject& metrics() const { return metrics_; }
+  /// The run folder.
   const std::filesystem::path& run_dir() const { return run_dir_; }
 
  private:
@@ -82,24 +91,26 @@ class RunContext {
   JsonObject metrics_;
 };
 
-// The final greedy evaluation as summary metrics (eval_return_mean, eval_return_std,
-// eval_discounted_return_mean, eval_episodes).
+/// The final greedy evaluation as summary metrics (eval_return_mean, eval_return_std,
+/// eval_discounted_return_mean, eval_episodes).
 void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats);
 
-// A planning or learning method. It owns its loop (a value-iteration sweep and a DQN step loop
-// differ) and reports through the RunContext.
+/// A planning or learning method. It owns its loop (a value-iteration sweep and a DQN step loop
+/// differ) and reports through the RunContext.
 class Algorithm {
  public:
   virtual ~Algorithm() = default;
+  /// Plans or learns, logging through `ctx`.
   virtual void run(RunContext& ctx) = 0;
-  // Reloads the model that run() saved in `run_dir` and evaluates its greedy policy for
-  // `episodes` episodes from the "evaluation" stream (marl-run eval). Algorithms that save no
-  // model refuse with an InputError.
-  // Whether the algorithm learns from Environment::state() (a decorator that replaces the global
-  // state, such as pixels:, is refused for the others: its section would be silently ignored).
+  /// Reloads the model that run() saved in `run_dir` and evaluates its greedy policy for
+  /// `episodes` episodes from the "evaluation" stream (marl-run eval). Algorithms that save no
+  /// model refuse with an InputError.
+  /// Whether the algorithm learns from Environment::state() (a decorator that replaces the global
+  /// state, such as pixels:, is refused for the others: its section would be silently ignored).
   virtual bool reads_state() const { return false; }
-  // Whether evaluate_saved works for this algorithm (checked before a run that needs it).
+  /// Whether evaluate_saved works for this algorithm (checked before a run that needs it).
   virtual bool can_evaluate_saved() const { return false; }
+  /// See the comment above: the saved policy of `run_dir` evaluated on `env`.
   virtual ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                      const RngStreams& rngs, int episodes);
 };

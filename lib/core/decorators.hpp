@@ -11,44 +11,52 @@
 
 namespace marl {
 
-// Hooks through which a higher module (render) changes how experiments see environments, while
-// core stays free of it: environment decorators, applied when their config section is present
-// (`pixels:` swaps the global state for rendered frames), and the video recorder used by
-// `evaluation.video` and `marl-run eval --video`. Filled during static initialisation like the
-// registries.
+/// Hooks through which a higher module (render) changes how experiments see environments, while
+/// core stays free of it: environment decorators, applied when their config section is present
+/// (`pixels:` swaps the global state for rendered frames), and the video recorder used by
+/// `evaluation.video` and `marl-run eval --video`. Filled during static initialisation like the
+/// registries.
 struct EnvironmentDecorator {
-  std::string section;
-  bool replaces_state = false;  // only algorithms that read Environment::state() see it
+  std::string section;          ///< the config section whose presence applies the decorator
+  bool replaces_state = false;  ///< only algorithms that read Environment::state() see it
   std::function<std::unique_ptr<Environment>(std::unique_ptr<Environment>, const SectionValues&)>
-      wrap;
+      wrap;  ///< wraps the environment
 };
 
+/// Where and how a video of the saved policy is written.
 struct VideoRequest {
-  std::filesystem::path video;     // the .avi to write
-  std::filesystem::path snapshot;  // a .png of the last recorded frame
-  int frame_size = 480;
-  int episodes = 1;
+  std::filesystem::path video;     ///< the .avi to write
+  std::filesystem::path snapshot;  ///< a .png of the last recorded frame
+  int frame_size = 480;            ///< frame width and height, pixels
+  int episodes = 1;                ///< episodes in the video
 };
 
-// Plays `play` on an environment that records the first request.episodes episodes.
+/// Plays `play` on an environment that records the first request.episodes episodes.
 using VideoRecorderHook = std::function<void(Environment& env, const VideoRequest& request,
                                              const std::function<void(Environment&)>& play)>;
 
+/// The process-wide hooks that the render module fills during static initialisation: environment
+/// decorators by section, the video recorder and the render check.
 class EnvironmentHooks {
  public:
+  /// The process-wide hooks.
   static EnvironmentHooks& global();
 
+  /// Registers a decorator (one per section).
   bool add_decorator(EnvironmentDecorator decorator);
+  /// Sets the one video recorder.
   bool set_video_recorder(VideoRecorderHook hook);
-  // Can this environment be drawn (the recorder refuses otherwise)?
+  /// Can this environment be drawn (the recorder refuses otherwise)?
   bool set_render_check(std::function<bool(const Environment&)> check);
 
-  // The environment with every decorator whose section is present applied (marking it used).
+  /// The environment with every decorator whose section is present applied (marking it used).
   std::unique_ptr<Environment> decorate(std::unique_ptr<Environment> env,
                                         const SectionValues& sections) const;
-  // The present sections whose decorators replace the global state.
+  /// The present sections whose decorators replace the global state.
   std::vector<std::string> state_sections(const SectionValues& sections) const;
+  /// The video recorder (empty in a build without one).
   const VideoRecorderHook& video_recorder() const { return video_; }
+  /// Whether the environment can be drawn.
   bool can_render(const Environment& env) const { return render_check_ && render_check_(env); }
 
  private:

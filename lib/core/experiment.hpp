@@ -14,68 +14,71 @@
 
 namespace marl {
 
-// A section that names a registered component by `type` and gives its parameters.
+/// A section that names a registered component by `type` and gives its parameters.
 struct ComponentChoice {
-  std::string type;
-  Params params;
+  std::string type;  ///< the registered name
+  Params params;     ///< its validated keys
 };
 
-// A config after validation: every key known, typed and range-checked, defaults filled in.
+/// A config after validation: every key known, typed and range-checked, defaults filled in.
 struct ExperimentSpec {
-  std::string name;
-  std::uint64_t seed = 0;
-  ComponentChoice environment;
-  ComponentChoice algorithm;
-  EvaluationSettings evaluation;
-  Params experiment_params;
-  Params evaluation_params;
-  SectionValues sections;  // module sections (network, optimizer, ...)
+  std::string name;               ///< names the results folder
+  std::uint64_t seed = 0;         ///< the one seed of every random stream
+  ComponentChoice environment;    ///< the `environment:` section
+  ComponentChoice algorithm;      ///< the `algorithm:` section
+  EvaluationSettings evaluation;  ///< the `evaluation:` section
+  Params experiment_params;       ///< `experiment:` as validated (for error locations)
+  Params evaluation_params;       ///< `evaluation:` as validated (for error locations)
+  SectionValues sections;         ///< module sections (network, optimizer, ...)
 
-  // The fully resolved config as YAML; running it reproduces this experiment. Module sections
-  // appear when a component used them.
+  /// The fully resolved config as YAML; running it reproduces this experiment. Module sections
+  /// appear when a component used them.
   std::string resolved_yaml() const;
 };
 
-// The `experiment:` section.
+/// The `experiment:` section.
 struct ExperimentDef {
-  std::string name;  // empty: the config file's name
-  std::uint64_t seed = 0;
+  std::string name;        ///< empty: the config file's name
+  std::uint64_t seed = 0;  ///< the one seed of every random stream
 };
 
-// The fixed sections' key tables (also shown by `marl-run --list`).
+/// The key table of `experiment:` (also shown by `marl-run --list`).
 const Fields<ExperimentDef>& experiment_fields();
+/// The key table of `evaluation:`.
 const Fields<EvaluationSettings>& evaluation_fields();
 
-// Validates a whole config. `default_name` names the experiment when experiment.name is unset
-// (marl-run passes the config file's stem). Throws InputError.
+/// Validates a whole config. `default_name` names the experiment when experiment.name is unset
+/// (marl-run passes the config file's stem). Throws InputError.
 ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& default_name);
 
+/// How a run is carried out: where its folder goes and what it prints.
 struct RunOptions {
-  // The run folder itself; by default results_root/<name>/<run-id>/ is created.
+  /// The run folder itself; by default results_root/NAME/RUN-ID/ is created.
   std::optional<std::filesystem::path> out_dir;
-  std::filesystem::path results_root = "results";
-  std::ostream* console = nullptr;  // progress and the final report; nullptr runs quietly
-  ProgressSettings progress;
+  std::filesystem::path results_root = "results";  ///< parent of results/NAME/RUN-ID
+  std::ostream* console = nullptr;  ///< progress and the final report; nullptr runs quietly
+  ProgressSettings progress;        ///< the progress line
 };
 
+/// What a completed run leaves: its folder and its summary.
 struct RunOutcome {
-  std::filesystem::path run_dir;
-  JsonObject summary;
+  std::filesystem::path run_dir;  ///< the run folder
+  JsonObject summary;             ///< summary.json as written
 };
 
-// Builds the environment and the algorithm (still an InputError if a component rejects its
-// input), and only then creates the run folder, writes config.resolved.yaml, runs, and writes
-// curves.csv, the algorithm's artifacts and summary.json.
+/// Builds the environment and the algorithm (still an InputError if a component rejects its
+/// input), and only then creates the run folder, writes config.resolved.yaml, runs, and writes
+/// curves.csv, the algorithm's artifacts and summary.json.
 RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options);
 
-// Rebuilds the run in `run_dir` from its config.resolved.yaml, reloads the model it saved and
-// evaluates the greedy policy for `episodes` episodes (the run's evaluation.episodes when
-// absent), with the run's seed and evaluation stream. Throws InputError for a folder that holds
-// no run or a run without a model.
+/// Rebuilds the run in `run_dir` from its config.resolved.yaml, reloads the model it saved and
+/// evaluates the greedy policy for `episodes` episodes (the run's evaluation.episodes when
+/// absent), with the run's seed and evaluation stream. Throws InputError for a folder that holds
+/// no run or a run without a model.
 ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
                                bool video = false);
 
-// Prints every registered component and section with its parameters and defaults.
+/// Prints every registered component and section with its parameters and defaults.
 void print_component_list(std::ostream& out);
 
 }  // namespace marl

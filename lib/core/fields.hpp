@@ -42,7 +42,7 @@ auto nested(Inner Outer::*outer, T Inner::*inner) {
 /// The key table of one config section, bound to the members of `Def`.
 template <class Def>
 class Fields {
-  // The member type a key is bound to.
+  /// The member type a key is bound to.
   template <class Access>
   using Member = std::remove_cvref_t<std::invoke_result_t<Access, Def&>>;
 
@@ -160,6 +160,7 @@ class Fields {
     checks_.push_back(std::move(check));
   }
 
+  /// The schema of the keys: validation and `marl-run --list`.
   const Schema& schema() const { return schema_; }
 
   /// The Def of a validated section (every key present, as ConfigDocument::validate_section

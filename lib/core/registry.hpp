@@ -13,36 +13,38 @@
 
 namespace marl {
 
-// Components of one kind (environments, algorithms, ...) by name. Each implementation file adds
-// itself with one static registration, so adding a component touches no central list:
-//
-//   const bool registered = EnvironmentRegistry::global().add(
-//       EnvironmentRegistry::component("gridworld", "...", fields(), &build));
-//
-// where fields() is the component's key table (a Fields<Def>) and build(def, params, ...) makes
-// it from the Def the table read.
-//
-// The registry is filled during static initialisation and only read afterwards.
+/// Components of one kind (environments, algorithms, ...) by name. Each implementation file adds
+/// itself with one static registration, so adding a component touches no central list:
+///
+///   const bool registered = EnvironmentRegistry::global().add(
+///       EnvironmentRegistry::component("gridworld", "...", fields(), &build));
+///
+/// where fields() is the component's key table (a Fields<Def>) and build(def, params, ...) makes
+/// it from the Def the table read.
+///
+/// The registry is filled during static initialisation and only read afterwards.
 template <class Product, class... BuildArgs>
 class Registry {
  public:
+  /// Builds the product from its validated section.
   using Factory = std::function<std::unique_ptr<Product>(const Params&, BuildArgs...)>;
 
+  /// One registered component.
   struct Entry {
-    std::string name;
-    std::string summary;
-    Schema schema;
-    Factory build;
-    // The section as a resolved config writes it: the Def the table reads from `params`, written
-    // back by the same table.
+    std::string name;     ///< the `type:` that selects it
+    std::string summary;  ///< one line for --list
+    Schema schema;        ///< its keys
+    Factory build;        ///< makes it
+    /// The section as a resolved config writes it: the Def the table reads from `params`,
+    /// written back by the same table.
     std::function<FieldValues(const Params&)> resolve;
-    // Whether two validated sections read into equal Defs (the round-trip check of the tables).
+    /// Whether two validated sections read into equal Defs (the round-trip check of the tables).
     std::function<bool(const Params&, const Params&)> same_def;
   };
 
-  // An entry whose schema, reader and writer are one key table; `build(def, params, args...)`
-  // makes the product (params is there for errors that name a key: params.fail(key, why)).
-  // `fields` must outlive the registry (a function-local static).
+  /// An entry whose schema, reader and writer are one key table; `build(def, params, args...)`
+  /// makes the product (params is there for errors that name a key: params.fail(key, why)).
+  /// `fields` must outlive the registry (a function-local static).
   template <class Def, class Build>
   static Entry component(std::string name, std::string summary, const Fields<Def>& fields,
                          Build build) {
@@ -56,11 +58,13 @@ class Registry {
         [f](const Params& a, const Params& b) { return f->equal(f->read(a), f->read(b)); }};
   }
 
+  /// The one registry of this kind of component.
   static Registry& global() {
     static Registry registry;
     return registry;
   }
 
+  /// Adds a component; a name may be registered once, and only from a key table.
   bool add(Entry entry) {
     if (find(entry.name)) throw std::logic_error("component '" + entry.name + "' registered twice");
     if (!entry.resolve || !entry.same_def) {
@@ -72,6 +76,7 @@ class Registry {
     return true;
   }
 
+  /// The component of that name, or nullptr.
   const Entry* find(std::string_view name) const {
     for (const auto& e : entries_) {
       if (e.name == name) return &e;
@@ -79,8 +84,10 @@ class Registry {
     return nullptr;
   }
 
+  /// Every component, by name.
   const std::vector<Entry>& entries() const { return entries_; }
 
+  /// The names of every component.
   std::vector<std::string> names() const {
     std::vector<std::string> names;
     for (const auto& e : entries_) names.push_back(e.name);
@@ -95,15 +102,17 @@ class Environment;
 class Algorithm;
 class SectionValues;
 
-// What an algorithm is built from besides its own parameters: the environment, so that it can
-// check before any output is written that the environment offers what it needs (a tabular
-// model, discrete actions, ...), and the module sections of the config (network, optimizer).
+/// What an algorithm is built from besides its own parameters: the environment, so that it can
+/// check before any output is written that the environment offers what it needs (a tabular
+/// model, discrete actions, ...), and the module sections of the config (network, optimizer).
 struct AlgorithmContext {
-  const Environment& env;
-  const SectionValues& sections;
+  const Environment& env;         ///< the built environment
+  const SectionValues& sections;  ///< the config's module sections
 };
 
+/// The environments by `environment.type`.
 using EnvironmentRegistry = Registry<Environment>;
+/// The algorithms by `algorithm.type`; they are built knowing the environment.
 using AlgorithmRegistry = Registry<Algorithm, const AlgorithmContext&>;
 
 }  // namespace marl

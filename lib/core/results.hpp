@@ -12,30 +12,38 @@
 
 namespace marl {
 
-// Writes `content` to `path` through a temporary file in the same folder and a rename, so a
-// reader never sees half a file.
+/// Writes `content` to `path` through a temporary file in the same folder and a rename, so a
+/// reader never sees half a file.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-// A learning curve written row by row. Rows go to "<name>.partial", each row in one write and
-// flushed, so a killed run keeps every finished row; finish() renames the file to its real name.
+/// A learning curve written row by row. Rows go to "<name>.partial", each row in one write and
+/// flushed, so a killed run keeps every finished row; finish() renames the file to its real name.
 class CurveWriter {
  public:
+  /// Int columns are written as integers, Real ones with round-trip precision.
   enum class ColumnKind { Int, Real };
+  /// One column of the curve: its header name and how its values are written.
   struct Column {
-    std::string name;
-    ColumnKind kind = ColumnKind::Real;
+    std::string name;                    ///< header name
+    ColumnKind kind = ColumnKind::Real;  ///< how values are written
   };
 
   CurveWriter() = default;
+  /// Opens `path` with a `.partial` suffix and writes the header line.
   CurveWriter(std::filesystem::path path, std::vector<Column> columns);
+  /// Moves the open file along.
   CurveWriter(CurveWriter&&) noexcept;
+  /// Finishes the current file (if any) and takes over the other one.
   CurveWriter& operator=(CurveWriter&&) noexcept;
   ~CurveWriter();
 
+  /// Whether rows can still be written.
   bool is_open() const { return file_ != nullptr; }
+  /// The columns in order.
   const std::vector<Column>& columns() const { return columns_; }
-  // One value per column; Int columns are written as integers, NaN as "nan".
+  /// One value per column; Int columns are written as integers, NaN as "nan".
   void append(std::span<const double> row);
+  /// Closes the file and renames it to its final name (the run completed).
   void finish();
 
  private:
@@ -45,17 +53,21 @@ class CurveWriter {
   std::string line_;
 };
 
-// A JSON object with keys in insertion order (summary.json).
+/// A JSON object with keys in insertion order (summary.json).
 class JsonObject {
  public:
+  /// Sets (or replaces) a scalar entry.
   void set(const std::string& key, Value value);
+  /// Sets (or replaces) a nested object.
   void set_object(const std::string& key, JsonObject object);
+  /// The object as JSON text, keys in insertion order.
   std::string dump(int indent = 0) const;
 
  private:
-  std::vector<std::pair<std::string, std::string>> members_;  // key -> serialized value
+  std::vector<std::pair<std::string, std::string>> members_;  ///< key -> serialized value
 };
 
+/// `text` as a JSON string literal, quotes and escapes included.
 std::string json_quote(std::string_view text);
 
 }  // namespace marl

@@ -32,18 +32,18 @@ struct BlocksWorldDef {
   double drop = 0.1;
   double goal_reward = 1.0;
   double step_reward = -0.01;
-  Stacks goal;               // Report: one list per slot; Rlpy: the stacks (order irrelevant)
-  bool random_start = true;  // uniform over non-goal states
-  Stacks start;              // when not random
+  Stacks goal;               ///< Report: one list per slot; Rlpy: the stacks (order irrelevant)
+  bool random_start = true;  ///< uniform over non-goal states
+  Stacks start;              ///< when not random
   int max_steps = 100;
 };
 
-// Number of states: Report (2n - 1)! / (n - 1)! (n labelled blocks in n ordered stacks on
-// distinguishable slots); Rlpy the number of sets of lists of n labelled blocks (OEIS A000262).
+/// Number of states: Report (2n - 1)! / (n - 1)! (n labelled blocks in n ordered stacks on
+/// distinguishable slots); Rlpy the number of sets of lists of n labelled blocks (OEIS A000262).
 std::uint64_t blocksworld_state_count(BlocksWorldDef::Variant variant, int blocks);
 
-// The constant model with a perfect state index: rank/unrank between configurations and
-// 0..|S|-1 (Report: closed form, heights composition x permutation; Rlpy: a sorted table).
+/// The constant model with a perfect state index: rank/unrank between configurations and
+/// 0..|S|-1 (Report: closed form, heights composition x permutation; Rlpy: a sorted table).
 class BlocksWorldModel final : public TabularModel {
  public:
   explicit BlocksWorldModel(BlocksWorldDef def);
@@ -55,14 +55,14 @@ class BlocksWorldModel final : public TabularModel {
   int goal_state() const { return goal_; }
   bool action_valid(int state, int action) const;
 
-  // TabularModel
+  /// TabularModel
   int num_states() const override { return num_states_; }
   int num_actions() const override { return num_actions_; }
   void transitions(int state, int action, std::vector<Transition>& out) const override;
   bool is_terminal(int state) const override { return state == goal_; }
   std::vector<std::pair<int, double>> initial_distribution() const override;
-  // Report: per block its slot and its level (0 = on the floor). Rlpy: per block what it is on
-  // (-1 the table).
+  /// Report: per block its slot and its level (0 = on the floor). Rlpy: per block what it is on
+  /// (-1 the table).
   std::vector<std::string> state_columns() const override;
   std::vector<std::int64_t> state_coordinates(int state) const override;
   std::string action_name(int action) const override;
@@ -70,7 +70,7 @@ class BlocksWorldModel final : public TabularModel {
                             std::span<const double> values) const override;
 
  private:
-  // The outcomes (stack configurations and probabilities) of an action, before ranking.
+  /// The outcomes (stack configurations and probabilities) of an action, before ranking.
   void outcomes(const Stacks& s, int action, std::vector<std::pair<Stacks, double>>& out) const;
   std::uint64_t rlpy_key(const Stacks& stacks) const;
 
@@ -79,7 +79,7 @@ class BlocksWorldModel final : public TabularModel {
   int num_actions_ = 0;
   int goal_ = 0;
   int start_ = -1;
-  std::vector<std::uint64_t> rlpy_keys_;  // sorted, Rlpy only
+  std::vector<std::uint64_t> rlpy_keys_;  ///< sorted, Rlpy only
 };
 
 class BlocksWorld final : public Environment {
@@ -90,7 +90,7 @@ class BlocksWorld final : public Environment {
 
   int num_agents() const override { return 1; }
   int num_actions(int) const override { return model_->num_actions(); }
-  // Per block its slot (Report) or the block it is on (Rlpy), then its level; -1 for the table.
+  /// Per block its slot (Report) or the block it is on (Rlpy), then its level; -1 for the table.
   std::vector<int> observation_shape(int) const override { return {2 * model_->blocks()}; }
   std::vector<int> state_shape() const override { return {2 * model_->blocks()}; }
   void reset(Rng& rng) override;
@@ -100,7 +100,7 @@ class BlocksWorld final : public Environment {
   const TabularModel* tabular_model() const override { return model_.get(); }
   int tabular_state() const override { return state_; }
   void set_tabular_state(int state) override;
-  // 1 where the action can change the configuration; invalid actions leave it unchanged.
+  /// 1 where the action can change the configuration; invalid actions leave it unchanged.
   void action_mask(int agent, std::span<std::uint8_t> mask) const override;
 
  private:

@@ -4,10 +4,10 @@
 
 namespace marl {
 
-// Gymnasium's CartPole-v1, exactly: Euler integration with tau 0.02 s, force 10 N, cart 1 kg,
-// pole 0.1 kg with half-length 0.5 m, gravity 9.8; the episode terminates when |x| > 2.4 or
-// |theta| > 12 degrees and is truncated at 500 steps; reward 1 for every step, the last one
-// included; the start state is uniform in [-0.05, 0.05]^4. Actions: 0 push left, 1 push right.
+/// Gymnasium's CartPole-v1, exactly: Euler integration with tau 0.02 s, force 10 N, cart 1 kg,
+/// pole 0.1 kg with half-length 0.5 m, gravity 9.8; the episode terminates when |x| > 2.4 or
+/// |theta| > 12 degrees and is truncated at 500 steps; reward 1 for every step, the last one
+/// included; the start state is uniform in [-0.05, 0.05]^4. Actions: 0 push left, 1 push right.
 struct CartPoleState {
   double x = 0, x_dot = 0, theta = 0, theta_dot = 0;
 };

@@ -11,29 +11,29 @@ namespace marl {
 
 struct RendezvousDef {
   int agents = 2;
-  double slip = 0.2;            // each agent's GridWorld slip
-  double step_reward = -0.04;   // paid by every agent every step
-  double meeting_reward = 1.0;  // of a meeting point written as a bare 3 (3=r sets its own)
-  bool random_start = false;    // uniform over free cells that are not meeting points
+  double slip = 0.2;            ///< each agent's GridWorld slip
+  double step_reward = -0.04;   ///< paid by every agent every step
+  double meeting_reward = 1.0;  ///< of a meeting point written as a bare 3 (3=r sets its own)
+  bool random_start = false;    ///< uniform over free cells that are not meeting points
   int max_steps = 100;
-  int view_radius = 1;  // an agent sees the others within this Chebyshev distance
+  int view_radius = 1;  ///< an agent sees the others within this Chebyshev distance
 };
 
-// The constant part of Rendezvous (report Figure 5): n agents on a GridWorld map, each moving
-// with GridWorld's slip dynamics (agents may share cells; "stay" never slips). The episode ends
-// when all agents stand on the same meeting point (map cell 3), which pays that point's reward
-// to the team, split equally: agent i receives step_reward + reward / n on that step and
-// step_reward on every other (the decomposition R = R_1 + ... + R_n of eq. 4.7).
-//
-// The joint state is the tuple of cells (agent 0 fastest: s = sum_i cell_i C^i over the C free
-// cells), the joint action the tuple of moves (a = sum_i a_i 5^i). The explicit tabular model is
-// available while C^n fits an int.
+/// The constant part of Rendezvous (report Figure 5): n agents on a GridWorld map, each moving
+/// with GridWorld's slip dynamics (agents may share cells; "stay" never slips). The episode ends
+/// when all agents stand on the same meeting point (map cell 3), which pays that point's reward
+/// to the team, split equally: agent i receives step_reward + reward / n on that step and
+/// step_reward on every other (the decomposition R = R_1 + ... + R_n of eq. 4.7).
+///
+/// The joint state is the tuple of cells (agent 0 fastest: s = sum_i cell_i C^i over the C free
+/// cells), the joint action the tuple of moves (a = sum_i a_i 5^i). The explicit tabular model is
+/// available while C^n fits an int.
 class RendezvousModel final : public TabularModel {
  public:
-  static constexpr int kMoves = 5;  // up, down, left, right, stay
+  static constexpr int kMoves = 5;  ///< up, down, left, right, stay
 
-  // Throws std::invalid_argument for maps this domain cannot use (pits, no meeting point, a
-  // start count that is neither 1 nor the number of agents).
+  /// Throws std::invalid_argument for maps this domain cannot use (pits, no meeting point, a
+  /// start count that is neither 1 nor the number of agents).
   RendezvousModel(GridMap map, RendezvousDef def);
 
   const RendezvousDef& def() const { return def_; }
@@ -43,20 +43,20 @@ class RendezvousModel final : public TabularModel {
   int row_of(int cell) const { return cells_[static_cast<std::size_t>(cell)] / map_.cols; }
   int col_of(int cell) const { return cells_[static_cast<std::size_t>(cell)] % map_.cols; }
   bool has_tabular_model() const { return joint_states_ > 0; }
-  // NaN when `cell` is not a meeting point.
+  /// NaN when `cell` is not a meeting point.
   double meeting_reward(int cell) const { return meeting_[static_cast<std::size_t>(cell)]; }
-  // The meeting point everyone stands on, or -1.
+  /// The meeting point everyone stands on, or -1.
   int meeting_cell(std::span<const int> cells) const;
-  // Outcomes of one agent's move from `cell`: up to 3, merged; returns the count.
+  /// Outcomes of one agent's move from `cell`: up to 3, merged; returns the count.
   int moves(int cell, int move, std::array<std::pair<int, double>, 3>& out) const;
-  // Per-agent rewards of a step that ends with the agents on `cells`.
+  /// Per-agent rewards of a step that ends with the agents on `cells`.
   void rewards_for(std::span<const int> cells, std::span<double> rewards) const;
-  std::vector<int> start_cells(int agent) const;  // the cells an agent may start on
+  std::vector<int> start_cells(int agent) const;  ///< the cells an agent may start on
 
   int encode(std::span<const int> cells) const;
   void decode(int state, std::span<int> cells) const;
 
-  // TabularModel (only while has_tabular_model())
+  /// TabularModel (only while has_tabular_model())
   int num_states() const override { return joint_states_; }
   int num_actions() const override { return joint_actions_; }
   void transitions(int state, int action, std::vector<Transition>& out) const override;
@@ -74,12 +74,12 @@ class RendezvousModel final : public TabularModel {
 
   GridMap map_;
   RendezvousDef def_;
-  std::vector<int> cells_;          // free cell -> row-major map index
-  std::vector<int> cell_of_index_;  // map index -> free cell, -1 if blocked
-  std::vector<double> meeting_;     // per free cell
-  std::vector<int> fixed_starts_;   // per agent, when the start is fixed
-  std::vector<int> random_starts_;  // free cells that are not meeting points
-  int joint_states_ = 0;            // 0 when C^n does not fit an int
+  std::vector<int> cells_;          ///< free cell -> row-major map index
+  std::vector<int> cell_of_index_;  ///< map index -> free cell, -1 if blocked
+  std::vector<double> meeting_;     ///< per free cell
+  std::vector<int> fixed_starts_;   ///< per agent, when the start is fixed
+  std::vector<int> random_starts_;  ///< free cells that are not meeting points
+  int joint_states_ = 0;            ///< 0 when C^n does not fit an int
   int joint_actions_ = 0;
 };
 
@@ -92,10 +92,10 @@ class Rendezvous final : public Environment {
 
   int num_agents() const override { return model_->num_agents(); }
   int num_actions(int) const override { return RendezvousModel::kMoves; }
-  // Own (row, col), then for every other agent: visible (0 or 1), row and column offset (0 when
-  // not visible).
+  /// Own (row, col), then for every other agent: visible (0 or 1), row and column offset (0 when
+  /// not visible).
   std::vector<int> observation_shape(int) const override { return {2 + 3 * (num_agents() - 1)}; }
-  // (row, col) of every agent.
+  /// (row, col) of every agent.
   std::vector<int> state_shape() const override { return {2 * num_agents()}; }
   void reset(Rng& rng) override;
   StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override;

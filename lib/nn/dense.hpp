@@ -5,14 +5,14 @@
 
 namespace marl::nn {
 
-// A `{dense: units, ...}` entry of a topology.
+/// A `{dense: units, ...}` entry of a topology.
 struct DenseDef {
   int units = 0;
   Activation activation = Activation::Linear;
   double leaky_slope = 0.01;
 };
 
-// Fully connected: y = f(W x + b). Any input shape is taken as a flat vector.
+/// Fully connected: y = f(W x + b). Any input shape is taken as a flat vector.
 template <class T>
 class Dense final : public Layer<T> {
  public:
@@ -34,7 +34,7 @@ class Dense final : public Layer<T> {
   int inputs_, outputs_;
   Activation activation_;
   T leaky_slope_;
-  T* w_ = nullptr;  // outputs x inputs, column-major, then the bias
+  T* w_ = nullptr;  ///< outputs x inputs, column-major, then the bias
   T* dw_ = nullptr;
 };
 

@@ -12,14 +12,14 @@ namespace marl::nn {
 
 enum class InitScheme { XavierUniform, XavierNormal, HeUniform, HeNormal };
 
-// Fills `weights` for a layer with the given fan-in and fan-out.
+/// Fills `weights` for a layer with the given fan-in and fan-out.
 template <class T>
 void init_weights(InitScheme scheme, int fan_in, int fan_out, T* weights, std::size_t count,
                   Rng& rng);
 
-// One layer of a network. Parameters live in the network's flat arrays (bind() hands the layer
-// its slices), so optimizers, target copies and save/load work on one vector. All buffers are
-// sized by reserve(), so forward and backward allocate nothing for batches up to that size.
+/// One layer of a network. Parameters live in the network's flat arrays (bind() hands the layer
+/// its slices), so optimizers, target copies and save/load work on one vector. All buffers are
+/// sized by reserve(), so forward and backward allocate nothing for batches up to that size.
 template <class T>
 class Layer {
  public:
@@ -27,25 +27,25 @@ class Layer {
 
   virtual Shape output_shape() const = 0;
   virtual int num_params() const { return 0; }
-  // Multiply-adds per sample of one forward pass (for FLOP counts).
+  /// Multiply-adds per sample of one forward pass (for FLOP counts).
   virtual long long forward_macs() const { return 0; }
   virtual void bind(T* /*params*/, T* /*grads*/) {}
   virtual void initialize(InitScheme /*scheme*/, Rng& /*rng*/) {}
   virtual void reserve(int /*batch*/) {}
 
-  // y = layer(x), one column per sample.
+  /// y = layer(x), one column per sample.
   virtual void forward(ConstRef<T> x, MutRef<T> y) = 0;
-  // From dy = dL/dy for the last forward(x) -> y: adds the parameter gradients to the bound
-  // gradient slice and, when need_dx, writes dL/dx. dy may be used as scratch.
+  /// From dy = dL/dy for the last forward(x) -> y: adds the parameter gradients to the bound
+  /// gradient slice and, when need_dx, writes dL/dx. dy may be used as scratch.
   virtual void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) = 0;
 };
 
-// What a topology entry builds: validated options in, layers of either precision out.
+/// What a topology entry builds: validated options in, layers of either precision out.
 class LayerBuilder {
  public:
   virtual ~LayerBuilder() = default;
-  // The output shape for an input shape; throws InputError (through the options' Params) when
-  // the layer cannot take that input.
+  /// The output shape for an input shape; throws InputError (through the options' Params) when
+  /// the layer cannot take that input.
   virtual Shape output_shape(Shape input) const = 0;
   virtual std::unique_ptr<Layer<float>> make_float(Shape input) const = 0;
   virtual std::unique_ptr<Layer<double>> make_double(Shape input) const = 0;
@@ -60,12 +60,12 @@ class LayerBuilder {
   }
 };
 
-// Layer types by name. A topology entry is a mapping whose one type key names the layer
-// ({dense: 64, activation: relu}); the entry's schema includes that key.
+/// Layer types by name. A topology entry is a mapping whose one type key names the layer
+/// ({dense: 64, activation: relu}); the entry's schema includes that key.
 using LayerRegistry = Registry<LayerBuilder>;
 
-// A builder for a layer template L<T> constructed as L<T>(def, input), with a static
-// L<float>::output_shape(def, options, input) that names the offending key through `options`.
+/// A builder for a layer template L<T> constructed as L<T>(def, input), with a static
+/// L<float>::output_shape(def, options, input) that names the offending key through `options`.
 template <template <class> class L, class Def>
 class LayerBuilderFor final : public LayerBuilder {
  public:
@@ -85,7 +85,7 @@ class LayerBuilderFor final : public LayerBuilder {
   Params options_;
 };
 
-// The build function of a layer type's registry entry (LayerRegistry::component).
+/// The build function of a layer type's registry entry (LayerRegistry::component).
 template <template <class> class L, class Def>
 std::unique_ptr<LayerBuilder> make_layer_builder(const Def& def, const Params& options) {
   return std::make_unique<LayerBuilderFor<L, Def>>(def, options);

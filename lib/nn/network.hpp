@@ -10,10 +10,10 @@
 
 namespace marl::nn {
 
-// A feed-forward network: the layers of a NetworkSpec plus a dense output layer of `outputs`
-// units. Parameters and their gradients are each one flat vector. Buffers grow to the largest
-// batch seen and are reused, so after the first batch of a given size forward and backward
-// allocate nothing.
+/// A feed-forward network: the layers of a NetworkSpec plus a dense output layer of `outputs`
+/// units. Parameters and their gradients are each one flat vector. Buffers grow to the largest
+/// batch seen and are reused, so after the first batch of a given size forward and backward
+/// allocate nothing.
 template <class T>
 class Network {
  public:
@@ -21,25 +21,25 @@ class Network {
   Network(const Network&) = delete;
   Network& operator=(const Network&) = delete;
 
-  // Initialises every weight by the spec's scheme (biases 0) from `rng`.
+  /// Initialises every weight by the spec's scheme (biases 0) from `rng`.
   void initialize(Rng& rng);
 
   Shape input_shape() const { return input_; }
   int output_size() const { return outputs_; }
   int num_params() const { return static_cast<int>(params_.size()); }
-  long long forward_macs() const;  // multiply-adds per sample
+  long long forward_macs() const;  ///< multiply-adds per sample
   const NetworkSpec& spec() const { return spec_; }
-  // The topology with input and output sizes: equal texts mean compatible parameter vectors.
+  /// The topology with input and output sizes: equal texts mean compatible parameter vectors.
   const std::string& topology_text() const { return topology_text_; }
-  // "4 -> dense 64 relu -> dense 64 relu -> dense 5 linear (4,805 parameters)"
+  /// "4 -> dense 64 relu -> dense 64 relu -> dense 5 linear (4,805 parameters)"
   std::string describe() const;
 
   void reserve(int batch);
-  // One column per sample in, one column per sample out; the result stays valid until the next
-  // forward(). backward() refers to the most recent forward().
+  /// One column per sample in, one column per sample out; the result stays valid until the next
+  /// forward(). backward() refers to the most recent forward().
   ConstRef<T> forward(ConstRef<T> x);
-  // Adds dL/dparams for dL/doutput = dy (output_size x batch) to grads(); with
-  // input_gradient, also computes dL/dx (see input_gradient()).
+  /// Adds dL/dparams for dL/doutput = dy (output_size x batch) to grads(); with
+  /// input_gradient, also computes dL/dx (see input_gradient()).
   void backward(ConstRef<T> dy, bool input_gradient = false);
   ConstRef<T> input_gradient() const;
   void zero_grad() { grads_.setZero(); }
@@ -49,10 +49,10 @@ class Network {
   Vector<T>& grads() { return grads_; }
   const Vector<T>& grads() const { return grads_; }
 
-  // The target-network operations of DQN. Both throw std::invalid_argument for a network of
-  // another topology.
+  /// The target-network operations of DQN. Both throw std::invalid_argument for a network of
+  /// another topology.
   void copy_params_from(const Network& source);
-  // theta <- tau * theta_source + (1 - tau) * theta (Polyak averaging).
+  /// theta <- tau * theta_source + (1 - tau) * theta (Polyak averaging).
   void soft_update_from(const Network& source, T tau);
 
  private:
@@ -62,15 +62,15 @@ class Network {
   Shape input_;
   int outputs_;
   std::vector<std::unique_ptr<Layer<T>>> layers_;
-  std::vector<Shape> shapes_;  // shapes_[i] is the input of layer i; the last is the output
+  std::vector<Shape> shapes_;  ///< shapes_[i] is the input of layer i; the last is the output
   Vector<T> params_, grads_;
-  std::vector<Matrix<T>> activations_;  // [0] the input, [i + 1] the output of layer i
-  std::vector<Matrix<T>> deltas_;       // gradients with respect to activations_
+  std::vector<Matrix<T>> activations_;  ///< [0] the input, [i + 1] the output of layer i
+  std::vector<Matrix<T>> deltas_;       ///< gradients with respect to activations_
   Eigen::Index batch_ = 0;
   std::string topology_text_;
 };
 
-// The parameter spec of a dense output layer, for code that builds topologies by hand.
+/// The parameter spec of a dense output layer, for code that builds topologies by hand.
 LayerEntry dense_entry(int units, Activation activation);
 
 }  // namespace marl::nn

@@ -6,11 +6,11 @@
 
 namespace marl::nn {
 
-// Max pooling per channel over size x size windows (stride defaults to the size: windows do not
-// overlap). The gradient goes to the first maximum of each window.
+/// Max pooling per channel over size x size windows (stride defaults to the size: windows do not
+/// overlap). The gradient goes to the first maximum of each window.
 struct MaxPoolDef {
   int size = 0;
-  int stride = 0;  // 0: the window size
+  int stride = 0;  ///< 0: the window size
 };
 
 template <class T>
@@ -29,14 +29,14 @@ class MaxPool final : public Layer<T> {
   int size_, stride_;
   Shape input_;
   int out_h_, out_w_;
-  std::vector<int> argmax_;  // input index of each output element, per sample
+  std::vector<int> argmax_;  ///< input index of each output element, per sample
 };
 
 struct FlattenDef {
   bool flatten = true;
 };
 
-// Marks the change from a spatial to a flat layout; the data is already flat, so it copies.
+/// Marks the change from a spatial to a flat layout; the data is already flat, so it copies.
 template <class T>
 class Flatten final : public Layer<T> {
  public:

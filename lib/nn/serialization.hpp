@@ -7,16 +7,16 @@
 
 namespace marl::nn {
 
-// Model files ("MARLNET" format, version 1): the topology text, the parameters and, optionally,
-// the optimizer's state, closed by a 64-bit checksum. Written to a temporary name and renamed.
+/// Model files ("MARLNET" format, version 1): the topology text, the parameters and, optionally,
+/// the optimizer's state, closed by a 64-bit checksum. Written to a temporary name and renamed.
 template <class T>
 void save_network(const std::filesystem::path& path, const Network<T>& network,
                   Optimizer<T>* optimizer = nullptr);
 
-// Loads into an existing network (and optimizer, if given and the file has its state). A file
-// that is not a model file, is truncated or corrupted, was saved with another precision or
-// topology, or holds another optimizer's state is refused with an InputError naming the file,
-// and nothing is changed: the network is never half-loaded.
+/// Loads into an existing network (and optimizer, if given and the file has its state). A file
+/// that is not a model file, is truncated or corrupted, was saved with another precision or
+/// topology, or holds another optimizer's state is refused with an InputError naming the file,
+/// and nothing is changed: the network is never half-loaded.
 template <class T>
 void load_network(const std::filesystem::path& path, Network<T>& network,
                   Optimizer<T>* optimizer = nullptr);

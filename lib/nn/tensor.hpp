@@ -5,8 +5,9 @@
 
 namespace marl::nn {
 
-// Activations and gradients are matrices with one column per sample (a whole minibatch at
-// once); a sample with a spatial shape is stored channel-major, (c, h, w) -> c * H * W + h * W + w.
+/// Activations and gradients are matrices with one column per sample (a whole minibatch at
+/// once); a sample with a spatial shape is stored channel-major, (c, h, w) -> c * H * W + h * W +
+/// w.
 template <class T>
 using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 template <class T>

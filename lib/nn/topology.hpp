@@ -18,38 +18,38 @@ struct LayerEntry {
   std::shared_ptr<const LayerBuilder> builder;
 };
 
-// A topology T = {L_1, ..., L_m} (report eq. 4.12) as written under `network:`:
-//
-//   network:
-//     layers: [{conv: 8, kernel: 3, activation: relu}, {maxpool: 2}, flatten,
-//              {dense: 64, activation: relu}]
-//     init: he_uniform
-//     output_activation: linear
-//
-// The output layer is not listed: a dense layer with as many units as the problem needs
-// (one per action, say) is appended when the network is built.
+/// A topology T = {L_1, ..., L_m} (report eq. 4.12) as written under `network:`:
+///
+///   network:
+///     layers: [{conv: 8, kernel: 3, activation: relu}, {maxpool: 2}, flatten,
+///              {dense: 64, activation: relu}]
+///     init: he_uniform
+///     output_activation: linear
+///
+/// The output layer is not listed: a dense layer with as many units as the problem needs
+/// (one per action, say) is appended when the network is built.
 struct NetworkSpec {
   std::vector<LayerEntry> layers;
   InitScheme init = InitScheme::XavierUniform;
   Activation output_activation = Activation::Linear;
   SourceLocation where;
 
-  // One line per layer with every option, the same text for the same topology.
+  /// One line per layer with every option, the same text for the same topology.
   std::string to_text() const;
 };
 
-// The keys of `network:` besides `layers` (init, output_activation).
+/// The keys of `network:` besides `layers` (init, output_activation).
 const Fields<NetworkSpec>& network_fields();
 std::string init_scheme_name(InitScheme scheme);
 
-// Validates a `network:` mapping; errors name file, line, column and key path
-// ("network.layers[2].kernel"). Throws InputError.
+/// Validates a `network:` mapping; errors name file, line, column and key path
+/// ("network.layers[2].kernel"). Throws InputError.
 NetworkSpec parse_network_spec(const ConfigDocument& doc, const YAML::Node& node,
                                const std::string& path);
-// The same from YAML text, for code and tests: "{layers: [{dense: 64, activation: relu}]}".
+/// The same from YAML text, for code and tests: "{layers: [{dense: 64, activation: relu}]}".
 NetworkSpec parse_network_spec(std::string_view yaml);
 
-// The layer types with their options, for `marl-run --list`.
+/// The layer types with their options, for `marl-run --list`.
 void print_network_reference(std::ostream& out);
 
 }  // namespace marl::nn

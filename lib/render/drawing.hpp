@@ -13,7 +13,7 @@ namespace marl::render {
 
 inline const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrid(200, 200, 200),
     kBlocked(90, 90, 90), kGoal(80, 190, 80), kPit(70, 70, 220), kMeeting(60, 200, 230);
-// Distinguishable colours for agents (BGR).
+/// Distinguishable colours for agents (BGR).
 inline const cv::Scalar kAgents[] = {{200, 120, 30}, {40, 120, 230}, {150, 60, 170},
                                      {60, 170, 60},  {30, 30, 200},  {140, 140, 20}};
 
@@ -26,7 +26,7 @@ inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale,
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
-// Cell (row, col) of a rows x cols map drawn into a square canvas; row 0 at the top.
+/// Cell (row, col) of a rows x cols map drawn into a square canvas; row 0 at the top.
 struct GridLayout {
   int rows, cols;
   double cell, x0, y0;

@@ -10,20 +10,20 @@
 
 namespace marl::render {
 
-// Top-down pictures of the domains. Frames are 8-bit BGR images of `size` x `size` pixels,
-// drawn from the environment's current state only (a function of the state, so a replayed
-// episode gives the same frames).
+/// Top-down pictures of the domains. Frames are 8-bit BGR images of `size` x `size` pixels,
+/// drawn from the environment's current state only (a function of the state, so a replayed
+/// episode gives the same frames).
 struct FrameOptions {
   int size = 480;
 };
 
-// How one domain is drawn. Each domain's drawer lives in its own file (draw_<domain>.cpp) and
-// registers itself, so a new environment touches no central file:
-//
-//   const bool registered = DrawerRegistry::global().add(drawer_for<GridWorld>("gridworld", &f));
+/// How one domain is drawn. Each domain's drawer lives in its own file (draw_<domain>.cpp) and
+/// registers itself, so a new environment touches no central file:
+///
+///   const bool registered = DrawerRegistry::global().add(drawer_for<GridWorld>("gridworld", &f));
 struct Drawer {
   std::string name;
-  std::function<bool(const Environment&)> draws;  // whether this drawer is for `env`
+  std::function<bool(const Environment&)> draws;  ///< whether this drawer is for `env`
   std::function<cv::Mat(const Environment&, int size)> draw;
 };
 
@@ -31,14 +31,14 @@ class DrawerRegistry {
  public:
   static DrawerRegistry& global();
   bool add(Drawer drawer);
-  // The drawer of an (unwrapped) environment, or nullptr.
+  /// The drawer of an (unwrapped) environment, or nullptr.
   const Drawer* find(const Environment& env) const;
 
  private:
   std::vector<Drawer> drawers_;
 };
 
-// The drawer of the domain type T, drawn by `draw(env, size)`.
+/// The drawer of the domain type T, drawn by `draw(env, size)`.
 template <class T>
 Drawer drawer_for(std::string name, cv::Mat (*draw)(const T&, int)) {
   return {
@@ -47,9 +47,9 @@ Drawer drawer_for(std::string name, cv::Mat (*draw)(const T&, int)) {
       [draw](const Environment& env, int size) { return draw(dynamic_cast<const T&>(env), size); }};
 }
 
-// Whether there is a renderer for this environment's domain.
+/// Whether there is a renderer for this environment's domain.
 bool can_render(const Environment& env);
-// Throws std::invalid_argument for a domain without a renderer.
+/// Throws std::invalid_argument for a domain without a renderer.
 cv::Mat render_frame(const Environment& env, const FrameOptions& options = {});
 
 }  // namespace marl::render

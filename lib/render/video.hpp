@@ -13,9 +13,9 @@ class VideoWriter;
 
 namespace marl::render {
 
-// An MJPG .avi written with OpenCV's built-in writer (no FFmpeg needed; the same frames give
-// the same bytes). Written under a temporary name and renamed by close(), so a killed run
-// leaves no half file under the final name.
+/// An MJPG .avi written with OpenCV's built-in writer (no FFmpeg needed; the same frames give
+/// the same bytes). Written under a temporary name and renamed by close(), so a killed run
+/// leaves no half file under the final name.
 class VideoFile {
  public:
   VideoFile(std::filesystem::path path, int size, double fps);
@@ -34,8 +34,8 @@ class VideoFile {
   int frames_ = 0;
 };
 
-// Records a frame of the wrapped environment after every reset and step into a VideoFile,
-// for up to `max_episodes` episodes; later episodes pass through unrecorded.
+/// Records a frame of the wrapped environment after every reset and step into a VideoFile,
+/// for up to `max_episodes` episodes; later episodes pass through unrecorded.
 class VideoRecorder final : public EnvironmentWrapper {
  public:
   VideoRecorder(Environment& inner, VideoFile& video, FrameOptions options, int max_episodes);
@@ -51,7 +51,7 @@ class VideoRecorder final : public EnvironmentWrapper {
   int episodes_ = 0;
 };
 
-// A PNG snapshot of the environment's current state.
+/// A PNG snapshot of the environment's current state.
 void write_png(const Environment& env, const std::filesystem::path& path,
                const FrameOptions& options = {});
 

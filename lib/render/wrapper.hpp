@@ -6,9 +6,9 @@
 
 namespace marl::render {
 
-// An environment that forwards everything to the one it wraps; the decorators of this module
-// (pixel observations, video recording) override what they change. render_frame() draws the
-// innermost environment.
+/// An environment that forwards everything to the one it wraps; the decorators of this module
+/// (pixel observations, video recording) override what they change. render_frame() draws the
+/// innermost environment.
 class EnvironmentWrapper : public Environment {
  public:
   explicit EnvironmentWrapper(Environment& inner) : inner_(inner) {}
@@ -43,7 +43,7 @@ class EnvironmentWrapper : public Environment {
   Environment& inner_;
 };
 
-// The innermost environment below any wrappers.
+/// The innermost environment below any wrappers.
 const Environment& unwrap(const Environment& env);
 
 }  // namespace marl::render

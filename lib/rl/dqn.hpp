@@ -18,16 +18,16 @@ struct DqnDef {
   double gamma = 0.99;
   long long total_steps = 50000;
   long long learning_starts = 1000;
-  int train_frequency = 1;  // environment steps per update
+  int train_frequency = 1;  ///< environment steps per update
   int batch_size = 32;
-  int epochs = 1;        // gradient passes over each sampled batch (report Figure 12)
-  TargetUpdater target;  // hard copy every hard_every steps, or Polyak averaging per update
+  int epochs = 1;        ///< gradient passes over each sampled batch (report Figure 12)
+  TargetUpdater target;  ///< hard copy every hard_every steps, or Polyak averaging per update
   bool double_dqn = false;
   EpsilonSchedule epsilon;
   nn::LossDef loss;
-  bool one_hot_input = false;  // one-hot of the tabular state instead of the global state
-  // What steps_to_convergence judges; Auto is Optimum where the exact value can be computed,
-  // else None (resolved when the learner is built).
+  bool one_hot_input = false;  ///< one-hot of the tabular state instead of the global state
+  /// What steps_to_convergence judges; Auto is Optimum where the exact value can be computed,
+  /// else None (resolved when the learner is built).
   enum class Reference { Auto, None, Optimum, Value } reference = Reference::Auto;
   double reference_value = 0;
   double tolerance = 0.01;
@@ -36,10 +36,10 @@ struct DqnDef {
   ReplayDef replay;
 };
 
-// Deep Q-learning (report sections 4.11-4.15): epsilon-greedy steps into a replay memory,
-// minibatch updates of the online network towards r + gamma max_a' Q_target(s', a') (double DQN:
-// Q_target(s', argmax_a' Q_online(s', a'))), target network by hard copies or Polyak averaging.
-// Multi-agent environments are learned centrally over the joint action (agent 0 fastest).
+/// Deep Q-learning (report sections 4.11-4.15): epsilon-greedy steps into a replay memory,
+/// minibatch updates of the online network towards r + gamma max_a' Q_target(s', a') (double DQN:
+/// Q_target(s', argmax_a' Q_online(s', a'))), target network by hard copies or Polyak averaging.
+/// Multi-agent environments are learned centrally over the joint action (agent 0 fastest).
 class Dqn final : public Algorithm {
  public:
   Dqn(const Environment& env, DqnDef def);

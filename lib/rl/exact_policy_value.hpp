@@ -10,19 +10,19 @@
 
 namespace marl {
 
-// The exact value of a learner's greedy policy from the start distribution, next to the optimum
-// V*(start) from value iteration, for environments with a tabular model. Monte-Carlo evaluation
-// returns are noisy, and two equally optimal policies can score differently on the same random
-// numbers; this is the noise-free yardstick for "has reached the optimum".
+/// The exact value of a learner's greedy policy from the start distribution, next to the optimum
+/// V*(start) from value iteration, for environments with a tabular model. Monte-Carlo evaluation
+/// returns are noisy, and two equally optimal policies can score differently on the same random
+/// numbers; this is the noise-free yardstick for "has reached the optimum".
 class ExactPolicyValue {
  public:
-  // Models with more (state, action) pairs than this are not compiled: evaluation of a policy
-  // then costs more than the training between two evaluations.
+  /// Models with more (state, action) pairs than this are not compiled: evaluation of a policy
+  /// then costs more than the training between two evaluations.
   static constexpr double kMaxRows = 5e6;
 
-  // Whether the environment has a tabular model small enough to compile.
+  /// Whether the environment has a tabular model small enough to compile.
   static bool available(const Environment& env);
-  // nullptr when it is not available().
+  /// nullptr when it is not available().
   static std::unique_ptr<ExactPolicyValue> create(const Environment& env, double gamma);
 
   ExactPolicyValue(const TabularModel& model, double gamma);
@@ -30,13 +30,13 @@ class ExactPolicyValue {
   double optimal_value() const { return optimal_value_; }
   int num_states() const { return model_.num_states; }
 
-  // sum_s0 p(s0) V^pi(s0) for the deterministic policy pi[s] (a joint action index of the model).
+  /// sum_s0 p(s0) V^pi(s0) for the deterministic policy pi[s] (a joint action index of the model).
   double value(std::span<const int> policy) const;
 
-  // The network's greedy joint action in every state. Moves `env` through the states, so the
-  // caller resets it afterwards.
+  /// The network's greedy joint action in every state. Moves `env` through the states, so the
+  /// caller resets it afterwards.
   void greedy_policy(QNetwork& q, Environment& env, std::vector<int>& policy) const;
-  // value() of that greedy policy (same caveat about `env`).
+  /// value() of that greedy policy (same caveat about `env`).
   double greedy_value(QNetwork& q, Environment& env);
 
  private:
@@ -45,7 +45,7 @@ class ExactPolicyValue {
   CompiledModel model_;
   double gamma_;
   double optimal_value_ = 0;
-  std::vector<int> policy_;  // scratch of greedy_value
+  std::vector<int> policy_;  ///< scratch of greedy_value
 };
 
 }  // namespace marl

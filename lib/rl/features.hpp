@@ -8,23 +8,23 @@
 
 namespace marl {
 
-// State features phi(s) for linear value functions, computed from the state's coordinates
-// (TabularModel::state_coordinates: row and column, or one pair per agent).
+/// State features phi(s) for linear value functions, computed from the state's coordinates
+/// (TabularModel::state_coordinates: row and column, or one pair per agent).
 struct FeatureDef {
   enum class Kind {
-    State,      // one-hot over the whole state: the tabular representation in linear form
-    Variables,  // one-hot per state variable (no interactions between variables)
-    Tiles,      // tile coding over all variables jointly, several offset tilings
-    Rbf,        // Gaussian radial basis functions on a grid over all variables
+    State,      ///< one-hot over the whole state: the tabular representation in linear form
+    Variables,  ///< one-hot per state variable (no interactions between variables)
+    Tiles,      ///< tile coding over all variables jointly, several offset tilings
+    Rbf,        ///< Gaussian radial basis functions on a grid over all variables
   };
   Kind kind = Kind::Variables;
-  int tilings = 4;           // Tiles: number of offset tilings
-  double tile_width = 2.0;   // Tiles: tile size in cells
-  int rbf_per_variable = 5;  // Rbf: centres along each variable
-  bool bias = true;          // a constant feature (not for State)
+  int tilings = 4;           ///< Tiles: number of offset tilings
+  double tile_width = 2.0;   ///< Tiles: tile size in cells
+  int rbf_per_variable = 5;  ///< Rbf: centres along each variable
+  bool bias = true;          ///< a constant feature (not for State)
 };
 
-// Sparse features of every state, precomputed.
+/// Sparse features of every state, precomputed.
 class StateFeatures {
  public:
   StateFeatures(const TabularModel& model, FeatureDef def);

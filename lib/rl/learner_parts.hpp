@@ -17,7 +17,7 @@ namespace marl {
 // an exploration schedule, epsilon-greedy action choice, a batch gatherer, the TD target, the
 // target-network updater and the learning-curve statistics.
 
-// Epsilon from `start` to `end` over `decay_steps` steps, linearly or geometrically, then held.
+/// Epsilon from `start` to `end` over `decay_steps` steps, linearly or geometrically, then held.
 struct EpsilonSchedule {
   double start = 1.0, end = 0.05;
   long long decay_steps = 10000;
@@ -26,12 +26,12 @@ struct EpsilonSchedule {
   double at(long long step) const;
 };
 
-// A uniformly random joint action of the network's output.
+/// A uniformly random joint action of the network's output.
 int random_joint_action(const QNetwork& q, Rng& rng);
-// With probability epsilon a random joint action, else the greedy one.
+/// With probability epsilon a random joint action, else the greedy one.
 int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng);
 
-// A minibatch of transitions copied out of a replay memory: one column per transition.
+/// A minibatch of transitions copied out of a replay memory: one column per transition.
 struct TransitionBatch {
   nn::Matrix<float> observations, next_observations;
   std::vector<int> actions;
@@ -40,30 +40,30 @@ struct TransitionBatch {
 
   TransitionBatch(int observation_size, int batch_size);
   Eigen::Index size() const { return observations.cols(); }
-  // Copies the transitions `indices` of `replay` (as many as the batch holds).
+  /// Copies the transitions `indices` of `replay` (as many as the batch holds).
   void gather(const Replay& replay, std::span<const std::size_t> indices);
 };
 
-// The one-step TD target y = r + discount * Q_target(s', a*) (0 at termination), with a* the
-// target's argmax or, for double DQN, the online network's (van Hasselt et al. 2016).
-// `discount` is gamma; an n-step return would pass gamma^n with the n-step reward.
+/// The one-step TD target y = r + discount * Q_target(s', a*) (0 at termination), with a* the
+/// target's argmax or, for double DQN, the online network's (van Hasselt et al. 2016).
+/// `discount` is gamma; an n-step return would pass gamma^n with the n-step reward.
 class TdTarget {
  public:
   TdTarget(double discount, bool double_q) : discount_(discount), double_q_(double_q) {}
 
-  // Writes y (1 x batch). Truncation is not termination: the batch's `terminal` flags only
-  // stop the bootstrap of transitions that really ended.
+  /// Writes y (1 x batch). Truncation is not termination: the batch's `terminal` flags only
+  /// stop the bootstrap of transitions that really ended.
   void compute(nn::Network<float>& online, nn::Network<float>& target, const TransitionBatch& batch,
                nn::Matrix<float>& y) const;
 
  private:
   double discount_;
   bool double_q_;
-  mutable std::vector<int> online_best_;  // scratch of double_q
+  mutable std::vector<int> online_best_;  ///< scratch of double_q
 };
 
-// Keeps a target network behind the online one: Polyak averaging after every update when tau
-// > 0, else a hard copy every `hard_every` ticks of the caller's clock (DQN: environment steps).
+/// Keeps a target network behind the online one: Polyak averaging after every update when tau
+/// > 0, else a hard copy every `hard_every` ticks of the caller's clock (DQN: environment steps).
 struct TargetUpdater {
   double tau = 0.0;
   long long hard_every = 500;
@@ -73,11 +73,11 @@ struct TargetUpdater {
                   nn::Network<float>& target) const;
 };
 
-// The training statistics between two curve rows of a Q-learner: mean loss per update and mean
-// |TD error| and Q(s, a) per sampled transition.
+/// The training statistics between two curve rows of a Q-learner: mean loss per update and mean
+/// |TD error| and Q(s, a) per sampled transition.
 class UpdateStats {
  public:
-  // Losses are added as they come (one per gradient pass, already divided by the passes).
+  /// Losses are added as they come (one per gradient pass, already divided by the passes).
   void add_loss(double loss) { loss_sum_ += loss; }
   void count_update() { ++updates_; }
   void add_sample(double td_error, double q) {
@@ -85,7 +85,7 @@ class UpdateStats {
     q_sum_ += q;
   }
   long long updates() const { return updates_; }
-  // NaN when no update happened since the last reset.
+  /// NaN when no update happened since the last reset.
   double mean_loss() const;
   double mean_td_error(int batch_size) const;
   double mean_q(int batch_size) const;

@@ -11,20 +11,20 @@ namespace marl {
 
 struct NfqDef {
   double gamma = 0.95;
-  int iterations = 20;  // collect-then-refit rounds
+  int iterations = 20;  ///< collect-then-refit rounds
   int episodes_per_iteration = 20;
-  double epsilon = 0.2;  // exploration while collecting (the first round is random)
-  int fit_epochs = 20;   // passes over the whole stored set per round
+  double epsilon = 0.2;  ///< exploration while collecting (the first round is random)
+  int fit_epochs = 20;   ///< passes over the whole stored set per round
   int batch_size = 64;
   bool one_hot_input = false;
   nn::NetworkSpec network;
   nn::OptimizerDef optimizer;
 };
 
-// Neural fitted Q iteration (Riedmiller 2005; report section 4.11): every round collects episodes
-// into a growing set of transitions, freezes the targets r + gamma max_a' Q(s', a') of the whole
-// set under the current network, and refits the network to them for `fit_epochs` passes of
-// shuffled minibatches (masked squared error, eq. 4.14).
+/// Neural fitted Q iteration (Riedmiller 2005; report section 4.11): every round collects episodes
+/// into a growing set of transitions, freezes the targets r + gamma max_a' Q(s', a') of the whole
+/// set under the current network, and refits the network to them for `fit_epochs` passes of
+/// shuffled minibatches (masked squared error, eq. 4.14).
 class Nfq final : public Algorithm {
  public:
   Nfq(const Environment& env, NfqDef def);

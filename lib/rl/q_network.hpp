@@ -13,16 +13,16 @@
 
 namespace marl {
 
-// A network that gives Q over an environment's joint action, shared by the deep learners: the
-// encoding of the environment as network input (its global state, or a one-hot of its tabular
-// state), the decoding of a joint action into one action per agent (agent 0 fastest, as in the
-// tabular models), and the greedy policy.
+/// A network that gives Q over an environment's joint action, shared by the deep learners: the
+/// encoding of the environment as network input (its global state, or a one-hot of its tabular
+/// state), the decoding of a joint action into one action per agent (agent 0 fastest, as in the
+/// tabular models), and the greedy policy.
 class QNetwork {
  public:
   QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input);
 
   int input_size() const { return input_size_; }
-  // (channels, height, width) of a 3-dimensional state (pixels), else (input_size, 1, 1).
+  /// (channels, height, width) of a 3-dimensional state (pixels), else (input_size, 1, 1).
   const nn::Shape& input_shape() const { return input_shape_; }
   int joint_actions() const { return joint_actions_; }
   nn::Network<float>& net() { return *net_; }
@@ -33,7 +33,7 @@ class QNetwork {
   int greedy(const Environment& env);
   JointPolicy greedy_policy();
 
-  // Loads run_dir/model.bin and evaluates the greedy policy on the "evaluation" stream.
+  /// Loads run_dir/model.bin and evaluates the greedy policy on the "evaluation" stream.
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes, double gamma);
 

@@ -14,46 +14,46 @@ namespace marl {
 class SectionValues;
 
 struct ReplayDef {
-  std::size_t capacity = 10000;  // the report's memory size; FIFO beyond it
+  std::size_t capacity = 10000;  ///< the report's memory size; FIFO beyond it
   bool prioritized = false;
-  // Proportional prioritization (Schaul et al. 2016): p_i = (|delta_i| + eps)^alpha, sampled with
-  // P(i) = p_i / sum_k p_k, weights w_i = (N P(i))^-beta normalised by the largest weight.
+  /// Proportional prioritization (Schaul et al. 2016): p_i = (|delta_i| + eps)^alpha, sampled with
+  /// P(i) = p_i / sum_k p_k, weights w_i = (N P(i))^-beta normalised by the largest weight.
   double alpha = 0.6;
-  double beta0 = 0.4;  // annealed linearly to 1 over beta_steps samples, then held
+  double beta0 = 0.4;  ///< annealed linearly to 1 over beta_steps samples, then held
   long long beta_steps = 100000;
   double eps = 1e-6;
   enum class Normalize { Memory, Batch } normalize = Normalize::Memory;
 };
 
-// The `replay:` section, for any learner with a replay memory; `replay_section(sections)` reads
-// it (its defaults when the config leaves it out) and marks it used.
+/// The `replay:` section, for any learner with a replay memory; `replay_section(sections)` reads
+/// it (its defaults when the config leaves it out) and marks it used.
 const Fields<ReplayDef>& replay_fields();
 const ReplayDef& replay_section(const SectionValues& sections);
 
 struct ReplaySample {
   std::vector<std::size_t> indices;
-  std::vector<float> weights;  // importance-sampling weights (1 for uniform replay)
-  std::vector<double> masses;  // scratch: the stratified draws of prioritized sampling
+  std::vector<float> weights;  ///< importance-sampling weights (1 for uniform replay)
+  std::vector<double> masses;  ///< scratch: the stratified draws of prioritized sampling
 };
 
-// Experience replay (report sections 4.12 and 4.14): a FIFO memory of transitions
-// (s, a, r, s', terminal), sampled uniformly or by priority from a sum tree (new transitions get
-// the current maximum priority; stratified sampling over `batch` equal ranges of the total).
+/// Experience replay (report sections 4.12 and 4.14): a FIFO memory of transitions
+/// (s, a, r, s', terminal), sampled uniformly or by priority from a sum tree (new transitions get
+/// the current maximum priority; stratified sampling over `batch` equal ranges of the total).
 class Replay {
  public:
-  // Transitions whose observations have `observation_size` numbers.
+  /// Transitions whose observations have `observation_size` numbers.
   Replay(ReplayDef def, int observation_size);
 
   const ReplayDef& def() const { return def_; }
   std::size_t size() const { return size_; }
   void add(std::span<const float> observation, int action, float reward,
            std::span<const float> next_observation, bool terminal);
-  // Draws `batch` indices (with replacement); advances beta's annealing by one step.
+  /// Draws `batch` indices (with replacement); advances beta's annealing by one step.
   void sample(std::size_t batch, Rng& rng, ReplaySample& out);
-  // p_i = (|delta_i| + eps)^alpha for the sampled indices (prioritized replay only).
+  /// p_i = (|delta_i| + eps)^alpha for the sampled indices (prioritized replay only).
   void update_priorities(std::span<const std::size_t> indices, std::span<const double> td_errors);
   double beta() const;
-  // Prioritized replay only (uniform replay keeps no priorities).
+  /// Prioritized replay only (uniform replay keeps no priorities).
   double priority(std::size_t index) const { return tree_.get(index); }
 
   std::span<const float> observation(std::size_t i) const {

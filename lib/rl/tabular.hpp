@@ -11,16 +11,16 @@
 
 namespace marl {
 
-// A TabularModel flattened once into compressed rows, so a Bellman sweep is a tight loop over
-// arrays instead of a virtual call and a vector per (state, action).
+/// A TabularModel flattened once into compressed rows, so a Bellman sweep is a tight loop over
+/// arrays instead of a virtual call and a vector per (state, action).
 struct CompiledModel {
   int num_states = 0;
   int num_actions = 0;
-  std::vector<int> row_begin;  // (state * num_actions + action) -> first outcome; size S*A + 1
+  std::vector<int> row_begin;  ///< (state * num_actions + action) -> first outcome; size S*A + 1
   std::vector<int> next_state;
   std::vector<double> probability;
-  std::vector<double> expected_reward;  // sum over outcomes of p * r, per (state, action)
-  std::vector<unsigned char> terminal;  // per state
+  std::vector<double> expected_reward;  ///< sum over outcomes of p * r, per (state, action)
+  std::vector<unsigned char> terminal;  ///< per state
   std::vector<std::pair<int, double>> initial;
 
   std::size_t row(int state, int action) const {
@@ -29,27 +29,27 @@ struct CompiledModel {
   }
 };
 
-// Throws std::logic_error if a row is not a probability distribution (a bug in the model).
+/// Throws std::logic_error if a row is not a probability distribution (a bug in the model).
 CompiledModel compile_model(const TabularModel& model);
 
-// V(s) = max_a Q(s, a), 0 for terminal states.
+/// V(s) = max_a Q(s, a), 0 for terminal states.
 void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v);
 
-// One synchronous Bellman optimality backup of every (s, a) (Algorithm 1):
-// q_next(s,a) = sum_s' T(s,a,s') [R(s,a,s') + gamma max_a' q(s',a')], terminal rows 0.
-// `v` is scratch of size num_states. Returns max |q_next - q|.
+/// One synchronous Bellman optimality backup of every (s, a) (Algorithm 1):
+/// q_next(s,a) = sum_s' T(s,a,s') [R(s,a,s') + gamma max_a' q(s',a')], terminal rows 0.
+/// `v` is scratch of size num_states. Returns max |q_next - q|.
 double bellman_sweep(const CompiledModel& m, double gamma, std::span<const double> q,
                      std::span<double> q_next, std::span<double> v);
 
-// The lowest-index action among the maxima of one Q row (ties broken deterministically).
+/// The lowest-index action among the maxima of one Q row (ties broken deterministically).
 int greedy_action(std::span<const double> q_row);
 
 }  // namespace marl
 
 namespace marl {
 
-// The exact value of a deterministic policy (policy[s] = action; ignored at terminal states) by
-// iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`).
+/// The exact value of a deterministic policy (policy[s] = action; ignored at terminal states) by
+/// iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`).
 std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
                                   double tolerance = 1e-10, int max_sweeps = 100000);
 
@@ -59,8 +59,8 @@ namespace marl {
 
 class RunContext;
 
-// values.csv (the state's own columns, then value and greedy_action; "none" at terminal states,
-// where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture.
+/// values.csv (the state's own columns, then value and greedy_action; "none" at terminal states,
+/// where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture.
 std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
                                   std::span<const int> policy, std::span<const double> values);
 
@@ -68,10 +68,10 @@ std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
 
 namespace marl {
 
-// The greedy policy a tabular run wrote to run_dir/values.csv, one action per state (-1 at
-// terminal states), and its evaluation on the "evaluation" stream, so that a saved tabular run
-// replays like a saved network. A missing, short or foreign values.csv is an InputError naming
-// the file and line.
+/// The greedy policy a tabular run wrote to run_dir/values.csv, one action per state (-1 at
+/// terminal states), and its evaluation on the "evaluation" stream, so that a saved tabular run
+/// replays like a saved network. A missing, short or foreign values.csv is an InputError naming
+/// the file and line.
 std::vector<int> read_tabular_policy(const std::filesystem::path& run_dir,
                                      const TabularModel& model);
 ReturnStats evaluate_tabular_policy(const TabularModel& model, std::span<const int> policy,

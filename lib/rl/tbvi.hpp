@@ -14,39 +14,39 @@ namespace marl {
 struct TbviDef {
   enum class Representation { Tabular, Linear, Network };
   double gamma = 0.9;
-  double epsilon = 0.2;      // exploration of the trajectories
-  double alpha = 1.0;        // step size (1 is exact for the tabular representation)
-  int samples = 0;           // L1 next states drawn per visited (s, a); 0: the expectation
-  double threshold = 0.005;  // converged when max |delta| of a trajectory stays below this...
-  int consecutive = 100;     // ...for this many trajectories in a row (RLPy: 5)
+  double epsilon = 0.2;      ///< exploration of the trajectories
+  double alpha = 1.0;        ///< step size (1 is exact for the tabular representation)
+  int samples = 0;           ///< L1 next states drawn per visited (s, a); 0: the expectation
+  double threshold = 0.005;  ///< converged when max |delta| of a trajectory stays below this...
+  int consecutive = 100;     ///< ...for this many trajectories in a row (RLPy: 5)
   int max_trajectories = 100000;
-  // The initial Q of every non-terminal (s, a). Trajectories only correct the values they visit,
-  // so an optimistic start (at least the best return) makes them explore; 0 can stop early on a
-  // poor path.
+  /// The initial Q of every non-terminal (s, a). Trajectories only correct the values they visit,
+  /// so an optimistic start (at least the best return) makes them explore; 0 can stop early on a
+  /// poor path.
   double q_init = 1.0;
   Representation representation = Representation::Tabular;
-  FeatureDef features;  // for Linear
-  // For Network: Q(s, .) = net(state coordinates scaled to [0, 1]); the (s, Q+) pairs of each
-  // trajectory are fitted with `epochs` gradient steps of the masked squared loss.
+  FeatureDef features;  ///< for Linear
+  /// For Network: Q(s, .) = net(state coordinates scaled to [0, 1]); the (s, Q+) pairs of each
+  /// trajectory are fitted with `epochs` gradient steps of the masked squared loss.
   nn::NetworkSpec network;
   nn::OptimizerDef optimizer;
   int epochs = 10;
 };
 
-// Trajectory-based value iteration (report Algorithm 2): epsilon-greedy trajectories through the
-// environment; at each visited (s, a), L1 next states s'_j ~ T(s, a, .) from the explicit model,
-// Q+ = mean_j [r_j + gamma max_a' Q(s'_j, a')], delta = Q+ - Q(s, a) and
-// theta <- theta + alpha delta phi(s, a). Tabular, linear over StateFeatures with one weight
-// block per action, or a network fitted to the trajectory's targets.
+/// Trajectory-based value iteration (report Algorithm 2): epsilon-greedy trajectories through the
+/// environment; at each visited (s, a), L1 next states s'_j ~ T(s, a, .) from the explicit model,
+/// Q+ = mean_j [r_j + gamma max_a' Q(s'_j, a')], delta = Q+ - Q(s, a) and
+/// theta <- theta + alpha delta phi(s, a). Tabular, linear over StateFeatures with one weight
+/// block per action, or a network fitted to the trajectory's targets.
 class Tbvi final : public Algorithm {
  public:
   Tbvi(const TabularModel& model, TbviDef def);
 
-  // The network of the Network representation (nullptr otherwise).
+  /// The network of the Network representation (nullptr otherwise).
   const nn::Network<float>* network() const { return net_.get(); }
 
   void run(RunContext& ctx) override;
-  // The greedy policy saved in values.csv.
+  /// The greedy policy saved in values.csv.
   bool can_evaluate_saved() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override {
@@ -60,7 +60,7 @@ class Tbvi final : public Algorithm {
  private:
   double max_q(int state) const;
   void update(int state, int action, double step);
-  // max_a Q(s, a) of several states at once (one network forward for all of them).
+  /// max_a Q(s, a) of several states at once (one network forward for all of them).
   void max_q_many(std::span<const int> states, std::span<double> out) const;
   void fit_network(std::span<const int> states, std::span<const int> actions,
                    std::span<const double> targets);
@@ -68,11 +68,11 @@ class Tbvi final : public Algorithm {
   const TabularModel& model_;
   TbviDef def_;
   int actions_;
-  std::unique_ptr<StateFeatures> features_;  // Linear only
-  std::vector<double> theta_;                // Tabular: S x A; Linear: A x F
-  std::unique_ptr<nn::Network<float>> net_;  // Network
+  std::unique_ptr<StateFeatures> features_;  ///< Linear only
+  std::vector<double> theta_;                ///< Tabular: S x A; Linear: A x F
+  std::unique_ptr<nn::Network<float>> net_;  ///< Network
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
-  nn::Matrix<float> inputs_;  // scaled state coordinates, one column per state
+  nn::Matrix<float> inputs_;  ///< scaled state coordinates, one column per state
   mutable nn::Matrix<float> batch_;
 };
 

@@ -9,19 +9,19 @@ namespace marl {
 
 struct ValueIterationDef {
   double gamma = 0.9;
-  double eta = 1e-6;  // stop when max |Q_{l+1} - Q_l| < eta
+  double eta = 1e-6;  ///< stop when max |Q_{l+1} - Q_l| < eta
   int max_iterations = 1000;
 };
 
-// Q-value iteration over an explicit model (report Algorithm 1). Logs one curve row per sweep:
-// the Bellman residual, the estimated value of the start distribution and the greedy policy's
-// evaluation return; writes values.csv and policy.txt.
+/// Q-value iteration over an explicit model (report Algorithm 1). Logs one curve row per sweep:
+/// the Bellman residual, the estimated value of the start distribution and the greedy policy's
+/// evaluation return; writes values.csv and policy.txt.
 class ValueIteration final : public Algorithm {
  public:
   ValueIteration(const TabularModel& model, ValueIterationDef def);
 
   void run(RunContext& ctx) override;
-  // The greedy policy saved in values.csv.
+  /// The greedy policy saved in values.csv.
   bool can_evaluate_saved() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override {
@@ -29,7 +29,7 @@ class ValueIteration final : public Algorithm {
                                    episodes, def_.gamma);
   }
 
-  // The final Q table, row-major (state, action).
+  /// The final Q table, row-major (state, action).
   const std::vector<double>& q() const { return q_; }
 
  private:

@@ -20,24 +20,24 @@ using Mat3 = Eigen::Matrix3d;
 // World frame: x east, y north, z up (m). Body frames: x forward, y left, z up. SI units
 // throughout: kg, m, s, N, N m, rad, W, J.
 
-// The rigid body's state as the physics engine holds it.
+/// The rigid body's state as the physics engine holds it.
 struct BodyState {
   Vec3 position = Vec3::Zero();
-  Vec3 velocity = Vec3::Zero();      // world frame
-  Vec3 rates = Vec3::Zero();         // angular velocity, body frame
-  Mat3 rotation = Mat3::Identity();  // body -> world
+  Vec3 velocity = Vec3::Zero();      ///< world frame
+  Vec3 rates = Vec3::Zero();         ///< angular velocity, body frame
+  Mat3 rotation = Mat3::Identity();  ///< body -> world
 };
 
-// What the vehicle's controller is asked to do during a decision step: fly to `target` and hold
-// it (a multi-rotor or helicopter hovers there; a fixed-wing, which cannot hover, circles it at
-// `loiter_radius`).
+/// What the vehicle's controller is asked to do during a decision step: fly to `target` and hold
+/// it (a multi-rotor or helicopter hovers there; a fixed-wing, which cannot hover, circles it at
+/// `loiter_radius`).
 struct Goal {
   Vec3 target = Vec3::Zero();
-  double yaw = 0;  // heading to hold while hovering (rotorcraft)
+  double yaw = 0;  ///< heading to hold while hovering (rotorcraft)
 };
 
-// Force (world frame) and torque (body frame) to apply for one physics step, and the power the
-// vehicle draws meanwhile.
+/// Force (world frame) and torque (body frame) to apply for one physics step, and the power the
+/// vehicle draws meanwhile.
 struct Wrench {
   Vec3 force = Vec3::Zero();
   Vec3 torque = Vec3::Zero();
@@ -46,39 +46,39 @@ struct Wrench {
 
 inline constexpr double kGravity = 9.81;  // m/s^2, the one value the world and models use
 
-// What a vehicle's controller and actuators carry from one physics step to the next (rotor
-// speeds, flapping, throttle), and the step from the goal to the forces.
+/// What a vehicle's controller and actuators carry from one physics step to the next (rotor
+/// speeds, flapping, throttle), and the step from the goal to the forces.
 class VehicleDynamics {
  public:
   virtual ~VehicleDynamics() = default;
   virtual Wrench step(const BodyState& body, const Goal& goal, double dt) = 0;
 };
 
-// The constant description of one vehicle (MuJoCo's model): what every kind has, its rigid body
-// and energy store (a battery or a fuel tank, both counted in joules), and in each kind's
-// derived struct (multirotor.hpp, helicopter.hpp, fixed_wing.hpp) its own parameters.
+/// The constant description of one vehicle (MuJoCo's model): what every kind has, its rigid body
+/// and energy store (a battery or a fuel tank, both counted in joules), and in each kind's
+/// derived struct (multirotor.hpp, helicopter.hpp, fixed_wing.hpp) its own parameters.
 struct VehicleParams {
   virtual ~VehicleParams() = default;
 
-  double mass = 1;              // kg
-  Vec3 inertia = Vec3::Ones();  // kg m^2 (principal)
-  double energy_capacity = 1;   // J when full
-  double refuel_power = 0;      // J/s gained while at the base
+  double mass = 1;              ///< kg
+  Vec3 inertia = Vec3::Ones();  ///< kg m^2 (principal)
+  double energy_capacity = 1;   ///< J when full
+  double refuel_power = 0;      ///< J/s gained while at the base
 
-  // The kind's registered name ("multirotor").
+  /// The kind's registered name ("multirotor").
   virtual std::string kind() const = 0;
-  // Controller and actuators trimmed for the start (rotorcraft hovering, fixed-wing at cruise
-  // throttle).
+  /// Controller and actuators trimmed for the start (rotorcraft hovering, fixed-wing at cruise
+  /// throttle).
   virtual std::unique_ptr<VehicleDynamics> make_dynamics() const = 0;
-  // The start at `position`: at rest and level, except for kinds that cannot hover.
+  /// The start at `position`: at rest and level, except for kinds that cannot hover.
   virtual BodyState start_state(const Vec3& position) const;
-  // Whether any ground contact is a crash (a fixed-wing cannot land), not only a fast one.
+  /// Whether any ground contact is a crash (a fixed-wing cannot land), not only a fast one.
   virtual bool crashes_on_ground_contact() const { return false; }
 };
 
 using VehicleModel = std::shared_ptr<const VehicleParams>;
 
-// The parameters of a model of a known kind (a logic error for another kind).
+/// The parameters of a model of a known kind (a logic error for another kind).
 template <class P>
 const P& params_of(const VehicleModel& model) {
   const auto* p = dynamic_cast<const P*>(model.get());
@@ -86,13 +86,13 @@ const P& params_of(const VehicleModel& model) {
   return *p;
 }
 
-// One kind of vehicle, as the registry and the vehicle file know it. A kind is one file: its
-// parameter struct, dynamics and key table, registered with vehicle_kind<P>(...).
+/// One kind of vehicle, as the registry and the vehicle file know it. A kind is one file: its
+/// parameter struct, dynamics and key table, registered with vehicle_kind<P>(...).
 struct VehicleKind {
   std::string name;
   std::string summary;
   std::function<VehicleModel()> make_default;
-  const Schema* schema = nullptr;  // its section of the vehicle file
+  const Schema* schema = nullptr;  ///< its section of the vehicle file
   std::function<VehicleModel(const Params&)> read;
 };
 
@@ -108,8 +108,8 @@ class VehicleKindRegistry {
   std::vector<VehicleKind> kinds_;
 };
 
-// The registry entry of a kind whose parameters are `P` and whose file keys are `fields`
-// (which must outlive the registry).
+/// The registry entry of a kind whose parameters are `P` and whose file keys are `fields`
+/// (which must outlive the registry).
 template <class P>
 VehicleKind vehicle_kind(std::string name, std::string summary, const Fields<P>& fields) {
   const Fields<P>* f = &fields;
@@ -118,7 +118,7 @@ VehicleKind vehicle_kind(std::string name, std::string summary, const Fields<P>&
           [f](const Params& p) -> VehicleModel { return std::make_shared<const P>(f->read(p)); }};
 }
 
-// The keys every kind has in the vehicle file: mass, energy_capacity, refuel_power.
+/// The keys every kind has in the vehicle file: mass, energy_capacity, refuel_power.
 template <class P>
 void add_common_vehicle_fields(Fields<P>& f) {
   f.add("mass", &P::mass, "kg").greater_than(0);
@@ -126,10 +126,10 @@ void add_common_vehicle_fields(Fields<P>& f) {
   f.add("refuel_power", &P::refuel_power, "J/s regained while within the base radius").at_least(0);
 }
 
-// One model per registered kind, by kind name.
+/// One model per registered kind, by kind name.
 using VehicleSet = std::map<std::string, VehicleModel, std::less<>>;
 
-// The built-in model of a kind; throws std::invalid_argument naming the kinds for another name.
+/// The built-in model of a kind; throws std::invalid_argument naming the kinds for another name.
 VehicleModel default_vehicle(std::string_view kind);
 VehicleSet default_vehicles();
 

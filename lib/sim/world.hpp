@@ -8,23 +8,23 @@
 
 namespace marl::sim {
 
-// The constant part of a UAV team world (MuJoCo's mjModel): the vehicles and the rules.
+/// The constant part of a UAV team world (MuJoCo's mjModel): the vehicles and the rules.
 struct TeamModel {
   std::vector<VehicleModel> vehicles;
-  double physics_dt = 0.01;    // s (100 Hz)
-  double safety_radius = 3.0;  // m: two vehicles closer than this collide
-  double crash_speed = 2.0;    // m/s: touching the ground faster is a crash (always, fixed-wing)
-  Vec3 base = Vec3::Zero();    // refuelling point on the ground
-  double base_radius = 20.0;   // m, horizontal: within it a vehicle refuels
+  double physics_dt = 0.01;    ///< s (100 Hz)
+  double safety_radius = 3.0;  ///< m: two vehicles closer than this collide
+  double crash_speed = 2.0;    ///< m/s: touching the ground faster is a crash (always, fixed-wing)
+  Vec3 base = Vec3::Zero();    ///< refuelling point on the ground
+  double base_radius = 20.0;   ///< m, horizontal: within it a vehicle refuels
 };
 
 enum class Crash { None, Ground, Collision, Energy };
 const char* crash_name(Crash crash);
 
-// The mutable state of one team world (mjData): an ODE world with one rigid body per vehicle,
-// the actuator states, energy and crash flags. Forces and torques are re-applied before every
-// physics step (ODE clears them), and the world is advanced with dWorldStep, which draws no
-// random numbers, so the same starts and goals give the same trajectory bit for bit.
+/// The mutable state of one team world (mjData): an ODE world with one rigid body per vehicle,
+/// the actuator states, energy and crash flags. Forces and torques are re-applied before every
+/// physics step (ODE clears them), and the world is advanced with dWorldStep, which draws no
+/// random numbers, so the same starts and goals give the same trajectory bit for bit.
 class World {
  public:
   explicit World(std::shared_ptr<const TeamModel> model);
@@ -35,10 +35,10 @@ class World {
   const TeamModel& model() const { return *model_; }
   int size() const { return static_cast<int>(model_->vehicles.size()); }
 
-  // Places vehicle i at starts[i] with its actuators trimmed (rotorcraft hovering, fixed-wing
-  // at cruise throttle), full energy, no crash, time 0.
+  /// Places vehicle i at starts[i] with its actuators trimmed (rotorcraft hovering, fixed-wing
+  /// at cruise throttle), full energy, no crash, time 0.
   void reset(std::span<const BodyState> starts);
-  // One physics step with goal i for vehicle i. Crashed vehicles are frozen.
+  /// One physics step with goal i for vehicle i. Crashed vehicles are frozen.
   void step(std::span<const Goal> goals);
 
   const BodyState& body(int i) const { return bodies_[static_cast<std::size_t>(i)]; }
@@ -48,7 +48,7 @@ class World {
   bool any_crash() const;
   bool at_base(int i) const;
   double time() const { return time_; }
-  // Energy drawn by vehicle i since reset (J), refuelling not subtracted.
+  /// Energy drawn by vehicle i since reset (J), refuelling not subtracted.
   double energy_used(int i) const { return used_[static_cast<std::size_t>(i)]; }
 
  private:
@@ -58,7 +58,7 @@ class World {
   struct Ode;
   std::unique_ptr<Ode> ode_;
   std::vector<BodyState> bodies_;
-  std::vector<std::unique_ptr<VehicleDynamics>> dynamics_;  // per vehicle, made by its kind
+  std::vector<std::unique_ptr<VehicleDynamics>> dynamics_;  ///< per vehicle, made by its kind
   std::vector<double> energy_, used_;
   std::vector<Crash> crash_;
   double time_ = 0;
