@@ -1,7 +1,8 @@
 include(GoogleTest)
 
 # The tests mirror the source tree: tests/<module>/ holds the tests of lib/<module>/ (apps/
-# the command line). test_support.hpp is the one helper header.
+# the command line); tests/examples/ holds the how-to examples of docs/design.md, compiled and
+# checked here. test_support.hpp is the one helper header.
 add_executable(marl_tests
   alloc_counter.cpp
   apps/test_marl_run.cpp
@@ -13,6 +14,11 @@ add_executable(marl_tests
   envs/test_cartpole.cpp
   envs/test_gridworld.cpp
   envs/test_rendezvous.cpp
+  examples/example_environment.cpp
+  examples/example_learner.cpp
+  examples/example_section.cpp
+  examples/example_vehicle.cpp
+  examples/test_examples.cpp
   nn/test_gradients.cpp
   nn/test_model.cpp
   nn/test_training.cpp
