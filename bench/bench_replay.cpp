@@ -10,12 +10,12 @@ namespace {
 
 constexpr std::size_t kCapacity = 1u << 20;
 
-marl::Replay& filled() {
-  static marl::Replay replay = [] {
-    marl::ReplayDef def;
+marl::rl::Replay& filled() {
+  static marl::rl::Replay replay = [] {
+    marl::rl::ReplayDef def;
     def.capacity = kCapacity;
     def.prioritized = true;
-    marl::Replay r(def, 1);
+    marl::rl::Replay r(def, 1);
     const float o[] = {0.0f};
     for (std::size_t i = 0; i < kCapacity; ++i) r.add(o, 0, 0.0f, o, false);
     marl::Rng rng(1);
@@ -32,9 +32,9 @@ marl::Replay& filled() {
 }
 
 void BM_SampleBatch32(benchmark::State& state) {
-  marl::Replay& replay = filled();
+  marl::rl::Replay& replay = filled();
   marl::Rng rng(2);
-  marl::ReplaySample sample;
+  marl::rl::ReplaySample sample;
   for (auto _ : state) {
     replay.sample(32, rng, sample);
     benchmark::DoNotOptimize(sample.indices.data());
@@ -43,7 +43,7 @@ void BM_SampleBatch32(benchmark::State& state) {
 }
 
 void BM_UpdatePriorities32(benchmark::State& state) {
-  marl::Replay& replay = filled();
+  marl::rl::Replay& replay = filled();
   marl::Rng rng(3);
   std::vector<std::size_t> idx(32);
   std::vector<double> td(32);
@@ -59,7 +59,7 @@ void BM_UpdatePriorities32(benchmark::State& state) {
 
 // Baseline: the same 32 stratified draws by scanning the priorities linearly.
 void BM_SampleBatch32LinearScan(benchmark::State& state) {
-  marl::Replay& replay = filled();
+  marl::rl::Replay& replay = filled();
   std::vector<double> p(kCapacity);
   double total = 0;
   for (std::size_t i = 0; i < kCapacity; ++i) total += p[i] = replay.priority(i);

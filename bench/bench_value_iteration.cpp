@@ -11,7 +11,7 @@
 
 namespace {
 
-marl::GridWorldModel open_grid(int n) {
+marl::envs::GridWorldModel open_grid(int n) {
   std::string text;
   for (int r = 0; r < n; ++r) {
     for (int c = 0; c < n; ++c) {
@@ -20,16 +20,17 @@ marl::GridWorldModel open_grid(int n) {
       text += c + 1 < n ? ' ' : '\n';
     }
   }
-  return marl::GridWorldModel(marl::parse_grid_map(text, "bench"), marl::GridWorldDef{});
+  return marl::envs::GridWorldModel(marl::envs::parse_grid_map(text, "bench"),
+                                    marl::envs::GridWorldDef{});
 }
 
 void BM_SweepCompiledModel(benchmark::State& state) {
   const auto model = open_grid(static_cast<int>(state.range(0)));
-  const marl::CompiledModel m = marl::compile_model(model);
+  const marl::rl::CompiledModel m = marl::rl::compile_model(model);
   const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
   std::vector<double> q(rows, 0.0), q_next(rows), v(static_cast<std::size_t>(m.num_states));
   for (auto _ : state) {
-    benchmark::DoNotOptimize(marl::bellman_sweep(m, 0.95, q, q_next, v));
+    benchmark::DoNotOptimize(marl::rl::bellman_sweep(m, 0.95, q, q_next, v));
     q.swap(q_next);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(rows));

@@ -53,9 +53,10 @@ class TempDir {
 };
 
 // Russell and Norvig's 4x3 world (configs/maps/4x3.txt) with `def`.
-inline std::shared_ptr<const GridWorldModel> textbook_world(const GridWorldDef& def = {}) {
-  return std::make_shared<const GridWorldModel>(
-      load_grid_map(source_dir() / "configs/maps/4x3.txt"), def);
+inline std::shared_ptr<const envs::GridWorldModel> textbook_world(
+    const envs::GridWorldDef& def = {}) {
+  return std::make_shared<const envs::GridWorldModel>(
+      envs::load_grid_map(source_dir() / "configs/maps/4x3.txt"), def);
 }
 
 // A curves.csv as one map from column to value per row.
@@ -83,7 +84,7 @@ inline std::vector<std::map<std::string, double>> read_curve(const std::filesyst
 inline std::pair<double, double> policy_and_optimum(
     const nn::Network<float>& network, const TabularModel& model, double gamma,
     const std::function<void(int, std::span<float>)>& obs) {
-  const CompiledModel m = compile_model(model);
+  const rl::CompiledModel m = rl::compile_model(model);
   std::vector<int> policy(static_cast<std::size_t>(m.num_states), 0);
   nn::Matrix<float> x(network.input_shape().size(), 1);
   for (int s = 0; s < m.num_states; ++s) {
@@ -92,11 +93,11 @@ inline std::pair<double, double> policy_and_optimum(
     const_cast<nn::Network<float>&>(network).forward(x).col(0).maxCoeff(&best);
     policy[static_cast<std::size_t>(s)] = static_cast<int>(best);
   }
-  const auto v = policy_values(m, gamma, policy);
+  const auto v = rl::policy_values(m, gamma, policy);
   const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
   std::vector<double> q(rows, 0.0), next(rows), vs(static_cast<std::size_t>(m.num_states));
-  while (bellman_sweep(m, gamma, q, next, vs) > 1e-12) q.swap(next);
-  state_values(m, next, vs);
+  while (rl::bellman_sweep(m, gamma, q, next, vs) > 1e-12) q.swap(next);
+  rl::state_values(m, next, vs);
   double pv = 0, opt = 0;
   for (const auto& [s, p] : m.initial) {
     pv += p * v[static_cast<std::size_t>(s)];

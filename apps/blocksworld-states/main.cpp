@@ -7,18 +7,18 @@
 #include "envs/blocksworld.hpp"
 
 int main() {
-  using marl::BlocksWorldDef;
+  using marl::envs::BlocksWorldDef;
   std::printf("%6s %16s %16s %20s\n", "blocks", "report |S|", "rlpy |S|", "rlpy (enumerated)");
   for (int n = 1; n <= 8; ++n) {
     BlocksWorldDef def;
     def.blocks = n;
     def.variant = BlocksWorldDef::Variant::Rlpy;
-    const int enumerated = marl::BlocksWorldModel(def).num_states();
+    const int enumerated = marl::envs::BlocksWorldModel(def).num_states();
     std::printf("%6d %16llu %16llu %20d\n", n,
                 static_cast<unsigned long long>(
-                    marl::blocksworld_state_count(BlocksWorldDef::Variant::Report, n)),
+                    marl::envs::blocksworld_state_count(BlocksWorldDef::Variant::Report, n)),
                 static_cast<unsigned long long>(
-                    marl::blocksworld_state_count(BlocksWorldDef::Variant::Rlpy, n)),
+                    marl::envs::blocksworld_state_count(BlocksWorldDef::Variant::Rlpy, n)),
                 enumerated);
   }
   return 0;

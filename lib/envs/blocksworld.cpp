@@ -7,7 +7,7 @@
 
 #include "core/registry.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 std::uint64_t blocksworld_state_count(BlocksWorldDef::Variant variant, int n) {
   if (variant == BlocksWorldDef::Variant::Report) {
@@ -485,4 +485,4 @@ std::unique_ptr<Environment> build_blocksworld(const BlocksWorldConfig& config, 
         blocksworld_fields(), &build_blocksworld));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

@@ -9,7 +9,7 @@
 #include "core/tabular_model.hpp"
 #include "envs/stacks.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 struct BlocksWorldDef {
   enum class Variant {
@@ -110,4 +110,4 @@ class BlocksWorld final : public Environment {
   bool done_ = true;
 };
 
-}  // namespace marl
+}  // namespace marl::envs

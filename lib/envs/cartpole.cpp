@@ -5,7 +5,7 @@
 
 #include "core/registry.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 namespace {
 constexpr double kGravity = 9.8, kMassCart = 1.0, kMassPole = 0.1;
@@ -80,4 +80,4 @@ const Fields<CartPoleConfig>& cartpole_fields() {
         }));
 }  // namespace
 
-}  // namespace marl
+}  // namespace marl::envs

@@ -2,7 +2,7 @@
 
 #include "core/environment.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 /// Gymnasium's CartPole-v1, exactly: Euler integration with tau 0.02 s, force 10 N, cart 1 kg,
 /// pole 0.1 kg with half-length 0.5 m, gravity 9.8; the episode terminates when |x| > 2.4 or
@@ -35,4 +35,4 @@ class CartPole final : public Environment {
   bool done_ = true;
 };
 
-}  // namespace marl
+}  // namespace marl::envs

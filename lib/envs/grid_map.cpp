@@ -10,7 +10,7 @@
 
 #include "core/schema.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 GridMap parse_grid_map(std::string_view text, const std::string& file_name,
                        GridMapOptions options) {
@@ -100,9 +100,9 @@ GridMap load_grid_map(const std::filesystem::path& path, GridMapOptions options)
   return parse_grid_map(text.str(), path.string(), options);
 }
 
-}  // namespace marl
+}  // namespace marl::envs
 
-namespace marl {
+namespace marl::envs {
 
 GridMap load_grid_map_param(const Params& params, const std::string& key, GridMapOptions options) {
   try {
@@ -113,4 +113,4 @@ GridMap load_grid_map_param(const Params& params, const std::string& key, GridMa
   }
 }
 
-}  // namespace marl
+}  // namespace marl::envs

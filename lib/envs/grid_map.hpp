@@ -9,6 +9,10 @@
 #include "core/error.hpp"
 
 namespace marl {
+class Params;
+}  // namespace marl
+
+namespace marl::envs {
 
 enum class Cell : std::uint8_t { Empty = 0, Blocked = 1, Start = 2, Goal = 3, Pit = 4 };
 
@@ -38,10 +42,9 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name,
                        GridMapOptions options = {});
 GridMap load_grid_map(const std::filesystem::path& path, GridMapOptions options = {});
 
-class Params;
 /// The map named by the parameter `key` of a component's section; errors in the map file name its
 /// line and column, the key, and where the config names the map.
 GridMap load_grid_map_param(const Params& params, const std::string& key,
                             GridMapOptions options = {});
 
-}  // namespace marl
+}  // namespace marl::envs

@@ -6,7 +6,7 @@
 
 #include "core/registry.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 GridWorldModel::GridWorldModel(GridMap map, GridWorldDef def)
     : map_(std::move(map)), def_(def), state_of_cell_(map_.cells.size(), -1) {
@@ -243,4 +243,4 @@ std::unique_ptr<Environment> build_gridworld(const GridWorldConfig& config, cons
         gridworld_fields(), &build_gridworld));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

@@ -7,7 +7,7 @@
 #include "core/tabular_model.hpp"
 #include "envs/grid_map.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 /// Parameters of a GridWorld besides its map, with the report's defaults (section 4.1).
 struct GridWorldDef {
@@ -107,4 +107,4 @@ class GridWorld final : public Environment {
   bool done_ = true;
 };
 
-}  // namespace marl
+}  // namespace marl::envs

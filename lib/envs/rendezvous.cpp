@@ -8,7 +8,7 @@
 
 #include "core/registry.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
     : map_(std::move(map)), def_(def), cell_of_index_(map_.cells.size(), -1) {
@@ -395,4 +395,4 @@ std::unique_ptr<Environment> build_rendezvous(const RendezvousConfig& config, co
         rendezvous_fields(), &build_rendezvous));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

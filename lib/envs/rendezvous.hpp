@@ -7,7 +7,7 @@
 #include "core/tabular_model.hpp"
 #include "envs/grid_map.hpp"
 
-namespace marl {
+namespace marl::envs {
 
 struct RendezvousDef {
   int agents = 2;
@@ -114,4 +114,4 @@ class Rendezvous final : public Environment {
   bool done_ = true;
 };
 
-}  // namespace marl
+}  // namespace marl::envs

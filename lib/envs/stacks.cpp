@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace marl {
+namespace marl::envs {
 
 std::uint64_t factorial(int n) {
   std::uint64_t f = 1;
@@ -120,4 +120,4 @@ std::string format_stacks(const Stacks& stacks) {
   return s.empty() ? s : s.substr(s[0] == ' ' ? 1 : 0);
 }
 
-}  // namespace marl
+}  // namespace marl::envs

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace marl {
+namespace marl::envs {
 
 /// Blocks bottom to top, one list per stack.
 using Stacks = std::vector<std::vector<int>>;
@@ -29,4 +29,4 @@ Stacks canonical(Stacks s);
 /// position), appended to `out`.
 void enumerate_sets_of_lists(int n, int next, Stacks& s, std::vector<Stacks>& out);
 
-}  // namespace marl
+}  // namespace marl::envs

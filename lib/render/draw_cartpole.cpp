@@ -9,6 +9,8 @@
 namespace marl::render {
 namespace {
 
+using namespace marl::envs;  // the domain drawn here
+
 cv::Mat cart_pole(const CartPole& env, int size) {
   cv::Mat img(size, size, CV_8UC3, kWhite);
   const auto& s = env.physics();

@@ -7,6 +7,8 @@
 namespace marl::render {
 namespace {
 
+using namespace marl::envs;  // the domain drawn here
+
 cv::Mat rendezvous(const Rendezvous& env, int size) {
   cv::Mat img(size, size, CV_8UC3, kWhite);
   const RendezvousModel& m = env.model();

@@ -26,7 +26,7 @@ inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale,
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
-/// Cell (row, col) of a rows x cols map drawn into a square canvas; row 0 at the top.
+/// envs::Cell (row, col) of a rows x cols map drawn into a square canvas; row 0 at the top.
 struct GridLayout {
   int rows, cols;
   double cell, x0, y0;
@@ -44,15 +44,15 @@ struct GridLayout {
   }
 };
 
-inline void draw_map(cv::Mat& img, const GridMap& map, const GridLayout& g) {
+inline void draw_map(cv::Mat& img, const envs::GridMap& map, const GridLayout& g) {
   for (int r = 0; r < map.rows; ++r) {
     for (int c = 0; c < map.cols; ++c) {
-      const Cell cell = map.at(r, c);
+      const envs::Cell cell = map.at(r, c);
       const cv::Rect box = g.rect(r, c);
-      const cv::Scalar fill = cell == Cell::Blocked ? kBlocked
-                              : cell == Cell::Goal  ? kGoal
-                              : cell == Cell::Pit   ? kPit
-                                                    : kWhite;
+      const cv::Scalar fill = cell == envs::Cell::Blocked ? kBlocked
+                              : cell == envs::Cell::Goal  ? kGoal
+                              : cell == envs::Cell::Pit   ? kPit
+                                                          : kWhite;
       cv::rectangle(img, box, fill, cv::FILLED);
       cv::rectangle(img, box, kGrid, 1);
     }

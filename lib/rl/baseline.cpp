@@ -7,7 +7,7 @@
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
 
 class Baseline final : public Algorithm {
@@ -93,4 +93,4 @@ std::unique_ptr<Algorithm> build_baseline(const BaselineDef& def, const Params& 
         baseline_fields(), &build_baseline));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

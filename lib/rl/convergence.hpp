@@ -3,7 +3,7 @@
 #include <utility>
 #include <vector>
 
-namespace marl {
+namespace marl::rl {
 
 /// The evaluations of one run, and from them steps_to_convergence: the first evaluation step
 /// after which every evaluated value stays within `tolerance` of the reference until the end of
@@ -27,4 +27,4 @@ class ConvergenceRecord {
   std::vector<std::pair<long long, double>> points_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -11,7 +11,7 @@
 #include "rl/convergence.hpp"
 #include "rl/exact_policy_value.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 Dqn::Dqn(const Environment& env, DqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.one_hot_input) {
@@ -280,4 +280,4 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
         dqn_fields(), &build_dqn));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

@@ -12,7 +12,7 @@
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 struct DqnDef {
   double gamma = 0.99;
@@ -60,4 +60,4 @@ class Dqn final : public Algorithm {
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace marl {
+namespace marl::rl {
 
 bool ExactPolicyValue::available(const Environment& env) {
   const TabularModel* model = env.tabular_model();
@@ -63,4 +63,4 @@ void ExactPolicyValue::greedy_policy(QNetwork& q, Environment& env,
   }
 }
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -8,7 +8,7 @@
 #include "rl/q_network.hpp"
 #include "rl/tabular.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 /// The exact value of a learner's greedy policy from the start distribution, next to the optimum
 /// V*(start) from value iteration, for environments with a tabular model. Monte-Carlo evaluation
@@ -48,4 +48,4 @@ class ExactPolicyValue {
   std::vector<int> policy_;  ///< scratch of greedy_value
 };
 
-}  // namespace marl
+}  // namespace marl::rl

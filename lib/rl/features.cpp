@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace marl {
+namespace marl::rl {
 
 StateFeatures::StateFeatures(const TabularModel& model, FeatureDef def) {
   const int S = model.num_states();
@@ -108,4 +108,4 @@ StateFeatures::StateFeatures(const TabularModel& model, FeatureDef def) {
   size_ = next;
 }
 
-}  // namespace marl
+}  // namespace marl::rl

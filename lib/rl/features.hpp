@@ -6,7 +6,7 @@
 
 #include "core/tabular_model.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 /// State features phi(s) for linear value functions, computed from the state's coordinates
 /// (TabularModel::state_coordinates: row and column, or one pair per agent).
@@ -39,4 +39,4 @@ class StateFeatures {
   std::vector<std::vector<std::pair<int, double>>> rows_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

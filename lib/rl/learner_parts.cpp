@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace marl {
+namespace marl::rl {
 
 double EpsilonSchedule::at(long long step) const {
   const double progress =
@@ -87,4 +87,4 @@ double UpdateStats::mean_q(int batch_size) const {
   return q_sum_ * (1.0 / static_cast<double>(updates_)) / static_cast<double>(batch_size);
 }
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -10,7 +10,7 @@
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 // The parts a value-based deep learner is composed of, each with its state in plain sight, so
 // that a new learner (independent or factorized agents) reuses them instead of copying a loop:
@@ -96,4 +96,4 @@ class UpdateStats {
   long long updates_ = 0;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

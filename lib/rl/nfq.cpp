@@ -14,7 +14,7 @@
 #include "nn/serialization.hpp"
 #include "rl/exact_policy_value.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 Nfq::Nfq(const Environment& env, NfqDef def)
     : def_(std::move(def)), q_(env, def_.network, def_.one_hot_input) {
@@ -181,4 +181,4 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
                                  nfq_fields(), &build_nfq));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

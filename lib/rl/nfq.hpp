@@ -7,7 +7,7 @@
 #include "nn/optimizer.hpp"
 #include "rl/q_network.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 struct NfqDef {
   double gamma = 0.95;
@@ -42,4 +42,4 @@ class Nfq final : public Algorithm {
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

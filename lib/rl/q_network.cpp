@@ -4,7 +4,7 @@
 
 #include "nn/serialization.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 QNetwork::QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input)
     : one_hot_input_(one_hot_input) {
@@ -58,4 +58,4 @@ ReturnStats QNetwork::evaluate_saved(const std::filesystem::path& run_dir, Envir
   return evaluate_policy(env, greedy_policy(), episodes, gamma, rng);
 }
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -11,7 +11,7 @@
 #include "nn/network.hpp"
 #include "nn/topology.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 /// A network that gives Q over an environment's joint action, shared by the deep learners: the
 /// encoding of the environment as network input (its global state, or a one-hot of its tabular
@@ -47,4 +47,4 @@ class QNetwork {
   nn::Matrix<float> single_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

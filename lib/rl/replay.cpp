@@ -7,7 +7,7 @@
 
 #include "core/sections.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 const Fields<ReplayDef>& replay_fields() {
   static const Fields<ReplayDef> fields = [] {
@@ -118,4 +118,4 @@ void Replay::update_priorities(std::span<const std::size_t> indices,
   }
 }
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -10,8 +10,10 @@
 #include "rl/sum_tree.hpp"
 
 namespace marl {
-
 class SectionValues;
+}  // namespace marl
+
+namespace marl::rl {
 
 struct ReplayDef {
   std::size_t capacity = 10000;  ///< the report's memory size; FIFO beyond it
@@ -78,4 +80,4 @@ class Replay {
   SumTree tree_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

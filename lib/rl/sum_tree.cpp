@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace marl {
+namespace marl::rl {
 
 SumTree::SumTree(std::size_t capacity) : capacity_(capacity) {
   if (capacity == 0) throw std::invalid_argument("a sum tree needs a capacity of at least 1");
@@ -75,4 +75,4 @@ void SumTree::find_many(std::span<const double> masses, std::span<std::size_t> l
   for (std::size_t i = 0; i < n; ++i) leaves[i] = leaf_of(node[i]);
 }
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-namespace marl {
+namespace marl::rl {
 
 /// A tree over `capacity` non-negative leaf values in which every inner node holds the sum (and,
 /// for importance-sampling normalisation, the minimum) of its children: O(log N) update and
@@ -44,4 +44,4 @@ class SumTree {
   std::vector<Node> nodes_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -14,7 +14,7 @@
 #include "core/algorithm.hpp"
 #include "core/text.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 CompiledModel compile_model(const TabularModel& model) {
   CompiledModel m;
@@ -90,9 +90,9 @@ int greedy_action(std::span<const double> q_row) {
   return static_cast<int>(std::max_element(q_row.begin(), q_row.end()) - q_row.begin());
 }
 
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
+namespace marl::rl {
 
 std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
                                   double tolerance, int max_sweeps) {
@@ -117,9 +117,9 @@ std::vector<double> policy_values(const CompiledModel& m, double gamma, std::spa
   return v;
 }
 
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
+namespace marl::rl {
 
 std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
                                   std::span<const int> policy, std::span<const double> values) {
@@ -138,9 +138,9 @@ std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
   return picture;
 }
 
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
+namespace marl::rl {
 
 std::vector<int> read_tabular_policy(const std::filesystem::path& run_dir,
                                      const TabularModel& model) {
@@ -187,4 +187,4 @@ ReturnStats evaluate_tabular_policy(const TabularModel& model, std::span<const i
   return evaluate_policy(env, greedy, episodes, gamma, rng);
 }
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -10,6 +10,10 @@
 #include "core/tabular_model.hpp"
 
 namespace marl {
+class RunContext;
+}  // namespace marl
+
+namespace marl::rl {
 
 /// A TabularModel flattened once into compressed rows, so a Bellman sweep is a tight loop over
 /// arrays instead of a virtual call and a vector per (state, action).
@@ -44,29 +48,27 @@ double bellman_sweep(const CompiledModel& m, double gamma, std::span<const doubl
 /// The lowest-index action among the maxima of one Q row (ties broken deterministically).
 int greedy_action(std::span<const double> q_row);
 
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
+namespace marl::rl {
 
 /// The exact value of a deterministic policy (policy[s] = action; ignored at terminal states) by
 /// iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`).
 std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
                                   double tolerance = 1e-10, int max_sweeps = 100000);
 
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
-
-class RunContext;
+namespace marl::rl {
 
 /// values.csv (the state's own columns, then value and greedy_action; "none" at terminal states,
 /// where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture.
 std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
                                   std::span<const int> policy, std::span<const double> values);
 
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
+namespace marl::rl {
 
 /// The greedy policy a tabular run wrote to run_dir/values.csv, one action per state (-1 at
 /// terminal states), and its evaluation on the "evaluation" stream, so that a saved tabular run
@@ -78,4 +80,4 @@ ReturnStats evaluate_tabular_policy(const TabularModel& model, std::span<const i
                                     Environment& env, const RngStreams& rngs, int episodes,
                                     double gamma);
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -12,7 +12,7 @@
 #include "nn/serialization.hpp"
 #include "rl/tabular.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 Tbvi::Tbvi(const TabularModel& model, TbviDef def)
     : model_(model), def_(def), actions_(model.num_actions()) {
@@ -370,4 +370,4 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
         &build_tbvi));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

@@ -9,7 +9,7 @@
 #include "rl/features.hpp"
 #include "rl/tabular.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 struct TbviDef {
   enum class Representation { Tabular, Linear, Network };
@@ -76,4 +76,4 @@ class Tbvi final : public Algorithm {
   mutable nn::Matrix<float> batch_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

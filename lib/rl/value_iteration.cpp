@@ -8,7 +8,7 @@
 #include "core/registry.hpp"
 #include "core/text.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 ValueIteration::ValueIteration(const TabularModel& model, ValueIterationDef def)
     : model_(model), def_(def), compiled_(compile_model(model)) {}
@@ -145,4 +145,4 @@ std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, c
         value_iteration_fields(), &build_value_iteration));
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

@@ -5,7 +5,7 @@
 #include "core/algorithm.hpp"
 #include "rl/tabular.hpp"
 
-namespace marl {
+namespace marl::rl {
 
 struct ValueIterationDef {
   double gamma = 0.9;
@@ -39,4 +39,4 @@ class ValueIteration final : public Algorithm {
   std::vector<double> q_;
 };
 
-}  // namespace marl
+}  // namespace marl::rl

@@ -7,7 +7,7 @@
 #include <functional>
 #include <set>
 
-namespace marl {
+namespace marl::envs {
 namespace {
 
 BlocksWorldModel model(BlocksWorldDef::Variant variant, int n, double drop = 0.1) {
@@ -222,4 +222,4 @@ TEST(BlocksWorld, ParsesStacksWithClearErrors) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace marl {
+namespace marl::envs {
 namespace {
 
 // Gymnasium CartPole-v1 from the upright rest state, pushed right once: x_dot = 0.19512,
@@ -44,4 +44,4 @@ TEST(CartPole, FollowsGymnasiumDynamicsBoundsAndCap) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

@@ -7,7 +7,7 @@
 
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::envs {
 namespace {
 
 std::shared_ptr<const GridWorldModel> load_model(const std::string& map_name,
@@ -233,4 +233,4 @@ TEST(GridWorld, GoldenTrajectoryHash) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

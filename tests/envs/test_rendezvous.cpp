@@ -10,8 +10,10 @@
 #include "rl/value_iteration.hpp"
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::envs {
 namespace {
+
+using namespace marl::rl;  // the exact solution of the joint model
 
 // Every (s, a) row is a distribution over valid states with finite rewards; terminal states are
 // absorbing with reward 0; the initial distribution sums to 1 over non-terminal states.
@@ -199,4 +201,4 @@ TEST(Rendezvous, SetTabularStateRoundTrips) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::envs

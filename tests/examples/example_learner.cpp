@@ -13,6 +13,8 @@
 namespace marl::examples {
 namespace {
 
+using namespace marl::rl;
+
 struct QLearningDef {
   double gamma = 0.9;
   double alpha = 1.0;           // step size of the first visit of (s, a)...

@@ -6,6 +6,8 @@
 
 namespace marl::examples {
 
+using namespace marl::rl;
+
 const Fields<EpsilonSchedule>& exploration_fields() {
   static const Fields<EpsilonSchedule> fields = [] {
     Fields<EpsilonSchedule> f;

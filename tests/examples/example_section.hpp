@@ -10,8 +10,8 @@ class SectionValues;
 namespace marl::examples {
 
 // The `example_exploration:` section: an epsilon schedule any learner can read.
-const Fields<EpsilonSchedule>& exploration_fields();
+const Fields<rl::EpsilonSchedule>& exploration_fields();
 // The section of a config (its defaults when absent); marks it used.
-const EpsilonSchedule& exploration_section(const SectionValues& sections);
+const rl::EpsilonSchedule& exploration_section(const SectionValues& sections);
 
 }  // namespace marl::examples

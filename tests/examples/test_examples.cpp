@@ -13,6 +13,9 @@
 namespace marl {
 namespace {
 
+using namespace marl::envs;
+using namespace marl::rl;
+
 ExperimentSpec spec_of(const std::string& yaml) {
   return resolve_experiment(
       ConfigDocument::from_string(yaml, "example.yaml", testing::source_dir()), "example");

@@ -18,6 +18,9 @@
 namespace marl::render {
 namespace {
 
+using namespace marl::envs;
+using namespace marl::rl;
+
 std::unique_ptr<Environment> make(const std::string& domain) {
   const auto dir = testing::source_dir() / "configs/maps";
   if (domain == "gridworld") {

@@ -13,8 +13,10 @@
 #include "nn/topology.hpp"
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
 
 DqnDef small_dqn() {
   DqnDef def;
@@ -241,4 +243,4 @@ TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

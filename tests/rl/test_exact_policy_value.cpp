@@ -8,8 +8,10 @@
 #include "rl/tabular.hpp"
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
 
 // The exact policy value against an independent Monte-Carlo estimate, and the optimum against
 // the optimal policy's own value.
@@ -43,4 +45,4 @@ TEST(ExactPolicyValue, MatchesMonteCarloAndTheOptimum) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace marl {
+namespace marl::rl {
 namespace {
 
 TEST(EpsilonSchedule, LinearAndExponentialFollowTheirFormulas) {
@@ -111,4 +111,4 @@ TEST(UpdateStats, MeansPerUpdateAndPerSample) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

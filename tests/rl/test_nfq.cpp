@@ -8,8 +8,10 @@
 #include "nn/topology.hpp"
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
 
 TEST(Nfq, ReachesTheOptimumOnGridWorld) {
   auto model = testing::textbook_world();
@@ -36,4 +38,4 @@ TEST(Nfq, ReachesTheOptimumOnGridWorld) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

@@ -7,7 +7,7 @@
 #include "rl/replay.hpp"
 #include "rl/sum_tree.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
 
 TEST(SumTree, PrefixSearchMatchesALinearScan) {
@@ -165,4 +165,4 @@ TEST(Replay, NewTransitionsGetTheMaximumPriority) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

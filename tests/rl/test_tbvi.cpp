@@ -11,8 +11,10 @@
 #include "rl/value_iteration.hpp"
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
 
 struct Outcome {
   double policy_value;  // exact value of TBVI's greedy policy at the start
@@ -120,10 +122,12 @@ TEST(Tbvi, VariableFeaturesAreOnlyAnApproximation) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl
 
-namespace marl {
+namespace marl::rl {
 namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
 
 // The network version: Q(s, .) from a 2-32-32-5 relu network on the scaled coordinates.
 TEST(Tbvi, NetworkReachesTheOptimumOnGridWorld) {
@@ -145,4 +149,4 @@ TEST(Tbvi, NetworkReachesTheOptimumOnGridWorld) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl

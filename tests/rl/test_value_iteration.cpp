@@ -8,8 +8,10 @@
 #include "envs/gridworld.hpp"
 #include "test_support.hpp"
 
-namespace marl {
+namespace marl::rl {
 namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
 
 struct Solved {
   std::shared_ptr<const GridWorldModel> model;
@@ -167,4 +169,4 @@ TEST(ValueIteration, ReportsNotConvergedAtTheIterationCap) {
 }
 
 }  // namespace
-}  // namespace marl
+}  // namespace marl::rl
