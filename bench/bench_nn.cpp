@@ -33,7 +33,7 @@ struct Setup {
 
 Setup make(const char* topology, Shape input, int batch) {
   Setup s;
-  s.net = std::make_unique<Network<float>>(marl::nn::parse_network_spec(topology), input, 5);
+  s.net = std::make_unique<Network<float>>(marl::nn::parse_network_def(topology), input, 5);
   marl::Rng rng(1);
   s.net->initialize(rng);
   s.opt =

@@ -18,7 +18,7 @@ LayerEntry dense_entry(int units, Activation activation) {
 }
 
 template <class T>
-Network<T>::Network(const NetworkSpec& spec, Shape input, int outputs)
+Network<T>::Network(const NetworkDef& spec, Shape input, int outputs)
     : spec_(spec), input_(input), outputs_(outputs) {
   if (outputs < 1) throw std::invalid_argument("a network needs at least one output");
   shapes_.push_back(input);

@@ -10,14 +10,14 @@
 
 namespace marl::nn {
 
-/// A feed-forward network: the layers of a NetworkSpec plus a dense output layer of `outputs`
+/// A feed-forward network: the layers of a NetworkDef plus a dense output layer of `outputs`
 /// units. Parameters and their gradients are each one flat vector. Buffers grow to the largest
 /// batch seen and are reused, so after the first batch of a given size forward and backward
 /// allocate nothing.
 template <class T>
 class Network {
  public:
-  Network(const NetworkSpec& spec, Shape input, int outputs);
+  Network(const NetworkDef& spec, Shape input, int outputs);
   Network(const Network&) = delete;
   Network& operator=(const Network&) = delete;
 
@@ -28,7 +28,7 @@ class Network {
   int output_size() const { return outputs_; }
   int num_params() const { return static_cast<int>(params_.size()); }
   long long forward_macs() const;  ///< multiply-adds per sample
-  const NetworkSpec& spec() const { return spec_; }
+  const NetworkDef& spec() const { return spec_; }
   /// The topology with input and output sizes: equal texts mean compatible parameter vectors.
   const std::string& topology_text() const { return topology_text_; }
   /// "4 -> dense 64 relu -> dense 64 relu -> dense 5 linear (4,805 parameters)"
@@ -58,7 +58,7 @@ class Network {
  private:
   void bind_layers();
 
-  NetworkSpec spec_;
+  NetworkDef spec_;
   Shape input_;
   int outputs_;
   std::vector<std::unique_ptr<Layer<T>>> layers_;

@@ -10,7 +10,7 @@ namespace marl::nn {
 namespace {
 
 void emit_network(YAML::Emitter& out, const std::any& value) {
-  const auto& spec = std::any_cast<const NetworkSpec&>(value);
+  const auto& spec = std::any_cast<const NetworkDef&>(value);
   out << YAML::BeginMap << YAML::Key << "layers" << YAML::Value << YAML::BeginSeq;
   for (const auto& layer : spec.layers) {
     out << YAML::Flow << YAML::BeginMap;
@@ -32,12 +32,12 @@ void emit_network(YAML::Emitter& out, const std::any& value) {
 [[maybe_unused]] const bool registered_network = SectionRegistry::global().add(
     {"network", "network topology",
      [](const ConfigDocument& doc, const YAML::Node& node, const std::string& path) -> std::any {
-       return parse_network_spec(doc, node, path);
+       return parse_network_def(doc, node, path);
      },
      &emit_network, &print_network_reference,
      [](const std::any& a, const std::any& b) {
-       return std::any_cast<const NetworkSpec&>(a).to_text() ==
-              std::any_cast<const NetworkSpec&>(b).to_text();
+       return std::any_cast<const NetworkDef&>(a).to_text() ==
+              std::any_cast<const NetworkDef&>(b).to_text();
      },
      &network_fields().schema()});
 

@@ -23,19 +23,19 @@ std::string init_scheme_name(InitScheme scheme) {
   throw std::logic_error("an initialisation scheme without a name");
 }
 
-const Fields<NetworkSpec>& network_fields() {
-  static const Fields<NetworkSpec> fields = [] {
-    Fields<NetworkSpec> f;
-    f.choice("init", &NetworkSpec::init, init_choices(),
+const Fields<NetworkDef>& network_fields() {
+  static const Fields<NetworkDef> fields = [] {
+    Fields<NetworkDef> f;
+    f.choice("init", &NetworkDef::init, init_choices(),
              "weight initialisation (biases start at 0), drawn from the 'init' random stream");
-    f.choice("output_activation", &NetworkSpec::output_activation, activation_choices(),
+    f.choice("output_activation", &NetworkDef::output_activation, activation_choices(),
              "activation of the output layer the problem adds");
     return f;
   }();
   return fields;
 }
 
-std::string NetworkSpec::to_text() const {
+std::string NetworkDef::to_text() const {
   std::string text;
   for (const auto& layer : layers) {
     text += layer.kind;
@@ -49,11 +49,11 @@ std::string NetworkSpec::to_text() const {
   return text;
 }
 
-NetworkSpec parse_network_spec(const ConfigDocument& doc, const YAML::Node& node,
-                               const std::string& path) {
+NetworkDef parse_network_def(const ConfigDocument& doc, const YAML::Node& node,
+                             const std::string& path) {
   static const std::vector<std::string> reserved = {"layers"};
   const Params params = doc.validate_section(node, path, network_fields().schema(), reserved);
-  NetworkSpec spec = network_fields().read(params);
+  NetworkDef spec = network_fields().read(params);
   spec.where = params.section_where();
 
   const auto& registry = LayerRegistry::global();
@@ -126,10 +126,10 @@ NetworkSpec parse_network_spec(const ConfigDocument& doc, const YAML::Node& node
   return spec;
 }
 
-NetworkSpec parse_network_spec(std::string_view yaml) {
+NetworkDef parse_network_def(std::string_view yaml) {
   const ConfigDocument doc =
       ConfigDocument::from_string(std::string("network: ") + std::string(yaml), "<network>", ".");
-  return parse_network_spec(doc, doc.root()["network"], "network");
+  return parse_network_def(doc, doc.root()["network"], "network");
 }
 
 void print_network_reference(std::ostream& out) {

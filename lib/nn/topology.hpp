@@ -28,7 +28,7 @@ struct LayerEntry {
 ///
 /// The output layer is not listed: a dense layer with as many units as the problem needs
 /// (one per action, say) is appended when the network is built.
-struct NetworkSpec {
+struct NetworkDef {
   std::vector<LayerEntry> layers;
   InitScheme init = InitScheme::XavierUniform;
   Activation output_activation = Activation::Linear;
@@ -39,15 +39,15 @@ struct NetworkSpec {
 };
 
 /// The keys of `network:` besides `layers` (init, output_activation).
-const Fields<NetworkSpec>& network_fields();
+const Fields<NetworkDef>& network_fields();
 std::string init_scheme_name(InitScheme scheme);
 
 /// Validates a `network:` mapping; errors name file, line, column and key path
 /// ("network.layers[2].kernel"). Throws InputError.
-NetworkSpec parse_network_spec(const ConfigDocument& doc, const YAML::Node& node,
-                               const std::string& path);
+NetworkDef parse_network_def(const ConfigDocument& doc, const YAML::Node& node,
+                             const std::string& path);
 /// The same from YAML text, for code and tests: "{layers: [{dense: 64, activation: relu}]}".
-NetworkSpec parse_network_spec(std::string_view yaml);
+NetworkDef parse_network_def(std::string_view yaml);
 
 /// The layer types with their options, for `marl-run --list`.
 void print_network_reference(std::ostream& out);

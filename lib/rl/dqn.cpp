@@ -268,7 +268,7 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
            "the optimum needs an environment with a tabular model of at most 5e6 (state, "
            "action) pairs");
   }
-  def.network = context.sections.get<nn::NetworkSpec>("network");
+  def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = replay_section(context.sections);
   return std::make_unique<Dqn>(env, def);

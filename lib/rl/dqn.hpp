@@ -31,7 +31,7 @@ struct DqnDef {
   enum class Reference { Auto, None, Optimum, Value } reference = Reference::Auto;
   double reference_value = 0;
   double tolerance = 0.01;
-  nn::NetworkSpec network;
+  nn::NetworkDef network;
   nn::OptimizerDef optimizer;
   ReplayDef replay;
 };

@@ -171,7 +171,7 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
   if (def.one_hot_input && !context.env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
-  def.network = context.sections.get<nn::NetworkSpec>("network");
+  def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);
   return std::make_unique<Nfq>(context.env, def);
 }

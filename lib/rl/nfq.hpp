@@ -17,7 +17,7 @@ struct NfqDef {
   int fit_epochs = 20;   ///< passes over the whole stored set per round
   int batch_size = 64;
   bool one_hot_input = false;
-  nn::NetworkSpec network;
+  nn::NetworkDef network;
   nn::OptimizerDef optimizer;
 };
 

@@ -6,7 +6,7 @@
 
 namespace marl::rl {
 
-QNetwork::QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input)
+QNetwork::QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_hot_input)
     : one_hot_input_(one_hot_input) {
   for (int i = 0; i < env.num_agents(); ++i) {
     actions_per_agent_.push_back(env.num_actions(i));

@@ -19,7 +19,7 @@ namespace marl::rl {
 /// tabular models), and the greedy policy.
 class QNetwork {
  public:
-  QNetwork(const Environment& env, const nn::NetworkSpec& spec, bool one_hot_input);
+  QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_hot_input);
 
   int input_size() const { return input_size_; }
   /// (channels, height, width) of a 3-dimensional state (pixels), else (input_size, 1, 1).

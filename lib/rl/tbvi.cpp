@@ -354,7 +354,7 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
                      "tbvi samples from an explicit model, which this environment does not have");
   }
   if (def.representation == TbviDef::Representation::Network) {
-    def.network = context.sections.get<nn::NetworkSpec>("network");
+    def.network = context.sections.get<nn::NetworkDef>("network");
     def.optimizer = nn::optimizer_section(context.sections);
   }
   try {

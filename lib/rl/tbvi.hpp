@@ -28,7 +28,7 @@ struct TbviDef {
   FeatureDef features;  ///< for Linear
   /// For Network: Q(s, .) = net(state coordinates scaled to [0, 1]); the (s, Q+) pairs of each
   /// trajectory are fitted with `epochs` gradient steps of the masked squared loss.
-  nn::NetworkSpec network;
+  nn::NetworkDef network;
   nn::OptimizerDef optimizer;
   int epochs = 10;
 };

@@ -33,7 +33,7 @@ double loss_value(Network<double>& net, const M& x, const M& target, const LossD
 void check_network_gradients(const std::string& topology, Shape input, int outputs, int batch,
                              std::uint64_t seed, LossDef loss = {}) {
   SCOPED_TRACE(topology + " input " + input.to_string() + " batch " + std::to_string(batch));
-  Network<double> net(parse_network_spec(topology), input, outputs);
+  Network<double> net(parse_network_def(topology), input, outputs);
   Rng rng(seed);
   net.initialize(rng);
   // Non-zero biases, so every term of the gradient is exercised.

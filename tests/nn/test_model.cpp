@@ -19,7 +19,7 @@ namespace {
 std::string error_of(const std::string& network_yaml) {
   try {
     const ConfigDocument doc = ConfigDocument::from_string(network_yaml, "net.yaml", ".");
-    const NetworkSpec spec = parse_network_spec(doc, doc.root()["network"], "network");
+    const NetworkDef spec = parse_network_def(doc, doc.root()["network"], "network");
     Network<float> net(spec, {1, 8, 8}, 4);
   } catch (const InputError& e) {
     return e.what();
@@ -28,15 +28,15 @@ std::string error_of(const std::string& network_yaml) {
 }
 
 TEST(Topology, BuildsFromYamlWithOutputLayerAndParameterCount) {
-  Network<float> net(parse_network_spec("{layers: [{dense: 64, activation: relu}, "
-                                        "{dense: 64, activation: relu}]}"),
+  Network<float> net(parse_network_def("{layers: [{dense: 64, activation: relu}, "
+                                       "{dense: 64, activation: relu}]}"),
                      {4, 1, 1}, 5);
   EXPECT_EQ(net.num_params(), 4 * 64 + 64 + 64 * 64 + 64 + 64 * 5 + 5);
   EXPECT_EQ(net.describe(),
             "4 -> dense 64 relu -> dense 64 relu -> dense 5 linear (4805 parameters)");
   EXPECT_EQ(net.forward_macs(), 4 * 64 + 64 * 64 + 64 * 5);
-  Network<float> cnn(parse_network_spec("{layers: [{conv: 8, kernel: 3, activation: relu}, "
-                                        "{maxpool: 2}, flatten]}"),
+  Network<float> cnn(parse_network_def("{layers: [{conv: 8, kernel: 3, activation: relu}, "
+                                       "{maxpool: 2}, flatten]}"),
                      {1, 16, 16}, 5);
   // conv: 8 x (9 + 1); 14x14 -> pool 7x7 x 8 = 392 -> dense 5.
   EXPECT_EQ(cnn.num_params(), 8 * 10 + 392 * 5 + 5);
@@ -73,7 +73,7 @@ TEST(Topology, ErrorsNameTheLayerAndKey) {
 // same seed giving the same weights.
 TEST(Initialization, MatchesTheSchemesAndTheSeed) {
   for (const char* init : {"xavier_uniform", "xavier_normal", "he_uniform", "he_normal"}) {
-    Network<double> net(parse_network_spec(std::string("{init: ") + init + "}"), {200, 1, 1}, 100);
+    Network<double> net(parse_network_def(std::string("{init: ") + init + "}"), {200, 1, 1}, 100);
     Rng rng(9);
     net.initialize(rng);
     const auto w = net.params().head(200 * 100);
@@ -84,8 +84,7 @@ TEST(Initialization, MatchesTheSchemesAndTheSeed) {
     EXPECT_NEAR(mean, 0.0, 5 * std::sqrt(expected_var / 20000)) << init;
     EXPECT_NEAR(var, expected_var, 0.05 * expected_var) << init;
     EXPECT_TRUE(net.params().tail(100).isZero()) << "biases start at 0";
-    Network<double> again(parse_network_spec(std::string("{init: ") + init + "}"), {200, 1, 1},
-                          100);
+    Network<double> again(parse_network_def(std::string("{init: ") + init + "}"), {200, 1, 1}, 100);
     Rng same(9);
     again.initialize(same);
     EXPECT_EQ(net.params(), again.params());
@@ -93,7 +92,7 @@ TEST(Initialization, MatchesTheSchemesAndTheSeed) {
 }
 
 TEST(TargetNetwork, CopyAndPolyakUpdate) {
-  const NetworkSpec spec = parse_network_spec("{layers: [{dense: 6, activation: relu}]}");
+  const NetworkDef spec = parse_network_def("{layers: [{dense: 6, activation: relu}]}");
   Network<double> online(spec, {3, 1, 1}, 2), target(spec, {3, 1, 1}, 2);
   Rng rng(10);
   online.initialize(rng);
@@ -115,7 +114,7 @@ struct Trained {
 Trained make_trained(int steps) {
   Trained t;
   t.net = std::make_unique<Network<float>>(
-      parse_network_spec("{layers: [{dense: 16, activation: relu}]}"), Shape{3, 1, 1}, 2);
+      parse_network_def("{layers: [{dense: 16, activation: relu}]}"), Shape{3, 1, 1}, 2);
   Rng rng(11);
   t.net->initialize(rng);
   t.opt = std::make_unique<Optimizer<float>>(OptimizerDef{}, t.net->num_params());
@@ -190,8 +189,7 @@ TEST(Serialization, RefusesBadFilesAndChangesNothing) {
   EXPECT_EQ(message(dir.path() / "missing.bin"),
             prefix + "missing.bin: error: cannot load network: No such file or directory");
   // Another topology.
-  Network<float> wide(parse_network_spec("{layers: [{dense: 17, activation: relu}]}"), {3, 1, 1},
-                      2);
+  Network<float> wide(parse_network_def("{layers: [{dense: 17, activation: relu}]}"), {3, 1, 1}, 2);
   EXPECT_THROW(load_network(good, wide), InputError);
   // Another optimizer.
   OptimizerDef sgd;
@@ -205,7 +203,7 @@ TEST(Serialization, RefusesBadFilesAndChangesNothing) {
               std::string::npos);
   }
   // Another precision.
-  Network<double> as_double(parse_network_spec("{layers: [{dense: 16, activation: relu}]}"),
+  Network<double> as_double(parse_network_def("{layers: [{dense: 16, activation: relu}]}"),
                             {3, 1, 1}, 2);
   EXPECT_THROW(load_network(good, as_double), InputError);
   EXPECT_EQ(b.net->params(), untouched) << "a refused file must not change the network";
@@ -220,7 +218,7 @@ TEST(HotPath, TrainingStepsDoNotAllocate) {
                                "flatten]}"}) {
     const bool cnn = std::string(topology).find("conv") != std::string::npos;
     const Shape input = cnn ? Shape{1, 16, 16} : Shape{4, 1, 1};
-    Network<float> net(parse_network_spec(topology), input, 5);
+    Network<float> net(parse_network_def(topology), input, 5);
     Rng rng(12);
     net.initialize(rng);
     Optimizer<float> opt(OptimizerDef{}, net.num_params());

@@ -101,8 +101,8 @@ TEST(Optimizer, DecaysTheRateLinearlyThenHoldsIt) {
 
 // y = sin(x) on [-3, 3] with a 1-32-32-1 tanh network and Adam, minibatches of 64.
 TEST(Training, FitsSinToSmallError) {
-  Network<float> net(parse_network_spec("{layers: [{dense: 32, activation: tanh}, "
-                                        "{dense: 32, activation: tanh}]}"),
+  Network<float> net(parse_network_def("{layers: [{dense: 32, activation: tanh}, "
+                                       "{dense: 32, activation: tanh}]}"),
                      {1, 1, 1}, 1);
   Rng rng(7);
   net.initialize(rng);
@@ -132,7 +132,7 @@ TEST(Training, FitsSinToSmallError) {
 
 // XOR with a 2-8-1 tanh network and SGD with momentum, full batch.
 TEST(Training, LearnsXor) {
-  Network<double> net(parse_network_spec("{layers: [{dense: 8, activation: tanh}]}"), {2, 1, 1}, 1);
+  Network<double> net(parse_network_def("{layers: [{dense: 8, activation: tanh}]}"), {2, 1, 1}, 1);
   Rng rng(8);
   net.initialize(rng);
   OptimizerDef def;

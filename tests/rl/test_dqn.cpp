@@ -30,7 +30,7 @@ DqnDef small_dqn() {
   def.optimizer.learning_rate = 5e-4;
   def.optimizer.decay_steps = 30000;
   def.optimizer.final_learning_rate = 2e-5;
-  def.network = nn::parse_network_spec(
+  def.network = nn::parse_network_def(
       "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
   def.reference = DqnDef::Reference::Optimum;
   return def;
@@ -77,7 +77,7 @@ TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
     def.optimizer.learning_rate = 1e-3;
     def.optimizer.decay_steps = 40000;
     def.optimizer.final_learning_rate = 2e-5;
-    def.network = nn::parse_network_spec(
+    def.network = nn::parse_network_def(
         "{layers: [{dense: 32, activation: relu}, {dense: 24, activation: relu}]}");
     def.reference = DqnDef::Reference::Optimum;
     def.tolerance = 0.02;

@@ -22,7 +22,7 @@ TEST(EpsilonSchedule, LinearAndExponentialFollowTheirFormulas) {
 
 // A linear network (no hidden layer) on a 1-number input: Q_a(x) = w_a x + b_a.
 std::unique_ptr<nn::Network<float>> linear_q(std::vector<float> weights, std::vector<float> bias) {
-  auto net = std::make_unique<nn::Network<float>>(nn::NetworkSpec{}, nn::Shape{1, 1, 1},
+  auto net = std::make_unique<nn::Network<float>>(nn::NetworkDef{}, nn::Shape{1, 1, 1},
                                                   static_cast<int>(weights.size()));
   auto& p = net->params();
   for (std::size_t a = 0; a < weights.size(); ++a) {

@@ -19,7 +19,7 @@ TEST(Nfq, ReachesTheOptimumOnGridWorld) {
     GridWorld env(model);
     NfqDef def;
     def.gamma = 0.95;
-    def.network = nn::parse_network_spec(
+    def.network = nn::parse_network_def(
         "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
     Nfq nfq(env, def);
     testing::TempDir dir;

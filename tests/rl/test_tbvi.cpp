@@ -135,7 +135,7 @@ TEST(Tbvi, NetworkReachesTheOptimumOnGridWorld) {
   TbviDef def;
   def.gamma = 0.95;
   def.representation = TbviDef::Representation::Network;
-  def.network = nn::parse_network_spec(
+  def.network = nn::parse_network_def(
       "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
   def.optimizer.learning_rate = 0.003;
   def.epochs = 5;
