@@ -58,11 +58,7 @@ void Dqn::run(RunContext& ctx) {
     reference = def_.reference_value;
   }
 
-  using Col = CurveWriter::Column;
-  using K = CurveWriter::ColumnKind;
-  ctx.begin_curve({Col{"step", K::Int}, Col{"episode", K::Int}, Col{"eval_return_mean"},
-                   Col{"eval_return_std"}, Col{"train_return"}, Col{"loss"}, Col{"epsilon"},
-                   Col{"td_error_abs_mean"}, Col{"q_mean"}, Col{"beta"}, Col{"policy_value"}});
+  ctx.begin_curve(QCurve::columns());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   long long episode = 0;
   double train_return = nan, episode_return = 0;
@@ -129,17 +125,15 @@ void Dqn::run(RunContext& ctx) {
       if (exact) policy_value = exact->greedy_value(online_, eval_env);
       evaluations.add(step, def_.reference == DqnDef::Reference::Optimum ? policy_value
                                                                          : last_eval.return_mean);
-      const double row[] = {static_cast<double>(step),
-                            static_cast<double>(episode),
-                            last_eval.return_mean,
-                            last_eval.return_std,
-                            train_return,
-                            stats.mean_loss(),
-                            eps,
-                            stats.mean_td_error(B),
-                            stats.mean_q(B),
-                            def_.replay.prioritized ? replay.beta() : nan,
-                            policy_value};
+      QCurve::Point point;
+      point.step = step;
+      point.episode = episode;
+      point.evaluation = last_eval;
+      point.train_return = train_return;
+      point.epsilon = eps;
+      point.beta = def_.replay.prioritized ? replay.beta() : nan;
+      point.policy_value = policy_value;
+      const auto row = QCurve::row(point, stats, B);
       ctx.log(row);
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       stats.reset();

@@ -87,4 +87,30 @@ double UpdateStats::mean_q(int batch_size) const {
   return q_sum_ * (1.0 / static_cast<double>(updates_)) / static_cast<double>(batch_size);
 }
 
+std::vector<CurveWriter::Column> QCurve::columns() {
+  using Col = CurveWriter::Column;
+  using K = CurveWriter::ColumnKind;
+  return {Col{"step", K::Int},     Col{"episode", K::Int},
+          Col{"eval_return_mean"}, Col{"eval_return_std"},
+          Col{"train_return"},     Col{"loss"},
+          Col{"epsilon"},          Col{"td_error_abs_mean"},
+          Col{"q_mean"},           Col{"beta"},
+          Col{"policy_value"}};
+}
+
+std::array<double, QCurve::kColumns> QCurve::row(const Point& p, const UpdateStats& stats,
+                                                 int batch_size) {
+  return {static_cast<double>(p.step),
+          static_cast<double>(p.episode),
+          p.evaluation.return_mean,
+          p.evaluation.return_std,
+          p.train_return,
+          stats.mean_loss(),
+          p.epsilon,
+          stats.mean_td_error(batch_size),
+          stats.mean_q(batch_size),
+          p.beta,
+          p.policy_value};
+}
+
 }  // namespace marl::rl

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <vector>
 
 #include "core/algorithm.hpp"
+#include "core/evaluation.hpp"
 #include "core/rng.hpp"
 #include "nn/network.hpp"
 #include "rl/q_network.hpp"
@@ -94,6 +97,29 @@ class UpdateStats {
  private:
   double loss_sum_ = 0, td_sum_ = 0, q_sum_ = 0;
   long long updates_ = 0;
+};
+
+/// The learning curve of a value-based learner (curves.csv): the columns, and one row per
+/// evaluation from the update statistics and the evaluation.
+struct QCurve {
+  /// What one row reports besides the update statistics.
+  struct Point {
+    long long step = 0;      ///< environment steps so far
+    long long episode = 0;   ///< training episodes finished
+    ReturnStats evaluation;  ///< the greedy policy's evaluation
+    double train_return = std::numeric_limits<double>::quiet_NaN();  ///< last training episode
+    double epsilon = 0;                                              ///< exploration now
+    double beta = std::numeric_limits<double>::quiet_NaN();          ///< IS exponent (prioritized)
+    double policy_value = std::numeric_limits<double>::quiet_NaN();  ///< exact, where known
+  };
+  static constexpr int kColumns = 11;
+
+  /// step, episode, eval_return_mean, eval_return_std, train_return, loss, epsilon,
+  /// td_error_abs_mean, q_mean, beta, policy_value.
+  static std::vector<CurveWriter::Column> columns();
+  /// The row of `point`, with the means of `stats` over batches of `batch_size`.
+  static std::array<double, kColumns> row(const Point& point, const UpdateStats& stats,
+                                          int batch_size);
 };
 
 }  // namespace marl::rl

@@ -110,5 +110,32 @@ TEST(UpdateStats, MeansPerUpdateAndPerSample) {
   EXPECT_EQ(stats.updates(), 0);
 }
 
+TEST(QCurve, RowsFollowTheColumns) {
+  const auto columns = QCurve::columns();
+  ASSERT_EQ(columns.size(), static_cast<std::size_t>(QCurve::kColumns));
+  EXPECT_EQ(columns[0].name, "step");
+  EXPECT_EQ(columns[5].name, "loss");
+  EXPECT_EQ(columns[10].name, "policy_value");
+  UpdateStats stats;
+  stats.add_loss(0.5);
+  stats.add_sample(-1.0, 3.0);
+  stats.count_update();
+  QCurve::Point point;
+  point.step = 100;
+  point.episode = 4;
+  point.evaluation.return_mean = 0.25;
+  point.epsilon = 0.1;
+  const auto row = QCurve::row(point, stats, 1);
+  EXPECT_EQ(row[0], 100.0);
+  EXPECT_EQ(row[1], 4.0);
+  EXPECT_EQ(row[2], 0.25);
+  EXPECT_TRUE(std::isnan(row[4]));  // no training episode finished
+  EXPECT_EQ(row[5], 0.5);
+  EXPECT_EQ(row[6], 0.1);
+  EXPECT_EQ(row[7], 1.0);
+  EXPECT_EQ(row[8], 3.0);
+  EXPECT_TRUE(std::isnan(row[9]));  // uniform replay has no beta
+}
+
 }  // namespace
 }  // namespace marl::rl
