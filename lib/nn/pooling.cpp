@@ -108,6 +108,9 @@ const Fields<FlattenDef>& flatten_fields() {
   static const Fields<FlattenDef> fields = [] {
     Fields<FlattenDef> f;
     f.add("flatten", &FlattenDef::flatten, "write 'flatten' (or flatten: true) in the layer list");
+    f.check([](const FlattenDef& d, const Params& p) {
+      if (!d.flatten) p.fail("flatten", "'flatten: false' does nothing; remove the entry");
+    });
     return f;
   }();
   return fields;

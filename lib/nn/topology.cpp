@@ -117,9 +117,6 @@ NetworkDef parse_network_def(const ConfigDocument& doc, const YAML::Node& node,
     } else {
       options = doc.validate_section(item, item_path, entry->schema);
     }
-    if (kind == "flatten" && !options.boolean("flatten")) {
-      options.fail("flatten", "'flatten: false' does nothing; remove the entry");
-    }
     spec.layers.push_back(
         {kind, options, std::shared_ptr<const LayerBuilder>(entry->build(options))});
   }

@@ -247,5 +247,16 @@ TEST(HotPath, TrainingStepsDoNotAllocate) {
   }
 }
 
+// A layer's own checks run from its key table: `flatten: false` would do nothing.
+TEST(Topology, LayerChecksNameTheirKey) {
+  try {
+    parse_network_def("{layers: [{flatten: false}, {dense: 8}]}");
+    FAIL() << "accepted flatten: false";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "network.layers[0].flatten");
+  }
+  EXPECT_NO_THROW(parse_network_def("{layers: [flatten, {dense: 8}]}"));
+}
+
 }  // namespace
 }  // namespace marl::nn
