@@ -49,7 +49,7 @@ class Fields {
  public:
   /// Defaults come from `Def{}`.
   Fields() : Fields(Def{}) {}
-  /// Defaults come from `prototype` (vehicle types share a struct but not its defaults).
+  /// Defaults come from `prototype` (for a Def whose defaults depend on how it is made).
   explicit Fields(Def prototype) : prototype_(std::move(prototype)) {}
 
   /// A key bound to a bool, integer, floating-point or string member. `access` is a member
