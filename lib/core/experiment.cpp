@@ -221,16 +221,8 @@ std::string ExperimentSpec::resolved_yaml() const {
 
 namespace {
 
+// The environment with the decorators its sections ask for (marking those sections used).
 std::unique_ptr<Environment> build_environment(const ExperimentSpec& spec) {
-  const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
-  spec.sections.reset_use();
-  return EnvironmentHooks::global().decorate(env_entry.build(spec.environment.params),
-                                             spec.sections);
-}
-
-// Another instance of the same environment, decorated the same way (after the first one was
-// built, so the sections' use is already recorded).
-std::unique_ptr<Environment> build_another_environment(const ExperimentSpec& spec) {
   const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
   return EnvironmentHooks::global().decorate(env_entry.build(spec.environment.params),
                                              spec.sections);
@@ -269,6 +261,7 @@ void check_video(const ExperimentSpec& spec, const Environment& env, const Algor
 
 RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+  spec.sections.reset_use();
   std::unique_ptr<Environment> env = build_environment(spec);
   std::unique_ptr<Algorithm> algorithm =
       algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
@@ -305,7 +298,8 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   ProgressSettings progress = options.progress;
   if (progress.label.empty()) progress.label = spec.algorithm.type;
   RunContext ctx(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
-  ctx.set_environment_factory([&spec] { return build_another_environment(spec); });
+  // Evaluations get an instance of their own, built the same way.
+  ctx.set_environment_factory([&spec] { return build_environment(spec); });
   const auto start = std::chrono::steady_clock::now();
   auto wall_time = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -346,6 +340,7 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   const ConfigDocument doc = ConfigDocument::from_file(config);
   const ExperimentSpec spec = resolve_experiment(doc, run_dir.filename().string());
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+  spec.sections.reset_use();
   std::unique_ptr<Environment> env = build_environment(spec);
   std::unique_ptr<Algorithm> algorithm =
       algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
