@@ -69,6 +69,17 @@ std::vector<std::string> Schema::names() const {
   return names;
 }
 
+Params Schema::defaults(const std::string& section) const {
+  Params p(section, {});
+  for (const auto& spec : params_) {
+    if (!spec.default_value) {
+      throw std::logic_error("'" + section + "." + spec.name + "' has no default");
+    }
+    p.set(spec.name, *spec.default_value, {});
+  }
+  return p;
+}
+
 const Params::Entry* Params::find(std::string_view name) const {
   for (const auto& e : entries_) {
     if (e.name == name) return &e;

@@ -59,6 +59,7 @@ struct ParamSpec {
 };
 
 class Schema;
+class Params;
 /// One entry per parameter: name, default (or "required"), admissible values, then the doc line
 /// (marl-run --list).
 void print_schema(std::ostream& out, const Schema& schema, const std::string& indent);
@@ -74,6 +75,9 @@ class Schema {
   const ParamSpec* find(std::string_view name) const;
   /// The names in order.
   std::vector<std::string> names() const;
+  /// Every parameter at its default, as the section `section` (a logic error if one is
+  /// required).
+  Params defaults(const std::string& section) const;
 
  private:
   std::vector<ParamSpec> params_;

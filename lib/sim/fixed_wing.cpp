@@ -170,7 +170,8 @@ const Fields<FixedWingParams>& fixed_wing_fields() {
 }
 
 [[maybe_unused]] const bool registered = VehicleKindRegistry::global().add(
-    vehicle_kind("fixed_wing", "fixed-wing aircraft (Aerosonde)", fixed_wing_fields()));
+    VehicleKindRegistry::component("fixed_wing", "fixed-wing aircraft (Aerosonde)",
+                                   fixed_wing_fields(), &make_vehicle<FixedWingParams>));
 
 }  // namespace
 

@@ -98,7 +98,8 @@ const Fields<HelicopterParams>& helicopter_fields() {
 }
 
 [[maybe_unused]] const bool registered = VehicleKindRegistry::global().add(
-    vehicle_kind("helicopter", "single-rotor helicopter with a tail rotor", helicopter_fields()));
+    VehicleKindRegistry::component("helicopter", "single-rotor helicopter with a tail rotor",
+                                   helicopter_fields(), &make_vehicle<HelicopterParams>));
 
 }  // namespace
 

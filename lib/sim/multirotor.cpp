@@ -112,7 +112,8 @@ const Fields<MultiRotorParams>& multirotor_fields() {
 }
 
 [[maybe_unused]] const bool registered = VehicleKindRegistry::global().add(
-    vehicle_kind("multirotor", "quadrotor in X configuration", multirotor_fields()));
+    VehicleKindRegistry::component("multirotor", "quadrotor in X configuration",
+                                   multirotor_fields(), &make_vehicle<MultiRotorParams>));
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/fields.hpp"
+#include "core/registry.hpp"
 
 namespace marl::sim {
 
@@ -86,36 +87,16 @@ const P& params_of(const VehicleModel& model) {
   return *p;
 }
 
-/// One kind of vehicle, as the registry and the vehicle file know it. A kind is one file: its
-/// parameter struct, dynamics and key table, registered with vehicle_kind<P>(...).
-struct VehicleKind {
-  std::string name;
-  std::string summary;
-  std::function<VehicleModel()> make_default;
-  const Schema* schema = nullptr;  ///< its section of the vehicle file
-  std::function<VehicleModel(const Params&)> read;
-};
+/// The vehicle kinds by name: the vehicle file's sections and the names `team:` takes. A kind is
+/// one file: its parameter struct P, its dynamics and its key table, registered with
+/// `VehicleKindRegistry::global().add(VehicleKindRegistry::component(name, summary, fields(),
+/// &make_vehicle<P>))`.
+using VehicleKindRegistry = Registry<VehicleParams>;
 
-class VehicleKindRegistry {
- public:
-  static VehicleKindRegistry& global();
-  bool add(VehicleKind kind);
-  const VehicleKind* find(std::string_view name) const;
-  const std::vector<VehicleKind>& entries() const { return kinds_; }
-  std::vector<std::string> names() const;
-
- private:
-  std::vector<VehicleKind> kinds_;
-};
-
-/// The registry entry of a kind whose parameters are `P` and whose file keys are `fields`
-/// (which must outlive the registry).
+/// The build function of a kind's registry entry: the model read by its key table.
 template <class P>
-VehicleKind vehicle_kind(std::string name, std::string summary, const Fields<P>& fields) {
-  const Fields<P>* f = &fields;
-  return {std::move(name), std::move(summary), [] { return std::make_shared<const P>(); },
-          &fields.schema(),
-          [f](const Params& p) -> VehicleModel { return std::make_shared<const P>(f->read(p)); }};
+std::unique_ptr<VehicleParams> make_vehicle(const P& params, const Params&) {
+  return std::make_unique<P>(params);
 }
 
 /// The keys every kind has in the vehicle file: mass, energy_capacity, refuel_power.

@@ -23,7 +23,8 @@ VehicleSet load_vehicle_file(const std::filesystem::path& path) {
     for (const auto& [key, node] : entries) {
       if (key == kind.name) section = node;
     }
-    set.emplace(kind.name, kind.read(doc.validate_section(section, kind.name, *kind.schema)));
+    set.emplace(kind.name,
+                VehicleModel(kind.build(doc.validate_section(section, kind.name, kind.schema))));
   }
   return set;
 }

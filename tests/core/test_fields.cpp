@@ -6,6 +6,7 @@
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "nn/layer.hpp"
+#include "sim/vehicle.hpp"
 #include "test_support.hpp"
 
 namespace marl {
@@ -152,6 +153,7 @@ TEST(Fields, EveryRegisteredComponentRoundTripsItsChoices) {
   check_registry(EnvironmentRegistry::global(), "environment");
   check_registry(AlgorithmRegistry::global(), "algorithm");
   check_registry(nn::LayerRegistry::global(), "layer");
+  check_registry(sim::VehicleKindRegistry::global(), "vehicle");
   EXPECT_GE(EnvironmentRegistry::global().entries().size(), 5u);
   EXPECT_GE(AlgorithmRegistry::global().entries().size(), 5u);
 }

@@ -36,9 +36,10 @@ const Fields<PointMassParams>& point_mass_fields() {
   return fields;
 }
 
-[[maybe_unused]] const bool registered = sim::VehicleKindRegistry::global().add(
-    sim::vehicle_kind("example_point_mass", "a force-controlled point mass (the how-to example)",
-                      point_mass_fields()));
+[[maybe_unused]] const bool registered =
+    sim::VehicleKindRegistry::global().add(sim::VehicleKindRegistry::component(
+        "example_point_mass", "a force-controlled point mass (the how-to example)",
+        point_mass_fields(), &sim::make_vehicle<PointMassParams>));
 
 }  // namespace
 
