@@ -36,4 +36,4 @@ function(marl_program target)
 endfunction()
 
 # Every component module, for the programs that offer all of them (marl-run, the tests).
-set(MARL_ALL_MODULES marl_nn marl_envs marl_rl marl_sim marl_render)
+set(MARL_ALL_MODULES marl_nn marl_envs marl_rl marl_team marl_sim marl_render)

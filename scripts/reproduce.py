@@ -41,7 +41,7 @@ SINGLES = [
     ("uav_dqn", "configs/uav_team.yaml", ["evaluation.video=true"]),
 ]
 SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
-          "uav_baselines"]
+          "uav_baselines", "team_rendezvous", "two_step"]
 
 
 def log(message):
@@ -541,6 +541,68 @@ V*(start) = {num(pix['optimal_value'])}, steps to convergence {pix['steps_to_con
 """
 
 
+def section_team(out, figures, doc):
+    groups = sweep_groups(out, "team_rendezvous")
+    learners = ["iql", "vdn", "qmix"]
+    first = groups["algorithm.type=iql,environment.view_radius=10"]
+    optimum = first[0]["metrics"]["optimal_value"]
+    tol = first[0]["config"]["algorithm"]["tolerance"]
+    rows = []
+    for radius, seen in ((10, "all (view radius 10)"), (1, "within 1 cell (view radius 1)")):
+        for name in learners:
+            g = groups[f"algorithm.type={name},environment.view_radius={radius}"]
+            values = [r["metrics"]["policy_value"] for r in g]
+            reached = sum(abs(v - optimum) <= tol for v in values)
+            rate = [r["metrics"]["steps"] / r["summary"]["wall_time_s"] for r in g]
+            rows.append(f"| {name} | {seen} | {reached} of {len(g)} | {ci(values)[0]} | "
+                        f"{min(values):.4f} | {steps_cell([steps(r) for r in g])} | "
+                        f"{intc(g[0]['metrics']['parameters'])} | {intc(np.mean(rate))} |")
+    make_plot([out / "sweeps/team_rendezvous"], figures / "team_rendezvous", "step",
+              "policy_value", "algorithm.type,environment.view_radius",
+              "2-agent Rendezvous: exact value of the decentralized greedy policy")
+    two = sweep_groups(out, "two_step")
+    two_rows = []
+    for name in learners:
+        g = two[f"algorithm.type={name}"]
+        returns = [r["metrics"]["eval_return_mean"] for r in g]
+        two_rows.append(f"| {name} | {', '.join(f'{v:g}' for v in returns)} | "
+                        f"{sum(v == 8 for v in returns)} of {len(g)} |")
+    two_opt = two["algorithm.type=qmix"][0]["metrics"]["optimal_value"]
+    return f"""## Team learners with decentralized execution (lib/marl)
+
+```sh
+scripts/sweep.py configs/sweeps/team_rendezvous.yaml   # iql, vdn, qmix x view_radius 10, 1; 5 seeds
+scripts/sweep.py configs/sweeps/two_step.yaml          # the two-step game of QMIX; 5 seeds
+```
+
+Every agent acts on its own observation through a utility network of 5 outputs (one per own
+move, shared by the agents with the agent id in its input); the team is trained centrally on
+the team reward (VDN: sum of the utilities; QMIX: monotonic mixing on the global state; IQL: each
+utility its own DQN target). The greedy team policy is evaluated exactly on the joint model:
+converged means within {tol} of the centralized optimum V*(start) = {num(optimum)} (value
+iteration on the 529 joint states and 25 joint actions) at every evaluation to the end.
+
+| learner | others seen | final value within {tol} | final policy value [95% t] | worst seed | steps to convergence | parameters | env steps/s |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+The price of decentralization, measured: the view-radius-1 rows against V*, which a centralized
+planner reaches. It is small on this map because the starts are fixed: an agent that knows its
+own cell can follow its part of an optimal joint plan without seeing the other, and sightings
+only help to react to the other's slips.
+
+![Team learners on Rendezvous](""" + fig_link(figures, doc, "team_rendezvous") + f""")
+
+The two-step game (`configs/games/two_step.yaml`, Rashid et al. 2018, section 6.1) under uniform
+exploration: the optimal team return is 8 (discounted {num(two_opt, 2)}), and the paper reports
+QMIX reaching it while VDN, whose additive utilities cannot represent stage 2B, settles for 7.
+
+| learner | greedy team return per seed | seeds at 8 |
+| --- | --- | --- |
+{chr(10).join(two_rows)}
+"""
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default=str(ROOT / "results/reproduce"))
@@ -577,7 +639,7 @@ page and `docs/figures/`. Every number below comes from a run's
 `summary.json` or `curves.csv`; intervals are 95% Student t over seeds.
 
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
-        "\n" + section_uav(runs, out, figures, doc)
+        "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0

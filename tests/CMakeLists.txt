@@ -8,17 +8,23 @@ add_executable(marl_tests
   apps/test_marl_run.cpp
   core/test_config.cpp
   core/test_fields.cpp
+  core/test_joint_action_space.cpp
   core/test_results.cpp
   core/test_rng.cpp
   envs/test_blocksworld.cpp
   envs/test_cartpole.cpp
   envs/test_gridworld.cpp
+  envs/test_matrix_game.cpp
   envs/test_rendezvous.cpp
   examples/example_environment.cpp
   examples/example_learner.cpp
   examples/example_section.cpp
   examples/example_vehicle.cpp
   examples/test_examples.cpp
+  marl/test_decentralized_policy.cpp
+  marl/test_qmix_mixer.cpp
+  marl/test_team_q_learner.cpp
+  marl/test_team_replay.cpp
   nn/test_gradients.cpp
   nn/test_model.cpp
   nn/test_training.cpp

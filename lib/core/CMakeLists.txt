@@ -6,6 +6,7 @@ add_library(marl_core STATIC
   evaluation.cpp
   experiment.cpp
   fields.cpp
+  joint_action_space.cpp
   floating_point.cpp
   progress.cpp
   results.cpp

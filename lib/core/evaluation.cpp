@@ -12,6 +12,7 @@ ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int epi
   std::vector<double> rewards(agents);
   ReturnStats stats;
   stats.episodes = episodes;
+  stats.agent_return_means.assign(agents, 0.0);
   double sum = 0, sum_sq = 0, discounted_sum = 0, steps_sum = 0;
   for (int e = 0; e < episodes; ++e) {
     env.reset(rng);
@@ -22,7 +23,10 @@ ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int epi
       policy(env, action);
       status = env.step(action, rewards, rng);
       double team = 0;
-      for (double r : rewards) team += r;
+      for (std::size_t i = 0; i < agents; ++i) {
+        team += rewards[i];
+        stats.agent_return_means[i] += rewards[i];
+      }
       total += team;
       discounted += discount * team;
       discount *= gamma;
@@ -38,6 +42,7 @@ ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int epi
     stats.return_mean = sum / n;
     stats.discounted_return_mean = discounted_sum / n;
     stats.steps_mean = steps_sum / n;
+    for (double& r : stats.agent_return_means) r /= n;
     if (episodes > 1) {
       const double var = (sum_sq - n * stats.return_mean * stats.return_mean) / (n - 1);
       stats.return_std = std::sqrt(std::max(0.0, var));

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <span>
+#include <vector>
 
 #include "core/environment.hpp"
 #include "core/rng.hpp"
@@ -18,6 +19,7 @@ struct ReturnStats {
   double return_std = 0;              ///< sample standard deviation (n - 1); 0 for a single episode
   double discounted_return_mean = 0;  ///< mean discounted team return
   double steps_mean = 0;              ///< mean episode length
+  std::vector<double> agent_return_means;  ///< each agent's own undiscounted return, averaged
 };
 
 /// Runs `episodes` episodes of `policy` from reset() to termination or the environment's step

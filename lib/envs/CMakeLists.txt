@@ -3,6 +3,7 @@ add_library(marl_envs OBJECT
   cartpole.cpp
   grid_map.cpp
   gridworld.cpp
+  matrix_game.cpp
   rendezvous.cpp
   stacks.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)

@@ -11,7 +11,10 @@
 namespace marl::envs {
 
 RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
-    : map_(std::move(map)), def_(def), cell_of_index_(map_.cells.size(), -1) {
+    : map_(std::move(map)),
+      def_(def),
+      cell_of_index_(map_.cells.size(), -1),
+      space_(std::vector<int>(static_cast<std::size_t>(std::max(def.agents, 1)), kMoves)) {
   if (def_.agents < 1) throw std::invalid_argument("Rendezvous needs at least one agent");
   for (std::size_t i = 0; i < map_.cells.size(); ++i) {
     const Cell c = map_.cells[i];
@@ -46,14 +49,11 @@ RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
           map_.starts[n == 1 ? 0 : static_cast<std::size_t>(a)])]);
     }
   }
-  double states = 1, actions = 1;
-  for (int a = 0; a < def_.agents; ++a) {
-    states *= num_cells();
-    actions *= kMoves;
-  }
-  if (states * actions < 2.0e9 && states < 2.0e9) {
+  double states = 1;
+  for (int a = 0; a < def_.agents; ++a) states *= num_cells();
+  if (states * space_.size() < 2.0e9 && states < 2.0e9) {
     joint_states_ = static_cast<int>(states);
-    joint_actions_ = static_cast<int>(actions);
+    joint_actions_ = static_cast<int>(space_.size());
   }
 }
 
@@ -124,10 +124,7 @@ void RendezvousModel::decode(int state, std::span<int> cells) const {
 }
 
 void RendezvousModel::joint_action(int action, std::span<int> per_agent) const {
-  for (auto& a : per_agent) {
-    a = action % kMoves;
-    action /= kMoves;
-  }
+  space_.decode(action, per_agent);
 }
 
 bool RendezvousModel::is_terminal(int state) const {
@@ -357,7 +354,7 @@ const Fields<RendezvousConfig>& rendezvous_fields() {
     f.input_file("map", &RendezvousConfig::map,
                  "grid map (0 empty, 1 blocked, 2 start, 3 meeting point, 3=r one with reward r)");
     f.add("agents", nested(&RendezvousConfig::def, &RendezvousDef::agents), "number of agents")
-        .in_range(1, 6);
+        .in_range(1, 16);
     f.add("slip", nested(&RendezvousConfig::def, &RendezvousDef::slip),
           "each agent's probability of moving perpendicular (half to each side)")
         .in_range(0, 1);

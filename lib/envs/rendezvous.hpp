@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/environment.hpp"
+#include "core/joint_action_space.hpp"
 #include "core/tabular_model.hpp"
 #include "envs/grid_map.hpp"
 
@@ -80,7 +81,8 @@ class RendezvousModel final : public TabularModel {
   std::vector<int> fixed_starts_;   ///< per agent, when the start is fixed
   std::vector<int> random_starts_;  ///< free cells that are not meeting points
   int joint_states_ = 0;            ///< 0 when C^n does not fit an int
-  int joint_actions_ = 0;
+  int joint_actions_ = 0;           ///< 0 when the model is not available
+  JointActionSpace space_;
 };
 
 class Rendezvous final : public Environment {

@@ -1,7 +1,11 @@
 #pragma once
 
+#include <string>
 #include <utility>
 #include <vector>
+
+#include "core/algorithm.hpp"
+#include "core/fields.hpp"
 
 namespace marl::rl {
 
@@ -25,6 +29,61 @@ class ConvergenceRecord {
 
  private:
   std::vector<std::pair<long long, double>> points_;
+};
+
+/// What a learner's steps_to_convergence judges (the keys reference, reference_value and
+/// tolerance of the value learners).
+struct ReferenceDef {
+  /// Auto is Optimum where the exact value can be computed, else None (see resolve()).
+  enum class Kind { Auto, None, Optimum, Value } kind = Kind::Auto;
+  double value = 0;         ///< Value: the return to reach
+  double tolerance = 0.01;  ///< converged while |judged - reference| <= tolerance
+
+  /// Auto made definite: Optimum when `exact_available`, else None.
+  ReferenceDef resolve(bool exact_available) const;
+};
+
+/// Adds the three reference keys, bound to the ReferenceDef member `member` of Def.
+template <class Def>
+void add_reference_keys(Fields<Def>& f, ReferenceDef Def::*member) {
+  using Kind = ReferenceDef::Kind;
+  f.choice("reference", nested(member, &ReferenceDef::kind),
+           {{"auto", Kind::Auto},
+            {"optimum", Kind::Optimum},
+            {"value", Kind::Value},
+            {"none", Kind::None}},
+           "what steps_to_convergence judges: optimum compares the exact discounted value of "
+           "the greedy policy from the start with V*(start) of value iteration; value compares "
+           "eval_return_mean with reference_value; auto is optimum where the environment has a "
+           "tabular model of at most 5e6 (state, action) pairs, else none");
+  f.add("reference_value", nested(member, &ReferenceDef::value),
+        "reference: value, the return to reach");
+  f.add("tolerance", nested(member, &ReferenceDef::tolerance),
+        "converged while |judged value - reference| <= tolerance")
+      .at_least(0);
+}
+
+/// Judges a run's evaluations against its reference and writes the verdict: the metrics
+/// (optimal_value or reference_return, steps_to_convergence, converged) and the end of the
+/// console report.
+class ConvergenceJudge {
+ public:
+  /// `reference` must be resolved; `optimal_value` is V*(start) (NaN without an exact model,
+  /// which Optimum then refuses as a logic error).
+  ConvergenceJudge(ReferenceDef reference, double optimal_value);
+
+  /// One evaluation: the exact policy value (NaN if unknown) and the Monte-Carlo return.
+  void add(long long step, double policy_value, double eval_return);
+  /// The first step from which every evaluation stayed within the tolerance; -1 if none.
+  long long converged_at() const;
+  void set_metrics(RunContext& ctx) const;
+  /// " (reference R; within T from step S)" or "" without a reference.
+  std::string report() const;
+
+ private:
+  ReferenceDef def_;
+  double reference_;
+  ConvergenceRecord record_;
 };
 
 }  // namespace marl::rl

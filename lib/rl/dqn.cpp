@@ -1,10 +1,12 @@
 #include "rl/dqn.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "core/evaluation.hpp"
+#include "core/joint_action_space.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "nn/serialization.hpp"
@@ -15,10 +17,7 @@ namespace marl::rl {
 
 Dqn::Dqn(const Environment& env, DqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.one_hot_input) {
-  if (def_.reference == DqnDef::Reference::Auto) {
-    def_.reference =
-        ExactPolicyValue::available(env) ? DqnDef::Reference::Optimum : DqnDef::Reference::None;
-  }
+  def_.reference = def_.reference.resolve(ExactPolicyValue::available(env));
   target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
                                                  online_.joint_actions());
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
@@ -50,20 +49,14 @@ void Dqn::run(RunContext& ctx) {
   // The exact value of the greedy policy where the model allows; convergence is judged on it
   // (reference: optimum) or on the Monte-Carlo return (reference: value).
   const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
-  double reference = std::numeric_limits<double>::quiet_NaN();
-  if (def_.reference == DqnDef::Reference::Optimum) {
-    if (!exact) throw std::logic_error("dqn: reference optimum without an exact model");
-    reference = exact->optimal_value();
-  } else if (def_.reference == DqnDef::Reference::Value) {
-    reference = def_.reference_value;
-  }
+  ConvergenceJudge judge(def_.reference,
+                         exact ? exact->optimal_value() : std::numeric_limits<double>::quiet_NaN());
 
   ctx.begin_curve(QCurve::columns());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   long long episode = 0;
   double train_return = nan, episode_return = 0;
   UpdateStats stats;
-  ConvergenceRecord evaluations;
   ReturnStats last_eval;
   double policy_value = nan;
   env.reset(env_rng);
@@ -123,8 +116,7 @@ void Dqn::run(RunContext& ctx) {
       last_eval =
           evaluate_policy(eval_env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
       if (exact) policy_value = exact->greedy_value(online_, eval_env);
-      evaluations.add(step, def_.reference == DqnDef::Reference::Optimum ? policy_value
-                                                                         : last_eval.return_mean);
+      judge.add(step, policy_value, last_eval.return_mean);
       QCurve::Point point;
       point.step = step;
       point.episode = episode;
@@ -140,21 +132,8 @@ void Dqn::run(RunContext& ctx) {
     }
   }
 
-  // The first evaluation after which every evaluation stays within tolerance of the reference.
-  const long long converged_at =
-      std::isfinite(reference) ? evaluations.steps_to_convergence(reference, def_.tolerance) : -1;
   nn::save_network(ctx.run_dir() / "model.bin", online_.net(), optimizer_.get());
-  if (std::isfinite(reference)) {
-    ctx.set_metric(
-        def_.reference == DqnDef::Reference::Optimum ? "optimal_value" : "reference_return",
-        reference);
-    if (converged_at >= 0) {
-      ctx.set_metric("steps_to_convergence", static_cast<std::int64_t>(converged_at));
-    } else {
-      ctx.set_metric("steps_to_convergence", std::string("not converged"));
-    }
-  }
-  ctx.set_metric("converged", converged_at >= 0);
+  judge.set_metrics(ctx);
   ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
   ctx.set_metric("episodes", static_cast<std::int64_t>(episode));
   set_evaluation_metrics(ctx, last_eval);
@@ -170,14 +149,9 @@ void Dqn::run(RunContext& ctx) {
   report << "dqn: " << def_.total_steps << " steps, " << episode << " episodes; greedy return "
          << last_eval.return_mean << " +- " << last_eval.return_std << " over "
          << last_eval.episodes << " episodes";
-  if (std::isfinite(reference)) {
-    if (exact) report << "; policy value " << policy_value;
-    report << " (reference " << reference << "; "
-           << (converged_at >= 0 ? "within " + std::to_string(def_.tolerance) + " from step " +
-                                       std::to_string(converged_at)
-                                 : std::string("not converged"))
-           << ")";
-  }
+  const std::string verdict = judge.report();
+  if (!verdict.empty() && exact) report << "; policy value " << policy_value;
+  report << verdict;
   report << "\nnetwork " << online_.net().describe();
   ctx.print(report.str());
 }
@@ -191,7 +165,6 @@ namespace {
 
 const Fields<DqnDef>& dqn_fields() {
   static const Fields<DqnDef> fields = [] {
-    using Reference = DqnDef::Reference;
     Fields<DqnDef> f;
     f.add("gamma", &DqnDef::gamma, "discount factor").in_range(0, 1);
     f.add("total_steps", &DqnDef::total_steps, "environment steps to train").in_range(1, 1e10);
@@ -228,19 +201,11 @@ const Fields<DqnDef>& dqn_fields() {
         .greater_than(0);
     f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
              "the environment's global state, or a one-hot of its tabular state");
-    f.choice("reference", &DqnDef::reference,
-             {{"auto", Reference::Auto},
-              {"optimum", Reference::Optimum},
-              {"value", Reference::Value},
-              {"none", Reference::None}},
-             "what steps_to_convergence judges: optimum compares the exact discounted value of "
-             "the greedy policy from the start with V*(start) of value iteration; value compares "
-             "eval_return_mean with reference_value; auto is optimum where the environment has a "
-             "tabular model of at most 5e6 (state, action) pairs, else none");
-    f.add("reference_value", &DqnDef::reference_value, "reference: value, the return to reach");
-    f.add("tolerance", &DqnDef::tolerance,
-          "converged while |judged value - reference| <= tolerance")
-        .at_least(0);
+    f.add("max_joint_actions", &DqnDef::max_joint_actions,
+          "refuse environments whose joint action space prod_i |A_i| is larger (the network has "
+          "one output per joint action)")
+        .in_range(1, 1e9);
+    add_reference_keys(f, &DqnDef::reference);
     f.check([](const DqnDef& d, const Params& p) {
       if (d.epsilon.exponential && (d.epsilon.start <= 0 || d.epsilon.end <= 0)) {
         p.fail("epsilon_schedule",
@@ -254,10 +219,21 @@ const Fields<DqnDef>& dqn_fields() {
 
 std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const AlgorithmContext& context) {
   const Environment& env = context.env;
+  const JointActionSpace space = JointActionSpace::of(env);
+  if (space.size() > def.max_joint_actions) {
+    char size[32];
+    std::snprintf(size, sizeof size, "%.6g", space.size());
+    p.fail("max_joint_actions",
+           "the " + std::to_string(space.agents()) + " agents have " + size +
+               " joint actions, more than max_joint_actions (" +
+               std::to_string(static_cast<long long>(def.max_joint_actions)) +
+               "); dqn learns one output per joint action. The team learners iql, vdn and "
+               "qmix learn one utility per agent action instead");
+  }
   if (def.one_hot_input && !env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
-  if (def.reference == DqnDef::Reference::Optimum && !ExactPolicyValue::available(env)) {
+  if (def.reference.kind == ReferenceDef::Kind::Optimum && !ExactPolicyValue::available(env)) {
     p.fail("reference",
            "the optimum needs an environment with a tabular model of at most 5e6 (state, "
            "action) pairs");

@@ -8,6 +8,7 @@
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
+#include "rl/convergence.hpp"
 #include "rl/learner_parts.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
@@ -26,11 +27,9 @@ struct DqnDef {
   EpsilonSchedule epsilon;
   nn::LossDef loss;
   bool one_hot_input = false;  ///< one-hot of the tabular state instead of the global state
-  /// What steps_to_convergence judges; Auto is Optimum where the exact value can be computed,
-  /// else None (resolved when the learner is built).
-  enum class Reference { Auto, None, Optimum, Value } reference = Reference::Auto;
-  double reference_value = 0;
-  double tolerance = 0.01;
+  /// Joint action spaces above this are refused: the output layer grows as prod_i |A_i|.
+  double max_joint_actions = 4096;
+  ReferenceDef reference;  ///< what steps_to_convergence judges (Auto resolved when built)
   nn::NetworkDef network;
   nn::OptimizerDef optimizer;
   ReplayDef replay;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/joint_action_space.hpp"
+
 namespace marl::rl {
 
 bool ExactPolicyValue::available(const Environment& env) {
@@ -38,6 +40,18 @@ double ExactPolicyValue::value(std::span<const int> policy) const {
 
 double ExactPolicyValue::greedy_value(QNetwork& q, Environment& env) {
   greedy_policy(q, env, policy_);
+  return value(policy_);
+}
+
+double ExactPolicyValue::value_of(const JointPolicy& policy, Environment& env) {
+  const JointActionSpace space = JointActionSpace::of(env);
+  std::vector<int> joint(static_cast<std::size_t>(space.agents()));
+  policy_.assign(static_cast<std::size_t>(model_.num_states), 0);
+  for (int s = 0; s < model_.num_states; ++s) {
+    env.set_tabular_state(s);
+    policy(env, joint);
+    policy_[static_cast<std::size_t>(s)] = space.encode(joint);
+  }
   return value(policy_);
 }
 

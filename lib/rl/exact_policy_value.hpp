@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/environment.hpp"
+#include "core/evaluation.hpp"
 #include "rl/q_network.hpp"
 #include "rl/tabular.hpp"
 
@@ -38,6 +39,9 @@ class ExactPolicyValue {
   void greedy_policy(QNetwork& q, Environment& env, std::vector<int>& policy) const;
   /// value() of that greedy policy (same caveat about `env`).
   double greedy_value(QNetwork& q, Environment& env);
+  /// value() of any deterministic joint policy, asked in every state of the model (the
+  /// decentralized learners' policies read the agents' observations there). Same caveat.
+  double value_of(const JointPolicy& policy, Environment& env);
 
  private:
   double start_value(std::span<const double> v) const;

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "rl/convergence.hpp"
 
 namespace marl::rl {
 
@@ -111,6 +115,64 @@ std::array<double, QCurve::kColumns> QCurve::row(const Point& p, const UpdateSta
           stats.mean_q(batch_size),
           p.beta,
           p.policy_value};
+}
+
+}  // namespace marl::rl
+
+namespace marl::rl {
+
+ReferenceDef ReferenceDef::resolve(bool exact_available) const {
+  ReferenceDef r = *this;
+  if (r.kind == Kind::Auto) r.kind = exact_available ? Kind::Optimum : Kind::None;
+  return r;
+}
+
+ConvergenceJudge::ConvergenceJudge(ReferenceDef reference, double optimal_value)
+    : def_(reference), reference_(std::numeric_limits<double>::quiet_NaN()) {
+  if (def_.kind == ReferenceDef::Kind::Auto) {
+    throw std::logic_error("ConvergenceJudge: resolve the reference first");
+  }
+  if (def_.kind == ReferenceDef::Kind::Optimum) {
+    if (!std::isfinite(optimal_value)) {
+      throw std::logic_error("reference optimum without an exact model");
+    }
+    reference_ = optimal_value;
+  } else if (def_.kind == ReferenceDef::Kind::Value) {
+    reference_ = def_.value;
+  }
+}
+
+void ConvergenceJudge::add(long long step, double policy_value, double eval_return) {
+  record_.add(step, def_.kind == ReferenceDef::Kind::Optimum ? policy_value : eval_return);
+}
+
+long long ConvergenceJudge::converged_at() const {
+  return std::isfinite(reference_) ? record_.steps_to_convergence(reference_, def_.tolerance) : -1;
+}
+
+void ConvergenceJudge::set_metrics(RunContext& ctx) const {
+  const long long at = converged_at();
+  if (std::isfinite(reference_)) {
+    ctx.set_metric(def_.kind == ReferenceDef::Kind::Optimum ? "optimal_value" : "reference_return",
+                   reference_);
+    if (at >= 0) {
+      ctx.set_metric("steps_to_convergence", static_cast<std::int64_t>(at));
+    } else {
+      ctx.set_metric("steps_to_convergence", std::string("not converged"));
+    }
+  }
+  ctx.set_metric("converged", at >= 0);
+}
+
+std::string ConvergenceJudge::report() const {
+  if (!std::isfinite(reference_)) return "";
+  const long long at = converged_at();
+  std::ostringstream out;
+  out << " (reference " << reference_ << "; "
+      << (at >= 0 ? "within " + std::to_string(def_.tolerance) + " from step " + std::to_string(at)
+                  : std::string("not converged"))
+      << ")";
+  return out.str();
 }
 
 }  // namespace marl::rl

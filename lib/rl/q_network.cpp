@@ -1,16 +1,16 @@
 #include "rl/q_network.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "nn/serialization.hpp"
 
 namespace marl::rl {
 
 QNetwork::QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_hot_input)
-    : one_hot_input_(one_hot_input) {
-  for (int i = 0; i < env.num_agents(); ++i) {
-    actions_per_agent_.push_back(env.num_actions(i));
-    joint_actions_ *= env.num_actions(i);
+    : one_hot_input_(one_hot_input), space_(JointActionSpace::of(env)) {
+  if (!space_.indexable()) {
+    throw std::invalid_argument("a joint-action Q-network needs fewer than 2^31 joint actions");
   }
   if (one_hot_input_) {
     input_size_ = env.tabular_model()->num_states();
@@ -20,7 +20,7 @@ QNetwork::QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_
   const std::vector<int> shape = env.state_shape();
   input_shape_ = !one_hot_input_ && shape.size() == 3 ? nn::Shape{shape[0], shape[1], shape[2]}
                                                       : nn::Shape{input_size_, 1, 1};
-  net_ = std::make_unique<nn::Network<float>>(spec, input_shape_, joint_actions_);
+  net_ = std::make_unique<nn::Network<float>>(spec, input_shape_, joint_actions());
   single_.resize(input_size_, 1);
 }
 
@@ -34,10 +34,7 @@ void QNetwork::encode(const Environment& env, std::span<float> out) const {
 }
 
 void QNetwork::decode_action(int joint, std::span<int> per_agent) const {
-  for (std::size_t i = 0; i < per_agent.size(); ++i) {
-    per_agent[i] = joint % actions_per_agent_[i];
-    joint /= actions_per_agent_[i];
-  }
+  space_.decode(joint, per_agent);
 }
 
 int QNetwork::greedy(const Environment& env) {

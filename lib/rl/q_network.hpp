@@ -7,6 +7,7 @@
 
 #include "core/environment.hpp"
 #include "core/evaluation.hpp"
+#include "core/joint_action_space.hpp"
 #include "core/rng.hpp"
 #include "nn/network.hpp"
 #include "nn/topology.hpp"
@@ -24,7 +25,8 @@ class QNetwork {
   int input_size() const { return input_size_; }
   /// (channels, height, width) of a 3-dimensional state (pixels), else (input_size, 1, 1).
   const nn::Shape& input_shape() const { return input_shape_; }
-  int joint_actions() const { return joint_actions_; }
+  int joint_actions() const { return static_cast<int>(space_.size()); }
+  const JointActionSpace& action_space() const { return space_; }
   nn::Network<float>& net() { return *net_; }
   const nn::Network<float>& net() const { return *net_; }
 
@@ -39,8 +41,7 @@ class QNetwork {
 
  private:
   bool one_hot_input_;
-  std::vector<int> actions_per_agent_;
-  int joint_actions_ = 1;
+  JointActionSpace space_;
   int input_size_ = 1;
   nn::Shape input_shape_;
   std::unique_ptr<nn::Network<float>> net_;

@@ -39,41 +39,48 @@ namespace {
                   "replay (for algorithms with a replay memory)", replay_fields()));
 }  // namespace
 
+ReplayIndex::ReplayIndex(ReplayDef def) : def_(def), tree_(std::max<std::size_t>(def.capacity, 1)) {
+  if (def.capacity == 0) throw std::invalid_argument("replay capacity must be at least 1");
+}
+
+std::size_t ReplayIndex::push() {
+  const std::size_t slot = next_;
+  // A new transition gets the largest priority so far, so it is replayed at least once soon.
+  // Uniform replay never reads the tree.
+  if (def_.prioritized) tree_.set(slot, max_priority_);
+  next_ = (next_ + 1) % def_.capacity;
+  size_ = std::min(size_ + 1, def_.capacity);
+  return slot;
+}
+
 Replay::Replay(ReplayDef def, int observation_size)
-    : def_(def),
+    : index_(def),
       stride_(static_cast<std::size_t>(observation_size)),
       observations_(def.capacity * stride_),
       next_observations_(def.capacity * stride_),
       rewards_(def.capacity),
       actions_(def.capacity),
-      terminals_(def.capacity),
-      tree_(std::max<std::size_t>(def.capacity, 1)) {
-  if (def.capacity == 0) throw std::invalid_argument("replay capacity must be at least 1");
-}
+      terminals_(def.capacity) {}
 
 void Replay::add(std::span<const float> observation, int action, float reward,
                  std::span<const float> next_observation, bool terminal) {
-  std::copy(observation.begin(), observation.end(), observations_.begin() + next_ * stride_);
+  const std::size_t slot = index_.push();
+  std::copy(observation.begin(), observation.end(), observations_.begin() + slot * stride_);
   std::copy(next_observation.begin(), next_observation.end(),
-            next_observations_.begin() + next_ * stride_);
-  actions_[next_] = action;
-  rewards_[next_] = reward;
-  terminals_[next_] = terminal ? 1 : 0;
-  // A new transition gets the largest priority so far, so it is replayed at least once soon.
-  // Uniform replay never reads the tree.
-  if (def_.prioritized) tree_.set(next_, max_priority_);
-  next_ = (next_ + 1) % def_.capacity;
-  size_ = std::min(size_ + 1, def_.capacity);
+            next_observations_.begin() + slot * stride_);
+  actions_[slot] = action;
+  rewards_[slot] = reward;
+  terminals_[slot] = terminal ? 1 : 0;
 }
 
-double Replay::beta() const {
+double ReplayIndex::beta() const {
   if (def_.beta_steps <= 0) return 1.0;
   const double progress =
       std::min(1.0, static_cast<double>(samples_drawn_) / static_cast<double>(def_.beta_steps));
   return def_.beta0 + (1.0 - def_.beta0) * progress;
 }
 
-void Replay::sample(std::size_t batch, Rng& rng, ReplaySample& out) {
+void ReplayIndex::sample(std::size_t batch, Rng& rng, ReplaySample& out) {
   if (size_ == 0) throw std::logic_error("sampling an empty replay memory");
   out.indices.resize(batch);
   out.weights.assign(batch, 1.0f);
@@ -106,8 +113,8 @@ void Replay::sample(std::size_t batch, Rng& rng, ReplaySample& out) {
   ++samples_drawn_;
 }
 
-void Replay::update_priorities(std::span<const std::size_t> indices,
-                               std::span<const double> td_errors) {
+void ReplayIndex::update_priorities(std::span<const std::size_t> indices,
+                                    std::span<const double> td_errors) {
   if (!def_.prioritized) return;
   const auto alpha = static_cast<float>(def_.alpha);
   for (std::size_t k = 0; k < indices.size(); ++k) {

@@ -38,18 +38,18 @@ struct ReplaySample {
   std::vector<double> masses;  ///< scratch: the stratified draws of prioritized sampling
 };
 
-/// Experience replay (report sections 4.12 and 4.14): a FIFO memory of transitions
-/// (s, a, r, s', terminal), sampled uniformly or by priority from a sum tree (new transitions get
-/// the current maximum priority; stratified sampling over `batch` equal ranges of the total).
-class Replay {
+/// The index side of a replay memory, shared by the single-agent and the team memories: which
+/// slot the next transition goes to (FIFO beyond the capacity), and uniform or proportional
+/// prioritized sampling over the filled slots (a sum tree; new transitions get the current
+/// maximum priority; stratified sampling over `batch` equal ranges of the total).
+class ReplayIndex {
  public:
-  /// Transitions whose observations have `observation_size` numbers.
-  Replay(ReplayDef def, int observation_size);
+  explicit ReplayIndex(ReplayDef def);
 
   const ReplayDef& def() const { return def_; }
   std::size_t size() const { return size_; }
-  void add(std::span<const float> observation, int action, float reward,
-           std::span<const float> next_observation, bool terminal);
+  /// The slot for a new transition (overwriting the oldest when full), at the maximum priority.
+  std::size_t push();
   /// Draws `batch` indices (with replacement); advances beta's annealing by one step.
   void sample(std::size_t batch, Rng& rng, ReplaySample& out);
   /// p_i = (|delta_i| + eps)^alpha for the sampled indices (prioritized replay only).
@@ -57,6 +57,33 @@ class Replay {
   double beta() const;
   /// Prioritized replay only (uniform replay keeps no priorities).
   double priority(std::size_t index) const { return tree_.get(index); }
+
+ private:
+  ReplayDef def_;
+  std::size_t next_ = 0, size_ = 0;
+  long long samples_drawn_ = 0;
+  double max_priority_ = 1.0;
+  SumTree tree_;
+};
+
+/// Experience replay (report sections 4.12 and 4.14): a FIFO memory of transitions
+/// (s, a, r, s', terminal) over a ReplayIndex.
+class Replay {
+ public:
+  /// Transitions whose observations have `observation_size` numbers.
+  Replay(ReplayDef def, int observation_size);
+
+  const ReplayDef& def() const { return index_.def(); }
+  std::size_t size() const { return index_.size(); }
+  void add(std::span<const float> observation, int action, float reward,
+           std::span<const float> next_observation, bool terminal);
+  /// See ReplayIndex.
+  void sample(std::size_t batch, Rng& rng, ReplaySample& out) { index_.sample(batch, rng, out); }
+  void update_priorities(std::span<const std::size_t> indices, std::span<const double> td_errors) {
+    index_.update_priorities(indices, td_errors);
+  }
+  double beta() const { return index_.beta(); }
+  double priority(std::size_t index) const { return index_.priority(index); }
 
   std::span<const float> observation(std::size_t i) const {
     return {observations_.data() + i * stride_, stride_};
@@ -69,15 +96,11 @@ class Replay {
   bool terminal(std::size_t i) const { return terminals_[i] != 0; }
 
  private:
-  ReplayDef def_;
+  ReplayIndex index_;
   std::size_t stride_;
-  std::size_t next_ = 0, size_ = 0;
-  long long samples_drawn_ = 0;
-  double max_priority_ = 1.0;
   std::vector<float> observations_, next_observations_, rewards_;
   std::vector<int> actions_;
   std::vector<std::uint8_t> terminals_;
-  SumTree tree_;
 };
 
 }  // namespace marl::rl

@@ -232,7 +232,7 @@ void Tbvi::run(RunContext& ctx) {
 
     q_start = 0;
     for (const auto& [s, p] : initial) q_start += p * max_q(s);
-    ReturnStats eval{0, nan, nan, nan, nan};
+    ReturnStats eval{0, nan, nan, nan, nan, {}};
     const bool last = converged || trajectory == def_.max_trajectories;
     if (trajectory % ctx.evaluation().every == 0 || last) {
       Rng rng = ctx.rngs().stream("evaluation");

@@ -47,7 +47,7 @@ void ValueIteration::run(RunContext& ctx) {
     state_values(m, q_, v);
     q_start = 0;
     for (const auto& [s, p] : m.initial) q_start += p * v[static_cast<std::size_t>(s)];
-    ReturnStats eval{0, nan, nan, nan, nan};
+    ReturnStats eval{0, nan, nan, nan, nan, {}};
     const bool last = converged || iteration == def_.max_iterations;
     if (iteration % ctx.evaluation().every == 0 || last) {
       // Every evaluation replays the same random numbers (common random numbers), so the curve

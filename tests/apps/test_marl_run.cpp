@@ -247,10 +247,10 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of baseline, dqn, nfq, tbvi or value_iteration>')"},
+       "with 'type: <one of baseline, dqn, iql, nfq, qmix, tbvi, value_iteration or vdn>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of blocksworld, cartpole, gridworld, rendezvous or uav_team)"},
+       "of blocksworld, cartpole, gridworld, matrix_game, rendezvous or uav_team)"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},
@@ -315,6 +315,15 @@ TEST(Cli, BadConfigsFailCleanly) {
        "33_pixels_unused.yaml:7:3: error: pixels: algorithm 'value_iteration' with these "
        "settings does not learn from the global state, so this section would be ignored; "
        "remove it"},
+      {"34_bad_game_file.yaml",
+       (source_dir() / "tests/data/bad_game.yaml").string() +
+           ":4:24: error: stages[0].next[1][1]: expected an integer in [-1, 1000000] (the game "
+           "file of environment.game at 34_bad_game_file.yaml:5:9)"},
+      {"35_joint_actions_over_the_limit.yaml",
+       "35_joint_actions_over_the_limit.yaml:7:12: error: algorithm.max_joint_actions: the 6 "
+       "agents have 15625 joint actions, more than max_joint_actions (4096); dqn learns one "
+       "output per joint action. The team learners iql, vdn and qmix learn one utility per "
+       "agent action instead"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
   };

@@ -32,7 +32,7 @@ DqnDef small_dqn() {
   def.optimizer.final_learning_rate = 2e-5;
   def.network = nn::parse_network_def(
       "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
-  def.reference = DqnDef::Reference::Optimum;
+  def.reference.kind = ReferenceDef::Kind::Optimum;
   return def;
 }
 
@@ -79,8 +79,8 @@ TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
     def.optimizer.final_learning_rate = 2e-5;
     def.network = nn::parse_network_def(
         "{layers: [{dense: 32, activation: relu}, {dense: 24, activation: relu}]}");
-    def.reference = DqnDef::Reference::Optimum;
-    def.tolerance = 0.02;
+    def.reference.kind = ReferenceDef::Kind::Optimum;
+    def.reference.tolerance = 0.02;
     Dqn dqn(env, def);
     EXPECT_LE(dqn.network().num_params(), 0.15 * model->num_states() * model->num_actions());
     testing::TempDir dir;

@@ -1,0 +1,7 @@
+add_library(marl_team OBJECT
+  agent_networks.cpp
+  decentralized_policy.cpp
+  qmix_mixer.cpp
+  team_q_learner.cpp
+  team_replay.cpp)
+target_link_libraries(marl_team PUBLIC marl_core marl_nn marl_rl PRIVATE marl_options)

@@ -1,0 +1,101 @@
+#include "marl/agent_networks.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "nn/serialization.hpp"
+
+namespace marl::team {
+
+AgentNetworks::AgentNetworks(const TeamLayout& layout, std::vector<int> actions,
+                             const nn::NetworkDef& spec, bool share_parameters)
+    : layout_(layout),
+      actions_(std::move(actions)),
+      shared_(share_parameters),
+      input_size_(layout.observation_size + (share_parameters ? layout.agents : 0)) {
+  const int count = shared_ ? 1 : layout_.agents;
+  for (int k = 0; k < count; ++k) {
+    nets_.push_back(std::make_unique<nn::Network<float>>(spec, nn::Shape{input_size_, 1, 1},
+                                                         layout_.max_actions));
+  }
+  single_.resize(input_size_, 1);
+}
+
+long long AgentNetworks::num_params() const {
+  long long total = 0;
+  for (const auto& n : nets_) total += n->num_params();
+  return total;
+}
+
+void AgentNetworks::encode(int agent, std::span<const float> observation,
+                           std::span<float> input) const {
+  std::fill(input.begin(), input.end(), 0.0f);
+  std::copy(observation.begin(), observation.end(), input.begin());
+  if (shared_) input[static_cast<std::size_t>(layout_.observation_size + agent)] = 1.0f;
+}
+
+const nn::Matrix<float>& AgentNetworks::forward(const nn::Matrix<float>& inputs, int batch) {
+  out_.resize(outputs(), inputs.cols());
+  if (shared_) {
+    out_ = nets_[0]->forward(inputs);
+  } else {
+    for (int i = 0; i < agents(); ++i) {
+      out_.middleCols(i * batch, batch) =
+          nets_[static_cast<std::size_t>(i)]->forward(inputs.middleCols(i * batch, batch));
+    }
+  }
+  return out_;
+}
+
+void AgentNetworks::backward(const nn::Matrix<float>& grad, int batch) {
+  if (shared_) {
+    nets_[0]->backward(grad);
+    return;
+  }
+  for (int i = 0; i < agents(); ++i) {
+    // The network's own forward of this block is still its latest: each agent's net ran once.
+    block_ = grad.middleCols(i * batch, batch);
+    nets_[static_cast<std::size_t>(i)]->backward(block_);
+  }
+}
+
+void AgentNetworks::zero_grad() {
+  for (auto& n : nets_) n->zero_grad();
+}
+
+void AgentNetworks::initialize(Rng& rng) {
+  for (auto& n : nets_) n->initialize(rng);
+}
+
+void AgentNetworks::copy_params_from(const AgentNetworks& other) {
+  for (std::size_t k = 0; k < nets_.size(); ++k) nets_[k]->copy_params_from(*other.nets_[k]);
+}
+
+void AgentNetworks::soft_update_from(const AgentNetworks& other, float tau) {
+  for (std::size_t k = 0; k < nets_.size(); ++k) nets_[k]->soft_update_from(*other.nets_[k], tau);
+}
+
+int AgentNetworks::act(int agent, std::span<const float> observation,
+                       std::span<const std::uint8_t> mask, Rng&) {
+  encode(agent, observation, {single_.data(), static_cast<std::size_t>(input_size_)});
+  const auto q = nets_[shared_ ? 0 : static_cast<std::size_t>(agent)]->forward(single_);
+  const auto own = static_cast<std::size_t>(actions_[static_cast<std::size_t>(agent)]);
+  return masked_argmax({q.data(), own}, mask.first(own));
+}
+
+std::filesystem::path AgentNetworks::file(const std::filesystem::path& dir, int k) const {
+  return dir / (shared_ ? std::string("model.bin") : "model_agent" + std::to_string(k) + ".bin");
+}
+
+void AgentNetworks::save(const std::filesystem::path& dir,
+                         std::vector<std::unique_ptr<nn::Optimizer<float>>>& optimizers) const {
+  for (int k = 0; k < num_networks(); ++k) {
+    nn::save_network(file(dir, k), net(k), optimizers[static_cast<std::size_t>(k)].get());
+  }
+}
+
+void AgentNetworks::load(const std::filesystem::path& dir) {
+  for (int k = 0; k < num_networks(); ++k) nn::load_network(file(dir, k), net(k));
+}
+
+}  // namespace marl::team

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include "core/rng.hpp"
+#include "nn/network.hpp"
+
+namespace marl::team {
+
+/// The QMIX mixing network (Rashid et al. 2018, section 4.3): Q_tot(q, s) =
+/// w2(s) . elu(W1(s)^T q + b1(s)) + V(s), where q holds the agents' chosen utilities. The
+/// weights W1 (agents x embed) and w2 (embed) are the absolute values of hypernetworks' outputs
+/// on the global state s, so dQ_tot/dq_i >= 0 (monotonic mixing: the joint argmax is the tuple of
+/// per-agent argmaxes); the biases b1 (a linear hypernetwork) and V (one hidden ReLU layer of
+/// embed units) are state-dependent and unconstrained.
+template <class T>
+class QMixer {
+ public:
+  struct Def {
+    int embed = 32;            ///< mixing width (the paper's 32)
+    int hypernet_hidden = 64;  ///< the weight hypernetworks' hidden ReLU layer; 0: linear
+  };
+
+  QMixer(Def def, int agents, int state_size);
+  QMixer(const QMixer&) = delete;
+  QMixer& operator=(const QMixer&) = delete;
+
+  int agents() const { return agents_; }
+  int state_size() const { return state_size_; }
+  long long num_params() const;
+
+  /// Q_tot (1 x batch) of the utilities `q` (agents x batch) in the states `s` (state x batch);
+  /// valid until the next forward().
+  const nn::Matrix<T>& forward(nn::ConstRef<T> q, nn::ConstRef<T> s);
+  /// For dL/dQ_tot = `g` (1 x batch) after forward(): adds the hypernetworks' parameter
+  /// gradients and returns dL/dq (agents x batch).
+  const nn::Matrix<T>& backward(nn::ConstRef<T> g);
+
+  /// The four hypernetworks (W1, b1, w2, V), for the optimizer and the target copies.
+  static constexpr int kNetworks = 4;
+  nn::Network<T>& net(int k) { return *nets_[static_cast<std::size_t>(k)]; }
+  const nn::Network<T>& net(int k) const { return *nets_[static_cast<std::size_t>(k)]; }
+  void initialize(Rng& rng);
+  void zero_grad();
+  void copy_params_from(const QMixer& other);
+  void soft_update_from(const QMixer& other, T tau);
+
+ private:
+  Def def_;
+  int agents_, state_size_;
+  std::array<std::unique_ptr<nn::Network<T>>, kNetworks> nets_;
+  // The forward pass, kept for backward: hypernetwork outputs, utilities, pre-activations.
+  nn::Matrix<T> w1_, b1_, w2_, v_, q_, pre_, hidden_, out_;
+  nn::Matrix<T> dw1_, db1_, dw2_, dv_, dq_;
+};
+
+}  // namespace marl::team

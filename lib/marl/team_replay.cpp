@@ -1,0 +1,74 @@
+#include "marl/team_replay.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace marl::team {
+
+TeamLayout TeamLayout::of(const Environment& env) {
+  TeamLayout layout;
+  layout.agents = env.num_agents();
+  layout.observation_size = 1;
+  layout.max_actions = 1;
+  for (int i = 0; i < env.num_agents(); ++i) {
+    int size = 1;
+    for (int d : env.observation_shape(i)) size *= d;
+    layout.observation_size = std::max(layout.observation_size, size);
+    layout.max_actions = std::max(layout.max_actions, env.num_actions(i));
+  }
+  layout.state_size = 1;
+  for (int d : env.state_shape()) layout.state_size *= d;
+  return layout;
+}
+
+TeamReplay::TeamReplay(rl::ReplayDef def, TeamLayout layout)
+    : layout_(layout),
+      index_(def),
+      agents_(uz(layout.agents)),
+      obs_(uz(layout.observation_size)),
+      state_(uz(layout.state_size)),
+      actions_n_(uz(layout.max_actions)),
+      observations_(def.capacity * agents_ * obs_),
+      next_observations_(observations_.size()),
+      states_(def.capacity * state_),
+      next_states_(states_.size()),
+      rewards_(def.capacity * agents_),
+      team_rewards_(def.capacity),
+      actions_(def.capacity * agents_),
+      masks_(def.capacity * agents_ * actions_n_),
+      next_masks_(masks_.size()),
+      flags_(def.capacity) {}
+
+void TeamReplay::add(const TeamStep& step) {
+  if (step.observations.size() != agents_ * obs_ ||
+      step.next_observations.size() != agents_ * obs_ || step.state.size() != state_ ||
+      step.next_state.size() != state_ || step.actions.size() != agents_ ||
+      step.rewards.size() != agents_ || step.masks.size() != agents_ * actions_n_ ||
+      step.next_masks.size() != agents_ * actions_n_) {
+    throw std::invalid_argument("TeamReplay::add: a span does not match the layout");
+  }
+  const std::size_t slot = index_.push();
+  std::copy(step.observations.begin(), step.observations.end(),
+            observations_.begin() + static_cast<std::ptrdiff_t>(slot * agents_ * obs_));
+  std::copy(step.next_observations.begin(), step.next_observations.end(),
+            next_observations_.begin() + static_cast<std::ptrdiff_t>(slot * agents_ * obs_));
+  std::copy(step.state.begin(), step.state.end(),
+            states_.begin() + static_cast<std::ptrdiff_t>(slot * state_));
+  std::copy(step.next_state.begin(), step.next_state.end(),
+            next_states_.begin() + static_cast<std::ptrdiff_t>(slot * state_));
+  std::copy(step.masks.begin(), step.masks.end(),
+            masks_.begin() + static_cast<std::ptrdiff_t>(slot * agents_ * actions_n_));
+  std::copy(step.next_masks.begin(), step.next_masks.end(),
+            next_masks_.begin() + static_cast<std::ptrdiff_t>(slot * agents_ * actions_n_));
+  double team = 0;
+  for (std::size_t a = 0; a < agents_; ++a) {
+    actions_[slot * agents_ + a] = step.actions[a];
+    rewards_[slot * agents_ + a] = static_cast<float>(step.rewards[a]);
+    team += step.rewards[a];
+  }
+  team_rewards_[slot] = static_cast<float>(team);
+  flags_[slot] = static_cast<std::uint8_t>((step.status.terminated ? kTerminated : 0) |
+                                           (step.status.truncated ? kTruncated : 0));
+}
+
+}  // namespace marl::team

@@ -1,0 +1,210 @@
+// The team learners against exact optima: 2-agent Rendezvous (value iteration's V*), the
+// two-step game of the QMIX paper (QMIX reaches 8, VDN and IQL settle for 7, as published),
+// action masks, determinism and save/eval.
+#include "marl/team_q_learner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string_view>
+
+#include "envs/matrix_game.hpp"
+#include "envs/rendezvous.hpp"
+#include "nn/topology.hpp"
+#include "test_support.hpp"
+
+namespace marl::team {
+namespace {
+
+using namespace marl::envs;  // the domains the learners are tested on
+
+struct Outcome {
+  double policy_value = 0, optimal_value = 0, eval_return = 0;
+  bool converged = false;
+};
+
+// A number or boolean metric of summary.json (NaN when absent).
+double metric(const RunContext& ctx, const std::string& key) {
+  const std::string text = ctx.metrics().dump();
+  const std::string quoted = "\"" + key + "\":";
+  const auto at = text.find(quoted);
+  if (at == std::string::npos) return std::nan("");
+  const char* value = text.c_str() + at + quoted.size();
+  while (*value == ' ') ++value;
+  if (std::string_view(value).starts_with("true")) return 1;
+  if (std::string_view(value).starts_with("false")) return 0;
+  return std::strtod(value, nullptr);
+}
+
+template <class Env, class Model>
+Outcome run(TeamQLearner& learner, const std::shared_ptr<const Model>& model, std::uint64_t seed,
+            const std::filesystem::path& dir, EvaluationSettings evaluation = {50, 1000}) {
+  Env env(model);
+  const RngStreams rngs(seed);
+  RunContext ctx(env, rngs, evaluation, dir, nullptr);
+  ctx.set_environment_factory([&] { return std::make_unique<Env>(model); });
+  learner.run(ctx);
+  ctx.finish();
+  return {metric(ctx, "policy_value"), metric(ctx, "optimal_value"),
+          metric(ctx, "eval_return_mean"), metric(ctx, "converged") == 1};
+}
+
+// configs/team/vdn_rendezvous.yaml and its iql and qmix siblings.
+TeamQDef rendezvous_def(Mixing mixing) {
+  TeamQDef def;
+  def.mixing = mixing;
+  def.gamma = 0.95;
+  def.total_steps = 40000;
+  def.learning_starts = 1000;
+  def.double_dqn = true;
+  def.target.tau = 0.01;
+  def.epsilon.decay_steps = 10000;
+  def.reference.kind = rl::ReferenceDef::Kind::Optimum;
+  def.reference.tolerance = 0.02;
+  def.optimizer.decay_steps = 40000;
+  def.optimizer.final_learning_rate = 2e-5;
+  def.network = nn::parse_network_def(
+      "{layers: [{dense: 32, activation: relu}, {dense: 24, activation: relu}]}");
+  return def;
+}
+
+std::shared_ptr<const RendezvousModel> fully_observed_rendezvous() {
+  return std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{.view_radius = 10});
+}
+
+class TeamLearnerOnRendezvous : public ::testing::TestWithParam<Mixing> {};
+
+// Each learner's decentralized greedy policy, valued exactly on the joint model, ends within
+// 0.02 of V*(start) = 0.3277 and stays there (docs/results.md has 5 seeds of each).
+TEST_P(TeamLearnerOnRendezvous, ReachesTheValueIterationOptimum) {
+  const auto model = fully_observed_rendezvous();
+  Rendezvous probe(model);
+  TeamQLearner learner(probe, rendezvous_def(GetParam()));
+  testing::TempDir dir;
+  const Outcome o = run<Rendezvous>(learner, model, 0, dir.path());
+  EXPECT_NEAR(o.optimal_value, 0.3277, 1e-4);
+  EXPECT_NEAR(o.policy_value, o.optimal_value, 0.02);
+  EXPECT_TRUE(o.converged);
+  // n |A| outputs per agent network, not |A|^n: the utility network has 5 outputs.
+  EXPECT_EQ(learner.agents().net(0).output_size(), 5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Mixings, TeamLearnerOnRendezvous,
+                         ::testing::Values(Mixing::Independent, Mixing::Sum, Mixing::Monotonic),
+                         [](const auto& info) {
+                           return std::string(info.param == Mixing::Independent ? "Iql"
+                                              : info.param == Mixing::Sum       ? "Vdn"
+                                                                                : "Qmix");
+                         });
+
+// configs/team/two_step_qmix.yaml: uniform exploration throughout, as in the paper's section 6.1.
+TeamQDef two_step_def(Mixing mixing) {
+  TeamQDef def;
+  def.mixing = mixing;
+  def.gamma = 0.99;
+  def.total_steps = 5000;
+  def.learning_starts = 100;
+  def.target.hard_every = 200;
+  def.epsilon.start = def.epsilon.end = 1.0;
+  def.replay.capacity = 500;
+  def.reference.kind = rl::ReferenceDef::Kind::Optimum;
+  def.network = nn::parse_network_def("{layers: [{dense: 32, activation: relu}]}");
+  return def;
+}
+
+std::shared_ptr<const MatrixGameModel> two_step() {
+  return std::make_shared<const MatrixGameModel>(
+      load_matrix_game(testing::source_dir() / "configs/games/two_step.yaml"), 1);
+}
+
+TEST(TeamQLearner, TwoStepGameQmixFindsEightVdnAndIqlSevenAsPublished) {
+  const auto model = two_step();
+  MatrixGameEnv probe(model);
+  for (std::uint64_t seed : {0, 1}) {
+    for (Mixing m : {Mixing::Monotonic, Mixing::Sum, Mixing::Independent}) {
+      TeamQLearner learner(probe, two_step_def(m));
+      testing::TempDir dir;
+      const Outcome o = run<MatrixGameEnv>(learner, model, seed, dir.path(), {1, 500});
+      EXPECT_NEAR(o.optimal_value, 0.99 * 8, 1e-12);
+      // Rashid et al. 2018, Table 1 and Figure 3: QMIX's greedy policy earns 8, VDN's 7.
+      EXPECT_EQ(o.eval_return, m == Mixing::Monotonic ? 8.0 : 7.0)
+          << "mixing " << static_cast<int>(m) << " seed " << seed;
+    }
+  }
+}
+
+// The climbing game with agent 0's action 0 forbidden: no explored, greedy or evaluated action
+// is ever a masked one, although the masked action holds the game's best payoff.
+class MaskedClimbing final : public Environment {
+ public:
+  explicit MaskedClimbing(std::shared_ptr<const MatrixGameModel> model)
+      : inner_(std::move(model)) {}
+  static inline int violations = 0;
+
+  int num_agents() const override { return 2; }
+  int num_actions(int) const override { return 3; }
+  std::vector<int> observation_shape(int a) const override { return inner_.observation_shape(a); }
+  std::vector<int> state_shape() const override { return inner_.state_shape(); }
+  void reset(Rng& rng) override { inner_.reset(rng); }
+  StepStatus step(std::span<const int> joint, std::span<double> rewards, Rng& rng) override {
+    violations += joint[0] == 0;
+    return inner_.step(joint, rewards, rng);
+  }
+  void observe(int a, std::span<float> out) const override { inner_.observe(a, out); }
+  void state(std::span<float> out) const override { inner_.state(out); }
+  void action_mask(int agent, std::span<std::uint8_t> mask) const override {
+    std::fill(mask.begin(), mask.end(), std::uint8_t{1});
+    if (agent == 0) mask[0] = 0;
+  }
+
+ private:
+  MatrixGameEnv inner_;
+};
+
+TEST(TeamQLearner, NeverChoosesAMaskedAction) {
+  const auto model = std::make_shared<const MatrixGameModel>(
+      load_matrix_game(testing::source_dir() / "configs/games/climbing.yaml"), 1);
+  for (Mixing m : {Mixing::Independent, Mixing::Sum, Mixing::Monotonic}) {
+    MaskedClimbing probe(model);
+    TeamQDef def = two_step_def(m);
+    def.total_steps = 2000;
+    def.epsilon.end = 0.1;
+    def.epsilon.decay_steps = 1000;
+    def.reference.kind = rl::ReferenceDef::Kind::None;
+    TeamQLearner learner(probe, def);
+    MaskedClimbing::violations = 0;
+    testing::TempDir dir;
+    const Outcome o = run<MaskedClimbing>(learner, model, 0, dir.path(), {20, 200});
+    EXPECT_EQ(MaskedClimbing::violations, 0) << static_cast<int>(m);
+    EXPECT_LT(o.eval_return, 11.0);  // the masked optimum (a0, a0) is out of reach
+  }
+}
+
+TEST(TeamQLearner, OneSeedGivesTheSameBytesAndSavedPoliciesEvaluateAlike) {
+  const auto model = two_step();
+  MatrixGameEnv probe(model);
+  TeamQDef def = two_step_def(Mixing::Monotonic);
+  def.total_steps = 1500;
+  def.share_parameters = false;
+  def.replay.prioritized = true;
+  testing::TempDir a, b;
+  TeamQLearner first(probe, def), second(probe, def);
+  run<MatrixGameEnv>(first, model, 3, a.path(), {5, 500});
+  const Outcome o = run<MatrixGameEnv>(second, model, 3, b.path(), {5, 500});
+  for (const char* file : {"curves.csv", "model_agent0.bin", "model_agent1.bin", "mixer0.bin"}) {
+    EXPECT_EQ(testing::read_text(a.path() / file), testing::read_text(b.path() / file)) << file;
+  }
+  TeamQLearner reloaded(probe, def);
+  MatrixGameEnv env(model);
+  const ReturnStats saved = reloaded.evaluate_saved(a.path(), env, RngStreams(3), 5);
+  EXPECT_EQ(saved.return_mean, o.eval_return);
+  ASSERT_EQ(saved.agent_return_means.size(), 2u);
+  EXPECT_DOUBLE_EQ(saved.agent_return_means[0] + saved.agent_return_means[1], saved.return_mean);
+}
+
+}  // namespace
+}  // namespace marl::team
