@@ -9,7 +9,7 @@ report's Figures 12-17 and of CartPole through scripts/sweep.py (local backend, 
 plots them with scripts/plot.py and writes the document from the runs' summary.json and
 curves.csv alone: no number in it is typed by hand. Finished runs are kept (sweep.py skips
 them), so an interrupted reproduction resumes; delete --out to start afresh. On a 2-core machine
-the whole set takes about 25 minutes.
+the whole set takes about 50 minutes.
 """
 
 import argparse
@@ -41,7 +41,9 @@ SINGLES = [
     ("uav_dqn", "configs/uav_team.yaml", ["evaluation.video=true"]),
 ]
 SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
-          "uav_baselines", "team_rendezvous", "two_step"]
+          "uav_baselines", "team_rendezvous", "two_step", "pg_rendezvous", "pg_two_step",
+          "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
+          "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn"]
 
 
 def log(message):
@@ -557,6 +559,19 @@ def section_team(out, figures, doc):
             rows.append(f"| {name} | {seen} | {reached} of {len(g)} | {ci(values)[0]} | "
                         f"{min(values):.4f} | {steps_cell([steps(r) for r in g])} | "
                         f"{intc(g[0]['metrics']['parameters'])} | {intc(np.mean(rate))} |")
+    pg = sweep_groups(out, "pg_rendezvous")
+    for radius, seen in ((10, "all (view radius 10)"), (1, "within 1 cell (view radius 1)")):
+        for execution in ("decentralized", "centralized"):
+            g = pg[f"algorithm.execution={execution},environment.view_radius={radius}"]
+            values = [r["metrics"]["policy_value"] for r in g]
+            reached = sum(abs(v - optimum) <= tol for v in values)
+            rate = [r["metrics"]["steps"] / r["summary"]["wall_time_s"] for r in g]
+            rows.append(f"| policy_gradient, {execution} | {seen} | {reached} of {len(g)} | "
+                        f"{ci(values)[0]} | {min(values):.4f} | "
+                        f"{steps_cell([steps(r) for r in g])} | "
+                        f"{intc(g[0]['metrics']['parameters'])} | {intc(np.mean(rate))} |")
+    pg_steps = intc(pg["algorithm.execution=decentralized,environment.view_radius=10"][0]
+                    ["config"]["algorithm"]["total_steps"])
     make_plot([out / "sweeps/team_rendezvous"], figures / "team_rendezvous", "step",
               "policy_value", "algorithm.type,environment.view_radius",
               "2-agent Rendezvous: exact value of the decentralized greedy policy")
@@ -567,12 +582,20 @@ def section_team(out, figures, doc):
         returns = [r["metrics"]["eval_return_mean"] for r in g]
         two_rows.append(f"| {name} | {', '.join(f'{v:g}' for v in returns)} | "
                         f"{sum(v == 8 for v in returns)} of {len(g)} |")
+    pg_two = sweep_groups(out, "pg_two_step")
+    for execution in ("decentralized", "centralized"):
+        g = pg_two[f"algorithm.execution={execution}"]
+        returns = [r["metrics"]["eval_return_mean"] for r in g]
+        two_rows.append(f"| policy_gradient, {execution} | {', '.join(f'{v:g}' for v in returns)} | "
+                        f"{sum(v == 8 for v in returns)} of {len(g)} |")
     two_opt = two["algorithm.type=qmix"][0]["metrics"]["optimal_value"]
     return f"""## Team learners with decentralized execution (lib/marl)
 
 ```sh
 scripts/sweep.py configs/sweeps/team_rendezvous.yaml   # iql, vdn, qmix x view_radius 10, 1; 5 seeds
+scripts/sweep.py configs/sweeps/pg_rendezvous.yaml     # policy_gradient, both executions
 scripts/sweep.py configs/sweeps/two_step.yaml          # the two-step game of QMIX; 5 seeds
+scripts/sweep.py configs/sweeps/pg_two_step.yaml
 ```
 
 Every agent acts on its own observation through a utility network of 5 outputs (one per own
@@ -580,7 +603,9 @@ move, shared by the agents with the agent id in its input); the team is trained 
 the team reward (VDN: sum of the utilities; QMIX: monotonic mixing on the global state; IQL: each
 utility its own DQN target). The greedy team policy is evaluated exactly on the joint model:
 converged means within {tol} of the centralized optimum V*(start) = {num(optimum)} (value
-iteration on the 529 joint states and 25 joint actions) at every evaluation to the end.
+iteration on the 529 joint states and 25 joint actions) at every evaluation to the end. The
+value learners train for 40,000 steps; the factorized actor-critic (`configs/pg_rendezvous.yaml`,
+PPO with GAE, one softmax head per agent) for {pg_steps}.
 
 | learner | others seen | final value within {tol} | final policy value [95% t] | worst seed | steps to convergence | parameters | env steps/s |
 | --- | --- | --- | --- | --- | --- | --- | --- |
@@ -596,10 +621,193 @@ only help to react to the other's slips.
 The two-step game (`configs/games/two_step.yaml`, Rashid et al. 2018, section 6.1) under uniform
 exploration: the optimal team return is 8 (discounted {num(two_opt, 2)}), and the paper reports
 QMIX reaching it while VDN, whose additive utilities cannot represent stage 2B, settles for 7.
+The factorized actor-critic is a policy search with a state-value baseline, so stage 2B's payoff
+need not be representable by its critic.
 
 | learner | greedy team return per seed | seeds at 8 |
 | --- | --- | --- |
 {chr(10).join(two_rows)}
+"""
+
+
+def bench_team(marl_run):
+    """The team-update benchmark's JSON (bench_team beside marl-run), run once here."""
+    binary = marl_run.parent / "bench" / "bench_team"
+    if not binary.is_file():
+        raise SystemExit(f"reproduce: error: {binary} not found; build with -DMARL_BUILD_BENCH=ON")
+    log("benchmark bench_team")
+    result = subprocess.run([str(binary), "--benchmark_format=json", "--benchmark_min_time=0.5"],
+                            capture_output=True, text=True, check=True)
+    return json.loads(result.stdout)["benchmarks"]
+
+
+def refusal(marl_run, config, overrides):
+    """marl-run's one-line refusal of a config (exit 2 expected)."""
+    r = subprocess.run([str(marl_run), str(ROOT / config), *overrides, "--quiet", "--out",
+                        "/nonexistent/refused"], capture_output=True, text=True)
+    if r.returncode != 2:
+        raise SystemExit(f"reproduce: error: {config} {overrides} was expected to be refused")
+    return r.stderr.strip().split(": error: ", 1)[1]
+
+
+def exponent(ns, costs):
+    """The slope of log(cost) against log(n): 1 is linear growth."""
+    return float(np.polyfit(np.log(ns), np.log(costs), 1)[0])
+
+
+def scale_table(out, sizes, label_of, learners):
+    rows, fits = [], []
+    for learner, sweep, combo in learners:
+        groups = sweep_groups(out, sweep)
+        costs, ns = [], []
+        for size in sizes:
+            g = groups.get(combo(size, learner))
+            if g is None:
+                continue
+            returns = [r["metrics"]["eval_return_mean"] for r in g]
+            wall = [r["summary"]["wall_time_s"] for r in g]
+            steps_done = g[0]["metrics"]["steps"]
+            rate = [steps_done / w for w in wall]
+            n = label_of(size)
+            ns.append(n)
+            costs.append(np.mean(wall) / steps_done)
+            rows.append(f"| {learner} | {n} | {ci(returns)[0]} | {intc(g[0]['metrics']['parameters'])} | "
+                        f"{intc(np.mean(rate))} | {np.mean(wall):.1f} |")
+        if len(ns) >= 3:
+            fits.append(f"{learner} {exponent(ns, costs):.2f}")
+    return rows, fits
+
+
+def section_scale(out, marl_run):
+    t2, t4, t8 = ("multirotor,helicopter", "multirotor,helicopter,fixed_wing,multirotor",
+                  "multirotor,helicopter,fixed_wing,multirotor,multirotor,helicopter,fixed_wing,"
+                  "multirotor")
+    value = ["iql", "vdn", "qmix"]
+    r_learners = ([(a, "scale_rendezvous", lambda n, a: f"environment.agents={n},algorithm.type={a}")
+                   for a in value] +
+                  [("policy_gradient", "scale_rendezvous_pg", lambda n, a: f"environment.agents={n}"),
+                   ("dqn (joint action)", "scale_rendezvous_dqn",
+                    lambda n, a: f"environment.agents={n},algorithm.type=dqn")])
+    r_rows, r_fits = scale_table(out, [2, 4, 8], lambda n: n, r_learners)
+    u_learners = ([(a, "scale_uav", lambda t, a: f"environment.team={t},algorithm.type={a}")
+                   for a in value] +
+                  [("policy_gradient", "scale_uav_pg", lambda t, a: f"environment.team={t}"),
+                   ("dqn (joint action)", "scale_uav_dqn",
+                    lambda t, a: f"environment.team={t},algorithm.type=dqn")])
+    u_rows, u_fits = scale_table(out, [t2, t4, t8], lambda t: len(t.split(",")),
+                                 u_learners)
+    r_refused = refusal(marl_run, "configs/scale_rendezvous.yaml",
+                        ["environment.agents=8", "algorithm.type=dqn"])
+    u_refused = refusal(marl_run, "configs/scale_uav.yaml",
+                        [f"environment.team={t8}", "algorithm.type=dqn"])
+    r_cfg = sweep_groups(out, "scale_rendezvous")["environment.agents=2,algorithm.type=vdn"][0]["config"]
+    u_cfg = sweep_groups(out, "scale_uav")[f"environment.team={t2},algorithm.type=vdn"][0]["config"]
+    four = sweep_groups(out, "scale_rendezvous")["environment.agents=4,algorithm.type=vdn"]
+    header = ("| learner | agents | final team return [95% t] | parameters | env steps/s | "
+              "wall time (s) |\n| --- | --- | --- | --- | --- | --- |")
+    return f"""## Scale: 2, 4 and 8 agents
+
+```sh
+scripts/sweep.py configs/sweeps/scale_rendezvous.yaml      # iql, vdn, qmix; also _pg, _dqn
+scripts/sweep.py configs/sweeps/scale_uav.yaml             # the same for the UAV team
+```
+
+Five seeds per cell; parameters are the learner's networks (agent networks, mixer, critic);
+env steps/s and wall time are whole runs (acting, learning and one final evaluation) on one
+core each, two runs at a time. The fitted exponent is the slope of log(wall time per step)
+against log(n): 1 is linear growth.
+
+**10x10 Rendezvous** (`configs/scale_rendezvous.yaml`, {intc(r_cfg['algorithm']['total_steps'])} steps,
+view radius {r_cfg['environment']['view_radius']}):
+
+{header}
+{chr(10).join(r_rows)}
+| dqn (joint action) | 8 | refused: {r_refused} | | | |
+
+Fitted exponents: {', '.join(r_fits)}.
+
+At 4 and 8 agents no learner meets within this budget: the team reward is paid only when all n
+agents stand on one meeting point together, which n independently exploring agents almost never
+produce, so every episode runs to its step cap (team return {four[0]['metrics']['eval_return_mean']:g} at n = 4).
+The table measures cost there, not skill.
+
+**UAV team** (`configs/scale_uav.yaml`: {intc(u_cfg['algorithm']['total_steps'])} decisions, a
+{u_cfg['environment']['rows']} x {u_cfg['environment']['cols']} area; teams of 2
+({t2}), 4 ({t4}) and 8 (the four twice)):
+
+{header}
+{chr(10).join(u_rows)}
+| dqn (joint action) | 8 | refused: {u_refused} | | | |
+
+Fitted exponents: {', '.join(u_fits)}. The UAV runs include the ODE simulation of every vehicle,
+whose cost grows linearly in n by itself.
+"""
+
+
+def section_bench(marl_run):
+    results = bench_team(marl_run)
+    by = {}
+    for b in results:
+        name, n = b["name"].split("/")
+        by[(name, int(n))] = b
+    rows = []
+    for n in (2, 4, 8):
+        dqn = by.get(("BM_JointActionDqnUpdate", n))
+        dqn_ok = dqn is not None and not dqn.get("error_occurred")
+        cells = []
+        for name in ("BM_VdnUpdate", "BM_QmixUpdate", "BM_FactorizedActorCriticUpdate"):
+            b = by[(name, n)]
+            per = 1e6 / b["items_per_second"]
+            ratio = f" ({(1e6 / dqn['items_per_second']) / per:.2f}x)" if dqn_ok else ""
+            cells.append(f"{per:.0f} us{ratio}")
+        dqn_cell = (f"{1e6 / dqn['items_per_second']:.0f} us ({intc(dqn['parameters'])} parameters)"
+                    if dqn_ok else "refused (5^8 joint actions)")
+        rows.append(f"| {n} | {dqn_cell} | " + " | ".join(cells) + " |")
+    return f"""## Benchmark: one update at n = 2, 4, 8 (bench/bench_team.cpp)
+
+One gradient step of each learner on 10x10 Rendezvous with the 64-64 ReLU network, measured in
+one run of `build/release/bench/bench_team` (the factorized actor-critic: one PPO pass of 4
+minibatches of 64 steps, counted as 4 steps). In brackets, how many times faster than the
+joint-action DQN update at the same n (32 transitions, 5^n outputs):
+
+| agents | joint-action DQN | VDN | QMIX | factorized actor-critic |
+| --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+"""
+
+
+def section_uav4(out):
+    learned = sweep_groups(out, "uav_team4")
+    base = sweep_groups(out, "uav_team4_baselines")
+    vdn, iql = learned["algorithm.type=vdn"], learned["algorithm.type=iql"]
+    patrol, rand = base["algorithm.policy=heuristic"], base["algorithm.policy=random"]
+    cfg = vdn[0]["config"]
+
+    def ret(r):
+        return r["metrics"]["eval_return_mean"]
+
+    rows = [f"| {v['summary']['seed']} | {ret(v):.1f} | {ret(i):.1f} | {ret(p):.1f} | {ret(q):.1f} |"
+            for v, i, p, q in zip(vdn, iql, patrol, rand)]
+    wins = sum(ret(v) > ret(p) for v, p in zip(vdn, patrol))
+    iql_wins = sum(ret(i) > ret(p) for i, p in zip(iql, patrol))
+    return f"""## The mixed UAV team of four
+
+```sh
+scripts/sweep.py configs/sweeps/uav_team4.yaml             # vdn and iql, 3 seeds
+scripts/sweep.py configs/sweeps/uav_team4_baselines.yaml   # scripted patrol and random
+```
+
+{cfg['environment']['team'].replace(',', ', ')} on a {cfg['environment']['rows']} x
+{cfg['environment']['cols']} area, {intc(cfg['algorithm']['total_steps'])} decisions of training, decentralized
+execution (each vehicle on its own observation, one shared utility network of 6 outputs where a
+joint-action network needs 6^4 = 1,296). Team return per episode, mean over the same
+{vdn[0]['metrics']['eval_episodes']} evaluation episodes per seed:
+
+| seed | vdn | iql | scripted patrol | random |
+| --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+VDN beats the scripted patrol on {wins} of {len(vdn)} seeds, IQL on {iql_wins} of {len(iql)}.
 """
 
 
@@ -639,7 +847,9 @@ page and `docs/figures/`. Every number below comes from a run's
 `summary.json` or `curves.csv`; intervals are 95% Student t over seeds.
 
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
-        "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc)
+        "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc) + \
+        "\n" + section_uav4(out) + "\n" + section_scale(out, marl_run) + "\n" + \
+        section_bench(marl_run)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0

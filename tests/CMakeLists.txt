@@ -15,6 +15,7 @@ add_executable(marl_tests
   envs/test_cartpole.cpp
   envs/test_gridworld.cpp
   envs/test_matrix_game.cpp
+  envs/test_observation_history.cpp
   envs/test_rendezvous.cpp
   examples/example_environment.cpp
   examples/example_learner.cpp
@@ -22,6 +23,8 @@ add_executable(marl_tests
   examples/example_vehicle.cpp
   examples/test_examples.cpp
   marl/test_decentralized_policy.cpp
+  marl/test_policy_gradient.cpp
+  marl/test_policy_heads.cpp
   marl/test_qmix_mixer.cpp
   marl/test_team_q_learner.cpp
   marl/test_team_replay.cpp

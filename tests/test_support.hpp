@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -13,7 +14,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/algorithm.hpp"
 #include "envs/gridworld.hpp"
+#include "envs/matrix_game.hpp"
 #include "nn/network.hpp"
 #include "rl/tabular.hpp"
 
@@ -105,5 +108,46 @@ inline std::pair<double, double> policy_and_optimum(
   }
   return {pv, opt};
 }
+
+// A number or boolean metric of summary.json (NaN when absent).
+inline double metric(const RunContext& ctx, const std::string& key) {
+  const std::string text = ctx.metrics().dump();
+  const std::string quoted = "\"" + key + "\":";
+  const auto at = text.find(quoted);
+  if (at == std::string::npos) return std::nan("");
+  const char* value = text.c_str() + at + quoted.size();
+  while (*value == ' ') ++value;
+  if (std::string_view(value).starts_with("true")) return 1;
+  if (std::string_view(value).starts_with("false")) return 0;
+  return std::strtod(value, nullptr);
+}
+
+// The climbing game with agent 0's action 0 forbidden: no explored, greedy or evaluated action
+// is ever a masked one, although the masked action holds the game's best payoff.
+class MaskedClimbing final : public Environment {
+ public:
+  explicit MaskedClimbing(std::shared_ptr<const envs::MatrixGameModel> model)
+      : inner_(std::move(model)) {}
+  static inline int violations = 0;
+
+  int num_agents() const override { return 2; }
+  int num_actions(int) const override { return 3; }
+  std::vector<int> observation_shape(int a) const override { return inner_.observation_shape(a); }
+  std::vector<int> state_shape() const override { return inner_.state_shape(); }
+  void reset(Rng& rng) override { inner_.reset(rng); }
+  StepStatus step(std::span<const int> joint, std::span<double> rewards, Rng& rng) override {
+    violations += joint[0] == 0;
+    return inner_.step(joint, rewards, rng);
+  }
+  void observe(int a, std::span<float> out) const override { inner_.observe(a, out); }
+  void state(std::span<float> out) const override { inner_.state(out); }
+  void action_mask(int agent, std::span<std::uint8_t> mask) const override {
+    std::fill(mask.begin(), mask.end(), std::uint8_t{1});
+    if (agent == 0) mask[0] = 0;
+  }
+
+ private:
+  envs::MatrixGameEnv inner_;
+};
 
 }  // namespace marl::testing

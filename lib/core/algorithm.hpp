@@ -108,6 +108,9 @@ class Algorithm {
   /// Whether the algorithm learns from Environment::state() (a decorator that replaces the global
   /// state, such as pixels:, is refused for the others: its section would be silently ignored).
   virtual bool reads_state() const { return false; }
+  /// Whether the algorithm's agents act on Environment::observe() (a decorator that changes the
+  /// observations, such as observation.history, is refused for the others).
+  virtual bool reads_observations() const { return false; }
   /// Whether evaluate_saved works for this algorithm (checked before a run that needs it).
   virtual bool can_evaluate_saved() const { return false; }
   /// See the comment above: the saved policy of `run_dir` evaluated on `env`.

@@ -32,15 +32,30 @@ std::unique_ptr<Environment> EnvironmentHooks::decorate(std::unique_ptr<Environm
   return env;
 }
 
-std::vector<std::string> EnvironmentHooks::state_sections(const SectionValues& sections) const {
+namespace {
+
+std::vector<std::string> present_sections(const std::vector<EnvironmentDecorator>& decorators,
+                                          const SectionValues& sections,
+                                          bool EnvironmentDecorator::*flag) {
   std::vector<std::string> out;
-  for (const EnvironmentDecorator& d : decorators_) {
+  for (const EnvironmentDecorator& d : decorators) {
     const auto it = sections.entries().find(d.section);
-    if (d.replaces_state && it != sections.entries().end() && it->second.present) {
+    if (d.*flag && it != sections.entries().end() && it->second.present) {
       out.push_back(d.section);
     }
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<std::string> EnvironmentHooks::state_sections(const SectionValues& sections) const {
+  return present_sections(decorators_, sections, &EnvironmentDecorator::replaces_state);
+}
+
+std::vector<std::string> EnvironmentHooks::observation_sections(
+    const SectionValues& sections) const {
+  return present_sections(decorators_, sections, &EnvironmentDecorator::replaces_observations);
 }
 
 }  // namespace marl

@@ -19,6 +19,8 @@ namespace marl {
 struct EnvironmentDecorator {
   std::string section;          ///< the config section whose presence applies the decorator
   bool replaces_state = false;  ///< only algorithms that read Environment::state() see it
+  /// Only algorithms that read Environment::observe() see it.
+  bool replaces_observations = false;
   std::function<std::unique_ptr<Environment>(std::unique_ptr<Environment>, const SectionValues&)>
       wrap;  ///< wraps the environment
 };
@@ -54,6 +56,8 @@ class EnvironmentHooks {
                                         const SectionValues& sections) const;
   /// The present sections whose decorators replace the global state.
   std::vector<std::string> state_sections(const SectionValues& sections) const;
+  /// The present sections whose decorators replace the agents' observations.
+  std::vector<std::string> observation_sections(const SectionValues& sections) const;
   /// The video recorder (empty in a build without one).
   const VideoRecorderHook& video_recorder() const { return video_; }
   /// Whether the environment can be drawn.

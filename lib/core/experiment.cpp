@@ -230,13 +230,19 @@ std::unique_ptr<Environment> build_environment(const ExperimentSpec& spec) {
 
 // A video needs a policy to replay and a picture of the domain; both are checked before
 // training, so a night's run does not end without its video.
-void check_state_sections(const ExperimentSpec& spec, const Algorithm& algorithm) {
-  if (algorithm.reads_state()) return;
-  for (const std::string& name : EnvironmentHooks::global().state_sections(spec.sections)) {
-    throw InputError(spec.sections.entries().at(name).where, name,
-                     "algorithm '" + spec.algorithm.type +
-                         "' with these settings does not learn from the global state, so this "
-                         "section would be ignored; remove it");
+void check_decorator_sections(const ExperimentSpec& spec, const Algorithm& algorithm) {
+  const EnvironmentHooks& hooks = EnvironmentHooks::global();
+  const auto refuse = [&](const std::vector<std::string>& names, const char* what) {
+    for (const std::string& name : names) {
+      throw InputError(spec.sections.entries().at(name).where, name,
+                       "algorithm '" + spec.algorithm.type +
+                           "' with these settings does not learn from the " + what +
+                           ", so this section would be ignored; remove it");
+    }
+  };
+  if (!algorithm.reads_state()) refuse(hooks.state_sections(spec.sections), "global state");
+  if (!algorithm.reads_observations()) {
+    refuse(hooks.observation_sections(spec.sections), "agents' own observations");
   }
 }
 
@@ -265,7 +271,7 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   std::unique_ptr<Environment> env = build_environment(spec);
   std::unique_ptr<Algorithm> algorithm =
       algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
-  check_state_sections(spec, *algorithm);
+  check_decorator_sections(spec, *algorithm);
   if (spec.evaluation.video) {
     check_video(spec, *env, *algorithm, spec.evaluation_params.find("video")->where);
   }

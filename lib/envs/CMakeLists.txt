@@ -4,6 +4,7 @@ add_library(marl_envs OBJECT
   grid_map.cpp
   gridworld.cpp
   matrix_game.cpp
+  observation_history.cpp
   rendezvous.cpp
   stacks.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)

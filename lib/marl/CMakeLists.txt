@@ -1,6 +1,8 @@
 add_library(marl_team OBJECT
   agent_networks.cpp
   decentralized_policy.cpp
+  policy_gradient.cpp
+  policy_heads.cpp
   qmix_mixer.cpp
   team_q_learner.cpp
   team_replay.cpp)

@@ -55,6 +55,7 @@ class TeamQLearner final : public Algorithm {
 
   void run(RunContext& ctx) override;
   bool reads_state() const override { return def_.mixing == Mixing::Monotonic; }
+  bool reads_observations() const override { return true; }
   bool can_evaluate_saved() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
@@ -62,11 +63,15 @@ class TeamQLearner final : public Algorithm {
   const AgentNetworks& agents() const { return online_; }
   long long num_params() const;
 
- private:
-  // One minibatch update; returns the loss. Fills td_ for the priorities.
+  /// One minibatch update from the transitions `indices` of `replay` with importance weights
+  /// `weights`; returns the loss and adds the TD errors and Q values to `stats`. (run() calls it;
+  /// public for the benchmarks.)
   double update(const TeamReplay& replay, std::span<const std::size_t> indices,
                 std::span<const float> weights, rl::UpdateStats& stats);
+  /// The TD errors of the latest update, one per sampled transition.
+  const std::vector<double>& td_errors() const { return td_; }
 
+ private:
   TeamQDef def_;
   TeamLayout layout_;
   std::vector<int> actions_;

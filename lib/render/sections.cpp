@@ -38,7 +38,7 @@ const Fields<PixelOptions>& pixels_fields() {
                   "pixels (replaces the global state with the rendered frame)", pixels_fields()));
 
 [[maybe_unused]] const bool registered_decorator = EnvironmentHooks::global().add_decorator(
-    {"pixels", true,
+    {"pixels", true, false,
      [](std::unique_ptr<Environment> env,
         const SectionValues& sections) -> std::unique_ptr<Environment> {
        const auto& options = sections.get<PixelOptions>("pixels");

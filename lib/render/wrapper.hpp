@@ -2,46 +2,9 @@
 
 #include <memory>
 
-#include "core/environment.hpp"
+#include "core/environment_wrapper.hpp"
 
 namespace marl::render {
-
-/// An environment that forwards everything to the one it wraps; the decorators of this module
-/// (pixel observations, video recording) override what they change. render_frame() draws the
-/// innermost environment.
-class EnvironmentWrapper : public Environment {
- public:
-  explicit EnvironmentWrapper(Environment& inner) : inner_(inner) {}
-
-  const Environment& inner() const { return inner_; }
-  Environment& inner() { return inner_; }
-
-  int num_agents() const override { return inner_.num_agents(); }
-  int num_actions(int agent) const override { return inner_.num_actions(agent); }
-  std::vector<int> observation_shape(int agent) const override {
-    return inner_.observation_shape(agent);
-  }
-  std::vector<int> state_shape() const override { return inner_.state_shape(); }
-  void reset(Rng& rng) override { inner_.reset(rng); }
-  StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override {
-    return inner_.step(joint_action, rewards, rng);
-  }
-  void observe(int agent, std::span<float> out) const override { inner_.observe(agent, out); }
-  void state(std::span<float> out) const override { inner_.state(out); }
-  void action_mask(int agent, std::span<std::uint8_t> mask) const override {
-    inner_.action_mask(agent, mask);
-  }
-  const TabularModel* tabular_model() const override { return inner_.tabular_model(); }
-  int tabular_state() const override { return inner_.tabular_state(); }
-  bool has_heuristic() const override { return inner_.has_heuristic(); }
-  void heuristic_action(std::span<int> joint_action) override {
-    inner_.heuristic_action(joint_action);
-  }
-  void set_tabular_state(int state) override { inner_.set_tabular_state(state); }
-
- private:
-  Environment& inner_;
-};
 
 /// The innermost environment below any wrappers.
 const Environment& unwrap(const Environment& env);

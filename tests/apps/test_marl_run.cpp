@@ -247,7 +247,9 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of baseline, dqn, iql, nfq, qmix, tbvi, value_iteration or vdn>')"},
+       "with 'type: <one of baseline, dqn, iql, nfq, policy_gradient, qmix, tbvi, value_iteration "
+       "or "
+       "vdn>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
        "of blocksworld, cartpole, gridworld, matrix_game, rendezvous or uav_team)"},
@@ -324,6 +326,10 @@ TEST(Cli, BadConfigsFailCleanly) {
        "agents have 15625 joint actions, more than max_joint_actions (4096); dqn learns one "
        "output per joint action. The team learners iql, vdn and qmix learn one utility per "
        "agent action instead"},
+      {"36_history_unused.yaml",
+       "36_history_unused.yaml:5:14: error: observation: algorithm 'dqn' with these settings "
+       "does not learn from the agents' own observations, so this section would be ignored; "
+       "remove it"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
   };

@@ -200,5 +200,49 @@ TEST(Rendezvous, SetTabularStateRoundTrips) {
   EXPECT_THROW(env.set_tabular_state(model->num_states()), std::out_of_range);
 }
 
+// Eight agents on the 10x10 map: too many joint states for a tabular model, but the episode runs,
+// every agent sees the others only within its view radius (a presence flag, then offsets), and
+// the joint action index of the model code is the one JointActionSpace builds.
+TEST(Rendezvous, EightAgentsOnTheTenByTenMap) {
+  auto model = std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous10x10.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{.agents = 8, .view_radius = 2});
+  EXPECT_FALSE(model->has_tabular_model());
+  Rendezvous env(model);
+  ASSERT_EQ(env.observation_shape(0), (std::vector<int>{2 + 3 * 7}));
+  Rng rng(0);
+  env.reset(rng);
+  std::vector<int> joint(8);
+  std::vector<double> rewards(8);
+  std::vector<float> obs(23);
+  for (int t = 0; t < 30; ++t) {
+    for (int i = 0; i < 8; ++i) joint[static_cast<std::size_t>(i)] = (i + t) % 4;  // scatter
+    if (env.step(joint, rewards, rng).terminated) break;
+  }
+  env.observe(0, obs);
+  const auto& cells = env.cells();
+  for (int j = 1, k = 2; j < 8; ++j, k += 3) {
+    const int dr = model->row_of(cells[static_cast<std::size_t>(j)]) - model->row_of(cells[0]);
+    const int dc = model->col_of(cells[static_cast<std::size_t>(j)]) - model->col_of(cells[0]);
+    const bool seen = std::max(std::abs(dr), std::abs(dc)) <= 2;
+    EXPECT_EQ(obs[static_cast<std::size_t>(k)], seen ? 1.0f : 0.0f) << j;
+    EXPECT_EQ(obs[static_cast<std::size_t>(k + 1)], seen ? static_cast<float>(dr) : 0.0f) << j;
+    EXPECT_EQ(obs[static_cast<std::size_t>(k + 2)], seen ? static_cast<float>(dc) : 0.0f) << j;
+  }
+  // The 2-agent model's joint actions decode as JointActionSpace's (agent 0 fastest).
+  auto two = std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{});
+  const JointActionSpace space({5, 5});
+  std::vector<int> a(2), b(2);
+  for (int j = 0; j < 25; ++j) {
+    two->joint_action(j, a);
+    space.decode(j, b);
+    EXPECT_EQ(a, b);
+  }
+}
+
 }  // namespace
 }  // namespace marl::envs

@@ -24,19 +24,6 @@ struct Outcome {
   bool converged = false;
 };
 
-// A number or boolean metric of summary.json (NaN when absent).
-double metric(const RunContext& ctx, const std::string& key) {
-  const std::string text = ctx.metrics().dump();
-  const std::string quoted = "\"" + key + "\":";
-  const auto at = text.find(quoted);
-  if (at == std::string::npos) return std::nan("");
-  const char* value = text.c_str() + at + quoted.size();
-  while (*value == ' ') ++value;
-  if (std::string_view(value).starts_with("true")) return 1;
-  if (std::string_view(value).starts_with("false")) return 0;
-  return std::strtod(value, nullptr);
-}
-
 template <class Env, class Model>
 Outcome run(TeamQLearner& learner, const std::shared_ptr<const Model>& model, std::uint64_t seed,
             const std::filesystem::path& dir, EvaluationSettings evaluation = {50, 1000}) {
@@ -46,8 +33,8 @@ Outcome run(TeamQLearner& learner, const std::shared_ptr<const Model>& model, st
   ctx.set_environment_factory([&] { return std::make_unique<Env>(model); });
   learner.run(ctx);
   ctx.finish();
-  return {metric(ctx, "policy_value"), metric(ctx, "optimal_value"),
-          metric(ctx, "eval_return_mean"), metric(ctx, "converged") == 1};
+  return {testing::metric(ctx, "policy_value"), testing::metric(ctx, "optimal_value"),
+          testing::metric(ctx, "eval_return_mean"), testing::metric(ctx, "converged") == 1};
 }
 
 // configs/team/vdn_rendezvous.yaml and its iql and qmix siblings.
@@ -137,49 +124,21 @@ TEST(TeamQLearner, TwoStepGameQmixFindsEightVdnAndIqlSevenAsPublished) {
   }
 }
 
-// The climbing game with agent 0's action 0 forbidden: no explored, greedy or evaluated action
-// is ever a masked one, although the masked action holds the game's best payoff.
-class MaskedClimbing final : public Environment {
- public:
-  explicit MaskedClimbing(std::shared_ptr<const MatrixGameModel> model)
-      : inner_(std::move(model)) {}
-  static inline int violations = 0;
-
-  int num_agents() const override { return 2; }
-  int num_actions(int) const override { return 3; }
-  std::vector<int> observation_shape(int a) const override { return inner_.observation_shape(a); }
-  std::vector<int> state_shape() const override { return inner_.state_shape(); }
-  void reset(Rng& rng) override { inner_.reset(rng); }
-  StepStatus step(std::span<const int> joint, std::span<double> rewards, Rng& rng) override {
-    violations += joint[0] == 0;
-    return inner_.step(joint, rewards, rng);
-  }
-  void observe(int a, std::span<float> out) const override { inner_.observe(a, out); }
-  void state(std::span<float> out) const override { inner_.state(out); }
-  void action_mask(int agent, std::span<std::uint8_t> mask) const override {
-    std::fill(mask.begin(), mask.end(), std::uint8_t{1});
-    if (agent == 0) mask[0] = 0;
-  }
-
- private:
-  MatrixGameEnv inner_;
-};
-
 TEST(TeamQLearner, NeverChoosesAMaskedAction) {
   const auto model = std::make_shared<const MatrixGameModel>(
       load_matrix_game(testing::source_dir() / "configs/games/climbing.yaml"), 1);
   for (Mixing m : {Mixing::Independent, Mixing::Sum, Mixing::Monotonic}) {
-    MaskedClimbing probe(model);
+    testing::MaskedClimbing probe(model);
     TeamQDef def = two_step_def(m);
     def.total_steps = 2000;
     def.epsilon.end = 0.1;
     def.epsilon.decay_steps = 1000;
     def.reference.kind = rl::ReferenceDef::Kind::None;
     TeamQLearner learner(probe, def);
-    MaskedClimbing::violations = 0;
+    testing::MaskedClimbing::violations = 0;
     testing::TempDir dir;
-    const Outcome o = run<MaskedClimbing>(learner, model, 0, dir.path(), {20, 200});
-    EXPECT_EQ(MaskedClimbing::violations, 0) << static_cast<int>(m);
+    const Outcome o = run<testing::MaskedClimbing>(learner, model, 0, dir.path(), {20, 200});
+    EXPECT_EQ(testing::MaskedClimbing::violations, 0) << static_cast<int>(m);
     EXPECT_LT(o.eval_return, 11.0);  // the masked optimum (a0, a0) is out of reach
   }
 }

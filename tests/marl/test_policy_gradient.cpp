@@ -1,0 +1,139 @@
+// The factorized actor-critic against exact optima: 2-agent Rendezvous (V* of value
+// iteration) and the two-step game; its output size, masks, determinism and save/eval.
+#include "marl/policy_gradient.hpp"
+
+#include <gtest/gtest.h>
+
+#include "envs/matrix_game.hpp"
+#include "envs/rendezvous.hpp"
+#include "nn/topology.hpp"
+#include "test_support.hpp"
+
+namespace marl::team {
+namespace {
+
+using namespace marl::envs;  // the domains the learner is tested on
+
+template <class Env, class Model>
+RunContext* run(PolicyGradient& learner, const std::shared_ptr<const Model>& model,
+                std::uint64_t seed, const std::filesystem::path& dir, EvaluationSettings evaluation,
+                std::unique_ptr<Env>& env, std::unique_ptr<RngStreams>& rngs,
+                std::unique_ptr<RunContext>& ctx) {
+  env = std::make_unique<Env>(model);
+  rngs = std::make_unique<RngStreams>(seed);
+  ctx = std::make_unique<RunContext>(*env, *rngs, evaluation, dir, nullptr);
+  ctx->set_environment_factory([model] { return std::make_unique<Env>(model); });
+  learner.run(*ctx);
+  ctx->finish();
+  return ctx.get();
+}
+
+// configs/pg_rendezvous.yaml.
+PolicyGradientDef rendezvous_def(bool decentralized) {
+  PolicyGradientDef def;
+  def.gamma = 0.95;
+  def.total_steps = 150000;
+  def.rollout_steps = 256;
+  def.gae_lambda = 0.8;
+  def.entropy_coef = 0.05;
+  def.decentralized = decentralized;
+  def.reference.kind = rl::ReferenceDef::Kind::Optimum;
+  def.reference.tolerance = 0.02;
+  def.optimizer.learning_rate = 5e-4;
+  def.network = nn::parse_network_def(
+      "{layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]}");
+  return def;
+}
+
+TEST(PolicyGradient, DecentralizedActorsReachTheRendezvousOptimum) {
+  const auto model = std::make_shared<const RendezvousModel>(
+      load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
+                    GridMapOptions{.several_starts = true}),
+      RendezvousDef{.view_radius = 10});
+  Rendezvous probe(model);
+  PolicyGradient learner(probe, rendezvous_def(true));
+  EXPECT_EQ(learner.actor_outputs(), 5);  // one agent's moves, shared by both agents
+  testing::TempDir dir;
+  std::unique_ptr<Rendezvous> env;
+  std::unique_ptr<RngStreams> rngs;
+  std::unique_ptr<RunContext> ctx;
+  run(learner, model, 0, dir.path(), {50, 5000}, env, rngs, ctx);
+  EXPECT_NEAR(testing::metric(*ctx, "optimal_value"), 0.3277, 1e-4);
+  EXPECT_NEAR(testing::metric(*ctx, "policy_value"), 0.3277, 0.02);
+  EXPECT_EQ(testing::metric(*ctx, "converged"), 1);
+  // Centralized: one head of 5 logits per agent, 2 x 5 outputs where a joint softmax needs 25.
+  EXPECT_EQ(PolicyGradient(probe, rendezvous_def(false)).actor_outputs(), 10);
+}
+
+PolicyGradientDef two_step_def(bool decentralized) {
+  PolicyGradientDef def;
+  def.gamma = 0.99;
+  def.total_steps = 20000;
+  def.rollout_steps = 64;
+  def.decentralized = decentralized;
+  def.reference.kind = rl::ReferenceDef::Kind::Optimum;
+  def.network = nn::parse_network_def("{layers: [{dense: 32, activation: tanh}]}");
+  return def;
+}
+
+TEST(PolicyGradient, TwoStepGameReachesEight) {
+  const auto model = std::make_shared<const MatrixGameModel>(
+      load_matrix_game(testing::source_dir() / "configs/games/two_step.yaml"), 1);
+  MatrixGameEnv probe(model);
+  for (std::uint64_t seed : {0, 1, 2}) {
+    PolicyGradient learner(probe, two_step_def(true));
+    testing::TempDir dir;
+    std::unique_ptr<MatrixGameEnv> env;
+    std::unique_ptr<RngStreams> rngs;
+    std::unique_ptr<RunContext> ctx;
+    run(learner, model, seed, dir.path(), {1, 1000}, env, rngs, ctx);
+    EXPECT_EQ(testing::metric(*ctx, "eval_return_mean"), 8.0) << "seed " << seed;
+    EXPECT_NEAR(testing::metric(*ctx, "policy_value"), 0.99 * 8, 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(PolicyGradient, NeverChoosesAMaskedAction) {
+  const auto model = std::make_shared<const MatrixGameModel>(
+      load_matrix_game(testing::source_dir() / "configs/games/climbing.yaml"), 1);
+  for (bool decentralized : {true, false}) {
+    testing::MaskedClimbing probe(model);
+    PolicyGradientDef def = two_step_def(decentralized);
+    def.total_steps = 3000;
+    def.reference.kind = rl::ReferenceDef::Kind::None;
+    PolicyGradient learner(probe, def);
+    testing::MaskedClimbing::violations = 0;
+    testing::TempDir dir;
+    std::unique_ptr<testing::MaskedClimbing> env;
+    std::unique_ptr<RngStreams> rngs;
+    std::unique_ptr<RunContext> ctx;
+    run(learner, model, 0, dir.path(), {5, 500}, env, rngs, ctx);
+    EXPECT_EQ(testing::MaskedClimbing::violations, 0) << decentralized;
+  }
+}
+
+TEST(PolicyGradient, OneSeedGivesTheSameBytesAndSavedPoliciesEvaluateAlike) {
+  const auto model = std::make_shared<const MatrixGameModel>(
+      load_matrix_game(testing::source_dir() / "configs/games/two_step.yaml"), 2);
+  MatrixGameEnv probe(model);
+  for (bool decentralized : {true, false}) {
+    PolicyGradientDef def = two_step_def(decentralized);
+    def.total_steps = 1000;
+    testing::TempDir a, b;
+    PolicyGradient first(probe, def), second(probe, def);
+    std::unique_ptr<MatrixGameEnv> env;
+    std::unique_ptr<RngStreams> rngs;
+    std::unique_ptr<RunContext> ctx;
+    run(first, model, 5, a.path(), {3, 250}, env, rngs, ctx);
+    run(second, model, 5, b.path(), {3, 250}, env, rngs, ctx);
+    for (const char* file : {"curves.csv", "model.bin", "critic.bin"}) {
+      EXPECT_EQ(testing::read_text(a.path() / file), testing::read_text(b.path() / file)) << file;
+    }
+    PolicyGradient reloaded(probe, def);
+    MatrixGameEnv fresh(model);
+    const ReturnStats saved = reloaded.evaluate_saved(a.path(), fresh, RngStreams(5), 3);
+    EXPECT_EQ(saved.return_mean, testing::metric(*ctx, "eval_return_mean"));
+  }
+}
+
+}  // namespace
+}  // namespace marl::team
