@@ -549,27 +549,23 @@ def section_team(out, figures, doc):
     first = groups["algorithm.type=iql,environment.view_radius=10"]
     optimum = first[0]["metrics"]["optimal_value"]
     tol = first[0]["config"]["algorithm"]["tolerance"]
+    pg = sweep_groups(out, "pg_rendezvous")
+
+    def row(name, seen, g):
+        values = [r["metrics"]["policy_value"] for r in g]
+        reached = sum(abs(v - optimum) <= tol for v in values)
+        rate = [r["metrics"]["steps"] / r["summary"]["wall_time_s"] for r in g]
+        return (f"| {name} | {seen} | {reached} of {len(g)} | {ci(values)[0]} | "
+                f"{min(values):.4f} | {steps_cell([steps(r) for r in g])} | "
+                f"{intc(g[0]['metrics']['parameters'])} | {intc(np.mean(rate))} |")
+
     rows = []
     for radius, seen in ((10, "all (view radius 10)"), (1, "within 1 cell (view radius 1)")):
         for name in learners:
-            g = groups[f"algorithm.type={name},environment.view_radius={radius}"]
-            values = [r["metrics"]["policy_value"] for r in g]
-            reached = sum(abs(v - optimum) <= tol for v in values)
-            rate = [r["metrics"]["steps"] / r["summary"]["wall_time_s"] for r in g]
-            rows.append(f"| {name} | {seen} | {reached} of {len(g)} | {ci(values)[0]} | "
-                        f"{min(values):.4f} | {steps_cell([steps(r) for r in g])} | "
-                        f"{intc(g[0]['metrics']['parameters'])} | {intc(np.mean(rate))} |")
-    pg = sweep_groups(out, "pg_rendezvous")
-    for radius, seen in ((10, "all (view radius 10)"), (1, "within 1 cell (view radius 1)")):
+            rows.append(row(name, seen, groups[f"algorithm.type={name},environment.view_radius={radius}"]))
         for execution in ("decentralized", "centralized"):
-            g = pg[f"algorithm.execution={execution},environment.view_radius={radius}"]
-            values = [r["metrics"]["policy_value"] for r in g]
-            reached = sum(abs(v - optimum) <= tol for v in values)
-            rate = [r["metrics"]["steps"] / r["summary"]["wall_time_s"] for r in g]
-            rows.append(f"| policy_gradient, {execution} | {seen} | {reached} of {len(g)} | "
-                        f"{ci(values)[0]} | {min(values):.4f} | "
-                        f"{steps_cell([steps(r) for r in g])} | "
-                        f"{intc(g[0]['metrics']['parameters'])} | {intc(np.mean(rate))} |")
+            rows.append(row(f"policy_gradient, {execution}", seen,
+                            pg[f"algorithm.execution={execution},environment.view_radius={radius}"]))
     pg_steps = intc(pg["algorithm.execution=decentralized,environment.view_radius=10"][0]
                     ["config"]["algorithm"]["total_steps"])
     make_plot([out / "sweeps/team_rendezvous"], figures / "team_rendezvous", "step",
@@ -611,8 +607,9 @@ PPO with GAE, one softmax head per agent) for {pg_steps}.
 | --- | --- | --- | --- | --- | --- | --- | --- |
 {chr(10).join(rows)}
 
-The price of decentralization, measured: the view-radius-1 rows against V*, which a centralized
-planner reaches. It is small on this map because the starts are fixed: an agent that knows its
+The centralized actor reads the global state, so its two rows are identical, run for run (the
+view radius changes only the agents' own observations). The price of decentralization,
+measured: the view-radius-1 rows against V*, which a centralized planner reaches. It is small on this map because the starts are fixed: an agent that knows its
 own cell can follow its part of an optimal joint plan without seeing the other, and sightings
 only help to react to the other's slips.
 

@@ -12,6 +12,7 @@
 #include "nn/loss.hpp"
 #include "nn/serialization.hpp"
 #include "rl/exact_policy_value.hpp"
+#include "rl/learner_parts.hpp"
 
 namespace marl::team {
 
@@ -251,6 +252,23 @@ void PolicyGradient::run(RunContext& ctx) {
   double policy_loss = nan, value_loss = nan, entropy = nan, clip_fraction = nan;
   long long episode = 0, updates = 0;
   ReturnStats last_eval;
+  auto evaluate = [&](long long at) {
+    last_eval = rl::evaluate_greedy(ctx, greedy, def_.gamma);
+    if (exact) policy_value = exact->value_of(greedy, ctx.evaluation_env());
+    judge.add(at, policy_value, last_eval.return_mean);
+    const double row[] = {static_cast<double>(at),
+                          static_cast<double>(episode),
+                          last_eval.return_mean,
+                          last_eval.return_std,
+                          train_return,
+                          policy_loss,
+                          value_loss,
+                          entropy,
+                          clip_fraction,
+                          policy_value};
+    ctx.log(row);
+    ctx.progress(at, def_.total_steps, last_eval.return_mean);
+  };
   env.reset(env_rng);
   long long step = 0;
   while (step < def_.total_steps) {
@@ -307,26 +325,8 @@ void PolicyGradient::run(RunContext& ctx) {
         env.reset(env_rng);
       }
       ++step;
-      if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
-        Environment& eval_env = ctx.evaluation_env();
-        Rng eval_rng = ctx.rngs().stream("evaluation");
-        last_eval =
-            evaluate_policy(eval_env, greedy, ctx.evaluation().episodes, def_.gamma, eval_rng);
-        if (exact) policy_value = exact->value_of(greedy, eval_env);
-        judge.add(step, policy_value, last_eval.return_mean);
-        const double row[] = {static_cast<double>(step),
-                              static_cast<double>(episode),
-                              last_eval.return_mean,
-                              last_eval.return_std,
-                              train_return,
-                              policy_loss,
-                              value_loss,
-                              entropy,
-                              clip_fraction,
-                              policy_value};
-        ctx.log(row);
-        ctx.progress(step, def_.total_steps, last_eval.return_mean);
-      }
+      // The last evaluation comes after the last update, so it is of the saved policy.
+      if (step % ctx.evaluation().every == 0 && step != def_.total_steps) evaluate(step);
     }
     // GAE(lambda) backwards over the rollout; the last step bootstraps from V of the state the
     // rollout stopped in.
@@ -347,6 +347,7 @@ void PolicyGradient::run(RunContext& ctx) {
     update(r, update_rng, policy_loss, value_loss, entropy, clip_fraction);
     r.advantages.resize(uz(T));
     ++updates;
+    if (step == def_.total_steps) evaluate(step);
   }
 
   if (agents_) {

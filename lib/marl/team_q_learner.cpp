@@ -312,11 +312,8 @@ void TeamQLearner::run(RunContext& ctx) {
     }
 
     if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
-      Environment& eval_env = ctx.evaluation_env();
-      Rng eval_rng = ctx.rngs().stream("evaluation");
-      last_eval =
-          evaluate_policy(eval_env, greedy, ctx.evaluation().episodes, def_.gamma, eval_rng);
-      if (exact) policy_value = exact->value_of(greedy, eval_env);
+      last_eval = rl::evaluate_greedy(ctx, greedy, def_.gamma);
+      if (exact) policy_value = exact->value_of(greedy, ctx.evaluation_env());
       judge.add(step, policy_value, last_eval.return_mean);
       rl::QCurve::Point point;
       point.step = step;
@@ -378,31 +375,11 @@ Fields<TeamQDef> team_q_fields(Mixing mixing) {
   f.add("train_frequency", &TeamQDef::train_frequency, "environment steps per update")
       .in_range(1, 1e6);
   f.add("batch_size", &TeamQDef::batch_size, "team transitions per minibatch").in_range(1, 1e5);
-  f.add("target_update", nested(&TeamQDef::target, &rl::TargetUpdater::hard_every),
-        "hard target copy every this many steps (tau 0)")
-      .in_range(0, 1e10);
-  f.add("tau", nested(&TeamQDef::target, &rl::TargetUpdater::tau),
-        "Polyak averaging of the targets per update instead, when > 0")
-      .in_range(0, 1);
+  rl::add_target_keys(f, &TeamQDef::target);
   f.add("double_dqn", &TeamQDef::double_dqn,
         "double Q targets: the online utilities pick each agent's next action");
-  f.add("epsilon_start", nested(&TeamQDef::epsilon, &rl::EpsilonSchedule::start),
-        "each agent's exploration at the first step")
-      .in_range(0, 1);
-  f.add("epsilon_end", nested(&TeamQDef::epsilon, &rl::EpsilonSchedule::end),
-        "exploration after the decay")
-      .in_range(0, 1);
-  f.add("epsilon_decay_steps", nested(&TeamQDef::epsilon, &rl::EpsilonSchedule::decay_steps),
-        "steps from epsilon_start to epsilon_end")
-      .in_range(0, 1e10);
-  f.choice("epsilon_schedule", nested(&TeamQDef::epsilon, &rl::EpsilonSchedule::exponential),
-           {{"linear", false}, {"exponential", true}}, "shape of the decay");
-  f.choice("loss", nested(&TeamQDef::loss, &nn::LossDef::kind),
-           {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
-           "squared error or Huber");
-  f.add("huber_delta", nested(&TeamQDef::loss, &nn::LossDef::huber_delta),
-        "huber: where the loss turns linear")
-      .greater_than(0);
+  rl::add_epsilon_keys(f, &TeamQDef::epsilon);
+  rl::add_loss_keys(f, &TeamQDef::loss);
   f.add("share_parameters", &TeamQDef::share_parameters,
         "one utility network for all agents, with the one-hot agent id appended to the input");
   if (mixing == Mixing::Independent) {
@@ -418,11 +395,6 @@ Fields<TeamQDef> team_q_fields(Mixing mixing) {
         .in_range(0, 4096);
   }
   rl::add_reference_keys(f, &TeamQDef::reference);
-  f.check([](const TeamQDef& d, const Params& p) {
-    if (d.epsilon.exponential && (d.epsilon.start <= 0 || d.epsilon.end <= 0)) {
-      p.fail("epsilon_schedule", "an exponential schedule needs epsilon_start and epsilon_end > 0");
-    }
-  });
   return f;
 }
 

@@ -111,11 +111,8 @@ void Dqn::run(RunContext& ctx) {
     if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
       // Evaluations run on their own instance of the environment, so the training episode
       // goes on where it was.
-      Environment& eval_env = ctx.evaluation_env();
-      Rng eval_rng = ctx.rngs().stream("evaluation");
-      last_eval =
-          evaluate_policy(eval_env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
-      if (exact) policy_value = exact->greedy_value(online_, eval_env);
+      last_eval = evaluate_greedy(ctx, greedy_policy, def_.gamma);
+      if (exact) policy_value = exact->greedy_value(online_, ctx.evaluation_env());
       judge.add(step, policy_value, last_eval.return_mean);
       QCurve::Point point;
       point.step = step;
@@ -175,30 +172,10 @@ const Fields<DqnDef>& dqn_fields() {
     f.add("batch_size", &DqnDef::batch_size, "transitions per minibatch").in_range(1, 1e5);
     f.add("epochs", &DqnDef::epochs, "gradient passes over each sampled minibatch")
         .in_range(1, 1e4);
-    f.add("target_update", nested(&DqnDef::target, &TargetUpdater::hard_every),
-          "hard target copy every this many steps (tau 0)")
-        .in_range(0, 1e10);
-    f.add("tau", nested(&DqnDef::target, &TargetUpdater::tau),
-          "Polyak averaging of the target per update instead, when > 0")
-        .in_range(0, 1);
+    add_target_keys(f, &DqnDef::target);
     f.add("double_dqn", &DqnDef::double_dqn, "double DQN targets");
-    f.add("epsilon_start", nested(&DqnDef::epsilon, &EpsilonSchedule::start),
-          "exploration at the first step")
-        .in_range(0, 1);
-    f.add("epsilon_end", nested(&DqnDef::epsilon, &EpsilonSchedule::end),
-          "exploration after the decay")
-        .in_range(0, 1);
-    f.add("epsilon_decay_steps", nested(&DqnDef::epsilon, &EpsilonSchedule::decay_steps),
-          "steps from epsilon_start to epsilon_end")
-        .in_range(0, 1e10);
-    f.choice("epsilon_schedule", nested(&DqnDef::epsilon, &EpsilonSchedule::exponential),
-             {{"linear", false}, {"exponential", true}}, "shape of the decay");
-    f.choice("loss", nested(&DqnDef::loss, &nn::LossDef::kind),
-             {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
-             "squared error (eq. 4.14) or Huber");
-    f.add("huber_delta", nested(&DqnDef::loss, &nn::LossDef::huber_delta),
-          "huber: where the loss turns linear")
-        .greater_than(0);
+    add_epsilon_keys(f, &DqnDef::epsilon);
+    add_loss_keys(f, &DqnDef::loss);
     f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
              "the environment's global state, or a one-hot of its tabular state");
     f.add("max_joint_actions", &DqnDef::max_joint_actions,
@@ -206,12 +183,6 @@ const Fields<DqnDef>& dqn_fields() {
           "one output per joint action)")
         .in_range(1, 1e9);
     add_reference_keys(f, &DqnDef::reference);
-    f.check([](const DqnDef& d, const Params& p) {
-      if (d.epsilon.exponential && (d.epsilon.start <= 0 || d.epsilon.end <= 0)) {
-        p.fail("epsilon_schedule",
-               "an exponential schedule needs epsilon_start and epsilon_end > 0");
-      }
-    });
     return f;
   }();
   return fields;

@@ -25,6 +25,11 @@ int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng
   return rng.bernoulli(epsilon) ? random_joint_action(q, rng) : q.greedy(env);
 }
 
+ReturnStats evaluate_greedy(RunContext& ctx, const JointPolicy& greedy, double gamma) {
+  Rng rng = ctx.rngs().stream("evaluation");
+  return evaluate_policy(ctx.evaluation_env(), greedy, ctx.evaluation().episodes, gamma, rng);
+}
+
 TransitionBatch::TransitionBatch(int observation_size, int batch_size)
     : observations(observation_size, batch_size),
       next_observations(observation_size, batch_size),

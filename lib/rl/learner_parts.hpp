@@ -8,7 +8,9 @@
 
 #include "core/algorithm.hpp"
 #include "core/evaluation.hpp"
+#include "core/fields.hpp"
 #include "core/rng.hpp"
+#include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
@@ -29,10 +31,49 @@ struct EpsilonSchedule {
   double at(long long step) const;
 };
 
+/// The keys of a value learner's exploration (epsilon_start, epsilon_end, epsilon_decay_steps,
+/// epsilon_schedule) bound to its EpsilonSchedule member, with the check that an exponential
+/// schedule starts and ends above 0.
+template <class Def>
+void add_epsilon_keys(Fields<Def>& f, EpsilonSchedule Def::*member) {
+  f.add("epsilon_start", nested(member, &EpsilonSchedule::start), "exploration at the first step")
+      .in_range(0, 1);
+  f.add("epsilon_end", nested(member, &EpsilonSchedule::end), "exploration after the decay")
+      .in_range(0, 1);
+  f.add("epsilon_decay_steps", nested(member, &EpsilonSchedule::decay_steps),
+        "steps from epsilon_start to epsilon_end")
+      .in_range(0, 1e10);
+  f.choice("epsilon_schedule", nested(member, &EpsilonSchedule::exponential),
+           {{"linear", false}, {"exponential", true}}, "shape of the decay");
+  f.check([member](const Def& d, const Params& p) {
+    const EpsilonSchedule& e = d.*member;
+    if (e.exponential && (e.start <= 0 || e.end <= 0)) {
+      p.fail("epsilon_schedule", "an exponential schedule needs epsilon_start and epsilon_end > 0");
+    }
+  });
+}
+
+/// The keys of the TD loss (loss, huber_delta) bound to a LossDef member.
+template <class Def>
+void add_loss_keys(Fields<Def>& f, nn::LossDef Def::*member) {
+  f.choice("loss", nested(member, &nn::LossDef::kind),
+           {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
+           "squared error (eq. 4.14) or Huber");
+  f.add("huber_delta", nested(member, &nn::LossDef::huber_delta),
+        "huber: where the loss turns linear")
+      .greater_than(0);
+}
+
 /// A uniformly random joint action of the network's output.
 int random_joint_action(const QNetwork& q, Rng& rng);
 /// With probability epsilon a random joint action, else the greedy one.
 int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng);
+
+/// One evaluation during training: the greedy policy's returns over evaluation.episodes episodes
+/// on the run's evaluation instance (RunContext::evaluation_env), from the start of the
+/// "evaluation" stream, so every evaluation sees the same episodes and the curve moves with the
+/// policy rather than with evaluation noise.
+ReturnStats evaluate_greedy(RunContext& ctx, const JointPolicy& greedy, double gamma);
 
 /// A minibatch of transitions copied out of a replay memory: one column per transition.
 struct TransitionBatch {
@@ -75,6 +116,17 @@ struct TargetUpdater {
   void after_tick(long long tick, const nn::Network<float>& online,
                   nn::Network<float>& target) const;
 };
+
+/// The keys target_update and tau bound to a TargetUpdater member.
+template <class Def>
+void add_target_keys(Fields<Def>& f, TargetUpdater Def::*member) {
+  f.add("target_update", nested(member, &TargetUpdater::hard_every),
+        "hard target copy every this many steps (tau 0)")
+      .in_range(0, 1e10);
+  f.add("tau", nested(member, &TargetUpdater::tau),
+        "Polyak averaging of the target per update instead, when > 0")
+      .in_range(0, 1);
+}
 
 /// The training statistics between two curve rows of a Q-learner: mean loss per update and mean
 /// |TD error| and Q(s, a) per sampled transition.

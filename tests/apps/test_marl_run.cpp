@@ -160,6 +160,40 @@ TEST(Cli, DqnIsDeterministicAndEvalReproducesTheLastEvaluation) {
   EXPECT_EQ(no_model.err, "vi/values.csv: error: cannot read the run's values.csv\n");
 }
 
+// Every team learner through the command line: same seed, same bytes; eval of the saved
+// decentralized policy repeats the run's last evaluation; the video is made after the run.
+TEST(Cli, TeamLearnersAreDeterministicAndReplayTheirSavedPolicy) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string team = (source_dir() / "configs/team_rendezvous.yaml").string();
+  const std::string pg = (source_dir() / "configs/pg_rendezvous.yaml").string();
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"iql", team + " algorithm.type=iql"},
+      {"vdn", team + " observation.history=2"},
+      {"qmix", team + " algorithm.type=qmix replay.prioritized=true"},
+      {"pg", pg},
+      {"pgc", pg + " algorithm.execution=centralized"}};
+  for (const auto& [name, args] : runs) {
+    const std::string fast =
+        " --quiet algorithm.total_steps=3000 evaluation.every=1000 evaluation.episodes=20";
+    ASSERT_EQ(run_marl(d, args + fast + " evaluation.video=true --out " + name).exit_code, 0)
+        << name;
+    ASSERT_EQ(run_marl(d, args + fast + " --out " + name + "2").exit_code, 0) << name;
+    EXPECT_EQ(read_text(d / name / "curves.csv"), read_text(d / (name + "2") / "curves.csv"))
+        << name;
+    EXPECT_EQ(read_text(d / name / "model.bin"), read_text(d / (name + "2") / "model.bin")) << name;
+    EXPECT_EQ(read_text(d / name / "evaluation.avi").substr(0, 4), "RIFF") << name;
+    const std::string summary = read_text(d / name / "summary.json");
+    EXPECT_NE(summary.find("\"eval_return_mean_agent1\": "), std::string::npos) << name;
+    const auto at = summary.find("\"eval_return_mean\": ");
+    const std::string last = summary.substr(at + 20, summary.find(',', at) - at - 20);
+    const Result eval = run_marl(d, "eval " + name);
+    ASSERT_EQ(eval.exit_code, 0) << eval.err;
+    EXPECT_EQ(eval.out.rfind("eval: greedy return " + last + " +- ", 0), 0u)
+        << name << ": " << eval.out << " vs " << last;
+  }
+}
+
 // evaluation.video replays the saved policy into an MJPG file and a PNG after the run; eval
 // --video does the same for a saved run, and the same run gives the same bytes.
 TEST(Cli, VideoOfTheEvaluationAndOfASavedRun) {

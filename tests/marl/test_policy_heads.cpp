@@ -7,6 +7,10 @@
 #include <cmath>
 #include <vector>
 
+#include "nn/loss.hpp"
+#include "nn/network.hpp"
+#include "nn/topology.hpp"
+
 namespace marl::team {
 namespace {
 
@@ -82,6 +86,41 @@ TEST(PolicyHeads, SamplingFollowsTheMaskedSoftmax) {
     ones += a == 1;
   }
   EXPECT_NEAR(ones / 4000.0, 0.75, 0.025);
+}
+
+// The critic's loss, 0.5 (V(s) - return)^2 averaged over the minibatch, as the learner computes
+// it (the squared-error loss of lib/nn on a 1-output network), against finite differences in
+// every parameter.
+TEST(PolicyHeads, ValueLossGradientMatchesFiniteDifferences) {
+  nn::Network<double> critic(nn::parse_network_def("{layers: [{dense: 6, activation: tanh}]}"),
+                             {3, 1, 1}, 1);
+  Rng rng(9);
+  critic.initialize(rng);
+  nn::Matrix<double> s(3, 4), returns(1, 4), grad(1, 4);
+  for (Eigen::Index i = 0; i < s.size(); ++i) s.data()[i] = rng.normal();
+  for (Eigen::Index i = 0; i < returns.size(); ++i) returns.data()[i] = rng.normal();
+  auto loss = [&] {
+    nn::Matrix<double> g(1, 4);
+    return nn::loss_and_gradient<double>(nn::LossDef{}, critic.forward(s), returns, {}, {}, g);
+  };
+  critic.zero_grad();
+  const double at =
+      nn::loss_and_gradient<double>(nn::LossDef{}, critic.forward(s), returns, {}, {}, grad);
+  const nn::Matrix<double> v = critic.forward(s);
+  EXPECT_NEAR(at, 0.5 * (v - returns).squaredNorm() / 4, 1e-12);  // the definition
+  (void)critic.forward(s);
+  critic.backward(grad);
+  const nn::Vector<double> analytic = critic.grads();
+  const double h = 1e-6;
+  for (Eigen::Index p = 0; p < critic.params().size(); ++p) {
+    const double keep = critic.params()[p];
+    critic.params()[p] = keep + h;
+    const double up = loss();
+    critic.params()[p] = keep - h;
+    const double down = loss();
+    critic.params()[p] = keep;
+    EXPECT_NEAR(analytic[p], (up - down) / (2 * h), 1e-7) << "parameter " << p;
+  }
 }
 
 }  // namespace
