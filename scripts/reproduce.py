@@ -794,8 +794,9 @@ scripts/sweep.py configs/sweeps/uav_team4.yaml             # vdn and iql, 3 seed
 scripts/sweep.py configs/sweeps/uav_team4_baselines.yaml   # scripted patrol and random
 ```
 
-{cfg['environment']['team'].replace(',', ', ')} on a {cfg['environment']['rows']} x
-{cfg['environment']['cols']} area, {intc(cfg['algorithm']['total_steps'])} decisions of training, decentralized
+A team of {cfg['environment']['team'].replace(',', ', ')} on a
+{cfg['environment']['rows']} x {cfg['environment']['cols']} area
+(`configs/uav_team4.yaml`), {intc(cfg['algorithm']['total_steps'])} decisions of training, decentralized
 execution (each vehicle on its own observation, one shared utility network of 6 outputs where a
 joint-action network needs 6^4 = 1,296). Team return per episode, mean over the same
 {vdn[0]['metrics']['eval_episodes']} evaluation episodes per seed:

@@ -198,8 +198,8 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
            "the " + std::to_string(space.agents()) + " agents have " + size +
                " joint actions, more than max_joint_actions (" +
                std::to_string(static_cast<long long>(def.max_joint_actions)) +
-               "); dqn learns one output per joint action. The team learners iql, vdn and "
-               "qmix learn one utility per agent action instead");
+               "); dqn learns one output per joint action. The team learners iql, vdn, qmix "
+               "and policy_gradient learn one output per agent action instead");
   }
   if (def.one_hot_input && !env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");

@@ -358,8 +358,8 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"35_joint_actions_over_the_limit.yaml",
        "35_joint_actions_over_the_limit.yaml:7:12: error: algorithm.max_joint_actions: the 6 "
        "agents have 15625 joint actions, more than max_joint_actions (4096); dqn learns one "
-       "output per joint action. The team learners iql, vdn and qmix learn one utility per "
-       "agent action instead"},
+       "output per joint action. The team learners iql, vdn, qmix and policy_gradient learn "
+       "one output per agent action instead"},
       {"36_history_unused.yaml",
        "36_history_unused.yaml:5:14: error: observation: algorithm 'dqn' with these settings "
        "does not learn from the agents' own observations, so this section would be ignored; "
