@@ -12,7 +12,8 @@ algorithm:
   gamma: 0.95
   total_steps: 30000
   rollout_steps: 256
-  gae_lambda: 0.8
+  gae_lambda: 0.95
+  clip: 0.1
   entropy_coef: 0.05
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]

@@ -34,8 +34,9 @@ PolicyGradientDef rendezvous_def(bool decentralized) {
   def.gamma = 0.95;
   def.total_steps = 150000;
   def.rollout_steps = 256;
-  def.gae_lambda = 0.8;
+  def.gae_lambda = 0.95;
   def.entropy_coef = 0.05;
+  def.clip = 0.1;
   def.decentralized = decentralized;
   def.reference.kind = rl::ReferenceDef::Kind::Optimum;
   def.reference.tolerance = 0.02;
@@ -45,24 +46,27 @@ PolicyGradientDef rendezvous_def(bool decentralized) {
   return def;
 }
 
-TEST(PolicyGradient, DecentralizedActorsReachTheRendezvousOptimum) {
+// Both executions reach V*(start) within 0.02 (docs/results.md has 5 seeds of each).
+TEST(PolicyGradient, ReachesTheRendezvousOptimumEitherWay) {
   const auto model = std::make_shared<const RendezvousModel>(
       load_grid_map(testing::source_dir() / "configs/maps/rendezvous5x5.txt",
                     GridMapOptions{.several_starts = true}),
       RendezvousDef{.view_radius = 10});
   Rendezvous probe(model);
-  PolicyGradient learner(probe, rendezvous_def(true));
-  EXPECT_EQ(learner.actor_outputs(), 5);  // one agent's moves, shared by both agents
-  testing::TempDir dir;
-  std::unique_ptr<Rendezvous> env;
-  std::unique_ptr<RngStreams> rngs;
-  std::unique_ptr<RunContext> ctx;
-  run(learner, model, 0, dir.path(), {50, 5000}, env, rngs, ctx);
-  EXPECT_NEAR(testing::metric(*ctx, "optimal_value"), 0.3277, 1e-4);
-  EXPECT_NEAR(testing::metric(*ctx, "policy_value"), 0.3277, 0.02);
-  EXPECT_EQ(testing::metric(*ctx, "converged"), 1);
-  // Centralized: one head of 5 logits per agent, 2 x 5 outputs where a joint softmax needs 25.
-  EXPECT_EQ(PolicyGradient(probe, rendezvous_def(false)).actor_outputs(), 10);
+  for (const bool decentralized : {true, false}) {
+    PolicyGradient learner(probe, rendezvous_def(decentralized));
+    // Decentralized: one agent's 5 moves, shared by both agents. Centralized: a head of 5
+    // logits per agent, 2 x 5 outputs where a joint softmax needs 25.
+    EXPECT_EQ(learner.actor_outputs(), decentralized ? 5 : 10);
+    testing::TempDir dir;
+    std::unique_ptr<Rendezvous> env;
+    std::unique_ptr<RngStreams> rngs;
+    std::unique_ptr<RunContext> ctx;
+    run(learner, model, 0, dir.path(), {50, 5000}, env, rngs, ctx);
+    EXPECT_NEAR(testing::metric(*ctx, "optimal_value"), 0.3277, 1e-4);
+    EXPECT_NEAR(testing::metric(*ctx, "policy_value"), 0.3277, 0.02) << decentralized;
+    EXPECT_EQ(testing::metric(*ctx, "converged"), 1) << decentralized;
+  }
 }
 
 PolicyGradientDef two_step_def(bool decentralized) {
