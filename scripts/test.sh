@@ -37,5 +37,10 @@ echo "== AddressSanitizer + UBSan build and tests"
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=OFF -DMARL_SANITIZE=ON > /dev/null
 cmake --build build/asan -j "$jobs"
+# The long convergence runs of the value and team learners are left to the Release run above:
+# under the sanitizers they take seven minutes and exercise no code that their short tests
+# (determinism, save/eval, masks, curves, the command-line round trips) do not.
+slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
+slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build/asan --output-on-failure -j "$jobs"
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
