@@ -16,6 +16,7 @@ add_executable(marl_tests
   envs/test_gridworld.cpp
   envs/test_matrix_game.cpp
   envs/test_observation_history.cpp
+  envs/test_pst.cpp
   envs/test_rendezvous.cpp
   examples/example_environment.cpp
   examples/example_learner.cpp
@@ -34,6 +35,7 @@ add_executable(marl_tests
   render/test_render.cpp
   rl/test_dqn.cpp
   rl/test_exact_policy_value.cpp
+  rl/test_factored_value_iteration.cpp
   rl/test_learner_parts.cpp
   rl/test_nfq.cpp
   rl/test_replay.cpp

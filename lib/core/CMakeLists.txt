@@ -5,6 +5,7 @@ add_library(marl_core STATIC
   error.cpp
   evaluation.cpp
   experiment.cpp
+  factored_model.cpp
   fields.cpp
   joint_action_space.cpp
   floating_point.cpp

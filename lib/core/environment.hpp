@@ -11,6 +11,8 @@
 
 namespace marl {
 
+class FactoredModel;
+
 /// How a step ended the episode, if it did.
 struct StepStatus {
   bool terminated = false;  ///< reached a terminal state of the task
@@ -47,14 +49,22 @@ class Environment {
   virtual void state(std::span<float> out) const = 0;
 
   /// Which of the agent's actions can change the state in the current state (1) and which leave
-  /// it unchanged (0); domains without invalid actions keep the default, all 1.
+  /// it unchanged (0), or, where forbids_masked_actions(), may not be taken at all (0); domains
+  /// without invalid actions keep the default, all 1.
   virtual void action_mask(int /*agent*/, std::span<std::uint8_t> mask) const {
     std::fill(mask.begin(), mask.end(), std::uint8_t{1});
   }
 
+  /// Whether an action outside action_mask() is forbidden (step() refuses it), so that every
+  /// learner must choose among the valid actions; false where a masked action is a mere no-op.
+  virtual bool forbids_masked_actions() const { return false; }
+
   /// The explicit model, when the domain has one (nullptr otherwise), and the index of the
   /// current state in it.
   virtual const TabularModel* tabular_model() const { return nullptr; }
+  /// The per-agent factored model, when the domain has one (nullptr otherwise): exact dynamic
+  /// programming then scales past the compiled tabular model.
+  virtual const FactoredModel* factored_model() const { return nullptr; }
   /// The index of the current state in tabular_model() (domains with one).
   virtual int tabular_state() const {
     throw std::logic_error("this environment has no tabular model");

@@ -31,7 +31,9 @@ class EnvironmentWrapper : public Environment {
   void action_mask(int agent, std::span<std::uint8_t> mask) const override {
     inner_.action_mask(agent, mask);
   }
+  bool forbids_masked_actions() const override { return inner_.forbids_masked_actions(); }
   const TabularModel* tabular_model() const override { return inner_.tabular_model(); }
+  const FactoredModel* factored_model() const override { return inner_.factored_model(); }
   int tabular_state() const override { return inner_.tabular_state(); }
   bool has_heuristic() const override { return inner_.has_heuristic(); }
   void heuristic_action(std::span<int> joint_action) override {

@@ -42,6 +42,10 @@ class TabularModel {
   virtual std::vector<std::int64_t> state_coordinates(int state) const = 0;
   /// A readable name of an action.
   virtual std::string action_name(int action) const = 0;
+  /// Whether `action` may be taken in `state` (the joint action mask: every agent's own action
+  /// allowed). Learners never take an invalid action; value iteration maximises over valid ones.
+  /// A non-terminal state has at least one valid action.
+  virtual bool action_valid(int /*state*/, int /*action*/) const { return true; }
   /// The per-agent actions of a (joint) action index; one entry per agent.
   virtual void joint_action(int action, std::span<int> per_agent) const { per_agent[0] = action; }
 

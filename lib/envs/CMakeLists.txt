@@ -5,6 +5,7 @@ add_library(marl_envs OBJECT
   gridworld.cpp
   matrix_game.cpp
   observation_history.cpp
+  pst.cpp
   rendezvous.cpp
   stacks.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)

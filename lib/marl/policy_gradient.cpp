@@ -436,9 +436,7 @@ std::unique_ptr<Algorithm> build_policy_gradient(PolicyGradientDef def, const Pa
   const Environment& env = context.env;
   if (def.reference.kind == rl::ReferenceDef::Kind::Optimum &&
       !rl::ExactPolicyValue::available(env)) {
-    p.fail("reference",
-           "the optimum needs an environment with a tabular model of at most 5e6 (state, "
-           "action) pairs");
+    p.fail("reference", rl::ExactPolicyValue::kWhenUnavailable);
   }
   for (int i = 0; def.decentralized && i < env.num_agents(); ++i) {
     if (env.observation_shape(i).size() != 1) {

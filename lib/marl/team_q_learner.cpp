@@ -410,9 +410,7 @@ std::unique_ptr<Algorithm> build(TeamQDef def, const Params& p, const AlgorithmC
   def.mixing = M;
   if (def.reference.kind == rl::ReferenceDef::Kind::Optimum &&
       !rl::ExactPolicyValue::available(env)) {
-    p.fail("reference",
-           "the optimum needs an environment with a tabular model of at most 5e6 (state, "
-           "action) pairs");
+    p.fail("reference", rl::ExactPolicyValue::kWhenUnavailable);
   }
   for (int i = 0; i < env.num_agents(); ++i) {
     if (env.observation_shape(i).size() != 1) {

@@ -2,6 +2,7 @@ add_library(marl_render OBJECT
   draw_blocksworld.cpp
   draw_cartpole.cpp
   draw_gridworld.cpp
+  draw_pst.cpp
   draw_rendezvous.cpp
   draw_uav_team.cpp
   frame.cpp

@@ -2,6 +2,7 @@ add_library(marl_rl OBJECT
   baseline.cpp
   dqn.cpp
   exact_policy_value.cpp
+  factored_value_iteration.cpp
   features.cpp
   learner_parts.cpp
   nfq.cpp

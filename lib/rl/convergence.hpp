@@ -38,6 +38,14 @@ struct ReferenceDef {
   enum class Kind { Auto, None, Optimum, Value } kind = Kind::Auto;
   double value = 0;         ///< Value: the return to reach
   double tolerance = 0.01;  ///< converged while |judged - reference| <= tolerance
+  /// When > 0, the tolerance is this fraction of |reference| instead ("within 5%": 0.05).
+  double relative_tolerance = 0;
+
+  /// The tolerance in the units of the reference.
+  double absolute(double reference) const {
+    return relative_tolerance > 0 ? relative_tolerance * (reference < 0 ? -reference : reference)
+                                  : tolerance;
+  }
 
   /// Auto made definite: Optimum when `exact_available`, else None.
   ReferenceDef resolve(bool exact_available) const;
@@ -55,11 +63,16 @@ void add_reference_keys(Fields<Def>& f, ReferenceDef Def::*member) {
            "what steps_to_convergence judges: optimum compares the exact discounted value of "
            "the greedy policy from the start with V*(start) of value iteration; value compares "
            "eval_return_mean with reference_value; auto is optimum where the environment has a "
-           "tabular model of at most 5e6 (state, action) pairs, else none");
+           "tabular model of at most 5e6 (state, action) pairs or a factored model of at most "
+           "1e8 joint states, else none");
   f.add("reference_value", nested(member, &ReferenceDef::value),
         "reference: value, the return to reach");
   f.add("tolerance", nested(member, &ReferenceDef::tolerance),
         "converged while |judged value - reference| <= tolerance")
+      .at_least(0);
+  f.add("relative_tolerance", nested(member, &ReferenceDef::relative_tolerance),
+        "when > 0, converged while |judged value - reference| <= relative_tolerance x "
+        "|reference| instead (0.05: within 5%)")
       .at_least(0);
 }
 

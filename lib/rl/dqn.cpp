@@ -31,7 +31,12 @@ void Dqn::run(RunContext& ctx) {
   Rng replay_rng = ctx.rngs().stream("replay");
   online_.net().initialize(init_rng);
   target_->copy_params_from(online_.net());
-  Replay replay(def_.replay, online_.input_size());
+  // Where masked actions are forbidden the TD target maximises over the actions valid in s',
+  // so the replay keeps their mask.
+  const bool masked = env.forbids_masked_actions();
+  Replay replay(def_.replay, online_.input_size(), masked ? online_.joint_actions() : 0);
+  std::vector<std::uint8_t> next_mask(masked ? static_cast<std::size_t>(online_.joint_actions())
+                                             : 0);
 
   const auto agents = static_cast<std::size_t>(env.num_agents());
   const auto d = static_cast<std::size_t>(online_.input_size());
@@ -71,7 +76,8 @@ void Dqn::run(RunContext& ctx) {
     episode_return += team;
     online_.encode(env, next_obs);
     // Truncation is not termination: the target still bootstraps from s'.
-    replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated);
+    if (masked) online_.joint_mask(env, next_mask);
+    replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated, next_mask);
     if (status.terminated || status.truncated) {
       train_return = episode_return;
       episode_return = 0;
@@ -205,9 +211,7 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
   if (def.reference.kind == ReferenceDef::Kind::Optimum && !ExactPolicyValue::available(env)) {
-    p.fail("reference",
-           "the optimum needs an environment with a tabular model of at most 5e6 (state, "
-           "action) pairs");
+    p.fail("reference", ExactPolicyValue::kWhenUnavailable);
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);

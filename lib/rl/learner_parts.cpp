@@ -22,7 +22,8 @@ int random_joint_action(const QNetwork& q, Rng& rng) {
 }
 
 int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng) {
-  return rng.bernoulli(epsilon) ? random_joint_action(q, rng) : q.greedy(env);
+  if (!rng.bernoulli(epsilon)) return q.greedy(env);
+  return env.forbids_masked_actions() ? q.random_valid(env, rng) : random_joint_action(q, rng);
 }
 
 ReturnStats evaluate_greedy(RunContext& ctx, const JointPolicy& greedy, double gamma) {
@@ -48,24 +49,66 @@ void TransitionBatch::gather(const Replay& replay, std::span<const std::size_t> 
     rewards[uk] = replay.reward(i);
     terminal[uk] = replay.terminal(i) ? 1 : 0;
   }
+  mask_size = replay.mask_size();
+  if (mask_size > 0) {
+    next_masks.resize(mask_size * static_cast<std::size_t>(size()));
+    for (std::size_t k = 0; k < static_cast<std::size_t>(size()); ++k) {
+      const auto m = replay.next_mask(indices[k]);
+      std::copy(m.begin(), m.end(),
+                next_masks.begin() + static_cast<std::ptrdiff_t>(k * mask_size));
+    }
+  }
 }
+
+namespace {
+
+// The row of the largest entry of column k among the valid rows (all rows without a mask).
+template <typename M>
+Eigen::Index column_argmax(const M& q, Eigen::Index k, const std::uint8_t* mask) {
+  Eigen::Index best = -1;
+  for (Eigen::Index a = 0; a < q.rows(); ++a) {
+    if (mask && !mask[a]) continue;
+    if (best < 0 || q(a, k) > q(best, k)) best = a;
+  }
+  return best;
+}
+
+}  // namespace
 
 void TdTarget::compute(nn::Network<float>& online, nn::Network<float>& target,
                        const TransitionBatch& batch, nn::Matrix<float>& y) const {
   const Eigen::Index B = batch.size();
   online_best_.resize(static_cast<std::size_t>(B));
+  const auto mask_of = [&](Eigen::Index k) -> const std::uint8_t* {
+    return batch.mask_size > 0
+               ? batch.next_masks.data() + static_cast<std::size_t>(k) * batch.mask_size
+               : nullptr;
+  };
   if (double_q_) {
     const auto q_online = online.forward(batch.next_observations);
     for (Eigen::Index k = 0; k < B; ++k) {
       Eigen::Index best = 0;
-      q_online.col(k).maxCoeff(&best);
+      if (batch.mask_size > 0) {
+        best = std::max<Eigen::Index>(0, column_argmax(q_online, k, mask_of(k)));
+      } else {
+        q_online.col(k).maxCoeff(&best);
+      }
       online_best_[static_cast<std::size_t>(k)] = static_cast<int>(best);
     }
   }
   const auto q_next = target.forward(batch.next_observations);
   for (Eigen::Index k = 0; k < B; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    const double bootstrap = double_q_ ? q_next(online_best_[uk], k) : q_next.col(k).maxCoeff();
+    double bootstrap = 0;
+    if (double_q_) {
+      bootstrap = q_next(online_best_[uk], k);
+    } else if (batch.mask_size > 0) {
+      // A terminal s' may have no valid action; its bootstrap is not used.
+      const Eigen::Index best = column_argmax(q_next, k, mask_of(k));
+      bootstrap = best < 0 ? 0.0 : q_next(best, k);
+    } else {
+      bootstrap = q_next.col(k).maxCoeff();
+    }
     y(0, k) =
         static_cast<float>(batch.rewards[uk] + (batch.terminal[uk] ? 0.0 : discount_ * bootstrap));
   }
@@ -152,7 +195,9 @@ void ConvergenceJudge::add(long long step, double policy_value, double eval_retu
 }
 
 long long ConvergenceJudge::converged_at() const {
-  return std::isfinite(reference_) ? record_.steps_to_convergence(reference_, def_.tolerance) : -1;
+  return std::isfinite(reference_)
+             ? record_.steps_to_convergence(reference_, def_.absolute(reference_))
+             : -1;
 }
 
 void ConvergenceJudge::set_metrics(RunContext& ctx) const {
@@ -174,7 +219,8 @@ std::string ConvergenceJudge::report() const {
   const long long at = converged_at();
   std::ostringstream out;
   out << " (reference " << reference_ << "; "
-      << (at >= 0 ? "within " + std::to_string(def_.tolerance) + " from step " + std::to_string(at)
+      << (at >= 0 ? "within " + std::to_string(def_.absolute(reference_)) + " from step " +
+                        std::to_string(at)
                   : std::string("not converged"))
       << ")";
   return out.str();

@@ -81,6 +81,9 @@ struct TransitionBatch {
   std::vector<int> actions;
   std::vector<float> rewards;
   std::vector<std::uint8_t> terminal;
+  /// The actions valid in each s' (mask_size x batch, column-major), when the replay keeps them.
+  std::vector<std::uint8_t> next_masks;
+  std::size_t mask_size = 0;
 
   TransitionBatch(int observation_size, int batch_size);
   Eigen::Index size() const { return observations.cols(); }
@@ -89,7 +92,8 @@ struct TransitionBatch {
 };
 
 /// The one-step TD target y = r + discount * Q_target(s', a*) (0 at termination), with a* the
-/// target's argmax or, for double DQN, the online network's (van Hasselt et al. 2016).
+/// target's argmax or, for double DQN, the online network's (van Hasselt et al. 2016), over the
+/// actions valid in s' when the batch has their masks.
 /// `discount` is gamma; an n-step return would pass gamma^n with the n-step reward.
 class TdTarget {
  public:

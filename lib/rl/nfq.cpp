@@ -171,6 +171,11 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
   if (def.one_hot_input && !context.env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
+  if (context.env.forbids_masked_actions()) {
+    throw InputError(p.section_where(), p.section() + ".type",
+                     "nfq's targets maximise over every action, and this environment forbids "
+                     "masked ones; use dqn, which keeps the masks of s'");
+  }
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);
   return std::make_unique<Nfq>(context.env, def);

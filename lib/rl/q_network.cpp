@@ -39,9 +39,57 @@ void QNetwork::decode_action(int joint, std::span<int> per_agent) const {
 
 int QNetwork::greedy(const Environment& env) {
   encode(env, {single_.data(), static_cast<std::size_t>(input_size_)});
+  const auto q = net_->forward(single_);
   Eigen::Index best = 0;
-  net_->forward(single_).col(0).maxCoeff(&best);
+  if (!env.forbids_masked_actions()) {
+    q.col(0).maxCoeff(&best);
+    return static_cast<int>(best);
+  }
+  joint_mask_.resize(static_cast<std::size_t>(joint_actions()));
+  joint_mask(env, joint_mask_);
+  best = -1;
+  for (Eigen::Index a = 0; a < q.rows(); ++a) {
+    if (joint_mask_[static_cast<std::size_t>(a)] && (best < 0 || q(a, 0) > q(best, 0))) best = a;
+  }
+  if (best < 0) throw std::logic_error("no valid joint action in this state");
   return static_cast<int>(best);
+}
+
+void QNetwork::joint_mask(const Environment& env, std::span<std::uint8_t> mask) const {
+  const int n = space_.agents();
+  agent_mask_.resize(static_cast<std::size_t>(n * space_.max_actions()));
+  for (int i = 0; i < n; ++i) {
+    env.action_mask(i, {agent_mask_.data() + static_cast<std::size_t>(i * space_.max_actions()),
+                        static_cast<std::size_t>(space_.actions(i))});
+  }
+  per_agent_.resize(static_cast<std::size_t>(n));
+  for (int a = 0; a < joint_actions(); ++a) {
+    space_.decode(a, per_agent_);
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i) {
+      ok = agent_mask_[static_cast<std::size_t>(i * space_.max_actions() +
+                                                per_agent_[static_cast<std::size_t>(i)])] != 0;
+    }
+    mask[static_cast<std::size_t>(a)] = ok ? 1 : 0;
+  }
+}
+
+int QNetwork::random_valid(const Environment& env, Rng& rng) const {
+  const int n = space_.agents();
+  per_agent_.resize(static_cast<std::size_t>(n));
+  agent_mask_.resize(static_cast<std::size_t>(space_.max_actions()));
+  for (int i = 0; i < n; ++i) {
+    const auto m =
+        std::span<std::uint8_t>(agent_mask_.data(), static_cast<std::size_t>(space_.actions(i)));
+    env.action_mask(i, m);
+    const auto valid = static_cast<std::uint64_t>(std::count(m.begin(), m.end(), std::uint8_t{1}));
+    if (valid == 0) throw std::logic_error("an agent has no valid action");
+    std::uint64_t pick = rng.below(valid);
+    int a = 0;
+    while (!m[static_cast<std::size_t>(a)] || pick-- > 0) ++a;
+    per_agent_[static_cast<std::size_t>(i)] = a;
+  }
+  return space_.encode(per_agent_);
 }
 
 JointPolicy QNetwork::greedy_policy() {

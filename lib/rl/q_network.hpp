@@ -32,8 +32,15 @@ class QNetwork {
 
   void encode(const Environment& env, std::span<float> out) const;
   void decode_action(int joint, std::span<int> per_agent) const;
+  /// The argmax of Q in the environment's state, among the valid joint actions where the
+  /// environment forbids masked actions.
   int greedy(const Environment& env);
   JointPolicy greedy_policy();
+  /// Writes the valid joint actions of the environment's state (every agent's action allowed by
+  /// its mask) into `mask`, joint_actions() entries.
+  void joint_mask(const Environment& env, std::span<std::uint8_t> mask) const;
+  /// A uniformly drawn valid joint action (each agent's action uniform among its valid ones).
+  int random_valid(const Environment& env, Rng& rng) const;
 
   /// Loads run_dir/model.bin and evaluates the greedy policy on the "evaluation" stream.
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
@@ -46,6 +53,8 @@ class QNetwork {
   nn::Shape input_shape_;
   std::unique_ptr<nn::Network<float>> net_;
   nn::Matrix<float> single_;
+  mutable std::vector<std::uint8_t> agent_mask_, joint_mask_;
+  mutable std::vector<int> per_agent_;
 };
 
 }  // namespace marl::rl

@@ -53,18 +53,24 @@ std::size_t ReplayIndex::push() {
   return slot;
 }
 
-Replay::Replay(ReplayDef def, int observation_size)
+Replay::Replay(ReplayDef def, int observation_size, int mask_size)
     : index_(def),
       stride_(static_cast<std::size_t>(observation_size)),
       observations_(def.capacity * stride_),
       next_observations_(def.capacity * stride_),
       rewards_(def.capacity),
       actions_(def.capacity),
-      terminals_(def.capacity) {}
+      terminals_(def.capacity),
+      mask_size_(static_cast<std::size_t>(mask_size)),
+      next_masks_(def.capacity * mask_size_) {}
 
 void Replay::add(std::span<const float> observation, int action, float reward,
-                 std::span<const float> next_observation, bool terminal) {
+                 std::span<const float> next_observation, bool terminal,
+                 std::span<const std::uint8_t> next_mask) {
   const std::size_t slot = index_.push();
+  if (mask_size_ > 0) {
+    std::copy(next_mask.begin(), next_mask.end(), next_masks_.begin() + slot * mask_size_);
+  }
   std::copy(observation.begin(), observation.end(), observations_.begin() + slot * stride_);
   std::copy(next_observation.begin(), next_observation.end(),
             next_observations_.begin() + slot * stride_);

@@ -70,13 +70,15 @@ class ReplayIndex {
 /// (s, a, r, s', terminal) over a ReplayIndex.
 class Replay {
  public:
-  /// Transitions whose observations have `observation_size` numbers.
-  Replay(ReplayDef def, int observation_size);
+  /// Transitions whose observations have `observation_size` numbers; with `mask_size` > 0 each
+  /// also keeps the mask of the actions valid in s' (for a TD target over valid actions only).
+  Replay(ReplayDef def, int observation_size, int mask_size = 0);
 
   const ReplayDef& def() const { return index_.def(); }
   std::size_t size() const { return index_.size(); }
   void add(std::span<const float> observation, int action, float reward,
-           std::span<const float> next_observation, bool terminal);
+           std::span<const float> next_observation, bool terminal,
+           std::span<const std::uint8_t> next_mask = {});
   /// See ReplayIndex.
   void sample(std::size_t batch, Rng& rng, ReplaySample& out) { index_.sample(batch, rng, out); }
   void update_priorities(std::span<const std::size_t> indices, std::span<const double> td_errors) {
@@ -94,6 +96,11 @@ class Replay {
   int action(std::size_t i) const { return actions_[i]; }
   float reward(std::size_t i) const { return rewards_[i]; }
   bool terminal(std::size_t i) const { return terminals_[i] != 0; }
+  std::size_t mask_size() const { return mask_size_; }
+  /// The actions valid in s' (mask_size() > 0 only).
+  std::span<const std::uint8_t> next_mask(std::size_t i) const {
+    return {next_masks_.data() + i * mask_size_, mask_size_};
+  }
 
  private:
   ReplayIndex index_;
@@ -101,6 +108,8 @@ class Replay {
   std::vector<float> observations_, next_observations_, rewards_;
   std::vector<int> actions_;
   std::vector<std::uint8_t> terminals_;
+  std::size_t mask_size_;
+  std::vector<std::uint8_t> next_masks_;
 };
 
 }  // namespace marl::rl

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include "core/algorithm.hpp"
@@ -25,9 +26,22 @@ CompiledModel compile_model(const TabularModel& model) {
   m.expected_reward.reserve(rows);
   m.terminal.resize(static_cast<std::size_t>(m.num_states));
   std::vector<Transition> out;
+  bool any_invalid = false;
+  std::vector<unsigned char> valid(rows, 1);
   for (int s = 0; s < m.num_states; ++s) {
-    m.terminal[static_cast<std::size_t>(s)] = model.is_terminal(s) ? 1 : 0;
+    const bool terminal = model.is_terminal(s);
+    m.terminal[static_cast<std::size_t>(s)] = terminal ? 1 : 0;
+    int valid_actions = 0;
     for (int a = 0; a < m.num_actions; ++a) {
+      if (!terminal && !model.action_valid(s, a)) {
+        // A forbidden action has no outcomes: nothing can take it, so nothing reads them.
+        valid[m.row(s, a)] = 0;
+        any_invalid = true;
+        m.row_begin.push_back(static_cast<int>(m.next_state.size()));
+        m.expected_reward.push_back(0.0);
+        continue;
+      }
+      ++valid_actions;
       model.transitions(s, a, out);
       m.row_begin.push_back(static_cast<int>(m.next_state.size()));
       double total = 0, reward = 0;
@@ -46,7 +60,12 @@ CompiledModel compile_model(const TabularModel& model) {
       }
       m.expected_reward.push_back(reward);
     }
+    if (valid_actions == 0) {
+      throw std::logic_error("state " + std::to_string(s) +
+                             " is not terminal but has no valid action");
+    }
   }
+  if (any_invalid) m.valid = std::move(valid);
   m.row_begin.push_back(static_cast<int>(m.next_state.size()));
   m.initial = model.initial_distribution();
   return m;
@@ -71,6 +90,10 @@ double bellman_sweep(const CompiledModel& m, double gamma, std::span<const doubl
   const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
   const auto A = static_cast<std::size_t>(m.num_actions);
   for (std::size_t r = 0; r < rows; ++r) {
+    if (!m.is_valid(r)) {
+      q_next[r] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
     double value = 0;
     if (!m.terminal[r / A]) {
       double expected_next = 0;
@@ -103,6 +126,10 @@ std::vector<double> policy_values(const CompiledModel& m, double gamma, std::spa
     for (std::size_t s = 0; s < S; ++s) {
       if (m.terminal[s]) continue;
       const std::size_t r = m.row(static_cast<int>(s), policy[s]);
+      if (!m.is_valid(r)) {
+        throw std::invalid_argument("the policy takes action " + std::to_string(policy[s]) +
+                                    ", which the model forbids, in state " + std::to_string(s));
+      }
       double expected = 0;
       for (int k = m.row_begin[r]; k < m.row_begin[r + 1]; ++k) {
         expected += m.probability[static_cast<std::size_t>(k)] *

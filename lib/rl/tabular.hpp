@@ -25,8 +25,12 @@ struct CompiledModel {
   std::vector<double> probability;
   std::vector<double> expected_reward;  ///< sum over outcomes of p * r, per (state, action)
   std::vector<unsigned char> terminal;  ///< per state
+  /// Per (state, action): 0 for an action the model's mask forbids (a row with no outcomes);
+  /// empty when every action is valid everywhere.
+  std::vector<unsigned char> valid;
   std::vector<std::pair<int, double>> initial;
 
+  bool is_valid(std::size_t row) const { return valid.empty() || valid[row] != 0; }
   std::size_t row(int state, int action) const {
     return static_cast<std::size_t>(state) * static_cast<std::size_t>(num_actions) +
            static_cast<std::size_t>(action);
@@ -40,7 +44,8 @@ CompiledModel compile_model(const TabularModel& model);
 void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v);
 
 /// One synchronous Bellman optimality backup of every (s, a) (Algorithm 1):
-/// q_next(s,a) = sum_s' T(s,a,s') [R(s,a,s') + gamma max_a' q(s',a')], terminal rows 0.
+/// q_next(s,a) = sum_s' T(s,a,s') [R(s,a,s') + gamma max_a' q(s',a')], terminal rows 0, rows of
+/// invalid actions -infinity (so no maximum picks them).
 /// `v` is scratch of size num_states. Returns max |q_next - q|.
 double bellman_sweep(const CompiledModel& m, double gamma, std::span<const double> q,
                      std::span<double> q_next, std::span<double> v);
@@ -53,7 +58,8 @@ int greedy_action(std::span<const double> q_row);
 namespace marl::rl {
 
 /// The exact value of a deterministic policy (policy[s] = action; ignored at terminal states) by
-/// iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`).
+/// iterating its Bellman equation until the change is below `tolerance` (or `max_sweeps`). A
+/// policy that takes an action the model forbids is a std::invalid_argument.
 std::vector<double> policy_values(const CompiledModel& m, double gamma, std::span<const int> policy,
                                   double tolerance = 1e-10, int max_sweeps = 100000);
 

@@ -1,5 +1,7 @@
 #include "rl/tbvi.hpp"
 
+#include "rl/exact_policy_value.hpp"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -14,8 +16,8 @@
 
 namespace marl::rl {
 
-Tbvi::Tbvi(const TabularModel& model, TbviDef def)
-    : model_(model), def_(def), actions_(model.num_actions()) {
+Tbvi::Tbvi(const TabularModel& model, TbviDef def, bool masked)
+    : model_(model), def_(def), masked_(masked), actions_(model.num_actions()) {
   if (def_.representation == TbviDef::Representation::Linear) {
     features_ = std::make_unique<StateFeatures>(model, def_.features);
     const auto F = static_cast<std::size_t>(features_->size());
@@ -66,7 +68,13 @@ void Tbvi::max_q_many(std::span<const int> states, std::span<double> out) const 
   }
   const auto q = net_->forward(batch_);
   for (std::size_t i = 0; i < states.size(); ++i) {
-    out[i] = model_.is_terminal(states[i]) ? 0.0 : q.col(static_cast<Eigen::Index>(i)).maxCoeff();
+    if (model_.is_terminal(states[i])) {
+      out[i] = 0.0;
+    } else if (masked_) {
+      out[i] = q(greedy(states[i]), static_cast<Eigen::Index>(i));
+    } else {
+      out[i] = q.col(static_cast<Eigen::Index>(i)).maxCoeff();
+    }
   }
 }
 
@@ -98,6 +106,21 @@ double Tbvi::q(int state, int action) const {
 }
 
 int Tbvi::greedy(int state) const {
+  if (masked_) {
+    int best = -1;
+    double best_q = 0;
+    nn::Matrix<float> qs;
+    if (net_) qs = net_->forward(inputs_.col(state));
+    for (int a = 0; a < actions_; ++a) {
+      if (!model_.action_valid(state, a)) continue;
+      const double v = net_ ? static_cast<double>(qs(a, 0)) : q(state, a);
+      if (best < 0 || v > best_q) {
+        best_q = v;
+        best = a;
+      }
+    }
+    return std::max(best, 0);  // a terminal state may have no valid action
+  }
   if (net_) {
     const auto q = net_->forward(inputs_.col(state));
     Eigen::Index best = 0;
@@ -140,7 +163,7 @@ void Tbvi::run(RunContext& ctx) {
   std::vector<double> rewards(agents);
   std::vector<Transition> out;
   std::vector<double> probabilities, weights, next_values, targets;
-  std::vector<int> next_states, sampled, visited_states, visited_actions;
+  std::vector<int> next_states, sampled, visited_states, visited_actions, valid;
   const auto initial = model_.initial_distribution();
   if (net_) {
     Rng init_rng = ctx.rngs().stream("init");
@@ -159,19 +182,28 @@ void Tbvi::run(RunContext& ctx) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   long long backups = 0, model_calls = 0;
   int trajectory = 0, quiet_trajectories = 0;
-  bool converged = false;
+  bool converged = false, diverged = false;
   double max_delta = nan, q_start = 0;
   ReturnStats last_eval;
-  while (trajectory < def_.max_trajectories && !converged) {
+  while (trajectory < def_.max_trajectories && !converged && !diverged) {
     ++trajectory;
     max_delta = 0;
     env.reset(env_rng);
     StepStatus status;
     do {
       const int s = env.tabular_state();
-      const int a = explore_rng.bernoulli(def_.epsilon)
-                        ? static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(actions_)))
-                        : greedy(s);
+      int a = 0;
+      if (!explore_rng.bernoulli(def_.epsilon)) {
+        a = greedy(s);
+      } else if (!masked_) {
+        a = static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(actions_)));
+      } else {
+        valid.clear();
+        for (int b = 0; b < actions_; ++b) {
+          if (model_.action_valid(s, b)) valid.push_back(b);
+        }
+        a = valid[explore_rng.below(valid.size())];
+      }
       model_.transitions(s, a, out);
       // The next states whose values the target needs, with their weights.
       next_states.clear();
@@ -216,7 +248,8 @@ void Tbvi::run(RunContext& ctx) {
         update(s, a, def_.alpha * delta);
       }
       ++backups;
-      max_delta = std::max(max_delta, std::fabs(delta));
+      // NaN-propagating: a diverged value must never read as a quiet trajectory.
+      if (!(std::fabs(delta) <= max_delta)) max_delta = std::fabs(delta);
       model_.joint_action(a, joint);
       status = env.step(joint, rewards, env_rng);
       ++model_calls;
@@ -227,13 +260,14 @@ void Tbvi::run(RunContext& ctx) {
       visited_actions.clear();
       targets.clear();
     }
+    diverged = !std::isfinite(max_delta);
     quiet_trajectories = max_delta < def_.threshold ? quiet_trajectories + 1 : 0;
     converged = quiet_trajectories >= def_.consecutive;
 
     q_start = 0;
     for (const auto& [s, p] : initial) q_start += p * max_q(s);
     ReturnStats eval{0, nan, nan, nan, nan, {}};
-    const bool last = converged || trajectory == def_.max_trajectories;
+    const bool last = converged || diverged || trajectory == def_.max_trajectories;
     if (trajectory % ctx.evaluation().every == 0 || last) {
       Rng rng = ctx.rngs().stream("evaluation");
       eval = evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, rng);
@@ -259,9 +293,21 @@ void Tbvi::run(RunContext& ctx) {
     if (!model_.is_terminal(s)) policy[static_cast<std::size_t>(s)] = greedy(s);
     values[static_cast<std::size_t>(s)] = max_q(s);
   }
-  const std::string picture = write_tabular_results(ctx, model_, policy, values);
+  std::string picture;
+  if (S <= kMaxListedStates) {
+    picture = write_tabular_results(ctx, model_, policy, values);
+  } else {
+    picture = model_.render_policy(policy, values);
+    ctx.write_artifact("policy.txt", picture);
+  }
+  // The exact value of the greedy policy against the optimum, where the model allows.
+  if (const auto exact = ExactPolicyValue::create(env, def_.gamma)) {
+    ctx.set_metric("policy_value", exact->value(policy));
+    ctx.set_metric("optimal_value", exact->optimal_value());
+  }
 
   ctx.set_metric("converged", converged);
+  ctx.set_metric("diverged", diverged);
   ctx.set_metric("trajectories", static_cast<std::int64_t>(trajectory));
   ctx.set_metric("backups", static_cast<std::int64_t>(backups));
   ctx.set_metric("model_calls", static_cast<std::int64_t>(model_calls));
@@ -278,8 +324,11 @@ void Tbvi::run(RunContext& ctx) {
   }
 
   std::ostringstream report;
-  report << "tbvi: " << (converged ? "converged" : "NOT converged") << " after " << trajectory
-         << " trajectories (" << backups << " backups, " << model_calls
+  report << "tbvi: "
+         << (converged  ? "converged"
+             : diverged ? "DIVERGED"
+                        : "NOT converged")
+         << " after " << trajectory << " trajectories (" << backups << " backups, " << model_calls
          << " model calls; last max |delta| " << max_delta << ")\nvalue of the start state "
          << q_start << "; greedy policy return " << last_eval.return_mean << " +- "
          << last_eval.return_std << " (std) over " << last_eval.episodes << " episodes\n"
@@ -358,7 +407,7 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
     def.optimizer = nn::optimizer_section(context.sections);
   }
   try {
-    return std::make_unique<Tbvi>(*model, def);
+    return std::make_unique<Tbvi>(*model, def, env.forbids_masked_actions());
   } catch (const std::invalid_argument& e) {
     p.fail("features", e.what());
   }

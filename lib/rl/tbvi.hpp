@@ -40,14 +40,19 @@ struct TbviDef {
 /// block per action, or a network fitted to the trajectory's targets.
 class Tbvi final : public Algorithm {
  public:
-  Tbvi(const TabularModel& model, TbviDef def);
+  /// With `masked`, trajectories, targets and the greedy policy use only the actions the model's
+  /// mask allows (TabularModel::action_valid): for domains that forbid the others.
+  Tbvi(const TabularModel& model, TbviDef def, bool masked = false);
+
+  /// values.csv lists every state up to this many (policy.txt is always written).
+  static constexpr int kMaxListedStates = 1000000;
 
   /// The network of the Network representation (nullptr otherwise).
   const nn::Network<float>* network() const { return net_.get(); }
 
   void run(RunContext& ctx) override;
   /// The greedy policy saved in values.csv.
-  bool can_evaluate_saved() const override { return true; }
+  bool can_evaluate_saved() const override { return model_.num_states() <= kMaxListedStates; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override {
     return evaluate_tabular_policy(model_, read_tabular_policy(run_dir, model_), env, rngs,
@@ -67,6 +72,7 @@ class Tbvi final : public Algorithm {
 
   const TabularModel& model_;
   TbviDef def_;
+  bool masked_;
   int actions_;
   std::unique_ptr<StateFeatures> features_;  ///< Linear only
   std::vector<double> theta_;                ///< Tabular: S x A; Linear: A x F

@@ -281,12 +281,13 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of baseline, dqn, iql, nfq, policy_gradient, qmix, tbvi, value_iteration "
+       "with 'type: <one of baseline, dqn, factored_value_iteration, iql, nfq, policy_gradient, "
+       "qmix, tbvi, value_iteration "
        "or "
        "vdn>')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of blocksworld, cartpole, gridworld, matrix_game, rendezvous or uav_team)"},
+       "of blocksworld, cartpole, gridworld, matrix_game, pst, rendezvous or uav_team)"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "envs/gridworld.hpp"
+#include "envs/pst.hpp"
 #include "envs/rendezvous.hpp"
 #include "nn/serialization.hpp"
 #include "nn/topology.hpp"
@@ -240,6 +241,76 @@ TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
         });
     EXPECT_NEAR(value, optimum, 0.02 * optimum) << "variant " << variant;
   }
+}
+
+}  // namespace
+}  // namespace marl::rl
+
+namespace marl::rl {
+namespace {
+
+// PST forbids masked actions: an untrained network's argmax often lands on one, the masked
+// greedy never does, and exploration draws uniformly among the valid joint actions.
+TEST(QNetwork, GreedyAndExplorationKeepToTheMasks) {
+  envs::PstDef def;
+  def.agents = 2;
+  const auto model = std::make_shared<const envs::PstModel>(def);
+  envs::Pst env(model);
+  QNetwork q(env, nn::parse_network_def("{layers: [{dense: 16, activation: tanh}]}"), false);
+  Rng init(3);
+  q.net().initialize(init);
+  int unmasked_invalid = 0;
+  std::vector<float> x(static_cast<std::size_t>(q.input_size()));
+  nn::Matrix<float> column(q.input_size(), 1);
+  for (int s = 0; s < model->num_states(); s += 97) {
+    env.set_tabular_state(s);
+    if (model->is_terminal(s)) continue;
+    ASSERT_TRUE(model->action_valid(s, q.greedy(env))) << s;
+    q.encode(env, x);
+    std::copy(x.begin(), x.end(), column.data());
+    Eigen::Index best = 0;
+    q.net().forward(column).col(0).maxCoeff(&best);
+    unmasked_invalid += model->action_valid(s, static_cast<int>(best)) ? 0 : 1;
+  }
+  EXPECT_GT(unmasked_invalid, 10);  // the masks matter here
+  // At base with full fuel each UAV may loiter or advance: 4 valid joint actions of 9.
+  env.set_tabular_state(model->initial_distribution().front().first);
+  Rng rng(5);
+  std::map<int, int> counts;
+  for (int i = 0; i < 4000; ++i) ++counts[q.random_valid(env, rng)];
+  ASSERT_EQ(counts.size(), 4u);
+  for (const auto& [a, n] : counts) {
+    EXPECT_TRUE(model->action_valid(env.tabular_state(), a));
+    EXPECT_NEAR(n, 1000, 4 * std::sqrt(1000 * 0.75));
+  }
+}
+
+// A short DQN run on two-UAV PST takes no forbidden action (PST::step would refuse it) and its
+// greedy policy beats staying at base (worth 0) by far.
+TEST(Dqn, KeepsToTheMasksOnPst) {
+  envs::PstDef pst;
+  pst.agents = 2;
+  const auto model = std::make_shared<const envs::PstModel>(pst);
+  envs::Pst env(model);
+  DqnDef def;
+  def.gamma = 0.9;
+  def.total_steps = 20000;
+  def.epsilon.decay_steps = 10000;
+  def.double_dqn = true;
+  def.target.tau = 0.01;
+  def.optimizer.learning_rate = 5e-4;
+  def.network = nn::parse_network_def(
+      "{layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]}");
+  def.reference.kind = ReferenceDef::Kind::Optimum;
+  Dqn dqn(env, def);
+  testing::TempDir dir;
+  const RngStreams rngs(0);
+  RunContext ctx(env, rngs, EvaluationSettings{5, 10000}, dir.path(), nullptr);
+  ctx.set_environment_factory([&] { return std::make_unique<envs::Pst>(model); });
+  ASSERT_NO_THROW(dqn.run(ctx));
+  ctx.finish();
+  EXPECT_NEAR(testing::metric(ctx, "optimal_value"), 61.2288, 1e-4);
+  EXPECT_GT(testing::metric(ctx, "policy_value"), 20.0);
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include "rl/convergence.hpp"
 #include "rl/learner_parts.hpp"
 
 #include <cmath>
@@ -57,6 +58,25 @@ TEST(TdTarget, PlainAndDoubleTargetsMatchTheirDefinitions) {
   EXPECT_FLOAT_EQ(y(0, 1), -1.0f);
 }
 
+// With the masks of s' the bootstrap maximises over the valid actions only: action 0 (Q 2, the
+// larger) forbidden in the first s' leaves action 1 (Q 1), for both target kinds.
+TEST(TdTarget, MaximisesOverTheActionsValidInTheNextState) {
+  auto online = linear_q({1.0f, -1.0f}, {0.0f, 3.0f});
+  auto target = linear_q({2.0f, 1.0f}, {0.0f, 0.0f});
+  TransitionBatch batch = two_transitions();
+  batch.mask_size = 2;
+  batch.next_masks = {0, 1, 0, 0};  // s'_0: only action 1; s'_1 (terminal): none
+  nn::Matrix<float> y(1, 2);
+  TdTarget(0.9, false).compute(*online, *target, batch, y);
+  EXPECT_FLOAT_EQ(y(0, 0), 0.5f + 0.9f * 1.0f);
+  EXPECT_FLOAT_EQ(y(0, 1), -1.0f);
+  // Double DQN: online argmax among the valid ones; here online prefers 1 anyway, so make it
+  // prefer the forbidden one: online Q(s') = (x + 5, x).
+  auto online0 = linear_q({1.0f, 1.0f}, {5.0f, 0.0f});
+  TdTarget(0.9, true).compute(*online0, *target, batch, y);
+  EXPECT_FLOAT_EQ(y(0, 0), 0.5f + 0.9f * 1.0f);
+}
+
 TEST(TargetUpdater, HardCopiesOnTheTickAndPolyakAveragesPerUpdate) {
   auto online = linear_q({1.0f, 1.0f}, {1.0f, 1.0f});
   auto target = linear_q({0.0f, 0.0f}, {0.0f, 0.0f});
@@ -79,10 +99,12 @@ TEST(TargetUpdater, HardCopiesOnTheTickAndPolyakAveragesPerUpdate) {
 TEST(TransitionBatch, GathersTheSampledTransitions) {
   ReplayDef def;
   def.capacity = 4;
-  Replay replay(def, 2);
+  Replay replay(def, 2, 2);
   for (int i = 0; i < 4; ++i) {
     const float o[] = {static_cast<float>(i), 10.0f + i}, n[] = {-1.0f * i, 0.5f};
-    replay.add(o, i, 0.25f * i, n, i == 2);
+    const std::uint8_t mask[] = {i == 2 ? std::uint8_t{1} : std::uint8_t{0},
+                                 i == 0 ? std::uint8_t{1} : std::uint8_t{0}};
+    replay.add(o, i, 0.25f * i, n, i == 2, mask);
   }
   TransitionBatch batch(2, 2);
   const std::size_t indices[] = {2, 0};
@@ -92,6 +114,8 @@ TEST(TransitionBatch, GathersTheSampledTransitions) {
   EXPECT_EQ(batch.actions, (std::vector<int>{2, 0}));
   EXPECT_EQ(batch.rewards, (std::vector<float>{0.5f, 0.0f}));
   EXPECT_EQ(batch.terminal, (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_EQ(batch.mask_size, 2u);
+  EXPECT_EQ(batch.next_masks, (std::vector<std::uint8_t>{1, 0, 0, 1}));
 }
 
 TEST(UpdateStats, MeansPerUpdateAndPerSample) {
@@ -135,6 +159,32 @@ TEST(QCurve, RowsFollowTheColumns) {
   EXPECT_EQ(row[7], 1.0);
   EXPECT_EQ(row[8], 3.0);
   EXPECT_TRUE(std::isnan(row[9]));  // uniform replay has no beta
+}
+
+}  // namespace
+}  // namespace marl::rl
+
+namespace marl::rl {
+namespace {
+
+// Converged from the first evaluation after which every one stays within the tolerance; a
+// relative tolerance is a fraction of |reference|.
+TEST(ConvergenceJudge, AbsoluteAndRelativeTolerances) {
+  ReferenceDef def;
+  def.kind = ReferenceDef::Kind::Optimum;
+  def.tolerance = 1.0;
+  ConvergenceJudge absolute(def, 60.0);
+  def.relative_tolerance = 0.05;  // 3.0 of 60
+  ConvergenceJudge relative(def, 60.0);
+  const std::pair<long long, double> evaluations[] = {{100, 50.0}, {200, 58.0}, {300, 59.5},
+                                                      {400, 56.0}, {500, 57.5}, {600, 59.2}};
+  for (const auto& [step, value] : evaluations) {
+    absolute.add(step, value, 0.0);
+    relative.add(step, value, 0.0);
+  }
+  EXPECT_EQ(absolute.converged_at(), 600);
+  EXPECT_EQ(relative.converged_at(), 500);  // 56 at step 400 is 4 below: outside 5%
+  EXPECT_DOUBLE_EQ(def.absolute(-80.0), 4.0);
 }
 
 }  // namespace

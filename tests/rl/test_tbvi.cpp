@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "envs/gridworld.hpp"
+#include "envs/pst.hpp"
 #include "envs/rendezvous.hpp"
 #include "rl/tabular.hpp"
 #include "rl/value_iteration.hpp"
@@ -28,7 +29,7 @@ Outcome run_tbvi(Environment& env, TbviDef def, std::uint64_t seed) {
   testing::TempDir dir;
   const RngStreams rngs(seed);
   RunContext ctx(env, rngs, EvaluationSettings{1, 1000000000}, dir.path(), nullptr);
-  Tbvi tbvi(model, def);
+  Tbvi tbvi(model, def, env.forbids_masked_actions());
   tbvi.run(ctx);
   ctx.finish();
   std::vector<int> policy(static_cast<std::size_t>(model.num_states()), 0);
@@ -47,6 +48,43 @@ Outcome run_tbvi(Environment& env, TbviDef def, std::uint64_t seed) {
     opt += p * vs[static_cast<std::size_t>(s)];
   }
   return {pv, opt, ctx.metrics().dump()};
+}
+
+// Two-UAV persistent search and track (30,976 joint states, masked actions), from optimistic
+// values: within 2% of V*(start) = 61.2288 after 60,000 trajectories, never a forbidden action
+// (PST::step would refuse it).
+TEST(Tbvi, TabularNearTheOptimumOnTwoUavPst) {
+  PstDef pst;
+  pst.agents = 2;
+  pst.max_steps = 100;
+  Pst env(std::make_shared<const PstModel>(pst));
+  TbviDef def;
+  def.gamma = 0.9;
+  def.epsilon = 0.1;
+  def.q_init = 200;
+  def.threshold = 0.01;
+  def.max_trajectories = 60000;
+  const Outcome o = run_tbvi(env, def, 0);
+  EXPECT_NEAR(o.optimum, 61.2288, 1e-4);
+  EXPECT_GT(o.policy_value, 0.98 * o.optimum) << o.metrics;
+  EXPECT_LE(o.policy_value, o.optimum + 1e-9);
+}
+
+// Linear TBVI with a full step over 13 active features diverges on PST; that is reported as
+// such, never as a quiet (converged) run.
+TEST(Tbvi, DivergenceIsReportedAsSuch) {
+  PstDef pst;
+  pst.agents = 2;
+  pst.max_steps = 100;
+  Pst env(std::make_shared<const PstModel>(pst));
+  TbviDef def;
+  def.representation = TbviDef::Representation::Linear;
+  def.q_init = 0;
+  def.alpha = 1;
+  def.max_trajectories = 5000;
+  const Outcome o = run_tbvi(env, def, 0);
+  EXPECT_NE(o.metrics.find("\"diverged\": true"), std::string::npos) << o.metrics;
+  EXPECT_NE(o.metrics.find("\"converged\": false"), std::string::npos) << o.metrics;
 }
 
 TEST(Tbvi, TabularReachesTheOptimumOnGridWorld) {

@@ -1,0 +1,427 @@
+#include "rl/factored_value_iteration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/evaluation.hpp"
+#include "core/registry.hpp"
+#include "rl/tabular.hpp"
+
+namespace marl::rl {
+namespace {
+
+// The per-state caches cost 17 bytes a state; past this they are recomputed on the fly.
+constexpr double kMaxCachedStates = 1e8;
+// Policy arrays (4 bytes a state) are kept up to this many states.
+constexpr double kMaxPolicyStates = 1e8;
+// values.csv lists every state up to this many.
+constexpr double kMaxListedStates = 1e6;
+
+template <typename F>
+void parallel(int threads, F&& f) {
+  if (threads == 1) {
+    f(0);
+    return;
+  }
+  std::vector<std::thread> pool;
+  std::exception_ptr error;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      try {
+        f(t);
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    });
+  }
+  try {
+    f(0);
+  } catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (auto& th : pool) th.join();
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+std::size_t memory_available_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::size_t kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::size_t peak_resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+
+FactoredBellman::FactoredBellman(const FactoredModel& model, double gamma, int threads)
+    : model_(model), index_(model), gamma_(gamma) {
+  if (!(gamma > 0 && gamma < 1)) {
+    throw std::invalid_argument("factored value iteration needs 0 < gamma < 1");
+  }
+  if (index_.size() > 1e12) throw std::invalid_argument("more than 10^12 joint states");
+  states_ = static_cast<std::size_t>(index_.size());
+  const int n = model.num_agents();
+  stride_.push_back(1);
+  action_stride_.push_back(1);
+  std::vector<Transition> out;
+  for (int i = 0; i < n; ++i) {
+    Agent ag;
+    ag.size = model.local_states(i);
+    for (int l = 0; l < ag.size; ++l) {
+      ag.first.push_back(static_cast<int>(ag.pairs.size()));
+      for (int a = 0; a < model.local_actions(i); ++a) {
+        if (!model.local_action_valid(i, l, a)) continue;
+        model.local_transitions(i, l, a, out);
+        Pair p{l, a, static_cast<int>(ag.next.size()), 0, 0.0};
+        double total = 0;
+        for (const Transition& t : out) {
+          if (t.next_state < 0 || t.next_state >= ag.size || !(t.probability >= 0)) {
+            throw std::logic_error("invalid local transition of agent " + std::to_string(i));
+          }
+          ag.next.push_back(t.next_state);
+          ag.prob.push_back(t.probability);
+          p.reward += t.probability * t.reward;
+          total += t.probability;
+        }
+        if (std::fabs(total - 1) > 1e-9) {
+          throw std::logic_error("local transitions of agent " + std::to_string(i) +
+                                 " do not sum to 1");
+        }
+        p.end = static_cast<int>(ag.next.size());
+        ag.pairs.push_back(p);
+      }
+    }
+    ag.first.push_back(static_cast<int>(ag.pairs.size()));
+    stride_.push_back(stride_.back() * static_cast<std::size_t>(ag.size));
+    action_stride_.push_back(action_stride_.back() * model.local_actions(i));
+    agents_.push_back(std::move(ag));
+  }
+  const int hardware = static_cast<int>(std::thread::hardware_concurrency());
+  threads_ = threads > 0 ? threads : std::max(1, hardware);
+  threads_ = std::min(threads_, agents_.back().size);
+  if (static_cast<double>(states_) <= kMaxCachedStates) {
+    terminal_.resize(states_);
+    state_reward_.resize(states_);
+    arrival_.resize(states_);
+    std::vector<int> local(static_cast<std::size_t>(n));
+    for (std::size_t s = 0; s < states_; ++s) {
+      index_.decode(s, local);
+      terminal_[s] = model.is_terminal(local) ? 1 : 0;
+      state_reward_[s] = model.state_reward(local);
+      arrival_[s] = model.arrival_reward(local);
+    }
+  }
+}
+
+std::size_t FactoredBellman::bytes() const {
+  std::size_t b = terminal_.size() + (state_reward_.size() + arrival_.size()) * sizeof(double);
+  for (const Agent& a : agents_) {
+    b += a.pairs.size() * sizeof(Pair) + a.next.size() * (sizeof(int) + sizeof(double));
+  }
+  return b;
+}
+
+FactoredBellman::Fixed FactoredBellman::fixed(std::size_t s, std::vector<int>& local) const {
+  if (!terminal_.empty()) return {terminal_[s] != 0, state_reward_[s], arrival_[s]};
+  index_.decode(s, local);
+  return {model_.is_terminal(local), model_.state_reward(local), model_.arrival_reward(local)};
+}
+
+void FactoredBellman::arrival_values(std::span<double> v) const {
+  const Agent& top = agents_.back();
+  const std::size_t slab = stride_[agents_.size() - 1];
+  parallel(threads_, [&](int t) {
+    const std::size_t lo = static_cast<std::size_t>(top.size) * t / threads_;
+    const std::size_t hi = static_cast<std::size_t>(top.size) * (t + 1) / threads_;
+    std::vector<int> local(agents_.size());
+    for (std::size_t s = lo * slab; s < hi * slab; ++s) {
+      const Fixed f = fixed(s, local);
+      v[s] = f.arrival + (f.terminal ? 0.0 : gamma_ * v[s]);
+    }
+  });
+}
+
+void FactoredBellman::descend(int level, const double* in, double reward, std::size_t state_off,
+                              long long action_off, std::vector<std::vector<double>>& buffers,
+                              double* v_next, int* greedy) const {
+  const Agent& ag = agents_[static_cast<std::size_t>(level)];
+  const auto lu = static_cast<std::size_t>(level);
+  if (level == 0) {
+    for (const Pair& p : ag.pairs) {
+      double e = 0;
+      for (int k = p.begin; k < p.end; ++k) {
+        e += ag.prob[static_cast<std::size_t>(k)] * in[ag.next[static_cast<std::size_t>(k)]];
+      }
+      const double q = reward + p.reward + e;
+      const std::size_t s = state_off + static_cast<std::size_t>(p.local);
+      const int joint = static_cast<int>(action_off + p.action);
+      if (q > v_next[s] || (greedy && q == v_next[s] && joint < greedy[s])) {
+        v_next[s] = q;
+        if (greedy) greedy[s] = joint;
+      }
+    }
+    return;
+  }
+  const std::size_t width = stride_[lu];
+  double* buf = buffers[lu].data();
+  for (const Pair& p : ag.pairs) {
+    // buf(l'_0..l'_{level-1}) = sum_{l'} T(l' | l, a) in(l'_0..l'_{level-1}, l')
+    const double* src =
+        in + width * static_cast<std::size_t>(ag.next[static_cast<std::size_t>(p.begin)]);
+    const double p0 = ag.prob[static_cast<std::size_t>(p.begin)];
+    for (std::size_t x = 0; x < width; ++x) buf[x] = p0 * src[x];
+    for (int k = p.begin + 1; k < p.end; ++k) {
+      const double pk = ag.prob[static_cast<std::size_t>(k)];
+      const double* sk =
+          in + width * static_cast<std::size_t>(ag.next[static_cast<std::size_t>(k)]);
+      for (std::size_t x = 0; x < width; ++x) buf[x] += pk * sk[x];
+    }
+    descend(level - 1, buf, reward + p.reward,
+            state_off + width * static_cast<std::size_t>(p.local),
+            action_off + p.action * action_stride_[lu], buffers, v_next, greedy);
+  }
+}
+
+double FactoredBellman::backup(std::span<const double> u, std::span<double> v_next,
+                               std::span<int> greedy) const {
+  const int m = static_cast<int>(agents_.size()) - 1;
+  const Agent& top = agents_.back();
+  const std::size_t slab = stride_[static_cast<std::size_t>(m)];
+  std::vector<double> residuals(static_cast<std::size_t>(threads_), 0.0);
+  const bool with_greedy = !greedy.empty();
+  parallel(threads_, [&](int t) {
+    const int lo = static_cast<int>(static_cast<long long>(top.size) * t / threads_);
+    const int hi = static_cast<int>(static_cast<long long>(top.size) * (t + 1) / threads_);
+    const std::size_t s0 = slab * static_cast<std::size_t>(lo),
+                      s1 = slab * static_cast<std::size_t>(hi);
+    std::fill(v_next.begin() + static_cast<std::ptrdiff_t>(s0),
+              v_next.begin() + static_cast<std::ptrdiff_t>(s1),
+              -std::numeric_limits<double>::infinity());
+    if (with_greedy) {
+      std::fill(greedy.begin() + static_cast<std::ptrdiff_t>(s0),
+                greedy.begin() + static_cast<std::ptrdiff_t>(s1), std::numeric_limits<int>::max());
+    }
+    std::vector<std::vector<double>> buffers(agents_.size());
+    for (std::size_t i = 1; i < agents_.size(); ++i) buffers[i].resize(stride_[i]);
+    // The top agent's pairs of this thread's local states, as descend() handles a level.
+    Agent part;
+    const Agent* level_agent = &top;
+    if (threads_ > 1) {
+      part = top;
+      part.pairs.assign(top.pairs.begin() + top.first[static_cast<std::size_t>(lo)],
+                        top.pairs.begin() + top.first[static_cast<std::size_t>(hi)]);
+      level_agent = &part;
+    }
+    const double* in = u.data();
+    double* out = v_next.data();
+    int* g = with_greedy ? greedy.data() : nullptr;
+    if (m == 0) {
+      for (const Pair& p : level_agent->pairs) {
+        double e = 0;
+        for (int k = p.begin; k < p.end; ++k) {
+          e += top.prob[static_cast<std::size_t>(k)] * in[top.next[static_cast<std::size_t>(k)]];
+        }
+        const double q = p.reward + e;
+        const auto s = static_cast<std::size_t>(p.local);
+        if (q > out[s] || (g && q == out[s] && p.action < g[s])) {
+          out[s] = q;
+          if (g) g[s] = p.action;
+        }
+      }
+    } else {
+      const std::size_t width = slab;
+      double* buf = buffers[static_cast<std::size_t>(m)].data();
+      for (const Pair& p : level_agent->pairs) {
+        const double* src =
+            in + width * static_cast<std::size_t>(top.next[static_cast<std::size_t>(p.begin)]);
+        const double p0 = top.prob[static_cast<std::size_t>(p.begin)];
+        for (std::size_t x = 0; x < width; ++x) buf[x] = p0 * src[x];
+        for (int k = p.begin + 1; k < p.end; ++k) {
+          const double pk = top.prob[static_cast<std::size_t>(k)];
+          const double* sk =
+              in + width * static_cast<std::size_t>(top.next[static_cast<std::size_t>(k)]);
+          for (std::size_t x = 0; x < width; ++x) buf[x] += pk * sk[x];
+        }
+        descend(m - 1, buf, p.reward, width * static_cast<std::size_t>(p.local),
+                p.action * action_stride_[static_cast<std::size_t>(m)], buffers, out, g);
+      }
+    }
+    // Add the state's own reward; terminal states are worth nothing.
+    std::vector<int> local(agents_.size());
+    double residual = 0;
+    for (std::size_t s = s0; s < s1; ++s) {
+      const Fixed f = fixed(s, local);
+      if (f.terminal) {
+        out[s] = 0;
+        if (g) g[s] = -1;
+        continue;
+      }
+      if (out[s] == -std::numeric_limits<double>::infinity()) {
+        throw std::logic_error("state " + std::to_string(s) +
+                               " is not terminal but has no valid joint action");
+      }
+      out[s] += f.state_reward;
+      residual = std::max(residual, std::fabs(out[s] - (in[s] - f.arrival) / gamma_));
+    }
+    residuals[static_cast<std::size_t>(t)] = residual;
+  });
+  return *std::max_element(residuals.begin(), residuals.end());
+}
+
+FactoredSolution solve_factored(const FactoredModel& model, const FactoredValueIterationDef& def,
+                                bool keep_greedy,
+                                const std::function<void(int, double, double)>& each_sweep) {
+  const FactoredBellman bellman(model, def.gamma, def.threads);
+  const FactoredIndex index(model);
+  FactoredSolution sol;
+  const std::size_t S = bellman.num_states();
+  sol.values.assign(S, 0.0);
+  std::vector<double> next(S);
+  if (keep_greedy) sol.greedy.resize(S);
+  const auto starts = model.initial_states();
+  while (sol.sweeps < def.max_iterations && !sol.converged) {
+    bellman.arrival_values(sol.values);
+    sol.residual = bellman.backup(sol.values, next, sol.greedy);
+    sol.values.swap(next);
+    ++sol.sweeps;
+    sol.converged = sol.residual < def.eta;
+    sol.start_value = 0;
+    for (const auto& [local, p] : starts) sol.start_value += p * sol.values[index.encode(local)];
+    if (each_sweep) each_sweep(sol.sweeps, sol.residual, sol.start_value);
+  }
+  return sol;
+}
+
+FactoredValueIteration::FactoredValueIteration(const FactoredModel& model,
+                                               FactoredValueIterationDef def)
+    : model_(model), def_(def) {}
+
+void FactoredValueIteration::run(RunContext& ctx) {
+  const FactoredIndex index(model_);
+  const bool policy = index.size() <= kMaxPolicyStates;
+  using Col = CurveWriter::Column;
+  using K = CurveWriter::ColumnKind;
+  ctx.begin_curve({Col{"iteration", K::Int}, Col{"bellman_residual"}, Col{"q_start"}});
+  const auto start = std::chrono::steady_clock::now();
+  const FactoredSolution sol =
+      solve_factored(model_, def_, policy, [&](int sweep, double residual, double v) {
+        const double row[] = {static_cast<double>(sweep), residual, v};
+        ctx.log(row);
+        ctx.progress(sweep, def_.max_iterations, v);
+      });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::ostringstream report;
+  report << "factored_value_iteration: " << (sol.converged ? "converged" : "NOT converged")
+         << " after " << sol.sweeps << " sweeps over " << static_cast<double>(index.size())
+         << " joint states (residual " << sol.residual << (sol.converged ? " < " : " >= ") << "eta "
+         << def_.eta << ")\nvalue of the start state " << sol.start_value << '\n';
+  const TabularModel* tabular = ctx.env().tabular_model();
+  if (tabular && policy) {
+    const JointPolicy greedy = [&](const Environment& env, std::span<int> action) {
+      tabular->joint_action(sol.greedy[static_cast<std::size_t>(env.tabular_state())], action);
+    };
+    Rng rng = ctx.rngs().stream("evaluation");
+    const ReturnStats eval =
+        evaluate_policy(ctx.env(), greedy, ctx.evaluation().episodes, def_.gamma, rng);
+    set_evaluation_metrics(ctx, eval);
+    report << "greedy policy return " << eval.return_mean << " +- " << eval.return_std
+           << " (std) over " << eval.episodes << " episodes\n";
+    if (index.size() <= kMaxListedStates) {
+      report << write_tabular_results(ctx, *tabular, sol.greedy, sol.values);
+    } else {
+      const std::string picture = tabular->render_policy(sol.greedy, sol.values);
+      ctx.write_artifact("policy.txt", picture);
+      report << "(values.csv is written up to " << kMaxListedStates << " states)\n" << picture;
+    }
+  }
+  ctx.set_metric("converged", sol.converged);
+  ctx.set_metric("iterations", static_cast<std::int64_t>(sol.sweeps));
+  ctx.set_metric("bellman_residual", sol.residual);
+  ctx.set_metric("eta", def_.eta);
+  ctx.set_metric("q_start", sol.start_value);
+  ctx.set_metric("num_states", static_cast<double>(index.size()));
+  ctx.set_metric("seconds_per_sweep", seconds / std::max(1, sol.sweeps));
+  ctx.set_metric("peak_memory_bytes", static_cast<double>(peak_resident_bytes()));
+  ctx.print(report.str());
+}
+
+namespace {
+
+const Fields<FactoredValueIterationDef>& factored_fields() {
+  static const Fields<FactoredValueIterationDef> fields = [] {
+    Fields<FactoredValueIterationDef> f;
+    f.add("gamma", &FactoredValueIterationDef::gamma, "discount factor (0 < gamma < 1)")
+        .in_range(0, 1);
+    f.add("eta", &FactoredValueIterationDef::eta, "stop when max |V_{l+1} - V_l| < eta")
+        .greater_than(0);
+    f.add("max_iterations", &FactoredValueIterationDef::max_iterations,
+          "sweep cap; stopping here is reported as not converged")
+        .in_range(1, 1e9);
+    f.add("threads", &FactoredValueIterationDef::threads,
+          "worker threads, 0 for one per core (the result does not depend on it)")
+        .in_range(0, 1024);
+    f.check([](const FactoredValueIterationDef& d, const Params& p) {
+      if (d.gamma <= 0 || d.gamma >= 1) p.fail("gamma", "must be strictly between 0 and 1");
+    });
+    return f;
+  }();
+  return fields;
+}
+
+std::unique_ptr<Algorithm> build_factored(const FactoredValueIterationDef& def, const Params& p,
+                                          const AlgorithmContext& context) {
+  const FactoredModel* model = context.env.factored_model();
+  if (!model) {
+    throw InputError(p.section_where(), p.section() + ".type",
+                     "factored_value_iteration needs an environment with a factored model "
+                     "(per-agent transitions), such as pst");
+  }
+  // Two value vectors of doubles (plus a policy and caches while those are kept): refuse what
+  // cannot fit rather than be killed for memory halfway through.
+  const double states = FactoredIndex(*model).size();
+  const double need = states * (2 * sizeof(double) + (states <= kMaxPolicyStates ? 4.0 : 0.0) +
+                                (states <= kMaxCachedStates ? 17.0 : 0.0));
+  const double available = static_cast<double>(memory_available_bytes());
+  if (available > 0 && need > available) {
+    std::ostringstream why;
+    why << "the " << states << " joint states need " << need / 1e9
+        << " GB for the value vectors, more than the " << available / 1e9
+        << " GB of memory available";
+    throw InputError(p.section_where(), p.section() + ".type", why.str());
+  }
+  return std::make_unique<FactoredValueIteration>(*model, def);
+}
+
+[[maybe_unused]] const bool registered =
+    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+        "factored_value_iteration",
+        "exact value iteration on a factored multi-agent model, no transition rows stored",
+        factored_fields(), &build_factored));
+
+}  // namespace
+}  // namespace marl::rl
