@@ -7,16 +7,16 @@ environment: {type: pst, agents: 2}
 algorithm:
   type: dqn
   gamma: 0.9
-  total_steps: 100000
+  total_steps: 300000
   learning_starts: 1000
   batch_size: 64
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 30000
+  epsilon_decay_steps: 100000
   epsilon_end: 0.05
   relative_tolerance: 0.05
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]
-optimizer: {type: adam, learning_rate: 0.0005, decay_steps: 100000, final_learning_rate: 0.00002}
+optimizer: {type: adam, learning_rate: 0.0005, decay_steps: 300000, final_learning_rate: 0.00002}
 replay: {capacity: 50000}
-evaluation: {episodes: 20, every: 5000}
+evaluation: {episodes: 20, every: 20000}

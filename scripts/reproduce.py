@@ -39,11 +39,18 @@ SINGLES = [
     ("dqn_gridworld", "configs/dqn_gridworld.yaml", []),
     ("dqn_gridworld_pixels", "configs/dqn_gridworld_pixels.yaml", []),
     ("uav_dqn", "configs/uav_team.yaml", ["evaluation.video=true"]),
+    ("pst1_factored", "configs/pst3.yaml", ["environment.agents=1"]),
+    ("pst2_vi", "configs/pst2.yaml", []),
+    ("pst2_factored", "configs/pst3.yaml", ["environment.agents=2"]),
+    ("pst3_factored", "configs/pst3.yaml", []),
+    # Four UAVs: two sweeps only, to measure a sweep's time and memory (see section_pst).
+    ("pst4_two_sweeps", "configs/pst3.yaml", ["environment.agents=4", "algorithm.max_iterations=2"]),
 ]
 SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
           "uav_baselines", "team_rendezvous", "two_step", "pg_rendezvous", "pg_two_step",
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
-          "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn"]
+          "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
+          "pst_dqn", "pst_team", "pst_pg", "pst_tbvi"]
 
 
 def log(message):
@@ -809,6 +816,131 @@ VDN beats the scripted patrol on {wins} of {len(vdn)} seeds, IQL on {iql_wins} o
 """
 
 
+def section_pst(runs, peaks, out, figures, doc):
+    def wall(r):
+        return r["summary"]["wall_time_s"]
+
+    def mb(name):
+        return f"{peaks[name]:.0f} MB"
+
+    exact_rows = []
+    for name, n, method in (("pst1_factored", 1, "factored"), ("pst2_vi", 2, "compiled VI"),
+                            ("pst2_factored", 2, "factored"), ("pst3_factored", 3, "factored")):
+        m = runs[name]["metrics"]
+        exact_rows.append(f"| {n} | {intc(176 ** n)} | {3 ** n} | {method} | {m['iterations']} | "
+                          f"{m['q_start']:.10f} | {wall(runs[name]):.1f} s | {mb(name)} |")
+    four = runs["pst4_two_sweeps"]["metrics"]
+    three = runs["pst3_factored"]["metrics"]
+    sweep4 = four["seconds_per_sweep"]
+    hours4 = sweep4 * three["iterations"] / 3600
+    diff2 = abs(runs["pst2_vi"]["metrics"]["q_start"] - runs["pst2_factored"]["metrics"]["q_start"])
+    opt = {2: runs["pst2_vi"]["metrics"]["q_start"], 3: three["q_start"]}
+
+    def learner_rows(groups, label_of, key_of):
+        rows = []
+        for label, g in groups.items():
+            name, n = label_of(label)
+            values = [r["metrics"]["policy_value"] for r in g]
+            v_star = opt[n]
+            tol = 0.05 * abs(v_star)
+            within = sum(abs(v - v_star) <= tol for v in values)
+            stay = [stays_within(r, v_star, tol) for r in g] if key_of == "step" else None
+            fraction = np.mean(values) / v_star
+            steps_text = steps_cell(stay) if stay is not None else \
+                f"{intc(np.mean([r['metrics']['trajectories'] for r in g]))} trajectories"
+            rows.append((n, f"| {name} | {n} | {ci(values)[0]} | {min(values):.2f} | "
+                            f"{100 * fraction:.1f}% | {within} of {len(g)} | {steps_text} | "
+                            f"{np.mean([wall(r) for r in g]):.0f} s |"))
+        return rows
+
+    def agents(label):
+        return int(label.split("environment.agents=")[1].split(",")[0])
+
+    rows = []
+    rows += learner_rows(sweep_groups(out, "pst_dqn"), lambda l: ("dqn (centralized)", agents(l)),
+                         "step")
+    rows += learner_rows(sweep_groups(out, "pst_team"),
+                         lambda l: (l.split("algorithm.type=")[1].split(",")[0], agents(l)), "step")
+    rows += learner_rows(sweep_groups(out, "pst_pg"),
+                         lambda l: ("policy_gradient, " + l.split("algorithm.execution=")[1].split(",")[0],
+                                    agents(l)), "step")
+    rows += learner_rows(sweep_groups(out, "pst_tbvi"),
+                         lambda l: ("tbvi, " + l.split("algorithm.representation=")[1].split(",")[0],
+                                    agents(l)), "trajectories")
+    rows.sort(key=lambda r: r[0])
+    table = "\n".join(r[1] for r in rows)
+    team_cfg = sweep_groups(out, "pst_team")
+    steps_total = intc(next(iter(team_cfg.values()))[0]["config"]["algorithm"]["total_steps"])
+    make_plot([out / "sweeps/pst_dqn", out / "sweeps/pst_team"], figures / "pst_learners", "step",
+              "policy_value", "algorithm.type,environment.agents",
+              "PST: exact value of the greedy team policy (V* = %.2f for 2 UAVs, %.2f for 3)"
+              % (opt[2], opt[3]))
+    return f"""## Persistent search and track: exact optima at n = 1, 2, 3 and the learners against them
+
+```sh
+build/release/marl-run configs/pst2.yaml     # value iteration on the compiled model, 2 UAVs
+build/release/marl-run configs/pst3.yaml     # factored value iteration, 3 UAVs (agents=1, 2, 4 too)
+scripts/sweep.py configs/sweeps/pst_dqn.yaml   # centralized DQN, 2 and 3 UAVs, 5 seeds
+scripts/sweep.py configs/sweeps/pst_team.yaml  # iql, vdn, qmix
+scripts/sweep.py configs/sweeps/pst_pg.yaml    # policy_gradient, decentralized and centralized
+scripts/sweep.py configs/sweeps/pst_tbvi.yaml  # TBVI, tabular and linear
+```
+
+RLPy's PST (`lib/envs/pst.hpp`): each UAV has 4 locations x 11 fuel levels x actuator x sensor =
+176 local states; gamma 0.9, one target, failure probabilities 0.05, rewards +20 / -1 per fuel
+unit / -50 for a crash, all UAVs starting at base with full fuel. The model is checked against
+the rules written out independently in the test suite (`Pst.*FollowTheRules`: every state and
+action of one UAV, a sample of the 30,976 x 9 of two), its generative step by a chi-square test,
+and one UAV's values by hand (`Pst.OneUavValuesDerivedByHand`: 0 at base and refuel, -1 at comms,
+-1.9 at surveil, -51 at surveil with one unit of fuel).
+
+### Exact solutions
+
+Factored value iteration (`factored_value_iteration`, `lib/rl/factored_value_iteration.hpp`)
+takes the expectation over the next joint state one UAV at a time, depth first over the valid
+(local state, action) pairs, so no transition row and no Q table is stored: memory is two value
+vectors (and a policy). Both methods stop at a Bellman residual below 1e-12 (compiled) or 1e-10
+(factored, n = 1 and 3; 1e-10 at n = 2 too):
+
+| UAVs | joint states | joint actions | method | sweeps | V*(start) | time | peak memory |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(exact_rows)}
+
+At n = 2 the two methods agree on V*(start) to {diff2:.1e}; the test
+`FactoredValueIteration.MatchesCompiledValueIterationOnTwoUavs` checks all 30,976 states to
+1e-12 (also with motion noise 0.15 and with two targets), and that the factored greedy policy,
+evaluated on the compiled model, is worth V*. Values and policies do not depend on the thread
+count (`FactoredValueIteration.TheThreadCountDoesNotChangeTheResult`).
+
+**Four UAVs** ({intc(176 ** 4)} joint states, 81 joint actions): the compiled model would have
+{176 ** 4 * 81 / 1e9:.0f} billion rows; the factored code needs the two value vectors only,
+{2 * 8 * 176 ** 4 / 1e9:.1f} GB. Two sweeps ran here (`pst4_two_sweeps`): {sweep4:.0f} s per sweep
+on {platform.machine()} with 2 threads, peak memory {mb('pst4_two_sweeps')}. At the {three['iterations']}
+sweeps n = 3 needed, a solution would take about {hours4:.1f} hours: time, not memory, is what
+stops it here. A sweep costs sum_i (prod_(j>=i) K_j)(prod_(j<i) 176) o_i multiply-adds with K = 350
+valid pairs per UAV and o about 3 outcomes per pair, about 350 times the work of a sweep at n = 3; the
+states are symmetric under permuting the identical UAVs (C(179, 4) = 41.6 million sorted states
+instead of 959.5 million), which is the next factor to take and is not taken yet.
+
+### Learners against the optimum
+
+Every learner's greedy team policy is evaluated exactly from the start: at n = 2 on the compiled
+model, at n = 3 on the states the policy reaches (V*(start) from the factored solver,
+`ExactPolicyValue.FactoredWayAgreesWithTheCompiledWay`). Value learners and the actor-critic
+train for {steps_total} environment steps; "within 5%" counts seeds whose final policy is within
+5% of V*, "steps" is the first evaluation after which every evaluation stayed within 5% (5 seeds;
+95% t intervals). The team learners act on each UAV's own observation (location, fuel,
+actuator, sensor, whether comms is covered) with a shared utility network and a one-hot id; the
+centralized DQN sees the global state. TBVI's column gives its trajectories.
+
+| learner | UAVs | final policy value | worst seed | of V* | within 5% | steps to stay within 5% | wall time |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+{table}
+
+![PST learners: exact value of the greedy team policy]({fig_link(figures, doc, "pst_learners")})
+"""
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default=str(ROOT / "results/reproduce"))
@@ -847,7 +979,7 @@ page and `docs/figures/`. Every number below comes from a run's
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
         "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc) + \
         "\n" + section_uav4(out) + "\n" + section_scale(out, marl_run) + "\n" + \
-        section_bench(marl_run)
+        section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0

@@ -9,6 +9,7 @@
 #include "envs/blocksworld.hpp"
 #include "envs/cartpole.hpp"
 #include "envs/gridworld.hpp"
+#include "envs/pst.hpp"
 #include "envs/rendezvous.hpp"
 #include "render/pixels.hpp"
 #include "render/video.hpp"
@@ -39,6 +40,7 @@ std::unique_ptr<Environment> make(const std::string& domain) {
     return std::make_unique<BlocksWorld>(std::make_shared<const BlocksWorldModel>(d));
   }
   if (domain == "cartpole") return std::make_unique<CartPole>();
+  if (domain == "pst") return std::make_unique<Pst>(std::make_shared<const PstModel>(PstDef{}));
   sim::UavTeamDef d;
   d.team = {"multirotor", "helicopter", "fixed_wing"};
   d.rows = 2;
@@ -48,12 +50,21 @@ std::unique_ptr<Environment> make(const std::string& domain) {
   return std::make_unique<sim::UavTeam>(std::make_shared<const sim::UavTeamModel>(d));
 }
 
-// Steps cycling every agent through its actions, so that something moves in every domain.
+// Steps cycling every agent through its actions (the next valid one where masked actions are
+// forbidden), so that something moves in every domain.
 void advance(Environment& env, Rng& rng, int steps) {
   std::vector<int> a(static_cast<std::size_t>(env.num_agents()));
   std::vector<double> r(a.size());
+  std::vector<std::uint8_t> mask;
   for (int k = 0; k < steps; ++k) {
-    for (std::size_t i = 0; i < a.size(); ++i) a[i] = k % env.num_actions(static_cast<int>(i));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const int n = env.num_actions(static_cast<int>(i));
+      mask.assign(static_cast<std::size_t>(n), 1);
+      if (env.forbids_masked_actions()) env.action_mask(static_cast<int>(i), mask);
+      int pick = k % n;
+      while (!mask[static_cast<std::size_t>(pick)]) pick = (pick + 1) % n;
+      a[i] = pick;
+    }
     const StepStatus s = env.step(a, r, rng);
     if (s.terminated || s.truncated) env.reset(rng);
   }
@@ -79,7 +90,7 @@ TEST_P(EveryDomain, FramesHaveTheRequestedSizeAndFollowTheState) {
 
 INSTANTIATE_TEST_SUITE_P(Render, EveryDomain,
                          ::testing::Values("gridworld", "rendezvous", "blocksworld", "cartpole",
-                                           "uav_team"));
+                                           "pst", "uav_team"));
 
 std::string bytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
