@@ -41,6 +41,7 @@ cmake --build build/asan -j "$jobs"
 # under the sanitizers they take seven minutes and exercise no code that their short tests
 # (determinism, save/eval, masks, curves, the command-line round trips) do not.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
-slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants)'
+slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants|'
+slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"

@@ -164,20 +164,23 @@ void FactoredBellman::arrival_values(std::span<double> v) const {
   });
 }
 
-void FactoredBellman::descend(int level, const double* in, double reward, std::size_t state_off,
-                              long long action_off, std::vector<std::vector<double>>& buffers,
-                              double* v_next, int* greedy) const {
-  const Agent& ag = agents_[static_cast<std::size_t>(level)];
+void FactoredBellman::descend(int level, const Pair* first, const Pair* last, const double* in,
+                              double reward, std::size_t state_off, long long action_off,
+                              std::vector<std::vector<double>>& buffers, double* v_next,
+                              int* greedy) const {
   const auto lu = static_cast<std::size_t>(level);
+  const Agent& ag = agents_[lu];
+  const auto next = [&](int k) {
+    return static_cast<std::size_t>(ag.next[static_cast<std::size_t>(k)]);
+  };
+  const auto prob = [&](int k) { return ag.prob[static_cast<std::size_t>(k)]; };
   if (level == 0) {
-    for (const Pair& p : ag.pairs) {
+    for (const Pair* p = first; p != last; ++p) {
       double e = 0;
-      for (int k = p.begin; k < p.end; ++k) {
-        e += ag.prob[static_cast<std::size_t>(k)] * in[ag.next[static_cast<std::size_t>(k)]];
-      }
-      const double q = reward + p.reward + e;
-      const std::size_t s = state_off + static_cast<std::size_t>(p.local);
-      const int joint = static_cast<int>(action_off + p.action);
+      for (int k = p->begin; k < p->end; ++k) e += prob(k) * in[next(k)];
+      const double q = reward + p->reward + e;
+      const std::size_t s = state_off + static_cast<std::size_t>(p->local);
+      const int joint = static_cast<int>(action_off + p->action);
       if (q > v_next[s] || (greedy && q == v_next[s] && joint < greedy[s])) {
         v_next[s] = q;
         if (greedy) greedy[s] = joint;
@@ -187,21 +190,20 @@ void FactoredBellman::descend(int level, const double* in, double reward, std::s
   }
   const std::size_t width = stride_[lu];
   double* buf = buffers[lu].data();
-  for (const Pair& p : ag.pairs) {
+  const Agent& below = agents_[lu - 1];
+  for (const Pair* p = first; p != last; ++p) {
     // buf(l'_0..l'_{level-1}) = sum_{l'} T(l' | l, a) in(l'_0..l'_{level-1}, l')
-    const double* src =
-        in + width * static_cast<std::size_t>(ag.next[static_cast<std::size_t>(p.begin)]);
-    const double p0 = ag.prob[static_cast<std::size_t>(p.begin)];
+    const double* src = in + width * next(p->begin);
+    const double p0 = prob(p->begin);
     for (std::size_t x = 0; x < width; ++x) buf[x] = p0 * src[x];
-    for (int k = p.begin + 1; k < p.end; ++k) {
-      const double pk = ag.prob[static_cast<std::size_t>(k)];
-      const double* sk =
-          in + width * static_cast<std::size_t>(ag.next[static_cast<std::size_t>(k)]);
+    for (int k = p->begin + 1; k < p->end; ++k) {
+      const double pk = prob(k);
+      const double* sk = in + width * next(k);
       for (std::size_t x = 0; x < width; ++x) buf[x] += pk * sk[x];
     }
-    descend(level - 1, buf, reward + p.reward,
-            state_off + width * static_cast<std::size_t>(p.local),
-            action_off + p.action * action_stride_[lu], buffers, v_next, greedy);
+    descend(level - 1, below.pairs.data(), below.pairs.data() + below.pairs.size(), buf,
+            reward + p->reward, state_off + width * static_cast<std::size_t>(p->local),
+            action_off + p->action * action_stride_[lu], buffers, v_next, greedy);
   }
 }
 
@@ -226,49 +228,13 @@ double FactoredBellman::backup(std::span<const double> u, std::span<double> v_ne
     }
     std::vector<std::vector<double>> buffers(agents_.size());
     for (std::size_t i = 1; i < agents_.size(); ++i) buffers[i].resize(stride_[i]);
-    // The top agent's pairs of this thread's local states, as descend() handles a level.
-    Agent part;
-    const Agent* level_agent = &top;
-    if (threads_ > 1) {
-      part = top;
-      part.pairs.assign(top.pairs.begin() + top.first[static_cast<std::size_t>(lo)],
-                        top.pairs.begin() + top.first[static_cast<std::size_t>(hi)]);
-      level_agent = &part;
-    }
-    const double* in = u.data();
+    // The top agent's pairs of this thread's local states.
     double* out = v_next.data();
     int* g = with_greedy ? greedy.data() : nullptr;
-    if (m == 0) {
-      for (const Pair& p : level_agent->pairs) {
-        double e = 0;
-        for (int k = p.begin; k < p.end; ++k) {
-          e += top.prob[static_cast<std::size_t>(k)] * in[top.next[static_cast<std::size_t>(k)]];
-        }
-        const double q = p.reward + e;
-        const auto s = static_cast<std::size_t>(p.local);
-        if (q > out[s] || (g && q == out[s] && p.action < g[s])) {
-          out[s] = q;
-          if (g) g[s] = p.action;
-        }
-      }
-    } else {
-      const std::size_t width = slab;
-      double* buf = buffers[static_cast<std::size_t>(m)].data();
-      for (const Pair& p : level_agent->pairs) {
-        const double* src =
-            in + width * static_cast<std::size_t>(top.next[static_cast<std::size_t>(p.begin)]);
-        const double p0 = top.prob[static_cast<std::size_t>(p.begin)];
-        for (std::size_t x = 0; x < width; ++x) buf[x] = p0 * src[x];
-        for (int k = p.begin + 1; k < p.end; ++k) {
-          const double pk = top.prob[static_cast<std::size_t>(k)];
-          const double* sk =
-              in + width * static_cast<std::size_t>(top.next[static_cast<std::size_t>(k)]);
-          for (std::size_t x = 0; x < width; ++x) buf[x] += pk * sk[x];
-        }
-        descend(m - 1, buf, p.reward, width * static_cast<std::size_t>(p.local),
-                p.action * action_stride_[static_cast<std::size_t>(m)], buffers, out, g);
-      }
-    }
+    descend(m, top.pairs.data() + top.first[static_cast<std::size_t>(lo)],
+            top.pairs.data() + top.first[static_cast<std::size_t>(hi)], u.data(), 0.0, 0, 0,
+            buffers, out, g);
+    const double* in = u.data();
     // Add the state's own reward; terminal states are worth nothing.
     std::vector<int> local(agents_.size());
     double residual = 0;

@@ -56,10 +56,11 @@ class FactoredBellman {
     double state_reward, arrival;
   };
   Fixed fixed(std::size_t s, std::vector<int>& local) const;
-  void descend(int level, const double* in, double reward, std::size_t state_off,
-               long long action_off, std::vector<std::vector<double>>& buffers, double* v_next,
-               int* greedy) const;
-  void for_slab(int thread, const std::function<void(std::size_t, std::size_t)>& f) const;
+  /// One agent's level of the contraction over its pairs [first, last) (all of them below the
+  /// top level, one thread's share at the top).
+  void descend(int level, const Pair* first, const Pair* last, const double* in, double reward,
+               std::size_t state_off, long long action_off,
+               std::vector<std::vector<double>>& buffers, double* v_next, int* greedy) const;
 
   const FactoredModel& model_;
   FactoredIndex index_;

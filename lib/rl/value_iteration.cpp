@@ -133,8 +133,11 @@ std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, c
   if (rows > 5.0e7) {
     throw InputError(p.section_where(), p.section() + ".type",
                      "the explicit model has " + std::to_string(static_cast<long long>(rows)) +
-                         " state-action pairs, more than value iteration's limit of 50 million; "
-                         "use tbvi, which samples it along trajectories");
+                         " state-action pairs, more than value iteration's limit of 50 million; " +
+                         (env.factored_model() ? std::string("use factored_value_iteration, which "
+                                                             "stores no transition rows")
+                                               : std::string("use tbvi, which samples it along "
+                                                             "trajectories")));
   }
   return std::make_unique<ValueIteration>(*model, def);
 }

@@ -367,6 +367,19 @@ TEST(Cli, BadConfigsFailCleanly) {
        "remove it"},
       {"26_map_is_directory.yaml",
        "26_map_is_directory.yaml:5:8: error: environment.map: '../maps' is not a regular file"},
+      {"37_factored_without_model.yaml",
+       "37_factored_without_model.yaml:4:12: error: algorithm.type: factored_value_iteration "
+       "needs an environment with a factored model (per-agent transitions), such as pst"},
+      {"38_factored_gamma_one.yaml",
+       "38_factored_gamma_one.yaml:4:52: error: algorithm.gamma: must be strictly between 0 and "
+       "1"},
+      {"39_nfq_on_forbidden_masks.yaml",
+       "39_nfq_on_forbidden_masks.yaml:4:12: error: algorithm.type: nfq's targets maximise over "
+       "every action, and this environment forbids masked ones; use dqn, which keeps the masks "
+       "of s'"},
+      {"40_pst_too_many_targets.yaml",
+       "40_pst_too_many_targets.yaml:3:46: error: environment.targets: 17 is out of range; "
+       "expected an integer in [0, 16]"},
   };
   const fs::path dir = source_dir() / "tests/data/bad_configs";
   std::size_t files = 0;
