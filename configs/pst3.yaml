@@ -5,5 +5,5 @@
 # (environment.agents=2 gives the compiled model's values to 1e-12).
 experiment: {name: pst3, seed: 0}
 environment: {type: pst, agents: 3}
-algorithm: {type: factored_value_iteration, gamma: 0.9, eta: 1.0e-10}
+algorithm: {type: factored_value_iteration, gamma: 0.9, eta: 1.0e-12}
 evaluation: {episodes: 100}

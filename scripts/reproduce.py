@@ -899,8 +899,7 @@ and one UAV's values by hand (`Pst.OneUavValuesDerivedByHand`: 0 at base and ref
 Factored value iteration (`factored_value_iteration`, `lib/rl/factored_value_iteration.hpp`)
 takes the expectation over the next joint state one UAV at a time, depth first over the valid
 (local state, action) pairs, so no transition row and no Q table is stored: memory is two value
-vectors (and a policy). Both methods stop at a Bellman residual below 1e-12 (compiled) or 1e-10
-(factored, n = 1 and 3; 1e-10 at n = 2 too):
+vectors (and a policy). Both stop at a Bellman residual below 1e-12:
 
 | UAVs | joint states | joint actions | method | sweeps | V*(start) | time | peak memory |
 | --- | --- | --- | --- | --- | --- | --- | --- |
