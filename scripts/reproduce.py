@@ -930,7 +930,8 @@ train for {steps_total} environment steps; "within 5%" counts seeds whose final 
 5% of V*, "steps" is the first evaluation after which every evaluation stayed within 5% (5 seeds;
 95% t intervals). The team learners act on each UAV's own observation (location, fuel,
 actuator, sensor, whether comms is covered) with a shared utility network and a one-hot id; the
-centralized DQN sees the global state. TBVI's column gives its trajectories.
+centralized DQN sees the global state; with three UAVs the team learners update every second
+step (`train_frequency: 2`, half the updates of the others). TBVI's column gives its trajectories.
 
 | learner | UAVs | final policy value | worst seed | of V* | within 5% | steps to stay within 5% | wall time |
 | --- | --- | --- | --- | --- | --- | --- | --- |
