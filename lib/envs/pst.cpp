@@ -303,12 +303,11 @@ StepStatus Pst::step(std::span<const int> joint_action, std::span<double> reward
     }
   }
   const double shared = model_->state_reward(local_);
-  std::vector<double> p(8);
   for (std::size_t i = 0; i < n; ++i) {
     model_->local_transitions(static_cast<int>(i), local_[i], joint_action[i], scratch_);
-    p.resize(scratch_.size());
-    for (std::size_t k = 0; k < scratch_.size(); ++k) p[k] = scratch_[k].probability;
-    const Transition& t = scratch_[static_cast<std::size_t>(rng.categorical(p))];
+    probabilities_.resize(scratch_.size());
+    for (std::size_t k = 0; k < scratch_.size(); ++k) probabilities_[k] = scratch_[k].probability;
+    const Transition& t = scratch_[static_cast<std::size_t>(rng.categorical(probabilities_))];
     local_[i] = t.next_state;
     rewards[i] = t.reward;
   }

@@ -150,6 +150,7 @@ class Pst final : public Environment {
   int steps_ = 0;
   bool done_ = true;
   std::vector<Transition> scratch_;
+  std::vector<double> probabilities_;
 };
 
 }  // namespace marl::envs
