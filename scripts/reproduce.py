@@ -43,8 +43,9 @@ SINGLES = [
     ("pst2_vi", "configs/pst2.yaml", []),
     ("pst2_factored", "configs/pst3.yaml", ["environment.agents=2"]),
     ("pst3_factored", "configs/pst3.yaml", []),
-    # Four UAVs: two sweeps only, to measure a sweep's time and memory (see section_pst).
-    ("pst4_two_sweeps", "configs/pst3.yaml", ["environment.agents=4", "algorithm.max_iterations=2"]),
+    # Four UAVs: one sweep on one thread, to measure a sweep's time and memory (section_pst).
+    ("pst4_one_sweep", "configs/pst3.yaml",
+     ["environment.agents=4", "algorithm.max_iterations=1", "algorithm.threads=1"]),
 ]
 SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
           "uav_baselines", "team_rendezvous", "two_step", "pg_rendezvous", "pg_two_step",
@@ -829,10 +830,10 @@ def section_pst(runs, peaks, out, figures, doc):
         m = runs[name]["metrics"]
         exact_rows.append(f"| {n} | {intc(176 ** n)} | {3 ** n} | {method} | {m['iterations']} | "
                           f"{m['q_start']:.10f} | {wall(runs[name]):.1f} s | {mb(name)} |")
-    four = runs["pst4_two_sweeps"]["metrics"]
+    four = runs["pst4_one_sweep"]["metrics"]
     three = runs["pst3_factored"]["metrics"]
     sweep4 = four["seconds_per_sweep"]
-    hours4 = sweep4 * three["iterations"] / 3600
+    hours4 = sweep4 * three["iterations"] / 3600  # one thread
     diff2 = abs(runs["pst2_vi"]["metrics"]["q_start"] - runs["pst2_factored"]["metrics"]["q_start"])
     opt = {2: runs["pst2_vi"]["metrics"]["q_start"], 3: three["q_start"]}
 
@@ -913,12 +914,12 @@ count (`FactoredValueIteration.TheThreadCountDoesNotChangeTheResult`).
 
 **Four UAVs** ({intc(176 ** 4)} joint states, 81 joint actions): the compiled model would have
 {176 ** 4 * 81 / 1e9:.0f} billion rows; the factored code needs the two value vectors only,
-{2 * 8 * 176 ** 4 / 1e9:.1f} GB. Two sweeps ran here (`pst4_two_sweeps`): {sweep4:.0f} s per sweep
-on {platform.machine()} with 2 threads, peak memory {mb('pst4_two_sweeps')}. At the {three['iterations']}
-sweeps n = 3 needed, a solution would take about {hours4:.1f} hours: time, not memory, is what
-stops it here. A sweep costs sum_i (prod_(j>=i) K_j)(prod_(j<i) 176) o_i multiply-adds with K = 350
-valid pairs per UAV and o about 3 outcomes per pair, about 350 times the work of a sweep at n = 3; the
-states are symmetric under permuting the identical UAVs (C(179, 4) = 41.6 million sorted states
+{2 * 8 * 176 ** 4 / 1e9:.1f} GB. One sweep ran here (`pst4_one_sweep`, one thread):
+{sweep4:.0f} s, peak memory {mb('pst4_one_sweep')}. At the {three['iterations']} sweeps n = 3
+needed, a solution would take about {hours4:.0f} hours on one thread ({hours4 / 2:.0f} on two, as
+the threads split the work evenly): time, not memory, is what stops it on this machine. A sweep costs sum_i (prod_(j>=i) K_j)(prod_(j<i) 176) o_i multiply-adds with K = 316
+valid pairs per UAV and o about 3 outcomes per pair (n = 3: {three['seconds_per_sweep']:.2f} s a
+sweep on two threads); the states are symmetric under permuting the identical UAVs (C(179, 4) = 41.6 million sorted states
 instead of 959.5 million), which is the next factor to take and is not taken yet.
 
 ### Learners against the optimum
@@ -938,6 +939,22 @@ step (`train_frequency: 2`, half the updates of the others). TBVI's column gives
 {table}
 
 ![PST learners: exact value of the greedy team policy]({fig_link(figures, doc, "pst_learners")})
+
+What the table says. With two UAVs the centralized learners get there: DQN over the 9 joint
+actions and tabular TBVI (exact expectations, optimistic start) end within 5% on every seed.
+With three none does within these budgets: DQN stays about 10% short, and tabular TBVI, whose
+5.45 million x 27 table the 100,000 sampled trajectories cannot cover, keeps optimistic values
+in unvisited states and is worse than never leaving base (worth 0). The decentralized value
+learners plateau far below V*; V* is the centralized optimum and only an upper bound for them
+(the best policy on the agents' own observations is not computed), and VDN sat on the same
+value from 300,000 to 600,000 steps in a longer trial, so more training is not obviously the
+cure. The actor-critic falls into the "stay at base" policy (value exactly 0: every move
+burns fuel, and a random excursion rarely pays before it crashes) on every seed with two UAVs
+and on some with three; entropy bonuses of 0.05, 0.1 and 0.2, a learning rate of 1e-4 and
+2,048-step rollouts did the same in trials. Linear TBVI over one-hot UAV variables cannot
+represent the coupling of the reward (it needs one UAV at comms and another at surveil), as
+expected of an additive representation; with a full step (alpha 1) it diverges, which TBVI now
+reports as diverged (`Tbvi.DivergenceIsReportedAsSuch`) instead of converged.
 """
 
 
