@@ -30,6 +30,15 @@ def completed(run_dir):
         return False
 
 
+def finished(run_dir):
+    """Whether the run has its result: completed, or diverged (stopped at its first non-finite
+    value, which the same seed repeats, so running it again would only repeat that)."""
+    try:
+        return summary(run_dir).get("status") in ("completed", "diverged")
+    except (OSError, ValueError):
+        return False
+
+
 def config(run_dir):
     """The resolved config the run ran with, as nested dicts."""
     return yaml.safe_load((Path(run_dir) / "config.resolved.yaml").read_text())

@@ -19,9 +19,11 @@ in <out>/sweep.json. Each run's stdout and stderr go to <out>/logs/<combination>
     scripts/sweep.py SWEEP.yaml [--out DIR] [--workers N]          # local, N parallel runs
     scripts/sweep.py SWEEP.yaml --backend slurm [--wait] [--dry-run] [--partition P] ...
 
-A finished run (summary.json with status completed) is skipped, so an interrupted sweep resumes
-where it stopped; an unfinished run folder is cleared and run again. A failed run is reported and
-the others carry on; the exit status is 1 if any run failed, 2 for a bad sweep file.
+A finished run (summary.json with status completed, or diverged: the same seed would diverge
+again) is skipped, so an interrupted sweep resumes where it stopped; an unfinished run folder is
+cleared and run again. A failed run is reported and the others carry on; a diverged run is a result
+(its curve up to the divergence is kept) and is listed; the exit status is 1 if any run failed, 2
+for a bad sweep file.
 """
 
 import argparse
@@ -166,7 +168,11 @@ def command(run, sweep, marl_run):
 
 
 def finished(run):
-    return runs.completed(run["dir"])
+    return runs.finished(run["dir"])
+
+
+def diverged(run):
+    return runs.finished(run["dir"]) and not runs.completed(run["dir"])
 
 
 def prepare(run):
@@ -217,7 +223,7 @@ def run_local(sweep, runs, marl_run, workers, quiet):
                                  stdin=subprocess.DEVNULL)
         with lock:
             done[0] += 1
-            if rc != 0 or not finished(run):
+            if not finished(run):
                 failed.append((run, rc))
             report()
 
@@ -227,6 +233,10 @@ def run_local(sweep, runs, marl_run, workers, quiet):
     report(final=True)
     if not quiet and sys.stdout.isatty():
         print()
+    for run in todo:
+        if diverged(run):
+            print(f"sweep: diverged: {run['combination']} seed={run['seed']} "
+                  f"(log {run['stderr']})", file=sys.stderr)
     for run, rc in failed:
         message = Path(run["stderr"]).read_text().strip().splitlines()
         print(f"sweep: FAILED (exit {rc}): {run['combination']} seed={run['seed']}: "
@@ -261,7 +271,7 @@ MARL_RUNS
 )
 line=$(printf '%s\\n' "$commands" | sed -n "$((SLURM_ARRAY_TASK_ID + 1))p")
 run_dir=$(printf '%s\\n' "$line" | sed -E 's/.* --out ([^ ]+) --quiet.*/\\1/')
-if [ -f "$run_dir/summary.json" ] && grep -q '"status": "completed"' "$run_dir/summary.json"; then
+if [ -f "$run_dir/summary.json" ] && grep -qE '"status": "(completed|diverged)"' "$run_dir/summary.json"; then
   exit 0
 fi
 rm -rf "$run_dir"

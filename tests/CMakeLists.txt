@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(marl_tests
   alloc_counter.cpp
   apps/test_marl_run.cpp
+  apps/test_marl_run_failures.cpp
   core/test_config.cpp
   core/test_fields.cpp
   core/test_joint_action_space.cpp

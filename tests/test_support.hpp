@@ -1,5 +1,6 @@
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -31,6 +32,28 @@ inline std::string read_text(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// What marl-run printed and returned.
+struct MarlRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs marl-run in `cwd` with the given arguments through the shell (so they may hold
+// redirections or variables; our paths have no spaces or quotes).
+inline MarlRun run_marl(const std::filesystem::path& cwd, const std::string& args) {
+  const std::filesystem::path out = cwd / ".stdout", err = cwd / ".stderr";
+  const std::string command = "cd '" + cwd.string() + "' && '" + MARL_RUN_BINARY + "' " + args +
+                              " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  MarlRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
 }
 
 // A fresh empty folder under the system temp dir, removed when the object goes.

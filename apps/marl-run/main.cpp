@@ -206,6 +206,12 @@ int main(int argc, char** argv) {
   } catch (const marl::InputError& e) {
     std::cerr << e.what() << std::endl;
     return kExitBadInput;
+  } catch (const marl::Divergence& e) {
+    std::cerr << "marl-run: the run " << e.what()
+              << "; it stopped there (status \"diverged\" in summary.json, the curve up to "
+                 "there kept)"
+              << std::endl;
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "marl-run: error: " << e.what() << std::endl;
     return kExitFailure;

@@ -8,6 +8,7 @@ add_library(marl_core STATIC
   factored_model.cpp
   fields.cpp
   joint_action_space.cpp
+  memory.cpp
   floating_point.cpp
   progress.cpp
   results.cpp

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -30,7 +31,7 @@ std::string describe_node(const YAML::Node& node) {
     case YAML::NodeType::Map:
       return "a mapping";
     case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+      return "'" + printable(node.Scalar()) + "'";
   }
   return "an unknown node";
 }
@@ -48,6 +49,25 @@ std::optional<std::int64_t> parse_integer(std::string_view text) {
     return static_cast<std::int64_t>(d);
   }
   return std::nullopt;
+}
+
+// Digits with an optional sign: an integer, however long.
+bool is_integer_literal(std::string_view text) {
+  if (!text.empty() && (text.front() == '+' || text.front() == '-')) text.remove_prefix(1);
+  if (text.empty()) return false;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
+
+// YAML's spellings of infinity and NaN (.inf, -.Inf, .NaN, ...), which from_chars does not read.
+bool is_yaml_non_finite(std::string_view text) {
+  if (!text.empty() && (text.front() == '+' || text.front() == '-')) text.remove_prefix(1);
+  for (const char* spelling : {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF"}) {
+    if (text == spelling) return true;
+  }
+  return false;
 }
 
 std::optional<double> parse_real(std::string_view text) {
@@ -104,12 +124,26 @@ ConfigDocument ConfigDocument::from_string(std::string_view text, std::string di
 
 ConfigDocument ConfigDocument::from_file(const fs::path& path) {
   std::error_code ec;
+  const std::string shown = printable(path.string());
   if (fs::is_directory(path, ec)) {
-    throw InputError({path.string(), 0, 0}, "", "is a directory, expected a YAML config file");
+    throw InputError({shown, 0, 0}, "", "is a directory, expected a YAML config file");
+  }
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    // A FIFO would block and /dev/zero never ends: configs are files.
+    throw InputError({shown, 0, 0}, "", "is not a regular file, expected a YAML config file");
+  }
+  if (fs::is_regular_file(status)) {
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > kMaxConfigBytes) {
+      throw InputError({shown, 0, 0}, "",
+                       "is " + std::to_string(size) + " bytes, more than a config may be (" +
+                           std::to_string(kMaxConfigBytes) + ")");
+    }
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError({path.string(), 0, 0}, "",
+    throw InputError({shown, 0, 0}, "",
                      "cannot read config file: " + std::generic_category().message(errno));
   }
   std::ostringstream text;
@@ -119,7 +153,7 @@ ConfigDocument ConfigDocument::from_file(const fs::path& path) {
 }
 
 void ConfigDocument::apply_override(std::string_view assignment) {
-  const std::string origin = "command line override '" + std::string(assignment) + "'";
+  const std::string origin = "command line override '" + printable(assignment) + "'";
   const std::size_t eq = assignment.find('=');
   if (eq == std::string_view::npos) {
     throw InputError({origin, 0, 0}, "", "an override must look like key.path=value");
@@ -200,8 +234,11 @@ std::vector<std::pair<std::string, YAML::Node>> ConfigDocument::mapping_entries(
     }
     const std::string key = kv.first.Scalar();
     if (!seen.insert(key).second) {
-      throw InputError(location(kv.first, child_path + key), child_path + key,
-                       "duplicate key (each key may appear once)");
+      // Written twice in the file: an override of the same key does not make it the culprit.
+      const SourceLocation where = kv.first.Mark().is_null()
+                                       ? location(kv.first, child_path + key)
+                                       : at_mark(display_name_, kv.first.Mark());
+      throw InputError(where, child_path + key, "duplicate key (each key may appear once)");
     }
     entries.emplace_back(key, kv.second);
   }
@@ -224,18 +261,26 @@ Value ConfigDocument::parse_value(const YAML::Node& node, const std::string& pat
     }
     case ParamKind::Int: {
       auto i = parse_integer(text);
+      if (!i && is_integer_literal(text)) {
+        throw InputError(
+            where, path,
+            printable(text) + " is too large for a 64-bit integer; expected " + spec.expectation());
+      }
       if (!i) throw wrong(describe_node(node));
       if (!in_range(spec, static_cast<double>(*i))) {
-        throw InputError(where, path, text + " is out of range; expected " + spec.expectation());
+        throw InputError(where, path,
+                         printable(text) + " is out of range; expected " + spec.expectation());
       }
       return *i;
     }
     case ParamKind::Real: {
       auto r = parse_real(text);
+      if (!r && is_yaml_non_finite(text)) r = std::numeric_limits<double>::quiet_NaN();
       if (!r) throw wrong(describe_node(node));
       if (!std::isfinite(*r)) throw wrong("the non-finite value " + describe_node(node));
       if (!in_range(spec, *r)) {
-        throw InputError(where, path, text + " is out of range; expected " + spec.expectation());
+        throw InputError(where, path,
+                         printable(text) + " is out of range; expected " + spec.expectation());
       }
       return *r;
     }
@@ -245,7 +290,7 @@ Value ConfigDocument::parse_value(const YAML::Node& node, const std::string& pat
       for (const auto& c : spec.choices) {
         if (c == text) return text;
       }
-      std::string message = "expected " + spec.expectation() + ", found '" + text + "'";
+      std::string message = "expected " + spec.expectation() + ", found '" + printable(text) + "'";
       const std::string guess = closest_match(text, spec.choices);
       if (!guess.empty()) message += "; did you mean '" + guess + "'?";
       throw InputError(where, path, message);
@@ -259,11 +304,11 @@ Value ConfigDocument::parse_value(const YAML::Node& node, const std::string& pat
       std::error_code ec;
       if (!fs::exists(p, ec)) {
         throw InputError(where, path,
-                         "file '" + text + "' does not exist (looked for " +
-                             p.lexically_normal().string() + ")");
+                         "file '" + printable(text) + "' does not exist (looked for " +
+                             printable(p.lexically_normal().string()) + ")");
       }
       if (!fs::is_regular_file(p, ec)) {
-        throw InputError(where, path, "'" + text + "' is not a regular file");
+        throw InputError(where, path, "'" + printable(text) + "' is not a regular file");
       }
       return fs::absolute(p, ec).lexically_normal().string();
     }
@@ -284,7 +329,7 @@ Params ConfigDocument::validate_section(const YAML::Node& node, const std::strin
     if (!spec) {
       std::vector<std::string> valid = schema.names();
       valid.insert(valid.end(), reserved.begin(), reserved.end());
-      std::string message = "unknown key '" + key + "'";
+      std::string message = "unknown key '" + printable(key) + "'";
       const std::string guess = closest_match(key, valid);
       if (!guess.empty()) {
         message += "; did you mean '" + guess + "'?";

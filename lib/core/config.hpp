@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <span>
@@ -13,12 +14,15 @@
 
 namespace marl {
 
+/// The largest config file read (a config is a page of YAML; this stops /dev/zero and the like).
+inline constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
+
 /// One YAML config plus the command-line overrides applied to it, keeping track of where every
 /// value came from so that each error can name its file, line, column and key path.
 class ConfigDocument {
  public:
-  /// Throws InputError for a missing or unreadable file, a YAML syntax error, more than one YAML
-  /// document, or a top level that is not a mapping.
+  /// Throws InputError for a missing, unreadable, non-regular or oversized file, a YAML syntax
+  /// error, more than one YAML document, or a top level that is not a mapping.
   static ConfigDocument from_file(const std::filesystem::path& path);
   /// `display_name` stands for the file in messages; relative paths resolve against `base_dir`.
   static ConfigDocument from_string(std::string_view text, std::string display_name,

@@ -1,5 +1,7 @@
 #include "core/error.hpp"
 
+#include "core/text.hpp"
+
 namespace marl {
 
 std::string SourceLocation::to_string() const {
@@ -16,7 +18,9 @@ std::string format_input_error(const SourceLocation& where, const std::string& k
                                const std::string& message) {
   std::string s = where.to_string() + ": error: ";
   if (!key.empty()) s += key + ": ";
-  return s + message;
+  // Always one line, and never megabytes: the places that echo a value cut it to a readable
+  // length, and this catches what they miss.
+  return printable(s + message, 4000);
 }
 }  // namespace
 
@@ -25,5 +29,13 @@ InputError::InputError(SourceLocation where, std::string key, const std::string&
       where_(std::move(where)),
       key_(std::move(key)),
       message_(message) {}
+
+Divergence::Divergence(std::string unit, long long step, std::string quantity, double value)
+    : std::runtime_error("diverged at " + unit + " " + std::to_string(step) + ": " + quantity +
+                         " is " + format_real(value)),
+      unit_(std::move(unit)),
+      step_(step),
+      quantity_(std::move(quantity)),
+      value_(value) {}
 
 }  // namespace marl

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -35,5 +36,35 @@ class InputError : public std::runtime_error {
   std::string key_;
   std::string message_;
 };
+
+/// A learner met a non-finite loss, value, parameter or priority. The runner stops the run there,
+/// keeps its curve and writes summary.json with status "diverged", the step and the quantity;
+/// marl-run exits 1.
+class Divergence : public std::runtime_error {
+ public:
+  /// `step` counts in the learner's own `unit` ("step", "iteration", "trajectory"); `quantity`
+  /// names what went non-finite ("the TD loss", "a parameter of the Q-network").
+  Divergence(std::string unit, long long step, std::string quantity, double value);
+
+  /// The learner's unit of progress.
+  const std::string& unit() const { return unit_; }
+  /// When it happened, in that unit.
+  long long step() const { return step_; }
+  /// What went non-finite.
+  const std::string& quantity() const { return quantity_; }
+  /// The offending value (NaN or an infinity).
+  double value() const { return value_; }
+
+ private:
+  std::string unit_;
+  long long step_;
+  std::string quantity_;
+  double value_;
+};
+
+/// Throws Divergence(unit, step, quantity, value) unless `value` is finite.
+inline void require_finite(double value, const char* unit, long long step, const char* quantity) {
+  if (!std::isfinite(value)) throw Divergence(unit, step, quantity, value);
+}
 
 }  // namespace marl

@@ -2,7 +2,13 @@
 
 #include "core/decorators.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <iomanip>
 #include <ostream>
@@ -10,6 +16,7 @@
 #include <system_error>
 
 #include "core/environment.hpp"
+#include "core/memory.hpp"
 #include "core/registry.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
@@ -24,6 +31,11 @@ const Fields<ExperimentDef>& experiment_fields() {
     f.add("name", &ExperimentDef::name,
           "names the results folder results/<name>/; empty means the config file's name");
     f.add("seed", &ExperimentDef::seed, "the one seed behind every random stream of the run")
+        .at_least(0);
+    f.add("memory_limit", &ExperimentDef::memory_limit,
+          "GiB of memory the run may plan to use: every large allocation (compiled model, replay "
+          "memory, networks, feature tables) is estimated from the config and refused above it; "
+          "0 means 80% of the machine's physical memory")
         .at_least(0);
     return f;
   }();
@@ -85,7 +97,7 @@ ComponentChoice resolve_component(const ConfigDocument& doc, const std::string& 
   const std::string type = type_node.Scalar();
   const auto* entry = registry.find(type);
   if (!entry) {
-    std::string message = "unknown " + section + " '" + type + "'";
+    std::string message = "unknown " + section + " '" + printable(type) + "'";
     const std::string guess = closest_match(type, registry.names());
     message += guess.empty() ? "; expected one of " + join_alternatives(registry.names())
                              : "; did you mean '" + guess + "'?";
@@ -114,36 +126,131 @@ std::string utc_timestamp() {
   return s.str();
 }
 
+InputError out_error(const std::string& message) {
+  return InputError({"command line", 0, 0}, "--out", message);
+}
+
+// Everything about the run folder's path that is the user's to fix, checked before anything is
+// built or run: a name too long for the filesystem, a dangling link, a file where a folder must
+// be, a folder that cannot be written, a folder that already holds something.
+void check_run_path(const fs::path& dir, bool must_be_empty) {
+  std::error_code ec;
+  const std::string shown = "'" + printable(dir.string()) + "'";
+  for (const auto& part : dir) {
+    if (part.string().size() > 255) {
+      throw out_error(shown + " has a name of " + std::to_string(part.string().size()) +
+                      " bytes; the filesystem allows 255");
+    }
+  }
+  const fs::file_status link = fs::symlink_status(dir, ec);
+  if (fs::is_symlink(link) && !fs::exists(fs::status(dir, ec))) {
+    throw out_error(shown + " is a symbolic link to nothing");
+  }
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw out_error(shown + " exists and is not a folder");
+    if (must_be_empty && !fs::is_empty(dir, ec)) {
+      throw out_error(shown + " is not empty; refusing to mix or overwrite results");
+    }
+    if (::access(dir.c_str(), W_OK | X_OK) != 0) throw out_error(shown + " cannot be written");
+    return;
+  }
+  // The nearest part of the path that exists must be a folder we may write into.
+  fs::path existing = fs::absolute(dir, ec).parent_path();
+  while (!existing.empty() && !fs::exists(fs::symlink_status(existing, ec))) {
+    if (existing == existing.root_path()) break;
+    existing = existing.parent_path();
+  }
+  if (fs::is_symlink(fs::symlink_status(existing, ec)) && !fs::exists(existing, ec)) {
+    throw out_error(shown + " lies under '" + printable(existing.string()) +
+                    "', a symbolic link to nothing");
+  }
+  if (!fs::is_directory(existing, ec)) {
+    throw out_error(shown + " lies under '" + printable(existing.string()) +
+                    "', which is not a folder");
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw out_error("cannot create " + shown + ": '" + printable(existing.string()) +
+                    "' cannot be written");
+  }
+}
+
+// The folder's lock: the one run that creates it (exclusively) owns the folder; it goes when the
+// run ends, by which time the folder holds the run's files.
+constexpr const char* kLockName = ".marl-run.lock";
+
+void claim_empty_folder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec && !fs::is_directory(dir)) {
+    throw out_error("cannot create '" + printable(dir.string()) + "': " + ec.message());
+  }
+  if (!fs::is_empty(dir, ec)) {
+    throw out_error("'" + printable(dir.string()) +
+                    "' is not empty; refusing to mix or overwrite results");
+  }
+  const fs::path lock = dir / kLockName;
+  const int fd = ::open(lock.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == EEXIST) {
+      throw out_error("'" + printable(dir.string()) +
+                      "' was claimed by another run started at the same time");
+    }
+    throw out_error("cannot claim '" + printable(dir.string()) + "': " + std::strerror(errno));
+  }
+  // The pid is for the person looking; the file's existence is the claim, so a disk too full
+  // for these bytes still lets the run go on to say why it fails in its summary.
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  [[maybe_unused]] const auto written = ::write(fd, pid.data(), pid.size());
+  ::close(fd);
+}
+
+fs::path default_parent(const ExperimentSpec& spec, const RunOptions& options) {
+  return options.results_root / spec.name;
+}
+
+void check_run_paths(const ExperimentSpec& spec, const RunOptions& options) {
+  if (options.out_dir) {
+    check_run_path(*options.out_dir, true);
+  } else {
+    check_run_path(default_parent(spec, options), false);
+  }
+}
+
 fs::path create_run_dir(const ExperimentSpec& spec, const RunOptions& options) {
   std::error_code ec;
   if (options.out_dir) {
-    const fs::path dir = *options.out_dir;
-    if (fs::exists(dir, ec)) {
-      if (!fs::is_directory(dir, ec)) {
-        throw InputError({"command line", 0, 0}, "--out",
-                         "'" + dir.string() + "' exists and is not a folder");
-      }
-      if (!fs::is_empty(dir, ec)) {
-        throw InputError(
-            {"command line", 0, 0}, "--out",
-            "'" + dir.string() + "' is not empty; refusing to mix or overwrite results");
-      }
-      return dir;
-    }
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-    return dir;
+    claim_empty_folder(*options.out_dir);
+    return *options.out_dir;
   }
-  const fs::path parent = options.results_root / spec.name;
+  const fs::path parent = default_parent(spec, options);
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
   const std::string base = utc_timestamp() + "-seed" + std::to_string(spec.seed);
   for (int attempt = 1;; ++attempt) {
     const fs::path dir = parent / (attempt == 1 ? base : base + "-" + std::to_string(attempt));
-    if (fs::create_directory(dir, ec)) return dir;
+    // create_directory is exclusive: two runs started in the same second get two folders.
+    if (fs::create_directory(dir, ec)) {
+      claim_empty_folder(dir);
+      return dir;
+    }
     if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
   }
 }
+
+// Removes the folder's lock when the run ends, however it ends.
+class FolderClaim {
+ public:
+  explicit FolderClaim(fs::path dir) : dir_(std::move(dir)) {}
+  FolderClaim(const FolderClaim&) = delete;
+  FolderClaim& operator=(const FolderClaim&) = delete;
+  ~FolderClaim() {
+    std::error_code ec;
+    fs::remove(dir_ / kLockName, ec);
+  }
+
+ private:
+  fs::path dir_;
+};
 
 }  // namespace
 
@@ -153,7 +260,7 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
     bool known = false;
     for (const auto& s : known_sections) known = known || s == key;
     if (!known) {
-      std::string message = "unknown section '" + key + "'";
+      std::string message = "unknown section '" + printable(key) + "'";
       const std::string guess = closest_match(key, known_sections);
       message += guess.empty() ? "; sections are " + join_alternatives(known_sections)
                                : "; did you mean '" + guess + "'?";
@@ -170,11 +277,13 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
   ExperimentDef experiment = experiment_fields().read(spec.experiment_params);
   spec.name = experiment.name.empty() ? default_name : experiment.name;
   if (!is_safe_name(spec.name)) {
-    spec.experiment_params.fail(
-        "name", "'" + spec.name + "' cannot name a folder; use letters, digits, '-', '_' or '.'");
+    spec.experiment_params.fail("name",
+                                "'" + printable(spec.name) +
+                                    "' cannot name a folder; use letters, digits, '-', '_' or '.'");
   }
   spec.experiment_params.set("name", spec.name, spec.experiment_params.find("name")->where);
   spec.seed = experiment.seed;
+  spec.memory_limit_gib = experiment.memory_limit;
   spec.environment = resolve_component(doc, "environment", EnvironmentRegistry::global());
   spec.algorithm = resolve_component(doc, "algorithm", AlgorithmRegistry::global());
   spec.evaluation_params =
@@ -265,54 +374,119 @@ void check_video(const ExperimentSpec& spec, const Environment& env, const Algor
 
 }  // namespace
 
-RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
-  const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
-  spec.sections.reset_use();
-  std::unique_ptr<Environment> env = build_environment(spec);
-  std::unique_ptr<Algorithm> algorithm =
-      algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
-  check_decorator_sections(spec, *algorithm);
-  if (spec.evaluation.video) {
-    check_video(spec, *env, *algorithm, spec.evaluation_params.find("video")->where);
+namespace {
+
+// What a failure says in summary.json and on stderr. An allocation that fails is named for what
+// it is; the sizes that the config sets are refused before this with an estimate (memory_limit).
+std::string failure_message(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e)) {
+    return "out of memory (" + std::string(e.what()) +
+           "): the run needed more memory than the machine could give";
   }
-  for (const auto& [name, entry] : spec.sections.entries()) {
-    if (entry.present && !entry.used) {
-      throw InputError(entry.where, name,
-                       "algorithm '" + spec.algorithm.type +
-                           "' with these settings does not use this section; remove it");
+  return e.what();
+}
+
+// Every file of the finished run with its fingerprint; eval checks them before it trusts one.
+JsonObject file_manifest(const fs::path& run_dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(run_dir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name != "summary.json" && name != kLockName &&
+        !name.ends_with(".tmp")) {
+      names.push_back(name);
     }
   }
+  std::sort(names.begin(), names.end());
+  JsonObject files;
+  for (const auto& name : names) files.set(name, file_fingerprint(run_dir / name));
+  return files;
+}
 
-  RunOutcome outcome;
-  outcome.run_dir = create_run_dir(spec, options);
-  if (options.console) {
-    *options.console << "marl-run: " << spec.algorithm.type << " on " << spec.environment.type
-                     << ", experiment '" << spec.name << "', seed " << spec.seed << std::endl;
+// summary.json, or a runtime_error that says why it could not be written (marl-run prints it).
+void write_summary(const fs::path& run_dir, const JsonObject& summary, const std::string& failure) {
+  try {
+    write_file_atomically(run_dir / "summary.json", summary.dump() + "\n");
+  } catch (const std::exception& e) {
+    throw std::runtime_error((failure.empty() ? "" : failure + "; and ") +
+                             "summary.json could not be written: " + e.what());
   }
-  write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+}
 
+MemoryBudget memory_budget(const ExperimentSpec& spec) {
+  return MemoryBudget(spec.memory_limit_gib, spec.experiment_params.find("memory_limit")->where);
+}
+
+}  // namespace
+
+RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
+  check_run_paths(spec, options);
+  const MemoryBudget budget = memory_budget(spec);
+  const ScopedMemoryBudget scoped_budget(budget);
+  RunOutcome outcome;
   JsonObject& summary = outcome.summary;
   summary.set("experiment", spec.name);
-  summary.set("run_dir", outcome.run_dir.string());
   summary.set("seed", static_cast<std::int64_t>(spec.seed));
   summary.set("environment", spec.environment.type);
   summary.set("algorithm", spec.algorithm.type);
   summary.set("version", std::string(version()));
   summary.set("commit", std::string(source_commit()));
-
-  const RngStreams rngs(spec.seed);
-  ProgressSettings progress = options.progress;
-  if (progress.label.empty()) progress.label = spec.algorithm.type;
-  RunContext ctx(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
-  // Evaluations get an instance of their own, built the same way.
-  ctx.set_environment_factory([&spec] { return build_environment(spec); });
   const auto start = std::chrono::steady_clock::now();
   auto wall_time = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+
+  std::unique_ptr<Environment> env;
+  std::unique_ptr<Algorithm> algorithm;
   try {
-    algorithm->run(ctx);
-    ctx.finish();
+    const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+    spec.sections.reset_use();
+    env = build_environment(spec);
+    algorithm = algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
+    check_decorator_sections(spec, *algorithm);
+    if (spec.evaluation.video) {
+      check_video(spec, *env, *algorithm, spec.evaluation_params.find("video")->where);
+    }
+    for (const auto& [name, entry] : spec.sections.entries()) {
+      if (entry.present && !entry.used) {
+        throw InputError(entry.where, name,
+                         "algorithm '" + spec.algorithm.type +
+                             "' with these settings does not use this section; remove it");
+      }
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Building failed for a reason that is not the input's (memory, most likely): there is no
+    // folder yet, so claim one to say why in its summary.
+    const std::string message = "while building the run: " + failure_message(e);
+    outcome.run_dir = create_run_dir(spec, options);
+    const FolderClaim claim(outcome.run_dir);
+    write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+    summary.set("run_dir", outcome.run_dir.string());
+    summary.set("status", "failed");
+    summary.set("error", message);
+    summary.set("wall_time_s", wall_time());
+    write_summary(outcome.run_dir, summary, message);
+    throw std::runtime_error(message);
+  }
+
+  outcome.run_dir = create_run_dir(spec, options);
+  const FolderClaim claim(outcome.run_dir);
+  summary.set("run_dir", outcome.run_dir.string());
+  if (options.console) {
+    *options.console << "marl-run: " << spec.algorithm.type << " on " << spec.environment.type
+                     << ", experiment '" << spec.name << "', seed " << spec.seed << std::endl;
+  }
+  const RngStreams rngs(spec.seed);
+  ProgressSettings progress = options.progress;
+  if (progress.label.empty()) progress.label = spec.algorithm.type;
+  std::optional<RunContext> ctx;
+  try {
+    write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+    ctx.emplace(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
+    // Evaluations get an instance of their own, built the same way.
+    ctx->set_environment_factory([&spec] { return build_environment(spec); });
+    algorithm->run(*ctx);
     if (spec.evaluation.video) {
       const VideoRequest request{outcome.run_dir / "evaluation.avi",
                                  outcome.run_dir / "evaluation.png", spec.evaluation.frame_size,
@@ -321,20 +495,100 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
         algorithm->evaluate_saved(outcome.run_dir, recording, rngs, request.episodes);
       });
     }
-  } catch (const std::exception& e) {
-    summary.set("status", "failed");
-    summary.set("error", e.what());
+    // Only now does the folder look finished: the final curve, then the summary.
+    ctx->finish();
+  } catch (const Divergence& d) {
+    // A diverged run is a result: its curve up to the divergence is kept under its real name.
+    if (ctx) ctx->finish();
+    summary.set("status", "diverged");
+    summary.set("error", d.what());
+    summary.set("diverged_at", static_cast<std::int64_t>(d.step()));
+    summary.set("diverged_unit", d.unit());
+    summary.set("diverged_quantity", d.quantity());
     summary.set("wall_time_s", wall_time());
-    summary.set_object("metrics", ctx.metrics());
-    write_file_atomically(outcome.run_dir / "summary.json", summary.dump() + "\n");
+    if (ctx) summary.set_object("metrics", ctx->metrics());
+    write_summary(outcome.run_dir, summary, d.what());
+    throw;
+  } catch (const std::exception& e) {
+    const std::string message = failure_message(e);
+    summary.set("status", "failed");
+    summary.set("error", message);
+    summary.set("wall_time_s", wall_time());
+    if (ctx) summary.set_object("metrics", ctx->metrics());
+    write_summary(outcome.run_dir, summary, message);
+    if (dynamic_cast<const InputError*>(&e) == nullptr && message != e.what()) {
+      throw std::runtime_error(message);
+    }
     throw;
   }
   summary.set("status", "completed");
   summary.set("wall_time_s", wall_time());
-  summary.set_object("metrics", ctx.metrics());
-  write_file_atomically(outcome.run_dir / "summary.json", summary.dump() + "\n");
+  summary.set_object("metrics", ctx->metrics());
+  summary.set_object("files", file_manifest(outcome.run_dir));
+  write_summary(outcome.run_dir, summary, "");
   return outcome;
 }
+
+namespace {
+
+// A run is finished only when its summary.json says "completed"; and every file it lists must
+// still be the regular file the run wrote (a FIFO would block eval, a link to /dev/zero would
+// read until memory ran out, an edited values.csv would be evaluated as if it were the run's).
+void check_finished_run(const fs::path& run_dir) {
+  const fs::path summary_path = run_dir / "summary.json";
+  const std::string shown = printable(summary_path.string());
+  std::error_code ec;
+  if (!fs::is_regular_file(summary_path, ec)) {
+    throw InputError({printable(run_dir.string()), 0, 0}, "",
+                     "the run has no summary.json, so it did not finish (was it killed?)");
+  }
+  YAML::Node summary;
+  try {
+    summary = YAML::LoadFile(summary_path.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError({shown, 0, 0}, "", "unreadable: " + e.msg);
+  }
+  const YAML::Node status = summary.IsMap() ? summary["status"] : YAML::Node();
+  if (!status.IsScalar()) throw InputError({shown, 0, 0}, "status", "missing");
+  if (status.Scalar() != "completed") {
+    throw InputError({shown, 0, 0}, "status",
+                     "the run did not complete (" + printable(status.Scalar()) +
+                         "); there is no final model to evaluate");
+  }
+  const YAML::Node files = summary["files"];
+  if (!files.IsMap()) {
+    throw InputError({shown, 0, 0}, "files",
+                     "missing: the run lists no files to check (written by an older marl-run?)");
+  }
+  for (const auto& kv : files) {
+    const std::string name = kv.first.as<std::string>();
+    const fs::path file = run_dir / name;
+    const std::string where = printable(file.string());
+    if (name.find('/') != std::string::npos || name == ".." || !kv.second.IsScalar()) {
+      throw InputError({shown, 0, 0}, "files", "'" + printable(name) + "' is not a file name");
+    }
+    if (!fs::exists(file, ec)) {
+      throw InputError({where, 0, 0}, "", "the run wrote this file, and it is gone");
+    }
+    if (!fs::is_regular_file(file, ec)) {
+      throw InputError({where, 0, 0}, "", "is not a regular file; refusing to read it");
+    }
+    std::string fingerprint;
+    try {
+      fingerprint = file_fingerprint(file);
+    } catch (const std::exception& e) {
+      throw InputError({where, 0, 0}, "", e.what());
+    }
+    if (fingerprint != kv.second.Scalar()) {
+      throw InputError({where, 0, 0}, "",
+                       "changed since the run wrote it (size and checksum " + fingerprint +
+                           ", the run wrote " + printable(kv.second.Scalar()) +
+                           "); refusing to evaluate it");
+    }
+  }
+}
+
+}  // namespace
 
 ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes, bool video) {
   const fs::path config = run_dir / "config.resolved.yaml";
@@ -343,8 +597,11 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
     throw InputError({run_dir.string(), 0, 0}, "",
                      "not a run folder (it has no config.resolved.yaml)");
   }
+  check_finished_run(run_dir);
   const ConfigDocument doc = ConfigDocument::from_file(config);
   const ExperimentSpec spec = resolve_experiment(doc, run_dir.filename().string());
+  const MemoryBudget budget = memory_budget(spec);
+  const ScopedMemoryBudget scoped_budget(budget);
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
   spec.sections.reset_use();
   std::unique_ptr<Environment> env = build_environment(spec);

@@ -24,6 +24,7 @@ struct ComponentChoice {
 struct ExperimentSpec {
   std::string name;               ///< names the results folder
   std::uint64_t seed = 0;         ///< the one seed of every random stream
+  double memory_limit_gib = 0;    ///< experiment.memory_limit (0: the default share)
   ComponentChoice environment;    ///< the `environment:` section
   ComponentChoice algorithm;      ///< the `algorithm:` section
   EvaluationSettings evaluation;  ///< the `evaluation:` section
@@ -38,8 +39,9 @@ struct ExperimentSpec {
 
 /// The `experiment:` section.
 struct ExperimentDef {
-  std::string name;        ///< empty: the config file's name
-  std::uint64_t seed = 0;  ///< the one seed of every random stream
+  std::string name;           ///< empty: the config file's name
+  std::uint64_t seed = 0;     ///< the one seed of every random stream
+  double memory_limit = 0.0;  ///< GiB the run may plan to use; 0: a share of physical memory
 };
 
 /// The key table of `experiment:` (also shown by `marl-run --list`).
@@ -74,7 +76,8 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
 /// Rebuilds the run in `run_dir` from its config.resolved.yaml, reloads the model it saved and
 /// evaluates the greedy policy for `episodes` episodes (the run's evaluation.episodes when
 /// absent), with the run's seed and evaluation stream. Throws InputError for a folder that holds
-/// no run or a run without a model.
+/// no run, a run whose summary.json does not say it completed, a file the run wrote that is gone,
+/// is no longer a regular file or whose size and checksum changed, and a run without a model.
 ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
                                bool video = false);
 

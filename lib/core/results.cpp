@@ -1,10 +1,13 @@
 #include "core/results.hpp"
 
 #include <unistd.h>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include "core/text.hpp"
 
@@ -19,7 +22,8 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out)
+      throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -31,14 +35,20 @@ CurveWriter::CurveWriter(fs::path path, std::vector<Column> columns)
   fs::path partial = path_;
   partial += ".partial";
   file_ = std::fopen(partial.c_str(), "wb");
-  if (!file_) throw std::runtime_error("cannot create " + partial.string());
+  if (!file_) {
+    throw std::runtime_error("cannot create " + partial.string() + ": " + std::strerror(errno));
+  }
   std::string header;
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     header += (i ? "," : "") + columns_[i].name;
   }
   header += '\n';
-  std::fwrite(header.data(), 1, header.size(), file_);
-  std::fflush(file_);
+  if (std::fwrite(header.data(), 1, header.size(), file_) != header.size() || std::fflush(file_)) {
+    const std::string why = std::strerror(errno);
+    std::fclose(file_);
+    file_ = nullptr;
+    throw std::runtime_error("cannot write " + partial.string() + ": " + why);
+  }
 }
 
 CurveWriter::CurveWriter(CurveWriter&& other) noexcept {
@@ -78,7 +88,8 @@ void CurveWriter::append(std::span<const double> row) {
   }
   line_ += '\n';
   if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size() || std::fflush(file_)) {
-    throw std::runtime_error("cannot write " + path_.string() + ".partial");
+    throw std::runtime_error("cannot write " + path_.string() +
+                             ".partial: " + std::strerror(errno));
   }
 }
 
@@ -87,7 +98,10 @@ void CurveWriter::finish() {
   const bool ok = std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
   std::fclose(file_);
   file_ = nullptr;
-  if (!ok) throw std::runtime_error("cannot write " + path_.string() + ".partial");
+  if (!ok) {
+    throw std::runtime_error("cannot write " + path_.string() +
+                             ".partial: " + std::strerror(errno));
+  }
   fs::path partial = path_;
   partial += ".partial";
   std::error_code ec;
@@ -95,9 +109,75 @@ void CurveWriter::finish() {
   if (ec) throw std::runtime_error("cannot rename " + partial.string() + ": " + ec.message());
 }
 
+std::string file_fingerprint(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::uint64_t hash = 14695981039346656037ull;
+  std::uint64_t bytes = 0;
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    for (std::size_t i = 0; i < n; ++i) {
+      hash ^= static_cast<unsigned char>(buffer[i]);
+      hash *= 1099511628211ull;
+    }
+    bytes += n;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return std::to_string(bytes) + ":" + hex;
+}
+
+namespace {
+// The length of the well-formed UTF-8 sequence at text[i], or 0 when the byte there starts none
+// (overlong forms, surrogates and code points past U+10FFFF are not well formed).
+std::size_t utf8_sequence_length(std::string_view text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char b0 = byte(i);
+  if (b0 < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned lo = 0x80, hi = 0xbf;
+  if (b0 >= 0xc2 && b0 <= 0xdf) {
+    n = 2;
+  } else if (b0 >= 0xe0 && b0 <= 0xef) {
+    n = 3;
+    if (b0 == 0xe0) lo = 0xa0;
+    if (b0 == 0xed) hi = 0x9f;
+  } else if (b0 >= 0xf0 && b0 <= 0xf4) {
+    n = 4;
+    if (b0 == 0xf0) lo = 0x90;
+    if (b0 == 0xf4) hi = 0x8f;
+  } else {
+    return 0;
+  }
+  if (i + n > text.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const unsigned b = byte(i + k);
+    if (b < (k == 1 ? lo : 0x80u) || b > (k == 1 ? hi : 0xbfu)) return 0;
+  }
+  return n;
+}
+}  // namespace
+
 std::string json_quote(std::string_view text) {
   std::string s = "\"";
-  for (char c : text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      // JSON is UTF-8: a well-formed sequence is kept, a byte that is not (a path on a
+      // filesystem that allows any bytes) is written as \u00XX, its value as a code point.
+      const std::size_t n = utf8_sequence_length(text, i);
+      if (n == 0) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned char>(c));
+        s += buf;
+      } else {
+        s.append(text.substr(i, n));
+        i += n - 1;
+      }
+      continue;
+    }
     switch (c) {
       case '"':
         s += "\\\"";

@@ -67,6 +67,11 @@ class JsonObject {
   std::vector<std::pair<std::string, std::string>> members_;  ///< key -> serialized value
 };
 
+/// A file's size and 64-bit FNV-1a checksum, "<bytes>:<16 hex digits>": the run lists one per
+/// file in summary.json, and eval refuses a file whose fingerprint changed. Throws
+/// std::runtime_error for a file that cannot be read.
+std::string file_fingerprint(const std::filesystem::path& path);
+
 /// `text` as a JSON string literal, quotes and escapes included.
 std::string json_quote(std::string_view text);
 

@@ -37,6 +37,10 @@ std::string closest_match(std::string_view word, std::span<const std::string> ca
   std::string best;
   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (const auto& candidate : candidates) {
+    // The distance is at least the difference in length; a long word is compared with nothing.
+    const std::size_t gap = word.size() > candidate.size() ? word.size() - candidate.size()
+                                                           : candidate.size() - word.size();
+    if (gap >= best_distance) continue;
     const std::size_t distance = edit_distance(word, candidate);
     if (distance < best_distance) {
       best_distance = distance;
@@ -52,6 +56,30 @@ std::string join_alternatives(std::span<const std::string> words) {
     if (i > 0) s += (i + 1 == words.size()) ? " or " : ", ";
     s += words[i];
   }
+  return s;
+}
+
+std::string printable(std::string_view text, std::size_t max) {
+  std::string s;
+  const std::size_t shown = std::min(text.size(), max);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      s += "\\n";
+    } else if (c == '\t') {
+      s += "\\t";
+    } else if (c == '\r') {
+      s += "\\r";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char* const hex = "0123456789abcdef";
+      s += "\\x";
+      s += hex[c >> 4];
+      s += hex[c & 15];
+    } else {
+      s += static_cast<char>(c);
+    }
+  }
+  if (shown < text.size()) s += "... (" + std::to_string(text.size()) + " bytes in all)";
   return s;
 }
 

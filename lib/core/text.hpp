@@ -18,6 +18,11 @@ std::string closest_match(std::string_view word, std::span<const std::string> ca
 /// "a, b or c"
 std::string join_alternatives(std::span<const std::string> words);
 
+/// `text` as it may appear inside a one-line message: newlines, tabs and other control bytes
+/// written as escapes (\\n, \\t, \\x01), and anything past `max` bytes cut off, with the full
+/// length noted, so a value of megabytes is not echoed whole.
+std::string printable(std::string_view text, std::size_t max = 200);
+
 /// The pieces of `text` between separators (empty pieces kept).
 std::vector<std::string> split(std::string_view text, char separator);
 

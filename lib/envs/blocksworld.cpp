@@ -21,7 +21,7 @@ std::uint64_t blocksworld_state_count(BlocksWorldDef::Variant variant, int n) {
 
 BlocksWorldModel::BlocksWorldModel(BlocksWorldDef def) : def_(std::move(def)) {
   const int n = def_.blocks;
-  if (n < 1 || n > 8) throw std::invalid_argument("blocks must be between 1 and 8");
+  if (n < 2 || n > 8) throw std::invalid_argument("blocks must be between 2 and 8");
   const bool report = def_.variant == BlocksWorldDef::Variant::Report;
   if (report) {
     num_states_ = static_cast<int>(blocksworld_state_count(def_.variant, n));
@@ -436,8 +436,9 @@ const Fields<BlocksWorldConfig>& blocksworld_fields() {
              "report: n blocks on n slots, unstack/stack/do-nothing, drops to a neighbouring "
              "slot; rlpy: RLPy's 'move A onto B', drops onto the table");
     f.add("blocks", nested(&BlocksWorldConfig::def, &BlocksWorldDef::blocks),
-          "number of blocks (and of slots in the report variant)")
-        .in_range(1, 8);
+          "number of blocks (and of slots in the report variant); one block has a single state, "
+          "the goal, so there would be nothing to plan")
+        .in_range(2, 8);
     f.add("drop", nested(&BlocksWorldConfig::def, &BlocksWorldDef::drop),
           "probability that the moved block is dropped (RLPy uses 0.3)")
         .in_range(0, 1);

@@ -37,11 +37,13 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name,
       std::size_t j = i;
       while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
       const std::string_view token = line.substr(i, j - i);
-      const SourceLocation where{file_name, line_number, static_cast<int>(i) + 1};
+      const int column = static_cast<int>(i) + 1;
+      // Built only for an error: a string per cell is most of the time of a large map.
+      const auto where = [&] { return SourceLocation{file_name, line_number, column}; };
       const bool rewarded =
           token.size() > 2 && token[1] == '=' && (token[0] == '3' || token[0] == '4');
       if ((token.size() != 1 && !rewarded) || token[0] < '0' || token[0] > '4') {
-        throw InputError(where, "",
+        throw InputError(where(), "",
                          "invalid map cell '" + std::string(token) +
                              "'; expected 0 (empty), 1 (blocked), 2 (start), 3 (goal) or 4 (pit), "
                              "a goal or pit optionally with its reward as 3=1.5");
@@ -52,7 +54,7 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name,
         const auto [ptr, ec] =
             std::from_chars(number.data(), number.data() + number.size(), reward);
         if (ec != std::errc() || ptr != number.data() + number.size() || !std::isfinite(reward)) {
-          throw InputError(where, "",
+          throw InputError(where(), "",
                            "invalid reward '" + std::string(number) + "' in map cell '" +
                                std::string(token) + "'");
         }
@@ -60,8 +62,8 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name,
       const auto cell = static_cast<Cell>(token[0] - '0');
       if (cell == Cell::Start) {
         if (!map.starts.empty() && !options.several_starts) {
-          const SourceLocation& first = map.where[static_cast<std::size_t>(map.starts[0])];
-          throw InputError(where, "",
+          const CellPosition& first = map.where[static_cast<std::size_t>(map.starts[0])];
+          throw InputError(where(), "",
                            "a second start cell; the first is at line " +
                                std::to_string(first.line) + ", column " +
                                std::to_string(first.column));
@@ -70,7 +72,7 @@ GridMap parse_grid_map(std::string_view text, const std::string& file_name,
       }
       map.cells.push_back(cell);
       map.cell_reward.push_back(reward);
-      map.where.push_back(where);
+      map.where.push_back({line_number, column});
       ++cols;
       i = j;
     }

@@ -21,13 +21,20 @@ enum class Cell : std::uint8_t { Empty = 0, Blocked = 1, Start = 2, Goal = 3, Pi
 /// '#' are ignored. A goal or pit may carry its own reward, written "3=0.5" or "4=-2" (in
 /// Rendezvous the goals are the meeting points). Several goals and pits are allowed; at most one
 /// start unless the domain allows several.
+/// Where a cell was written in its map file (the file name is kept once, by the caller: a
+/// SourceLocation per cell made a 5000x5000 map take 1.6 GB).
+struct CellPosition {
+  int line = 0;    ///< 1-based
+  int column = 0;  ///< 1-based
+};
+
 struct GridMap {
   int rows = 0;
   int cols = 0;
-  std::vector<Cell> cells;            ///< row-major
-  std::vector<double> cell_reward;    ///< the "=r" reward of each cell, NaN where none was written
-  std::vector<SourceLocation> where;  ///< where each cell was written
-  std::vector<int> starts;            ///< start cells in reading order
+  std::vector<Cell> cells;          ///< row-major
+  std::vector<double> cell_reward;  ///< the "=r" reward of each cell, NaN where none was written
+  std::vector<CellPosition> where;  ///< where each cell was written
+  std::vector<int> starts;          ///< start cells in reading order
 
   Cell at(int row, int col) const { return cells[static_cast<std::size_t>(row * cols + col)]; }
   bool has_start() const { return !starts.empty(); }

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/text.hpp"
+
 namespace marl::envs {
 
 std::uint64_t factorial(int n) {
@@ -87,7 +89,7 @@ Stacks parse_stacks(const std::string& text, int blocks, int slots) {
         b = -1;
       }
       if (b < 0 || b >= blocks) {
-        throw std::invalid_argument("'" + number + "' is not a block number (0 to " +
+        throw std::invalid_argument("'" + printable(number) + "' is not a block number (0 to " +
                                     std::to_string(blocks - 1) + ")");
       }
       if (seen[static_cast<std::size_t>(b)]++) {

@@ -345,6 +345,16 @@ void PolicyGradient::run(RunContext& ctx) {
     }
     r.advantages.resize(uz(steps));
     update(r, update_rng, policy_loss, value_loss, entropy, clip_fraction);
+    require_finite(policy_loss, "step", step, "the policy loss");
+    require_finite(value_loss, "step", step, "the value loss");
+    if (agents_) {
+      for (int k = 0; k < agents_->num_networks(); ++k) {
+        agents_->net(k).require_finite_params("step", step, "an agent's actor");
+      }
+    } else {
+      actor_->require_finite_params("step", step, "the actor");
+    }
+    critic_->require_finite_params("step", step, "the critic");
     r.advantages.resize(uz(T));
     ++updates;
     if (step == def_.total_steps) evaluate(step);

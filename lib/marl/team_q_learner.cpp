@@ -215,6 +215,15 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   return loss;
 }
 
+void TeamQLearner::require_finite_parameters(long long step) const {
+  for (int k = 0; k < online_.num_networks(); ++k) {
+    online_.net(k).require_finite_params("step", step, "an agent network");
+  }
+  for (int k = 0; mixer_ && k < QMixer<float>::kNetworks; ++k) {
+    mixer_->net(k).require_finite_params("step", step, "the mixer");
+  }
+}
+
 void TeamQLearner::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
@@ -294,7 +303,11 @@ void TeamQLearner::run(RunContext& ctx) {
 
     if (step >= def_.learning_starts && step % def_.train_frequency == 0 && replay.size() > 0) {
       replay.sample(static_cast<std::size_t>(def_.batch_size), replay_rng, sample);
-      stats.add_loss(update(replay, sample.indices, sample.weights, stats));
+      const double loss = update(replay, sample.indices, sample.weights, stats);
+      // Before the priorities: a NaN priority would corrupt the sum tree.
+      require_finite(loss, "step", step, "the TD loss");
+      require_finite_parameters(step);
+      stats.add_loss(loss);
       replay.update_priorities(sample.indices, td_);
       stats.count_update();
       for (int k = 0; k < online_.num_networks(); ++k) {
@@ -422,6 +435,7 @@ std::unique_ptr<Algorithm> build(TeamQDef def, const Params& p, const AlgorithmC
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = rl::replay_section(context.sections);
+  rl::require_replay_memory(TeamReplay::bytes(def.replay, TeamLayout::of(env)), context.sections);
   return std::make_unique<TeamQLearner>(env, def);
 }
 

@@ -82,6 +82,9 @@ class TeamQLearner final : public Algorithm {
   nn::Matrix<float> x_, x_next_, s_, s_next_, q_chosen_, q_next_, y_, grad_, g_tot_;
   std::vector<int> best_;
   std::vector<double> td_;
+
+  // A Divergence at `step` if a parameter of an agent's or the mixer's network is not finite.
+  void require_finite_parameters(long long step) const;
 };
 
 }  // namespace marl::team

@@ -39,6 +39,14 @@ TeamReplay::TeamReplay(rl::ReplayDef def, TeamLayout layout)
       next_masks_(masks_.size()),
       flags_(def.capacity) {}
 
+double TeamReplay::bytes(const rl::ReplayDef& def, const TeamLayout& layout) {
+  const double n = layout.agents;
+  const double per = 2.0 * n * layout.observation_size * sizeof(float) +
+                     2.0 * layout.state_size * sizeof(float) + n * sizeof(float) + sizeof(float) +
+                     n * sizeof(int) + 2.0 * n * layout.max_actions + 1;
+  return static_cast<double>(def.capacity) * per + rl::SumTree::bytes(def.capacity);
+}
+
 void TeamReplay::add(const TeamStep& step) {
   if (step.observations.size() != agents_ * obs_ ||
       step.next_observations.size() != agents_ * obs_ || step.state.size() != state_ ||

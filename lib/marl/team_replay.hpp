@@ -40,6 +40,8 @@ struct TeamStep {
 class TeamReplay {
  public:
   TeamReplay(rl::ReplayDef def, TeamLayout layout);
+  /// The bytes such a memory allocates.
+  static double bytes(const rl::ReplayDef& def, const TeamLayout& layout);
 
   const TeamLayout& layout() const { return layout_; }
   std::size_t size() const { return index_.size(); }

@@ -26,6 +26,9 @@ class Conv2D final : public Layer<T> {
 
   Conv2D(Def def, Shape input);
   static Shape output_shape(const Def& def, const Params& options, Shape input);
+  static double param_count(const Def& def, Shape input) {
+    return static_cast<double>(def.filters) * (input.channels * def.kernel * def.kernel + 1);
+  }
 
   Shape output_shape() const override { return {def_.filters, out_h_, out_w_}; }
   int num_params() const override { return def_.filters * patch_ + def_.filters; }

@@ -19,6 +19,9 @@ class Dense final : public Layer<T> {
   Dense(const DenseDef& def, Shape input);
   Dense(int inputs, int outputs, Activation activation, T leaky_slope = T(0.01));
   static Shape output_shape(const DenseDef& def, const Params& options, Shape input);
+  static double param_count(const DenseDef& def, Shape input) {
+    return (static_cast<double>(input.size()) + 1) * def.units;
+  }
 
   Shape output_shape() const override { return {outputs_, 1, 1}; }
   int num_params() const override { return outputs_ * inputs_ + outputs_; }

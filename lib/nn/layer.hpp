@@ -47,6 +47,9 @@ class LayerBuilder {
   /// The output shape for an input shape; throws InputError (through the options' Params) when
   /// the layer cannot take that input.
   virtual Shape output_shape(Shape input) const = 0;
+  /// The layer's parameter count for an input shape, computed without building it (the network
+  /// checks its memory first); 0 for layers without parameters.
+  virtual double param_count(Shape input) const = 0;
   virtual std::unique_ptr<Layer<float>> make_float(Shape input) const = 0;
   virtual std::unique_ptr<Layer<double>> make_double(Shape input) const = 0;
 
@@ -72,6 +75,13 @@ class LayerBuilderFor final : public LayerBuilder {
   LayerBuilderFor(Def def, Params options) : def_(std::move(def)), options_(std::move(options)) {}
   Shape output_shape(Shape input) const override {
     return L<float>::output_shape(def_, options_, input);
+  }
+  double param_count(Shape input) const override {
+    if constexpr (requires { L<float>::param_count(def_, input); }) {
+      return L<float>::param_count(def_, input);
+    } else {
+      return 0;
+    }
   }
   std::unique_ptr<Layer<float>> make_float(Shape input) const override {
     return std::make_unique<L<float>>(def_, input);

@@ -1,5 +1,9 @@
 #include "nn/network.hpp"
 
+#include <limits>
+
+#include "core/memory.hpp"
+
 #include <stdexcept>
 
 #include "nn/dense.hpp"
@@ -22,15 +26,32 @@ Network<T>::Network(const NetworkDef& spec, Shape input, int outputs)
     : spec_(spec), input_(input), outputs_(outputs) {
   if (outputs < 1) throw std::invalid_argument("a network needs at least one output");
   shapes_.push_back(input);
-  std::size_t total = 0;
-  auto add = [&](const LayerEntry& e) {
+  std::vector<LayerEntry> entries = spec_.layers;
+  entries.push_back(dense_entry(outputs, spec_.output_activation));
+  // Shapes and sizes first, so a network that cannot fit is refused before it is allocated.
+  double params = 0, activations = 0;
+  for (const auto& e : entries) {
     const Shape in = shapes_.back();
+    params += e.builder->param_count(in);
     shapes_.push_back(e.builder->output_shape(in));  // InputError if the layer cannot take `in`
-    layers_.push_back(e.builder->template make<T>(in));
+    activations += shapes_.back().size();
+  }
+  if (params > static_cast<double>(std::numeric_limits<int>::max())) {
+    throw InputError(spec_.where, "network.layers",
+                     "the network would have " + std::to_string(static_cast<long long>(params)) +
+                         " parameters, more than 2^31 - 1");
+  }
+  // Parameters, gradients, two optimizer moments and a target copy; activations and their
+  // gradients for a minibatch of 64.
+  const double bytes = sizeof(T) * (5 * params + 2 * 64 * activations);
+  MemoryBudget::current().require(
+      bytes, "the network (" + std::to_string(static_cast<long long>(params)) + " parameters)",
+      spec_.where, "network.layers", "use fewer or smaller layers");
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    layers_.push_back(entries[i].builder->template make<T>(shapes_[i]));
     total += static_cast<std::size_t>(layers_.back()->num_params());
-  };
-  for (const auto& e : spec_.layers) add(e);
-  add(dense_entry(outputs, spec_.output_activation));
+  }
   params_ = Vector<T>::Zero(static_cast<Eigen::Index>(total));
   grads_ = Vector<T>::Zero(static_cast<Eigen::Index>(total));
   bind_layers();

@@ -1,9 +1,11 @@
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/rng.hpp"
 #include "nn/layer.hpp"
 #include "nn/topology.hpp"
@@ -46,6 +48,18 @@ class Network {
 
   Vector<T>& params() { return params_; }
   const Vector<T>& params() const { return params_; }
+  /// Throws marl::Divergence naming `what` (and the learner's `unit` and `step`) if a parameter
+  /// is not finite: a learner checks after each update, since one NaN or infinity makes every
+  /// later output garbage.
+  void require_finite_params(const char* unit, long long step, const char* what) const {
+    if (params_.allFinite()) return;
+    for (Eigen::Index i = 0; i < params_.size(); ++i) {
+      if (!std::isfinite(params_[i])) {
+        throw Divergence(unit, step, std::string("parameter ") + std::to_string(i) + " of " + what,
+                         static_cast<double>(params_[i]));
+      }
+    }
+  }
   Vector<T>& grads() { return grads_; }
   const Vector<T>& grads() const { return grads_; }
 

@@ -118,6 +118,10 @@ void save_network(const std::filesystem::path& path, const Network<T>& network,
 template <class T>
 void load_network(const std::filesystem::path& path, Network<T>& network, Optimizer<T>* optimizer) {
   const std::string file = path.string();
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError({file, 0, 0}, "", "cannot load network: not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError({file, 0, 0}, "",
@@ -154,6 +158,7 @@ void load_network(const std::filesystem::path& path, Network<T>& network, Optimi
   }
   Vector<T> params = r.vector<T>();
   if (params.size() != network.params().size()) r.fail("wrong number of parameters");
+  if (!params.allFinite()) r.fail("a parameter is not finite (NaN or infinity)");
   const std::string optimizer_name = r.text();
   std::int64_t steps = 0;
   std::vector<Vector<T>> state;

@@ -102,12 +102,15 @@ void Dqn::run(RunContext& ctx) {
             stats.add_sample(td[static_cast<std::size_t>(k)], qa);
           }
         }
-        stats.add_loss(
-            nn::loss_and_gradient<float>(def_.loss, q, y, sample.weights, batch.actions, grad) /
-            def_.epochs);
+        const double loss =
+            nn::loss_and_gradient<float>(def_.loss, q, y, sample.weights, batch.actions, grad);
+        // Before the step, so the parameters (and the priorities below) stay finite.
+        require_finite(loss, "step", step, "the TD loss");
+        stats.add_loss(loss / def_.epochs);
         online_.net().backward(grad);
         optimizer_->step(online_.net().params(), online_.net().grads());
       }
+      online_.net().require_finite_params("step", step, "the Q-network");
       replay.update_priorities(sample.indices, td);
       stats.count_update();
       def_.target.after_update(online_.net(), *target_);
@@ -216,7 +219,12 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = replay_section(context.sections);
-  return std::make_unique<Dqn>(env, def);
+  auto dqn = std::make_unique<Dqn>(env, def);  // the network's memory is checked as it is built
+  const bool masked = env.forbids_masked_actions();
+  require_replay_memory(
+      Replay::bytes(def.replay, dqn->input_size(), masked ? dqn->joint_actions() : 0),
+      context.sections);
+  return dqn;
 }
 
 [[maybe_unused]] const bool registered =

@@ -50,6 +50,7 @@ class Dqn final : public Algorithm {
                              const RngStreams& rngs, int episodes) override;
 
   int joint_actions() const { return online_.joint_actions(); }
+  int input_size() const { return online_.input_size(); }
   const nn::Network<float>& network() const { return online_.net(); }
 
  private:

@@ -250,11 +250,17 @@ double FactoredBellman::backup(std::span<const double> u, std::span<double> v_ne
                                " is not terminal but has no valid joint action");
       }
       out[s] += f.state_reward;
-      residual = std::max(residual, std::fabs(out[s] - (in[s] - f.arrival) / gamma_));
+      // NaN-propagating, so that values that overflowed stop the solver as diverged.
+      const double d = std::fabs(out[s] - (in[s] - f.arrival) / gamma_);
+      if (!(d <= residual)) residual = d;
     }
     residuals[static_cast<std::size_t>(t)] = residual;
   });
-  return *std::max_element(residuals.begin(), residuals.end());
+  double residual = 0;
+  for (double r : residuals) {
+    if (!(r <= residual)) residual = r;
+  }
+  return residual;
 }
 
 FactoredSolution solve_factored(const FactoredModel& model, const FactoredValueIterationDef& def,
@@ -296,6 +302,8 @@ void FactoredValueIteration::run(RunContext& ctx) {
       solve_factored(model_, def_, policy, [&](int sweep, double residual, double v) {
         const double row[] = {static_cast<double>(sweep), residual, v};
         ctx.log(row);
+        require_finite(residual, "iteration", sweep, "the Bellman residual");
+        require_finite(v, "iteration", sweep, "the value of the start state");
         ctx.progress(sweep, def_.max_iterations, v);
       });
   const double seconds =
@@ -322,7 +330,8 @@ void FactoredValueIteration::run(RunContext& ctx) {
     } else {
       const std::string picture = tabular->render_policy(sol.greedy, sol.values);
       ctx.write_artifact("policy.txt", picture);
-      report << "(values.csv is written up to " << kMaxListedStates << " states)\n" << picture;
+      report << "(values.csv is written up to " << kMaxListedStates << " states)\n"
+             << console_picture(picture);
     }
   }
   ctx.set_metric("converged", sol.converged);

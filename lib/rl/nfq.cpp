@@ -122,6 +122,9 @@ void Nfq::run(RunContext& ctx) {
         last_eval.return_std,
         policy_value};
     ctx.log(row);
+    // The curve keeps this iteration's row; the run stops here as diverged.
+    require_finite(row[2], "iteration", it, "the fitted Q iteration's loss");
+    q_.net().require_finite_params("iteration", it, "the Q-network");
     ctx.progress(it, def_.iterations, last_eval.return_mean);
   }
   nn::save_network(ctx.run_dir() / "model.bin", q_.net(), optimizer_.get());

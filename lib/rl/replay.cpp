@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/memory.hpp"
 #include "core/sections.hpp"
 
 namespace marl::rl {
@@ -31,6 +32,20 @@ const Fields<ReplayDef>& replay_fields() {
 
 const ReplayDef& replay_section(const SectionValues& sections) {
   return sections.get<ReplayDef>("replay");
+}
+
+void require_replay_memory(double bytes, const SectionValues& sections) {
+  const auto& entry = sections.entries().at("replay");
+  MemoryBudget::current().require(
+      bytes,
+      "the replay memory of " + std::to_string(replay_section(sections).capacity) + " transitions",
+      entry.where, "replay.capacity", "lower replay.capacity");
+}
+
+double Replay::bytes(const ReplayDef& def, int observation_size, int mask_size) {
+  const double per = 2.0 * observation_size * sizeof(float) + sizeof(float) + sizeof(int) + 1 +
+                     static_cast<double>(mask_size);
+  return static_cast<double>(def.capacity) * per + SumTree::bytes(def.capacity);
 }
 
 namespace {

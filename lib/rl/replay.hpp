@@ -30,6 +30,11 @@ struct ReplayDef {
 /// The `replay:` section, for any learner with a replay memory; `replay_section(sections)` reads
 /// it (its defaults when the config leaves it out) and marks it used.
 const Fields<ReplayDef>& replay_fields();
+
+/// Refuses, with an InputError about replay.capacity at the `replay:` section, a replay memory
+/// of `bytes` that would not fit the memory budget (the learners' builders call it, before any
+/// memory is allocated).
+void require_replay_memory(double bytes, const SectionValues& sections);
 const ReplayDef& replay_section(const SectionValues& sections);
 
 struct ReplaySample {
@@ -73,6 +78,8 @@ class Replay {
   /// Transitions whose observations have `observation_size` numbers; with `mask_size` > 0 each
   /// also keeps the mask of the actions valid in s' (for a TD target over valid actions only).
   Replay(ReplayDef def, int observation_size, int mask_size = 0);
+  /// The bytes such a memory allocates.
+  static double bytes(const ReplayDef& def, int observation_size, int mask_size);
 
   const ReplayDef& def() const { return index_.def(); }
   std::size_t size() const { return index_.size(); }

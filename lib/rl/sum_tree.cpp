@@ -7,6 +7,12 @@
 
 namespace marl::rl {
 
+double SumTree::bytes(std::size_t capacity) {
+  double leaves = 1;
+  while (leaves < static_cast<double>(capacity)) leaves *= 4;
+  return ((leaves - 1) / 3 + leaves) * sizeof(Node);
+}
+
 SumTree::SumTree(std::size_t capacity) : capacity_(capacity) {
   if (capacity == 0) throw std::invalid_argument("a sum tree needs a capacity of at least 1");
   std::size_t leaves = 1;

@@ -14,6 +14,8 @@ namespace marl::rl {
 class SumTree {
  public:
   explicit SumTree(std::size_t capacity);
+  /// The bytes a tree of `capacity` leaves allocates.
+  static double bytes(std::size_t capacity);
 
   std::size_t capacity() const { return capacity_; }
   void set(std::size_t leaf, double value);

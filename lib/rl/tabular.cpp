@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,6 +24,12 @@ CompiledModel compile_model(const TabularModel& model) {
   m.num_actions = model.num_actions();
   const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
   m.row_begin.reserve(rows + 1);
+  // Reserved from the estimate, so that the outcome arrays do not double past what the memory
+  // check counted.
+  const auto outcomes =
+      static_cast<std::size_t>(std::min(1.02 * estimate_compiled_size(model).outcomes, 2.2e9));
+  m.next_state.reserve(outcomes);
+  m.probability.reserve(outcomes);
   m.expected_reward.reserve(rows);
   m.terminal.resize(static_cast<std::size_t>(m.num_states));
   std::vector<Transition> out;
@@ -43,6 +50,9 @@ CompiledModel compile_model(const TabularModel& model) {
       }
       ++valid_actions;
       model.transitions(s, a, out);
+      if (m.next_state.size() + out.size() > static_cast<std::size_t>(INT_MAX)) {
+        throw std::length_error("the compiled model has more than 2^31 - 1 outcomes");
+      }
       m.row_begin.push_back(static_cast<int>(m.next_state.size()));
       double total = 0, reward = 0;
       for (const auto& t : out) {
@@ -69,6 +79,34 @@ CompiledModel compile_model(const TabularModel& model) {
   m.row_begin.push_back(static_cast<int>(m.next_state.size()));
   m.initial = model.initial_distribution();
   return m;
+}
+
+CompiledModelSize estimate_compiled_size(const TabularModel& model) {
+  CompiledModelSize size;
+  const double S = model.num_states(), A = model.num_actions();
+  size.rows = S * A;
+  constexpr long long kSamples = 4096;
+  const long long samples = std::min<long long>(kSamples, static_cast<long long>(size.rows));
+  std::vector<Transition> out;
+  double total = 0;
+  for (long long k = 0; k < samples; ++k) {
+    // Evenly spread rows (the k-th of `samples` through the table), whatever their order.
+    const auto row = static_cast<long long>((static_cast<double>(k) + 0.5) * size.rows /
+                                            static_cast<double>(samples));
+    const int s = static_cast<int>(row / model.num_actions());
+    const int a = static_cast<int>(row % model.num_actions());
+    if (!model.is_terminal(s) && !model.action_valid(s, a)) continue;
+    model.transitions(s, a, out);
+    total += static_cast<double>(out.size());
+  }
+  size.outcomes = samples > 0 ? total / static_cast<double>(samples) * size.rows : 0;
+  return size;
+}
+
+double CompiledModelSize::bytes(int q_copies) const {
+  // row_begin, expected_reward and valid per row, next_state and probability per outcome.
+  return rows * (sizeof(int) + sizeof(double) + 1 + q_copies * sizeof(double)) +
+         outcomes * (sizeof(int) + sizeof(double));
 }
 
 void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v) {
@@ -103,7 +141,8 @@ double bellman_sweep(const CompiledModel& m, double gamma, std::span<const doubl
       }
       value = m.expected_reward[r] + gamma * expected_next;
     }
-    residual = std::max(residual, std::fabs(value - q[r]));
+    // NaN-propagating (std::max would drop a NaN): a value that overflowed must show.
+    if (const double d = std::fabs(value - q[r]); !(d <= residual)) residual = d;
     q_next[r] = value;
   }
   return residual;
@@ -136,10 +175,10 @@ std::vector<double> policy_values(const CompiledModel& m, double gamma, std::spa
                     v[static_cast<std::size_t>(m.next_state[static_cast<std::size_t>(k)])];
       }
       next[s] = m.expected_reward[r] + gamma * expected;
-      change = std::max(change, std::fabs(next[s] - v[s]));
+      if (const double d = std::fabs(next[s] - v[s]); !(d <= change)) change = d;
     }
     v.swap(next);
-    if (change < tolerance) break;
+    if (!(change >= tolerance)) break;  // converged, or NaN: more sweeps cannot help
   }
   return v;
 }
@@ -160,9 +199,17 @@ std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
           << (a < 0 ? std::string("none") : model.action_name(a)) << '\n';
   }
   ctx.write_artifact("values.csv", table.str());
-  std::string picture = model.render_policy(policy, values);
+  const std::string picture = model.render_policy(policy, values);
   ctx.write_artifact("policy.txt", picture);
-  return picture;
+  return console_picture(picture);
+}
+
+std::string console_picture(const std::string& picture) {
+  const auto lines = std::count(picture.begin(), picture.end(), '\n');
+  if (lines <= kMaxConsolePictureLines && picture.size() <= 100u * kMaxConsolePictureLines) {
+    return picture;
+  }
+  return "(the policy picture has " + std::to_string(lines) + " lines; it is in policy.txt)\n";
 }
 
 }  // namespace marl::rl

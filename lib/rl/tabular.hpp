@@ -37,8 +37,19 @@ struct CompiledModel {
   }
 };
 
-/// Throws std::logic_error if a row is not a probability distribution (a bug in the model).
+/// Throws std::logic_error if a row is not a probability distribution (a bug in the model), and
+/// std::length_error past 2^31 - 1 outcomes (the width of row_begin).
 CompiledModel compile_model(const TabularModel& model);
+
+/// What compile_model would build, estimated before building it from the outcomes of a few
+/// thousand (state, action) rows spread over the model.
+struct CompiledModelSize {
+  double rows = 0;      ///< state-action pairs
+  double outcomes = 0;  ///< estimated (next state, probability) entries
+  /// Estimated bytes of the compiled model plus `q_copies` Q-value arrays over its rows.
+  double bytes(int q_copies) const;
+};
+CompiledModelSize estimate_compiled_size(const TabularModel& model);
 
 /// V(s) = max_a Q(s, a), 0 for terminal states.
 void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v);
@@ -67,8 +78,15 @@ std::vector<double> policy_values(const CompiledModel& m, double gamma, std::spa
 
 namespace marl::rl {
 
+/// The policy picture as the console shows it: whole up to kMaxConsolePictureLines lines, else
+/// a line that points to policy.txt (a 5000x5000 map is 263 MB of picture).
+std::string console_picture(const std::string& picture);
+/// The longest picture printed on the console.
+inline constexpr int kMaxConsolePictureLines = 200;
+
 /// values.csv (the state's own columns, then value and greedy_action; "none" at terminal states,
-/// where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture.
+/// where policy[s] is -1) and policy.txt (the model's picture of the policy). Returns the picture
+/// for the console (console_picture).
 std::string write_tabular_results(RunContext& ctx, const TabularModel& model,
                                   std::span<const int> policy, std::span<const double> values);
 

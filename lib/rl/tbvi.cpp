@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/evaluation.hpp"
+#include "core/memory.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "core/text.hpp"
@@ -182,10 +183,10 @@ void Tbvi::run(RunContext& ctx) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   long long backups = 0, model_calls = 0;
   int trajectory = 0, quiet_trajectories = 0;
-  bool converged = false, diverged = false;
+  bool converged = false;
   double max_delta = nan, q_start = 0;
   ReturnStats last_eval;
-  while (trajectory < def_.max_trajectories && !converged && !diverged) {
+  while (trajectory < def_.max_trajectories && !converged) {
     ++trajectory;
     max_delta = 0;
     env.reset(env_rng);
@@ -260,13 +261,13 @@ void Tbvi::run(RunContext& ctx) {
       visited_actions.clear();
       targets.clear();
     }
-    diverged = !std::isfinite(max_delta);
     quiet_trajectories = max_delta < def_.threshold ? quiet_trajectories + 1 : 0;
     converged = quiet_trajectories >= def_.consecutive;
 
     q_start = 0;
     for (const auto& [s, p] : initial) q_start += p * max_q(s);
     ReturnStats eval{0, nan, nan, nan, nan, {}};
+    const bool diverged = !std::isfinite(max_delta) || !std::isfinite(q_start);
     const bool last = converged || diverged || trajectory == def_.max_trajectories;
     if (trajectory % ctx.evaluation().every == 0 || last) {
       Rng rng = ctx.rngs().stream("evaluation");
@@ -283,6 +284,9 @@ void Tbvi::run(RunContext& ctx) {
                           eval.discounted_return_mean,
                           eval.steps_mean};
     ctx.log(row);
+    // The curve keeps this last row; the run stops here as diverged.
+    require_finite(max_delta, "trajectory", trajectory, "the largest |delta| of the trajectory");
+    require_finite(q_start, "trajectory", trajectory, "the value of the start state");
     ctx.progress(trajectory, converged ? trajectory : def_.max_trajectories, last_eval.return_mean);
   }
 
@@ -297,8 +301,9 @@ void Tbvi::run(RunContext& ctx) {
   if (S <= kMaxListedStates) {
     picture = write_tabular_results(ctx, model_, policy, values);
   } else {
-    picture = model_.render_policy(policy, values);
-    ctx.write_artifact("policy.txt", picture);
+    const std::string whole = model_.render_policy(policy, values);
+    ctx.write_artifact("policy.txt", whole);
+    picture = console_picture(whole);
   }
   // The exact value of the greedy policy against the optimum, where the model allows.
   if (const auto exact = ExactPolicyValue::create(env, def_.gamma)) {
@@ -307,7 +312,6 @@ void Tbvi::run(RunContext& ctx) {
   }
 
   ctx.set_metric("converged", converged);
-  ctx.set_metric("diverged", diverged);
   ctx.set_metric("trajectories", static_cast<std::int64_t>(trajectory));
   ctx.set_metric("backups", static_cast<std::int64_t>(backups));
   ctx.set_metric("model_calls", static_cast<std::int64_t>(model_calls));
@@ -324,11 +328,8 @@ void Tbvi::run(RunContext& ctx) {
   }
 
   std::ostringstream report;
-  report << "tbvi: "
-         << (converged  ? "converged"
-             : diverged ? "DIVERGED"
-                        : "NOT converged")
-         << " after " << trajectory << " trajectories (" << backups << " backups, " << model_calls
+  report << "tbvi: " << (converged ? "converged" : "NOT converged") << " after " << trajectory
+         << " trajectories (" << backups << " backups, " << model_calls
          << " model calls; last max |delta| " << max_delta << ")\nvalue of the start state "
          << q_start << "; greedy policy return " << last_eval.return_mean << " +- "
          << last_eval.return_std << " (std) over " << last_eval.episodes << " episodes\n"
@@ -405,6 +406,24 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
   if (def.representation == TbviDef::Representation::Network) {
     def.network = context.sections.get<nn::NetworkDef>("network");
     def.optimizer = nn::optimizer_section(context.sections);
+  }
+  const double S = model->num_states();
+  const auto* representation = p.find("representation");
+  const SourceLocation& where = representation ? representation->where : p.section_where();
+  const std::string key = p.section() + ".representation";
+  if (def.representation == TbviDef::Representation::Tabular) {
+    MemoryBudget::current().require(
+        S * model->num_actions() * sizeof(double),
+        "tbvi's table of " + std::to_string(model->num_states()) + " x " +
+            std::to_string(model->num_actions()) + " Q-values",
+        where, key, "use representation: linear, which stores one weight per feature");
+  } else if (def.representation == TbviDef::Representation::Network) {
+    // Every state's coordinates, and the network's scaled inputs.
+    const double d = static_cast<double>(model->state_coordinates(0).size());
+    MemoryBudget::current().require(
+        S * (sizeof(std::vector<std::int64_t>) + d * (sizeof(std::int64_t) + sizeof(float))),
+        "the network inputs of tbvi's " + std::to_string(model->num_states()) + " states", where,
+        key, "use representation: linear, which stores one weight per feature");
   }
   try {
     return std::make_unique<Tbvi>(*model, def, env.forbids_masked_actions());

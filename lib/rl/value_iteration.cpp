@@ -1,10 +1,12 @@
 #include "rl/value_iteration.hpp"
 
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "core/evaluation.hpp"
+#include "core/memory.hpp"
 #include "core/registry.hpp"
 #include "core/text.hpp"
 
@@ -66,6 +68,9 @@ void ValueIteration::run(RunContext& ctx) {
                           eval.discounted_return_mean,
                           eval.steps_mean};
     ctx.log(row);
+    // Rewards near the largest double overflow the values: stop there, as diverged.
+    require_finite(residual, "iteration", iteration, "the Bellman residual");
+    require_finite(q_start, "iteration", iteration, "the value of the start state");
     ctx.progress(iteration, converged ? iteration : def_.max_iterations, last_eval.return_mean);
   }
 
@@ -127,18 +132,22 @@ std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, c
     throw InputError(p.section_where(), p.section() + ".type",
                      "value_iteration needs an environment with an explicit tabular model");
   }
-  // The compiled model holds every (s, a) row; past this it would exhaust memory rather than
-  // fail cleanly (4-agent Rendezvous on 5x5 has 175 million rows).
-  const double rows = static_cast<double>(model->num_states()) * model->num_actions();
-  if (rows > 5.0e7) {
-    throw InputError(p.section_where(), p.section() + ".type",
-                     "the explicit model has " + std::to_string(static_cast<long long>(rows)) +
-                         " state-action pairs, more than value iteration's limit of 50 million; " +
-                         (env.factored_model() ? std::string("use factored_value_iteration, which "
-                                                             "stores no transition rows")
-                                               : std::string("use tbvi, which samples it along "
-                                                             "trajectories")));
+  // The compiled model holds every (s, a) row and its outcomes, and two Q arrays go with it:
+  // estimated first, so that a model that cannot fit is refused in a second, not by bad_alloc
+  // (4-agent Rendezvous on 4x4 has 41 million rows of up to 81 outcomes).
+  const CompiledModelSize size = estimate_compiled_size(*model);
+  const std::string remedy = env.factored_model()
+                                 ? "use factored_value_iteration, which stores no transition rows"
+                                 : "use tbvi, which samples the model along trajectories";
+  const SourceLocation& where = p.section_where();
+  std::ostringstream what;
+  what << "value iteration's compiled model (" << static_cast<long long>(size.rows)
+       << " state-action pairs, about " << static_cast<long long>(size.outcomes) << " outcomes)";
+  if (size.outcomes > 0.95 * INT_MAX) {
+    throw InputError(where, p.section() + ".type",
+                     what.str() + " has more outcomes than its 32-bit index holds; " + remedy);
   }
+  MemoryBudget::current().require(size.bytes(2), what.str(), where, p.section() + ".type", remedy);
   return std::make_unique<ValueIteration>(*model, def);
 }
 

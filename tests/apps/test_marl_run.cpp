@@ -14,30 +14,11 @@ namespace marl {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::MarlRun;
 using testing::read_text;
+using testing::run_marl;
 using testing::source_dir;
 using testing::TempDir;
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs marl-run in `cwd` with the given arguments (no shell quoting needed: our paths and
-// arguments have no spaces or quotes).
-Result run_marl(const fs::path& cwd, const std::string& args) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string command = "cd '" + cwd.string() + "' && '" + MARL_RUN_BINARY + "' " + args +
-                              " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
 
 fs::path quickstart() {
   return source_dir() / "configs/quickstart.yaml";
@@ -45,7 +26,7 @@ fs::path quickstart() {
 
 TEST(Cli, QuickstartWritesEveryResultFile) {
   TempDir cwd;
-  const Result r = run_marl(cwd.path(), quickstart().string());
+  const MarlRun r = run_marl(cwd.path(), quickstart().string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const fs::path parent = cwd.path() / "results/quickstart";
@@ -136,13 +117,13 @@ TEST(Cli, DqnIsDeterministicAndEvalReproducesTheLastEvaluation) {
   const auto at = summary.find("\"eval_return_mean\": ");
   ASSERT_NE(at, std::string::npos);
   const std::string last = summary.substr(at + 20, summary.find(',', at) - at - 20);
-  const Result eval = run_marl(cwd.path(), "eval a");
+  const MarlRun eval = run_marl(cwd.path(), "eval a");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.out.rfind("eval: greedy return " + last + " +- ", 0), 0u)
       << eval.out << " vs " << last;
-  const Result other = run_marl(cwd.path(), "eval a --episodes 3");
+  const MarlRun other = run_marl(cwd.path(), "eval a --episodes 3");
   EXPECT_NE(other.out.find("over 3 episodes"), std::string::npos) << other.out;
-  const Result no_run = run_marl(cwd.path(), "eval nowhere");
+  const MarlRun no_run = run_marl(cwd.path(), "eval nowhere");
   EXPECT_EQ(no_run.exit_code, 2);
   EXPECT_EQ(no_run.err, "nowhere: error: not a run folder (it has no config.resolved.yaml)\n");
   // A tabular run replays the greedy policy of its values.csv, and repeats its evaluation too.
@@ -151,13 +132,13 @@ TEST(Cli, DqnIsDeterministicAndEvalReproducesTheLastEvaluation) {
   const auto vi_at = vi_summary.find("\"eval_return_mean\": ");
   const std::string vi_last =
       vi_summary.substr(vi_at + 20, vi_summary.find(',', vi_at) - vi_at - 20);
-  const Result vi = run_marl(cwd.path(), "eval vi");
+  const MarlRun vi = run_marl(cwd.path(), "eval vi");
   ASSERT_EQ(vi.exit_code, 0) << vi.err;
   EXPECT_EQ(vi.out.rfind("eval: greedy return " + vi_last + " +- ", 0), 0u) << vi.out;
   fs::remove(d / "vi/values.csv");
-  const Result no_model = run_marl(cwd.path(), "eval vi");
+  const MarlRun no_model = run_marl(cwd.path(), "eval vi");
   EXPECT_EQ(no_model.exit_code, 2);
-  EXPECT_EQ(no_model.err, "vi/values.csv: error: cannot read the run's values.csv\n");
+  EXPECT_EQ(no_model.err, "vi/values.csv: error: the run wrote this file, and it is gone\n");
 }
 
 // Every team learner through the command line: same seed, same bytes; eval of the saved
@@ -187,7 +168,7 @@ TEST(Cli, TeamLearnersAreDeterministicAndReplayTheirSavedPolicy) {
     EXPECT_NE(summary.find("\"eval_return_mean_agent1\": "), std::string::npos) << name;
     const auto at = summary.find("\"eval_return_mean\": ");
     const std::string last = summary.substr(at + 20, summary.find(',', at) - at - 20);
-    const Result eval = run_marl(d, "eval " + name);
+    const MarlRun eval = run_marl(d, "eval " + name);
     ASSERT_EQ(eval.exit_code, 0) << eval.err;
     EXPECT_EQ(eval.out.rfind("eval: greedy return " + last + " +- ", 0), 0u)
         << name << ": " << eval.out << " vs " << last;
@@ -208,7 +189,7 @@ TEST(Cli, VideoOfTheEvaluationAndOfASavedRun) {
   EXPECT_EQ(avi.substr(8, 4), "AVI ");
   EXPECT_EQ(avi, read_text(d / "b/evaluation.avi"));
   EXPECT_EQ(read_text(d / "a/evaluation.png").substr(1, 3), "PNG");
-  const Result eval = run_marl(cwd.path(), "eval a --video --episodes 1");
+  const MarlRun eval = run_marl(cwd.path(), "eval a --video --episodes 1");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("eval: video " + (fs::path("a") / "eval.avi").string()),
             std::string::npos)
@@ -220,9 +201,9 @@ TEST(Cli, VideoOfTheEvaluationAndOfASavedRun) {
 TEST(Cli, PixelObservationsFeedAConvolutionalNetwork) {
   TempDir cwd;
   const std::string config = (source_dir() / "configs/dqn_gridworld_pixels.yaml").string();
-  const Result r = run_marl(cwd.path(), config +
-                                            " --quiet algorithm.total_steps=600 "
-                                            "evaluation.every=300 evaluation.episodes=2 --out p");
+  const MarlRun r = run_marl(cwd.path(), config +
+                                             " --quiet algorithm.total_steps=600 "
+                                             "evaluation.every=300 evaluation.episodes=2 --out p");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string summary = read_text(cwd.path() / "p/summary.json");
   EXPECT_NE(summary.find("\"network_input\": \"1x16x16\""), std::string::npos) << summary;
@@ -232,9 +213,9 @@ TEST(Cli, PixelObservationsFeedAConvolutionalNetwork) {
 
 TEST(Cli, OverridesAndSeedReachTheResolvedConfig) {
   TempDir cwd;
-  const Result r = run_marl(cwd.path(), quickstart().string() +
-                                            " algorithm.gamma=0.8 environment.slip=0.1 "
-                                            "--seed=5 --out run --quiet");
+  const MarlRun r = run_marl(cwd.path(), quickstart().string() +
+                                             " algorithm.gamma=0.8 environment.slip=0.1 "
+                                             "--seed=5 --out run --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   const std::string resolved = read_text(cwd.path() / "run/config.resolved.yaml");
@@ -317,7 +298,8 @@ TEST(Cli, BadConfigsFailCleanly) {
        "20_top_level_list.yaml:1:1: error: the top level of a config must be a mapping of "
        "sections, found a list"},
       {"21_nan.yaml",
-       "21_nan.yaml:8:8: error: algorithm.eta: expected a real number > 0, found '.nan'"},
+       "21_nan.yaml:8:8: error: algorithm.eta: expected a real number > 0, found the non-finite "
+       "value '.nan'"},
       {"22_zero_eta.yaml",
        "22_zero_eta.yaml:8:8: error: algorithm.eta: 0 is out of range; expected a real number > "
        "0"},
@@ -380,6 +362,9 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"40_pst_too_many_targets.yaml",
        "40_pst_too_many_targets.yaml:3:46: error: environment.targets: 17 is out of range; "
        "expected an integer in [0, 16]"},
+      {"41_one_block.yaml",
+       "41_one_block.yaml:1:42: error: environment.blocks: 1 is out of range; expected an "
+       "integer in [2, 8]"},
   };
   const fs::path dir = source_dir() / "tests/data/bad_configs";
   std::size_t files = 0;
@@ -389,7 +374,7 @@ TEST(Cli, BadConfigsFailCleanly) {
   for (const auto& c : cases) {
     TempDir cwd;
     // Run from the config's folder so messages name it relative, as a user would see it.
-    const Result r = run_marl(dir, c.file + " --out " + (cwd.path() / "out").string());
+    const MarlRun r = run_marl(dir, c.file + " --out " + (cwd.path() / "out").string());
     EXPECT_EQ(r.exit_code, 2) << c.file;
     EXPECT_EQ(r.err, c.message + "\n") << c.file;
     EXPECT_EQ(r.out, "") << c.file;
@@ -429,14 +414,14 @@ TEST(Cli, BadCommandLinesFailCleanly) {
        "overrides as key.path=value (see marl-run --help)"},
       {(source_dir() / "configs/rendezvous3.yaml").string() + " environment.agents=4",
        (source_dir() / "configs/rendezvous3.yaml").string() +
-           ":9:12: error: algorithm.type: the explicit model has 174900625 state-action pairs, "
-           "more than value iteration's limit of 50 million; use tbvi, which samples it along "
-           "trajectories"},
+           ":9:12: error: algorithm.type: value iteration's compiled model (174900625 "
+           "state-action pairs, about 6578928001 outcomes) has more outcomes than its 32-bit "
+           "index holds; use tbvi, which samples the model along trajectories"},
       {config + " --out full",
        "command line: error: --out: 'full' is not empty; refusing to mix or overwrite results"},
   };
   for (const auto& [args, message] : cases) {
-    const Result r = run_marl(cwd.path(), args);
+    const MarlRun r = run_marl(cwd.path(), args);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(r.err, message + "\n") << args;
     EXPECT_FALSE(fs::exists(cwd.path() / "results")) << args;
@@ -449,13 +434,13 @@ TEST(Cli, BadCommandLinesFailCleanly) {
 TEST(Cli, ProgressFollowsTheOutput) {
   TempDir cwd;
   const std::string config = (source_dir() / "configs/figure9.yaml").string();
-  const Result plain = run_marl(cwd.path(), config + " --out a --progress-interval 0");
+  const MarlRun plain = run_marl(cwd.path(), config + " --out a --progress-interval 0");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_NE(plain.out.find("progress: tbvi 1/100000 (0.0%)"), std::string::npos) << plain.out;
   EXPECT_NE(plain.out.find(" eval "), std::string::npos);
   EXPECT_EQ(plain.out.find('\r'), std::string::npos);
   EXPECT_EQ(plain.err, "");
-  const Result quiet = run_marl(cwd.path(), config + " --out b --quiet --progress-interval 0");
+  const MarlRun quiet = run_marl(cwd.path(), config + " --out b --quiet --progress-interval 0");
   EXPECT_EQ(quiet.out, "");
   const std::string tty = cwd.path().string() + "/tty.txt";
   const std::string command = "script -qfc \"'" + std::string(MARL_RUN_BINARY) + "' " + config +
@@ -469,7 +454,7 @@ TEST(Cli, ProgressFollowsTheOutput) {
 
 TEST(Cli, ListShowsEveryComponentWithDefaults) {
   TempDir cwd;
-  const Result r = run_marl(cwd.path(), "--list");
+  const MarlRun r = run_marl(cwd.path(), "--list");
   ASSERT_EQ(r.exit_code, 0);
   for (const char* expected :
        {"environment (choose with environment.type):", "  gridworld: ", "slip", "default 0.2",
@@ -478,7 +463,7 @@ TEST(Cli, ListShowsEveryComponentWithDefaults) {
         "max_iterations", "default 1000", "evaluation:", "episodes", "experiment:", "seed"}) {
     EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
   }
-  const Result help = run_marl(cwd.path(), "--help");
+  const MarlRun help = run_marl(cwd.path(), "--help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("usage: marl-run CONFIG.yaml"), std::string::npos);
 }

@@ -89,8 +89,8 @@ TEST(Config, ErrorsPointAtLineAndColumn) {
             "test.yaml:10:19: error: algorithm.max_iterations: 1e10 is out of range; expected an "
             "integer in [1, 1000000000]");
   EXPECT_EQ(error_of(kValid + "  max_iterations: 99999999999999999999999\n"),
-            "test.yaml:10:19: error: algorithm.max_iterations: expected an integer in [1, "
-            "1000000000], found '99999999999999999999999'");
+            "test.yaml:10:19: error: algorithm.max_iterations: 99999999999999999999999 is too "
+            "large for a 64-bit integer; expected an integer in [1, 1000000000]");
   EXPECT_EQ(error_of(kValid + "  max_iterations: 2.5\n"),
             "test.yaml:10:19: error: algorithm.max_iterations: expected an integer in [1, "
             "1000000000], found '2.5'");

@@ -77,6 +77,11 @@ TEST(BlocksWorld, StateCountsMatchEnumeration) {
   for (auto variant : {BlocksWorldDef::Variant::Report, BlocksWorldDef::Variant::Rlpy}) {
     for (int n = 1; n <= 5; ++n) {
       EXPECT_EQ(blocksworld_state_count(variant, n), count_by_enumeration(variant, n)) << n;
+      // One block has one state, the goal: the model refuses it (nothing to plan).
+      if (n == 1) {
+        EXPECT_THROW(model(variant, n), std::invalid_argument);
+        continue;
+      }
       EXPECT_EQ(static_cast<std::uint64_t>(model(variant, n).num_states()),
                 blocksworld_state_count(variant, n));
     }
@@ -88,7 +93,7 @@ TEST(BlocksWorld, StateCountsMatchEnumeration) {
 
 TEST(BlocksWorld, RankUnrankRoundTripsOverAllStates) {
   for (auto variant : {BlocksWorldDef::Variant::Report, BlocksWorldDef::Variant::Rlpy}) {
-    for (int n = 1; n <= 5; ++n) {
+    for (int n = 2; n <= 5; ++n) {
       const auto m = model(variant, n);
       std::set<std::vector<std::vector<int>>> seen;
       for (int s = 0; s < m.num_states(); ++s) {

@@ -1,6 +1,8 @@
 // Topologies from YAML, initialisation, target copies, save/load and the allocation-free step.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -188,6 +190,18 @@ TEST(Serialization, RefusesBadFilesAndChangesNothing) {
             prefix + "text.bin: error: cannot load network: not a marl-run network file");
   EXPECT_EQ(message(dir.path() / "missing.bin"),
             prefix + "missing.bin: error: cannot load network: No such file or directory");
+  // A NaN weight in a file whose own checksum is valid (written by save_network itself).
+  Trained poisoned = make_trained(3);
+  poisoned.net->params()[5] = std::numeric_limits<float>::quiet_NaN();
+  save_network(dir.path() / "nan.bin", *poisoned.net, poisoned.opt.get());
+  EXPECT_EQ(message(dir.path() / "nan.bin"),
+            prefix +
+                "nan.bin: error: cannot load network: a parameter is not finite (NaN or "
+                "infinity)");
+  // Not a regular file: a folder (a FIFO or a device is refused the same way, without a read).
+  std::filesystem::create_directory(dir.path() / "folder.bin");
+  EXPECT_EQ(message(dir.path() / "folder.bin"),
+            prefix + "folder.bin: error: cannot load network: not a regular file");
   // Another topology.
   Network<float> wide(parse_network_def("{layers: [{dense: 17, activation: relu}]}"), {3, 1, 1}, 2);
   EXPECT_THROW(load_network(good, wide), InputError);

@@ -69,6 +69,26 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(r.stderr.count("FAILED (exit 2)"), 4)
         self.assertIn("algorithm.gamma: 2.0 is out of range", r.stderr)
 
+    def test_diverged_runs_are_results_and_are_not_rerun(self):
+        text = f"""name: d
+base: {ROOT}/configs/quickstart.yaml
+grid:
+  environment.step_reward: [-0.04, 1e308]
+  environment.goal_reward: [1, 1e308]
+seeds: 1
+"""
+        out = self.dir / "out"
+        r = run_script("sweep.py", self.write(text), "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        # A reward of 1e308 on every step overflows the values (1e308 + 0.9 1e308 is inf); a goal
+        # reward of 1e308 alone does not.
+        self.assertEqual(r.stderr.count("sweep: diverged: environment.step_reward=1e308,"), 2,
+                         r.stderr)
+        statuses = sorted(json.loads(p.read_text())["status"] for p in out.rglob("summary.json"))
+        self.assertEqual(statuses, ["completed"] * 2 + ["diverged"] * 2)
+        r = run_script("sweep.py", self.write(text), "--out", out)
+        self.assertIn("4 already finished", r.stdout)
+
     def test_bad_sweep_files(self):
         cases = [("grid: {a: [1]}\n", "missing required key 'base'"),
                  (SWEEP + "gird: {}\n", "unknown key 'gird'"),

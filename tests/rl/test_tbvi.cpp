@@ -70,8 +70,9 @@ TEST(Tbvi, TabularNearTheOptimumOnTwoUavPst) {
   EXPECT_LE(o.policy_value, o.optimum + 1e-9);
 }
 
-// Linear TBVI with a full step over 13 active features diverges on PST; that is reported as
-// such, never as a quiet (converged) run.
+// Linear TBVI with a full step over 13 active features diverges on PST; the run stops at the
+// first non-finite |delta| with a Divergence (status "diverged", exit 1), never as a quiet
+// (converged) run, and its curve ends with that trajectory's row.
 TEST(Tbvi, DivergenceIsReportedAsSuch) {
   PstDef pst;
   pst.agents = 2;
@@ -82,9 +83,24 @@ TEST(Tbvi, DivergenceIsReportedAsSuch) {
   def.q_init = 0;
   def.alpha = 1;
   def.max_trajectories = 5000;
-  const Outcome o = run_tbvi(env, def, 0);
-  EXPECT_NE(o.metrics.find("\"diverged\": true"), std::string::npos) << o.metrics;
-  EXPECT_NE(o.metrics.find("\"converged\": false"), std::string::npos) << o.metrics;
+  testing::TempDir dir;
+  const RngStreams rngs(0);
+  RunContext ctx(env, rngs, EvaluationSettings{1, 1000000000}, dir.path(), nullptr);
+  Tbvi tbvi(*env.tabular_model(), def, env.forbids_masked_actions());
+  try {
+    tbvi.run(ctx);
+    FAIL() << "a diverging run completed";
+  } catch (const Divergence& d) {
+    EXPECT_GT(d.step(), 1);
+    EXPECT_LT(d.step(), 5000);
+    EXPECT_FALSE(std::isfinite(d.value()));
+    ctx.finish();
+    const auto curve = testing::read_curve(dir.path() / "curves.csv");
+    ASSERT_EQ(static_cast<long long>(curve.size()), d.step());
+    EXPECT_TRUE(std::isfinite(curve.front().at("max_delta")));
+    EXPECT_FALSE(std::isfinite(curve.back().at("max_delta")) &&
+                 std::isfinite(curve.back().at("q_start")));
+  }
 }
 
 TEST(Tbvi, TabularReachesTheOptimumOnGridWorld) {

@@ -1,0 +1,81 @@
+#include "core/memory.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace marl {
+
+namespace {
+const MemoryBudget* g_current = nullptr;
+}  // namespace
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 0;
+  return static_cast<double>(pages) * static_cast<double>(page);
+}
+
+std::string format_bytes(double bytes) {
+  static const char* const units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int u = 0;
+  while (bytes >= 1024 && u < 6) {
+    bytes /= 1024;
+    ++u;
+  }
+  char text[64];
+  if (u == 0) {
+    std::snprintf(text, sizeof text, "%.0f bytes", bytes);
+  } else {
+    std::snprintf(text, sizeof text, bytes < 10 ? "%.2f %s" : "%.1f %s", bytes, units[u]);
+  }
+  return text;
+}
+
+MemoryBudget::MemoryBudget(double limit_gib, SourceLocation where) : where_(std::move(where)) {
+  if (limit_gib > 0) {
+    limit_ = limit_gib * 1024.0 * 1024.0 * 1024.0;
+    source_ = "experiment.memory_limit";
+  } else {
+    const double physical = physical_memory_bytes();
+    // Unknown physical memory: no limit rather than a wrong one.
+    limit_ = physical > 0 ? kDefaultShare * physical : INFINITY;
+    source_ = "the default experiment.memory_limit, " +
+              std::to_string(static_cast<int>(kDefaultShare * 100)) + "% of this machine's " +
+              format_bytes(physical);
+  }
+}
+
+void MemoryBudget::require(double bytes, const std::string& what, const SourceLocation& where,
+                           const std::string& key_path, const std::string& remedy) const {
+  if (fits(bytes)) return;
+  throw InputError(where, key_path,
+                   what + " would need about " + format_bytes(bytes) +
+                       ", more than the memory limit of " + format_bytes(limit_) + " (" + source_ +
+                       "); " + remedy + ", or raise experiment.memory_limit (GiB)");
+}
+
+void MemoryBudget::require(double bytes, const std::string& what, const Params& params,
+                           const std::string& key) const {
+  const auto* entry = params.find(key);
+  const std::string path = params.section() + "." + key;
+  require(bytes, what, entry ? entry->where : params.section_where(), path, "lower " + path);
+}
+
+const MemoryBudget& MemoryBudget::current() {
+  if (g_current) return *g_current;
+  static const MemoryBudget fallback(0, {"the default memory limit", 0, 0});
+  return fallback;
+}
+
+ScopedMemoryBudget::ScopedMemoryBudget(const MemoryBudget& budget) : previous_(g_current) {
+  g_current = &budget;
+}
+
+ScopedMemoryBudget::~ScopedMemoryBudget() {
+  g_current = previous_;
+}
+
+}  // namespace marl

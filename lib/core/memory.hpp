@@ -1,0 +1,68 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/schema.hpp"
+
+namespace marl {
+
+/// How much memory a run may plan to use: `experiment.memory_limit`, or by default a share of the
+/// machine's physical memory. Every large allocation (a compiled model, a replay buffer, a
+/// network, a feature table) is estimated from the config and checked here before it is made, so
+/// that a config that cannot fit is refused in a second with exit 2 instead of ending in
+/// std::bad_alloc after minutes and gigabytes.
+class MemoryBudget {
+ public:
+  /// The share of physical memory that the default limit allows.
+  static constexpr double kDefaultShare = 0.8;
+
+  /// A budget of `limit_gib` GiB set at `where`; 0 means kDefaultShare of physical memory.
+  MemoryBudget(double limit_gib, SourceLocation where);
+
+  /// The limit in bytes.
+  double limit_bytes() const { return limit_; }
+
+  /// Refuses `what`, estimated at `bytes`, with an InputError at `where` about `key_path` (the
+  /// config key that sets its size): the message gives the estimate, the limit and `remedy` (what
+  /// to change, "lower replay.capacity"), and names experiment.memory_limit.
+  void require(double bytes, const std::string& what, const SourceLocation& where,
+               const std::string& key_path, const std::string& remedy) const;
+  /// The same about `key` of the section `params`, with the remedy "lower <section>.<key>".
+  void require(double bytes, const std::string& what, const Params& params,
+               const std::string& key) const;
+  /// Whether `bytes` fit.
+  bool fits(double bytes) const { return bytes <= limit_; }
+
+  /// The budget of the run being built (set by the runner with ScopedMemoryBudget; otherwise the
+  /// default). Components read it where they size their allocations; a global because every
+  /// builder, through every registry, may need it.
+  static const MemoryBudget& current();
+
+ private:
+  double limit_;
+  std::string source_;  // how the limit was set, for the message
+  SourceLocation where_;
+};
+
+/// Makes `budget` the current one while it lives (the runner, around building and running).
+class ScopedMemoryBudget {
+ public:
+  /// Installs `budget`; it must outlive this object.
+  explicit ScopedMemoryBudget(const MemoryBudget& budget);
+  ~ScopedMemoryBudget();
+  ScopedMemoryBudget(const ScopedMemoryBudget&) = delete;
+  ScopedMemoryBudget& operator=(const ScopedMemoryBudget&) = delete;
+
+ private:
+  const MemoryBudget* previous_;
+};
+
+/// The machine's physical memory in bytes (sysconf), 0 if unknown.
+double physical_memory_bytes();
+
+/// "1.5 GiB", "320 MiB", "12 KiB", "800 bytes".
+std::string format_bytes(double bytes);
+
+}  // namespace marl

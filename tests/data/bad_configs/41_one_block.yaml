@@ -1,0 +1,2 @@
+environment: {type: blocksworld, blocks: 1}
+algorithm: {type: value_iteration}
