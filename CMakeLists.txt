@@ -12,6 +12,7 @@ endif()
 option(MARL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MARL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MARL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MARL_FUZZ "Build the libFuzzer targets (clang only; every object gets coverage hooks)" OFF)
 option(MARL_NATIVE "Optimise for this machine's CPU (-march=native); binaries then need it" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

@@ -24,6 +24,15 @@ if(MARL_SANITIZE)
   target_link_options(marl_options INTERFACE ${_marl_san})
 endif()
 
+if(MARL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MARL_FUZZ needs clang (libFuzzer); configure with CXX=clang++-14")
+  endif()
+  # Coverage hooks in every object, so the fuzz targets (linked with -fsanitize=fuzzer) are
+  # guided through the library's code; the other programs of the build run unchanged.
+  target_compile_options(marl_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
+
 # Components register themselves with static registrar objects beside their implementation.
 # A static archive would drop those unreferenced objects, so component modules are OBJECT
 # libraries. An OBJECT library's objects reach only the targets that name it directly (not

@@ -13,6 +13,8 @@ packages=(
 )
 if [[ "${1:-}" == "--test" ]]; then
   packages+=(libgtest-dev libbenchmark-dev clang-format doxygen
+             # the sanitizer build and the libFuzzer targets of the input loaders
+             clang-14 libclang-rt-14-dev
              python3 python3-numpy python3-matplotlib python3-yaml
              # a real one-node Slurm cluster for the sweep backend's test
              slurmctld slurmd slurm-client munge)

@@ -20,8 +20,10 @@ in <out>/sweep.json. Each run's stdout and stderr go to <out>/logs/<combination>
     scripts/sweep.py SWEEP.yaml --backend slurm [--wait] [--dry-run] [--partition P] ...
 
 A finished run (summary.json with status completed, or diverged: the same seed would diverge
-again) is skipped, so an interrupted sweep resumes where it stopped; an unfinished run folder is
-cleared and run again. A failed run is reported and the others carry on; a diverged run is a result
+again) is skipped, so an interrupted sweep resumes where it stopped; an unfinished run that left a
+checkpoint is continued with `marl-run resume` (to the bytes an uninterrupted run writes), any
+other unfinished run folder is cleared and run again. Slurm tasks are submitted with --requeue, so
+a preempted task goes back in the queue and resumes from its checkpoint. A failed run is reported and the others carry on; a diverged run is a result
 (its curve up to the divergence is kept) and is listed; the exit status is 1 if any run failed, 2
 for a bad sweep file.
 """
@@ -175,9 +177,25 @@ def diverged(run):
     return runs.finished(run["dir"]) and not runs.completed(run["dir"])
 
 
-def prepare(run):
-    """Clear an unfinished run folder so that marl-run starts it afresh."""
+def resumable(run):
+    """Whether an unfinished run left a checkpoint (marl-run resume then continues it to the
+    bytes an uninterrupted run writes)."""
     run_dir = Path(run["dir"])
+    return (not (run_dir / "summary.json").exists() and
+            any((run_dir / name).is_file()
+                for name in ("checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new")))
+
+
+def resume_command(run, marl_run):
+    return [marl_run, "resume", run["dir"], "--quiet"]
+
+
+def prepare(run):
+    """Clear an unfinished run folder that has no checkpoint, so that marl-run starts it afresh."""
+    run_dir = Path(run["dir"])
+    Path(run["stdout"]).parent.mkdir(parents=True, exist_ok=True)
+    if resumable(run):
+        return
     if run_dir.exists():
         shutil.rmtree(run_dir)
     run_dir.parent.mkdir(parents=True, exist_ok=True)
@@ -217,10 +235,12 @@ def run_local(sweep, runs, marl_run, workers, quiet):
             print(line, flush=True)
 
     def one(run):
+        resume = resumable(run)
         prepare(run)
-        with open(run["stdout"], "w") as out, open(run["stderr"], "w") as err:
-            rc = subprocess.call(command(run, sweep, marl_run), stdout=out, stderr=err,
-                                 stdin=subprocess.DEVNULL)
+        argv = resume_command(run, marl_run) if resume else command(run, sweep, marl_run)
+        with open(run["stdout"], "a" if resume else "w") as out, \
+                open(run["stderr"], "a" if resume else "w") as err:
+            rc = subprocess.call(argv, stdout=out, stderr=err, stdin=subprocess.DEVNULL)
         with lock:
             done[0] += 1
             if not finished(run):
@@ -248,6 +268,7 @@ def run_local(sweep, runs, marl_run, workers, quiet):
 def slurm_script(sweep, out, runs, marl_run, options):
     lines = "\n".join(shlex.join(command(r, sweep, marl_run)) + " > " + shlex.quote(r["stdout"]) +
                       " 2> " + shlex.quote(r["stderr"]) for r in runs)
+    marl_run_quoted = shlex.quote(marl_run)
     resources = []
     for key, flag in (("partition", "--partition"), ("time", "--time"),
                       ("cpus_per_task", "--cpus-per-task"), ("mem", "--mem")):
@@ -261,6 +282,8 @@ def slurm_script(sweep, out, runs, marl_run, options):
         f"#SBATCH --job-name={sweep['name']}",
         f"#SBATCH --array=0-{len(runs) - 1}",
         f"#SBATCH --output={out}/logs/slurm-%A_%a.out",
+        # A preempted task goes back in the queue, and resumes from its checkpoint.
+        "#SBATCH --requeue",
     ] + resources)
     return f"""{header}
 # One array task per run of sweep '{sweep['name']}' ({len(runs)} runs); task i runs line i + 1.
@@ -273,6 +296,16 @@ line=$(printf '%s\\n' "$commands" | sed -n "$((SLURM_ARRAY_TASK_ID + 1))p")
 run_dir=$(printf '%s\\n' "$line" | sed -E 's/.* --out ([^ ]+) --quiet.*/\\1/')
 if [ -f "$run_dir/summary.json" ] && grep -qE '"status": "(completed|diverged)"' "$run_dir/summary.json"; then
   exit 0
+fi
+if [ ! -f "$run_dir/summary.json" ]; then
+  for checkpoint in checkpoint.new checkpoint.bin checkpoint.prev.bin; do
+    if [ -f "$run_dir/$checkpoint" ]; then
+      # Killed or preempted after a checkpoint: continue it, to the same bytes.
+      out_log=$(printf '%s\n' "$line" | sed -E 's/.* > ([^ ]+) 2> ([^ ]+)$/\1/')
+      err_log=$(printf '%s\n' "$line" | sed -E 's/.* > ([^ ]+) 2> ([^ ]+)$/\2/')
+      exec {marl_run_quoted} resume "$run_dir" --quiet >> "$out_log" 2>> "$err_log"
+    fi
+  done
 fi
 rm -rf "$run_dir"
 mkdir -p "$(dirname "$run_dir")"

@@ -2,7 +2,8 @@
 # Installs what is missing, checks formatting, builds the API reference (failing on undocumented
 # public interfaces of lib/core), builds and runs the whole test suite twice: a
 # Release build (with the benchmarks, which also get a short smoke run) and an
-# AddressSanitizer + UndefinedBehaviorSanitizer build.
+# AddressSanitizer + UndefinedBehaviorSanitizer build with clang, whose libFuzzer targets then
+# fuzz the input loaders for a few seconds each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -33,15 +34,18 @@ for b in build/test/bench/bench_*; do
   "$b" --benchmark_min_time=0.01 > /dev/null
 done
 
-echo "== AddressSanitizer + UBSan build and tests"
-cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-  -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=OFF -DMARL_SANITIZE=ON > /dev/null
+echo "== AddressSanitizer + UBSan build (clang, with the libFuzzer targets) and tests"
+CXX=clang++-14 CC=clang-14 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug \
+  -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=OFF -DMARL_SANITIZE=ON -DMARL_FUZZ=ON > /dev/null
 cmake --build build/asan -j "$jobs"
 # The long convergence runs of the value and team learners are left to the Release run above:
 # under the sanitizers they take seven minutes and exercise no code that their short tests
 # (determinism, save/eval, masks, curves, the command-line round trips) do not.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
 slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants|'
-slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst)'
+slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Resume\.KilledRunsEndAsIfNeverStopped)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
+
+echo "== Fuzzing the input loaders (config, maps, game, vehicle and model files), 8 s each"
+scripts/fuzz.sh build/asan 8

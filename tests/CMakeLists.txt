@@ -7,6 +7,7 @@ add_executable(marl_tests
   alloc_counter.cpp
   apps/test_marl_run.cpp
   apps/test_marl_run_failures.cpp
+  apps/test_marl_run_resume.cpp
   core/test_config.cpp
   core/test_fields.cpp
   core/test_joint_action_space.cpp
@@ -52,3 +53,13 @@ target_compile_definitions(marl_tests PRIVATE
   MARL_RUN_BINARY="$<TARGET_FILE:marl-run>")
 add_dependencies(marl_tests marl-run)
 gtest_discover_tests(marl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# libFuzzer targets of the input loaders (MARL_FUZZ=ON, clang): scripts/fuzz.sh runs them.
+if(MARL_FUZZ)
+  foreach(target fuzz_config fuzz_grid_map fuzz_game_file fuzz_model_file fuzz_vehicle_file)
+    add_executable(${target} fuzz/${target}.cpp)
+    marl_program(${target} ${MARL_ALL_MODULES})
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(${target} PRIVATE MARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

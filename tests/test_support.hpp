@@ -56,6 +56,13 @@ inline MarlRun run_marl(const std::filesystem::path& cwd, const std::string& arg
   return r;
 }
 
+// Runs a shell command in `cwd`; its exit code.
+inline int shell(const std::filesystem::path& cwd, const std::string& command) {
+  const std::string line = "cd '" + cwd.string() + "' && { " + command + "; }";
+  const int status = std::system(line.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // A fresh empty folder under the system temp dir, removed when the object goes.
 class TempDir {
  public:

@@ -24,6 +24,7 @@ constexpr int kExitBadInput = 2;
 const char* const kUsage =
     R"(usage: marl-run CONFIG.yaml [key.path=value ...] [--out DIR] [--seed N] [--quiet]
        marl-run eval RUN_DIR [--episodes N] [--video]
+       marl-run resume RUN_DIR [--quiet]
        marl-run --list | --help | --version
 
 Runs the experiment described by CONFIG.yaml and writes its results to
@@ -33,6 +34,10 @@ summary.json and the algorithm's own files.
   eval RUN_DIR    reload the model a run saved and evaluate its greedy policy (the run's
                   seed and evaluation stream, so it repeats the run's last evaluation);
                   --video also writes RUN_DIR/eval.avi (MJPG) and eval.png
+  resume RUN_DIR  continue a killed run from its last checkpoint (value_iteration and dqn
+                  write one every experiment.checkpoint_seconds, default 300, or
+                  experiment.checkpoint_every units); the finished folder is the same, byte
+                  for byte, as if the run had never stopped
   key.path=value  override a config value before validation, e.g. algorithm.gamma=0.95
                   or environment.map=configs/maps/4x5.txt (values are YAML)
   --out DIR       write the run into DIR (which must be empty or not exist)
@@ -157,8 +162,39 @@ int evaluate(const std::vector<std::string>& args) {
   return 0;
 }
 
+// Where a run prints: nothing when quiet, else progress redrawn on a terminal or plain lines.
+marl::RunOptions console_options(bool quiet, double progress_interval) {
+  marl::RunOptions options;
+  options.console = quiet ? nullptr : &std::cout;
+  options.progress.mode = quiet                     ? marl::ProgressSettings::Mode::Off
+                          : ::isatty(STDOUT_FILENO) ? marl::ProgressSettings::Mode::Terminal
+                                                    : marl::ProgressSettings::Mode::Plain;
+  options.progress.interval_s = progress_interval;
+  return options;
+}
+
+int resume(const std::vector<std::string>& args) {
+  std::optional<std::string> run_dir;
+  bool quiet = false;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--quiet") {
+      quiet = true;
+    } else if (!run_dir && !args[i].starts_with("--")) {
+      run_dir = args[i];
+    } else {
+      bad_cli("unexpected argument '" + args[i] + "' for resume");
+    }
+  }
+  if (!run_dir) bad_cli("resume needs a run folder");
+  const marl::RunOptions options = console_options(quiet, 5.0);
+  const marl::RunOutcome outcome = marl::resume_run(*run_dir, options);
+  if (!quiet) std::cout << "marl-run: results in " << outcome.run_dir.string() << "/" << std::endl;
+  return 0;
+}
+
 int run(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "eval") return evaluate(args);
+  if (!args.empty() && args[0] == "resume") return resume(args);
   for (const auto& a : args) {
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;
@@ -182,13 +218,8 @@ int run(const std::vector<std::string>& args) {
   const marl::ExperimentSpec spec =
       marl::resolve_experiment(doc, std::filesystem::path(*cli.config).stem().string());
 
-  marl::RunOptions options;
+  marl::RunOptions options = console_options(cli.quiet, cli.progress_interval);
   if (cli.out) options.out_dir = *cli.out;
-  options.console = cli.quiet ? nullptr : &std::cout;
-  options.progress.mode = cli.quiet                 ? marl::ProgressSettings::Mode::Off
-                          : ::isatty(STDOUT_FILENO) ? marl::ProgressSettings::Mode::Terminal
-                                                    : marl::ProgressSettings::Mode::Plain;
-  options.progress.interval_s = cli.progress_interval;
   const marl::RunOutcome outcome = marl::run_experiment(spec, options);
   if (!cli.quiet) {
     std::cout << "marl-run: results in " << outcome.run_dir.string() << "/" << std::endl;

@@ -1,8 +1,10 @@
 #include "core/algorithm.hpp"
 
-#include <stdexcept>
-
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <ostream>
+#include <stdexcept>
 
 #include "core/error.hpp"
 
@@ -27,9 +29,102 @@ Environment& RunContext::evaluation_env() {
 }
 
 void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
+  std::vector<CurveWriter::Column> wall = {{"row", CurveWriter::ColumnKind::Int}, {"wall_time_s"}};
+  if (restored_) {
+    curve_ =
+        CurveWriter::resume(run_dir_ / "curves.csv", std::move(columns), restored_curve_bytes_);
+    wall_ =
+        CurveWriter::resume(run_dir_ / "curves_wall.csv", std::move(wall), restored_wall_bytes_);
+    return;
+  }
   curve_ = CurveWriter(run_dir_ / "curves.csv", std::move(columns));
-  wall_ = CurveWriter(run_dir_ / "curves_wall.csv",
-                      {{"row", CurveWriter::ColumnKind::Int}, {"wall_time_s"}});
+  wall_ = CurveWriter(run_dir_ / "curves_wall.csv", std::move(wall));
+}
+
+namespace {
+constexpr char kCheckpointMagic[8] = {'M', 'A', 'R', 'L', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kCheckpointVersion = 1;
+}  // namespace
+
+void RunContext::set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
+                              std::uint64_t wall_bytes, long long rows) {
+  last_checkpoint_units_ = restored.units;
+  restored_ = std::move(restored);
+  restored_curve_bytes_ = curve_bytes;
+  restored_wall_bytes_ = wall_bytes;
+  rows_ = rows;
+}
+
+bool RunContext::checkpoint_due(long long units) const {
+  if (checkpoints_.every > 0 && units - last_checkpoint_units_ >= checkpoints_.every) return true;
+  return checkpoints_.seconds > 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_)
+                 .count() >= checkpoints_.seconds;
+}
+
+void RunContext::save_checkpoint(long long units, const std::function<void(StateWriter&)>& save) {
+  StateWriter learner;
+  save(learner);
+  StateWriter w;
+  for (char c : kCheckpointMagic) w.put(c);
+  w.put(kCheckpointVersion);
+  w.put(static_cast<std::int64_t>(units));
+  w.put(curve_.bytes_written());
+  w.put(wall_.bytes_written());
+  w.put(static_cast<std::int64_t>(rows_));
+  w.put_text(learner.bytes());
+  std::string bytes = w.bytes();
+  const std::uint64_t checksum = fnv1a64(bytes);
+  bytes.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+  // The new file complete under its own name first; then the old one steps aside. A kill between
+  // the renames leaves checkpoint.new and checkpoint.prev.bin, both whole.
+  const std::filesystem::path next = run_dir_ / "checkpoint.new";
+  write_file_atomically(next, bytes);
+  std::error_code ec;
+  if (std::filesystem::exists(run_dir_ / "checkpoint.bin", ec)) {
+    std::filesystem::rename(run_dir_ / "checkpoint.bin", run_dir_ / "checkpoint.prev.bin", ec);
+  }
+  std::filesystem::rename(next, run_dir_ / "checkpoint.bin", ec);
+  if (ec) throw std::runtime_error("cannot write checkpoint.bin: " + ec.message());
+  last_checkpoint_units_ = units;
+  last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+void RunContext::remove_checkpoints() const {
+  std::error_code ec;
+  for (const char* name : {"checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new"}) {
+    std::filesystem::remove(run_dir_ / name, ec);
+  }
+}
+
+std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof(std::uint64_t)) return std::nullopt;
+  const std::size_t end = bytes.size() - sizeof(std::uint64_t);
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + end, sizeof stored);
+  if (fnv1a64(std::string_view(bytes).substr(0, end)) != stored) return std::nullopt;
+  try {
+    StateReader r(std::string_view(bytes).substr(0, end), path.string());
+    for (char c : kCheckpointMagic) {
+      if (r.get<char>() != c) return std::nullopt;
+    }
+    if (r.get<std::uint32_t>() != kCheckpointVersion) return std::nullopt;
+    CheckpointFile file;
+    file.restored.units = r.get<std::int64_t>();
+    file.curve_bytes = r.get<std::uint64_t>();
+    file.wall_bytes = r.get<std::uint64_t>();
+    file.rows = r.get<std::int64_t>();
+    file.restored.learner = r.get_text();
+    file.restored.file = path.string();
+    if (!r.at_end()) return std::nullopt;
+    return file;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 void RunContext::log(std::span<const double> row) {

@@ -5,10 +5,12 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/checkpoint.hpp"
 #include "core/environment.hpp"
 #include "core/evaluation.hpp"
 #include "core/progress.hpp"
@@ -25,6 +27,22 @@ struct EvaluationSettings {
   bool video = false;  ///< after the run, replay the saved policy into evaluation.avi
   int video_episodes = 1;  ///< episodes in the video
   int frame_size = 480;    ///< pixels
+};
+
+/// When a resumable learner writes its checkpoint (experiment.checkpoint_every and
+/// checkpoint_seconds): after `every` of its units, or `seconds` of wall-clock time, whichever
+/// comes first; 0 turns that trigger off. The learner takes it at its next point of rest (an
+/// episode boundary), so a checkpoint never changes what the run computes.
+struct CheckpointSettings {
+  long long every = 0;   ///< learner units (steps, iterations); 0: off
+  double seconds = 300;  ///< wall-clock seconds; 0: off
+};
+
+/// A checkpoint read back for `marl-run resume`: where the learner was, and its state.
+struct RestoredCheckpoint {
+  long long units = 0;  ///< the learner's units done at the checkpoint
+  std::string file;     ///< which checkpoint file it came from
+  std::string learner;  ///< the learner's own bytes (StateWriter)
 };
 
 /// Everything an algorithm may touch while it runs. It never opens files itself: curves,
@@ -70,6 +88,22 @@ class RunContext {
 
   /// Called by the runner after Algorithm::run returns.
   void finish();
+
+  /// How checkpoints are triggered (the runner sets it from the config).
+  void set_checkpoints(CheckpointSettings settings) { checkpoints_ = settings; }
+  /// Makes this context resume from `restored`: begin_curve continues the curve files at the
+  /// checkpoint's rows, and restored() gives the learner its state.
+  void set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
+                    std::uint64_t wall_bytes, long long rows);
+  /// The checkpoint to resume from, or nullptr for a fresh run.
+  const RestoredCheckpoint* restored() const { return restored_ ? &*restored_ : nullptr; }
+  /// Whether a checkpoint is due at `units` of the learner's work.
+  bool checkpoint_due(long long units) const;
+  /// Writes checkpoint.bin atomically: the curve so far (its length), `units`, and what `save`
+  /// writes of the learner's state; the previous checkpoint is kept as checkpoint.prev.bin.
+  void save_checkpoint(long long units, const std::function<void(StateWriter&)>& save);
+  /// Removes the checkpoint files (the run completed).
+  void remove_checkpoints() const;
   /// The metrics set so far.
   const JsonObject& metrics() const { return metrics_; }
   /// The run folder.
@@ -89,7 +123,24 @@ class RunContext {
   long long rows_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   JsonObject metrics_;
+  CheckpointSettings checkpoints_;
+  long long last_checkpoint_units_ = 0;
+  std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  std::optional<RestoredCheckpoint> restored_;
+  std::uint64_t restored_curve_bytes_ = 0, restored_wall_bytes_ = 0;
 };
+
+/// A checkpoint file as read back: the learner's part and where the curve files stood.
+struct CheckpointFile {
+  RestoredCheckpoint restored;    ///< the learner's state and units
+  std::uint64_t curve_bytes = 0;  ///< curves.csv.partial's length at the checkpoint
+  std::uint64_t wall_bytes = 0;   ///< curves_wall.csv.partial's length
+  long long rows = 0;             ///< curve rows at the checkpoint
+};
+
+/// The checkpoint in `path`, or nothing when the file is missing, truncated, corrupted (its
+/// checksum) or of another format version.
+std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path);
 
 /// The final greedy evaluation as summary metrics (eval_return_mean, eval_return_std,
 /// eval_discounted_return_mean, eval_episodes).
@@ -113,6 +164,9 @@ class Algorithm {
   virtual bool reads_observations() const { return false; }
   /// Whether evaluate_saved works for this algorithm (checked before a run that needs it).
   virtual bool can_evaluate_saved() const { return false; }
+  /// Whether run() writes checkpoints (RunContext::save_checkpoint) and resumes from
+  /// RunContext::restored(), reproducing the uninterrupted run byte for byte.
+  virtual bool resumable() const { return false; }
   /// See the comment above: the saved policy of `run_dir` evaluated on `env`.
   virtual ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                      const RngStreams& rngs, int episodes);

@@ -1,9 +1,13 @@
 #include "core/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -92,6 +96,64 @@ bool in_range(const ParamSpec& spec, double v) {
   return true;
 }
 
+// Sees a document's events, to count documents without YAML::LoadAll: in yaml-cpp 0.7 LoadAll
+// loops forever (allocating) on a stray flow indicator such as a ',' at the top level (fixed
+// upstream in yaml-cpp PR 1319; found here by fuzzing). There the parser reports, again and
+// again, a document that is one null node at the same place.
+class DocumentEvents final : public YAML::EventHandler {
+ public:
+  bool only_null() const { return nodes_ == 1 && null_; }
+  const YAML::Mark& mark() const { return mark_; }
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override {
+    if (nodes_++ == 0) mark_ = mark;
+    null_ = true;
+  }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { ++nodes_; }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    ++nodes_;
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    ++nodes_;
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    ++nodes_;
+  }
+  void OnMapEnd() override {}
+
+ private:
+  int nodes_ = 0;
+  bool null_ = false;
+  YAML::Mark mark_ = YAML::Mark::null_mark();
+};
+
+int count_documents(std::string_view text, const std::string& display_name) {
+  std::istringstream in{std::string(text)};
+  YAML::Parser parser(in);
+  int count = 0;
+  std::optional<YAML::Mark> last_null;
+  for (DocumentEvents events; parser.HandleNextDocument(events); events = DocumentEvents()) {
+    if (events.only_null()) {
+      const YAML::Mark& m = events.mark();
+      if (last_null && last_null->pos == m.pos) {
+        const auto at = static_cast<std::size_t>(m.pos);
+        const std::string what =
+            at < text.size() ? "'" + printable(text.substr(at, 1)) + "'" : std::string("the end");
+        throw InputError(at_mark(display_name, m), "", "malformed YAML: unexpected " + what);
+      }
+      last_null = m;
+    }
+    ++count;
+  }
+  return count;
+}
+
 }  // namespace
 
 ConfigDocument::ConfigDocument(YAML::Node root, std::string display_name, fs::path base_dir)
@@ -101,15 +163,35 @@ ConfigDocument::ConfigDocument(YAML::Node root, std::string display_name, fs::pa
 
 ConfigDocument ConfigDocument::from_string(std::string_view text, std::string display_name,
                                            fs::path base_dir) {
+  // YAML allows no C0 control character but tab and line breaks (YAML 1.2, 5.1), and yaml-cpp
+  // can loop forever on some (found by fuzzing: a NUL after a flow indicator).
+  int line = 1, column = 1;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", c);
+      throw InputError({display_name, line, column}, "",
+                       std::string("control character ") + code +
+                           " in the config; YAML allows only tab, line feed and carriage return");
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(std::string(text));
+    const int count = count_documents(text, display_name);
+    if (count > 1) {
+      throw InputError({display_name, 0, 0}, "",
+                       "expected one YAML document, found " + std::to_string(count));
+    }
+    if (count == 1) documents.push_back(YAML::Load(std::string(text)));
   } catch (const YAML::Exception& e) {
     throw InputError(at_mark(display_name, e.mark), "", "malformed YAML: " + e.msg);
-  }
-  if (documents.size() > 1) {
-    throw InputError({display_name, 0, 0}, "",
-                     "expected one YAML document, found " + std::to_string(documents.size()));
   }
   if (documents.empty() || documents[0].IsNull()) {
     throw InputError({display_name, 0, 0}, "", "the config is empty");

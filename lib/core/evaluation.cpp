@@ -5,6 +5,24 @@
 
 namespace marl {
 
+void ReturnStats::save(StateWriter& w) const {
+  w.put(episodes);
+  w.put(return_mean);
+  w.put(return_std);
+  w.put(discounted_return_mean);
+  w.put(steps_mean);
+  w.put_vector(agent_return_means);
+}
+
+void ReturnStats::load(StateReader& r) {
+  episodes = r.get<int>();
+  return_mean = r.get<double>();
+  return_std = r.get<double>();
+  discounted_return_mean = r.get<double>();
+  steps_mean = r.get<double>();
+  r.get_vector(agent_return_means);
+}
+
 ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
                             Rng& rng) {
   const auto agents = static_cast<std::size_t>(env.num_agents());

@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "core/checkpoint.hpp"
 #include "core/environment.hpp"
 #include "core/rng.hpp"
 
@@ -20,6 +21,11 @@ struct ReturnStats {
   double discounted_return_mean = 0;  ///< mean discounted team return
   double steps_mean = 0;              ///< mean episode length
   std::vector<double> agent_return_means;  ///< each agent's own undiscounted return, averaged
+
+  /// Into a checkpoint.
+  void save(StateWriter& w) const;
+  /// Back from a checkpoint.
+  void load(StateReader& r);
 };
 
 /// Runs `episodes` episodes of `policy` from reset() to termination or the environment's step

@@ -3,14 +3,18 @@
 #include "core/decorators.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <ostream>
 #include <sstream>
 #include <system_error>
@@ -31,6 +35,14 @@ const Fields<ExperimentDef>& experiment_fields() {
     f.add("name", &ExperimentDef::name,
           "names the results folder results/<name>/; empty means the config file's name");
     f.add("seed", &ExperimentDef::seed, "the one seed behind every random stream of the run")
+        .at_least(0);
+    f.add("checkpoint_every", &ExperimentDef::checkpoint_every,
+          "resumable learners (value_iteration, dqn) checkpoint after this many of their units "
+          "(iterations, steps), at the next episode boundary; 0: by time only")
+        .at_least(0);
+    f.add("checkpoint_seconds", &ExperimentDef::checkpoint_seconds,
+          "and after this many seconds of wall-clock time; 0: by units only (both 0: never). "
+          "marl-run resume RUN_DIR continues a killed run from its last checkpoint")
         .at_least(0);
     f.add("memory_limit", &ExperimentDef::memory_limit,
           "GiB of memory the run may plan to use: every large allocation (compiled model, replay "
@@ -174,34 +186,55 @@ void check_run_path(const fs::path& dir, bool must_be_empty) {
   }
 }
 
-// The folder's lock: the one run that creates it (exclusively) owns the folder; it goes when the
-// run ends, by which time the folder holds the run's files.
+// The folder's lock: an flock on .marl-run.lock held while the run lives. Of two runs started
+// together one gets it and the other is refused; a run killed with -9 lets go of it at once (the
+// kernel drops the lock with the process), so `marl-run resume` can take its folder over.
 constexpr const char* kLockName = ".marl-run.lock";
 
-void claim_empty_folder(const fs::path& dir) {
+// The lock's file descriptor, or -1 when a live run holds it.
+int lock_folder(const fs::path& dir) {
+  const fs::path lock = dir / kLockName;
+  const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw out_error("cannot claim '" + printable(dir.string()) + "': " + std::strerror(errno));
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  // The pid is for the person looking; a disk too full for these bytes still lets the run go on
+  // to say why it fails in its summary.
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  [[maybe_unused]] const int cut = ::ftruncate(fd, 0);
+  [[maybe_unused]] const auto written = ::pwrite(fd, pid.data(), pid.size(), 0);
+  return fd;
+}
+
+void unlock_folder(const fs::path& dir, int fd) {
+  std::error_code ec;
+  fs::remove(dir / kLockName, ec);
+  ::close(fd);
+}
+
+int claim_empty_folder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec && !fs::is_directory(dir)) {
     throw out_error("cannot create '" + printable(dir.string()) + "': " + ec.message());
   }
-  if (!fs::is_empty(dir, ec)) {
-    throw out_error("'" + printable(dir.string()) +
-                    "' is not empty; refusing to mix or overwrite results");
-  }
-  const fs::path lock = dir / kLockName;
-  const int fd = ::open(lock.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
+  const int fd = lock_folder(dir);
   if (fd < 0) {
-    if (errno == EEXIST) {
-      throw out_error("'" + printable(dir.string()) +
-                      "' was claimed by another run started at the same time");
-    }
-    throw out_error("cannot claim '" + printable(dir.string()) + "': " + std::strerror(errno));
+    throw out_error("'" + printable(dir.string()) +
+                    "' was claimed by another run started at the same time");
   }
-  // The pid is for the person looking; the file's existence is the claim, so a disk too full
-  // for these bytes still lets the run go on to say why it fails in its summary.
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  [[maybe_unused]] const auto written = ::write(fd, pid.data(), pid.size());
-  ::close(fd);
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().filename() != kLockName) {
+      unlock_folder(dir, fd);
+      throw out_error("'" + printable(dir.string()) +
+                      "' is not empty; refusing to mix or overwrite results");
+    }
+  }
+  return fd;
 }
 
 fs::path default_parent(const ExperimentSpec& spec, const RunOptions& options) {
@@ -216,12 +249,15 @@ void check_run_paths(const ExperimentSpec& spec, const RunOptions& options) {
   }
 }
 
-fs::path create_run_dir(const ExperimentSpec& spec, const RunOptions& options) {
+// The run's folder, claimed: its path and the lock's descriptor.
+struct ClaimedFolder {
+  fs::path dir;
+  int lock = -1;
+};
+
+ClaimedFolder create_run_dir(const ExperimentSpec& spec, const RunOptions& options) {
   std::error_code ec;
-  if (options.out_dir) {
-    claim_empty_folder(*options.out_dir);
-    return *options.out_dir;
-  }
+  if (options.out_dir) return {*options.out_dir, claim_empty_folder(*options.out_dir)};
   const fs::path parent = default_parent(spec, options);
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
@@ -229,27 +265,22 @@ fs::path create_run_dir(const ExperimentSpec& spec, const RunOptions& options) {
   for (int attempt = 1;; ++attempt) {
     const fs::path dir = parent / (attempt == 1 ? base : base + "-" + std::to_string(attempt));
     // create_directory is exclusive: two runs started in the same second get two folders.
-    if (fs::create_directory(dir, ec)) {
-      claim_empty_folder(dir);
-      return dir;
-    }
+    if (fs::create_directory(dir, ec)) return {dir, claim_empty_folder(dir)};
     if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
   }
 }
 
-// Removes the folder's lock when the run ends, however it ends.
+// Lets go of the folder's lock when the run ends, however it ends.
 class FolderClaim {
  public:
-  explicit FolderClaim(fs::path dir) : dir_(std::move(dir)) {}
+  explicit FolderClaim(ClaimedFolder folder) : folder_(std::move(folder)) {}
   FolderClaim(const FolderClaim&) = delete;
   FolderClaim& operator=(const FolderClaim&) = delete;
-  ~FolderClaim() {
-    std::error_code ec;
-    fs::remove(dir_ / kLockName, ec);
-  }
+  ~FolderClaim() { unlock_folder(folder_.dir, folder_.lock); }
+  const fs::path& dir() const { return folder_.dir; }
 
  private:
-  fs::path dir_;
+  ClaimedFolder folder_;
 };
 
 }  // namespace
@@ -284,6 +315,8 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
   spec.experiment_params.set("name", spec.name, spec.experiment_params.find("name")->where);
   spec.seed = experiment.seed;
   spec.memory_limit_gib = experiment.memory_limit;
+  spec.checkpoint_every = experiment.checkpoint_every;
+  spec.checkpoint_seconds = experiment.checkpoint_seconds;
   spec.environment = resolve_component(doc, "environment", EnvironmentRegistry::global());
   spec.algorithm = resolve_component(doc, "algorithm", AlgorithmRegistry::global());
   spec.evaluation_params =
@@ -418,8 +451,64 @@ MemoryBudget memory_budget(const ExperimentSpec& spec) {
 
 }  // namespace
 
+namespace {
+
+// A killed run's folder, taken over for `marl-run resume`: no live run may hold its lock.
+ClaimedFolder claim_for_resume(const fs::path& dir) {
+  const int fd = lock_folder(dir);
+  if (fd < 0) {
+    throw InputError({printable(dir.string()), 0, 0}, "",
+                     "the run is still going (another process holds its lock); resume only a run "
+                     "that was killed");
+  }
+  return {dir, fd};
+}
+
+// The newest whole checkpoint of a run folder: checkpoint.new (written, not yet renamed), then
+// checkpoint.bin, then checkpoint.prev.bin; a truncated or corrupted one is passed over.
+std::optional<CheckpointFile> newest_checkpoint(const fs::path& dir) {
+  for (const char* name : {"checkpoint.new", "checkpoint.bin", "checkpoint.prev.bin"}) {
+    if (auto file = read_checkpoint(dir / name)) return file;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options) {
-  check_run_paths(spec, options);
+  return run_in_folder(spec, options, nullptr);
+}
+
+RunOutcome resume_run(const fs::path& run_dir, const RunOptions& options) {
+  const fs::path config = run_dir / "config.resolved.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(config, ec)) {
+    throw InputError({printable(run_dir.string()), 0, 0}, "",
+                     "not a run folder (it has no config.resolved.yaml)");
+  }
+  const fs::path summary = run_dir / "summary.json";
+  if (fs::exists(summary, ec)) {
+    const std::string text = [&] {
+      std::ifstream in(summary);
+      return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }();
+    for (const char* done : {"completed", "diverged"}) {
+      if (text.find(std::string("\"status\": \"") + done + "\"") != std::string::npos) {
+        throw InputError({printable(run_dir.string()), 0, 0}, "",
+                         std::string("the run has finished (") + done + "); nothing to resume");
+      }
+    }
+  }
+  const ConfigDocument doc = ConfigDocument::from_file(config);
+  const ExperimentSpec spec = resolve_experiment(doc, run_dir.filename().string());
+  RunOptions resumed = options;
+  resumed.out_dir = run_dir;
+  return run_in_folder(spec, resumed, &run_dir);
+}
+
+RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
+                         const fs::path* resume) {
+  if (!resume) check_run_paths(spec, options);
   const MemoryBudget budget = memory_budget(spec);
   const ScopedMemoryBudget scoped_budget(budget);
   RunOutcome outcome;
@@ -453,14 +542,20 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
                              "' with these settings does not use this section; remove it");
       }
     }
+    if (resume && !algorithm->resumable()) {
+      throw InputError({printable(resume->string()), 0, 0}, "",
+                       "algorithm '" + spec.algorithm.type +
+                           "' writes no checkpoints, so its run cannot be resumed; run it again");
+    }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     // Building failed for a reason that is not the input's (memory, most likely): there is no
     // folder yet, so claim one to say why in its summary.
     const std::string message = "while building the run: " + failure_message(e);
-    outcome.run_dir = create_run_dir(spec, options);
-    const FolderClaim claim(outcome.run_dir);
+    if (resume) throw std::runtime_error(message);
+    const FolderClaim claim(create_run_dir(spec, options));
+    outcome.run_dir = claim.dir();
     write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
     summary.set("run_dir", outcome.run_dir.string());
     summary.set("status", "failed");
@@ -470,9 +565,28 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
     throw std::runtime_error(message);
   }
 
-  outcome.run_dir = create_run_dir(spec, options);
-  const FolderClaim claim(outcome.run_dir);
+  std::optional<CheckpointFile> checkpoint;
+  const FolderClaim claim(resume ? claim_for_resume(*resume) : create_run_dir(spec, options));
+  outcome.run_dir = claim.dir();
+  if (resume) {
+    checkpoint = newest_checkpoint(*resume);
+    std::error_code ec;
+    if (!checkpoint) {
+      // Killed before its first checkpoint: start again in place (the same run, from the start).
+      for (const auto& entry : fs::directory_iterator(*resume, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name != "config.resolved.yaml" && name != kLockName) fs::remove_all(entry.path(), ec);
+      }
+    }
+  }
   summary.set("run_dir", outcome.run_dir.string());
+  if (checkpoint) {
+    summary.set("resumed_at", static_cast<std::int64_t>(checkpoint->restored.units));
+    if (options.console) {
+      *options.console << "marl-run: resuming from " << checkpoint->restored.file << " at "
+                       << checkpoint->restored.units << std::endl;
+    }
+  }
   if (options.console) {
     *options.console << "marl-run: " << spec.algorithm.type << " on " << spec.environment.type
                      << ", experiment '" << spec.name << "', seed " << spec.seed << std::endl;
@@ -482,8 +596,15 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
   if (progress.label.empty()) progress.label = spec.algorithm.type;
   std::optional<RunContext> ctx;
   try {
-    write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+    if (!resume) {
+      write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+    }
     ctx.emplace(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
+    ctx->set_checkpoints({spec.checkpoint_every, spec.checkpoint_seconds});
+    if (checkpoint) {
+      ctx->set_restored(std::move(checkpoint->restored), checkpoint->curve_bytes,
+                        checkpoint->wall_bytes, checkpoint->rows);
+    }
     // Evaluations get an instance of their own, built the same way.
     ctx->set_environment_factory([&spec] { return build_environment(spec); });
     algorithm->run(*ctx);
@@ -497,6 +618,7 @@ RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options)
     }
     // Only now does the folder look finished: the final curve, then the summary.
     ctx->finish();
+    ctx->remove_checkpoints();
   } catch (const Divergence& d) {
     // A diverged run is a result: its curve up to the divergence is kept under its real name.
     if (ctx) ctx->finish();

@@ -22,15 +22,17 @@ struct ComponentChoice {
 
 /// A config after validation: every key known, typed and range-checked, defaults filled in.
 struct ExperimentSpec {
-  std::string name;               ///< names the results folder
-  std::uint64_t seed = 0;         ///< the one seed of every random stream
-  double memory_limit_gib = 0;    ///< experiment.memory_limit (0: the default share)
-  ComponentChoice environment;    ///< the `environment:` section
-  ComponentChoice algorithm;      ///< the `algorithm:` section
-  EvaluationSettings evaluation;  ///< the `evaluation:` section
-  Params experiment_params;       ///< `experiment:` as validated (for error locations)
-  Params evaluation_params;       ///< `evaluation:` as validated (for error locations)
-  SectionValues sections;         ///< module sections (network, optimizer, ...)
+  std::string name;                 ///< names the results folder
+  std::uint64_t seed = 0;           ///< the one seed of every random stream
+  double memory_limit_gib = 0;      ///< experiment.memory_limit (0: the default share)
+  long long checkpoint_every = 0;   ///< experiment.checkpoint_every
+  double checkpoint_seconds = 300;  ///< experiment.checkpoint_seconds
+  ComponentChoice environment;      ///< the `environment:` section
+  ComponentChoice algorithm;        ///< the `algorithm:` section
+  EvaluationSettings evaluation;    ///< the `evaluation:` section
+  Params experiment_params;         ///< `experiment:` as validated (for error locations)
+  Params evaluation_params;         ///< `evaluation:` as validated (for error locations)
+  SectionValues sections;           ///< module sections (network, optimizer, ...)
 
   /// The fully resolved config as YAML; running it reproduces this experiment. Module sections
   /// appear when a component used them.
@@ -39,9 +41,11 @@ struct ExperimentSpec {
 
 /// The `experiment:` section.
 struct ExperimentDef {
-  std::string name;           ///< empty: the config file's name
-  std::uint64_t seed = 0;     ///< the one seed of every random stream
-  double memory_limit = 0.0;  ///< GiB the run may plan to use; 0: a share of physical memory
+  std::string name;                 ///< empty: the config file's name
+  std::uint64_t seed = 0;           ///< the one seed of every random stream
+  double memory_limit = 0.0;        ///< GiB the run may plan to use; 0: a share of physical memory
+  long long checkpoint_every = 0;   ///< learner units between checkpoints; 0: by time only
+  double checkpoint_seconds = 300;  ///< seconds between checkpoints; 0: by units only
 };
 
 /// The key table of `experiment:` (also shown by `marl-run --list`).
@@ -72,6 +76,16 @@ struct RunOutcome {
 /// input), and only then creates the run folder, writes config.resolved.yaml, runs, and writes
 /// curves.csv, the algorithm's artifacts and summary.json.
 RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options);
+
+/// Continues the killed run in `run_dir` from its newest whole checkpoint (or from the start when
+/// it wrote none), in the same folder, to the same bytes an uninterrupted run writes. Throws
+/// InputError for a folder without a run, a run that finished, one still running, and an
+/// algorithm that writes no checkpoints.
+RunOutcome resume_run(const std::filesystem::path& run_dir, const RunOptions& options);
+
+/// run_experiment, or with `resume` the resumption of the run in that folder (resume_run).
+RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
+                         const std::filesystem::path* resume);
 
 /// Rebuilds the run in `run_dir` from its config.resolved.yaml, reloads the model it saved and
 /// evaluates the greedy policy for `episodes` episodes (the run's evaluation.episodes when

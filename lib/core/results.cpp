@@ -49,6 +49,29 @@ CurveWriter::CurveWriter(fs::path path, std::vector<Column> columns)
     file_ = nullptr;
     throw std::runtime_error("cannot write " + partial.string() + ": " + why);
   }
+  bytes_ = header.size();
+}
+
+CurveWriter CurveWriter::resume(fs::path path, std::vector<Column> columns, std::uint64_t bytes) {
+  fs::path partial = path;
+  partial += ".partial";
+  std::error_code ec;
+  const auto size = fs::file_size(partial, ec);
+  if (ec || size < bytes) {
+    throw std::runtime_error(partial.string() + " is shorter than its checkpoint says (" +
+                             std::to_string(bytes) + " bytes)");
+  }
+  fs::resize_file(partial, bytes, ec);
+  if (ec) throw std::runtime_error("cannot cut " + partial.string() + ": " + ec.message());
+  CurveWriter w;
+  w.path_ = std::move(path);
+  w.columns_ = std::move(columns);
+  w.file_ = std::fopen(partial.c_str(), "ab");
+  if (!w.file_) {
+    throw std::runtime_error("cannot open " + partial.string() + ": " + std::strerror(errno));
+  }
+  w.bytes_ = bytes;
+  return w;
 }
 
 CurveWriter::CurveWriter(CurveWriter&& other) noexcept {
@@ -61,6 +84,7 @@ CurveWriter& CurveWriter::operator=(CurveWriter&& other) noexcept {
     path_ = std::move(other.path_);
     columns_ = std::move(other.columns_);
     file_ = std::exchange(other.file_, nullptr);
+    bytes_ = other.bytes_;
   }
   return *this;
 }
@@ -91,6 +115,7 @@ void CurveWriter::append(std::span<const double> row) {
     throw std::runtime_error("cannot write " + path_.string() +
                              ".partial: " + std::strerror(errno));
   }
+  bytes_ += line_.size();
 }
 
 void CurveWriter::finish() {
@@ -109,19 +134,24 @@ void CurveWriter::finish() {
   if (ec) throw std::runtime_error("cannot rename " + partial.string() + ": " + ec.message());
 }
 
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash) {
+  for (const char c : bytes) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
 std::string file_fingerprint(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::uint64_t hash = 14695981039346656037ull;
+  std::uint64_t hash = fnv1a64({});
   std::uint64_t bytes = 0;
   std::vector<char> buffer(1 << 16);
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     const auto n = static_cast<std::size_t>(in.gcount());
-    for (std::size_t i = 0; i < n; ++i) {
-      hash ^= static_cast<unsigned char>(buffer[i]);
-      hash *= 1099511628211ull;
-    }
+    hash = fnv1a64({buffer.data(), n}, hash);
     bytes += n;
   }
   char hex[17];

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <span>
@@ -31,6 +32,10 @@ class CurveWriter {
   CurveWriter() = default;
   /// Opens `path` with a `.partial` suffix and writes the header line.
   CurveWriter(std::filesystem::path path, std::vector<Column> columns);
+  /// Continues the `.partial` file of `path` after its first `bytes` (a resumed run: what a
+  /// killed run wrote after its checkpoint is cut, and written again the same).
+  static CurveWriter resume(std::filesystem::path path, std::vector<Column> columns,
+                            std::uint64_t bytes);
   /// Moves the open file along.
   CurveWriter(CurveWriter&&) noexcept;
   /// Finishes the current file (if any) and takes over the other one.
@@ -39,6 +44,8 @@ class CurveWriter {
 
   /// Whether rows can still be written.
   bool is_open() const { return file_ != nullptr; }
+  /// Bytes in the file so far.
+  std::uint64_t bytes_written() const { return bytes_; }
   /// The columns in order.
   const std::vector<Column>& columns() const { return columns_; }
   /// One value per column; Int columns are written as integers, NaN as "nan".
@@ -51,6 +58,7 @@ class CurveWriter {
   std::vector<Column> columns_;
   std::FILE* file_ = nullptr;
   std::string line_;
+  std::uint64_t bytes_ = 0;
 };
 
 /// A JSON object with keys in insertion order (summary.json).
@@ -66,6 +74,9 @@ class JsonObject {
  private:
   std::vector<std::pair<std::string, std::string>> members_;  ///< key -> serialized value
 };
+
+/// The 64-bit FNV-1a hash of `bytes`, continuing from `hash` (the offset basis by default).
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = 14695981039346656037ull);
 
 /// A file's size and 64-bit FNV-1a checksum, "<bytes>:<16 hex digits>": the run lists one per
 /// file in summary.json, and eval refuses a file whose fingerprint changed. Throws

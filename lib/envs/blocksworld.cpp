@@ -165,7 +165,10 @@ void BlocksWorldModel::outcomes(const Stacks& s, int action,
   const int n = def_.blocks;
   if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
     const int a = action / n, b = action % n;
-    const auto [sa, la] = find_block(s, a);
+    // Plain ints, not a structured binding: the lambda below captures them (clang 14 cannot
+    // capture bindings).
+    const auto found_a = find_block(s, a);
+    const int sa = found_a.first, la = found_a.second;
     const bool clear_a = la + 1 == static_cast<int>(s[static_cast<std::size_t>(sa)].size());
     auto moved = [&](int onto) {  // onto == a: the table
       Stacks t = s;
@@ -207,7 +210,8 @@ void BlocksWorldModel::outcomes(const Stacks& s, int action,
     b = (action - n - 1) / n;
     target = (action - n - 1) % n;
   }
-  const auto [from, level] = find_block(s, b);
+  const auto found = find_block(s, b);
+  const int from = found.first, level = found.second;
   const auto& stack = s[static_cast<std::size_t>(from)];
   const bool top = level + 1 == static_cast<int>(stack.size());
   if (!top) {

@@ -53,7 +53,7 @@ class BlocksWorldModel final : public TabularModel {
   int rank(const Stacks& stacks) const;
   Stacks unrank(int state) const;
   int goal_state() const { return goal_; }
-  bool action_valid(int state, int action) const;
+  bool action_valid(int state, int action) const override;
 
   /// TabularModel
   int num_states() const override { return num_states_; }

@@ -17,12 +17,7 @@ constexpr char kMagic[8] = {'M', 'A', 'R', 'L', 'N', 'E', 'T', '\0'};
 constexpr std::uint32_t kVersion = 1;
 
 std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  return fnv1a64({data, n});
 }
 
 class Writer {
@@ -71,7 +66,8 @@ class Reader {
     const auto n = pod<std::uint64_t>();
     if (n > (end_ - pos_) / sizeof(T)) fail("truncated (a vector runs past the end)");
     Vector<T> v(static_cast<Eigen::Index>(n));
-    std::memcpy(v.data(), bytes_.data() + pos_, n * sizeof(T));
+    // An empty vector has no storage (data() is null, and memcpy may not be given null).
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return v;
   }
@@ -188,6 +184,25 @@ void load_network(const std::filesystem::path& path, Network<T>& network, Optimi
     optimizer->set_steps(steps);
   }
 }
+
+template <class T>
+void save_state(StateWriter& w, const Network<T>& network, Optimizer<T>* optimizer) {
+  w.put_array(std::span<const T>(network.params().data(), network.params().size()));
+  if (!optimizer) return;
+  w.put(static_cast<std::int64_t>(optimizer->steps()));
+  for (const auto* v : optimizer->state()) w.put_array(std::span<const T>(v->data(), v->size()));
+}
+
+template <class T>
+void load_state(StateReader& r, Network<T>& network, Optimizer<T>* optimizer) {
+  r.get_array(std::span<T>(network.params().data(), network.params().size()));
+  if (!optimizer) return;
+  optimizer->set_steps(r.get<std::int64_t>());
+  for (auto* v : optimizer->state()) r.get_array(std::span<T>(v->data(), v->size()));
+}
+
+template void save_state<float>(StateWriter&, const Network<float>&, Optimizer<float>*);
+template void load_state<float>(StateReader&, Network<float>&, Optimizer<float>*);
 
 template void save_network<float>(const std::filesystem::path&, const Network<float>&,
                                   Optimizer<float>*);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/checkpoint.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
 
@@ -20,5 +21,12 @@ void save_network(const std::filesystem::path& path, const Network<T>& network,
 template <class T>
 void load_network(const std::filesystem::path& path, Network<T>& network,
                   Optimizer<T>* optimizer = nullptr);
+
+/// A network's parameters and, if given, its optimizer's state, into and back from a checkpoint
+/// (the same topology and optimizer: the run is rebuilt from its resolved config).
+template <class T>
+void save_state(StateWriter& w, const Network<T>& network, Optimizer<T>* optimizer = nullptr);
+template <class T>
+void load_state(StateReader& r, Network<T>& network, Optimizer<T>* optimizer = nullptr);
 
 }  // namespace marl::nn

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "core/checkpoint.hpp"
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +27,27 @@ class ConvergenceRecord {
       at = points_[k].first;
     }
     return at;
+  }
+
+  /// Into and back from a checkpoint.
+  void save(StateWriter& w) const {
+    std::vector<long long> steps;
+    std::vector<double> values;
+    for (const auto& [s, v] : points_) {
+      steps.push_back(s);
+      values.push_back(v);
+    }
+    w.put_vector(steps);
+    w.put_vector(values);
+  }
+  void load(StateReader& r) {
+    std::vector<long long> steps;
+    std::vector<double> values;
+    r.get_vector(steps);
+    r.get_vector(values);
+    if (steps.size() != values.size()) r.fail("holds a convergence record of unequal columns");
+    points_.clear();
+    for (std::size_t k = 0; k < steps.size(); ++k) points_.emplace_back(steps[k], values[k]);
   }
 
  private:
@@ -92,6 +115,9 @@ class ConvergenceJudge {
   void set_metrics(RunContext& ctx) const;
   /// " (reference R; within T from step S)" or "" without a reference.
   std::string report() const;
+  /// Into and back from a checkpoint (the evaluations so far).
+  void save(StateWriter& w) const { record_.save(w); }
+  void load(StateReader& r) { record_.load(r); }
 
  private:
   ReferenceDef def_;

@@ -64,9 +64,45 @@ void Dqn::run(RunContext& ctx) {
   UpdateStats stats;
   ReturnStats last_eval;
   double policy_value = nan;
+  long long first_step = 1;
+  // A checkpoint is taken between two episodes, with the environment stream as it was before the
+  // next reset: resuming replays that reset, so the environment needs no state of its own.
+  Rng env_rng_at_reset = env_rng;
+  const auto save = [&](StateWriter& w, long long step) {
+    w.put(step);
+    w.put(episode);
+    w.put(train_return);
+    w.put(env_rng_at_reset);
+    w.put(explore_rng);
+    w.put(replay_rng);
+    w.put(stats);
+    w.put(policy_value);
+    last_eval.save(w);
+    judge.save(w);
+    nn::save_state(w, online_.net(), optimizer_.get());
+    nn::save_state(w, *target_);
+    replay.save(w);
+  };
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader r(restored->learner, restored->file);
+    first_step = r.get<long long>() + 1;
+    episode = r.get<long long>();
+    train_return = r.get<double>();
+    env_rng = r.get<Rng>();
+    explore_rng = r.get<Rng>();
+    replay_rng = r.get<Rng>();
+    stats = r.get<UpdateStats>();
+    policy_value = r.get<double>();
+    last_eval.load(r);
+    judge.load(r);
+    nn::load_state(r, online_.net(), optimizer_.get());
+    nn::load_state(r, *target_);
+    replay.load(r);
+    if (!r.at_end()) r.fail("holds more than dqn's state");
+  }
   env.reset(env_rng);
   online_.encode(env, obs);
-  for (long long step = 1; step <= def_.total_steps; ++step) {
+  for (long long step = first_step; step <= def_.total_steps; ++step) {
     const double eps = def_.epsilon.at(step);
     const int a = epsilon_greedy(online_, env, eps, explore_rng);
     online_.decode_action(a, joint);
@@ -78,10 +114,12 @@ void Dqn::run(RunContext& ctx) {
     // Truncation is not termination: the target still bootstraps from s'.
     if (masked) online_.joint_mask(env, next_mask);
     replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated, next_mask);
-    if (status.terminated || status.truncated) {
+    const bool episode_ended = status.terminated || status.truncated;
+    if (episode_ended) {
       train_return = episode_return;
       episode_return = 0;
       ++episode;
+      env_rng_at_reset = env_rng;
       env.reset(env_rng);
       online_.encode(env, obs);
     } else {
@@ -135,6 +173,9 @@ void Dqn::run(RunContext& ctx) {
       ctx.log(row);
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       stats.reset();
+    }
+    if (episode_ended && step < def_.total_steps && ctx.checkpoint_due(step)) {
+      ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
     }
   }
 

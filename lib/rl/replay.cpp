@@ -42,6 +42,43 @@ void require_replay_memory(double bytes, const SectionValues& sections) {
       entry.where, "replay.capacity", "lower replay.capacity");
 }
 
+void ReplayIndex::save(StateWriter& w) const {
+  w.put(static_cast<std::uint64_t>(next_));
+  w.put(static_cast<std::uint64_t>(size_));
+  w.put(samples_drawn_);
+  w.put(max_priority_);
+  tree_.save(w);
+}
+
+void ReplayIndex::load(StateReader& r) {
+  next_ = r.get<std::uint64_t>();
+  size_ = r.get<std::uint64_t>();
+  if (next_ >= def_.capacity || size_ > def_.capacity) r.fail("holds a replay index past its end");
+  samples_drawn_ = r.get<long long>();
+  max_priority_ = r.get<double>();
+  tree_.load(r);
+}
+
+void Replay::save(StateWriter& w) const {
+  index_.save(w);
+  w.put_vector(observations_);
+  w.put_vector(next_observations_);
+  w.put_vector(rewards_);
+  w.put_vector(actions_);
+  w.put_vector(terminals_);
+  w.put_vector(next_masks_);
+}
+
+void Replay::load(StateReader& r) {
+  index_.load(r);
+  r.get_array(std::span<float>(observations_));
+  r.get_array(std::span<float>(next_observations_));
+  r.get_array(std::span<float>(rewards_));
+  r.get_array(std::span<int>(actions_));
+  r.get_array(std::span<std::uint8_t>(terminals_));
+  r.get_array(std::span<std::uint8_t>(next_masks_));
+}
+
 double Replay::bytes(const ReplayDef& def, int observation_size, int mask_size) {
   const double per = 2.0 * observation_size * sizeof(float) + sizeof(float) + sizeof(int) + 1 +
                      static_cast<double>(mask_size);

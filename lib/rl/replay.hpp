@@ -62,6 +62,9 @@ class ReplayIndex {
   double beta() const;
   /// Prioritized replay only (uniform replay keeps no priorities).
   double priority(std::size_t index) const { return tree_.get(index); }
+  /// Into and back from a checkpoint (an index of the same capacity).
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
 
  private:
   ReplayDef def_;
@@ -80,6 +83,9 @@ class Replay {
   Replay(ReplayDef def, int observation_size, int mask_size = 0);
   /// The bytes such a memory allocates.
   static double bytes(const ReplayDef& def, int observation_size, int mask_size);
+  /// Into and back from a checkpoint (a memory of the same capacity and sizes).
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
 
   const ReplayDef& def() const { return index_.def(); }
   std::size_t size() const { return index_.size(); }

@@ -7,6 +7,14 @@
 
 namespace marl::rl {
 
+void SumTree::save(StateWriter& w) const {
+  w.put_vector(nodes_);
+}
+
+void SumTree::load(StateReader& r) {
+  r.get_array(std::span<Node>(nodes_));
+}
+
 double SumTree::bytes(std::size_t capacity) {
   double leaves = 1;
   while (leaves < static_cast<double>(capacity)) leaves *= 4;

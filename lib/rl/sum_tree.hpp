@@ -1,5 +1,7 @@
 #pragma once
 
+#include "core/checkpoint.hpp"
+
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -16,6 +18,9 @@ class SumTree {
   explicit SumTree(std::size_t capacity);
   /// The bytes a tree of `capacity` leaves allocates.
   static double bytes(std::size_t capacity);
+  /// Into and back from a checkpoint (a tree of the same capacity).
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
 
   std::size_t capacity() const { return capacity_; }
   void set(std::size_t leaf, double value);

@@ -41,6 +41,15 @@ void ValueIteration::run(RunContext& ctx) {
   ReturnStats last_eval;
   int iteration = 0;
   bool converged = false;
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader r(restored->learner, restored->file);
+    iteration = r.get<int>();
+    residual = r.get<double>();
+    q_start = r.get<double>();
+    last_eval.load(r);
+    r.get_array(std::span<double>(q_));
+    if (!r.at_end()) r.fail("holds more than value iteration's state");
+  }
   while (iteration < def_.max_iterations && !converged) {
     residual = bellman_sweep(m, def_.gamma, q_, q_next, v);
     q_.swap(q_next);
@@ -72,6 +81,16 @@ void ValueIteration::run(RunContext& ctx) {
     require_finite(residual, "iteration", iteration, "the Bellman residual");
     require_finite(q_start, "iteration", iteration, "the value of the start state");
     ctx.progress(iteration, converged ? iteration : def_.max_iterations, last_eval.return_mean);
+    // Everything the later sweeps depend on: Q (the evaluations restart their stream each time).
+    if (!converged && ctx.checkpoint_due(iteration)) {
+      ctx.save_checkpoint(iteration, [&](StateWriter& w) {
+        w.put(iteration);
+        w.put(residual);
+        w.put(q_start);
+        last_eval.save(w);
+        w.put_vector(q_);
+      });
+    }
   }
 
   // values.csv and policy.txt from the final Q.

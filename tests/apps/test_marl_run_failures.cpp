@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 using testing::MarlRun;
 using testing::read_text;
 using testing::run_marl;
+using testing::shell;
 using testing::source_dir;
 using testing::TempDir;
 
@@ -32,13 +33,6 @@ std::string config(const std::string& name) {
 
 bool one_line(const std::string& text) {
   return !text.empty() && text.find('\n') == text.size() - 1;
-}
-
-// Runs a shell command in `cwd`; its exit code.
-int shell(const fs::path& cwd, const std::string& command) {
-  const std::string line = "cd '" + cwd.string() + "' && { " + command + "; }";
-  const int status = std::system(line.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // marl-run under bash, after `setup` (ulimit, trap), in `cwd`; its exit code. Its stderr goes

@@ -79,6 +79,17 @@ TEST(Config, OverrideErrorsNameTheArgument) {
             "the key path");
 }
 
+// Inputs that made the YAML parser loop forever (yaml-cpp 0.7's LoadAll on a stray ','; found by
+// fuzzing, tests/data/fuzz/fuzz_config/) and control bytes, which YAML does not allow: one clear
+// error each.
+TEST(Config, InputsThatHungTheParserAreMalformed) {
+  EXPECT_EQ(error_of("- nt\n,ronment\n"), "test.yaml:2:1: error: malformed YAML: unexpected ','");
+  EXPECT_EQ(error_of(",\n"), "test.yaml:1:1: error: malformed YAML: unexpected ','");
+  EXPECT_EQ(error_of(std::string("a: 1\nb: \0\n", 10)),
+            "test.yaml:2:4: error: control character 0x00 in the config; YAML allows only tab, "
+            "line feed and carriage return");
+}
+
 TEST(Config, ErrorsPointAtLineAndColumn) {
   EXPECT_EQ(error_of(kValid + "  eta: -1\n"),
             "test.yaml:10:8: error: algorithm.eta: -1 is out of range; expected a real number > 0");

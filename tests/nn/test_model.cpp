@@ -9,6 +9,7 @@
 
 #include "alloc_counter.hpp"
 #include "core/config.hpp"
+#include "core/results.hpp"
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
@@ -221,6 +222,23 @@ TEST(Serialization, RefusesBadFilesAndChangesNothing) {
                             {3, 1, 1}, 2);
   EXPECT_THROW(load_network(good, as_double), InputError);
   EXPECT_EQ(b.net->params(), untouched) << "a refused file must not change the network";
+}
+
+// Inputs the model-file fuzzer found (tests/data/fuzz/fuzz_model_file/, the file without its
+// checksum, as the fuzz target takes it): refused in one line, never undefined behaviour (an
+// empty parameter vector used to reach memcpy with a null pointer).
+TEST(Serialization, InputsTheFuzzerFoundAreRefused) {
+  testing::TempDir dir;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::source_dir() /
+                                                               "tests/data/fuzz/fuzz_model_file")) {
+    std::string bytes = testing::read_text(entry.path());
+    const std::uint64_t checksum = fnv1a64(bytes);
+    bytes.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+    const auto path = dir.path() / "model.bin";
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    Trained b = make_trained(0);
+    EXPECT_THROW(load_network(path, *b.net, b.opt.get()), InputError) << entry.path();
+  }
 }
 
 // After the first step at each batch size, forward + backward + Adam allocate nothing (operator

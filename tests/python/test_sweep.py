@@ -1,9 +1,11 @@
 import json
+import subprocess
 import tempfile
+import time
 import unittest
 from pathlib import Path
 
-from helpers import ROOT, run_script
+from helpers import MARL_RUN, ROOT, run_script
 from slurm_cluster import SlurmCluster, available
 
 SWEEP = f"""name: t
@@ -88,6 +90,37 @@ seeds: 1
         self.assertEqual(statuses, ["completed"] * 2 + ["diverged"] * 2)
         r = run_script("sweep.py", self.write(text), "--out", out)
         self.assertIn("4 already finished", r.stdout)
+
+    def test_killed_runs_with_a_checkpoint_are_resumed(self):
+        text = f"""name: k
+base: {ROOT}/configs/dqn_gridworld.yaml
+grid:
+  algorithm.total_steps: [20000]
+  experiment.checkpoint_every: [2000]
+  evaluation.every: [1000]
+seeds: 1
+"""
+        whole, out = self.dir / "whole", self.dir / "out"
+        r = run_script("sweep.py", self.write(text), "--out", whole)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        run = next(whole.rglob("summary.json")).parent
+        # The same run, killed with -9 once it has a checkpoint, where the sweep expects it.
+        killed = out / run.relative_to(whole)
+        killed.parent.mkdir(parents=True)
+        proc = subprocess.Popen([MARL_RUN, str(ROOT / "configs/dqn_gridworld.yaml"),
+                                 "algorithm.total_steps=20000", "experiment.checkpoint_every=2000",
+                                 "evaluation.every=1000", "--seed", "0", "--out", str(killed),
+                                 "--quiet"])
+        while proc.poll() is None and not (killed / "checkpoint.prev.bin").exists():
+            time.sleep(0.002)
+        proc.kill()
+        proc.wait()
+        self.assertFalse((killed / "summary.json").exists(), "the run ended before the kill")
+        r = run_script("sweep.py", self.write(text), "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("1/1 runs done, 0 failed", r.stdout)
+        self.assertEqual((killed / "curves.csv").read_bytes(), (run / "curves.csv").read_bytes())
+        self.assertEqual((killed / "model.bin").read_bytes(), (run / "model.bin").read_bytes())
 
     def test_bad_sweep_files(self):
         cases = [("grid: {a: [1]}\n", "missing required key 'base'"),

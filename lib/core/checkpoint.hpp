@@ -1,0 +1,113 @@
+#pragma once
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace marl {
+
+/// The bytes of a learner's state in a checkpoint: plain values and arrays, read back by
+/// StateReader in the same order. Only trivially copyable values go in; each part of a learner
+/// writes its own (a replay memory, a network, a random stream).
+class StateWriter {
+ public:
+  /// One plain value.
+  template <class V>
+  requires std::is_trivially_copyable_v<V>
+  void put(const V& v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  /// An array, with its length.
+  template <class V>
+  requires std::is_trivially_copyable_v<V>
+  void put_array(std::span<const V> values) {
+    put(static_cast<std::uint64_t>(values.size()));
+    if (!values.empty()) {
+      bytes_.append(reinterpret_cast<const char*>(values.data()), sizeof(V) * values.size());
+    }
+  }
+  /// A vector, with its length.
+  template <class V>
+  void put_vector(const std::vector<V>& values) {
+    put_array(std::span<const V>(values));
+  }
+  /// A string, with its length.
+  void put_text(std::string_view text) { put_array(std::span<const char>(text)); }
+
+  /// Everything written so far.
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+/// Reads what a StateWriter wrote; any mismatch (a short file, an array of another length than
+/// the one being restored) is an InputError naming the checkpoint, never a crash.
+class StateReader {
+ public:
+  /// Over `bytes` (which must outlive the reader); `where` names the checkpoint in messages.
+  StateReader(std::string_view bytes, std::string where)
+      : bytes_(bytes), where_(std::move(where)) {}
+
+  /// The next plain value.
+  template <class V>
+  requires std::is_trivially_copyable_v<V> V get() {
+    need(sizeof(V));
+    // Through raw storage: V need not be default-constructible (a random generator is not).
+    alignas(V) unsigned char raw[sizeof(V)];
+    std::memcpy(raw, bytes_.data() + pos_, sizeof(V));
+    pos_ += sizeof(V);
+    return std::bit_cast<V>(raw);
+  }
+  /// The next array into `out`, which must have its length already (a replay memory of the
+  /// config's capacity).
+  template <class V>
+  requires std::is_trivially_copyable_v<V>
+  void get_array(std::span<V> out) {
+    const auto n = get<std::uint64_t>();
+    if (n != out.size()) {
+      fail("holds an array of " + std::to_string(n) + " values where this run has " +
+           std::to_string(out.size()));
+    }
+    need(n * sizeof(V));
+    // An empty array may have no storage, and memcpy may not be given null.
+    if (n > 0) std::memcpy(out.data(), bytes_.data() + pos_, n * sizeof(V));
+    pos_ += n * sizeof(V);
+  }
+  /// The next array as a vector of whatever length it has.
+  template <class V>
+  void get_vector(std::vector<V>& out) {
+    const auto n = get<std::uint64_t>();
+    if (n > (bytes_.size() - pos_) / sizeof(V)) fail("is truncated (an array runs past its end)");
+    out.resize(n);
+    if (n > 0) std::memcpy(out.data(), bytes_.data() + pos_, n * sizeof(V));
+    pos_ += n * sizeof(V);
+  }
+  /// The next string.
+  std::string get_text() {
+    std::vector<char> chars;
+    get_vector(chars);
+    return {chars.begin(), chars.end()};
+  }
+  /// Whether everything was read.
+  bool at_end() const { return pos_ == bytes_.size(); }
+  /// An InputError about the checkpoint.
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError({where_, 0, 0}, "", "checkpoint " + message);
+  }
+
+ private:
+  void need(std::size_t n) const {
+    if (n > bytes_.size() - pos_) fail("is truncated");
+  }
+  std::string_view bytes_;
+  std::size_t pos_ = 0;
+  std::string where_;
+};
+
+}  // namespace marl

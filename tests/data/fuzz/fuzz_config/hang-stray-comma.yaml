@@ -1,0 +1,2 @@
+- nt
+,ronment
