@@ -40,10 +40,13 @@ CXX=clang++-14 CC=clang-14 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=
 cmake --build build/asan -j "$jobs"
 # The long convergence runs of the value and team learners are left to the Release run above:
 # under the sanitizers they take seven minutes and exercise no code that their short tests
-# (determinism, save/eval, masks, curves, the command-line round trips) do not.
+# (determinism, save/eval, masks, curves, the command-line round trips) do not. The same holds for
+# the two long kill-and-resume tests: Resume.RefusesWhatCannotBeResumed still resumes and reads
+# checkpoints under the sanitizers, and the loaders are fuzzed below.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
 slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants|'
-slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Resume\.KilledRunsEndAsIfNeverStopped)'
+slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Resume\.KilledRunsEndAsIfNeverStopped|'
+slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

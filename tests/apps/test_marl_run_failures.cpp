@@ -331,7 +331,8 @@ TEST(Failures, LargePolicyPicturesStayInTheirFile) {
     map << "0 3\n";
   }
   const MarlRun r = run_marl(d, config("quickstart.yaml") + " environment.map=tall.txt " +
-                                    "environment.max_steps=1000 --out tall");
+                                    "environment.max_steps=1000 evaluation.every=100000 " +
+                                    "evaluation.episodes=2 --out tall");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LT(r.out.size(), 2000u) << r.out.substr(0, 400);
   EXPECT_NE(r.out.find("lines; it is in policy.txt)"), std::string::npos) << r.out;

@@ -154,7 +154,7 @@ TEST(Resume, RefusesWhatCannotBeResumed) {
             "tbvi: error: algorithm 'tbvi' writes no checkpoints, so its run cannot be resumed; "
             "run it again\n");
   // A run that is still going keeps its folder.
-  const Learner l = learners()[1];
+  const Learner l = learners()[2];
   ASSERT_EQ(
       shell(d, "'" + std::string(MARL_RUN_BINARY) + "' " + l.args +
                    " --quiet --out live & pid=$!; while [ ! -e live/checkpoint.bin ]; do "
