@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of the input loaders (config with overrides, grid maps, game files,
-# model files, vehicle files) for SECONDS each, from a seed corpus of the shipped and test inputs
-# plus every input that once found a bug (tests/data/fuzz/<target>/), and reports executions per
-# second and coverage.
+# model files, vehicle files, checkpoints) for SECONDS each, from a seed corpus of the shipped and
+# test inputs plus every input that once found a bug (tests/data/fuzz/<target>/), and reports
+# executions per second and coverage.
 #   scripts/fuzz.sh BUILD_DIR [SECONDS]     (BUILD_DIR configured with CXX=clang++-14 and
 #                                            -DMARL_SANITIZE=ON -DMARL_FUZZ=ON; SECONDS default 10)
 # A crash, a sanitizer report, a leak or a hang (10 s on one input) fails the script; libFuzzer
@@ -35,11 +35,15 @@ seed fuzz_game_file configs/games tests/data/bad_game.yaml
 seed fuzz_vehicle_file configs/vehicles.yaml tests/data/bad_vehicles.yaml
 seed fuzz_model_file
 MARL_FUZZ_SEED="$work/fuzz_model_file/seed/saved" "$build/tests/fuzz_model_file"
+seed fuzz_checkpoint
+MARL_FUZZ_SEED="$work/fuzz_checkpoint/seed/saved" "$build/tests/fuzz_checkpoint"
+rm -rf "$work/fuzz_checkpoint/seed/saved.run"
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 printf '%-18s %10s %8s %8s %7s\n' target executions exec/s coverage corpus
-for target in fuzz_config fuzz_grid_map fuzz_game_file fuzz_vehicle_file fuzz_model_file; do
+for target in fuzz_config fuzz_grid_map fuzz_game_file fuzz_vehicle_file fuzz_model_file \
+  fuzz_checkpoint; do
   log="$work/$target.log"
   if ! (cd "$work/$target" && "$build/tests/$target" -max_total_time="$seconds" -timeout=10 \
           -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \

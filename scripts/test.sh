@@ -41,14 +41,20 @@ cmake --build build/asan -j "$jobs"
 # The long convergence runs of the value and team learners are left to the Release run above:
 # under the sanitizers they take seven minutes and exercise no code that their short tests
 # (determinism, save/eval, masks, curves, the command-line round trips) do not. The same holds for
-# the two long kill-and-resume tests: Resume.RefusesWhatCannotBeResumed still resumes and reads
-# checkpoints under the sanitizers, and the loaders are fuzzed below.
+# the kill-and-resume runs of most learners (QMIX's alone takes two minutes there): those of
+# tabular TBVI and of centralized policy gradient (an episode replayed, networks and optimizers
+# restored) still run under the sanitizers, and the checkpoint readers (every part a learner
+# restores, both replay memories included) are fuzzed below.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
 slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants|'
-slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Resume\.KilledRunsEndAsIfNeverStopped|'
-slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne)'
+slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|'
+slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
+# (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
+slow+='(vi|dqn|per|tbvi_[a-z_]*|nfq|factored_vi|vdn|iql|qmix_per|pg) |'
+slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
+slow+='Resume\.AKillDuringACheckpointWriteLosesNothing)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 
-echo "== Fuzzing the input loaders (config, maps, game, vehicle and model files), 8 s each"
+echo "== Fuzzing the input loaders (config, maps, game, vehicle, model and checkpoint files), 8 s each"
 scripts/fuzz.sh build/asan 8

@@ -56,7 +56,8 @@ gtest_discover_tests(marl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # libFuzzer targets of the input loaders (MARL_FUZZ=ON, clang): scripts/fuzz.sh runs them.
 if(MARL_FUZZ)
-  foreach(target fuzz_config fuzz_grid_map fuzz_game_file fuzz_model_file fuzz_vehicle_file)
+  foreach(target fuzz_config fuzz_grid_map fuzz_game_file fuzz_model_file fuzz_vehicle_file
+                 fuzz_checkpoint)
     add_executable(${target} fuzz/${target}.cpp)
     marl_program(${target} ${MARL_ALL_MODULES})
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -92,7 +92,8 @@ void RunContext::save_checkpoint(long long units, const std::function<void(State
 
 void RunContext::remove_checkpoints() const {
   std::error_code ec;
-  for (const char* name : {"checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new"}) {
+  for (const char* name :
+       {"checkpoint.bin", "checkpoint.prev.bin", "checkpoint.new", "checkpoint.new.tmp"}) {
     std::filesystem::remove(run_dir_ / name, ec);
   }
 }

@@ -64,6 +64,17 @@ class StateReader {
     pos_ += sizeof(V);
     return std::bit_cast<V>(raw);
   }
+  /// The next value, which must lie in [lo, hi]: a counter of the run (a step, an episode), so
+  /// that a checkpoint of another length of run is refused instead of looping far past its end.
+  template <class V>
+  requires std::is_arithmetic_v<V> V get_in(V lo, V hi, std::string_view what) {
+    const V v = get<V>();
+    if (!(v >= lo && v <= hi)) {
+      fail("holds " + std::string(what) + " " + std::to_string(v) + ", outside this run's [" +
+           std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return v;
+  }
   /// The next array into `out`, which must have its length already (a replay memory of the
   /// config's capacity).
   template <class V>

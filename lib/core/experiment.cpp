@@ -37,8 +37,8 @@ const Fields<ExperimentDef>& experiment_fields() {
     f.add("seed", &ExperimentDef::seed, "the one seed behind every random stream of the run")
         .at_least(0);
     f.add("checkpoint_every", &ExperimentDef::checkpoint_every,
-          "resumable learners (value_iteration, dqn) checkpoint after this many of their units "
-          "(iterations, steps), at the next episode boundary; 0: by time only")
+          "learners checkpoint after this many of their units (iterations, trajectories, "
+          "steps); 0: by time only")
         .at_least(0);
     f.add("checkpoint_seconds", &ExperimentDef::checkpoint_seconds,
           "and after this many seconds of wall-clock time; 0: by units only (both 0: never). "
@@ -542,11 +542,6 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
                              "' with these settings does not use this section; remove it");
       }
     }
-    if (resume && !algorithm->resumable()) {
-      throw InputError({printable(resume->string()), 0, 0}, "",
-                       "algorithm '" + spec.algorithm.type +
-                           "' writes no checkpoints, so its run cannot be resumed; run it again");
-    }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -569,14 +564,21 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   const FolderClaim claim(resume ? claim_for_resume(*resume) : create_run_dir(spec, options));
   outcome.run_dir = claim.dir();
   if (resume) {
-    checkpoint = newest_checkpoint(*resume);
+    // An algorithm that writes no checkpoints (a baseline, which learns nothing) starts again.
+    if (algorithm->resumable()) checkpoint = newest_checkpoint(*resume);
     std::error_code ec;
-    if (!checkpoint) {
-      // Killed before its first checkpoint: start again in place (the same run, from the start).
-      for (const auto& entry : fs::directory_iterator(*resume, ec)) {
-        const std::string name = entry.path().filename().string();
-        if (name != "config.resolved.yaml" && name != kLockName) fs::remove_all(entry.path(), ec);
-      }
+    for (const auto& entry : fs::directory_iterator(*resume, ec)) {
+      const std::string name = entry.path().filename().string();
+      // Without a checkpoint (killed before the first one) the run starts again in place, the
+      // same run from the start; with one, only what an interrupted write left goes.
+      const bool keep = checkpoint ? !name.ends_with(".tmp")
+                                   : name == "config.resolved.yaml" || name == kLockName;
+      if (!keep) fs::remove_all(entry.path(), ec);
+    }
+    if (!checkpoint && options.console) {
+      *options.console << "marl-run: no checkpoint"
+                       << (algorithm->resumable() ? "" : " (this algorithm writes none)")
+                       << "; running it again from the start" << std::endl;
     }
   }
   summary.set("run_dir", outcome.run_dir.string());

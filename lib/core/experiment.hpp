@@ -78,9 +78,9 @@ struct RunOutcome {
 RunOutcome run_experiment(const ExperimentSpec& spec, const RunOptions& options);
 
 /// Continues the killed run in `run_dir` from its newest whole checkpoint (or from the start when
-/// it wrote none), in the same folder, to the same bytes an uninterrupted run writes. Throws
-/// InputError for a folder without a run, a run that finished, one still running, and an
-/// algorithm that writes no checkpoints.
+/// it wrote none, or its algorithm writes none), in the same folder, to the same bytes an
+/// uninterrupted run writes. Throws InputError for a folder without a run, a run that finished
+/// and one still running.
 RunOutcome resume_run(const std::filesystem::path& run_dir, const RunOptions& options);
 
 /// run_experiment, or with `resume` the resumption of the run in that folder (resume_run).

@@ -29,6 +29,9 @@ class Rng {
   /// rounding so a draw never falls off the end).
   int categorical(std::span<const double> probabilities);
 
+  /// Whether two generators are in the same state (will draw the same numbers).
+  friend bool operator==(const Rng&, const Rng&) = default;
+
  private:
   std::array<std::uint64_t, 4> s_;
 };

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/episode_record.hpp"
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
@@ -269,8 +270,54 @@ void PolicyGradient::run(RunContext& ctx) {
     ctx.log(row);
     ctx.progress(at, def_.total_steps, last_eval.return_mean);
   };
-  env.reset(env_rng);
   long long step = 0;
+  // Everything the later rollouts depend on, taken after an update; the training episode, which
+  // runs on across rollouts, is replayed from its reset.
+  EpisodeRecord record;
+  const auto networks = [&](auto&& each) {
+    if (agents_) {
+      for (int k = 0; k < agents_->num_networks(); ++k) {
+        each(agents_->net(k), k == 0 ? actor_optimizer_[0].get() : nullptr);
+      }
+    } else {
+      each(*actor_, actor_optimizer_[0].get());
+    }
+    each(*critic_, critic_optimizer_.get());
+  };
+  const auto save = [&](StateWriter& w) {
+    for (const long long v : {step, episode, updates}) w.put(v);
+    for (const double v : {train_return, episode_return, policy_value, policy_loss, value_loss,
+                           entropy, clip_fraction}) {
+      w.put(v);
+    }
+    record.save(w, env_rng);
+    w.put(explore_rng);
+    w.put(update_rng);
+    last_eval.save(w);
+    judge.save(w);
+    networks(
+        [&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::save_state(w, net, opt); });
+  };
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader rd(restored->learner, restored->file);
+    step = rd.get_in<long long>(1, def_.total_steps - 1, "step");
+    episode = rd.get_in<long long>(0, step, "episode");
+    updates = rd.get_in<long long>(1, step, "update count");
+    for (double* v : {&train_return, &episode_return, &policy_value, &policy_loss, &value_loss,
+                      &entropy, &clip_fraction}) {
+      *v = rd.get<double>();
+    }
+    record.restore(rd, env, env_rng);
+    explore_rng = rd.get<Rng>();
+    update_rng = rd.get<Rng>();
+    last_eval.load(rd);
+    judge.load(rd);
+    networks(
+        [&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::load_state(rd, net, opt); });
+    if (!rd.at_end()) rd.fail("holds more than policy_gradient's state");
+  } else {
+    record.reset(env, env_rng);
+  }
   while (step < def_.total_steps) {
     const int steps = static_cast<int>(std::min<long long>(T, def_.total_steps - step));
     r.steps = steps;
@@ -308,7 +355,7 @@ void PolicyGradient::run(RunContext& ctx) {
       }
       if (!agents_) r.logp_old[ut] = team_logp;
       r.values[ut] = static_cast<double>(critic_->forward(r.states.col(t))(0, 0));
-      const StepStatus status = env.step(joint, rewards, env_rng);
+      const StepStatus status = record.step(env, joint, rewards, env_rng);
       double team = 0;
       for (double x : rewards) team += x;
       episode_return += team;
@@ -322,7 +369,7 @@ void PolicyGradient::run(RunContext& ctx) {
         train_return = episode_return;
         episode_return = 0;
         ++episode;
-        env.reset(env_rng);
+        record.reset(env, env_rng);
       }
       ++step;
       // The last evaluation comes after the last update, so it is of the saved policy.
@@ -358,6 +405,7 @@ void PolicyGradient::run(RunContext& ctx) {
     r.advantages.resize(uz(T));
     ++updates;
     if (step == def_.total_steps) evaluate(step);
+    if (step < def_.total_steps && ctx.checkpoint_due(step)) ctx.save_checkpoint(step, save);
   }
 
   if (agents_) {

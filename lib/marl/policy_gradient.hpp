@@ -45,6 +45,7 @@ class PolicyGradient final : public Algorithm {
   bool reads_state() const override { return true; }
   bool reads_observations() const override { return def_.decentralized; }
   bool can_evaluate_saved() const override { return true; }
+  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 

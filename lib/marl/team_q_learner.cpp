@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/episode_record.hpp"
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
@@ -272,9 +273,63 @@ void TeamQLearner::run(RunContext& ctx) {
   rl::UpdateStats stats;
   ReturnStats last_eval;
   rl::ReplaySample sample;
-  env.reset(env_rng);
+  // Everything the rest of the run depends on; the training episode is replayed from its reset.
+  EpisodeRecord record;
+  const auto save = [&](StateWriter& w, long long step) {
+    w.put(step);
+    w.put(episode);
+    w.put(train_return);
+    w.put(episode_return);
+    w.put(policy_value);
+    record.save(w, env_rng);
+    w.put(explore_rng);
+    w.put(replay_rng);
+    w.put(policy_rng);
+    w.put(stats);
+    last_eval.save(w);
+    judge.save(w);
+    for (int k = 0; k < online_.num_networks(); ++k) {
+      nn::save_state(w, online_.net(k), optimizers_[static_cast<std::size_t>(k)].get());
+      nn::save_state(w, target_.net(k));
+    }
+    for (int k = 0; mixer_ && k < QMixer<float>::kNetworks; ++k) {
+      nn::save_state(w, mixer_->net(k),
+                     optimizers_[static_cast<std::size_t>(online_.num_networks() + k)].get());
+      nn::save_state(w, target_mixer_->net(k));
+    }
+    replay.save(w);
+  };
+  long long first_step = 1;
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader r(restored->learner, restored->file);
+    first_step = r.get_in<long long>(1, def_.total_steps - 1, "step") + 1;
+    episode = r.get_in<long long>(0, first_step, "episode");
+    train_return = r.get<double>();
+    episode_return = r.get<double>();
+    policy_value = r.get<double>();
+    record.restore(r, env, env_rng);
+    explore_rng = r.get<Rng>();
+    replay_rng = r.get<Rng>();
+    policy_rng = r.get<Rng>();
+    stats = r.get<rl::UpdateStats>();
+    last_eval.load(r);
+    judge.load(r);
+    for (int k = 0; k < online_.num_networks(); ++k) {
+      nn::load_state(r, online_.net(k), optimizers_[static_cast<std::size_t>(k)].get());
+      nn::load_state(r, target_.net(k));
+    }
+    for (int k = 0; mixer_ && k < QMixer<float>::kNetworks; ++k) {
+      nn::load_state(r, mixer_->net(k),
+                     optimizers_[static_cast<std::size_t>(online_.num_networks() + k)].get());
+      nn::load_state(r, target_mixer_->net(k));
+    }
+    replay.load(r);
+    if (!r.at_end()) r.fail("holds more than the team learner's state");
+  } else {
+    record.reset(env, env_rng);
+  }
   observe_all(obs, masks, state);
-  for (long long step = 1; step <= def_.total_steps; ++step) {
+  for (long long step = first_step; step <= def_.total_steps; ++step) {
     const double eps = def_.epsilon.at(step);
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
@@ -284,7 +339,7 @@ void TeamQLearner::run(RunContext& ctx) {
                       ? random_valid_action(mask, explore_rng)
                       : online_.act(i, {obs.data() + ui * d, d}, mask, explore_rng);
     }
-    const StepStatus status = env.step(joint, rewards, env_rng);
+    const StepStatus status = record.step(env, joint, rewards, env_rng);
     for (double r : rewards) episode_return += r;
     observe_all(next_obs, next_masks, next_state);
     // Truncation is not termination: the target still bootstraps from s'.
@@ -293,7 +348,7 @@ void TeamQLearner::run(RunContext& ctx) {
       train_return = episode_return;
       episode_return = 0;
       ++episode;
-      env.reset(env_rng);
+      record.reset(env, env_rng);
       observe_all(obs, masks, state);
     } else {
       obs.swap(next_obs);
@@ -339,6 +394,9 @@ void TeamQLearner::run(RunContext& ctx) {
       ctx.log(rl::QCurve::row(point, stats, def_.batch_size));
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       stats.reset();
+    }
+    if (step < def_.total_steps && ctx.checkpoint_due(step)) {
+      ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
     }
   }
 

@@ -57,6 +57,7 @@ class TeamQLearner final : public Algorithm {
   bool reads_state() const override { return def_.mixing == Mixing::Monotonic; }
   bool reads_observations() const override { return true; }
   bool can_evaluate_saved() const override { return true; }
+  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 

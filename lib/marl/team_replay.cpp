@@ -47,6 +47,33 @@ double TeamReplay::bytes(const rl::ReplayDef& def, const TeamLayout& layout) {
   return static_cast<double>(def.capacity) * per + rl::SumTree::bytes(def.capacity);
 }
 
+void TeamReplay::save(StateWriter& w) const {
+  index_.save(w);
+  for (const auto* v :
+       {&observations_, &next_observations_, &states_, &next_states_, &rewards_, &team_rewards_}) {
+    w.put_vector(*v);
+  }
+  w.put_vector(actions_);
+  for (const auto* v : {&masks_, &next_masks_, &flags_}) w.put_vector(*v);
+}
+
+void TeamReplay::load(StateReader& r) {
+  index_.load(r);
+  for (auto* v :
+       {&observations_, &next_observations_, &states_, &next_states_, &rewards_, &team_rewards_}) {
+    r.get_array(std::span<float>(*v));
+  }
+  r.get_array(std::span<int>(actions_));
+  for (auto* v : {&masks_, &next_masks_, &flags_}) r.get_array(std::span<std::uint8_t>(*v));
+  for (std::size_t k = 0; k < actions_.size(); ++k) {
+    const int a = actions_[k];
+    if (a < 0 || a >= layout_.max_actions) r.fail("holds an action outside this run's actions");
+  }
+  for (const auto flag : flags_) {
+    if (flag > (kTerminated | kTruncated)) r.fail("holds an invalid step flag");
+  }
+}
+
 void TeamReplay::add(const TeamStep& step) {
   if (step.observations.size() != agents_ * obs_ ||
       step.next_observations.size() != agents_ * obs_ || step.state.size() != state_ ||

@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "core/checkpoint.hpp"
 #include "core/environment.hpp"
 #include "rl/replay.hpp"
 
@@ -54,6 +55,10 @@ class TeamReplay {
   }
   double beta() const { return index_.beta(); }
   double priority(std::size_t i) const { return index_.priority(i); }
+  /// Everything in the memory (slots, priorities, schedules) for a checkpoint.
+  void save(StateWriter& w) const;
+  /// Restores what save() wrote into a memory of the same capacity and layout.
+  void load(StateReader& r);
 
   /// Agent `agent`'s observation in slot i (before the step).
   std::span<const float> observation(std::size_t i, int agent) const {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/episode_record.hpp"
 #include "core/evaluation.hpp"
 #include "core/joint_action_space.hpp"
 #include "core/registry.hpp"
@@ -65,14 +66,14 @@ void Dqn::run(RunContext& ctx) {
   ReturnStats last_eval;
   double policy_value = nan;
   long long first_step = 1;
-  // A checkpoint is taken between two episodes, with the environment stream as it was before the
-  // next reset: resuming replays that reset, so the environment needs no state of its own.
-  Rng env_rng_at_reset = env_rng;
+  // Everything the rest of the run depends on; the training episode is replayed from its reset.
+  EpisodeRecord record;
   const auto save = [&](StateWriter& w, long long step) {
     w.put(step);
     w.put(episode);
     w.put(train_return);
-    w.put(env_rng_at_reset);
+    w.put(episode_return);
+    record.save(w, env_rng);
     w.put(explore_rng);
     w.put(replay_rng);
     w.put(stats);
@@ -85,10 +86,11 @@ void Dqn::run(RunContext& ctx) {
   };
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    first_step = r.get<long long>() + 1;
-    episode = r.get<long long>();
+    first_step = r.get_in<long long>(1, def_.total_steps - 1, "step") + 1;
+    episode = r.get_in<long long>(0, first_step, "episode");
     train_return = r.get<double>();
-    env_rng = r.get<Rng>();
+    episode_return = r.get<double>();
+    record.restore(r, env, env_rng);
     explore_rng = r.get<Rng>();
     replay_rng = r.get<Rng>();
     stats = r.get<UpdateStats>();
@@ -97,16 +99,17 @@ void Dqn::run(RunContext& ctx) {
     judge.load(r);
     nn::load_state(r, online_.net(), optimizer_.get());
     nn::load_state(r, *target_);
-    replay.load(r);
+    replay.load(r, online_.joint_actions());
     if (!r.at_end()) r.fail("holds more than dqn's state");
+  } else {
+    record.reset(env, env_rng);
   }
-  env.reset(env_rng);
   online_.encode(env, obs);
   for (long long step = first_step; step <= def_.total_steps; ++step) {
     const double eps = def_.epsilon.at(step);
     const int a = epsilon_greedy(online_, env, eps, explore_rng);
     online_.decode_action(a, joint);
-    const StepStatus status = env.step(joint, rewards, env_rng);
+    const StepStatus status = record.step(env, joint, rewards, env_rng);
     double team = 0;
     for (double r : rewards) team += r;
     episode_return += team;
@@ -119,8 +122,7 @@ void Dqn::run(RunContext& ctx) {
       train_return = episode_return;
       episode_return = 0;
       ++episode;
-      env_rng_at_reset = env_rng;
-      env.reset(env_rng);
+      record.reset(env, env_rng);
       online_.encode(env, obs);
     } else {
       obs.swap(next_obs);
@@ -174,7 +176,7 @@ void Dqn::run(RunContext& ctx) {
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       stats.reset();
     }
-    if (episode_ended && step < def_.total_steps && ctx.checkpoint_due(step)) {
+    if (step < def_.total_steps && ctx.checkpoint_due(step)) {
       ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
     }
   }

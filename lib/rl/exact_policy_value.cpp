@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/joint_action_space.hpp"
+#include "core/memory.hpp"
 #include "rl/factored_value_iteration.hpp"
 
 namespace marl::rl {
@@ -14,20 +15,35 @@ double rows_of(const TabularModel& model) {
   return static_cast<double>(model.num_states()) * model.num_actions();
 }
 
+// Compiled where the model is small enough and its rows fit the run's memory budget (a model of
+// 5e6 rows with many outcomes each can need gigabytes), else factored where that fits.
+bool compiles(const TabularModel& model) {
+  return rows_of(model) <= ExactPolicyValue::kMaxRows &&
+         MemoryBudget::current().fits(estimate_compiled_size(model).bytes(2));
+}
+
+bool solves_factored(const Environment& env) {
+  const double states = env.tabular_model()->num_states();
+  return env.factored_model() != nullptr && states <= ExactPolicyValue::kMaxFactoredStates &&
+         MemoryBudget::current().fits(factored_solve_bytes(states, false));
+}
+
 }  // namespace
 
 bool ExactPolicyValue::available(const Environment& env) {
   const TabularModel* model = env.tabular_model();
   if (model == nullptr) return false;
-  if (rows_of(*model) <= kMaxRows) return true;
-  return env.factored_model() != nullptr && model->num_states() <= kMaxFactoredStates;
+  return compiles(*model) || solves_factored(env);
 }
 
 std::unique_ptr<ExactPolicyValue> ExactPolicyValue::create(const Environment& env, double gamma) {
-  if (!available(env)) return nullptr;
-  const TabularModel& model = *env.tabular_model();
-  if (rows_of(model) <= kMaxRows) return std::make_unique<ExactPolicyValue>(model, gamma);
-  return std::make_unique<ExactPolicyValue>(model, *env.factored_model(), gamma);
+  const TabularModel* model = env.tabular_model();
+  if (model == nullptr) return nullptr;
+  if (compiles(*model)) return std::make_unique<ExactPolicyValue>(*model, gamma);
+  if (solves_factored(env)) {
+    return std::make_unique<ExactPolicyValue>(*model, *env.factored_model(), gamma);
+  }
+  return nullptr;
 }
 
 ExactPolicyValue::ExactPolicyValue(const TabularModel& model, double gamma)

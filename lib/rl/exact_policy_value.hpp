@@ -34,10 +34,11 @@ class ExactPolicyValue {
   /// Why a learner's `reference: optimum` is refused where it is not available().
   static constexpr const char* kWhenUnavailable =
       "the optimum needs an environment with a tabular model of at most 5e6 (state, action) "
-      "pairs, or a factored model of at most 1e8 joint states";
+      "pairs, or a factored model of at most 1e8 joint states, whose solution fits the memory "
+      "limit (experiment.memory_limit)";
 
   /// Whether the environment has a tabular model small enough to compile, or a factored one
-  /// small enough to solve.
+  /// small enough to solve, within the run's MemoryBudget.
   static bool available(const Environment& env);
   /// nullptr when it is not available().
   static std::unique_ptr<ExactPolicyValue> create(const Environment& env, double gamma);

@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/evaluation.hpp"
+#include "core/memory.hpp"
 #include "core/registry.hpp"
 #include "rl/tabular.hpp"
 
@@ -52,17 +53,6 @@ void parallel(int threads, F&& f) {
   for (auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
-}
-
-std::size_t memory_available_bytes() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  std::size_t kb = 0;
-  std::string unit;
-  while (in >> key >> kb >> unit) {
-    if (key == "MemAvailable:") return kb * 1024;
-  }
-  return 0;
 }
 
 }  // namespace
@@ -263,14 +253,27 @@ double FactoredBellman::backup(std::span<const double> u, std::span<double> v_ne
   return residual;
 }
 
+double factored_solve_bytes(double states, bool keep_greedy) {
+  return states * (2 * sizeof(double) + (keep_greedy ? sizeof(int) : 0.0) +
+                   (states <= kMaxCachedStates ? 17.0 : 0.0));
+}
+
 FactoredSolution solve_factored(const FactoredModel& model, const FactoredValueIterationDef& def,
                                 bool keep_greedy,
-                                const std::function<void(int, double, double)>& each_sweep) {
+                                const std::function<void(const FactoredSolution&)>& each_sweep,
+                                FactoredSolution from) {
   const FactoredBellman bellman(model, def.gamma, def.threads);
   const FactoredIndex index(model);
-  FactoredSolution sol;
+  FactoredSolution sol = std::move(from);
   const std::size_t S = bellman.num_states();
-  sol.values.assign(S, 0.0);
+  if (sol.values.empty()) {
+    sol = FactoredSolution{};
+    sol.values.assign(S, 0.0);
+  } else if (sol.values.size() != S) {
+    throw std::invalid_argument("solve_factored: the values to continue from have " +
+                                std::to_string(sol.values.size()) + " states, the model " +
+                                std::to_string(S));
+  }
   std::vector<double> next(S);
   if (keep_greedy) sol.greedy.resize(S);
   const auto starts = model.initial_states();
@@ -282,7 +285,7 @@ FactoredSolution solve_factored(const FactoredModel& model, const FactoredValueI
     sol.converged = sol.residual < def.eta;
     sol.start_value = 0;
     for (const auto& [local, p] : starts) sol.start_value += p * sol.values[index.encode(local)];
-    if (each_sweep) each_sweep(sol.sweeps, sol.residual, sol.start_value);
+    if (each_sweep) each_sweep(sol);
   }
   return sol;
 }
@@ -297,15 +300,41 @@ void FactoredValueIteration::run(RunContext& ctx) {
   using Col = CurveWriter::Column;
   using K = CurveWriter::ColumnKind;
   ctx.begin_curve({Col{"iteration", K::Int}, Col{"bellman_residual"}, Col{"q_start"}});
+  // A checkpoint holds the values after a sweep: the next sweep depends on nothing else.
+  FactoredSolution from;
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader r(restored->learner, restored->file);
+    from.sweeps = r.get_in<int>(1, def_.max_iterations - 1, "sweep");
+    from.residual = r.get<double>();
+    from.start_value = r.get<double>();
+    r.get_vector(from.values);
+    if (from.values.size() != static_cast<std::size_t>(index.size())) {
+      r.fail("holds values of " + std::to_string(from.values.size()) +
+             " states where this run has " +
+             std::to_string(static_cast<std::size_t>(index.size())));
+    }
+    if (!r.at_end()) r.fail("holds more than factored_value_iteration's state");
+  }
+  const int first_sweep = from.sweeps;
   const auto start = std::chrono::steady_clock::now();
-  const FactoredSolution sol =
-      solve_factored(model_, def_, policy, [&](int sweep, double residual, double v) {
-        const double row[] = {static_cast<double>(sweep), residual, v};
+  const FactoredSolution sol = solve_factored(
+      model_, def_, policy,
+      [&](const FactoredSolution& s) {
+        const double row[] = {static_cast<double>(s.sweeps), s.residual, s.start_value};
         ctx.log(row);
-        require_finite(residual, "iteration", sweep, "the Bellman residual");
-        require_finite(v, "iteration", sweep, "the value of the start state");
-        ctx.progress(sweep, def_.max_iterations, v);
-      });
+        require_finite(s.residual, "iteration", s.sweeps, "the Bellman residual");
+        require_finite(s.start_value, "iteration", s.sweeps, "the value of the start state");
+        ctx.progress(s.sweeps, def_.max_iterations, s.start_value);
+        if (!s.converged && s.sweeps < def_.max_iterations && ctx.checkpoint_due(s.sweeps)) {
+          ctx.save_checkpoint(s.sweeps, [&](StateWriter& w) {
+            w.put(s.sweeps);
+            w.put(s.residual);
+            w.put(s.start_value);
+            w.put_vector(s.values);
+          });
+        }
+      },
+      std::move(from));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -340,7 +369,7 @@ void FactoredValueIteration::run(RunContext& ctx) {
   ctx.set_metric("eta", def_.eta);
   ctx.set_metric("q_start", sol.start_value);
   ctx.set_metric("num_states", static_cast<double>(index.size()));
-  ctx.set_metric("seconds_per_sweep", seconds / std::max(1, sol.sweeps));
+  ctx.set_metric("seconds_per_sweep", seconds / std::max(1, sol.sweeps - first_sweep));
   ctx.set_metric("peak_memory_bytes", static_cast<double>(peak_resident_bytes()));
   ctx.print(report.str());
 }
@@ -379,16 +408,11 @@ std::unique_ptr<Algorithm> build_factored(const FactoredValueIterationDef& def, 
   // Two value vectors of doubles (plus a policy and caches while those are kept): refuse what
   // cannot fit rather than be killed for memory halfway through.
   const double states = FactoredIndex(*model).size();
-  const double need = states * (2 * sizeof(double) + (states <= kMaxPolicyStates ? 4.0 : 0.0) +
-                                (states <= kMaxCachedStates ? 17.0 : 0.0));
-  const double available = static_cast<double>(memory_available_bytes());
-  if (available > 0 && need > available) {
-    std::ostringstream why;
-    why << "the " << states << " joint states need " << need / 1e9
-        << " GB for the value vectors, more than the " << available / 1e9
-        << " GB of memory available";
-    throw InputError(p.section_where(), p.section() + ".type", why.str());
-  }
+  const double need = factored_solve_bytes(states, states <= kMaxPolicyStates);
+  std::ostringstream what;
+  what << "factored value iteration's value vectors (" << states << " joint states)";
+  MemoryBudget::current().require(need, what.str(), p.section_where(), p.section() + ".type",
+                                  "use fewer agents");
   return std::make_unique<FactoredValueIteration>(*model, def);
 }
 

@@ -92,10 +92,16 @@ struct FactoredSolution {
 };
 
 /// Value iteration by FactoredBellman until the residual is below eta. `each_sweep`, when given,
-/// sees (sweep, residual, start value) after every sweep.
+/// sees the solution after every sweep. `from`, when it holds values (a resumed run), continues
+/// from its sweep; the greedy policy is recomputed by every sweep, so it needs none.
 FactoredSolution solve_factored(const FactoredModel& model, const FactoredValueIterationDef& def,
                                 bool keep_greedy,
-                                const std::function<void(int, double, double)>& each_sweep = {});
+                                const std::function<void(const FactoredSolution&)>& each_sweep = {},
+                                FactoredSolution from = {});
+
+/// The bytes solve_factored allocates over `states` joint states: two value vectors, the greedy
+/// policy when it is kept, and the caches of small models.
+double factored_solve_bytes(double states, bool keep_greedy);
 
 /// value iteration over a FactoredModel (registered as factored_value_iteration): logs one
 /// curve row per sweep, then values.csv (while the states are few enough to list) and policy.txt.
@@ -103,6 +109,7 @@ class FactoredValueIteration final : public Algorithm {
  public:
   FactoredValueIteration(const FactoredModel& model, FactoredValueIterationDef def);
   void run(RunContext& ctx) override;
+  bool resumable() const override { return true; }
 
  private:
   const FactoredModel& model_;

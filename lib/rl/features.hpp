@@ -24,9 +24,23 @@ struct FeatureDef {
   bool bias = true;          ///< a constant feature (not for State)
 };
 
+/// How many features a FeatureDef makes on a model, and how many of them a state has at most.
+struct FeatureCount {
+  double features = 0;
+  double per_state = 0;
+  /// The bytes of the precomputed features of `states` states and a weight per (action,
+  /// feature) for `actions` actions.
+  double bytes(double states, double actions) const;
+};
+
 /// Sparse features of every state, precomputed.
 class StateFeatures {
  public:
+  /// The features' count, from the state variables' ranges, without building them;
+  /// std::invalid_argument where there would be too many to index (50 million tile features,
+  /// 100,000 RBF centres).
+  static FeatureCount count(const TabularModel& model, const FeatureDef& def);
+
   StateFeatures(const TabularModel& model, FeatureDef def);
 
   int size() const { return size_; }

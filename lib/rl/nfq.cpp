@@ -49,7 +49,48 @@ void Nfq::run(RunContext& ctx) {
   nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
   std::vector<int> batch_actions(static_cast<std::size_t>(B));
   std::vector<float> targets;
-  for (int it = 1; it <= def_.iterations; ++it) {
+  // Every round starts its episodes with a reset, so a checkpoint between two rounds holds the
+  // transition set, the network and the streams, and no environment state.
+  const auto save = [&](StateWriter& w, int it) {
+    w.put(it);
+    w.put(env_rng);
+    w.put(explore_rng);
+    w.put(shuffle_rng);
+    w.put(policy_value);
+    last_eval.save(w);
+    w.put_vector(states);
+    w.put_vector(next_states);
+    w.put_vector(rewards_all);
+    w.put_vector(actions);
+    w.put_vector(terminals);
+    nn::save_state(w, q_.net(), optimizer_.get());
+  };
+  int first = 1;
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader r(restored->learner, restored->file);
+    first = r.get_in<int>(1, def_.iterations - 1, "iteration") + 1;
+    env_rng = r.get<Rng>();
+    explore_rng = r.get<Rng>();
+    shuffle_rng = r.get<Rng>();
+    policy_value = r.get<double>();
+    last_eval.load(r);
+    r.get_vector(states);
+    r.get_vector(next_states);
+    r.get_vector(rewards_all);
+    r.get_vector(actions);
+    r.get_vector(terminals);
+    const std::size_t n = actions.size();
+    if (states.size() != n * d || next_states.size() != n * d || rewards_all.size() != n ||
+        terminals.size() != n) {
+      r.fail("holds transition arrays of different lengths");
+    }
+    for (const int a : actions) {
+      if (a < 0 || a >= q_.joint_actions()) r.fail("holds an action outside this run's actions");
+    }
+    nn::load_state(r, q_.net(), optimizer_.get());
+    if (!r.at_end()) r.fail("holds more than nfq's state");
+  }
+  for (int it = first; it <= def_.iterations; ++it) {
     for (int e = 0; e < def_.episodes_per_iteration; ++e) {
       env.reset(env_rng);
       StepStatus status;
@@ -126,6 +167,9 @@ void Nfq::run(RunContext& ctx) {
     require_finite(row[2], "iteration", it, "the fitted Q iteration's loss");
     q_.net().require_finite_params("iteration", it, "the Q-network");
     ctx.progress(it, def_.iterations, last_eval.return_mean);
+    if (it < def_.iterations && ctx.checkpoint_due(it)) {
+      ctx.save_checkpoint(it, [&](StateWriter& w) { save(w, it); });
+    }
   }
   nn::save_network(ctx.run_dir() / "model.bin", q_.net(), optimizer_.get());
   ctx.set_metric("iterations", static_cast<std::int64_t>(def_.iterations));

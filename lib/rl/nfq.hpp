@@ -32,6 +32,7 @@ class Nfq final : public Algorithm {
   void run(RunContext& ctx) override;
   bool reads_state() const override { return !def_.one_hot_input; }
   bool can_evaluate_saved() const override { return true; }
+  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
   const nn::Network<float>& network() const { return q_.net(); }

@@ -51,12 +51,27 @@ void ReplayIndex::save(StateWriter& w) const {
 }
 
 void ReplayIndex::load(StateReader& r) {
-  next_ = r.get<std::uint64_t>();
-  size_ = r.get<std::uint64_t>();
-  if (next_ >= def_.capacity || size_ > def_.capacity) r.fail("holds a replay index past its end");
-  samples_drawn_ = r.get<long long>();
-  max_priority_ = r.get<double>();
+  const auto next = r.get<std::uint64_t>();
+  const auto size = r.get<std::uint64_t>();
+  // A FIFO fills its slots in order: below capacity the next slot is the size.
+  if (size > def_.capacity || next >= def_.capacity || (size < def_.capacity && next != size)) {
+    r.fail("holds a replay index past its end");
+  }
+  const auto drawn = r.get<long long>();
+  const auto max_priority = r.get<double>();
+  if (drawn < 0 || !std::isfinite(max_priority) || !(max_priority > 0)) {
+    r.fail("holds an invalid replay schedule");
+  }
   tree_.load(r);
+  if (def_.prioritized) {
+    for (std::size_t i = 0; i < def_.capacity; ++i) {
+      if ((i < size) != (tree_.get(i) > 0)) r.fail("holds priorities that do not match its slots");
+    }
+  }
+  next_ = next;
+  size_ = size;
+  samples_drawn_ = drawn;
+  max_priority_ = max_priority;
 }
 
 void Replay::save(StateWriter& w) const {
@@ -69,7 +84,7 @@ void Replay::save(StateWriter& w) const {
   w.put_vector(next_masks_);
 }
 
-void Replay::load(StateReader& r) {
+void Replay::load(StateReader& r, int actions) {
   index_.load(r);
   r.get_array(std::span<float>(observations_));
   r.get_array(std::span<float>(next_observations_));
@@ -77,6 +92,12 @@ void Replay::load(StateReader& r) {
   r.get_array(std::span<int>(actions_));
   r.get_array(std::span<std::uint8_t>(terminals_));
   r.get_array(std::span<std::uint8_t>(next_masks_));
+  for (const int a : actions_) {
+    if (a < 0 || a >= actions) r.fail("holds an action outside this run's actions");
+  }
+  for (const auto flag : terminals_) {
+    if (flag > 1) r.fail("holds an invalid terminal flag");
+  }
 }
 
 double Replay::bytes(const ReplayDef& def, int observation_size, int mask_size) {

@@ -83,9 +83,10 @@ class Replay {
   Replay(ReplayDef def, int observation_size, int mask_size = 0);
   /// The bytes such a memory allocates.
   static double bytes(const ReplayDef& def, int observation_size, int mask_size);
-  /// Into and back from a checkpoint (a memory of the same capacity and sizes).
+  /// Into and back from a checkpoint (a memory of the same capacity and sizes, whose actions
+  /// are below `actions`); anything a checkpoint of this memory cannot hold fails on `r`.
   void save(StateWriter& w) const;
-  void load(StateReader& r);
+  void load(StateReader& r, int actions);
 
   const ReplayDef& def() const { return index_.def(); }
   std::size_t size() const { return index_.size(); }

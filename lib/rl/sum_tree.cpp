@@ -12,7 +12,26 @@ void SumTree::save(StateWriter& w) const {
 }
 
 void SumTree::load(StateReader& r) {
-  r.get_array(std::span<Node>(nodes_));
+  std::vector<Node> nodes(nodes_.size());
+  r.get_array(std::span<Node>(nodes));
+  // A tree that set() could have built: leaves non-negative and finite (unset ones 0 with an
+  // infinite minimum), every inner node exactly the sum and minimum of its children, as set()
+  // computes them. Anything else would send find() past the leaves.
+  for (std::size_t i = first_leaf_; i < nodes.size(); ++i) {
+    const Node& n = nodes[i];
+    const bool set = std::isfinite(n.sum) && n.sum >= 0 && n.min == n.sum;
+    const bool unset = n.sum == 0 && n.min == std::numeric_limits<double>::infinity();
+    if (!(set && i - first_leaf_ < capacity_) && !unset) r.fail("holds an invalid priority");
+  }
+  for (std::size_t node = first_leaf_; node-- > 0;) {
+    const Node* c = &nodes[4 * node + 1];
+    const double sum = (c[0].sum + c[1].sum) + (c[2].sum + c[3].sum);
+    const double min = std::min(std::min(c[0].min, c[1].min), std::min(c[2].min, c[3].min));
+    if (nodes[node].sum != sum || nodes[node].min != min) {
+      r.fail("holds a priority tree whose sums do not add up");
+    }
+  }
+  nodes_ = std::move(nodes);
 }
 
 double SumTree::bytes(std::size_t capacity) {

@@ -186,6 +186,43 @@ void Tbvi::run(RunContext& ctx) {
   bool converged = false;
   double max_delta = nan, q_start = 0;
   ReturnStats last_eval;
+  // Trajectories start with a reset, so a checkpoint between two holds no environment state.
+  if (const RestoredCheckpoint* restored = ctx.restored()) {
+    StateReader r(restored->learner, restored->file);
+    trajectory = r.get_in<int>(1, def_.max_trajectories - 1, "trajectory");
+    quiet_trajectories = r.get_in<int>(0, trajectory, "quiet trajectory count");
+    backups = r.get_in<long long>(0, std::numeric_limits<long long>::max(), "backup count");
+    model_calls = r.get_in<long long>(0, std::numeric_limits<long long>::max(), "model calls");
+    max_delta = r.get<double>();
+    q_start = r.get<double>();
+    env_rng = r.get<Rng>();
+    explore_rng = r.get<Rng>();
+    model_rng = r.get<Rng>();
+    last_eval.load(r);
+    if (net_) {
+      nn::load_state(r, *net_, optimizer_.get());
+    } else {
+      r.get_array(std::span<double>(theta_));
+    }
+    if (!r.at_end()) r.fail("holds more than tbvi's state");
+  }
+  const auto save = [&](StateWriter& w) {
+    w.put(trajectory);
+    w.put(quiet_trajectories);
+    w.put(backups);
+    w.put(model_calls);
+    w.put(max_delta);
+    w.put(q_start);
+    w.put(env_rng);
+    w.put(explore_rng);
+    w.put(model_rng);
+    last_eval.save(w);
+    if (net_) {
+      nn::save_state(w, *net_, optimizer_.get());
+    } else {
+      w.put_vector(theta_);
+    }
+  };
   while (trajectory < def_.max_trajectories && !converged) {
     ++trajectory;
     max_delta = 0;
@@ -288,6 +325,9 @@ void Tbvi::run(RunContext& ctx) {
     require_finite(max_delta, "trajectory", trajectory, "the largest |delta| of the trajectory");
     require_finite(q_start, "trajectory", trajectory, "the value of the start state");
     ctx.progress(trajectory, converged ? trajectory : def_.max_trajectories, last_eval.return_mean);
+    if (!converged && trajectory < def_.max_trajectories && ctx.checkpoint_due(trajectory)) {
+      ctx.save_checkpoint(trajectory, save);
+    }
   }
 
   const int S = model_.num_states();
@@ -424,6 +464,19 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
         S * (sizeof(std::vector<std::int64_t>) + d * (sizeof(std::int64_t) + sizeof(float))),
         "the network inputs of tbvi's " + std::to_string(model->num_states()) + " states", where,
         key, "use representation: linear, which stores one weight per feature");
+  } else {
+    // The sparse features of every state and one weight per (action, feature).
+    FeatureCount count;
+    try {
+      count = StateFeatures::count(*model, def.features);
+    } catch (const std::invalid_argument& e) {
+      p.fail("features", e.what());
+    }
+    std::ostringstream what;
+    what << "tbvi's linear features (" << model->num_states() << " states x " << count.per_state
+         << " features, " << count.features << " weights per action)";
+    MemoryBudget::current().require(count.bytes(S, model->num_actions()), what.str(), where, key,
+                                    "use fewer tilings, a wider tile_width or fewer RBF centres");
   }
   try {
     return std::make_unique<Tbvi>(*model, def, env.forbids_masked_actions());

@@ -53,6 +53,7 @@ class Tbvi final : public Algorithm {
   void run(RunContext& ctx) override;
   /// The greedy policy saved in values.csv.
   bool can_evaluate_saved() const override { return model_.num_states() <= kMaxListedStates; }
+  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override {
     return evaluate_tabular_policy(model_, read_tabular_policy(run_dir, model_), env, rngs,

@@ -43,7 +43,7 @@ void ValueIteration::run(RunContext& ctx) {
   bool converged = false;
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    iteration = r.get<int>();
+    iteration = r.get_in<int>(1, def_.max_iterations - 1, "iteration");
     residual = r.get<double>();
     q_start = r.get<double>();
     last_eval.load(r);

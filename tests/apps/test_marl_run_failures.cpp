@@ -246,12 +246,43 @@ TEST(Failures, MemoryIsRefusedBeforeItIsAllocated) {
        "(experiment.memory_limit); use representation: linear, which stores one weight per "
        "feature, or raise experiment.memory_limit (GiB)"},
   };
-  for (const auto& [args, message] : cases) {
+  const auto expect_refused = [&](const std::string& args, const std::string& message) {
     const MarlRun r = run_marl(d, args + " --quiet --out run");
     EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_EQ(r.err, (source_dir() / "configs").string() + "/" + message + "\n");
+    EXPECT_EQ(r.err, message + "\n");
     EXPECT_FALSE(fs::exists(d / "run")) << args;
+  };
+  for (const auto& [args, message] : cases) {
+    expect_refused(args, (source_dir() / "configs").string() + "/" + message);
   }
+  // Linear features (measured: 58.9 MiB more peak memory than a 2-tiling run, which needs about
+  // 3 MiB), factored value iteration's vectors, and the exact optimum that a learner asks for.
+  {
+    std::ofstream tiles(d / "tiles.yaml");
+    tiles << "experiment: {name: tiles, seed: 0, memory_limit: 0.05}\n"
+             "environment: {type: pst, agents: 2, max_steps: 100}\n"
+             "algorithm: {type: tbvi, gamma: 0.9, representation: linear, features: tiles, "
+             "tilings: 64, tile_width: 2}\n";
+  }
+  const std::vector<std::pair<std::string, std::string>> more = {
+      {"tiles.yaml",
+       "tiles.yaml:3:53: error: algorithm.representation: tbvi's linear features (30976 states x "
+       "65 features, 451585 weights per action) would need about 62.4 MiB, more than the memory "
+       "limit of 51.2 MiB (experiment.memory_limit); use fewer tilings, a wider tile_width or "
+       "fewer RBF centres, or raise experiment.memory_limit (GiB)"},
+      {config("pst3.yaml") + " experiment.memory_limit=0.01",
+       (source_dir() / "configs").string() +
+           "/pst3.yaml:8:12: error: algorithm.type: factored value iteration's value vectors "
+           "(5.45178e+06 joint states) would need about 192.4 MiB, more than the memory limit of "
+           "10.2 MiB (experiment.memory_limit); use fewer agents, or raise "
+           "experiment.memory_limit (GiB)"},
+      {config("dqn_gridworld.yaml") + " algorithm.reference=optimum experiment.memory_limit=1e-6",
+       "command line override 'algorithm.reference=optimum': error: algorithm.reference: the "
+       "optimum needs an environment with a tabular model of at most 5e6 (state, action) pairs, "
+       "or a factored model of at most 1e8 joint states, whose solution fits the memory limit "
+       "(experiment.memory_limit)"},
+  };
+  for (const auto& [args, message] : more) expect_refused(args, message);
 }
 
 // A run is finished only when summary.json says so: killed at any moment of a run that ends with

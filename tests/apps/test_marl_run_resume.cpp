@@ -1,7 +1,7 @@
-// marl-run resume: a run killed with -9 (after its first checkpoint, after its second, at a
-// checkpoint being written, with its newest checkpoint corrupted or cut short) and resumed ends
-// with the same curves.csv, model and summary metrics, byte for byte, as the run that was never
-// interrupted.
+// marl-run resume, for every learner: a run killed with -9 (after its first checkpoint, after its
+// second, at a checkpoint being written, with its newest checkpoint corrupted or cut short) and
+// resumed ends with the same curves.csv, model and summary metrics, byte for byte, as the run that
+// was never interrupted.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -42,68 +43,132 @@ std::string exists(const std::string& file) {
 
 // The curve has at least `rows` rows: a moment between two checkpoints.
 std::string rows_at_least(const std::string& out, int rows) {
-  return "[ $(cat " + out + "/curves.csv.partial 2> /dev/null | wc -l) -gt " +
-         std::to_string(rows) + " ]";
+  return "[ \"$(wc -l < " + out + "/curves.csv.partial 2> /dev/null)\" -gt " +
+         std::to_string(rows) + " ] 2> /dev/null";
 }
 
-// The summary's metrics object (the rest holds the folder's name and the wall time).
+// The summary's metrics object (the rest holds the folder's name and the wall time), without the
+// metrics that measure the machine rather than the run.
 std::string metrics(const fs::path& run_dir) {
   const std::string text = read_text(run_dir / "summary.json");
   const auto begin = text.find("\"metrics\"");
-  return text.substr(begin, text.find('}', begin) - begin);
+  std::istringstream lines(text.substr(begin, text.find('}', begin) - begin));
+  std::string kept, line;
+  while (std::getline(lines, line)) {
+    if (line.find("\"seconds_per_sweep\"") == std::string::npos &&
+        line.find("\"peak_memory_bytes\"") == std::string::npos) {
+      kept += line + '\n';
+    }
+  }
+  return kept;
 }
 
-void expect_same_run(const fs::path& a, const fs::path& b, const std::string& model) {
+// Every file of the uninterrupted run `a` (the curve, the models, values and policy) is in `b`
+// with the same bytes, and the summaries have the same metrics.
+void expect_same_run(const fs::path& a, const fs::path& b) {
   ASSERT_TRUE(fs::is_regular_file(b / "summary.json")) << b;
-  EXPECT_EQ(read_text(a / "curves.csv"), read_text(b / "curves.csv")) << b;
-  EXPECT_EQ(read_text(a / model), read_text(b / model)) << b;
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(a)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "summary.json" || name == "curves_wall.csv") continue;
+    EXPECT_EQ(read_text(entry.path()), read_text(b / name)) << b / name;
+    ++compared;
+  }
+  EXPECT_GE(compared, 2) << a;  // the config and the curve at least
   EXPECT_EQ(metrics(a), metrics(b)) << b;
-  for (const char* name : {"checkpoint.bin", "checkpoint.prev.bin", ".marl-run.lock"}) {
-    EXPECT_FALSE(fs::exists(b / name)) << b << " kept " << name;
+  // Nothing else: no checkpoint, lock or half-written file is left behind.
+  for (const auto& entry : fs::directory_iterator(b)) {
+    EXPECT_TRUE(fs::exists(a / entry.path().filename())) << b << " kept " << entry.path();
   }
 }
 
 struct Learner {
-  std::string name, args, model;
+  std::string name, args;
   int rows_between;  // a curve length between the second and third checkpoints
 };
 
+// gtest names a case by its learner.
+[[maybe_unused]] void PrintTo(const Learner& l, std::ostream* os) {
+  *os << l.name;
+}
+
+// Every resumable learner, on a run of about a second with several checkpoints.
 std::vector<Learner> learners() {
   const std::string configs = (source_dir() / "configs").string() + "/";
+  const std::string pst_tbvi = configs +
+                               "pst_tbvi.yaml algorithm.max_trajectories=3000 evaluation.every=300 "
+                               "experiment.checkpoint_every=500";
+  const std::string team = configs +
+                           "team_rendezvous.yaml algorithm.total_steps=8000 evaluation.every=500 "
+                           "evaluation.episodes=20 experiment.checkpoint_every=1500";
   return {
-      {"vi", configs + "blocksworld.yaml evaluation.episodes=10 experiment.checkpoint_every=2",
-       "values.csv", 5},
+      {"vi", configs + "blocksworld.yaml evaluation.episodes=10 experiment.checkpoint_every=2", 5},
       {"dqn",
        configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
                  "experiment.checkpoint_every=2500",
-       "model.bin", 6},
+       6},
       {"per",
        configs + "cartpole_dqn.yaml algorithm.total_steps=9000 evaluation.every=1000 "
                  "evaluation.episodes=5 experiment.checkpoint_every=1000",
-       "model.bin", 3},
+       3},
+      {"tbvi", configs + "figure9.yaml experiment.checkpoint_every=20", 50},
+      {"tbvi-tabular-pst", pst_tbvi, 1250},
+      {"tbvi-linear", pst_tbvi + " algorithm.representation=linear algorithm.alpha=0.05", 1250},
+      {"tbvi-network",
+       configs + "tbvi_network.yaml algorithm.max_trajectories=800 experiment.checkpoint_every=100",
+       250},
+      {"nfq", configs + "nfq_gridworld.yaml algorithm.iterations=8 experiment.checkpoint_every=2",
+       5},
+      {"factored-vi", configs + "pst3.yaml environment.agents=2 experiment.checkpoint_every=20",
+       50},
+      {"vdn", team, 8},
+      {"iql", team + " algorithm.type=iql", 8},
+      {"qmix-per",
+       configs + "two_step.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
+                 "replay.prioritized=true",
+       5},
+      {"pg",
+       configs + "pg_rendezvous.yaml algorithm.total_steps=8000 evaluation.every=1000 "
+                 "evaluation.episodes=20 experiment.checkpoint_every=1500",
+       5},
+      {"pg-centralized",
+       configs +
+           "pg_two_step.yaml algorithm.execution=centralized experiment.checkpoint_every=3000",
+       7},
   };
 }
 
-TEST(Resume, KilledRunsEndAsIfNeverStopped) {
+class ResumeOf : public ::testing::TestWithParam<Learner> {};
+
+TEST_P(ResumeOf, KilledRunsEndAsIfNeverStopped) {
   TempDir cwd;
   const fs::path d = cwd.path();
-  for (const auto& l : learners()) {
-    ASSERT_EQ(run_marl(d, l.args + " --quiet --out " + l.name).exit_code, 0) << l.name;
-    // Killed just after the first checkpoint, after the second (a previous one kept), and
-    // between two checkpoints (rows written after the newest one are cut and written again).
-    for (int k = 0; k < 3; ++k) {
-      const std::string out = l.name + "-killed" + std::to_string(k);
-      const std::string condition = k == 0   ? exists(out + "/checkpoint.bin")
-                                    : k == 1 ? exists(out + "/checkpoint.prev.bin")
-                                             : rows_at_least(out, l.rows_between);
-      kill_when(d, l.args, out, condition);
-      ASSERT_FALSE(fs::exists(d / out / "summary.json")) << out << " finished before the kill";
-      const MarlRun resumed = run_marl(d, "resume " + out + " --quiet");
-      ASSERT_EQ(resumed.exit_code, 0) << out << ": " << resumed.err;
-      expect_same_run(d / l.name, d / out, l.model);
-    }
+  const Learner& l = GetParam();
+  ASSERT_EQ(run_marl(d, l.args + " --quiet --out " + l.name).exit_code, 0) << l.name;
+  // Killed just after the first checkpoint, after the second (a previous one kept), and
+  // between two checkpoints (rows written after the newest one are cut and written again).
+  for (int k = 0; k < 3; ++k) {
+    const std::string out = l.name + "-killed" + std::to_string(k);
+    const std::string condition = k == 0   ? exists(out + "/checkpoint.bin")
+                                  : k == 1 ? exists(out + "/checkpoint.prev.bin")
+                                           : rows_at_least(out, l.rows_between);
+    kill_when(d, l.args, out, condition);
+    ASSERT_FALSE(fs::exists(d / out / "summary.json")) << out << " finished before the kill";
+    const MarlRun resumed = run_marl(d, "resume " + out + " --quiet");
+    ASSERT_EQ(resumed.exit_code, 0) << out << ": " << resumed.err;
+    expect_same_run(d / l.name, d / out);
   }
 }
+
+// One test per learner, so that they run side by side.
+INSTANTIATE_TEST_SUITE_P(Every, ResumeOf, ::testing::ValuesIn(learners()),
+                         [](const ::testing::TestParamInfo<Learner>& info) {
+                           std::string name = info.param.name;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
 
 // The newest checkpoint damaged: resume passes over it to the one before, with the same end.
 TEST(Resume, ADamagedCheckpointFallsBackToThePreviousOne) {
@@ -127,13 +192,47 @@ TEST(Resume, ADamagedCheckpointFallsBackToThePreviousOne) {
     ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
     EXPECT_NE(resumed.out.find("resuming from " + out + "/checkpoint.prev.bin"), std::string::npos)
         << resumed.out;
-    expect_same_run(d / "whole", d / out, l.model);
+    expect_same_run(d / "whole", d / out);
   }
 }
 
-// What cannot be resumed says so in one line, exit 2: a finished run, a run still going, an
-// algorithm without checkpoints, a folder without a run.
-TEST(Resume, RefusesWhatCannotBeResumed) {
+// Killed while a checkpoint was written: cut short in checkpoint.new.tmp, which resume removes,
+// or complete as checkpoint.new but not yet renamed (the one before moved to checkpoint.prev.bin,
+// checkpoint.bin not there), which resume takes. A folder in either state, made from one killed
+// after its second checkpoint, ends as the uninterrupted run.
+TEST(Resume, AKillDuringACheckpointWriteLosesNothing) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const Learner l = learners()[1];
+  ASSERT_EQ(run_marl(d, l.args + " --quiet --out whole").exit_code, 0);
+  for (const std::string state : {"half-written", "written"}) {
+    const std::string out = state;
+    kill_when(d, l.args, out, exists(out + "/checkpoint.prev.bin"));
+    const fs::path bin = d / out / "checkpoint.bin", fresh = d / out / "checkpoint.new",
+                   partial = d / out / "checkpoint.new.tmp";
+    ASSERT_TRUE(fs::exists(bin));
+    std::string expected;
+    if (state == "half-written") {
+      const std::string bytes = read_text(bin);
+      std::ofstream(partial, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+      expected = "checkpoint.bin";
+    } else {
+      fs::rename(bin, fresh);
+      expected = "checkpoint.new";
+    }
+    const MarlRun resumed = run_marl(d, "resume " + out);
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    EXPECT_NE(resumed.out.find("resuming from " + out + "/" + expected), std::string::npos)
+        << resumed.out;
+    expect_same_run(d / "whole", d / out);
+    EXPECT_FALSE(fs::exists(fresh));
+    EXPECT_FALSE(fs::exists(partial));
+  }
+}
+
+// What cannot be resumed says so in one line, exit 2: a finished run, a run still going, a
+// folder without a run; a run of an algorithm without checkpoints starts again.
+TEST(Resume, RefusesWhatCannotBeResumedAndRestartsWhatHasNoCheckpoint) {
   TempDir cwd;
   const fs::path d = cwd.path();
   const std::string configs = (source_dir() / "configs").string() + "/";
@@ -144,15 +243,23 @@ TEST(Resume, RefusesWhatCannotBeResumed) {
   r = run_marl(d, "resume nowhere");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "nowhere: error: not a run folder (it has no config.resolved.yaml)\n");
-  // TBVI writes no checkpoints: its killed run (here: its summary gone) is refused, not restarted
-  // silently.
-  ASSERT_EQ(run_marl(d, configs + "figure9.yaml --quiet --out tbvi").exit_code, 0);
-  fs::remove(d / "tbvi/summary.json");
-  r = run_marl(d, "resume tbvi");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err,
-            "tbvi: error: algorithm 'tbvi' writes no checkpoints, so its run cannot be resumed; "
-            "run it again\n");
+  // A baseline learns nothing and writes no checkpoints: its killed run (here: its summary and
+  // curve gone, a half-written file left) runs again from the start, to the same bytes.
+  ASSERT_EQ(run_marl(d, configs + "uav_team_patrol.yaml evaluation.episodes=2 --quiet --out patrol")
+                .exit_code,
+            0);
+  fs::copy(d / "patrol", d / "patrol-killed");
+  fs::remove(d / "patrol-killed/summary.json");
+  fs::rename(d / "patrol-killed/curves.csv", d / "patrol-killed/curves.csv.partial");
+  std::ofstream(d / "patrol-killed/summary.json.tmp") << "{";
+  r = run_marl(d, "resume patrol-killed");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("marl-run: no checkpoint (this algorithm writes none); running it again "
+                       "from the start"),
+            std::string::npos)
+      << r.out;
+  expect_same_run(d / "patrol", d / "patrol-killed");
+  EXPECT_FALSE(fs::exists(d / "patrol-killed/summary.json.tmp"));
   // A run that is still going keeps its folder.
   const Learner l = learners()[2];
   ASSERT_EQ(

@@ -1,4 +1,5 @@
 import json
+import os
 import subprocess
 import tempfile
 import time
@@ -154,6 +155,51 @@ seeds: 1
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             self.assertIn("8/8 runs completed", r.stdout)
             self.assertEqual(len(self.completed(out)), 8)
+
+    @unittest.skipUnless(available(), "needs root and Debian's slurmctld, slurmd and munge")
+    def test_slurm_requeued_runs_resume_from_their_checkpoint(self):
+        text = f"""name: q
+base: {ROOT}/configs/dqn_gridworld.yaml
+grid:
+  algorithm.total_steps: [100000]
+  experiment.checkpoint_every: [2000]
+  evaluation.every: [2000]
+seeds: 1
+"""
+        whole, out = self.dir / "whole", self.dir / "out"
+        r = run_script("sweep.py", self.write(text), "--out", whole)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        run = next(whole.rglob("summary.json")).parent
+        requeued = out / run.relative_to(whole)
+        with SlurmCluster(self.dir / "slurm") as cluster:
+            r = run_script("sweep.py", self.write(text), "--out", out, "--backend", "slurm",
+                           env=cluster.env)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            job = r.stdout.split("job array ")[1].split()[0]
+            deadline = time.monotonic() + 120
+            while not (requeued / "checkpoint.prev.bin").exists():
+                self.assertLess(time.monotonic(), deadline, "no checkpoint within 120 s")
+                time.sleep(0.005)
+            # Preempted: Slurm stops the task and puts it back in the queue. It holds a requeued
+            # job back for a while (BeginTime); the test lets it start again at once.
+            env = dict(os.environ, **cluster.env)
+            subprocess.run(["scontrol", "requeue", job], check=True, env=env)
+            deadline = time.monotonic() + 180
+            while not (requeued / "summary.json").exists():
+                self.assertLess(time.monotonic(), deadline, "the requeued run did not finish")
+                state = subprocess.run(["squeue", "-h", "-j", job, "-o", "%T %r"], env=env,
+                                       capture_output=True, text=True).stdout.split()
+                if state[:2] == ["PENDING", "BeginTime"]:
+                    subprocess.run(["scontrol", "update", f"JobId={job}", "StartTime=now"],
+                                   env=env, capture_output=True)
+                time.sleep(0.1)
+            time.sleep(0.5)
+        summary = json.loads((requeued / "summary.json").read_text())
+        self.assertEqual(summary["status"], "completed")
+        self.assertIn("resumed_at", summary)
+        self.assertGreater(summary["resumed_at"], 0)
+        self.assertEqual((requeued / "curves.csv").read_bytes(), (run / "curves.csv").read_bytes())
+        self.assertEqual((requeued / "model.bin").read_bytes(), (run / "model.bin").read_bytes())
 
 
 if __name__ == "__main__":
