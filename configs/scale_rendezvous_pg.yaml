@@ -9,6 +9,9 @@ environment:
   max_steps: 100
 algorithm:
   type: policy_gradient
+  # A study of cost: at n = 4 the exact optimum (factored value iteration over 6.6e7 joint
+  # states, 2 GB) would cost more than the learning it judges.
+  reference: none
   gamma: 0.95
   total_steps: 30000
   rollout_steps: 256

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -91,6 +92,10 @@ class RunContext {
 
   /// How checkpoints are triggered (the runner sets it from the config).
   void set_checkpoints(CheckpointSettings settings) { checkpoints_ = settings; }
+  /// The worker threads a learner may use (experiment.threads resolved: at least 1). Results
+  /// never depend on it.
+  int threads() const { return threads_; }
+  void set_threads(int threads) { threads_ = std::max(1, threads); }
   /// Makes this context resume from `restored`: begin_curve continues the curve files at the
   /// checkpoint's rows, and restored() gives the learner its state.
   void set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
@@ -126,6 +131,7 @@ class RunContext {
   CheckpointSettings checkpoints_;
   long long last_checkpoint_units_ = 0;
   std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  int threads_ = 1;
   std::optional<RestoredCheckpoint> restored_;
   std::uint64_t restored_curve_bytes_ = 0, restored_wall_bytes_ = 0;
 };

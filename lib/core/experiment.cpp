@@ -21,6 +21,7 @@
 
 #include "core/environment.hpp"
 #include "core/memory.hpp"
+#include "core/parallel.hpp"
 #include "core/registry.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
@@ -40,6 +41,10 @@ const Fields<ExperimentDef>& experiment_fields() {
           "learners checkpoint after this many of their units (iterations, trajectories, "
           "steps); 0: by time only")
         .at_least(0);
+    f.add("threads", &ExperimentDef::threads,
+          "worker threads of the learners that use several (value iteration's and factored "
+          "value iteration's sweeps); 0: one per core. Results do not depend on it")
+        .in_range(0, 1024);
     f.add("checkpoint_seconds", &ExperimentDef::checkpoint_seconds,
           "and after this many seconds of wall-clock time; 0: by units only (both 0: never). "
           "marl-run resume RUN_DIR continues a killed run from its last checkpoint")
@@ -317,6 +322,7 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
   spec.memory_limit_gib = experiment.memory_limit;
   spec.checkpoint_every = experiment.checkpoint_every;
   spec.checkpoint_seconds = experiment.checkpoint_seconds;
+  spec.threads = experiment.threads;
   spec.environment = resolve_component(doc, "environment", EnvironmentRegistry::global());
   spec.algorithm = resolve_component(doc, "algorithm", AlgorithmRegistry::global());
   spec.evaluation_params =
@@ -603,6 +609,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     }
     ctx.emplace(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
     ctx->set_checkpoints({spec.checkpoint_every, spec.checkpoint_seconds});
+    ctx->set_threads(resolve_threads(spec.threads));
     if (checkpoint) {
       ctx->set_restored(std::move(checkpoint->restored), checkpoint->curve_bytes,
                         checkpoint->wall_bytes, checkpoint->rows);

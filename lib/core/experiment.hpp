@@ -27,6 +27,7 @@ struct ExperimentSpec {
   double memory_limit_gib = 0;      ///< experiment.memory_limit (0: the default share)
   long long checkpoint_every = 0;   ///< experiment.checkpoint_every
   double checkpoint_seconds = 300;  ///< experiment.checkpoint_seconds
+  int threads = 0;                  ///< experiment.threads; 0: one per core
   ComponentChoice environment;      ///< the `environment:` section
   ComponentChoice algorithm;        ///< the `algorithm:` section
   EvaluationSettings evaluation;    ///< the `evaluation:` section
@@ -46,6 +47,7 @@ struct ExperimentDef {
   double memory_limit = 0.0;        ///< GiB the run may plan to use; 0: a share of physical memory
   long long checkpoint_every = 0;   ///< learner units between checkpoints; 0: by time only
   double checkpoint_seconds = 300;  ///< seconds between checkpoints; 0: by units only
+  int threads = 0;                  ///< worker threads of the learner; 0: one per core
 };
 
 /// The key table of `experiment:` (also shown by `marl-run --list`).

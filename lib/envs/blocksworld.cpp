@@ -1,6 +1,8 @@
 #include "envs/blocksworld.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -19,9 +21,105 @@ std::uint64_t blocksworld_state_count(BlocksWorldDef::Variant variant, int n) {
   return total;
 }
 
-BlocksWorldModel::BlocksWorldModel(BlocksWorldDef def) : def_(std::move(def)) {
+namespace {
+
+using Layout = BlocksWorldModel::Layout;
+
+Layout to_layout(const Stacks& stacks, int blocks) {
+  if (stacks.size() > static_cast<std::size_t>(Layout::kMax)) {
+    throw std::invalid_argument("more than " + std::to_string(Layout::kMax) + " stacks");
+  }
+  Layout l;
+  l.stacks = static_cast<int>(stacks.size());
+  for (std::size_t i = 0; i < stacks.size(); ++i) {
+    if (stacks[i].size() > static_cast<std::size_t>(Layout::kMax)) {
+      throw std::invalid_argument("a stack of more than " + std::to_string(Layout::kMax) +
+                                  " blocks");
+    }
+    l.height[i] = static_cast<std::int8_t>(stacks[i].size());
+    for (std::size_t k = 0; k < stacks[i].size(); ++k) {
+      const int b = stacks[i][k];
+      if (b < 0 || b >= blocks) throw std::invalid_argument("block " + std::to_string(b));
+      l.block[i][k] = static_cast<std::int8_t>(b);
+    }
+  }
+  return l;
+}
+
+Stacks to_stacks(const Layout& l) {
+  Stacks s(static_cast<std::size_t>(l.stacks));
+  for (int i = 0; i < l.stacks; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    s[ui].assign(l.block[ui].begin(), l.block[ui].begin() + l.height[ui]);
+  }
+  return s;
+}
+
+bool same(const Layout& x, const Layout& y) {
+  if (x.stacks != y.stacks) return false;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(x.stacks); ++i) {
+    if (x.height[i] != y.height[i] ||
+        !std::equal(x.block[i].begin(), x.block[i].begin() + x.height[i], y.block[i].begin())) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Where block b is: (stack, level).
+std::pair<int, int> find(const Layout& l, int b) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(l.stacks); ++i) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(l.height[i]); ++k) {
+      if (l.block[i][k] == b) return {static_cast<int>(i), static_cast<int>(k)};
+    }
+  }
+  throw std::logic_error("block not found");
+}
+
+// RLPy's canonical form: the non-empty stacks ordered by their bottom block.
+void canonicalize(Layout& l) {
+  int kept = 0;
+  for (int i = 0; i < l.stacks; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (l.height[ui] == 0) continue;
+    l.height[static_cast<std::size_t>(kept)] = l.height[ui];
+    l.block[static_cast<std::size_t>(kept)] = l.block[ui];
+    ++kept;
+  }
+  l.stacks = kept;
+  for (int i = 1; i < kept; ++i) {  // insertion sort: a handful of stacks
+    for (int j = i; j > 0; --j) {
+      const auto uj = static_cast<std::size_t>(j);
+      if (l.block[uj - 1][0] < l.block[uj][0]) break;
+      std::swap(l.block[uj - 1], l.block[uj]);
+      std::swap(l.height[uj - 1], l.height[uj]);
+    }
+  }
+}
+
+std::atomic<std::uint64_t> next_model_id{1};
+
+// The bits set in each byte: std::popcount is a library call in a build for the baseline x86-64,
+// which has no popcnt instruction, and ranking counts bits for every block of every state.
+constexpr std::array<std::uint8_t, 256> kBitsSet = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (unsigned v = 0; v < 256; ++v) t[v] = static_cast<std::uint8_t>(std::popcount(v));
+  return t;
+}();
+
+}  // namespace
+
+BlocksWorldModel::BlocksWorldModel(BlocksWorldDef def)
+    : def_(std::move(def)), id_(next_model_id.fetch_add(1)) {
   const int n = def_.blocks;
   if (n < 2 || n > 8) throw std::invalid_argument("blocks must be between 2 and 8");
+  for (int t = 0; t <= Layout::kMax; ++t) {
+    factorials_[static_cast<std::size_t>(t)] = factorial(t);
+    for (int k = 0; k <= Layout::kMax; ++k) {
+      compositions_[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)] =
+          envs::compositions(t, k);
+    }
+  }
   const bool report = def_.variant == BlocksWorldDef::Variant::Report;
   if (report) {
     num_states_ = static_cast<int>(blocksworld_state_count(def_.variant, n));
@@ -30,7 +128,7 @@ BlocksWorldModel::BlocksWorldModel(BlocksWorldDef def) : def_(std::move(def)) {
     std::vector<Stacks> all;
     Stacks work;
     enumerate_sets_of_lists(n, 0, work, all);
-    for (const auto& s : all) rlpy_keys_.push_back(rlpy_key(s));
+    for (const auto& s : all) rlpy_keys_.push_back(rlpy_key(to_layout(s, n)));
     std::sort(rlpy_keys_.begin(), rlpy_keys_.end());
     num_states_ = static_cast<int>(rlpy_keys_.size());
     num_actions_ = n * n;
@@ -47,12 +145,12 @@ BlocksWorldModel::BlocksWorldModel(BlocksWorldDef def) : def_(std::move(def)) {
   }
 }
 
-std::uint64_t BlocksWorldModel::rlpy_key(const Stacks& stacks) const {
+std::uint64_t BlocksWorldModel::rlpy_key(const Layout& l) const {
   // on[b] = the block under b, or b itself on the table; base-n digits.
-  std::vector<int> on(static_cast<std::size_t>(def_.blocks));
-  for (const auto& stack : stacks) {
-    for (std::size_t l = 0; l < stack.size(); ++l) {
-      on[static_cast<std::size_t>(stack[l])] = l == 0 ? stack[l] : stack[l - 1];
+  std::array<int, Layout::kMax> on{};
+  for (std::size_t i = 0; i < static_cast<std::size_t>(l.stacks); ++i) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(l.height[i]); ++k) {
+      on[static_cast<std::size_t>(l.block[i][k])] = k == 0 ? l.block[i][k] : l.block[i][k - 1];
     }
   }
   std::uint64_t key = 0;
@@ -62,9 +160,18 @@ std::uint64_t BlocksWorldModel::rlpy_key(const Stacks& stacks) const {
 }
 
 int BlocksWorldModel::rank(const Stacks& stacks) const {
+  Layout l = to_layout(stacks, def_.blocks);
+  if (def_.variant == BlocksWorldDef::Variant::Report) {
+    if (l.stacks > def_.blocks) throw std::invalid_argument("more stacks than slots");
+    l.stacks = def_.blocks;  // the missing slots are empty
+  }
+  return rank(l);
+}
+
+int BlocksWorldModel::rank(const Layout& l) const {
   const int n = def_.blocks;
   if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
-    const std::uint64_t key = rlpy_key(stacks);
+    const std::uint64_t key = rlpy_key(l);
     const auto it = std::lower_bound(rlpy_keys_.begin(), rlpy_keys_.end(), key);
     if (it == rlpy_keys_.end() || *it != key) throw std::logic_error("not a BlocksWorld state");
     return static_cast<int>(it - rlpy_keys_.begin());
@@ -73,59 +180,67 @@ int BlocksWorldModel::rank(const Stacks& stacks) const {
   std::uint64_t composition = 0;
   int remaining = n;
   for (int i = 0; i + 1 < n; ++i) {
-    const int h = static_cast<int>(stacks[static_cast<std::size_t>(i)].size());
+    const int h = l.height[static_cast<std::size_t>(i)];
     for (int smaller = 0; smaller < h; ++smaller) {
       composition += compositions(remaining - smaller, n - i - 1);
     }
     remaining -= h;
   }
   // ...times the permutation read slot by slot, bottom to top (Lehmer code).
-  std::vector<int> order;
-  for (const auto& stack : stacks) order.insert(order.end(), stack.begin(), stack.end());
   std::uint64_t permutation = 0;
-  std::vector<char> used(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < n; ++i) {
-    const int b = order[static_cast<std::size_t>(i)];
-    int smaller_unused = 0;
-    for (int c = 0; c < b; ++c) smaller_unused += !used[static_cast<std::size_t>(c)];
-    used[static_cast<std::size_t>(b)] = 1;
-    permutation += static_cast<std::uint64_t>(smaller_unused) * factorial(n - 1 - i);
+  unsigned used = 0;
+  int i = 0;
+  for (std::size_t slot = 0; slot < static_cast<std::size_t>(n); ++slot) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(l.height[slot]); ++k, ++i) {
+      const int b = l.block[slot][k];
+      const int smaller_unused = kBitsSet[~used & ((1u << b) - 1u)];
+      used |= 1u << b;
+      permutation += static_cast<std::uint64_t>(smaller_unused) *
+                     factorials_[static_cast<std::size_t>(n - 1 - i)];
+    }
   }
-  return static_cast<int>(composition * factorial(n) + permutation);
+  if (i != n) throw std::logic_error("not a BlocksWorld state");
+  return static_cast<int>(composition * factorials_[static_cast<std::size_t>(n)] + permutation);
 }
 
 Stacks BlocksWorldModel::unrank(int state) const {
+  return to_stacks(unrank_layout(state));
+}
+
+BlocksWorldModel::Layout BlocksWorldModel::unrank_layout(int state) const {
   const int n = def_.blocks;
+  Layout l;
   if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
     std::uint64_t key = rlpy_keys_.at(static_cast<std::size_t>(state));
-    std::vector<int> on(static_cast<std::size_t>(n));
+    std::array<int, Layout::kMax> on{};
     for (int b = 0; b < n; ++b) {
       on[static_cast<std::size_t>(b)] = static_cast<int>(key % static_cast<std::uint64_t>(n));
       key /= static_cast<std::uint64_t>(n);
     }
-    Stacks stacks;
     for (int b = 0; b < n; ++b) {
-      if (on[static_cast<std::size_t>(b)] != b) continue;  // bottoms first
-      std::vector<int> stack{b};
+      if (on[static_cast<std::size_t>(b)] != b) continue;  // bottoms first, in order
+      const auto i = static_cast<std::size_t>(l.stacks++);
+      l.block[i][0] = static_cast<std::int8_t>(b);
+      l.height[i] = 1;
       for (bool grew = true; grew;) {
         grew = false;
+        const int top = l.block[i][static_cast<std::size_t>(l.height[i] - 1)];
         for (int c = 0; c < n; ++c) {
-          if (c != stack.back() && on[static_cast<std::size_t>(c)] == stack.back() &&
-              on[static_cast<std::size_t>(c)] != c) {
-            stack.push_back(c);
+          if (c != top && on[static_cast<std::size_t>(c)] == top) {
+            l.block[i][static_cast<std::size_t>(l.height[i]++)] = static_cast<std::int8_t>(c);
             grew = true;
             break;
           }
         }
       }
-      stacks.push_back(stack);
     }
-    return stacks;
+    return l;
   }
-  const std::uint64_t f = factorial(n);
+  if (state < 0 || state >= num_states_) throw std::out_of_range("not a BlocksWorld state");
+  const std::uint64_t f = factorials_[static_cast<std::size_t>(n)];
   std::uint64_t composition = static_cast<std::uint64_t>(state) / f;
   std::uint64_t permutation = static_cast<std::uint64_t>(state) % f;
-  std::vector<int> heights(static_cast<std::size_t>(n), 0);
+  l.stacks = n;
   int remaining = n;
   for (int i = 0; i + 1 < n; ++i) {
     int h = 0;
@@ -135,71 +250,82 @@ Stacks BlocksWorldModel::unrank(int state) const {
       composition -= c;
       ++h;
     }
-    heights[static_cast<std::size_t>(i)] = h;
+    l.height[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(h);
     remaining -= h;
   }
-  heights[static_cast<std::size_t>(n - 1)] = remaining;
-  std::vector<int> unused(static_cast<std::size_t>(n));
-  for (int b = 0; b < n; ++b) unused[static_cast<std::size_t>(b)] = b;
-  std::vector<int> order;
-  for (int i = 0; i < n; ++i) {
-    const std::uint64_t weight = factorial(n - 1 - i);
-    const auto k = static_cast<std::size_t>(permutation / weight);
-    permutation %= weight;
-    order.push_back(unused[k]);
-    unused.erase(unused.begin() + static_cast<std::ptrdiff_t>(k));
-  }
-  Stacks stacks(static_cast<std::size_t>(n));
-  std::size_t next = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int l = 0; l < heights[static_cast<std::size_t>(i)]; ++l) {
-      stacks[static_cast<std::size_t>(i)].push_back(order[next++]);
+  l.height[static_cast<std::size_t>(n - 1)] = static_cast<std::int8_t>(remaining);
+  std::array<std::int8_t, Layout::kMax> unused{};
+  for (int b = 0; b < n; ++b) unused[static_cast<std::size_t>(b)] = static_cast<std::int8_t>(b);
+  int left = n, i = 0;
+  for (std::size_t slot = 0; slot < static_cast<std::size_t>(n); ++slot) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(l.height[slot]); ++k, ++i) {
+      const std::uint64_t weight = factorials_[static_cast<std::size_t>(n - 1 - i)];
+      const auto pick = static_cast<std::size_t>(permutation / weight);
+      permutation %= weight;
+      l.block[slot][k] = unused[pick];
+      std::copy(unused.begin() + static_cast<std::ptrdiff_t>(pick) + 1, unused.begin() + left,
+                unused.begin() + static_cast<std::ptrdiff_t>(pick));
+      --left;
     }
   }
-  return stacks;
+  return l;
 }
 
-void BlocksWorldModel::outcomes(const Stacks& s, int action,
-                                std::vector<std::pair<Stacks, double>>& out) const {
-  out.clear();
+const BlocksWorldModel::Layout& BlocksWorldModel::layout_of(int state) const {
+  thread_local std::uint64_t model = 0;
+  thread_local int cached = -1;
+  thread_local Layout layout;
+  if (model != id_ || cached != state) {
+    layout = unrank_layout(state);
+    model = id_;
+    cached = state;
+  }
+  return layout;
+}
+
+void BlocksWorldModel::outcomes(const Layout& s, int action, Outcomes& out) const {
+  out.count = 0;
+  const auto add = [&](const Layout& l, double p) {
+    out.layout[static_cast<std::size_t>(out.count)] = l;
+    out.probability[static_cast<std::size_t>(out.count++)] = p;
+  };
   const int n = def_.blocks;
   if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
     const int a = action / n, b = action % n;
     // Plain ints, not a structured binding: the lambda below captures them (clang 14 cannot
     // capture bindings).
-    const auto found_a = find_block(s, a);
+    const auto found_a = find(s, a);
     const int sa = found_a.first, la = found_a.second;
-    const bool clear_a = la + 1 == static_cast<int>(s[static_cast<std::size_t>(sa)].size());
+    const bool clear_a = la + 1 == s.height[static_cast<std::size_t>(sa)];
     auto moved = [&](int onto) {  // onto == a: the table
-      Stacks t = s;
-      t[static_cast<std::size_t>(sa)].pop_back();
+      Layout t = s;
+      --t.height[static_cast<std::size_t>(sa)];
+      std::size_t i = 0;
       if (onto == a) {
-        t.push_back({a});
+        i = static_cast<std::size_t>(t.stacks++);
       } else {
-        t[static_cast<std::size_t>(find_block(t, onto).first)].push_back(a);
+        i = static_cast<std::size_t>(find(t, onto).first);
       }
-      return canonical(t);
+      t.block[i][static_cast<std::size_t>(t.height[i]++)] = static_cast<std::int8_t>(a);
+      canonicalize(t);
+      return t;
     };
     if (a == b) {
-      if (!clear_a || la == 0) {
-        out.emplace_back(s, 1.0);
-      } else {
-        out.emplace_back(moved(a), 1.0);
-      }
+      add(!clear_a || la == 0 ? s : moved(a), 1.0);
       return;
     }
-    const auto [sb, lb] = find_block(s, b);
-    const bool clear_b = lb + 1 == static_cast<int>(s[static_cast<std::size_t>(sb)].size());
+    const auto [sb, lb] = find(s, b);
+    const bool clear_b = lb + 1 == s.height[static_cast<std::size_t>(sb)];
     if (!clear_a || !clear_b) {
-      out.emplace_back(s, 1.0);
+      add(s, 1.0);
       return;
     }
-    out.emplace_back(moved(b), 1.0 - def_.drop);
-    if (def_.drop > 0) out.emplace_back(moved(a), def_.drop);
+    add(moved(b), 1.0 - def_.drop);
+    if (def_.drop > 0) add(moved(a), def_.drop);
     return;
   }
   if (action == 0) {
-    out.emplace_back(s, 1.0);
+    add(s, 1.0);
     return;
   }
   int b, target;
@@ -210,52 +336,51 @@ void BlocksWorldModel::outcomes(const Stacks& s, int action,
     b = (action - n - 1) / n;
     target = (action - n - 1) % n;
   }
-  const auto found = find_block(s, b);
+  const auto found = find(s, b);
   const int from = found.first, level = found.second;
-  const auto& stack = s[static_cast<std::size_t>(from)];
-  const bool top = level + 1 == static_cast<int>(stack.size());
-  if (!top) {
-    out.emplace_back(s, 1.0);
+  const int height = s.height[static_cast<std::size_t>(from)];
+  if (level + 1 != height) {  // not on top
+    add(s, 1.0);
     return;
   }
   if (target < 0) {  // unstack: to the nearest free slot
-    if (stack.size() < 2) {
-      out.emplace_back(s, 1.0);
+    if (height < 2) {
+      add(s, 1.0);
       return;
     }
     for (int d = 1; d < n && target < 0; ++d) {
       for (int t : {from - d, from + d}) {
-        if (t >= 0 && t < n && s[static_cast<std::size_t>(t)].empty()) {
+        if (t >= 0 && t < n && s.height[static_cast<std::size_t>(t)] == 0) {
           target = t;
           break;
         }
       }
     }
   } else if (target == from) {
-    out.emplace_back(s, 1.0);
+    add(s, 1.0);
     return;
   }
   auto landed = [&](int slot) {
-    Stacks t = s;
-    t[static_cast<std::size_t>(from)].pop_back();
-    t[static_cast<std::size_t>(slot)].push_back(b);
+    Layout t = s;
+    --t.height[static_cast<std::size_t>(from)];
+    const auto u = static_cast<std::size_t>(slot);
+    t.block[u][static_cast<std::size_t>(t.height[u]++)] = static_cast<std::int8_t>(b);
     return t;
   };
-  std::vector<int> neighbours;
-  if (target > 0) neighbours.push_back(target - 1);
-  if (target + 1 < n) neighbours.push_back(target + 1);
-  const double drop = neighbours.empty() ? 0.0 : def_.drop;
-  out.emplace_back(landed(target), 1.0 - drop);
-  for (int nb : neighbours) {
-    if (drop > 0) out.emplace_back(landed(nb), drop / static_cast<double>(neighbours.size()));
+  const int neighbours = (target > 0 ? 1 : 0) + (target + 1 < n ? 1 : 0);
+  const double drop = neighbours == 0 ? 0.0 : def_.drop;
+  add(landed(target), 1.0 - drop);
+  if (drop > 0) {
+    if (target > 0) add(landed(target - 1), drop / neighbours);
+    if (target + 1 < n) add(landed(target + 1), drop / neighbours);
   }
 }
 
 bool BlocksWorldModel::action_valid(int state, int action) const {
-  std::vector<std::pair<Stacks, double>> out;
-  const Stacks s = unrank(state);
+  const Layout& s = layout_of(state);
+  Outcomes out;
   outcomes(s, action, out);
-  return !(out.size() == 1 && out[0].first == s);
+  return !(out.count == 1 && same(out.layout[0], s));
 }
 
 void BlocksWorldModel::transitions(int state, int action, std::vector<Transition>& out) const {
@@ -264,18 +389,20 @@ void BlocksWorldModel::transitions(int state, int action, std::vector<Transition
     out.push_back({state, 1.0, 0.0});
     return;
   }
-  std::vector<std::pair<Stacks, double>> raw;
-  outcomes(unrank(state), action, raw);
+  Outcomes raw;
+  outcomes(layout_of(state), action, raw);
   const bool rlpy = def_.variant == BlocksWorldDef::Variant::Rlpy;
-  for (const auto& [stacks, p] : raw) {
-    const int next = rank(stacks);
+  for (int k = 0; k < raw.count; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const int next = rank(raw.layout[uk]);
+    const double p = raw.probability[uk];
     const double reward = next == goal_
                               ? (rlpy ? def_.goal_reward : def_.step_reward + def_.goal_reward)
                               : def_.step_reward;
-    auto same =
+    auto same_next =
         std::find_if(out.begin(), out.end(), [&](const auto& t) { return t.next_state == next; });
-    if (same != out.end()) {
-      same->probability += p;
+    if (same_next != out.end()) {
+      same_next->probability += p;
     } else {
       out.push_back({next, p, reward});
     }
@@ -303,13 +430,13 @@ std::vector<std::string> BlocksWorldModel::state_columns() const {
 }
 
 std::vector<std::int64_t> BlocksWorldModel::state_coordinates(int state) const {
-  const Stacks s = unrank(state);
+  const Layout& s = layout_of(state);
   const bool rlpy = def_.variant == BlocksWorldDef::Variant::Rlpy;
   std::vector<std::int64_t> c(2 * static_cast<std::size_t>(def_.blocks));
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    for (std::size_t l = 0; l < s[i].size(); ++l) {
-      const auto b = static_cast<std::size_t>(s[i][l]);
-      c[2 * b] = rlpy ? (l == 0 ? -1 : s[i][l - 1]) : static_cast<std::int64_t>(i);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(s.stacks); ++i) {
+    for (std::size_t l = 0; l < static_cast<std::size_t>(s.height[i]); ++l) {
+      const auto b = static_cast<std::size_t>(s.block[i][l]);
+      c[2 * b] = rlpy ? (l == 0 ? -1 : s.block[i][l - 1]) : static_cast<std::int64_t>(i);
       c[2 * b + 1] = static_cast<std::int64_t>(l);
     }
   }
@@ -350,12 +477,12 @@ std::string BlocksWorldModel::render_policy(std::span<const int> greedy,
   }
   text += "greedy plan from " + format_stacks(unrank(state)) + " (value " +
           std::to_string(values[static_cast<std::size_t>(state)]) + "), nominal outcomes:\n";
-  std::vector<std::pair<Stacks, double>> raw;
+  Outcomes raw;
   for (int step = 0; step < 4 * def_.blocks && state != goal_; ++step) {
     const int a = greedy[static_cast<std::size_t>(state)];
     text += "  " + action_name(a);
-    outcomes(unrank(state), a, raw);
-    state = rank(raw.front().first);
+    outcomes(unrank_layout(state), a, raw);
+    state = rank(raw.layout[0]);
     text += " -> " + format_stacks(unrank(state)) + "\n";
   }
   if (state == goal_) text += "  goal reached\n";

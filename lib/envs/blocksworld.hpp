@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -46,6 +47,16 @@ std::uint64_t blocksworld_state_count(BlocksWorldDef::Variant variant, int block
 /// 0..|S|-1 (Report: closed form, heights composition x permutation; Rlpy: a sorted table).
 class BlocksWorldModel final : public TabularModel {
  public:
+  /// A configuration without heap storage (at most 8 blocks): the blocks of each stack, bottom to
+  /// top. Building the explicit model visits every (state, action) pair, millions of them at six
+  /// blocks, so ranking, unranking and moving work on this rather than on Stacks.
+  struct Layout {
+    static constexpr int kMax = 8;
+    int stacks = 0;  ///< Report: the n slots; Rlpy: the non-empty stacks
+    std::array<std::int8_t, kMax> height{};
+    std::array<std::array<std::int8_t, kMax>, kMax> block{};
+  };
+
   explicit BlocksWorldModel(BlocksWorldDef def);
 
   const BlocksWorldDef& def() const { return def_; }
@@ -70,9 +81,23 @@ class BlocksWorldModel final : public TabularModel {
                             std::span<const double> values) const override;
 
  private:
-  /// The outcomes (stack configurations and probabilities) of an action, before ranking.
-  void outcomes(const Stacks& s, int action, std::vector<std::pair<Stacks, double>>& out) const;
-  std::uint64_t rlpy_key(const Stacks& stacks) const;
+  /// At most three outcomes of an action (the intended one and two drops).
+  struct Outcomes {
+    int count = 0;
+    std::array<Layout, 3> layout;
+    std::array<double, 3> probability{};
+  };
+  /// The outcomes (configurations and probabilities) of an action, before ranking.
+  void outcomes(const Layout& s, int action, Outcomes& out) const;
+  int rank(const Layout& layout) const;
+  Layout unrank_layout(int state) const;
+  /// unrank_layout of the state asked last in this thread, kept: the explicit model asks for
+  /// every action of a state in turn.
+  const Layout& layout_of(int state) const;
+  std::uint64_t rlpy_key(const Layout& layout) const;
+  std::uint64_t compositions(int total, int parts) const {
+    return compositions_[static_cast<std::size_t>(total)][static_cast<std::size_t>(parts)];
+  }
 
   BlocksWorldDef def_;
   int num_states_ = 0;
@@ -80,6 +105,10 @@ class BlocksWorldModel final : public TabularModel {
   int goal_ = 0;
   int start_ = -1;
   std::vector<std::uint64_t> rlpy_keys_;  ///< sorted, Rlpy only
+  /// compositions_[total][parts] and factorials_[k] for the Report ranking.
+  std::array<std::array<std::uint64_t, Layout::kMax + 1>, Layout::kMax + 1> compositions_{};
+  std::array<std::uint64_t, Layout::kMax + 1> factorials_{};
+  std::uint64_t id_;  ///< tells this model's cached layout from another's
 };
 
 class BlocksWorld final : public Environment {

@@ -14,7 +14,8 @@ RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
     : map_(std::move(map)),
       def_(def),
       cell_of_index_(map_.cells.size(), -1),
-      space_(std::vector<int>(static_cast<std::size_t>(std::max(def.agents, 1)), kMoves)) {
+      space_(std::vector<int>(static_cast<std::size_t>(std::max(def.agents, 1)), kMoves)),
+      index_(*this) {  // rebuilt below, once the cells are known
   if (def_.agents < 1) throw std::invalid_argument("Rendezvous needs at least one agent");
   for (std::size_t i = 0; i < map_.cells.size(); ++i) {
     const Cell c = map_.cells[i];
@@ -55,6 +56,7 @@ RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
     joint_states_ = static_cast<int>(states);
     joint_actions_ = static_cast<int>(space_.size());
   }
+  index_ = FactoredIndex(*this);
 }
 
 int RendezvousModel::move(int cell, int direction) const {
@@ -134,41 +136,46 @@ bool RendezvousModel::is_terminal(int state) const {
 }
 
 void RendezvousModel::transitions(int state, int action, std::vector<Transition>& out) const {
-  out.clear();
+  // The joint row from the agents' own moves: the dynamics live once, in local_transitions.
   const auto n = static_cast<std::size_t>(def_.agents);
-  std::vector<int> cells(n), moves_of(n), next(n), pick(n, 0);
+  std::vector<int> cells(n), moves_of(n);
   decode(state, cells);
-  if (meeting_cell(cells) >= 0) {
-    out.push_back({state, 1.0, 0.0});
-    return;
-  }
   joint_action(action, moves_of);
-  std::vector<std::array<std::pair<int, double>, 3>> options(n);
-  std::vector<int> counts(n);
-  for (std::size_t i = 0; i < n; ++i) counts[i] = moves(cells[i], moves_of[i], options[i]);
-  std::vector<double> rewards(n);
-  // Every combination of the agents' outcomes (an odometer over `pick`).
+  factored_transitions(*this, index_, cells, moves_of, out);
+}
+
+void RendezvousModel::local_transitions(int, int local, int action,
+                                        std::vector<Transition>& out) const {
+  std::array<std::pair<int, double>, 3> options;
+  const int count = moves(local, action, options);
+  out.clear();
+  for (int k = 0; k < count; ++k) {
+    const auto& [cell, p] = options[static_cast<std::size_t>(k)];
+    out.push_back({cell, p, def_.step_reward});
+  }
+}
+
+double RendezvousModel::arrival_reward(std::span<const int> local) const {
+  const int meet = meeting_cell(local);
+  return meet < 0 ? 0.0 : meeting_[static_cast<std::size_t>(meet)];
+}
+
+std::vector<std::pair<std::vector<int>, double>> RendezvousModel::initial_states() const {
+  // Without the joint index, which need not fit an int at this many agents.
+  if (!def_.random_start) return {{fixed_starts_, 1.0}};
+  const auto n = static_cast<std::size_t>(def_.agents);
+  std::vector<std::pair<std::vector<int>, double>> starts;
+  std::vector<int> pick(n, 0), cells(n);
+  const double p = std::pow(1.0 / static_cast<double>(random_starts_.size()), def_.agents);
   while (true) {
-    double p = 1;
-    for (std::size_t i = 0; i < n; ++i) {
-      next[i] = options[i][static_cast<std::size_t>(pick[i])].first;
-      p *= options[i][static_cast<std::size_t>(pick[i])].second;
-    }
-    rewards_for(next, rewards);
-    double team = 0;
-    for (double r : rewards) team += r;
-    const int s2 = encode(next);
-    auto same =
-        std::find_if(out.begin(), out.end(), [&](const auto& t) { return t.next_state == s2; });
-    if (same != out.end()) {
-      same->probability += p;
-    } else {
-      out.push_back({s2, p, team});
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      cells[i] = random_starts_[static_cast<std::size_t>(pick[i])];
+    starts.emplace_back(cells, p);
     std::size_t i = 0;
-    while (i < n && ++pick[i] == counts[i]) pick[i++] = 0;
+    while (i < n && ++pick[i] == static_cast<int>(random_starts_.size())) pick[i++] = 0;
     if (i == n) break;
   }
+  return starts;
 }
 
 std::vector<std::pair<int, double>> RendezvousModel::initial_distribution() const {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/environment.hpp"
+#include "core/factored_model.hpp"
 #include "core/joint_action_space.hpp"
 #include "core/tabular_model.hpp"
 #include "envs/grid_map.hpp"
@@ -28,8 +29,11 @@ struct RendezvousDef {
 ///
 /// The joint state is the tuple of cells (agent 0 fastest: s = sum_i cell_i C^i over the C free
 /// cells), the joint action the tuple of moves (a = sum_i a_i 5^i). The explicit tabular model is
-/// available while C^n fits an int.
-class RendezvousModel final : public TabularModel {
+/// available while C^n fits an int. The agents move independently, so the model is also a
+/// FactoredModel (any n): each agent's cell and its step reward are its own, the meeting pays on
+/// arrival and ends the episode, and factored value iteration solves teams whose joint rows
+/// (5^n x 3^n outcomes per state) no compiled model could hold.
+class RendezvousModel final : public TabularModel, public FactoredModel {
  public:
   static constexpr int kMoves = 5;  ///< up, down, left, right, stay
 
@@ -39,7 +43,7 @@ class RendezvousModel final : public TabularModel {
 
   const RendezvousDef& def() const { return def_; }
   const GridMap& map() const { return map_; }
-  int num_agents() const { return def_.agents; }
+
   int num_cells() const { return static_cast<int>(cells_.size()); }
   int row_of(int cell) const { return cells_[static_cast<std::size_t>(cell)] / map_.cols; }
   int col_of(int cell) const { return cells_[static_cast<std::size_t>(cell)] % map_.cols; }
@@ -56,6 +60,20 @@ class RendezvousModel final : public TabularModel {
 
   int encode(std::span<const int> cells) const;
   void decode(int state, std::span<int> cells) const;
+
+  // FactoredModel
+  int num_agents() const override { return def_.agents; }
+  int local_states(int) const override { return num_cells(); }
+  int local_actions(int) const override { return kMoves; }
+  bool local_action_valid(int, int, int) const override { return true; }
+  /// The agent's moves from `local` with its step_reward.
+  void local_transitions(int agent, int local, int action,
+                         std::vector<Transition>& out) const override;
+  double state_reward(std::span<const int>) const override { return 0.0; }
+  /// The meeting point's reward when everyone stands on it.
+  double arrival_reward(std::span<const int> local) const override;
+  bool is_terminal(std::span<const int> local) const override { return meeting_cell(local) >= 0; }
+  std::vector<std::pair<std::vector<int>, double>> initial_states() const override;
 
   /// TabularModel (only while has_tabular_model())
   int num_states() const override { return joint_states_; }
@@ -83,6 +101,7 @@ class RendezvousModel final : public TabularModel {
   int joint_states_ = 0;            ///< 0 when C^n does not fit an int
   int joint_actions_ = 0;           ///< 0 when the model is not available
   JointActionSpace space_;
+  FactoredIndex index_;  ///< of the joint states, agent 0 fastest (the same as encode)
 };
 
 class Rendezvous final : public Environment {
@@ -106,6 +125,7 @@ class Rendezvous final : public Environment {
   const TabularModel* tabular_model() const override {
     return model_->has_tabular_model() ? model_.get() : nullptr;
   }
+  const FactoredModel* factored_model() const override { return model_.get(); }
   int tabular_state() const override { return model_->encode(cells_); }
   void set_tabular_state(int state) override;
 

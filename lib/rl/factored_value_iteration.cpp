@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/evaluation.hpp"
 #include "core/memory.hpp"
+#include "core/parallel.hpp"
 #include "core/registry.hpp"
 #include "rl/tabular.hpp"
 
@@ -25,35 +26,6 @@ constexpr double kMaxCachedStates = 1e8;
 constexpr double kMaxPolicyStates = 1e8;
 // values.csv lists every state up to this many.
 constexpr double kMaxListedStates = 1e6;
-
-template <typename F>
-void parallel(int threads, F&& f) {
-  if (threads == 1) {
-    f(0);
-    return;
-  }
-  std::vector<std::thread> pool;
-  std::exception_ptr error;
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  for (int t = 1; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      try {
-        f(t);
-      } catch (...) {
-        errors[static_cast<std::size_t>(t)] = std::current_exception();
-      }
-    });
-  }
-  try {
-    f(0);
-  } catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (auto& th : pool) th.join();
-  for (auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-}
 
 }  // namespace
 
@@ -109,9 +81,7 @@ FactoredBellman::FactoredBellman(const FactoredModel& model, double gamma, int t
     action_stride_.push_back(action_stride_.back() * model.local_actions(i));
     agents_.push_back(std::move(ag));
   }
-  const int hardware = static_cast<int>(std::thread::hardware_concurrency());
-  threads_ = threads > 0 ? threads : std::max(1, hardware);
-  threads_ = std::min(threads_, agents_.back().size);
+  threads_ = std::min(resolve_threads(threads), agents_.back().size);
   if (static_cast<double>(states_) <= kMaxCachedStates) {
     terminal_.resize(states_);
     state_reward_.resize(states_);
@@ -143,7 +113,7 @@ FactoredBellman::Fixed FactoredBellman::fixed(std::size_t s, std::vector<int>& l
 void FactoredBellman::arrival_values(std::span<double> v) const {
   const Agent& top = agents_.back();
   const std::size_t slab = stride_[agents_.size() - 1];
-  parallel(threads_, [&](int t) {
+  parallel_for_threads(threads_, [&](int t) {
     const std::size_t lo = static_cast<std::size_t>(top.size) * t / threads_;
     const std::size_t hi = static_cast<std::size_t>(top.size) * (t + 1) / threads_;
     std::vector<int> local(agents_.size());
@@ -204,7 +174,7 @@ double FactoredBellman::backup(std::span<const double> u, std::span<double> v_ne
   const std::size_t slab = stride_[static_cast<std::size_t>(m)];
   std::vector<double> residuals(static_cast<std::size_t>(threads_), 0.0);
   const bool with_greedy = !greedy.empty();
-  parallel(threads_, [&](int t) {
+  parallel_for_threads(threads_, [&](int t) {
     const int lo = static_cast<int>(static_cast<long long>(top.size) * t / threads_);
     const int hi = static_cast<int>(static_cast<long long>(top.size) * (t + 1) / threads_);
     const std::size_t s0 = slab * static_cast<std::size_t>(lo),
@@ -317,8 +287,10 @@ void FactoredValueIteration::run(RunContext& ctx) {
   }
   const int first_sweep = from.sweeps;
   const auto start = std::chrono::steady_clock::now();
+  FactoredValueIterationDef def = def_;
+  def.threads = ctx.threads();
   const FactoredSolution sol = solve_factored(
-      model_, def_, policy,
+      model_, def, policy,
       [&](const FactoredSolution& s) {
         const double row[] = {static_cast<double>(s.sweeps), s.residual, s.start_value};
         ctx.log(row);
@@ -386,9 +358,6 @@ const Fields<FactoredValueIterationDef>& factored_fields() {
     f.add("max_iterations", &FactoredValueIterationDef::max_iterations,
           "sweep cap; stopping here is reported as not converged")
         .in_range(1, 1e9);
-    f.add("threads", &FactoredValueIterationDef::threads,
-          "worker threads, 0 for one per core (the result does not depend on it)")
-        .in_range(0, 1024);
     f.check([](const FactoredValueIterationDef& d, const Params& p) {
       if (d.gamma <= 0 || d.gamma >= 1) p.fail("gamma", "must be strictly between 0 and 1");
     });

@@ -1,5 +1,7 @@
 #include "rl/tabular.hpp"
 
+#include "core/parallel.hpp"
+
 #include <fstream>
 #include <map>
 
@@ -109,41 +111,70 @@ double CompiledModelSize::bytes(int q_copies) const {
          outcomes * (sizeof(int) + sizeof(double));
 }
 
-void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v) {
+namespace {
+
+// Below this many rows a sweep takes less than starting a thread.
+constexpr std::size_t kRowsPerThread = 1 << 16;
+
+int threads_for(std::size_t rows, int threads) {
+  return static_cast<int>(std::clamp<std::size_t>(rows / kRowsPerThread, 1,
+                                                  static_cast<std::size_t>(std::max(threads, 1))));
+}
+
+}  // namespace
+
+void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v,
+                  int threads) {
   const auto A = static_cast<std::size_t>(m.num_actions);
-  for (std::size_t s = 0; s < static_cast<std::size_t>(m.num_states); ++s) {
-    if (m.terminal[s]) {
-      v[s] = 0.0;
-      continue;
+  const auto S = static_cast<std::size_t>(m.num_states);
+  const int T = threads_for(S * A, threads);
+  parallel_for_threads(T, [&](int t) {
+    const Share part = share_of(S, t, T);
+    for (std::size_t s = part.begin; s < part.end; ++s) {
+      if (m.terminal[s]) {
+        v[s] = 0.0;
+        continue;
+      }
+      const double* row = q.data() + s * A;
+      v[s] = *std::max_element(row, row + A);
     }
-    const double* row = q.data() + s * A;
-    v[s] = *std::max_element(row, row + A);
-  }
+  });
 }
 
 double bellman_sweep(const CompiledModel& m, double gamma, std::span<const double> q,
-                     std::span<double> q_next, std::span<double> v) {
-  state_values(m, q, v);
-  double residual = 0;
-  const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
+                     std::span<double> q_next, std::span<double> v, int threads) {
+  state_values(m, q, v, threads);
+  const auto S = static_cast<std::size_t>(m.num_states);
   const auto A = static_cast<std::size_t>(m.num_actions);
-  for (std::size_t r = 0; r < rows; ++r) {
-    if (!m.is_valid(r)) {
-      q_next[r] = -std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double value = 0;
-    if (!m.terminal[r / A]) {
-      double expected_next = 0;
-      for (int k = m.row_begin[r]; k < m.row_begin[r + 1]; ++k) {
-        expected_next += m.probability[static_cast<std::size_t>(k)] *
-                         v[static_cast<std::size_t>(m.next_state[static_cast<std::size_t>(k)])];
+  const int T = threads_for(S * A, threads);
+  std::vector<double> residuals(static_cast<std::size_t>(T), 0.0);
+  parallel_for_threads(T, [&](int t) {
+    // Whole states per thread: a thread's rows are contiguous.
+    const Share part = share_of(S, t, T);
+    double residual = 0;
+    for (std::size_t r = part.begin * A; r < part.end * A; ++r) {
+      if (!m.is_valid(r)) {
+        q_next[r] = -std::numeric_limits<double>::infinity();
+        continue;
       }
-      value = m.expected_reward[r] + gamma * expected_next;
+      double value = 0;
+      if (!m.terminal[r / A]) {
+        double expected_next = 0;
+        for (int k = m.row_begin[r]; k < m.row_begin[r + 1]; ++k) {
+          expected_next += m.probability[static_cast<std::size_t>(k)] *
+                           v[static_cast<std::size_t>(m.next_state[static_cast<std::size_t>(k)])];
+        }
+        value = m.expected_reward[r] + gamma * expected_next;
+      }
+      // NaN-propagating (std::max would drop a NaN): a value that overflowed must show.
+      if (const double d = std::fabs(value - q[r]); !(d <= residual)) residual = d;
+      q_next[r] = value;
     }
-    // NaN-propagating (std::max would drop a NaN): a value that overflowed must show.
-    if (const double d = std::fabs(value - q[r]); !(d <= residual)) residual = d;
-    q_next[r] = value;
+    residuals[static_cast<std::size_t>(t)] = residual;
+  });
+  double residual = 0;
+  for (const double d : residuals) {
+    if (!(d <= residual)) residual = d;
   }
   return residual;
 }

@@ -51,15 +51,18 @@ struct CompiledModelSize {
 };
 CompiledModelSize estimate_compiled_size(const TabularModel& model);
 
-/// V(s) = max_a Q(s, a), 0 for terminal states.
-void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v);
+/// V(s) = max_a Q(s, a), 0 for terminal states; on `threads` threads for large models.
+void state_values(const CompiledModel& m, std::span<const double> q, std::span<double> v,
+                  int threads = 1);
 
 /// One synchronous Bellman optimality backup of every (s, a) (Algorithm 1):
 /// q_next(s,a) = sum_s' T(s,a,s') [R(s,a,s') + gamma max_a' q(s',a')], terminal rows 0, rows of
 /// invalid actions -infinity (so no maximum picks them).
-/// `v` is scratch of size num_states. Returns max |q_next - q|.
+/// `v` is scratch of size num_states. Returns max |q_next - q|. Rows are split between `threads`
+/// threads for large models (each row's value does not depend on the split, so neither does the
+/// result).
 double bellman_sweep(const CompiledModel& m, double gamma, std::span<const double> q,
-                     std::span<double> q_next, std::span<double> v);
+                     std::span<double> q_next, std::span<double> v, int threads = 1);
 
 /// The lowest-index action among the maxima of one Q row (ties broken deterministically).
 int greedy_action(std::span<const double> q_row);

@@ -51,11 +51,11 @@ void ValueIteration::run(RunContext& ctx) {
     if (!r.at_end()) r.fail("holds more than value iteration's state");
   }
   while (iteration < def_.max_iterations && !converged) {
-    residual = bellman_sweep(m, def_.gamma, q_, q_next, v);
+    residual = bellman_sweep(m, def_.gamma, q_, q_next, v, ctx.threads());
     q_.swap(q_next);
     ++iteration;
     converged = residual < def_.eta;
-    state_values(m, q_, v);
+    state_values(m, q_, v, ctx.threads());
     q_start = 0;
     for (const auto& [s, p] : m.initial) q_start += p * v[static_cast<std::size_t>(s)];
     ReturnStats eval{0, nan, nan, nan, nan, {}};

@@ -416,7 +416,7 @@ TEST(Cli, BadCommandLinesFailCleanly) {
        (source_dir() / "configs/rendezvous3.yaml").string() +
            ":9:12: error: algorithm.type: value iteration's compiled model (174900625 "
            "state-action pairs, about 6578928001 outcomes) has more outcomes than its 32-bit "
-           "index holds; use tbvi, which samples the model along trajectories"},
+           "index holds; use factored_value_iteration, which stores no transition rows"},
       {config + " --out full",
        "command line: error: --out: 'full' is not empty; refusing to mix or overwrite results"},
   };

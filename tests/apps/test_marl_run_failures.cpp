@@ -220,7 +220,7 @@ TEST(Failures, MemoryIsRefusedBeforeItIsAllocated) {
       {config("rendezvous2.yaml") + " environment.map=open4.txt environment.agents=4",
        "rendezvous2.yaml:8:12: error: algorithm.type: value iteration's compiled model (40960000 "
        "state-action pairs, about 2920080000 outcomes) has more outcomes than its 32-bit index "
-       "holds; use tbvi, which samples the model along trajectories"},
+       "holds; use factored_value_iteration, which stores no transition rows"},
       {config("cartpole_dqn.yaml") + " replay.capacity=1e8 experiment.memory_limit=4",
        "cartpole_dqn.yaml:23:9: error: replay.capacity: the replay memory of 100000000 "
        "transitions would need about 9.15 GiB, more than the memory limit of 4.00 GiB "

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <set>
@@ -187,6 +188,39 @@ TEST(BlocksWorld, RlpyDynamicsMatchRlpy) {
   EXPECT_FALSE(m.action_valid(all_on_table, 0 * 3 + 0));
   EXPECT_FALSE(m.action_valid(almost, 0 * 3 + 2));
   EXPECT_TRUE(m.action_valid(almost, 1 * 3 + 1));  // 1 to the table
+}
+
+// Every (state, action) row of both variants, 2 to 5 blocks, with and without drops: validity,
+// next states, probabilities and rewards, folded into one hash pinned from the Stacks-based model
+// that the allocation-free one replaced (the tests above check those rows against the rules).
+TEST(BlocksWorld, TransitionsAreThoseOfTheStacksModel) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) {
+      h ^= (v >> (8 * k)) & 0xff;
+      h *= 1099511628211ULL;
+    }
+  };
+  std::vector<Transition> out;
+  for (const auto variant : {BlocksWorldDef::Variant::Report, BlocksWorldDef::Variant::Rlpy}) {
+    for (int n = 2; n <= 5; ++n) {
+      for (const double drop : {0.0, 0.1}) {
+        const BlocksWorldModel m = model(variant, n, drop);
+        for (int s = 0; s < m.num_states(); ++s) {
+          for (int a = 0; a < m.num_actions(); ++a) {
+            mix(m.action_valid(s, a));
+            m.transitions(s, a, out);
+            for (const Transition& t : out) {
+              mix(static_cast<std::uint64_t>(t.next_state));
+              mix(std::bit_cast<std::uint64_t>(t.probability));
+              mix(std::bit_cast<std::uint64_t>(t.reward));
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(h, 14418067475101329833ULL);
 }
 
 TEST(BlocksWorld, EnvironmentExposesTheActionMask) {

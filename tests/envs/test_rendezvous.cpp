@@ -1,11 +1,13 @@
 // Properties every explicit model must have, and the Rendezvous domain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
 #include "envs/gridworld.hpp"
 #include "envs/rendezvous.hpp"
+#include "rl/factored_value_iteration.hpp"
 #include "rl/tabular.hpp"
 #include "rl/value_iteration.hpp"
 #include "test_support.hpp"
@@ -173,6 +175,38 @@ TEST(Rendezvous, StepSamplesTheJointModel) {
   }
   const double z = 3.0902, c = 2.0 / (9.0 * dof);
   EXPECT_LT(chi2, dof * std::pow(1.0 - c + z * std::sqrt(c), 3.0));
+}
+
+// The factored model (each agent's moves on their own, the meeting on arrival) has the values of
+// the compiled joint model, state by state: two agents on the 5x5 map, three on a small one, both
+// with random starts, solved to 1e-12 either way.
+TEST(Rendezvous, FactoredValuesEqualTheJointModels) {
+  RendezvousDef three;
+  three.agents = 3;
+  three.random_start = true;
+  const std::vector<std::shared_ptr<const RendezvousModel>> models = {
+      rendezvous(2, true),
+      std::make_shared<const RendezvousModel>(
+          parse_grid_map("3=1.0 0 0\n0 1 0\n0 0 3=0.5\n", "small", {}), three)};
+  for (const auto& model : models) {
+    const CompiledModel m = compile_model(*model);
+    const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
+    std::vector<double> q(rows, 0.0), next(rows), v(static_cast<std::size_t>(m.num_states));
+    while (bellman_sweep(m, 0.95, q, next, v) > 1e-13) q.swap(next);
+    state_values(m, next, v);
+    FactoredValueIterationDef def;
+    def.gamma = 0.95;
+    def.eta = 1e-13;
+    const FactoredSolution f = solve_factored(*model, def, true);
+    ASSERT_EQ(f.values.size(), v.size());
+    double worst = 0;
+    for (std::size_t s = 0; s < v.size(); ++s)
+      worst = std::max(worst, std::fabs(f.values[s] - v[s]));
+    EXPECT_LT(worst, 1e-10) << model->num_agents() << " agents";
+    double start = 0;
+    for (const auto& [s, p] : m.initial) start += p * v[static_cast<std::size_t>(s)];
+    EXPECT_NEAR(f.start_value, start, 1e-10);
+  }
 }
 
 TEST(Rendezvous, RejectsUnusableMaps) {

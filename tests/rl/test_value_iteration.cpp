@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/evaluation.hpp"
+#include "envs/blocksworld.hpp"
 #include "envs/gridworld.hpp"
+#include "rl/tabular.hpp"
 #include "test_support.hpp"
 
 namespace marl::rl {
@@ -166,6 +169,33 @@ TEST(ValueIteration, ReportsNotConvergedAtTheIterationCap) {
   const std::string metrics = ctx.metrics().dump();
   EXPECT_NE(metrics.find("\"converged\": false"), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("\"iterations\": 3"), std::string::npos) << metrics;
+}
+
+// The sweeps split the rows between threads: the values, and so the residual, are the same bits
+// for any thread count (five blocks: 468,720 rows, enough for several threads).
+TEST(ValueIteration, SweepsGiveTheSameBitsOnAnyNumberOfThreads) {
+  BlocksWorldDef def;
+  def.blocks = 5;
+  const BlocksWorldModel model(def);
+  const CompiledModel m = compile_model(model);
+  const auto rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
+  std::vector<std::vector<double>> results;
+  std::vector<double> residuals;
+  for (const int threads : {1, 2, 3, 7}) {
+    std::vector<double> q(rows, 0.0), next(rows), v(static_cast<std::size_t>(m.num_states));
+    double residual = 0;
+    for (int sweep = 0; sweep < 30; ++sweep) {
+      residual = bellman_sweep(m, 0.95, q, next, v, threads);
+      q.swap(next);
+    }
+    results.push_back(q);
+    residuals.push_back(residual);
+  }
+  for (std::size_t k = 1; k < results.size(); ++k) {
+    EXPECT_EQ(std::memcmp(results[k].data(), results[0].data(), rows * sizeof(double)), 0) << k;
+    EXPECT_EQ(residuals[k], residuals[0]) << k;
+  }
+  EXPECT_GT(residuals[0], 0.0);
 }
 
 }  // namespace
