@@ -95,6 +95,7 @@ class RunContext {
   /// The worker threads a learner may use (experiment.threads resolved: at least 1). Results
   /// never depend on it.
   int threads() const { return threads_; }
+  /// Sets threads() (the runner, from experiment.threads; at least 1).
   void set_threads(int threads) { threads_ = std::max(1, threads); }
   /// Makes this context resume from `restored`: begin_curve continues the curve files at the
   /// checkpoint's rows, and restored() gives the learner its state.

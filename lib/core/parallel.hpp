@@ -45,10 +45,12 @@ void parallel_for_threads(int threads, F&& f) {
   }
 }
 
-/// The part [begin, end) of [0, n) that thread t of `threads` takes.
+/// A part [begin, end) of a range of work.
 struct Share {
-  std::size_t begin, end;
+  std::size_t begin;  ///< the first index of the part
+  std::size_t end;    ///< one past its last
 };
+/// The part of [0, n) that thread t of `threads` takes: contiguous, in order, sizes within one.
 inline Share share_of(std::size_t n, int t, int threads) {
   const auto T = static_cast<std::size_t>(threads), ut = static_cast<std::size_t>(t);
   return {n * ut / T, n * (ut + 1) / T};
