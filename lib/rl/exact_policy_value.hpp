@@ -29,12 +29,14 @@ class ExactPolicyValue {
   /// Models with more (state, action) pairs than this are not compiled: evaluation of a policy
   /// then costs more than the training between two evaluations.
   static constexpr double kMaxRows = 5e6;
-  /// Past this many joint states, not even the factored way is tried (its vectors are per state).
-  static constexpr double kMaxFactoredStates = 1e8;
+  /// Past this many joint states, not even the factored way is tried: its vectors are per state,
+  /// and a solve of 10^8 states takes longer than most runs it would judge (PST at n = 3, 5.45
+  /// million states, solves in seconds; 4-agent Rendezvous on 10x10, 6.6*10^7, in tens of minutes).
+  static constexpr double kMaxFactoredStates = 1e7;
   /// Why a learner's `reference: optimum` is refused where it is not available().
   static constexpr const char* kWhenUnavailable =
       "the optimum needs an environment with a tabular model of at most 5e6 (state, action) "
-      "pairs, or a factored model of at most 1e8 joint states, whose solution fits the memory "
+      "pairs, or a factored model of at most 1e7 joint states, whose solution fits the memory "
       "limit (experiment.memory_limit)";
 
   /// Whether the environment has a tabular model small enough to compile, or a factored one

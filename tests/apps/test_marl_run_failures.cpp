@@ -279,7 +279,7 @@ TEST(Failures, MemoryIsRefusedBeforeItIsAllocated) {
       {config("dqn_gridworld.yaml") + " algorithm.reference=optimum experiment.memory_limit=1e-6",
        "command line override 'algorithm.reference=optimum': error: algorithm.reference: the "
        "optimum needs an environment with a tabular model of at most 5e6 (state, action) pairs, "
-       "or a factored model of at most 1e8 joint states, whose solution fits the memory limit "
+       "or a factored model of at most 1e7 joint states, whose solution fits the memory limit "
        "(experiment.memory_limit)"},
   };
   for (const auto& [args, message] : more) expect_refused(args, message);
