@@ -12,8 +12,18 @@ endif()
 option(MARL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MARL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MARL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MARL_BUILD_PEERS "Build the libtorch peer of the DQN benchmark (bench/peers; needs libtorch-dev)" OFF)
 option(MARL_FUZZ "Build the libFuzzer targets (clang only; every object gets coverage hooks)" OFF)
-option(MARL_NATIVE "Optimise for this machine's CPU (-march=native); binaries then need it" OFF)
+# The processor the code is optimised for (-march): this machine by default, the build a user
+# runs being the fast one; x86-64 for a binary that runs on any x86-64 processor (packages, or a
+# cluster whose nodes differ), x86-64-v3 for any with AVX2 and FMA, "" for the compiler's default.
+# A binary started on a processor that lacks what it was built for says so and exits 2.
+set(MARL_ARCH native CACHE STRING "processor to optimise for (-march): native, x86-64, x86-64-v3, ...")
+if(DEFINED MARL_NATIVE)
+  message(WARNING "MARL_NATIVE is gone: builds are for this machine by default (MARL_ARCH=native); "
+                  "-DMARL_ARCH=x86-64 makes a portable one")
+  unset(MARL_NATIVE CACHE)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MarlDependencies)
@@ -36,4 +46,7 @@ if(MARL_BUILD_TESTS)
 endif()
 if(MARL_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MARL_BUILD_PEERS)
+  add_subdirectory(bench/peers)
 endif()

@@ -8,13 +8,20 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 # Eigen then asserts (in builds with assertions) when it allocates while a test forbids it.
 target_compile_definitions(marl_options INTERFACE EIGEN_RUNTIME_NO_MALLOC)
-if(MARL_NATIVE)
-  # Vector width and FMA change floating-point results: runs are reproducible per build, and a
-  # native build's numbers can differ in the last bits from a portable build's.
+# Every build is optimised for MARL_ARCH (CMakeLists.txt: this machine by default). Whatever the
+# vector width, the project's own floating-point code gives the same bits: no multiply-add is
+# fused unless the source says so (-ffp-contract=off) and nothing is reassociated (no fast-math),
+# so vectorised loops keep the scalar order. Only Eigen's explicit kernels (network layers) change
+# with the architecture: their blocking follows the vector width and they use FMA where it exists.
+# docs/design.md, "Builds and determinism".
+target_compile_options(marl_options INTERFACE -ffp-contract=off)
+if(NOT MARL_ARCH STREQUAL "")
+  target_compile_options(marl_options INTERFACE -march=${MARL_ARCH})
+endif()
+if(MARL_ARCH STREQUAL "native" OR MARL_ARCH MATCHES "v4|avx512|znver4|sapphirerapids|icelake")
   # GCC 12 warns falsely inside its own AVX-512 intrinsic headers when Eigen uses them
-  # (GCC PR 105593), so that one warning is off in native builds.
-  target_compile_options(marl_options INTERFACE -march=native -Wno-maybe-uninitialized)
-  target_compile_definitions(marl_options INTERFACE MARL_NATIVE_BUILD)
+  # (GCC PR 105593).
+  target_compile_options(marl_options INTERFACE -Wno-maybe-uninitialized)
 endif()
 if(MARL_SANITIZE)
   set(_marl_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -41,7 +48,7 @@ endif()
 # A module left out shows as an undefined symbol at link time, never as a silently missing
 # component.
 function(marl_program target)
-  target_link_libraries(${target} PRIVATE ${ARGN} marl_core marl_options)
+  target_link_libraries(${target} PRIVATE ${ARGN} marl_cpu marl_core marl_options)
 endfunction()
 
 # Every component module, for the programs that offer all of them (marl-run, the tests).

@@ -9,8 +9,10 @@ algorithm:
   gamma: 0.95
   representation: network
   epochs: 5
-  max_trajectories: 3000
+  max_trajectories: 6000
 network:
   layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]
-optimizer: {type: adam, learning_rate: 0.003}
+# At 0.001 and 6,000 trajectories seeds 0-7 all reach the optimum (policy value 0.501); at 0.003
+# and 3,000 half of them stop short (down to -0.8).
+optimizer: {type: adam, learning_rate: 0.001}
 evaluation: {episodes: 1000, every: 100}

@@ -3,6 +3,8 @@
 #   scripts/setup-deps.sh          what building and running marl-run needs
 #   scripts/setup-deps.sh --test   also what the test suite, benchmarks and the Python scripts
 #                                  (plot, sweep, regress) need
+#   scripts/setup-deps.sh --peers  also the PyTorch and libtorch peers of the DQN benchmark
+#                                  (bench/compare.py; large, and needed by nothing else)
 set -euo pipefail
 
 packages=(
@@ -11,6 +13,18 @@ packages=(
   # Only the OpenCV modules we use: libopencv-dev would pull in about a hundred more packages.
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
 )
+case "${1:-}" in
+  "" | --test | --peers) ;;
+  *)
+    echo "setup-deps: unknown option ${1} (--test or --peers)" >&2
+    exit 2
+    ;;
+esac
+if [[ "${1:-}" == "--peers" ]]; then
+  # Debian's torch calls whatever libblas.so.3 is; the reference BLAS would make the peers
+  # several times slower than a user's PyTorch. The serial OpenBLAS keeps them on one thread.
+  packages+=(python3 python3-yaml python3-torch libtorch-dev libopenblas0-serial)
+fi
 if [[ "${1:-}" == "--test" ]]; then
   packages+=(libgtest-dev libbenchmark-dev clang-format doxygen
              # the sanitizer build and the libFuzzer targets of the input loaders

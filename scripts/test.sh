@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Installs what is missing, checks formatting, builds the API reference (failing on undocumented
 # public interfaces of lib/core), builds and runs the whole test suite twice: a
-# Release build (with the benchmarks, which also get a short smoke run) and an
-# AddressSanitizer + UndefinedBehaviorSanitizer build with clang, whose libFuzzer targets then
-# fuzz the input loaders for a few seconds each.
+# Release build for this machine (with the benchmarks, which also get a short smoke run, and the
+# peer comparison's smoke run) and a portable AddressSanitizer + UndefinedBehaviorSanitizer build
+# with clang, whose libFuzzer targets then fuzz the input loaders for a few seconds each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -34,9 +34,12 @@ for b in build/test/bench/bench_*; do
   "$b" --benchmark_min_time=0.01 > /dev/null
 done
 
-echo "== AddressSanitizer + UBSan build (clang, with the libFuzzer targets) and tests"
+echo "== AddressSanitizer + UBSan build (clang, portable x86-64, with the libFuzzer targets) and tests"
+# Portable (MARL_ARCH=x86-64), so the build packagers make is tested too, golden hashes included;
+# the Release build above is the one for this machine that users get.
 CXX=clang++-14 CC=clang-14 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-  -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=OFF -DMARL_SANITIZE=ON -DMARL_FUZZ=ON > /dev/null
+  -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=OFF -DMARL_SANITIZE=ON -DMARL_FUZZ=ON \
+  -DMARL_ARCH=x86-64 > /dev/null
 cmake --build build/asan -j "$jobs"
 # The long convergence runs of the value and team learners are left to the Release run above:
 # under the sanitizers they take seven minutes and exercise no code that their short tests
@@ -47,12 +50,16 @@ cmake --build build/asan -j "$jobs"
 # restores, both replay memories included) are fuzzed below.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
 slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants|'
-slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|'
+slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
 slow+='(vi|dqn|per|tbvi_[a-z_]*|nfq|factored_vi|vdn|iql|qmix_per|pg) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
-slow+='Resume\.AKillDuringACheckpointWriteLosesNothing)'
+slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
+# The one-thread-and-three runs of value iteration (threaded model building, sweeps and
+# evaluation) and network TBVI (network replicas on the evaluation threads) stay.
+slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
+slow+='(dqn|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|factored_vi|vdn|iql|qmix_per|pg|pg_centralized) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

@@ -9,6 +9,8 @@ add_executable(marl_tests
   apps/test_marl_run_failures.cpp
   apps/test_marl_run_resume.cpp
   core/test_config.cpp
+  core/test_cpu.cpp
+  core/test_evaluation.cpp
   core/test_fields.cpp
   core/test_joint_action_space.cpp
   core/test_results.cpp
@@ -47,7 +49,7 @@ add_executable(marl_tests
   sim/test_world.cpp)
 marl_program(marl_tests ${MARL_ALL_MODULES})
 target_include_directories(marl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(marl_tests PRIVATE GTest::gtest_main)
+target_link_libraries(marl_tests PRIVATE GTest::gtest_main OpenCV::videoio)
 target_compile_definitions(marl_tests PRIVATE
   MARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MARL_RUN_BINARY="$<TARGET_FILE:marl-run>")

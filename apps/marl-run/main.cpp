@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/cpu.hpp"
 #include "core/error.hpp"
 #include "core/experiment.hpp"
 #include "core/floating_point.hpp"
@@ -201,7 +202,8 @@ int run(const std::vector<std::string>& args) {
       return 0;
     }
     if (a == "--version") {
-      std::cout << "marl-run " << marl::version() << " (" << marl::source_commit() << ")\n";
+      std::cout << "marl-run " << marl::version() << " (" << marl::source_commit()
+                << "), built for " << marl::build_cpu_description() << "\n";
       return 0;
     }
     if (a == "--list") {

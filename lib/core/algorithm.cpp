@@ -28,6 +28,18 @@ Environment& RunContext::evaluation_env() {
   return *evaluation_env_;
 }
 
+std::vector<Environment*> RunContext::evaluation_envs(Environment& first) {
+  std::vector<Environment*> envs{&first};
+  if (!factory_) return envs;
+  while (parallel_envs_.size() + 1 < static_cast<std::size_t>(threads_)) {
+    parallel_envs_.push_back(factory_());
+  }
+  for (std::size_t i = 0; i + 1 < static_cast<std::size_t>(threads_); ++i) {
+    envs.push_back(parallel_envs_[i].get());
+  }
+  return envs;
+}
+
 void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
   std::vector<CurveWriter::Column> wall = {{"row", CurveWriter::ColumnKind::Int}, {"wall_time_s"}};
   if (restored_) {

@@ -61,6 +61,10 @@ class RunContext {
   /// evaluation never cuts the training episode short. Built on first use by the factory the
   /// runner provides (set_environment_factory); a logic error without one.
   Environment& evaluation_env();
+  /// The environments of an evaluation on threads() threads: `first` (the instance the learner
+  /// evaluates on) and threads() - 1 more built by the factory and kept for the next call; only
+  /// `first` without a factory.
+  std::vector<Environment*> evaluation_envs(Environment& first);
   /// How to build evaluation_env() (the runner sets it).
   void set_environment_factory(std::function<std::unique_ptr<Environment>()> factory) {
     factory_ = std::move(factory);
@@ -119,6 +123,7 @@ class RunContext {
   Environment& env_;
   std::function<std::unique_ptr<Environment>()> factory_;
   std::unique_ptr<Environment> evaluation_env_;
+  std::vector<std::unique_ptr<Environment>> parallel_envs_;  ///< evaluation_envs() beyond the first
   const RngStreams& rngs_;
   EvaluationSettings evaluation_;
   std::filesystem::path run_dir_;

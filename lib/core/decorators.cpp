@@ -17,6 +17,11 @@ bool EnvironmentHooks::set_video_recorder(VideoRecorderHook hook) {
   return true;
 }
 
+bool EnvironmentHooks::set_video_check(std::function<std::string()> check) {
+  video_check_ = std::move(check);
+  return true;
+}
+
 bool EnvironmentHooks::set_render_check(std::function<bool(const Environment&)> check) {
   render_check_ = std::move(check);
   return true;

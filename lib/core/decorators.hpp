@@ -50,6 +50,9 @@ class EnvironmentHooks {
   bool set_video_recorder(VideoRecorderHook hook);
   /// Can this environment be drawn (the recorder refuses otherwise)?
   bool set_render_check(std::function<bool(const Environment&)> check);
+  /// Why videos cannot be written in this process ("" when they can), asked before a run that
+  /// records one starts.
+  bool set_video_check(std::function<std::string()> check);
 
   /// The environment with every decorator whose section is present applied (marking it used).
   std::unique_ptr<Environment> decorate(std::unique_ptr<Environment> env,
@@ -62,11 +65,14 @@ class EnvironmentHooks {
   const VideoRecorderHook& video_recorder() const { return video_; }
   /// Whether the environment can be drawn.
   bool can_render(const Environment& env) const { return render_check_ && render_check_(env); }
+  /// Why videos cannot be written ("" when they can).
+  std::string video_unavailable() const { return video_check_ ? video_check_() : std::string(); }
 
  private:
   std::vector<EnvironmentDecorator> decorators_;
   VideoRecorderHook video_;
   std::function<bool(const Environment&)> render_check_;
+  std::function<std::string()> video_check_;
 };
 
 }  // namespace marl

@@ -1,7 +1,11 @@
 #include "core/evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
+
+#include "core/parallel.hpp"
 
 namespace marl {
 
@@ -23,37 +27,70 @@ void ReturnStats::load(StateReader& r) {
   r.get_vector(agent_return_means);
 }
 
-ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
+namespace {
+
+// What one episode adds to the statistics.
+struct EpisodeOutcome {
+  double total = 0, discounted = 0, steps = 0;
+};
+
+void run_episode(Environment& env, const JointPolicy& policy, double gamma, Rng& rng,
+                 std::vector<int>& action, std::vector<double>& rewards, EpisodeOutcome& out,
+                 std::span<double> agent_returns) {
+  env.reset(rng);
+  double discount = 1;
+  StepStatus status;
+  do {
+    policy(env, action);
+    status = env.step(action, rewards, rng);
+    double team = 0;
+    for (std::size_t i = 0; i < rewards.size(); ++i) {
+      team += rewards[i];
+      agent_returns[i] += rewards[i];
+    }
+    out.total += team;
+    out.discounted += discount * team;
+    discount *= gamma;
+    out.steps += 1;
+  } while (!status.terminated && !status.truncated);
+}
+
+}  // namespace
+
+ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, double gamma,
                             Rng& rng) {
-  const auto agents = static_cast<std::size_t>(env.num_agents());
-  std::vector<int> action(agents);
-  std::vector<double> rewards(agents);
+  if (workers.empty()) throw std::invalid_argument("an evaluation needs at least one worker");
+  const auto agents = static_cast<std::size_t>(workers[0].env->num_agents());
+  const auto n_episodes = static_cast<std::size_t>(std::max(0, episodes));
+  const std::uint64_t seed = rng.next_u64();
+  std::vector<EpisodeOutcome> outcomes(n_episodes);
+  std::vector<double> agent_returns(n_episodes * agents, 0.0);
+  const int threads =
+      static_cast<int>(std::min<std::size_t>(workers.size(), std::max<std::size_t>(n_episodes, 1)));
+  parallel_for_threads(threads, [&](int t) {
+    EvaluationWorker& w = workers[static_cast<std::size_t>(t)];
+    std::vector<int> action(agents);
+    std::vector<double> rewards(agents);
+    const Share share = share_of(n_episodes, t, threads);
+    for (std::size_t e = share.begin; e < share.end; ++e) {
+      Rng episode_rng = substream(seed, e);
+      run_episode(*w.env, w.policy, gamma, episode_rng, action, rewards, outcomes[e],
+                  {agent_returns.data() + e * agents, agents});
+    }
+  });
+  // Summed in episode order, whichever thread ran which episode.
   ReturnStats stats;
   stats.episodes = episodes;
   stats.agent_return_means.assign(agents, 0.0);
   double sum = 0, sum_sq = 0, discounted_sum = 0, steps_sum = 0;
-  for (int e = 0; e < episodes; ++e) {
-    env.reset(rng);
-    double total = 0, discounted = 0, discount = 1;
-    long steps = 0;
-    StepStatus status;
-    do {
-      policy(env, action);
-      status = env.step(action, rewards, rng);
-      double team = 0;
-      for (std::size_t i = 0; i < agents; ++i) {
-        team += rewards[i];
-        stats.agent_return_means[i] += rewards[i];
-      }
-      total += team;
-      discounted += discount * team;
-      discount *= gamma;
-      ++steps;
-    } while (!status.terminated && !status.truncated);
-    sum += total;
-    sum_sq += total * total;
-    discounted_sum += discounted;
-    steps_sum += static_cast<double>(steps);
+  for (std::size_t e = 0; e < n_episodes; ++e) {
+    const EpisodeOutcome& o = outcomes[e];
+    sum += o.total;
+    sum_sq += o.total * o.total;
+    discounted_sum += o.discounted;
+    steps_sum += o.steps;
+    for (std::size_t i = 0; i < agents; ++i)
+      stats.agent_return_means[i] += agent_returns[e * agents + i];
   }
   if (episodes > 0) {
     const double n = episodes;
@@ -67,6 +104,19 @@ ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int epi
     }
   }
   return stats;
+}
+
+ReturnStats evaluate_policy(std::span<Environment* const> envs, const JointPolicy& policy,
+                            int episodes, double gamma, Rng& rng) {
+  std::vector<EvaluationWorker> workers;
+  for (Environment* env : envs) workers.push_back({env, policy});
+  return evaluate_policy(workers, episodes, gamma, rng);
+}
+
+ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
+                            Rng& rng) {
+  EvaluationWorker worker{&env, policy};
+  return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), episodes, gamma, rng);
 }
 
 }  // namespace marl

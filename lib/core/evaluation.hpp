@@ -28,8 +28,25 @@ struct ReturnStats {
   void load(StateReader& r);
 };
 
-/// Runs `episodes` episodes of `policy` from reset() to termination or the environment's step
-/// cap. Returns are team returns (the sum over agents).
+/// One evaluation thread's own environment instance and policy: a policy may keep scratch
+/// buffers (a network's activations), so threads never share one.
+struct EvaluationWorker {
+  Environment* env;    ///< this thread's instance of the environment
+  JointPolicy policy;  ///< this thread's policy
+};
+
+/// Runs `episodes` episodes of the policy from reset() to termination or the environment's step
+/// cap, shared out among the workers, one thread each. Episode e draws from its own stream
+/// (substream e of one seed drawn from `rng`) and the statistics are summed in episode order, so
+/// the numbers are the same for any number of workers. Returns are team returns (the sum over
+/// agents).
+ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, double gamma,
+                            Rng& rng);
+/// One policy on several environments at once: for a policy that is safe to call from several
+/// threads (a const function of the state, a table lookup).
+ReturnStats evaluate_policy(std::span<Environment* const> envs, const JointPolicy& policy,
+                            int episodes, double gamma, Rng& rng);
+/// The same on one environment and policy, on the caller's thread.
 ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
                             Rng& rng);
 

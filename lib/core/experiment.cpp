@@ -1,5 +1,6 @@
 #include "core/experiment.hpp"
 
+#include "core/cpu.hpp"
 #include "core/decorators.hpp"
 
 #include <fcntl.h>
@@ -42,8 +43,9 @@ const Fields<ExperimentDef>& experiment_fields() {
           "steps); 0: by time only")
         .at_least(0);
     f.add("threads", &ExperimentDef::threads,
-          "worker threads of the learners that use several (value iteration's and factored "
-          "value iteration's sweeps); 0: one per core. Results do not depend on it")
+          "worker threads: value iteration's model building and sweeps, factored value "
+          "iteration's sweeps, the evaluation episodes of value iteration, TBVI and DQN; 0: one "
+          "per core. Results do not depend on it")
         .in_range(0, 1024);
     f.add("checkpoint_seconds", &ExperimentDef::checkpoint_seconds,
           "and after this many seconds of wall-clock time; 0: by units only (both 0: never). "
@@ -404,6 +406,9 @@ void check_video(const ExperimentSpec& spec, const Environment& env, const Algor
     throw InputError(where, "evaluation.video",
                      "environment '" + spec.environment.type + "' has no renderer");
   }
+  if (const std::string why = hooks.video_unavailable(); !why.empty()) {
+    throw InputError(where, "evaluation.video", why);
+  }
   if (!algorithm.can_evaluate_saved()) {
     throw InputError(
         where, "evaluation.video",
@@ -525,6 +530,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   summary.set("algorithm", spec.algorithm.type);
   summary.set("version", std::string(version()));
   summary.set("commit", std::string(source_commit()));
+  summary.set("built_for", build_cpu_description());
   const auto start = std::chrono::steady_clock::now();
   auto wall_time = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -536,7 +542,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
     spec.sections.reset_use();
     env = build_environment(spec);
-    algorithm = algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
+    algorithm =
+        algo_entry.build(spec.algorithm.params,
+                         AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
     check_decorator_sections(spec, *algorithm);
     if (spec.evaluation.video) {
       check_video(spec, *env, *algorithm, spec.evaluation_params.find("video")->where);
@@ -736,8 +744,8 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
   spec.sections.reset_use();
   std::unique_ptr<Environment> env = build_environment(spec);
-  std::unique_ptr<Algorithm> algorithm =
-      algo_entry.build(spec.algorithm.params, AlgorithmContext{*env, spec.sections});
+  std::unique_ptr<Algorithm> algorithm = algo_entry.build(
+      spec.algorithm.params, AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
   const int n = episodes.value_or(spec.evaluation.episodes);
   if (!video) return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
   check_video(spec, *env, *algorithm, {(run_dir / "config.resolved.yaml").string(), 0, 0});

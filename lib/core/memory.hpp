@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/schema.hpp"
@@ -45,6 +47,20 @@ class MemoryBudget {
   std::string source_;  // how the limit was set, for the message
   SourceLocation where_;
 };
+
+/// Asks the kernel to back the untouched pages of [data, data + bytes) with transparent huge pages
+/// (madvise MADV_HUGEPAGE, for the 2 MiB-aligned part; a no-op below 4 MiB, where the kernel
+/// refuses, or elsewhere than Linux). For the large arrays filled once and swept many times (a
+/// compiled model, Q tables): their first touch then faults a huge page at a time instead of
+/// 4 KiB, and sweeps miss the TLB less. Values are unchanged; call it before writing the range.
+void advise_huge_pages(const void* data, std::size_t bytes);
+
+/// Reserves room for `n` elements in an empty `v` and advises huge pages for it.
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), n * sizeof(T));
+}
 
 /// Makes `budget` the current one while it lives (the runner, around building and running).
 class ScopedMemoryBudget {

@@ -108,6 +108,9 @@ class SectionValues;
 struct AlgorithmContext {
   const Environment& env;         ///< the built environment
   const SectionValues& sections;  ///< the config's module sections
+  /// The worker threads the algorithm may use while it is built (experiment.threads resolved;
+  /// RunContext::threads() while it runs). Results never depend on it.
+  int threads = 1;
 };
 
 /// The environments by `environment.type`.

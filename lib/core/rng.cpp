@@ -76,6 +76,13 @@ int Rng::categorical(std::span<const double> probabilities) {
   return last;
 }
 
+Rng substream(std::uint64_t seed, std::uint64_t index) {
+  // Two rounds of splitmix64 decorrelate neighbouring indices before Rng's own seeding.
+  std::uint64_t x = seed;
+  std::uint64_t y = splitmix64(x) ^ index;
+  return Rng(splitmix64(y));
+}
+
 Rng RngStreams::stream(std::string_view name) const {
   std::uint64_t x = seed_;
   const std::uint64_t a = splitmix64(x);

@@ -36,6 +36,10 @@ class Rng {
   std::array<std::uint64_t, 4> s_;
 };
 
+/// The `index`-th of a family of independent generators sharing `seed` (an evaluation's episodes:
+/// each its own stream, so that they can run on any threads in any order and draw the same).
+Rng substream(std::uint64_t seed, std::uint64_t index);
+
 /// One experiment seed, many independent named streams ("environment", "evaluation",
 /// "exploration", "replay", "init"). A stream depends only on (seed, name): adding a new stream
 /// or drawing more from one never shifts the numbers of another.

@@ -16,7 +16,9 @@ struct Transition {
 };
 
 /// The explicit model of a finite MDP (or of an MMDP over its joint state and joint action):
-/// what value iteration sweeps and what trajectory-based methods sample from. Immutable.
+/// what value iteration sweeps and what trajectory-based methods sample from. Immutable: its
+/// queries may be made from several threads at once (compile_model does), so a model keeps no
+/// mutable cache shared between threads (a thread_local one is fine).
 ///
 /// Conventions: a terminal state is absorbing, transitions(terminal, a) = {(terminal, 1, 0)}, so
 /// every row is a probability distribution; outcomes with the same next state are merged.

@@ -55,17 +55,6 @@ Stacks to_stacks(const Layout& l) {
   return s;
 }
 
-bool same(const Layout& x, const Layout& y) {
-  if (x.stacks != y.stacks) return false;
-  for (std::size_t i = 0; i < static_cast<std::size_t>(x.stacks); ++i) {
-    if (x.height[i] != y.height[i] ||
-        !std::equal(x.block[i].begin(), x.block[i].begin() + x.height[i], y.block[i].begin())) {
-      return false;
-    }
-  }
-  return true;
-}
-
 // Where block b is: (stack, level).
 std::pair<int, int> find(const Layout& l, int b) {
   for (std::size_t i = 0; i < static_cast<std::size_t>(l.stacks); ++i) {
@@ -255,7 +244,12 @@ BlocksWorldModel::Layout BlocksWorldModel::unrank_layout(int state) const {
   }
   l.height[static_cast<std::size_t>(n - 1)] = static_cast<std::int8_t>(remaining);
   std::array<std::int8_t, Layout::kMax> unused{};
-  for (int b = 0; b < n; ++b) unused[static_cast<std::size_t>(b)] = static_cast<std::int8_t>(b);
+  // n <= kMax (the constructor refuses more); the bound is spelled out for the vectoriser, which
+  // otherwise warns of a write past the array.
+  for (std::size_t b = 0; b < std::min<std::size_t>(static_cast<std::size_t>(n), Layout::kMax);
+       ++b) {
+    unused[b] = static_cast<std::int8_t>(b);
+  }
   int left = n, i = 0;
   for (std::size_t slot = 0; slot < static_cast<std::size_t>(n); ++slot) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(l.height[slot]); ++k, ++i) {
@@ -376,11 +370,29 @@ void BlocksWorldModel::outcomes(const Layout& s, int action, Outcomes& out) cons
   }
 }
 
+// An action is masked when its only outcome is the state itself (outcomes() above). Decided here
+// from the heights alone, without building the outcome layouts: compile_model asks this of
+// every row before asking for its transitions, which build them
+// (BlocksWorld.ValidityIsWhetherTheActionChangesTheState holds the two to the same answer).
 bool BlocksWorldModel::action_valid(int state, int action) const {
   const Layout& s = layout_of(state);
-  Outcomes out;
-  outcomes(s, action, out);
-  return !(out.count == 1 && same(out.layout[0], s));
+  const int n = def_.blocks;
+  if (def_.variant == BlocksWorldDef::Variant::Rlpy) {
+    const int a = action / n, b = action % n;
+    const auto [sa, la] = find(s, a);
+    if (la + 1 != s.height[static_cast<std::size_t>(sa)]) return false;  // a is covered
+    if (a == b) return la > 0;                                           // to the table
+    const auto [sb, lb] = find(s, b);
+    return lb + 1 == s.height[static_cast<std::size_t>(sb)];  // onto a clear b
+  }
+  if (action == 0) return false;
+  const int b = action <= n ? action - 1 : (action - n - 1) / n;
+  const int target = action <= n ? -1 : (action - n - 1) % n;
+  const auto [from, level] = find(s, b);
+  const int height = s.height[static_cast<std::size_t>(from)];
+  if (level + 1 != height) return false;  // not on top
+  if (target < 0) return height >= 2;     // unstack: only a block on another
+  return target != from;
 }
 
 void BlocksWorldModel::transitions(int state, int action, std::vector<Transition>& out) const {

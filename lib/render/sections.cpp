@@ -7,6 +7,7 @@
 #include "core/config.hpp"
 #include "core/decorators.hpp"
 #include "core/error.hpp"
+#include "render/media.hpp"
 #include "render/pixels.hpp"
 #include "render/video.hpp"
 
@@ -61,6 +62,9 @@ const Fields<PixelOptions>& pixels_fields() {
 
 [[maybe_unused]] const bool registered_check = EnvironmentHooks::global().set_render_check(
     [](const Environment& env) { return can_render(env); });
+
+[[maybe_unused]] const bool registered_video_check =
+    EnvironmentHooks::global().set_video_check(&media_unavailable);
 
 }  // namespace
 }  // namespace marl::render

@@ -1,7 +1,6 @@
 #include "render/video.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
+#include "render/media.hpp"
 
 #include <stdexcept>
 
@@ -17,16 +16,14 @@ VideoFile::VideoFile(std::filesystem::path path, int size, double fps)
     : path_(std::move(path)), size_(size, size) {
   temporary_ = path_;
   temporary_ += ".partial.avi";
-  writer_ = std::make_unique<cv::VideoWriter>();
-  if (!writer_->open(temporary_.string(), cv::CAP_OPENCV_MJPEG,
-                     cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size_, true)) {
-    throw std::runtime_error("cannot open video file " + temporary_.string());
-  }
+  std::string error;
+  writer_ = media_writers().open_video(temporary_.c_str(), fps, size, size, error);
+  if (!writer_) throw std::runtime_error(error);
 }
 
 VideoFile::~VideoFile() {
   if (writer_) {
-    writer_->release();
+    media_writers().close_video(writer_);
     std::error_code ec;
     std::filesystem::remove(temporary_, ec);
   }
@@ -38,14 +35,14 @@ void VideoFile::write(const cv::Mat& frame) {
     throw std::invalid_argument("video frames must be " + std::to_string(size_.width) + "x" +
                                 std::to_string(size_.height) + " BGR images");
   }
-  writer_->write(frame);
+  media_writers().write_video(writer_, frame);
   ++frames_;
 }
 
 void VideoFile::close() {
   if (!writer_) return;
-  writer_->release();
-  writer_.reset();
+  media_writers().close_video(writer_);
+  writer_ = nullptr;
   std::filesystem::rename(temporary_, path_);
 }
 
@@ -71,7 +68,7 @@ void write_png(const Environment& env, const std::filesystem::path& path,
   const cv::Mat frame = render_frame(unwrap(env), options);
   std::filesystem::path temporary = path;
   temporary += ".partial.png";
-  if (!cv::imwrite(temporary.string(), frame)) {
+  if (!media_writers().write_png(temporary.c_str(), frame)) {
     throw std::runtime_error("cannot write " + path.string());
   }
   std::filesystem::rename(temporary, path);

@@ -7,15 +7,11 @@
 #include "render/frame.hpp"
 #include "render/wrapper.hpp"
 
-namespace cv {
-class VideoWriter;
-}  // namespace cv
-
 namespace marl::render {
 
 /// An MJPG .avi written with OpenCV's built-in writer (no FFmpeg needed; the same frames give
-/// the same bytes). Written under a temporary name and renamed by close(), so a killed run
-/// leaves no half file under the final name.
+/// the same bytes), through the media module (render/media.hpp). Written under a temporary name
+/// and renamed by close(), so a killed run leaves no half file under the final name.
 class VideoFile {
  public:
   VideoFile(std::filesystem::path path, int size, double fps);
@@ -30,7 +26,7 @@ class VideoFile {
  private:
   std::filesystem::path path_, temporary_;
   cv::Size size_;
-  std::unique_ptr<cv::VideoWriter> writer_;
+  void* writer_ = nullptr;  ///< the media module's writer, until close()
   int frames_ = 0;
 };
 

@@ -50,7 +50,7 @@ void Dqn::run(RunContext& ctx) {
   std::vector<double> td(static_cast<std::size_t>(B));
   ReplaySample sample;
   const TdTarget td_target(def_.gamma, def_.double_dqn);
-  const JointPolicy greedy_policy = online_.greedy_policy();
+  GreedyReplicas replicas;  // the network for the other threads of an evaluation
 
   // The exact value of the greedy policy where the model allows; convergence is judged on it
   // (reference: optimum) or on the Monte-Carlo return (reference: value).
@@ -160,7 +160,7 @@ void Dqn::run(RunContext& ctx) {
     if (step % ctx.evaluation().every == 0 || step == def_.total_steps) {
       // Evaluations run on their own instance of the environment, so the training episode
       // goes on where it was.
-      last_eval = evaluate_greedy(ctx, greedy_policy, def_.gamma);
+      last_eval = evaluate_greedy(ctx, online_, replicas, def_.gamma);
       if (exact) policy_value = exact->greedy_value(online_, ctx.evaluation_env());
       judge.add(step, policy_value, last_eval.return_mean);
       QCurve::Point point;

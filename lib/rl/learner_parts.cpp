@@ -31,6 +31,28 @@ ReturnStats evaluate_greedy(RunContext& ctx, const JointPolicy& greedy, double g
   return evaluate_policy(ctx.evaluation_env(), greedy, ctx.evaluation().episodes, gamma, rng);
 }
 
+std::vector<JointPolicy> GreedyReplicas::policies(QNetwork& q, std::size_t count) {
+  std::vector<JointPolicy> out{q.greedy_policy()};
+  for (std::size_t w = 1; w < count; ++w) {
+    if (replicas_.size() < w) {
+      replicas_.push_back(q.replica());
+    } else {
+      replicas_[w - 1]->net().copy_params_from(q.net());
+    }
+    out.push_back(replicas_[w - 1]->greedy_policy());
+  }
+  return out;
+}
+
+ReturnStats evaluate_greedy(RunContext& ctx, QNetwork& q, GreedyReplicas& replicas, double gamma) {
+  const std::vector<Environment*> envs = ctx.evaluation_envs(ctx.evaluation_env());
+  const std::vector<JointPolicy> policies = replicas.policies(q, envs.size());
+  std::vector<EvaluationWorker> workers;
+  for (std::size_t w = 0; w < envs.size(); ++w) workers.push_back({envs[w], policies[w]});
+  Rng rng = ctx.rngs().stream("evaluation");
+  return evaluate_policy(workers, ctx.evaluation().episodes, gamma, rng);
+}
+
 TransitionBatch::TransitionBatch(int observation_size, int batch_size)
     : observations(observation_size, batch_size),
       next_observations(observation_size, batch_size),

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -74,6 +75,22 @@ int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng
 /// "evaluation" stream, so every evaluation sees the same episodes and the curve moves with the
 /// policy rather than with evaluation noise.
 ReturnStats evaluate_greedy(RunContext& ctx, const JointPolicy& greedy, double gamma);
+
+/// Replicas of a Q-network for the other threads of an evaluation, kept between evaluations
+/// (their parameters are refreshed from the network each time).
+class GreedyReplicas {
+ public:
+  /// The greedy policy of each of `count` workers: `q` itself for the first, replicas with its
+  /// current parameters for the others.
+  std::vector<JointPolicy> policies(QNetwork& q, std::size_t count);
+
+ private:
+  std::vector<std::unique_ptr<QNetwork>> replicas_;
+};
+
+/// evaluate_greedy of a Q-network's greedy policy on RunContext::threads() threads (the
+/// network and its replicas), the same numbers for any thread count.
+ReturnStats evaluate_greedy(RunContext& ctx, QNetwork& q, GreedyReplicas& replicas, double gamma);
 
 /// A minibatch of transitions copied out of a replay memory: one column per transition.
 struct TransitionBatch {

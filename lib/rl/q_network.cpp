@@ -20,8 +20,24 @@ QNetwork::QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_
   const std::vector<int> shape = env.state_shape();
   input_shape_ = !one_hot_input_ && shape.size() == 3 ? nn::Shape{shape[0], shape[1], shape[2]}
                                                       : nn::Shape{input_size_, 1, 1};
+  spec_ = spec;
   net_ = std::make_unique<nn::Network<float>>(spec, input_shape_, joint_actions());
   single_.resize(input_size_, 1);
+}
+
+QNetwork::QNetwork(const QNetwork& source, Replica)
+    : one_hot_input_(source.one_hot_input_),
+      space_(source.space_),
+      input_size_(source.input_size_),
+      input_shape_(source.input_shape_),
+      spec_(source.spec_),
+      net_(std::make_unique<nn::Network<float>>(spec_, input_shape_, joint_actions())) {
+  net_->copy_params_from(*source.net_);
+  single_.resize(input_size_, 1);
+}
+
+std::unique_ptr<QNetwork> QNetwork::replica() const {
+  return std::unique_ptr<QNetwork>(new QNetwork(*this, Replica{}));
 }
 
 void QNetwork::encode(const Environment& env, std::span<float> out) const {

@@ -42,15 +42,23 @@ class QNetwork {
   /// A uniformly drawn valid joint action (each agent's action uniform among its valid ones).
   int random_valid(const Environment& env, Rng& rng) const;
 
+  /// An independent copy with these parameters (its own activations and scratch), for another
+  /// thread of an evaluation.
+  std::unique_ptr<QNetwork> replica() const;
+
   /// Loads run_dir/model.bin and evaluates the greedy policy on the "evaluation" stream.
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes, double gamma);
 
  private:
+  struct Replica {};
+  QNetwork(const QNetwork& source, Replica);
+
   bool one_hot_input_;
   JointActionSpace space_;
   int input_size_ = 1;
   nn::Shape input_shape_;
+  nn::NetworkDef spec_;
   std::unique_ptr<nn::Network<float>> net_;
   nn::Matrix<float> single_;
   mutable std::vector<std::uint8_t> agent_mask_, joint_mask_;

@@ -12,71 +12,143 @@
 
 #include <climits>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include "core/algorithm.hpp"
+#include "core/memory.hpp"
 #include "core/text.hpp"
 
 namespace marl::rl {
 
-CompiledModel compile_model(const TabularModel& model) {
+namespace {
+
+// The rows of a run of states, compiled into buffers of their own; appended to the model in
+// state order, so the model is the same bytes whichever thread compiled which run.
+struct CompiledRows {
+  std::vector<int> outcomes;  // per row
+  std::vector<int> next_state;
+  std::vector<double> probability, expected_reward;
+  std::vector<unsigned char> terminal, valid;
+
+  void compile(const TabularModel& model, int first, int last, std::vector<Transition>& out) {
+    const int A = model.num_actions();
+    outcomes.clear();
+    next_state.clear();
+    probability.clear();
+    expected_reward.clear();
+    terminal.clear();
+    valid.clear();
+    for (int s = first; s < last; ++s) {
+      const bool is_terminal = model.is_terminal(s);
+      terminal.push_back(is_terminal ? 1 : 0);
+      int valid_actions = 0;
+      for (int a = 0; a < A; ++a) {
+        if (!is_terminal && !model.action_valid(s, a)) {
+          // A forbidden action has no outcomes: nothing can take it, so nothing reads them.
+          valid.push_back(0);
+          outcomes.push_back(0);
+          expected_reward.push_back(0.0);
+          continue;
+        }
+        valid.push_back(1);
+        ++valid_actions;
+        model.transitions(s, a, out);
+        double total = 0, reward = 0;
+        for (const auto& t : out) {
+          if (t.next_state < 0 || t.next_state >= model.num_states() || !(t.probability >= 0)) {
+            throw std::logic_error("invalid transition from state " + std::to_string(s));
+          }
+          next_state.push_back(t.next_state);
+          probability.push_back(t.probability);
+          total += t.probability;
+          reward += t.probability * t.reward;
+        }
+        if (std::fabs(total - 1.0) > 1e-9) {
+          throw std::logic_error("transitions of state " + std::to_string(s) + ", action " +
+                                 std::to_string(a) + " sum to " + std::to_string(total));
+        }
+        outcomes.push_back(static_cast<int>(out.size()));
+        expected_reward.push_back(reward);
+      }
+      if (valid_actions == 0) {
+        throw std::logic_error("state " + std::to_string(s) +
+                               " is not terminal but has no valid action");
+      }
+    }
+  }
+
+  void append_to(CompiledModel& m, std::vector<unsigned char>& valid_rows,
+                 bool& any_invalid) const {
+    if (m.next_state.size() + next_state.size() > static_cast<std::size_t>(INT_MAX)) {
+      throw std::length_error("the compiled model has more than 2^31 - 1 outcomes");
+    }
+    int begin = static_cast<int>(m.next_state.size());
+    for (const int k : outcomes) {
+      m.row_begin.push_back(begin);
+      begin += k;
+    }
+    m.next_state.insert(m.next_state.end(), next_state.begin(), next_state.end());
+    m.probability.insert(m.probability.end(), probability.begin(), probability.end());
+    m.expected_reward.insert(m.expected_reward.end(), expected_reward.begin(),
+                             expected_reward.end());
+    m.terminal.insert(m.terminal.end(), terminal.begin(), terminal.end());
+    valid_rows.insert(valid_rows.end(), valid.begin(), valid.end());
+    for (const unsigned char v : valid) any_invalid = any_invalid || v == 0;
+  }
+};
+
+}  // namespace
+
+CompiledModel compile_model(const TabularModel& model, int threads) {
   CompiledModel m;
   m.num_states = model.num_states();
   m.num_actions = model.num_actions();
   const std::size_t rows = static_cast<std::size_t>(m.num_states) * m.num_actions;
-  m.row_begin.reserve(rows + 1);
+  reserve_huge(m.row_begin, rows + 1);
   // Reserved from the estimate, so that the outcome arrays do not double past what the memory
   // check counted.
   const auto outcomes =
       static_cast<std::size_t>(std::min(1.02 * estimate_compiled_size(model).outcomes, 2.2e9));
-  m.next_state.reserve(outcomes);
-  m.probability.reserve(outcomes);
-  m.expected_reward.reserve(rows);
-  m.terminal.resize(static_cast<std::size_t>(m.num_states));
-  std::vector<Transition> out;
+  reserve_huge(m.next_state, outcomes);
+  reserve_huge(m.probability, outcomes);
+  reserve_huge(m.expected_reward, rows);
+  m.terminal.reserve(static_cast<std::size_t>(m.num_states));
   bool any_invalid = false;
-  std::vector<unsigned char> valid(rows, 1);
-  for (int s = 0; s < m.num_states; ++s) {
-    const bool terminal = model.is_terminal(s);
-    m.terminal[static_cast<std::size_t>(s)] = terminal ? 1 : 0;
-    int valid_actions = 0;
-    for (int a = 0; a < m.num_actions; ++a) {
-      if (!terminal && !model.action_valid(s, a)) {
-        // A forbidden action has no outcomes: nothing can take it, so nothing reads them.
-        valid[m.row(s, a)] = 0;
-        any_invalid = true;
-        m.row_begin.push_back(static_cast<int>(m.next_state.size()));
-        m.expected_reward.push_back(0.0);
-        continue;
+  std::vector<unsigned char> valid;
+  valid.reserve(rows);
+
+  // Runs of states small enough that their buffers stay in cache and add nothing to the peak
+  // memory; thread t compiles runs t, t + T, ... and appends each when the one before is in.
+  constexpr int kRun = 1024;
+  const int runs = (m.num_states + kRun - 1) / kRun;
+  const int T = rows >= 65536 ? std::max(1, std::min(threads, runs)) : 1;
+  std::mutex mutex;
+  std::condition_variable turn;
+  int appended = 0;
+  bool failed = false;
+  parallel_for_threads(T, [&](int t) {
+    CompiledRows part;
+    std::vector<Transition> out;
+    try {
+      for (int r = t; r < runs; r += T) {
+        part.compile(model, r * kRun, std::min(m.num_states, (r + 1) * kRun), out);
+        std::unique_lock lock(mutex);
+        turn.wait(lock, [&] { return appended == r || failed; });
+        if (failed) return;
+        part.append_to(m, valid, any_invalid);
+        ++appended;
+        turn.notify_all();
       }
-      ++valid_actions;
-      model.transitions(s, a, out);
-      if (m.next_state.size() + out.size() > static_cast<std::size_t>(INT_MAX)) {
-        throw std::length_error("the compiled model has more than 2^31 - 1 outcomes");
-      }
-      m.row_begin.push_back(static_cast<int>(m.next_state.size()));
-      double total = 0, reward = 0;
-      for (const auto& t : out) {
-        if (t.next_state < 0 || t.next_state >= m.num_states || !(t.probability >= 0)) {
-          throw std::logic_error("invalid transition from state " + std::to_string(s));
-        }
-        m.next_state.push_back(t.next_state);
-        m.probability.push_back(t.probability);
-        total += t.probability;
-        reward += t.probability * t.reward;
-      }
-      if (std::fabs(total - 1.0) > 1e-9) {
-        throw std::logic_error("transitions of state " + std::to_string(s) + ", action " +
-                               std::to_string(a) + " sum to " + std::to_string(total));
-      }
-      m.expected_reward.push_back(reward);
+    } catch (...) {
+      const std::lock_guard lock(mutex);
+      failed = true;
+      turn.notify_all();
+      throw;
     }
-    if (valid_actions == 0) {
-      throw std::logic_error("state " + std::to_string(s) +
-                             " is not terminal but has no valid action");
-    }
-  }
+  });
   if (any_invalid) m.valid = std::move(valid);
   m.row_begin.push_back(static_cast<int>(m.next_state.size()));
   m.initial = model.initial_distribution();

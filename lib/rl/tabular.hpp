@@ -38,8 +38,10 @@ struct CompiledModel {
 };
 
 /// Throws std::logic_error if a row is not a probability distribution (a bug in the model), and
-/// std::length_error past 2^31 - 1 outcomes (the width of row_begin).
-CompiledModel compile_model(const TabularModel& model);
+/// std::length_error past 2^31 - 1 outcomes (the width of row_begin). On up to `threads` threads
+/// for models of 65,536 rows or more (the model's queries are const, so they may run
+/// concurrently); the same bytes for any thread count.
+CompiledModel compile_model(const TabularModel& model, int threads = 1);
 
 /// What compile_model would build, estimated before building it from the outcomes of a few
 /// thousand (state, action) rows spread over the model.

@@ -107,14 +107,18 @@ double Tbvi::q(int state, int action) const {
 }
 
 int Tbvi::greedy(int state) const {
+  return greedy_on(net_.get(), state);
+}
+
+int Tbvi::greedy_on(nn::Network<float>* net, int state) const {
   if (masked_) {
     int best = -1;
     double best_q = 0;
     nn::Matrix<float> qs;
-    if (net_) qs = net_->forward(inputs_.col(state));
+    if (net) qs = net->forward(inputs_.col(state));
     for (int a = 0; a < actions_; ++a) {
       if (!model_.action_valid(state, a)) continue;
-      const double v = net_ ? static_cast<double>(qs(a, 0)) : q(state, a);
+      const double v = net ? static_cast<double>(qs(a, 0)) : q(state, a);
       if (best < 0 || v > best_q) {
         best_q = v;
         best = a;
@@ -122,8 +126,8 @@ int Tbvi::greedy(int state) const {
     }
     return std::max(best, 0);  // a terminal state may have no valid action
   }
-  if (net_) {
-    const auto q = net_->forward(inputs_.col(state));
+  if (net) {
+    const auto q = net->forward(inputs_.col(state));
     Eigen::Index best = 0;
     q.col(0).maxCoeff(&best);
     return static_cast<int>(best);
@@ -154,6 +158,27 @@ void Tbvi::update(int state, int action, double step) {
   for (const auto& [index, x] : features_->of(state)) theta_[base + index] += step * x;
 }
 
+std::vector<EvaluationWorker> Tbvi::evaluation_workers(
+    RunContext& ctx, std::vector<std::unique_ptr<nn::Network<float>>>& replicas) const {
+  std::vector<EvaluationWorker> workers;
+  for (Environment* env : ctx.evaluation_envs(ctx.env())) {
+    nn::Network<float>* net = net_.get();
+    if (net_ && !workers.empty()) {
+      const std::size_t k = workers.size() - 1;
+      if (replicas.size() <= k) {
+        replicas.push_back(std::make_unique<nn::Network<float>>(
+            def_.network, nn::Shape{static_cast<int>(inputs_.rows()), 1, 1}, actions_));
+      }
+      replicas[k]->copy_params_from(*net_);
+      net = replicas[k].get();
+    }
+    workers.push_back({env, [this, net](const Environment& e, std::span<int> action) {
+                         model_.joint_action(greedy_on(net, e.tabular_state()), action);
+                       }});
+  }
+  return workers;
+}
+
 void Tbvi::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng env_rng = ctx.rngs().stream("environment");
@@ -170,9 +195,9 @@ void Tbvi::run(RunContext& ctx) {
     Rng init_rng = ctx.rngs().stream("init");
     net_->initialize(init_rng);
   }
-  const JointPolicy greedy_policy = [&](const Environment& e, std::span<int> action) {
-    model_.joint_action(greedy(e.tabular_state()), action);
-  };
+  // The network's copies for the other threads of an evaluation (the table and the linear
+  // weights are only read, so those threads share them).
+  std::vector<std::unique_ptr<nn::Network<float>>> replicas;
 
   using Col = CurveWriter::Column;
   using K = CurveWriter::ColumnKind;
@@ -308,7 +333,8 @@ void Tbvi::run(RunContext& ctx) {
     const bool last = converged || diverged || trajectory == def_.max_trajectories;
     if (trajectory % ctx.evaluation().every == 0 || last) {
       Rng rng = ctx.rngs().stream("evaluation");
-      eval = evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, rng);
+      std::vector<EvaluationWorker> workers = evaluation_workers(ctx, replicas);
+      eval = evaluate_policy(workers, ctx.evaluation().episodes, def_.gamma, rng);
       last_eval = eval;
     }
     const double row[] = {static_cast<double>(trajectory),

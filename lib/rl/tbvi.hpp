@@ -65,6 +65,12 @@ class Tbvi final : public Algorithm {
 
  private:
   double max_q(int state) const;
+  /// The greedy action of `state` with `net` in place of net_ (a thread's replica).
+  int greedy_on(nn::Network<float>* net, int state) const;
+  /// The workers of an evaluation on RunContext::threads() threads: the training environment
+  /// and the policy for the first, further instances and `replicas` of the network for the rest.
+  std::vector<EvaluationWorker> evaluation_workers(
+      RunContext& ctx, std::vector<std::unique_ptr<nn::Network<float>>>& replicas) const;
   void update(int state, int action, double step);
   /// max_a Q(s, a) of several states at once (one network forward for all of them).
   void max_q_many(std::span<const int> states, std::span<double> out) const;

@@ -12,15 +12,18 @@
 
 namespace marl::rl {
 
-ValueIteration::ValueIteration(const TabularModel& model, ValueIterationDef def)
-    : model_(model), def_(def), compiled_(compile_model(model)) {}
+ValueIteration::ValueIteration(const TabularModel& model, ValueIterationDef def, int threads)
+    : model_(model), def_(def), compiled_(compile_model(model, threads)) {}
 
 void ValueIteration::run(RunContext& ctx) {
   const CompiledModel& m = compiled_;
   const auto S = static_cast<std::size_t>(m.num_states);
   const auto A = static_cast<std::size_t>(m.num_actions);
+  std::vector<double> q_next, v(S);
+  if (q_.empty()) reserve_huge(q_, S * A);
+  reserve_huge(q_next, S * A);
   q_.assign(S * A, 0.0);
-  std::vector<double> q_next(S * A), v(S);
+  q_next.resize(S * A);
   std::vector<int> per_agent(static_cast<std::size_t>(ctx.env().num_agents()));
   const JointPolicy greedy = [&](const Environment& env, std::span<int> action) {
     const std::size_t s = static_cast<std::size_t>(env.tabular_state());
@@ -64,7 +67,9 @@ void ValueIteration::run(RunContext& ctx) {
       // Every evaluation replays the same random numbers (common random numbers), so the curve
       // moves with the policy, not with evaluation noise.
       Rng rng = ctx.rngs().stream("evaluation");
-      eval = evaluate_policy(ctx.env(), greedy, ctx.evaluation().episodes, def_.gamma, rng);
+      // The greedy policy reads the table only, so the threads share it.
+      eval = evaluate_policy(ctx.evaluation_envs(ctx.env()), greedy, ctx.evaluation().episodes,
+                             def_.gamma, rng);
       last_eval = eval;
     }
     const double row[] = {static_cast<double>(iteration),
@@ -167,7 +172,7 @@ std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, c
                      what.str() + " has more outcomes than its 32-bit index holds; " + remedy);
   }
   MemoryBudget::current().require(size.bytes(2), what.str(), where, p.section() + ".type", remedy);
-  return std::make_unique<ValueIteration>(*model, def);
+  return std::make_unique<ValueIteration>(*model, def, context.threads);
 }
 
 [[maybe_unused]] const bool registered =

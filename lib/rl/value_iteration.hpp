@@ -18,7 +18,8 @@ struct ValueIterationDef {
 /// evaluation return; writes values.csv and policy.txt.
 class ValueIteration final : public Algorithm {
  public:
-  ValueIteration(const TabularModel& model, ValueIterationDef def);
+  /// Compiles the model on up to `threads` threads (the same bytes for any number).
+  ValueIteration(const TabularModel& model, ValueIterationDef def, int threads = 1);
 
   void run(RunContext& ctx) override;
   /// The greedy policy saved in values.csv.

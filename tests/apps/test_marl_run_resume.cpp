@@ -1,7 +1,7 @@
-// marl-run resume, for every learner: a run killed with -9 (after its first checkpoint, after its
-// second, at a checkpoint being written, with its newest checkpoint corrupted or cut short) and
-// resumed ends with the same curves.csv, model and summary metrics, byte for byte, as the run that
-// was never interrupted.
+// marl-run resume, for every learner (and the same learners on one thread and on three): a run
+// killed with -9 (after its first checkpoint, after its second, at a checkpoint being written, with
+// its newest checkpoint corrupted or cut short) and resumed ends with the same curves.csv, model
+// and summary metrics, byte for byte, as the run that was never interrupted.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -64,17 +64,19 @@ std::string metrics(const fs::path& run_dir) {
 }
 
 // Every file of the uninterrupted run `a` (the curve, the models, values and policy) is in `b`
-// with the same bytes, and the summaries have the same metrics.
-void expect_same_run(const fs::path& a, const fs::path& b) {
+// with the same bytes, and the summaries have the same metrics; the resolved config too unless
+// the runs were configured apart (`same_config` false).
+void expect_same_run(const fs::path& a, const fs::path& b, bool same_config = true) {
   ASSERT_TRUE(fs::is_regular_file(b / "summary.json")) << b;
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(a)) {
     const std::string name = entry.path().filename().string();
     if (name == "summary.json" || name == "curves_wall.csv") continue;
+    if (!same_config && name == "config.resolved.yaml") continue;
     EXPECT_EQ(read_text(entry.path()), read_text(b / name)) << b / name;
     ++compared;
   }
-  EXPECT_GE(compared, 2) << a;  // the config and the curve at least
+  EXPECT_GE(compared, same_config ? 2 : 1) << a;  // the config and the curve at least
   EXPECT_EQ(metrics(a), metrics(b)) << b;
   // Nothing else: no checkpoint, lock or half-written file is left behind.
   for (const auto& entry : fs::directory_iterator(b)) {
@@ -138,6 +140,15 @@ std::vector<Learner> learners() {
   };
 }
 
+// A test's name from its learner's ("tbvi-network" -> tbvi_network).
+std::string learner_name(const ::testing::TestParamInfo<Learner>& info) {
+  std::string name = info.param.name;
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
+}
+
 class ResumeOf : public ::testing::TestWithParam<Learner> {};
 
 TEST_P(ResumeOf, KilledRunsEndAsIfNeverStopped) {
@@ -161,16 +172,24 @@ TEST_P(ResumeOf, KilledRunsEndAsIfNeverStopped) {
 }
 
 // One test per learner, so that they run side by side.
-INSTANTIATE_TEST_SUITE_P(Every, ResumeOf, ::testing::ValuesIn(learners()),
-                         [](const ::testing::TestParamInfo<Learner>& info) {
-                           std::string name = info.param.name;
-                           for (char& c : name) {
-                             if (c == '-') c = '_';
-                           }
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Every, ResumeOf, ::testing::ValuesIn(learners()), learner_name);
 
 // The newest checkpoint damaged: resume passes over it to the one before, with the same end.
+// Threads share out sweeps, model building and evaluation episodes, never what a run computes:
+// every learner writes the same bytes on one thread and on three.
+class ThreadsOf : public ::testing::TestWithParam<Learner> {};
+
+TEST_P(ThreadsOf, TheSameBytesOnOneThreadAndOnThree) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const Learner& l = GetParam();
+  ASSERT_EQ(run_marl(d, l.args + " experiment.threads=1 --quiet --out one").exit_code, 0);
+  ASSERT_EQ(run_marl(d, l.args + " experiment.threads=3 --quiet --out three").exit_code, 0);
+  expect_same_run(d / "one", d / "three", false);
+}
+
+INSTANTIATE_TEST_SUITE_P(Every, ThreadsOf, ::testing::ValuesIn(learners()), learner_name);
+
 TEST(Resume, ADamagedCheckpointFallsBackToThePreviousOne) {
   TempDir cwd;
   const fs::path d = cwd.path();

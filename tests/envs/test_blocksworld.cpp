@@ -223,6 +223,31 @@ TEST(BlocksWorld, TransitionsAreThoseOfTheStacksModel) {
   EXPECT_EQ(h, 14418067475101329833ULL);
 }
 
+// The mask, decided from the heights alone, against its definition: an action is masked exactly
+// when its one outcome is the state itself.
+TEST(BlocksWorld, ValidityIsWhetherTheActionChangesTheState) {
+  std::vector<Transition> out;
+  for (const auto variant : {BlocksWorldDef::Variant::Report, BlocksWorldDef::Variant::Rlpy}) {
+    for (int n = 2; n <= 5; ++n) {
+      for (const double drop : {0.0, 0.1}) {
+        const BlocksWorldModel m = model(variant, n, drop);
+        int masked = 0;
+        for (int s = 0; s < m.num_states(); ++s) {
+          if (m.is_terminal(s)) continue;
+          for (int a = 0; a < m.num_actions(); ++a) {
+            m.transitions(s, a, out);
+            const bool stays = out.size() == 1 && out[0].next_state == s;
+            ASSERT_EQ(m.action_valid(s, a), !stays)
+                << n << " blocks, state " << s << ", action " << a;
+            masked += stays ? 1 : 0;
+          }
+        }
+        EXPECT_GT(masked, 0);
+      }
+    }
+  }
+}
+
 TEST(BlocksWorld, EnvironmentExposesTheActionMask) {
   BlocksWorldDef def;
   def.blocks = 3;

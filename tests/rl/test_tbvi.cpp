@@ -191,15 +191,26 @@ TEST(Tbvi, NetworkReachesTheOptimumOnGridWorld) {
   def.representation = TbviDef::Representation::Network;
   def.network = nn::parse_network_def(
       "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
-  def.optimizer.learning_rate = 0.003;
+  // At 0.003 and 3,000 trajectories only half the seeds get there on some builds; at 0.001
+  // and 6,000 eight of eight do (configs/tbvi_network.yaml).
+  def.optimizer.learning_rate = 0.001;
   def.epochs = 5;
-  def.max_trajectories = 3000;
-  const Outcome o = run_tbvi(env, def, 0);
-  EXPECT_NEAR(o.policy_value, o.optimum, 0.02 * std::abs(o.optimum));
-  EXPECT_NE(o.metrics.find("\"network\": \"2 -> dense 32 relu -> dense 32 relu -> dense 5 linear "
-                           "(1317 parameters)\""),
-            std::string::npos)
-      << o.metrics;
+  def.max_trajectories = 6000;
+  // Network training is chaotic: a build for another vector width (other last bits in the
+  // layers' sums) sends one seed elsewhere, so the claim is about seeds, not one run: at least
+  // four of five reach the optimum within 2%.
+  int reached = 0;
+  std::string values;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const Outcome o = run_tbvi(env, def, seed);
+    if (std::abs(o.policy_value - o.optimum) <= 0.02 * std::abs(o.optimum)) ++reached;
+    values += " " + std::to_string(o.policy_value) + " (optimum " + std::to_string(o.optimum) + ")";
+    EXPECT_NE(o.metrics.find("\"network\": \"2 -> dense 32 relu -> dense 32 relu -> dense 5 "
+                             "linear (1317 parameters)\""),
+              std::string::npos)
+        << o.metrics;
+  }
+  EXPECT_GE(reached, 4) << "policy values:" << values;
 }
 
 }  // namespace

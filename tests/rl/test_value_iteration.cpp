@@ -173,6 +173,55 @@ TEST(ValueIteration, ReportsNotConvergedAtTheIterationCap) {
 
 // The sweeps split the rows between threads: the values, and so the residual, are the same bits
 // for any thread count (five blocks: 468,720 rows, enough for several threads).
+TEST(ValueIteration, TheModelCompilesToTheSameBytesOnAnyNumberOfThreads) {
+  for (const auto variant : {BlocksWorldDef::Variant::Report, BlocksWorldDef::Variant::Rlpy}) {
+    BlocksWorldDef def;
+    def.variant = variant;
+    def.blocks = variant == BlocksWorldDef::Variant::Report ? 5 : 6;  // 468,720 and 145,836 rows
+    const BlocksWorldModel model(def);
+    const CompiledModel one = compile_model(model, 1);
+    ASSERT_GE(one.row_begin.size(), 65536u) << "small enough to compile on one thread anyway";
+    for (const int threads : {2, 3, 7}) {
+      const CompiledModel m = compile_model(model, threads);
+      EXPECT_EQ(m.row_begin, one.row_begin) << threads;
+      EXPECT_EQ(m.next_state, one.next_state) << threads;
+      EXPECT_EQ(m.probability, one.probability) << threads;
+      EXPECT_EQ(m.expected_reward, one.expected_reward) << threads;
+      EXPECT_EQ(m.terminal, one.terminal) << threads;
+      EXPECT_EQ(m.valid, one.valid) << threads;
+      EXPECT_EQ(m.initial, one.initial) << threads;
+    }
+  }
+}
+
+// A model whose row is not a distribution is refused whichever thread compiles it.
+TEST(ValueIteration, ABrokenRowIsReportedFromAnyThread) {
+  struct Broken final : TabularModel {
+    int num_states() const override { return 40000; }
+    int num_actions() const override { return 2; }
+    bool is_terminal(int) const override { return false; }
+    void transitions(int s, int, std::vector<Transition>& out) const override {
+      out.assign(1, {s, s == 31000 ? 0.5 : 1.0, 0.0});
+    }
+    std::vector<std::pair<int, double>> initial_distribution() const override { return {{0, 1}}; }
+    std::vector<std::string> state_columns() const override { return {"s"}; }
+    std::vector<std::int64_t> state_coordinates(int s) const override { return {s}; }
+    std::string action_name(int a) const override { return std::to_string(a); }
+    std::string render_policy(std::span<const int>, std::span<const double>) const override {
+      return {};
+    }
+  };
+  for (const int threads : {1, 2, 3}) {
+    try {
+      compile_model(Broken{}, threads);
+      ADD_FAILURE() << "accepted on " << threads << " threads";
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("state 31000, action 0 sum to 0.5"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(ValueIteration, SweepsGiveTheSameBitsOnAnyNumberOfThreads) {
   BlocksWorldDef def;
   def.blocks = 5;

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/cpu.hpp"
 #include "core/error.hpp"
 #include "sim/fixed_wing.hpp"
 #include "sim/helicopter.hpp"
@@ -81,11 +82,18 @@ TEST(UavTeam, GoldenHashOfAThreeVehicleEpisode) {
   EXPECT_EQ(decisions, 30) << "the patrol crashed";
   EXPECT_EQ(episode_hash(three_types(), 7), h);
   EXPECT_NE(episode_hash(three_types(), 8), h);  // the start jitter comes from the seed
-#ifndef MARL_NATIVE_BUILD
-  // Portable x86-64 builds (Release and sanitizer alike) agree bit for bit; a build for this
-  // machine's CPU contracts multiply-adds and gives other (equally valid) last bits.
-  EXPECT_EQ(h, 5554774268622191514ull) << h;
-#endif
+  // Pinned per instruction-set level: the vehicles' small fixed-size Eigen products use the
+  // vector width and FMA of the build (docs/design.md, "Builds and determinism"). At the x86-64
+  // level GCC and clang, Release and sanitizer builds agree bit for bit.
+  const CpuFeatures& f = build_cpu_features();
+  if (!f.avx) {
+    EXPECT_EQ(h, 5554774268622191514ull) << "x86-64 (SSE2) golden; got " << h;
+  } else if (f.avx512f && f.fma) {
+    EXPECT_EQ(h, 9697329289706128779ull) << "AVX-512 + FMA golden; got " << h;
+  } else {
+    GTEST_SKIP() << "no golden hash pinned for a build for " << build_cpu_description()
+                 << " (this one: " << h << "); determinism was checked above";
+  }
 }
 
 TEST(UavTeam, ShapesAndFeatures) {

@@ -1,0 +1,61 @@
+"""The benchmark scripts: start-up (bench/startup.py), threads (bench/threads.py) and the peer
+comparison (bench/compare.py) run end to end, and marl-run loads no image or video I/O library at
+start-up."""
+
+import subprocess
+import sys
+import unittest
+
+from helpers import MARL_RUN, ROOT
+
+
+def bench(name, *args):
+    return subprocess.run([sys.executable, str(ROOT / "bench" / name), *map(str, args)],
+                          capture_output=True, text=True)
+
+
+class StartUp(unittest.TestCase):
+    def test_marl_run_loads_no_image_or_video_io_at_start_up(self):
+        out = subprocess.run(["ldd", MARL_RUN], capture_output=True, text=True, check=True).stdout
+        self.assertNotIn("libopencv_videoio", out)
+        self.assertNotIn("libopencv_imgcodecs", out)
+        self.assertNotIn("libav", out)  # FFmpeg, behind videoio
+        self.assertLess(len(out.splitlines()), 40, out)
+
+    def test_startup_benchmark_times_every_case(self):
+        proc = bench("startup.py", "--marl", MARL_RUN, "--runs", 2)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        for case in ("/bin/true", "marl-run --version", "marl-run --help", "marl-run tiny run",
+                     "shared libraries at start-up"):
+            self.assertIn(case, proc.stdout)
+
+
+class Threads(unittest.TestCase):
+    def test_threads_benchmark_finds_the_same_bytes_on_both_counts(self):
+        proc = bench("threads.py", "--marl", MARL_RUN, "--runs", 1, "--case", "tbvi_network")
+        self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertIn("tbvi_network", proc.stdout)
+        self.assertIn("same bytes", proc.stdout)
+
+
+class PeerComparison(unittest.TestCase):
+    def test_smoke_run_times_marl_run_and_every_installed_peer(self):
+        proc = bench("compare.py", "--smoke", "--marl", f"test={MARL_RUN}")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        out = proc.stdout
+        self.assertIn("PER replay", out)
+        self.assertIn("uniform replay", out)
+        self.assertIn("marl-run test", out)
+        for peer in ("PyTorch", "libtorch C++"):
+            # A peer is either compared (a ratio line) or reported as skipped, never silently
+            # left out.
+            self.assertTrue(f"marl-run test / {peer}:" in out or f"skipped: {peer}" in out, out)
+
+    def test_bad_arguments_are_refused_with_one_line(self):
+        proc = bench("compare.py", "--replay", "sometimes")
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("--replay takes per and/or uniform", proc.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
