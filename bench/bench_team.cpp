@@ -153,7 +153,7 @@ void BM_JointActionDqnUpdate(benchmark::State& state) {
     batch.gather(replay, sample.indices);
     td.compute(online.net(), target, batch, y);
     online.net().zero_grad();
-    const auto q = online.net().forward(batch.observations);
+    const auto q = online.net().forward(batch.observations());
     benchmark::DoNotOptimize(
         nn::loss_and_gradient<float>(nn::LossDef{}, q, y, sample.weights, batch.actions, grad));
     online.net().backward(grad);

@@ -1,5 +1,6 @@
 // marl-run: command line -> config -> build -> run -> exit code.
 // Exit codes: 0 success, 1 the run failed, 2 bad input (config, map, command line).
+#include <malloc.h>
 #include <unistd.h>
 #include <charconv>
 #include <cstdlib>
@@ -229,10 +230,23 @@ int run(const std::vector<std::string>& args) {
   return 0;
 }
 
+// Eigen's general product takes its packing buffers from malloc on every product. Past 128 KB
+// (a 256 x 256 layer's minibatch in the portable build) glibc maps and unmaps them each time, and
+// the page faults made a DQN step at width 256 1.6 times slower there. Fixed thresholds keep such
+// buffers in the heap (up to 4 MB, a layer of about 1,000 units); larger arrays (the value tables)
+// are still mapped and given back whole, so the peak memory stays what it was.
+void keep_product_buffers_in_the_heap() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  mallopt(M_TRIM_THRESHOLD, 8 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   marl::flush_denormals_to_zero();
+  keep_product_buffers_in_the_heap();
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     return run(args);

@@ -30,23 +30,20 @@ void Dense<T>::initialize(InitScheme scheme, Rng& rng) {
 
 template <class T>
 void Dense<T>::forward(ConstRef<T> x, MutRef<T> y) {
-  const Map w(w_, outputs_, inputs_);
-  const VecMap b(w_ + static_cast<std::size_t>(outputs_) * inputs_, outputs_);
-  y.noalias() = w * x;
-  y.colwise() += b;
-  apply_activation<T>(activation_, leaky_slope_, y);
+  kernels::dense_forward(w_, outputs_, inputs_, x.data(), x.outerStride(), x.cols(), y.data(),
+                         y.outerStride(), activation_, leaky_slope_, scratch_);
 }
 
 template <class T>
 void Dense<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
   multiply_by_derivative<T>(activation_, leaky_slope_, y, dy);
-  Map dw(dw_, outputs_, inputs_);
+  kernels::add_outer_products(dy.data(), dy.outerStride(), outputs_, x.data(), x.outerStride(),
+                              inputs_, x.cols(), dw_);
   VecMap db(dw_ + static_cast<std::size_t>(outputs_) * inputs_, outputs_);
-  dw.noalias() += dy * x.transpose();
   db += dy.rowwise().sum();
   if (need_dx) {
-    const Map w(w_, outputs_, inputs_);
-    dx.noalias() = w.transpose() * dy;
+    kernels::transposed_product(w_, outputs_, inputs_, dy.data(), dy.outerStride(), dy.cols(),
+                                dx.data(), dx.outerStride(), scratch_);
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "nn/activation.hpp"
+#include "nn/dense_kernels.hpp"
 #include "nn/layer.hpp"
 
 namespace marl::nn {
@@ -39,6 +40,8 @@ class Dense final : public Layer<T> {
   T leaky_slope_;
   T* w_ = nullptr;  ///< outputs x inputs, column-major, then the bias
   T* dw_ = nullptr;
+  kernels::Scratch<T>
+      scratch_;  ///< a transposed W for the kernels of layers narrower than a packet
 };
 
 }  // namespace marl::nn

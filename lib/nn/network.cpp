@@ -1,5 +1,6 @@
 #include "nn/network.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include "core/memory.hpp"
@@ -135,7 +136,13 @@ ConstRef<T> Network<T>::forward(ConstRef<T> x) {
   }
   batch_ = x.cols();
   reserve(static_cast<int>(batch_));
-  activations_[0].leftCols(batch_) = x;
+  auto input = activations_[0].leftCols(batch_);
+  // Eigen copies a strided block element by element; a contiguous one is one memcpy.
+  if (x.outerStride() == x.rows()) {
+    std::copy_n(x.data(), x.size(), input.data());
+  } else {
+    input = x;
+  }
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     layers_[i]->forward(activations_[i].leftCols(batch_), activations_[i + 1].leftCols(batch_));
   }
@@ -144,20 +151,24 @@ ConstRef<T> Network<T>::forward(ConstRef<T> x) {
 
 template <class T>
 void Network<T>::backward(ConstRef<T> dy, bool input_gradient) {
-  if (dy.rows() != outputs_ || dy.cols() != batch_) {
+  if (dy.rows() != outputs_ || dy.cols() > batch_ || dy.cols() < 1) {
     throw std::invalid_argument("output gradient does not match the last forward batch");
   }
-  deltas_.back().leftCols(batch_) = dy;
+  // Every layer keeps its per-sample forward state sample-major, so the first n samples' state
+  // is the first n columns (or n blocks) of it.
+  const Eigen::Index n = dy.cols();
+  backward_batch_ = n;
+  deltas_.back().leftCols(n) = dy;
   for (std::size_t i = layers_.size(); i-- > 0;) {
-    layers_[i]->backward(activations_[i].leftCols(batch_), activations_[i + 1].leftCols(batch_),
-                         deltas_[i + 1].leftCols(batch_), deltas_[i].leftCols(batch_),
+    layers_[i]->backward(activations_[i].leftCols(n), activations_[i + 1].leftCols(n),
+                         deltas_[i + 1].leftCols(n), deltas_[i].leftCols(n),
                          i > 0 || input_gradient);
   }
 }
 
 template <class T>
 ConstRef<T> Network<T>::input_gradient() const {
-  return deltas_[0].leftCols(batch_);
+  return deltas_[0].leftCols(backward_batch_);
 }
 
 template <class T>

@@ -40,8 +40,10 @@ class Network {
   /// One column per sample in, one column per sample out; the result stays valid until the next
   /// forward(). backward() refers to the most recent forward().
   ConstRef<T> forward(ConstRef<T> x);
-  /// Adds dL/dparams for dL/doutput = dy (output_size x batch) to grads(); with
-  /// input_gradient, also computes dL/dx (see input_gradient()).
+  /// Adds dL/dparams for dL/doutput = dy (output_size x n) to grads(), for the first n samples
+  /// of the last forward (n may be fewer than it had: one forward can serve a loss over some
+  /// columns and a target over the rest); with input_gradient, also computes dL/dx of those n
+  /// (see input_gradient()).
   void backward(ConstRef<T> dy, bool input_gradient = false);
   ConstRef<T> input_gradient() const;
   void zero_grad() { grads_.setZero(); }
@@ -52,7 +54,10 @@ class Network {
   /// is not finite: a learner checks after each update, since one NaN or infinity makes every
   /// later output garbage.
   void require_finite_params(const char* unit, long long step, const char* what) const {
-    if (params_.allFinite()) return;
+    // x * 0 is 0 for every finite x and NaN for an infinity or NaN, so the sum is 0 exactly when
+    // every parameter is finite; Eigen vectorises the sum, not allFinite(), which was a tenth of
+    // a small DQN's step. The scan for the index runs only on failure.
+    if ((params_.array() * T(0)).sum() == T(0)) return;
     for (Eigen::Index i = 0; i < params_.size(); ++i) {
       if (!std::isfinite(params_[i])) {
         throw Divergence(unit, step, std::string("parameter ") + std::to_string(i) + " of " + what,
@@ -80,7 +85,8 @@ class Network {
   Vector<T> params_, grads_;
   std::vector<Matrix<T>> activations_;  ///< [0] the input, [i + 1] the output of layer i
   std::vector<Matrix<T>> deltas_;       ///< gradients with respect to activations_
-  Eigen::Index batch_ = 0;
+  Eigen::Index batch_ = 0;              ///< samples of the last forward
+  Eigen::Index backward_batch_ = 0;     ///< samples of the last backward
   std::string topology_text_;
 };
 

@@ -107,8 +107,11 @@ T Optimizer<T>::step(Vector<T>& params, Vector<T>& grads) {
       const T c2 = T(1) - static_cast<T>(std::pow(def_.beta2, static_cast<double>(t_)));
       a_ = b1 * a_ + (T(1) - b1) * grads;
       b_.array() = b2 * b_.array() + (T(1) - b2) * grads.array().square();
+      // lr m / c1 / (sqrt(v / c2) + eps) with the corrections folded into scalars, as PyTorch
+      // does: one division and one root per parameter instead of three divisions.
+      const T step_size = lr / c1, root_c2 = T(1) / std::sqrt(c2);
       params.array() -=
-          lr * (a_.array() / c1) / ((b_.array() / c2).sqrt() + static_cast<T>(def_.epsilon));
+          step_size * a_.array() / (b_.array().sqrt() * root_c2 + static_cast<T>(def_.epsilon));
       break;
     }
   }

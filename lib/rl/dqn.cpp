@@ -131,10 +131,14 @@ void Dqn::run(RunContext& ctx) {
     if (step >= def_.learning_starts && step % def_.train_frequency == 0 && replay.size() > 0) {
       replay.sample(static_cast<std::size_t>(B), replay_rng, sample);
       batch.gather(replay, sample.indices);
-      td_target.compute(online_.net(), *target_, batch, y);
+      // Double DQN: one forward of s and s' serves the loss and the target's argmax.
+      const auto q_both = td_target.double_q() ? online_.net().forward(batch.states)
+                                               : online_.net().forward(batch.observations());
+      td_target.compute(q_both.rightCols(B), *target_, batch, y);
       for (int e = 0; e < def_.epochs; ++e) {
         online_.net().zero_grad();
-        const auto q = online_.net().forward(batch.observations);
+        const nn::ConstRef<float> q = e == 0 ? nn::ConstRef<float>(q_both.leftCols(B))
+                                             : online_.net().forward(batch.observations());
         if (e == 0) {
           for (Eigen::Index k = 0; k < B; ++k) {
             const double qa = q(batch.actions[static_cast<std::size_t>(k)], k);

@@ -54,8 +54,7 @@ ReturnStats evaluate_greedy(RunContext& ctx, QNetwork& q, GreedyReplicas& replic
 }
 
 TransitionBatch::TransitionBatch(int observation_size, int batch_size)
-    : observations(observation_size, batch_size),
-      next_observations(observation_size, batch_size),
+    : states(observation_size, 2 * batch_size),
       actions(static_cast<std::size_t>(batch_size)),
       rewards(static_cast<std::size_t>(batch_size)),
       terminal(static_cast<std::size_t>(batch_size)) {}
@@ -65,8 +64,8 @@ void TransitionBatch::gather(const Replay& replay, std::span<const std::size_t> 
     const auto uk = static_cast<std::size_t>(k);
     const std::size_t i = indices[uk];
     const auto o = replay.observation(i), n = replay.next_observation(i);
-    std::copy(o.begin(), o.end(), observations.col(k).data());
-    std::copy(n.begin(), n.end(), next_observations.col(k).data());
+    std::copy(o.begin(), o.end(), states.col(k).data());
+    std::copy(n.begin(), n.end(), states.col(size() + k).data());
     actions[uk] = replay.action(i);
     rewards[uk] = replay.reward(i);
     terminal[uk] = replay.terminal(i) ? 1 : 0;
@@ -99,6 +98,12 @@ Eigen::Index column_argmax(const M& q, Eigen::Index k, const std::uint8_t* mask)
 
 void TdTarget::compute(nn::Network<float>& online, nn::Network<float>& target,
                        const TransitionBatch& batch, nn::Matrix<float>& y) const {
+  if (!double_q_) return compute(nn::ConstRef<float>(batch.states.leftCols(0)), target, batch, y);
+  compute(online.forward(batch.next_observations()), target, batch, y);
+}
+
+void TdTarget::compute(nn::ConstRef<float> q_online, nn::Network<float>& target,
+                       const TransitionBatch& batch, nn::Matrix<float>& y) const {
   const Eigen::Index B = batch.size();
   online_best_.resize(static_cast<std::size_t>(B));
   const auto mask_of = [&](Eigen::Index k) -> const std::uint8_t* {
@@ -107,7 +112,6 @@ void TdTarget::compute(nn::Network<float>& online, nn::Network<float>& target,
                : nullptr;
   };
   if (double_q_) {
-    const auto q_online = online.forward(batch.next_observations);
     for (Eigen::Index k = 0; k < B; ++k) {
       Eigen::Index best = 0;
       if (batch.mask_size > 0) {
@@ -118,7 +122,7 @@ void TdTarget::compute(nn::Network<float>& online, nn::Network<float>& target,
       online_best_[static_cast<std::size_t>(k)] = static_cast<int>(best);
     }
   }
-  const auto q_next = target.forward(batch.next_observations);
+  const auto q_next = target.forward(batch.next_observations());
   for (Eigen::Index k = 0; k < B; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     double bootstrap = 0;

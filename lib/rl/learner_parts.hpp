@@ -94,7 +94,9 @@ ReturnStats evaluate_greedy(RunContext& ctx, QNetwork& q, GreedyReplicas& replic
 
 /// A minibatch of transitions copied out of a replay memory: one column per transition.
 struct TransitionBatch {
-  nn::Matrix<float> observations, next_observations;
+  /// s in the first size() columns, s' in the next size(): the online network of double DQN
+  /// takes both in one forward, for the loss and for the argmax of the target.
+  nn::Matrix<float> states;
   std::vector<int> actions;
   std::vector<float> rewards;
   std::vector<std::uint8_t> terminal;
@@ -103,7 +105,11 @@ struct TransitionBatch {
   std::size_t mask_size = 0;
 
   TransitionBatch(int observation_size, int batch_size);
-  Eigen::Index size() const { return observations.cols(); }
+  Eigen::Index size() const { return states.cols() / 2; }
+  auto observations() { return states.leftCols(size()); }
+  auto observations() const { return states.leftCols(size()); }
+  auto next_observations() { return states.rightCols(size()); }
+  auto next_observations() const { return states.rightCols(size()); }
   /// Copies the transitions `indices` of `replay` (as many as the batch holds).
   void gather(const Replay& replay, std::span<const std::size_t> indices);
 };
@@ -120,6 +126,11 @@ class TdTarget {
   /// stop the bootstrap of transitions that really ended.
   void compute(nn::Network<float>& online, nn::Network<float>& target, const TransitionBatch& batch,
                nn::Matrix<float>& y) const;
+  /// The same with the online network's Q(s', .) (actions x batch) already computed, as the
+  /// right half of its forward of `batch.states`; read only for double DQN.
+  void compute(nn::ConstRef<float> online_next, nn::Network<float>& target,
+               const TransitionBatch& batch, nn::Matrix<float>& y) const;
+  bool double_q() const { return double_q_; }
 
  private:
   double discount_;

@@ -124,6 +124,30 @@ TEST(NetworkGradients, MaxPoolAndFlatten) {
       {2, 6, 6}, 3, 2, 302);
 }
 
+// One forward of s and s' serves double DQN's loss (over s) and its target (over s'): the
+// backward of the first columns of a forward equals the backward of a forward of those alone.
+TEST(NetworkGradients, TheFirstColumnsOfAForwardAreDifferentiatedAlone) {
+  const std::string topology =
+      "{layers: [{conv: 3, kernel: 3, padding: 1, activation: relu}, {maxpool: 2}, flatten, "
+      "{dense: 20, activation: leaky_relu}]}";
+  Rng rng(7);
+  Network<double> net(parse_network_def(topology), {2, 6, 6}, 3);
+  net.initialize(rng);
+  const M x = random_matrix(72, 5, rng), dy = random_matrix(3, 2, rng);
+  net.zero_grad();
+  net.forward(x.leftCols(2));
+  net.backward(dy, true);
+  const Vector<double> alone = net.grads();
+  const M alone_input = net.input_gradient();
+  net.zero_grad();
+  net.forward(x);
+  net.backward(dy, true);
+  EXPECT_LT(relative_error(net.grads(), alone), 1e-14);
+  ASSERT_EQ(net.input_gradient().cols(), 2);
+  EXPECT_LT((net.input_gradient() - alone_input).norm(), 1e-14 * alone_input.norm());
+  EXPECT_THROW(net.backward(random_matrix(3, 6, rng)), std::invalid_argument);
+}
+
 TEST(NetworkGradients, HuberLoss) {
   LossDef huber;
   huber.kind = LossKind::Huber;

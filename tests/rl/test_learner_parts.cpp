@@ -35,8 +35,8 @@ std::unique_ptr<nn::Network<float>> linear_q(std::vector<float> weights, std::ve
 
 TransitionBatch two_transitions() {
   TransitionBatch batch(1, 2);
-  batch.next_observations(0, 0) = 1.0f;
-  batch.next_observations(0, 1) = 2.0f;
+  batch.next_observations()(0, 0) = 1.0f;
+  batch.next_observations()(0, 1) = 2.0f;
   batch.rewards = {0.5f, -1.0f};
   batch.terminal = {0, 1};
   batch.actions = {0, 1};
@@ -109,8 +109,8 @@ TEST(TransitionBatch, GathersTheSampledTransitions) {
   TransitionBatch batch(2, 2);
   const std::size_t indices[] = {2, 0};
   batch.gather(replay, indices);
-  EXPECT_EQ(batch.observations(1, 0), 12.0f);
-  EXPECT_EQ(batch.next_observations(0, 0), -2.0f);
+  EXPECT_EQ(batch.observations()(1, 0), 12.0f);
+  EXPECT_EQ(batch.next_observations()(0, 0), -2.0f);
   EXPECT_EQ(batch.actions, (std::vector<int>{2, 0}));
   EXPECT_EQ(batch.rewards, (std::vector<float>{0.5f, 0.0f}));
   EXPECT_EQ(batch.terminal, (std::vector<std::uint8_t>{1, 0}));
