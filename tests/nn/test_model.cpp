@@ -109,6 +109,31 @@ TEST(TargetNetwork, CopyAndPolyakUpdate) {
   EXPECT_THROW(other.copy_params_from(online), std::invalid_argument);
 }
 
+// The check after each update: the first non-finite parameter is named wherever it is, an
+// infinity and a NaN alike, and large finite values (whose plain sum would overflow) pass.
+TEST(FiniteParams, TheFirstNonFiniteParameterIsNamed) {
+  const NetworkDef spec = parse_network_def("{layers: [{dense: 40, activation: relu}]}");
+  Network<float> net(spec, {3, 1, 1}, 2);
+  net.params().setConstant(std::numeric_limits<float>::max());
+  EXPECT_NO_THROW(net.require_finite_params("step", 1, "the Q-network"));
+  const float bad[] = {std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity(),
+                       std::numeric_limits<float>::quiet_NaN()};
+  for (const Eigen::Index at : {Eigen::Index{0}, Eigen::Index{17}, net.params().size() - 1}) {
+    for (const float value : bad) {
+      net.params().setZero();
+      net.params()[at] = value;
+      try {
+        net.require_finite_params("step", 7, "the Q-network");
+        ADD_FAILURE() << "parameter " << at << " = " << value << " passed";
+      } catch (const Divergence& e) {
+        EXPECT_EQ(e.quantity(), "parameter " + std::to_string(at) + " of the Q-network");
+        EXPECT_EQ(e.step(), 7);
+      }
+    }
+  }
+}
+
 struct Trained {
   std::unique_ptr<Network<float>> net;
   std::unique_ptr<Optimizer<float>> opt;
