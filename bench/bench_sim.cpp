@@ -1,8 +1,11 @@
 // Real-time factor of the UAV team world: a 3-vehicle team (one multi-rotor, one helicopter,
 // one fixed-wing) at 100 Hz physics on one core, flying a waypoint pattern with every
-// controller active; and of the whole mission environment (sensor footprints and ages on top).
-// The baseline in the same process is the bare ODE integration of three free bodies, which
-// shows what the vehicle models and controllers add.
+// controller active; and of the whole mission environment (sensor footprints and ages on top),
+// at 3 vehicles over 3 x 4 cells and at the report's scale, 8 mixed vehicles over 10 x 10 cells
+// with gusts, lossy range-limited links, missed detections and failures. The baseline in the
+// same process is the bare ODE integration of as many free bodies, which shows what the vehicle
+// models, controllers and the mission add. Then the cost of one observation: the feature
+// vector, and the egocentric map at 16 x 16 and 32 x 32.
 #include <benchmark/benchmark.h>
 #include <ode/ode.h>
 
@@ -67,27 +70,101 @@ void BM_MissionEnvironment(benchmark::State& state) {
 }
 BENCHMARK(BM_MissionEnvironment)->MinTime(1.0);
 
-// Baseline: three free rigid bodies under gravity, the same masses, dWorldStep at 100 Hz.
+UavTeamDef eight_over_ten_by_ten() {
+  UavTeamDef d;
+  d.team = {"multirotor", "helicopter", "fixed_wing", "multirotor",
+            "helicopter", "fixed_wing", "multirotor", "helicopter"};
+  d.rows = 10;
+  d.cols = 10;
+  d.cell_size = 100;
+  d.sensor_radius = 60;
+  d.max_decisions = 60;
+  d.start_jitter = 10;
+  d.wind.speed = 4;
+  d.wind.direction = 250;
+  d.wind.gust_intensity = 1.5;
+  d.wind.gust_vertical_intensity = 0.5;
+  d.communication = Communication::Range;
+  d.comm_range = 300;
+  d.comm_drop = 0.1;
+  d.detection_probability = 0.9;
+  d.sensor_failure_rate = 2;
+  d.actuator_failure_rate = 1;
+  return d;
+}
+
+void BM_MissionEightVehicles(benchmark::State& state) {
+  const UavTeamDef d = eight_over_ten_by_ten();
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  marl::Rng rng(1);
+  env.reset(rng);
+  std::vector<int> a(8);
+  std::vector<double> r(8);
+  long decisions = 0;
+  for (auto _ : state) {
+    env.heuristic_action(a);
+    const marl::StepStatus s = env.step(a, r, rng);
+    ++decisions;
+    if (s.terminated || s.truncated) env.reset(rng);
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(
+      static_cast<double>(decisions) * d.decision_seconds, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MissionEightVehicles)->MinTime(2.0);
+
+// One observation of vehicle 0 after a few decisions of the 8-vehicle mission: argument 0 is
+// the feature vector, 16 and 32 the map of 5 planes at that side.
+void BM_Observation(benchmark::State& state) {
+  UavTeamDef d = eight_over_ten_by_ten();
+  const int side = static_cast<int>(state.range(0));
+  if (side > 0) {
+    d.observation = ObservationKind::Map;
+    d.map_height = d.map_width = side;
+  }
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  marl::Rng rng(1);
+  env.reset(rng);
+  std::vector<int> a(8);
+  std::vector<double> r(8);
+  for (int k = 0; k < 5; ++k) {
+    env.heuristic_action(a);
+    env.step(a, r, rng);
+  }
+  int size = 1;
+  for (int n : env.observation_shape(0)) size *= n;
+  std::vector<float> obs(static_cast<std::size_t>(size));
+  for (auto _ : state) {
+    env.observe(0, obs);
+    benchmark::DoNotOptimize(obs.data());
+  }
+  state.counters["floats"] = size;
+}
+BENCHMARK(BM_Observation)->Arg(0)->Arg(16)->Arg(32);
+
+// Baseline: free rigid bodies under gravity (3, or 8 for the 8-vehicle mission), masses of the
+// vehicles, dWorldStep at 100 Hz.
 void BM_BareOde(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
   dInitODE2(0);
   dWorldID world = dWorldCreate();
   dWorldSetGravity(world, 0, 0, -9.81);
-  dBodyID bodies[3];
+  std::vector<dBodyID> bodies(static_cast<std::size_t>(n));
   const auto t = team();
-  for (int i = 0; i < 3; ++i) {
-    bodies[i] = dBodyCreate(world);
+  const auto vehicle = [&](int i) { return t->vehicles[static_cast<std::size_t>(i % 3)]; };
+  for (int i = 0; i < n; ++i) {
+    dBodyID& b = bodies[static_cast<std::size_t>(i)];
+    b = dBodyCreate(world);
     dMass m;
-    const Vec3 j = t->vehicles[static_cast<std::size_t>(i)]->inertia;
-    dMassSetParameters(&m, t->vehicles[static_cast<std::size_t>(i)]->mass, 0, 0, 0, j.x(), j.y(),
-                       j.z(), 0, 0, 0);
-    dBodySetMass(bodies[i], &m);
+    const Vec3 j = vehicle(i)->inertia;
+    dMassSetParameters(&m, vehicle(i)->mass, 0, 0, 0, j.x(), j.y(), j.z(), 0, 0, 0);
+    dBodySetMass(b, &m);
   }
   long steps = 0;
   for (auto _ : state) {
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < n; ++i) {
       // A constant force and torque, so the integrator does the same work as with vehicles.
-      dBodyAddForce(bodies[i], 0, 0, kGravity * t->vehicles[static_cast<std::size_t>(i)]->mass);
-      dBodyAddRelTorque(bodies[i], 0.01, 0, 0);
+      dBodyAddForce(bodies[static_cast<std::size_t>(i)], 0, 0, kGravity * vehicle(i)->mass);
+      dBodyAddRelTorque(bodies[static_cast<std::size_t>(i)], 0.01, 0, 0);
     }
     dWorldStep(world, 0.01);
     ++steps;
@@ -96,7 +173,7 @@ void BM_BareOde(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(steps) * 0.01, benchmark::Counter::kIsRate);
   dWorldDestroy(world);
 }
-BENCHMARK(BM_BareOde)->MinTime(1.0);
+BENCHMARK(BM_BareOde)->Arg(3)->Arg(8)->MinTime(1.0);
 
 }  // namespace
 

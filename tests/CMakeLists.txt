@@ -46,7 +46,9 @@ add_executable(marl_tests
   rl/test_replay.cpp
   rl/test_tbvi.cpp
   rl/test_value_iteration.cpp
+  sim/test_fixed_wing.cpp
   sim/test_uav_team.cpp
+  sim/test_wind.cpp
   sim/test_world.cpp)
 marl_program(marl_tests ${MARL_ALL_MODULES})
 target_include_directories(marl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

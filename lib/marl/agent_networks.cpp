@@ -7,16 +7,27 @@
 
 namespace marl::team {
 
+namespace {
+
+nn::Shape input_shape_of(const TeamLayout& layout, bool shared) {
+  const int ids = shared ? layout.agents : 0;
+  const std::vector<int>& image = layout.observation_image;
+  if (image.size() == 3) return {image[0] + ids, image[1], image[2]};
+  return {layout.observation_size + ids, 1, 1};
+}
+
+}  // namespace
+
 AgentNetworks::AgentNetworks(const TeamLayout& layout, std::vector<int> actions,
                              const nn::NetworkDef& spec, bool share_parameters)
     : layout_(layout),
       actions_(std::move(actions)),
       shared_(share_parameters),
-      input_size_(layout.observation_size + (share_parameters ? layout.agents : 0)) {
+      input_shape_(input_shape_of(layout, share_parameters)),
+      input_size_(input_shape_.size()) {
   const int count = shared_ ? 1 : layout_.agents;
   for (int k = 0; k < count; ++k) {
-    nets_.push_back(std::make_unique<nn::Network<float>>(spec, nn::Shape{input_size_, 1, 1},
-                                                         layout_.max_actions));
+    nets_.push_back(std::make_unique<nn::Network<float>>(spec, input_shape_, layout_.max_actions));
   }
   single_.resize(input_size_, 1);
 }
@@ -31,7 +42,16 @@ void AgentNetworks::encode(int agent, std::span<const float> observation,
                            std::span<float> input) const {
   std::fill(input.begin(), input.end(), 0.0f);
   std::copy(observation.begin(), observation.end(), input.begin());
-  if (shared_) input[static_cast<std::size_t>(layout_.observation_size + agent)] = 1.0f;
+  if (!shared_) return;
+  if (layout_.observation_image.empty()) {
+    input[static_cast<std::size_t>(layout_.observation_size + agent)] = 1.0f;
+    return;
+  }
+  const auto plane = static_cast<std::size_t>(input_shape_.height * input_shape_.width);
+  const auto first =
+      static_cast<std::size_t>(layout_.observation_size) + static_cast<std::size_t>(agent) * plane;
+  std::fill(input.begin() + static_cast<std::ptrdiff_t>(first),
+            input.begin() + static_cast<std::ptrdiff_t>(first + plane), 1.0f);
 }
 
 const nn::Matrix<float>& AgentNetworks::forward(const nn::Matrix<float>& inputs, int batch) {

@@ -16,6 +16,9 @@ namespace marl::team {
 /// agent and its input ends in the one-hot of the agent's id (the EPyMARL convention), so agents
 /// can still act differently; otherwise each agent has its own network. Outputs are
 /// max_actions wide; an agent with fewer actions never reads past its own (its mask is 0 there).
+/// When every observation is the same C x H x W image, the networks take it as an image (their
+/// conv layers convolve it) and the shared network's one-hot id becomes `agents` more planes,
+/// plane C + i all ones for agent i.
 ///
 /// As a DecentralizedPolicy it is the greedy policy: argmax over the valid actions.
 class AgentNetworks final : public DecentralizedPolicy {
@@ -25,6 +28,7 @@ class AgentNetworks final : public DecentralizedPolicy {
 
   int agents() const { return layout_.agents; }
   int input_size() const { return input_size_; }
+  const nn::Shape& input_shape() const { return input_shape_; }
   int outputs() const { return layout_.max_actions; }
   bool shared() const { return shared_; }
   int num_networks() const { return static_cast<int>(nets_.size()); }
@@ -62,6 +66,7 @@ class AgentNetworks final : public DecentralizedPolicy {
   TeamLayout layout_;
   std::vector<int> actions_;
   bool shared_;
+  nn::Shape input_shape_;
   int input_size_;
   std::vector<std::unique_ptr<nn::Network<float>>> nets_;
   nn::Matrix<float> out_, single_, block_;

@@ -35,7 +35,9 @@ PolicyGradient::PolicyGradient(const Environment& env, PolicyGradientDef def)
     : def_(std::move(def)), layout_(TeamLayout::of(env)) {
   for (int i = 0; i < env.num_agents(); ++i) actions_.push_back(env.num_actions(i));
   def_.reference = def_.reference.resolve(rl::ExactPolicyValue::available(env));
-  const nn::Shape state{layout_.state_size, 1, 1};
+  const std::vector<int>& image = layout_.state_image;
+  const nn::Shape state = image.size() == 3 ? nn::Shape{image[0], image[1], image[2]}
+                                            : nn::Shape{layout_.state_size, 1, 1};
   if (def_.decentralized) {
     agents_ = std::make_unique<AgentNetworks>(layout_, actions_, def_.network, true);
     actor_optimizer_.push_back(
@@ -496,14 +498,19 @@ std::unique_ptr<Algorithm> build_policy_gradient(PolicyGradientDef def, const Pa
       !rl::ExactPolicyValue::available(env)) {
     p.fail("reference", rl::ExactPolicyValue::kWhenUnavailable);
   }
+  const TeamLayout layout = TeamLayout::of(env);
   for (int i = 0; def.decentralized && i < env.num_agents(); ++i) {
-    if (env.observation_shape(i).size() != 1) {
-      p.fail("execution", "decentralized actors take flat observations; agent " +
-                              std::to_string(i) + "'s is not");
+    if (env.observation_shape(i).size() != 1 && layout.observation_image.empty()) {
+      p.fail("execution",
+             "decentralized actors take flat observations or one image shape for every agent; "
+             "agent " +
+                 std::to_string(i) + "'s is neither");
     }
   }
-  if (env.state_shape().size() != 1) {
-    p.fail_section("the critic takes a flat global state; this environment's is not");
+  if (env.state_shape().size() != 1 && layout.state_image.empty()) {
+    p.fail_section(
+        "the critic takes a flat global state or an image; this environment's is "
+        "neither");
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.optimizer = nn::optimizer_section(context.sections);

@@ -483,11 +483,12 @@ std::unique_ptr<Algorithm> build(TeamQDef def, const Params& p, const AlgorithmC
       !rl::ExactPolicyValue::available(env)) {
     p.fail("reference", rl::ExactPolicyValue::kWhenUnavailable);
   }
+  const TeamLayout layout = TeamLayout::of(env);
   for (int i = 0; i < env.num_agents(); ++i) {
-    if (env.observation_shape(i).size() != 1) {
+    if (env.observation_shape(i).size() != 1 && layout.observation_image.empty()) {
       p.fail_section("agent " + std::to_string(i) +
-                     "'s observation is not a flat vector; the team learners' utility networks "
-                     "take flat observations");
+                     "'s observation is neither a flat vector nor the same image as every "
+                     "other agent's; the team learners' utility networks take one of those");
     }
   }
   def.network = context.sections.get<nn::NetworkDef>("network");

@@ -18,6 +18,11 @@ TeamLayout TeamLayout::of(const Environment& env) {
   }
   layout.state_size = 1;
   for (int d : env.state_shape()) layout.state_size *= d;
+  const std::vector<int> first = env.observation_shape(0);
+  bool same = first.size() == 3;
+  for (int i = 1; same && i < env.num_agents(); ++i) same = env.observation_shape(i) == first;
+  if (same) layout.observation_image = first;
+  if (env.state_shape().size() == 3) layout.state_image = env.state_shape();
   return layout;
 }
 

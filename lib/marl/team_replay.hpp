@@ -18,6 +18,10 @@ struct TeamLayout {
   int observation_size = 1;  ///< the largest agent observation
   int state_size = 1;        ///< the global state
   int max_actions = 1;       ///< the largest |A_i|
+  /// Every agent's observation shape when all are the same channels x height x width (an
+  /// image the utility networks can convolve); empty otherwise.
+  std::vector<int> observation_image;
+  std::vector<int> state_image;  ///< the state's channels x height x width, when it is one
 
   /// The layout of an environment's agents.
   static TeamLayout of(const Environment& env);

@@ -84,14 +84,16 @@ cv::Mat uav_team(const sim::UavTeam& env, int size) {
   cv::rectangle(img, px(base) - cv::Point(base_px, base_px), px(base) + cv::Point(base_px, base_px),
                 kGoal, 2);
   const sim::World& w = env.world();
-  // Links: each linked vehicle to the base or to a linked vehicle in range.
-  if (d.comm_range > 0) {
+  // Links: each linked vehicle to the base in range, and every pair in range that heard each
+  // other at the last exchange.
+  if (d.communication == sim::Communication::Range) {
     for (int i = 0; i < w.size(); ++i) {
-      if (!env.linked(i)) continue;
       const sim::Vec3& p = w.body(i).position;
-      if ((p - base).norm() <= d.comm_range) cv::line(img, px(p), px(base), kGoal, 1, cv::LINE_AA);
+      if (env.linked(i) && (p - base).norm() <= d.comm_range) {
+        cv::line(img, px(p), px(base), kGoal, 1, cv::LINE_AA);
+      }
       for (int j = i + 1; j < w.size(); ++j) {
-        if (env.linked(j) && (p - w.body(j).position).norm() <= d.comm_range) {
+        if (env.hears(i, j) && (p - w.body(j).position).norm() <= d.comm_range) {
           cv::line(img, px(p), px(w.body(j).position), kGoal, 1, cv::LINE_AA);
         }
       }

@@ -19,7 +19,7 @@ HelicopterActuators HelicopterActuators::hovering(const HelicopterParams& p) {
 }
 
 Wrench helicopter_step(const HelicopterParams& p, HelicopterActuators& a, const BodyState& body,
-                       const Goal& goal, double dt) {
+                       const Vec3& wind, const Goal& goal, double dt) {
   const Vec3 force_cmd = rotorcraft_force_command(
       body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain, p.max_speed, p.max_tilt);
   const Vec3 z_body = body.rotation.col(2);
@@ -51,7 +51,7 @@ Wrench helicopter_step(const HelicopterParams& p, HelicopterActuators& a, const 
   w.torque = Vec3(0, 0, p.hub_height).cross(rotor_force) +
              p.hub_stiffness * Vec3(a.flap_x, a.flap_y, 0) +
              Vec3(0, 0, p.tail_arm * tail_thrust - reaction);
-  w.force = body.rotation * rotor_force - p.linear_drag * body.velocity;
+  w.force = body.rotation * rotor_force - p.linear_drag * (body.velocity - wind);
   const auto induced = [](double thrust, double radius) {
     return std::pow(std::abs(thrust), 1.5) /
            std::sqrt(2 * kAirDensity * std::numbers::pi * radius * radius);
@@ -66,8 +66,8 @@ class HelicopterDynamics final : public VehicleDynamics {
  public:
   explicit HelicopterDynamics(const HelicopterParams& p)
       : p_(p), actuators_(HelicopterActuators::hovering(p)) {}
-  Wrench step(const BodyState& body, const Goal& goal, double dt) override {
-    return helicopter_step(p_, actuators_, body, goal, dt);
+  Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) override {
+    return helicopter_step(p_, actuators_, body, wind, goal, dt);
   }
 
  private:

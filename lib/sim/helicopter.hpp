@@ -51,6 +51,6 @@ struct HelicopterActuators {
 /// through the hub offset h and hub stiffness K_beta), the yaw torque by the tail rotor, which
 /// also cancels the main rotor's reaction torque. Thrust acts along the tilted plane's normal.
 Wrench helicopter_step(const HelicopterParams& p, HelicopterActuators& actuators,
-                       const BodyState& body, const Goal& goal, double dt);
+                       const BodyState& body, const Vec3& wind, const Goal& goal, double dt);
 
 }  // namespace marl::sim

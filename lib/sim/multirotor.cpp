@@ -35,8 +35,8 @@ MultiRotorActuators MultiRotorActuators::hovering(const MultiRotorParams& p) {
 }
 
 Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
-                       MultiRotorActuators& actuators, const BodyState& body, const Goal& goal,
-                       double dt) {
+                       MultiRotorActuators& actuators, const BodyState& body, const Vec3& wind,
+                       const Goal& goal, double dt) {
   const Vec3 force_cmd = rotorcraft_force_command(
       body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain, p.max_speed, p.max_tilt);
   const Vec3 z_body = body.rotation.col(2);
@@ -62,7 +62,7 @@ Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
     w.torque += Vec3(g.y[i] * f, -g.x[i] * f, g.spin[i] * p.k_torque * speed * speed);
     w.power += f * std::sqrt(f) * induced / p.efficiency;
   }
-  w.force = thrust * z_body - p.linear_drag * body.velocity;
+  w.force = thrust * z_body - p.linear_drag * (body.velocity - wind);
   return w;
 }
 
@@ -72,8 +72,8 @@ class MultiRotorDynamics final : public VehicleDynamics {
  public:
   explicit MultiRotorDynamics(const MultiRotorParams& p)
       : p_(p), mixer_(p), actuators_(MultiRotorActuators::hovering(p)) {}
-  Wrench step(const BodyState& body, const Goal& goal, double dt) override {
-    return multirotor_step(p_, mixer_, actuators_, body, goal, dt);
+  Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) override {
+    return multirotor_step(p_, mixer_, actuators_, body, wind, goal, dt);
   }
 
  private:

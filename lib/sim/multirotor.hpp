@@ -56,7 +56,7 @@ struct MultiRotorMixer {
 /// from the arm geometry, yaw torque sum s_i k_m w_i^2, linear drag. Gravity is the world's.
 /// Power is the rotors' ideal induced power (momentum theory) over the efficiency.
 Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& mixer,
-                       MultiRotorActuators& actuators, const BodyState& body, const Goal& goal,
-                       double dt);
+                       MultiRotorActuators& actuators, const BodyState& body, const Vec3& wind,
+                       const Goal& goal, double dt);
 
 }  // namespace marl::sim

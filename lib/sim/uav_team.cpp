@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -13,6 +14,22 @@
 
 namespace marl::sim {
 
+namespace {
+
+// A whole number of `step`-long steps in `span`, or 0.
+int whole_steps(double span, double step) {
+  const double steps = span / step;
+  if (steps < 1 || std::abs(steps - std::round(steps)) > 1e-9 * steps) return 0;
+  return static_cast<int>(std::round(steps));
+}
+
+// The probability of at least one event of a Poisson process of `per_hour` in `seconds`.
+double failure_probability(double per_hour, double seconds) {
+  return -std::expm1(-per_hour * seconds / 3600);
+}
+
+}  // namespace
+
 UavTeamModel::UavTeamModel(UavTeamDef def) : def_(std::move(def)) {
   if (def_.team.empty()) throw std::invalid_argument("the team needs at least one vehicle");
   if (def_.rows < 1 || def_.cols < 1) throw std::invalid_argument("the area needs cells");
@@ -20,11 +37,21 @@ UavTeamModel::UavTeamModel(UavTeamDef def) : def_(std::move(def)) {
       def_.base_col >= def_.cols) {
     throw std::invalid_argument("the base cell is outside the area");
   }
-  const double steps = def_.decision_seconds / def_.physics_dt;
-  if (steps < 1 || std::abs(steps - std::round(steps)) > 1e-9) {
+  steps_per_decision_ = whole_steps(def_.decision_seconds, def_.physics_dt);
+  if (steps_per_decision_ == 0) {
     throw std::invalid_argument("decision_seconds must be a whole number of physics steps");
   }
-  steps_per_decision_ = static_cast<int>(std::round(steps));
+  steps_per_exchange_ = whole_steps(def_.comm_period, def_.physics_dt);
+  if (steps_per_exchange_ == 0 || steps_per_decision_ % steps_per_exchange_ != 0) {
+    throw std::invalid_argument("decision_seconds must be a whole number of comm periods");
+  }
+  if (def_.map_channels.empty()) throw std::invalid_argument("a map needs at least one channel");
+  if (def_.map_height < 1 || def_.map_height > kMaxMapSide || def_.map_width < 1 ||
+      def_.map_width > kMaxMapSide) {
+    throw std::invalid_argument("a map is 1 to " + std::to_string(kMaxMapSide) + " pixels a side");
+  }
+  sensor_failure_ = failure_probability(def_.sensor_failure_rate, def_.decision_seconds);
+  actuator_failure_ = failure_probability(def_.actuator_failure_rate, def_.decision_seconds);
   team_ = std::make_shared<TeamModel>();
   for (const std::string& kind : def_.team) {
     const auto it = def_.vehicles.find(kind);
@@ -54,19 +81,44 @@ double UavTeamModel::flight_altitude(int agent) const {
 }
 
 UavTeam::UavTeam(std::shared_ptr<const UavTeamModel> model)
-    : model_(std::move(model)), world_(model_->team()) {
+    : model_(std::move(model)), world_(model_->team()), gusts_(model_->def().wind, world_.size()) {
   const auto n = static_cast<std::size_t>(world_.size());
+  const auto cells = static_cast<std::size_t>(model_->num_cells());
+  air_.assign(n, model_->def().wind.mean());
   goals_.resize(n);
   linked_.assign(n, 1);
+  sensor_ok_.assign(n, 1);
+  actuator_ok_.assign(n, 1);
+  component_.assign(n, 0);
   route_index_.assign(n, 0);
   refuelling_.assign(n, 0);
   trails_.resize(n);
-  ages_.assign(static_cast<std::size_t>(model_->num_cells()), 0.0);
+  ages_.assign(cells, 0.0);
+  beliefs_.assign(n * cells, 0.0);
+  in_view_.assign(n * cells, 0);
+  detected_.assign(n * cells, 0);
   const UavTeamDef& d = model_->def();
   for (int r = 0; r < d.rows; ++r) {
     for (int k = 0; k < d.cols; ++k)
       route_.push_back(r * d.cols + (r % 2 == 0 ? k : d.cols - 1 - k));
   }
+}
+
+std::vector<int> UavTeam::observation_shape(int) const {
+  const UavTeamDef& d = model_->def();
+  if (d.observation == ObservationKind::Map) {
+    return {static_cast<int>(d.map_channels.size()), d.map_height, d.map_width};
+  }
+  return {kVehicleFeatures + 4 * (num_agents() - 1) + 9 + (d.has_failures() ? 2 : 0)};
+}
+
+std::vector<int> UavTeam::state_shape() const {
+  const UavTeamDef& d = model_->def();
+  if (d.observation == ObservationKind::Map) {
+    return {num_agents() * static_cast<int>(d.map_channels.size()), d.map_height, d.map_width};
+  }
+  return {kVehicleFeatures * num_agents() + model_->num_cells() +
+          (model_->def().has_failures() ? 2 * num_agents() : 0)};
 }
 
 void UavTeam::reset(Rng& rng) {
@@ -87,72 +139,174 @@ void UavTeam::reset(Rng& rng) {
     refuelling_[i] = 0;
   }
   world_.reset(starts);
+  gusts_.reset(rng);
   for (std::size_t i = 0; i < n; ++i)
     trails_[i].assign(1, world_.body(static_cast<int>(i)).position);
   std::fill(ages_.begin(), ages_.end(), 0.0);
+  std::fill(beliefs_.begin(), beliefs_.end(), 0.0);
+  std::fill(in_view_.begin(), in_view_.end(), std::uint8_t{0});
+  std::fill(detected_.begin(), detected_.end(), std::uint8_t{0});
+  std::fill(sensor_ok_.begin(), sensor_ok_.end(), std::uint8_t{1});
+  std::fill(actuator_ok_.begin(), actuator_ok_.end(), std::uint8_t{1});
+  messages_sent_ = messages_lost_ = passes_ = detections_ = 0;
   decisions_ = 0;
   done_ = false;
-  observe_cells();
-  update_links();
+  sense(0, rng);
+  exchange(rng);
 }
 
-void UavTeam::observe_cells() {
+// Ages grow by dt; then each working sensor resets, in the truth and in its own belief, the
+// cells of its footprint that it detected on their current pass. A pass begins when a cell's
+// centre enters the footprint and is detected with detection_probability, drawn once for the
+// pass (a sensor that misses a cell keeps missing it until the cell leaves the footprint).
+void UavTeam::sense(double dt, Rng& rng) {
   const UavTeamDef& d = model_->def();
+  const std::size_t cells = ages_.size();
+  for (double& a : ages_) a += dt;
+  for (double& a : beliefs_) a += dt;
   const double r2 = d.sensor_radius * d.sensor_radius;
+  const bool certain = d.detection_probability >= 1;
   for (int i = 0; i < world_.size(); ++i) {
-    if (world_.crash(i) != Crash::None) continue;
+    std::uint8_t* in_view = in_view_.data() + static_cast<std::size_t>(i) * cells;
+    std::uint8_t* detected = detected_.data() + static_cast<std::size_t>(i) * cells;
+    double* belief = beliefs_.data() + static_cast<std::size_t>(i) * cells;
+    if (world_.crash(i) != Crash::None || !sensor_ok_[static_cast<std::size_t>(i)]) {
+      std::fill(in_view, in_view + cells, std::uint8_t{0});
+      continue;
+    }
     const Vec3& p = world_.body(i).position;
-    for (int row = 0; row < d.rows; ++row) {
-      for (int col = 0; col < d.cols; ++col) {
-        const Vec3 c = model_->cell_centre(row, col);
-        const double dx = c.x() - p.x(), dy = c.y() - p.y();
-        if (dx * dx + dy * dy <= r2) ages_[static_cast<std::size_t>(row * d.cols + col)] = 0;
+    // Only the cells whose centres can fall in the footprint: those of its bounding box.
+    const auto span = [&](double centre, int count) {
+      const int lo = static_cast<int>(std::ceil((centre - d.sensor_radius) / d.cell_size - 0.5));
+      const int hi = static_cast<int>(std::floor((centre + d.sensor_radius) / d.cell_size - 0.5));
+      // One cell of slack either way: the distance test below decides, not the rounding here.
+      return std::pair{std::max(lo - 1, 0), std::min(hi + 1, count - 1)};
+    };
+    const auto [row_lo, row_hi] = span(p.y(), d.rows);
+    const auto [col_lo, col_hi] = span(p.x(), d.cols);
+    // Cells that left the footprint end their pass.
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (!in_view[c]) continue;
+      const int row = static_cast<int>(c) / d.cols, col = static_cast<int>(c) % d.cols;
+      if (row < row_lo || row > row_hi || col < col_lo || col > col_hi) in_view[c] = 0;
+    }
+    for (int row = row_lo; row <= row_hi; ++row) {
+      for (int col = col_lo; col <= col_hi; ++col) {
+        const std::size_t c = cell(row, col);
+        const Vec3 centre = model_->cell_centre(row, col);
+        const double dx = centre.x() - p.x(), dy = centre.y() - p.y();
+        if (dx * dx + dy * dy > r2) {
+          in_view[c] = 0;
+          continue;
+        }
+        if (!in_view[c]) {
+          in_view[c] = 1;
+          detected[c] = certain || rng.bernoulli(d.detection_probability);
+          ++passes_;
+          detections_ += detected[c];
+        }
+        if (detected[c]) ages_[c] = belief[c] = 0;
       }
     }
   }
 }
 
-void UavTeam::update_links() {
-  const double range = model_->def().comm_range;
-  const auto n = static_cast<std::size_t>(world_.size());
-  if (range <= 0) {
-    std::fill(linked_.begin(), linked_.end(), std::uint8_t{1});
+// One exchange: the graph of the vehicles and the base (node n) with an edge wherever two are
+// in range (every pair with unlimited communication), each edge lost with comm_drop; every
+// connected group's beliefs become their elementwise minimum, so relays pass maps on.
+void UavTeam::exchange(Rng& rng) {
+  const UavTeamDef& d = model_->def();
+  const int n = world_.size();
+  const bool unlimited = d.communication == Communication::Unlimited;
+  std::vector<int> parent(static_cast<std::size_t>(n + 1));
+  for (int k = 0; k <= n; ++k) parent[static_cast<std::size_t>(k)] = k;
+  const auto root = [&](int k) {
+    while (parent[static_cast<std::size_t>(k)] != k) {
+      k = parent[static_cast<std::size_t>(k)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(k)])];
+    }
+    return k;
+  };
+  const Vec3 base = model_->team()->base;
+  const auto alive = [&](int k) { return k == n || world_.crash(k) == Crash::None; };
+  const auto position = [&](int k) { return k == n ? base : world_.body(k).position; };
+  for (int a = 0; a <= n; ++a) {
+    for (int b = a + 1; b <= n; ++b) {
+      if (!alive(a) || !alive(b)) continue;
+      if (!unlimited && (position(a) - position(b)).norm() > d.comm_range) continue;
+      ++messages_sent_;
+      if (d.comm_drop > 0 && rng.bernoulli(d.comm_drop)) {
+        ++messages_lost_;
+        continue;
+      }
+      parent[static_cast<std::size_t>(root(a))] = root(b);
+    }
+  }
+  const std::size_t cells = ages_.size();
+  std::vector<double> merged(cells);
+  for (int i = 0; i < n; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    component_[ui] = root(i);
+    linked_[ui] = root(i) == root(n);
+  }
+  for (int g = 0; g <= n; ++g) {
+    std::fill(merged.begin(), merged.end(), std::numeric_limits<double>::infinity());
+    int members = 0;
+    for (int i = 0; i < n; ++i) {
+      if (component_[static_cast<std::size_t>(i)] != g) continue;
+      ++members;
+      const double* belief = beliefs_.data() + static_cast<std::size_t>(i) * cells;
+      for (std::size_t c = 0; c < cells; ++c) merged[c] = std::min(merged[c], belief[c]);
+    }
+    if (members < 2) continue;
+    for (int i = 0; i < n; ++i) {
+      if (component_[static_cast<std::size_t>(i)] != g) continue;
+      std::copy(
+          merged.begin(), merged.end(),
+          beliefs_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i) * cells));
+    }
+  }
+}
+
+// Once per decision: each working part fails with its per-decision probability; then a vehicle
+// at the base is repaired (both parts), so it leaves the base whole.
+void UavTeam::fail_and_repair(Rng& rng) {
+  if (!model_->def().has_failures()) return;
+  for (int i = 0; i < world_.size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (sensor_ok_[ui] && model_->sensor_failure_per_decision() > 0 &&
+        rng.bernoulli(model_->sensor_failure_per_decision())) {
+      sensor_ok_[ui] = 0;
+    }
+    if (actuator_ok_[ui] && model_->actuator_failure_per_decision() > 0 &&
+        rng.bernoulli(model_->actuator_failure_per_decision())) {
+      actuator_ok_[ui] = 0;
+    }
+    if (world_.at_base(i)) sensor_ok_[ui] = actuator_ok_[ui] = 1;
+  }
+}
+
+void UavTeam::action_mask(int agent, std::span<std::uint8_t> mask) const {
+  if (actuator_ok(agent)) {
+    std::fill(mask.begin(), mask.end(), std::uint8_t{1});
     return;
   }
-  // Breadth-first over the graph of vehicles within range of each other, from the base.
-  std::fill(linked_.begin(), linked_.end(), std::uint8_t{0});
-  std::vector<std::size_t> frontier;
-  const Vec3 base = model_->team()->base;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (world_.crash(static_cast<int>(i)) == Crash::None &&
-        (world_.body(static_cast<int>(i)).position - base).norm() <= range) {
-      linked_[i] = 1;
-      frontier.push_back(i);
-    }
-  }
-  while (!frontier.empty()) {
-    const std::size_t i = frontier.back();
-    frontier.pop_back();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (linked_[j] || world_.crash(static_cast<int>(j)) != Crash::None) continue;
-      if ((world_.body(static_cast<int>(i)).position - world_.body(static_cast<int>(j)).position)
-              .norm() <= range) {
-        linked_[j] = 1;
-        frontier.push_back(j);
-      }
-    }
-  }
+  std::fill(mask.begin(), mask.end(), std::uint8_t{0});
+  mask[kBase] = 1;
+  if (world_.at_base(agent)) mask[kLoiter] = 1;
 }
 
-StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> rewards, Rng&) {
+StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) {
   if (done_) throw std::logic_error("UavTeam::step called on a finished episode; call reset()");
   const UavTeamDef& d = model_->def();
   const int n = world_.size();
   for (int i = 0; i < n; ++i) {
-    const int a = joint_action[static_cast<std::size_t>(i)];
+    int a = joint_action[static_cast<std::size_t>(i)];
     if (a < 0 || a >= kNumActions) {
       throw std::out_of_range("UavTeam action " + std::to_string(a) + " out of range");
     }
+    // A failed actuator flies home whatever is asked of it.
+    if (!actuator_ok(i) && !(a == kLoiter && world_.at_base(i))) a = kBase;
     Goal& g = goals_[static_cast<std::size_t>(i)];
     const double z = model_->flight_altitude(i);
     if (a == kBase) {
@@ -171,10 +325,17 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
   std::vector<double> used_before(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) used_before[static_cast<std::size_t>(i)] = world_.energy_used(i);
   const double dt = d.physics_dt;
+  const bool windy = d.wind.speed > 0 || d.wind.has_gusts();
   for (int k = 0; k < model_->physics_steps_per_decision() && !world_.any_crash(); ++k) {
-    world_.step(goals_);
-    for (double& a : ages_) a += dt;
-    observe_cells();
+    if (windy) {
+      for (int i = 0; i < n; ++i) air_[static_cast<std::size_t>(i)] = gusts_.wind(i);
+      world_.step(goals_, air_);
+      gusts_.step(dt, rng);
+    } else {
+      world_.step(goals_);
+    }
+    sense(dt, rng);
+    if ((k + 1) % model_->physics_steps_per_exchange() == 0) exchange(rng);
     if (std::fmod(world_.time() + 0.5 * dt, 1.0) < dt) {
       for (int i = 0; i < n; ++i) {
         auto& trail = trails_[static_cast<std::size_t>(i)];
@@ -183,7 +344,7 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
       }
     }
   }
-  update_links();
+  fail_and_repair(rng);
   ++decisions_;
 
   double mean_age = 0;
@@ -197,8 +358,9 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
     unlinked += linked_[static_cast<std::size_t>(i)] ? 0 : 1;
   }
   const bool crashed = world_.any_crash();
+  const double comm_penalty = d.communication == Communication::Range ? d.comm_penalty : 0.0;
   const double team = -d.age_weight * mean_age - d.energy_weight * energy -
-                      d.comm_penalty * unlinked - (crashed ? d.crash_penalty : 0.0);
+                      comm_penalty * unlinked - (crashed ? d.crash_penalty : 0.0);
   for (double& r : rewards) r = team / n;
   StepStatus status;
   status.terminated = crashed;
@@ -225,15 +387,30 @@ void UavTeam::vehicle_features(int i, float* out) const {
 
 void UavTeam::state(std::span<float> out) const {
   const int n = world_.size();
+  const UavTeamDef& d = model_->def();
+  if (d.observation == ObservationKind::Map) {
+    const auto size = d.map_channels.size() * static_cast<std::size_t>(d.map_height * d.map_width);
+    for (int i = 0; i < n; ++i)
+      observe_map(i, true, out.subspan(static_cast<std::size_t>(i) * size, size));
+    return;
+  }
   for (int i = 0; i < n; ++i) vehicle_features(i, out.data() + i * kVehicleFeatures);
   const double scale = age_scale();
-  for (std::size_t c = 0; c < ages_.size(); ++c) {
-    out[static_cast<std::size_t>(n * kVehicleFeatures) + c] = static_cast<float>(ages_[c] / scale);
+  std::size_t k = static_cast<std::size_t>(n * kVehicleFeatures);
+  for (double a : ages_) out[k++] = static_cast<float>(a / scale);
+  if (!model_->def().has_failures()) return;
+  for (int i = 0; i < n; ++i) {
+    out[k++] = actuator_ok(i) ? 1.0f : 0.0f;
+    out[k++] = sensor_ok(i) ? 1.0f : 0.0f;
   }
 }
 
 void UavTeam::observe(int agent, std::span<float> out) const {
   const UavTeamDef& d = model_->def();
+  if (d.observation == ObservationKind::Map) {
+    observe_map(agent, false, out);
+    return;
+  }
   vehicle_features(agent, out.data());
   std::size_t k = kVehicleFeatures;
   const double extent = d.cell_size * std::max(d.rows, d.cols);
@@ -241,11 +418,11 @@ void UavTeam::observe(int agent, std::span<float> out) const {
   for (int j = 0; j < world_.size(); ++j) {
     if (j == agent) continue;
     const Vec3 rel = world_.body(j).position - own;
-    const bool visible = d.comm_range <= 0 || rel.norm() <= d.comm_range;
-    out[k++] = visible ? 1.0f : 0.0f;
-    out[k++] = visible ? static_cast<float>(rel.x() / extent) : 0.0f;
-    out[k++] = visible ? static_cast<float>(rel.y() / extent) : 0.0f;
-    out[k++] = visible ? static_cast<float>(world_.energy_fraction(j)) : 0.0f;
+    const bool heard = hears(agent, j);
+    out[k++] = heard ? 1.0f : 0.0f;
+    out[k++] = heard ? static_cast<float>(rel.x() / extent) : 0.0f;
+    out[k++] = heard ? static_cast<float>(rel.y() / extent) : 0.0f;
+    out[k++] = heard ? static_cast<float>(world_.energy_fraction(j)) : 0.0f;
   }
   const auto [row, col] = model_->cell_of(own);
   const double scale = age_scale();
@@ -254,8 +431,91 @@ void UavTeam::observe(int agent, std::span<float> out) const {
       const int r = row + dr, c = col + dc;
       out[k++] = r < 0 || r >= d.rows || c < 0 || c >= d.cols
                      ? -1.0f
-                     : static_cast<float>(age(r, c) / scale);
+                     : static_cast<float>(belief(agent, r, c) / scale);
     }
+  }
+  if (d.has_failures()) {
+    out[k++] = actuator_ok(agent) ? 1.0f : 0.0f;
+    out[k++] = sensor_ok(agent) ? 1.0f : 0.0f;
+  }
+}
+
+// The egocentric map, straight from the state: pixel (h, w) covers the square of side
+// 2 map_radius / map_width (by 2 map_radius / map_height) whose centre is
+// (x + (w + 1/2 - W/2) s_x, y + (h + 1/2 - H/2) s_y) for the vehicle at (x, y).
+void UavTeam::observe_map(int agent, bool truth, std::span<float> out) const {
+  const UavTeamDef& d = model_->def();
+  const int height = d.map_height, width = d.map_width;
+  const auto plane_size = static_cast<std::size_t>(height * width);
+  const Vec3& own = world_.body(agent).position;
+  const double sx = 2 * d.map_radius / width, sy = 2 * d.map_radius / height;
+  const double x0 = own.x() + (0.5 - 0.5 * width) * sx, y0 = own.y() + (0.5 - 0.5 * height) * sy;
+  // The cell column under each pixel column and the cell row under each pixel row (-1 outside).
+  std::array<int, UavTeamModel::kMaxMapSide> col_of{}, row_of{};
+  for (int w = 0; w < width; ++w) {
+    const double x = x0 + w * sx;
+    const int c = static_cast<int>(std::floor(x / d.cell_size));
+    col_of[static_cast<std::size_t>(w)] = x < 0 || c >= d.cols ? -1 : c;
+  }
+  for (int h = 0; h < height; ++h) {
+    const double y = y0 + h * sy;
+    const int r = static_cast<int>(std::floor(y / d.cell_size));
+    row_of[static_cast<std::size_t>(h)] = y < 0 || r >= d.rows ? -1 : r;
+  }
+  const double scale = age_scale();
+  const Vec3 base = model_->team()->base;
+  const double base_r2 = model_->team()->base_radius * model_->team()->base_radius;
+  float* plane = out.data();
+  for (MapChannel channel : d.map_channels) {
+    switch (channel) {
+      case MapChannel::Ages:
+        for (int h = 0; h < height; ++h) {
+          const int r = row_of[static_cast<std::size_t>(h)];
+          for (int w = 0; w < width; ++w) {
+            const int c = col_of[static_cast<std::size_t>(w)];
+            const double a = r < 0 || c < 0 ? 0.0 : truth ? age(r, c) : belief(agent, r, c);
+            plane[h * width + w] = static_cast<float>(a / scale);
+          }
+        }
+        break;
+      case MapChannel::Outside:
+        for (int h = 0; h < height; ++h) {
+          for (int w = 0; w < width; ++w) {
+            plane[h * width + w] =
+                row_of[static_cast<std::size_t>(h)] < 0 || col_of[static_cast<std::size_t>(w)] < 0
+                    ? 1.0f
+                    : 0.0f;
+          }
+        }
+        break;
+      case MapChannel::Base:
+        for (int h = 0; h < height; ++h) {
+          const double dy = y0 + h * sy - base.y();
+          for (int w = 0; w < width; ++w) {
+            const double dx = x0 + w * sx - base.x();
+            plane[h * width + w] = dx * dx + dy * dy <= base_r2 ? 1.0f : 0.0f;
+          }
+        }
+        break;
+      case MapChannel::Teammates:
+        std::fill(plane, plane + plane_size, 0.0f);
+        for (int j = 0; j < world_.size(); ++j) {
+          if (j == agent || !(truth || hears(agent, j))) continue;
+          const Vec3& p = world_.body(j).position;
+          const int w = static_cast<int>(std::floor((p.x() - own.x()) / sx + 0.5 * width));
+          const int h = static_cast<int>(std::floor((p.y() - own.y()) / sy + 0.5 * height));
+          if (w >= 0 && w < width && h >= 0 && h < height) plane[h * width + w] = 1.0f;
+        }
+        break;
+      case MapChannel::Energy:
+        std::fill(plane, plane + plane_size, static_cast<float>(world_.energy_fraction(agent)));
+        break;
+      case MapChannel::Health:
+        std::fill(plane, plane + plane_size,
+                  0.5f * static_cast<float>(actuator_ok(agent) + sensor_ok(agent)));
+        break;
+    }
+    plane += plane_size;
   }
 }
 
@@ -272,7 +532,7 @@ void UavTeam::heuristic_action(std::span<int> joint_action) {
     const double energy = world_.energy_fraction(i);
     if (energy < 0.3) refuelling_[ui] = 1;
     if (refuelling_[ui] && energy > 0.95) refuelling_[ui] = 0;
-    if (refuelling_[ui]) {
+    if (refuelling_[ui] || !sensor_ok(i) || !actuator_ok(i)) {
       joint_action[ui] = kBase;
       continue;
     }
@@ -296,8 +556,32 @@ namespace {
 struct UavTeamConfig {
   std::string vehicles;
   std::string team = "multirotor,multirotor";
+  std::string map_channels = "ages,teammates,base,outside,energy";
   UavTeamDef def;
 };
+
+const ChoiceNames<MapChannel>& map_channel_names() {
+  static const ChoiceNames<MapChannel> names = {
+      {"ages", MapChannel::Ages},     {"teammates", MapChannel::Teammates},
+      {"base", MapChannel::Base},     {"outside", MapChannel::Outside},
+      {"energy", MapChannel::Energy}, {"health", MapChannel::Health}};
+  return names;
+}
+
+// The names of a comma-separated list, spaces around each trimmed.
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    std::string name = text.substr(start, end - start);
+    name.erase(0, name.find_first_not_of(' '));
+    name.erase(name.find_last_not_of(' ') + 1);
+    names.push_back(name);
+    start = end + 1;
+  }
+  return names;
+}
 
 const Fields<UavTeamConfig>& uav_team_fields() {
   static const Fields<UavTeamConfig> fields = [] {
@@ -340,12 +624,56 @@ const Fields<UavTeamConfig>& uav_team_fields() {
     f.add("crash_penalty", nested(&UavTeamConfig::def, &UavTeamDef::crash_penalty),
           "paid once when a crash ends the episode")
         .at_least(0);
+    f.choice("communication", nested(&UavTeamConfig::def, &UavTeamDef::communication),
+             {{"unlimited", Communication::Unlimited}, {"range", Communication::Range}},
+             "unlimited: all hear all; range: links within comm_range, relayed");
     f.add("comm_range", nested(&UavTeamConfig::def, &UavTeamDef::comm_range),
-          "m; 0 is off, else vehicles must link to base")
+          "m, link range with communication: range (0: no links)")
         .at_least(0);
+    f.add("comm_drop", nested(&UavTeamConfig::def, &UavTeamDef::comm_drop),
+          "probability one exchange over one link is lost")
+        .in_range(0, 1);
+    f.add("comm_period", nested(&UavTeamConfig::def, &UavTeamDef::comm_period),
+          "s between exchanges of age maps")
+        .greater_than(0);
     f.add("comm_penalty", nested(&UavTeamConfig::def, &UavTeamDef::comm_penalty),
-          "per decision and unlinked vehicle")
+          "per decision and vehicle without a link to base (range)")
         .at_least(0);
+    f.add("detection_probability", nested(&UavTeamConfig::def, &UavTeamDef::detection_probability),
+          "per pass of a cell through a working footprint")
+        .in_range(0, 1);
+    f.add("sensor_failure_rate", nested(&UavTeamConfig::def, &UavTeamDef::sensor_failure_rate),
+          "per hour of flight; repaired at base")
+        .in_range(0, 3.6e6);
+    f.add("actuator_failure_rate", nested(&UavTeamConfig::def, &UavTeamDef::actuator_failure_rate),
+          "per hour; a failed vehicle can only fly to base")
+        .in_range(0, 3.6e6);
+    const auto wind = [](double WindDef::*member) {
+      return [member](UavTeamConfig& c) -> double& { return c.def.wind.*member; };
+    };
+    f.add("wind_speed", wind(&WindDef::speed), "m/s, mean wind").in_range(0, 30);
+    f.add("wind_direction", wind(&WindDef::direction), "deg clockwise from north, blowing from")
+        .in_range(-360, 360);
+    f.add("gust_intensity", wind(&WindDef::gust_intensity), "m/s, sd of each horizontal gust axis")
+        .in_range(0, 15);
+    f.add("gust_vertical_intensity", wind(&WindDef::gust_vertical_intensity),
+          "m/s, sd of the vertical gust")
+        .in_range(0, 10);
+    f.add("gust_time_constant", wind(&WindDef::gust_time_constant),
+          "s, correlation time of the gusts")
+        .in_range(0.01, 1e4);
+    f.choice("observation", nested(&UavTeamConfig::def, &UavTeamDef::observation),
+             {{"features", ObservationKind::Features}, {"map", ObservationKind::Map}},
+             "features: a vector; map: channels x height x width around the vehicle");
+    f.add("map_height", nested(&UavTeamConfig::def, &UavTeamDef::map_height), "pixels")
+        .in_range(1, UavTeamModel::kMaxMapSide);
+    f.add("map_width", nested(&UavTeamConfig::def, &UavTeamDef::map_width), "pixels")
+        .in_range(1, UavTeamModel::kMaxMapSide);
+    f.add("map_radius", nested(&UavTeamConfig::def, &UavTeamDef::map_radius),
+          "m from the vehicle to each edge of its map")
+        .greater_than(0);
+    f.add("map_channels", &UavTeamConfig::map_channels,
+          "comma-separated planes: ages, teammates, base, outside, energy, health");
     f.add("start_jitter", nested(&UavTeamConfig::def, &UavTeamDef::start_jitter),
           "m, uniform offset of the starts")
         .at_least(0);
@@ -353,6 +681,13 @@ const Fields<UavTeamConfig>& uav_team_fields() {
       const UavTeamDef& d = c.def;
       if (d.base_row >= d.rows) p.fail("base_row", "outside the area's rows");
       if (d.base_col >= d.cols) p.fail("base_col", "outside the area's columns");
+      if (d.communication == Communication::Unlimited && d.comm_range > 0) {
+        p.fail("comm_range", "applies only with communication: range");
+      }
+      const double exchanges = d.decision_seconds / d.comm_period;
+      if (std::abs(exchanges - std::round(exchanges)) > 1e-9 * exchanges || exchanges < 1) {
+        p.fail("comm_period", "decision_seconds must be a whole number of comm periods");
+      }
     });
     return f;
   }();
@@ -369,19 +704,29 @@ std::unique_ptr<Environment> build_uav_team(const UavTeamConfig& config, const P
         e.message() + " (vehicles named at " + p.find("vehicles")->where.to_string() + ")");
   }
   d.team.clear();
-  const std::string& team = config.team;
-  std::size_t start = 0;
-  while (start <= team.size()) {
-    const std::size_t end = std::min(team.find(',', start), team.size());
-    std::string name = team.substr(start, end - start);
-    name.erase(0, name.find_first_not_of(' '));
-    name.erase(name.find_last_not_of(' ') + 1);
+  for (const std::string& name : split_list(config.team)) {
     if (!VehicleKindRegistry::global().find(name)) {
       p.fail("team", "unknown vehicle type '" + name + "'; expected " +
                          join_alternatives(VehicleKindRegistry::global().names()));
     }
     d.team.push_back(name);
-    start = end + 1;
+  }
+  d.map_channels.clear();
+  for (const std::string& name : split_list(config.map_channels)) {
+    const auto& names = map_channel_names();
+    const auto it = std::find_if(names.begin(), names.end(),
+                                 [&](const auto& entry) { return entry.first == name; });
+    if (it == names.end()) {
+      std::vector<std::string> known;
+      for (const auto& entry : names) known.push_back(entry.first);
+      p.fail("map_channels",
+             "unknown channel '" + name + "'; expected " + join_alternatives(known));
+    }
+    if (std::find(d.map_channels.begin(), d.map_channels.end(), it->second) !=
+        d.map_channels.end()) {
+      p.fail("map_channels", "channel '" + name + "' listed twice");
+    }
+    d.map_channels.push_back(it->second);
   }
   if (d.team.size() > 8) p.fail("team", "at most 8 vehicles");
   if (d.team.size() > 1 && d.altitude_step < 5) {

@@ -6,9 +6,21 @@
 #include <vector>
 
 #include "core/environment.hpp"
+#include "sim/wind.hpp"
 #include "sim/world.hpp"
 
 namespace marl::sim {
+
+/// How the team's messages travel. Unlimited: every vehicle hears every other and the base at
+/// every exchange. Range: a link needs two nodes (vehicles or the base) within comm_range of
+/// each other, and messages are relayed over any chain of links (multi-hop).
+enum class Communication { Unlimited, Range };
+
+/// What a vehicle observes (UavTeam::observation_shape).
+enum class ObservationKind { Features, Map };
+
+/// The planes of a map observation, in the order `map_channels` lists them.
+enum class MapChannel { Ages, Teammates, Base, Outside, Energy, Health };
 
 struct UavTeamDef {
   std::vector<std::string> team{"multirotor", "multirotor"};  // vehicle kinds, one per agent
@@ -25,15 +37,33 @@ struct UavTeamDef {
   double age_weight = 1.0;     ///< per decision: - weight * mean cell age, in decisions
   double energy_weight = 1.0;  ///< per decision: - weight * sum of energy drawn / capacity
   double crash_penalty = 50;   ///< once, when a crash ends the episode
-  double comm_range = 0;       ///< m; 0 turns the relay requirement off
-  double comm_penalty = 0.5;   ///< per decision and vehicle without a link to the base
   double start_jitter = 0;     ///< m, uniform horizontal offset of each start
+
+  Communication communication = Communication::Unlimited;
+  double comm_range = 0;      ///< m, with Communication::Range (0: no links at all)
+  double comm_drop = 0;       ///< probability that one exchange over one link is lost
+  double comm_period = 1;     ///< s between exchanges; decision_seconds is a whole number of them
+  double comm_penalty = 0.5;  ///< per decision and vehicle without a link to the base (Range)
+
+  double detection_probability = 1;  ///< per pass of a cell through a working sensor's footprint
+  double sensor_failure_rate = 0;    ///< per hour of flight; a failed sensor sees nothing
+  double actuator_failure_rate = 0;  ///< per hour; a failed actuator can only fly to base
+  WindDef wind;                      ///< mean wind and gusts (sim/wind.hpp)
+
+  ObservationKind observation = ObservationKind::Features;
+  int map_height = 16, map_width = 16;  ///< pixels of a map observation
+  double map_radius = 300;              ///< m from the vehicle to the map's edges
+  std::vector<MapChannel> map_channels = {MapChannel::Ages, MapChannel::Teammates, MapChannel::Base,
+                                          MapChannel::Outside, MapChannel::Energy};
+
+  bool has_failures() const { return sensor_failure_rate > 0 || actuator_failure_rate > 0; }
 };
 
 /// The constant mission model: the definition and the team world's model built from it.
 class UavTeamModel {
  public:
-  explicit UavTeamModel(UavTeamDef def);  ///< throws std::invalid_argument for a bad definition
+  static constexpr int kMaxMapSide = 256;  ///< pixels
+  explicit UavTeamModel(UavTeamDef def);   ///< throws std::invalid_argument for a bad definition
 
   const UavTeamDef& def() const { return def_; }
   std::shared_ptr<const TeamModel> team() const { return team_; }
@@ -43,11 +73,17 @@ class UavTeamModel {
   /// The cell under a horizontal position (clamped into the area).
   std::pair<int, int> cell_of(const Vec3& position) const;
   double flight_altitude(int agent) const;
+  int physics_steps_per_exchange() const { return steps_per_exchange_; }
+  /// Probability that a working part fails during one decision, from its rate per hour.
+  double sensor_failure_per_decision() const { return sensor_failure_; }
+  double actuator_failure_per_decision() const { return actuator_failure_; }
 
  private:
   UavTeamDef def_;
   std::shared_ptr<TeamModel> team_;
   int steps_per_decision_ = 1;
+  int steps_per_exchange_ = 1;
+  double sensor_failure_ = 0, actuator_failure_ = 0;
 };
 
 /// Persistent surveillance by a UAV team over the ODE world (report section 1): every cell's age
@@ -56,7 +92,22 @@ class UavTeamModel {
 /// per decision (loiter where it is going, fly to the north/south/east/west neighbour of the
 /// cell under it, return to base), and its controller flies that for decision_seconds of
 /// physics. Energy refills at the base; a crash (ground, collision, empty tank away from base)
-/// ends the episode. The only randomness is the start jitter, drawn at reset from the Rng passed.
+/// ends the episode.
+///
+/// The Dec-POMDP part: each vehicle keeps its own map of cell ages (its belief), reset by its own
+/// sensor and merged (elementwise minimum) with the maps of every vehicle it can reach over the
+/// links of an exchange, once per comm_period; relays pass maps on within one exchange, and each
+/// link of an exchange is lost with probability comm_drop. The reward uses the true ages; the
+/// observations use the vehicle's belief and the team-mates it heard at the last exchange. With
+/// unlimited communication and no loss the exchange at the end of each decision makes every
+/// belief equal to the truth.
+///
+/// Uncertainty: a cell entering a working sensor's footprint is detected for that pass with
+/// detection_probability; sensors and actuators fail at their rates (drawn once per decision);
+/// a vehicle with a failed actuator can only fly to base, and a vehicle at base at the end of a
+/// decision is repaired; wind and gusts act through the aerodynamic forces. Every draw (start
+/// jitter, gusts, detections, message losses, failures) comes from the Rng passed; a model
+/// without them draws nothing.
 class UavTeam final : public Environment {
  public:
   enum Action { kLoiter = 0, kNorth, kSouth, kEast, kWest, kBase, kNumActions };
@@ -66,9 +117,11 @@ class UavTeam final : public Environment {
 
   const UavTeamModel& model() const { return *model_; }
   const World& world() const { return world_; }
-  /// Age of cell (row, col) in seconds since it was last seen.
-  double age(int row, int col) const {
-    return ages_[static_cast<std::size_t>(row * model_->def().cols + col)];
+  /// Age of cell (row, col) in seconds since any vehicle last saw it (the truth).
+  double age(int row, int col) const { return ages_[cell(row, col)]; }
+  /// Age of cell (row, col) in vehicle `agent`'s belief.
+  double belief(int agent, int row, int col) const {
+    return beliefs_[static_cast<std::size_t>(agent) * ages_.size() + cell(row, col)];
   }
   const Vec3& waypoint(int agent) const { return goals_[static_cast<std::size_t>(agent)].target; }
   int decisions() const { return decisions_; }
@@ -76,45 +129,77 @@ class UavTeam final : public Environment {
   const std::deque<Vec3>& trail(int agent) const {
     return trails_[static_cast<std::size_t>(agent)];
   }
-  /// Whether vehicle i has a link to the base, directly or relayed (always, without comm_range).
+  /// Whether vehicle i reached the base at the last exchange, directly or relayed (always with
+  /// unlimited communication and no loss).
   bool linked(int agent) const { return linked_[static_cast<std::size_t>(agent)] != 0; }
+  /// Whether vehicle i heard vehicle j at the last exchange (directly or relayed).
+  bool hears(int i, int j) const {
+    return component_[static_cast<std::size_t>(i)] == component_[static_cast<std::size_t>(j)];
+  }
+  bool sensor_ok(int agent) const { return sensor_ok_[static_cast<std::size_t>(agent)] != 0; }
+  bool actuator_ok(int agent) const { return actuator_ok_[static_cast<std::size_t>(agent)] != 0; }
+  /// The air velocity at vehicle i during the last physics step (world frame).
+  const Vec3& wind(int agent) const { return air_[static_cast<std::size_t>(agent)]; }
+  /// Counts since reset: link exchanges tried and lost, sensor passes begun and detected.
+  long long messages_sent() const { return messages_sent_; }
+  long long messages_lost() const { return messages_lost_; }
+  long long passes() const { return passes_; }
+  long long detections() const { return detections_; }
 
   int num_agents() const override { return world_.size(); }
   int num_actions(int) const override { return kNumActions; }
-  /// Own state (position, velocity, heading, energy, at base), then per other vehicle: in
-  /// communication range, relative position, energy; then the ages of the 3 x 3 cells around
-  /// its own (-1 outside the area).
-  std::vector<int> observation_shape(int) const override {
-    return {kVehicleFeatures + 4 * (num_agents() - 1) + 9};
-  }
-  /// Every vehicle's state, then every cell's age.
-  std::vector<int> state_shape() const override {
-    return {kVehicleFeatures * num_agents() + model_->num_cells()};
-  }
+  /// Features: own state (position, velocity, heading, energy, at base), then per other vehicle:
+  /// heard at the last exchange, relative position, energy; then the believed ages of the 3 x 3
+  /// cells around its own (-1 outside the area); with failures on, its actuator and sensor
+  /// health last. Map: map_channels x map_height x map_width, centred on the vehicle, north-up
+  /// (row 0 is the southern edge), map_radius metres to each edge.
+  std::vector<int> observation_shape(int) const override;
+  /// Features: every vehicle's state, then every cell's age, then (with failures on) every
+  /// vehicle's actuator and sensor health. Map: every vehicle's map stacked along the channels
+  /// (vehicle-major), drawn from the true ages and showing every team-mate: what a centralized
+  /// learner's convolutional network takes.
+  std::vector<int> state_shape() const override;
   void reset(Rng& rng) override;
   StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override;
   void observe(int agent, std::span<float> out) const override;
   void state(std::span<float> out) const override;
+  /// A vehicle with a failed actuator may only fly to base (every other action does the same),
+  /// or loiter once there.
+  void action_mask(int agent, std::span<std::uint8_t> mask) const override;
   bool has_heuristic() const override { return true; }
   /// A scripted patrol: each agent follows a boustrophedon route over the cells from its own
-  /// offset, and returns to base to refuel below 30% energy until it is full again.
+  /// offset, and returns to base to refuel below 30% energy until it is full again, or to be
+  /// repaired after a failure.
   void heuristic_action(std::span<int> joint_action) override;
 
  private:
+  std::size_t cell(int row, int col) const {
+    return static_cast<std::size_t>(row * model_->def().cols + col);
+  }
   void vehicle_features(int agent, float* out) const;
+  /// Vehicle `agent`'s map from its belief and the team-mates it heard, or (truth) from the true
+  /// ages and the whole team.
+  void observe_map(int agent, bool truth, std::span<float> out) const;
   double age_scale() const;
-  void observe_cells();
-  void update_links();
+  void sense(double dt, Rng& rng);
+  void exchange(Rng& rng);
+  void fail_and_repair(Rng& rng);
 
   std::shared_ptr<const UavTeamModel> model_;
   World world_;
+  Gusts gusts_;
+  std::vector<Vec3> air_;  ///< per vehicle, the wind of the current physics step
   std::vector<Goal> goals_;
-  std::vector<double> ages_;
-  std::vector<std::uint8_t> linked_;
+  std::vector<double> ages_;                      ///< the truth, per cell (s)
+  std::vector<double> beliefs_;                   ///< per vehicle, per cell (s)
+  std::vector<std::uint8_t> in_view_, detected_;  ///< per vehicle and cell: the current pass
+  std::vector<std::uint8_t> linked_, sensor_ok_, actuator_ok_;
+  std::vector<int> component_;            ///< per vehicle, its group of the last exchange
   std::vector<int> route_;                ///< cell indices of the patrol route
   std::vector<std::size_t> route_index_;  ///< per agent
   std::vector<std::uint8_t> refuelling_;  ///< per agent, heuristic state
   std::vector<std::deque<Vec3>> trails_;
+  long long messages_sent_ = 0, messages_lost_ = 0, passes_ = 0, detections_ = 0;
   int decisions_ = 0;
   bool done_ = true;
 };

@@ -52,7 +52,8 @@ inline constexpr double kGravity = 9.81;  // m/s^2, the one value the world and 
 class VehicleDynamics {
  public:
   virtual ~VehicleDynamics() = default;
-  virtual Wrench step(const BodyState& body, const Goal& goal, double dt) = 0;
+  /// The wrench for one physics step in air moving at `wind` (world frame, m/s).
+  virtual Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) = 0;
 };
 
 /// The constant description of one vehicle (MuJoCo's model): what every kind has, its rigid body
@@ -62,9 +63,12 @@ struct VehicleParams {
   virtual ~VehicleParams() = default;
 
   double mass = 1;              ///< kg
-  Vec3 inertia = Vec3::Ones();  ///< kg m^2 (principal)
-  double energy_capacity = 1;   ///< J when full
-  double refuel_power = 0;      ///< J/s gained while at the base
+  Vec3 inertia = Vec3::Ones();  ///< kg m^2, the diagonal of the inertia tensor (body axes)
+  /// kg m^2, the product of inertia J_xz = integral of x z dm in a body frame with z down (the
+  /// aircraft convention): the tensor holds -J_xz there, +J_xz in this project's z-up frame.
+  double inertia_xz = 0;
+  double energy_capacity = 1;  ///< J when full
+  double refuel_power = 0;     ///< J/s gained while at the base
 
   /// The kind's registered name ("multirotor").
   virtual std::string kind() const = 0;

@@ -54,7 +54,7 @@ World::World(std::shared_ptr<const TeamModel> model)
     dBodyID b = dBodyCreate(ode_->world);
     dMass m;
     const Vec3 j = v->inertia;
-    dMassSetParameters(&m, v->mass, 0, 0, 0, j.x(), j.y(), j.z(), 0, 0, 0);
+    dMassSetParameters(&m, v->mass, 0, 0, 0, j.x(), j.y(), j.z(), 0, v->inertia_xz, 0);
     dBodySetMass(b, &m);
     ode_->bodies.push_back(b);
   }
@@ -125,12 +125,15 @@ bool World::any_crash() const {
   return std::any_of(crash_.begin(), crash_.end(), [](Crash c) { return c != Crash::None; });
 }
 
-void World::step(std::span<const Goal> goals) {
+void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
   if (goals.size() != bodies_.size()) throw std::invalid_argument("one goal per vehicle");
+  if (!wind.empty() && wind.size() != bodies_.size()) {
+    throw std::invalid_argument("one air velocity per vehicle, or none for still air");
+  }
   const double dt = model_->physics_dt;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (crash_[i] != Crash::None) continue;
-    Wrench w = dynamics_[i]->step(bodies_[i], goals[i], dt);
+    Wrench w = dynamics_[i]->step(bodies_[i], wind.empty() ? Vec3::Zero() : wind[i], goals[i], dt);
     if (energy_[i] <= 0) w = Wrench{};  // an empty tank produces nothing
     dBodyAddForce(ode_->bodies[i], w.force.x(), w.force.y(), w.force.z());
     dBodyAddRelTorque(ode_->bodies[i], w.torque.x(), w.torque.y(), w.torque.z());

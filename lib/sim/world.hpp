@@ -38,8 +38,10 @@ class World {
   /// Places vehicle i at starts[i] with its actuators trimmed (rotorcraft hovering, fixed-wing
   /// at cruise throttle), full energy, no crash, time 0.
   void reset(std::span<const BodyState> starts);
-  /// One physics step with goal i for vehicle i. Crashed vehicles are frozen.
-  void step(std::span<const Goal> goals);
+  /// One physics step with goal i for vehicle i, in the air velocity wind[i] (world frame; an
+  /// empty span is still air): the vehicles' aerodynamic forces follow their velocity relative
+  /// to the air, their controllers see only the body state. Crashed vehicles are frozen.
+  void step(std::span<const Goal> goals, std::span<const Vec3> wind = {});
 
   const BodyState& body(int i) const { return bodies_[static_cast<std::size_t>(i)]; }
   double energy(int i) const { return energy_[static_cast<std::size_t>(i)]; }

@@ -6,11 +6,13 @@
 namespace marl::examples {
 namespace {
 
-// A PD position controller that commands the force directly: m (kp e - kd v) + m g, capped.
+// A PD position controller that commands the force directly: m (kp e - kd v) + m g, capped. It
+// has no drag, so the wind does not act on it.
 class PointMassDynamics final : public sim::VehicleDynamics {
  public:
   explicit PointMassDynamics(const PointMassParams& p) : p_(p) {}
-  sim::Wrench step(const sim::BodyState& body, const sim::Goal& goal, double) override {
+  sim::Wrench step(const sim::BodyState& body, const sim::Vec3&, const sim::Goal& goal,
+                   double) override {
     sim::Vec3 accel =
         p_.position_gain * (goal.target - body.position) - p_.velocity_gain * body.velocity;
     if (accel.norm() > p_.max_accel) accel *= p_.max_accel / accel.norm();

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "core/environment_wrapper.hpp"
 #include "envs/matrix_game.hpp"
 #include "envs/rendezvous.hpp"
 #include "nn/topology.hpp"
@@ -121,6 +122,60 @@ TEST(TeamQLearner, TwoStepGameQmixFindsEightVdnAndIqlSevenAsPublished) {
       EXPECT_EQ(o.eval_return, m == Mixing::Monotonic ? 8.0 : 7.0)
           << "mixing " << static_cast<int>(m) << " seed " << seed;
     }
+  }
+}
+
+// The two-step game with each agent's observation of k numbers shown as an image of k constant
+// 2 x 2 planes: the utility networks then convolve it (and the shared one takes the agent id as
+// planes too), and must reach the published values as on flat observations.
+struct TwoStepGame {
+  explicit TwoStepGame(std::shared_ptr<const MatrixGameModel> model) : game(std::move(model)) {}
+  MatrixGameEnv game;
+};
+class TwoStepAsPlanes final : private TwoStepGame, public EnvironmentWrapper {
+ public:
+  explicit TwoStepAsPlanes(std::shared_ptr<const MatrixGameModel> model)
+      : TwoStepGame(std::move(model)), EnvironmentWrapper(game) {}
+  std::vector<int> observation_shape(int agent) const override {
+    return {game.observation_shape(agent)[0], 2, 2};
+  }
+  void observe(int agent, std::span<float> out) const override {
+    std::vector<float> flat(static_cast<std::size_t>(game.observation_shape(agent)[0]));
+    game.observe(agent, flat);
+    for (std::size_t k = 0; k < flat.size(); ++k) std::fill_n(out.begin() + 4 * k, 4, flat[k]);
+  }
+};
+
+TEST(TeamQLearner, ConvolutionalUtilitiesOnImageObservationsReachThePublishedValues) {
+  const auto model = two_step();
+  TwoStepAsPlanes probe(model);
+  ASSERT_EQ(TeamLayout::of(probe).observation_image.size(), 3u);
+  for (Mixing m : {Mixing::Monotonic, Mixing::Sum}) {
+    TeamQDef def = two_step_def(m);
+    def.network = nn::parse_network_def(
+        "{layers: [{conv: 8, kernel: 2, activation: relu}, {dense: 32, activation: relu}]}");
+    TeamQLearner learner(probe, def);
+    // The shared network's input: the observation's planes and one id plane per agent.
+    const nn::Shape in = learner.agents().input_shape();
+    EXPECT_EQ(in, (nn::Shape{probe.observation_shape(0)[0] + 2, 2, 2}));
+    std::vector<float> obs(static_cast<std::size_t>(in.size() - 8)),
+        x(static_cast<std::size_t>(in.size()));
+    Rng reset_rng(0);
+    probe.reset(reset_rng);
+    probe.observe(1, obs);
+    learner.agents().encode(1, obs, x);
+    EXPECT_EQ(std::vector<float>(x.end() - 8, x.end()),
+              (std::vector<float>{0, 0, 0, 0, 1, 1, 1, 1}))
+        << "agent 1's id plane is all ones, agent 0's all zeros";
+    testing::TempDir dir;
+    TwoStepAsPlanes env(model);
+    const RngStreams rngs(0);
+    RunContext ctx(env, rngs, {1, 500}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<TwoStepAsPlanes>(model); });
+    learner.run(ctx);
+    ctx.finish();
+    EXPECT_EQ(testing::metric(ctx, "eval_return_mean"), m == Mixing::Monotonic ? 8.0 : 7.0)
+        << "mixing " << static_cast<int>(m);
   }
 }
 

@@ -7,7 +7,7 @@ namespace marl::team {
 namespace {
 
 TEST(TeamReplay, StoresEveryAgentsPartOfAStep) {
-  TeamLayout layout{2, 3, 4, 2};
+  TeamLayout layout{2, 3, 4, 2, {}, {}};
   rl::ReplayDef def;
   def.capacity = 2;
   TeamReplay replay(def, layout);
@@ -45,7 +45,7 @@ TEST(TeamReplay, PrioritizedSamplingFavoursLargeErrors) {
   def.capacity = 4;
   def.prioritized = true;
   def.alpha = 1;
-  TeamReplay replay(def, TeamLayout{1, 1, 1, 1});
+  TeamReplay replay(def, TeamLayout{1, 1, 1, 1, {}, {}});
   const std::vector<float> o{0};
   const std::vector<int> a{0};
   const std::vector<double> r{0};

@@ -46,6 +46,7 @@ std::unique_ptr<Environment> make(const std::string& domain) {
   d.rows = 2;
   d.cols = 3;
   d.cell_size = 250;
+  d.communication = sim::Communication::Range;
   d.comm_range = 300;
   return std::make_unique<sim::UavTeam>(std::make_shared<const sim::UavTeamModel>(d));
 }

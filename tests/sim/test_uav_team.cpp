@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -68,7 +70,16 @@ std::uint64_t episode_hash(const UavTeamDef& def, std::uint64_t seed, int* decis
       fnv.add(env.world().energy(i));
     }
     for (int r = 0; r < def.rows; ++r) {
-      for (int c = 0; c < def.cols; ++c) fnv.add(env.age(r, c));
+      for (int c = 0; c < def.cols; ++c) {
+        fnv.add(env.age(r, c));
+        // Beliefs and health enter only where they can differ from the truth and the start, so
+        // the still-air episode keeps the hash it had before they existed.
+        if (def.communication == Communication::Unlimited && def.comm_drop == 0) continue;
+        for (int i = 0; i < env.num_agents(); ++i) fnv.add(env.belief(i, r, c));
+      }
+    }
+    if (def.has_failures()) {
+      for (int i = 0; i < env.num_agents(); ++i) fnv.add(env.sensor_ok(i) + 2 * env.actuator_ok(i));
     }
     for (double r : rewards) fnv.add(r);
   } while (!status.terminated && !status.truncated);
@@ -89,7 +100,42 @@ TEST(UavTeam, GoldenHashOfAThreeVehicleEpisode) {
   if (!f.avx) {
     EXPECT_EQ(h, 5554774268622191514ull) << "x86-64 (SSE2) golden; got " << h;
   } else if (f.avx512f && f.fma) {
-    EXPECT_EQ(h, 9697329289706128779ull) << "AVX-512 + FMA golden; got " << h;
+    EXPECT_EQ(h, 13514052526883995635ull) << "AVX-512 + FMA golden; got " << h;
+  } else {
+    GTEST_SKIP() << "no golden hash pinned for a build for " << build_cpu_description()
+                 << " (this one: " << h << "); determinism was checked above";
+  }
+}
+
+// The same mission with everything uncertain on: gusts, lossy range-limited links, missed
+// detections and failures. Each draws from the one Rng, in a fixed order.
+UavTeamDef uncertain_three_types() {
+  UavTeamDef d = three_types();
+  d.wind.speed = 3;
+  d.wind.direction = 200;
+  d.wind.gust_intensity = 1.5;
+  d.wind.gust_vertical_intensity = 0.5;
+  d.communication = Communication::Range;
+  d.comm_range = 400;
+  d.comm_drop = 0.2;
+  d.detection_probability = 0.8;
+  d.sensor_failure_rate = 20;
+  d.actuator_failure_rate = 10;
+  return d;
+}
+
+TEST(UavTeam, GoldenHashOfAnUncertainEpisode) {
+  int decisions = 0;
+  const std::uint64_t h = episode_hash(uncertain_three_types(), 7, &decisions);
+  EXPECT_EQ(decisions, 30) << "the patrol crashed";
+  EXPECT_EQ(episode_hash(uncertain_three_types(), 7), h);
+  EXPECT_NE(episode_hash(uncertain_three_types(), 8), h);
+  EXPECT_NE(episode_hash(three_types(), 7), h);
+  const CpuFeatures& f = build_cpu_features();
+  if (!f.avx) {
+    EXPECT_EQ(h, 0ull) << "x86-64 (SSE2) golden; got " << h;
+  } else if (f.avx512f && f.fma) {
+    EXPECT_EQ(h, 393759941091982161ull) << "AVX-512 + FMA golden; got " << h;
   } else {
     GTEST_SKIP() << "no golden hash pinned for a build for " << build_cpu_description()
                  << " (this one: " << h << "); determinism was checked above";
@@ -153,6 +199,7 @@ TEST(UavTeam, RelaysLinkVehiclesBeyondRangeToTheBase) {
   d.rows = 1;
   d.cols = 3;
   d.cell_size = 100;
+  d.communication = Communication::Range;
   d.comm_range = 130;
   d.comm_penalty = 0.5;
   d.decision_seconds = 10;
@@ -199,6 +246,307 @@ TEST(UavTeam, ACrashEndsTheEpisodeWithThePenalty) {
   EXPECT_EQ(env.world().crash(0), Crash::Collision);
   EXPECT_LT(r[0] + r[1], -50);
   EXPECT_THROW(env.step(std::vector<int>{0, 0}, r, rng), std::logic_error);
+}
+
+// Every cell's true age is the smallest of the vehicles' beliefs, whatever the links: a belief
+// only ever takes values some vehicle saw, and the vehicle that saw a cell last holds the truth.
+void expect_truth_is_the_least_belief(const UavTeam& env) {
+  const UavTeamDef& d = env.model().def();
+  for (int r = 0; r < d.rows; ++r) {
+    for (int c = 0; c < d.cols; ++c) {
+      double least = env.belief(0, r, c);
+      for (int i = 1; i < env.num_agents(); ++i) least = std::min(least, env.belief(i, r, c));
+      ASSERT_DOUBLE_EQ(least, env.age(r, c)) << "cell " << r << "," << c;
+    }
+  }
+}
+
+TEST(UavTeamBeliefs, UnlimitedCommunicationKeepsEveryBeliefEqualToTheTruth) {
+  UavTeam env(std::make_shared<const UavTeamModel>(three_types()));
+  Rng rng(3);
+  env.reset(rng);
+  std::vector<int> a(3);
+  std::vector<double> r(3);
+  for (int k = 0; k < 30; ++k) {
+    env.heuristic_action(a);
+    env.step(a, r, rng);
+    for (int i = 0; i < 3; ++i) {
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 4; ++col) {
+          ASSERT_EQ(env.belief(i, row, col), env.age(row, col)) << "decision " << k;
+        }
+      }
+      EXPECT_TRUE(env.linked(i));
+    }
+  }
+  EXPECT_GT(env.messages_sent(), 0);
+  EXPECT_EQ(env.messages_lost(), 0);
+}
+
+// Two multi-rotors over a row of four 100 m cells, each seeing only the cell under it.
+UavTeamDef row_of_cells(int vehicles, int cols) {
+  UavTeamDef d;
+  d.team.assign(static_cast<std::size_t>(vehicles), "multirotor");
+  d.rows = 1;
+  d.cols = cols;
+  d.cell_size = 100;
+  d.sensor_radius = 40;
+  d.decision_seconds = 10;
+  d.communication = Communication::Range;
+  return d;
+}
+
+TEST(UavTeamBeliefs, WithoutLinksBeliefsDivergeFromTheTruth) {
+  UavTeamDef d = row_of_cells(2, 4);
+  d.comm_range = 0;
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  Rng rng(0);
+  env.reset(rng);
+  std::vector<double> r(2);
+  // Vehicle 0 stays over the base cell; vehicle 1 flies to cell 2 and stays there.
+  for (int a1 : {UavTeam::kEast, UavTeam::kEast, UavTeam::kLoiter}) {
+    env.step(std::vector<int>{UavTeam::kLoiter, a1}, r, rng);
+    expect_truth_is_the_least_belief(env);
+  }
+  EXPECT_FALSE(env.hears(0, 1));
+  EXPECT_FALSE(env.linked(1));
+  EXPECT_DOUBLE_EQ(env.age(0, 2), 0.0);          // vehicle 1 is over it
+  EXPECT_NEAR(env.belief(0, 0, 2), 30.0, 1e-9);  // vehicle 0 has never seen it
+  EXPECT_DOUBLE_EQ(env.age(0, 0), 0.0);          // vehicle 0 is over the base cell
+  EXPECT_GT(env.belief(1, 0, 0), 10.0);          // vehicle 1 left it two decisions ago
+  EXPECT_NEAR(env.belief(1, 0, 3), 30.0, 1e-9);  // nobody has seen cell 3
+  EXPECT_NEAR(env.age(0, 3), 30.0, 1e-9);
+  // The decentralized observation reads the belief: vehicle 0's 3 x 3 window holds cell 1 east
+  // of its own at the age vehicle 0 believes, not the truth.
+  std::vector<float> obs(static_cast<std::size_t>(env.observation_shape(0)[0]));
+  env.observe(0, obs);
+  const float scale = static_cast<float>(d.decision_seconds * 4);
+  EXPECT_FLOAT_EQ(obs[9 + 4 + 5], static_cast<float>(env.belief(0, 0, 1)) / scale);
+  EXPECT_FLOAT_EQ(obs[9], 0.0f) << "the other vehicle is not heard";
+}
+
+TEST(UavTeamBeliefs, RelaysJoinTwoVehiclesOutOfRangeOfEachOther) {
+  UavTeamDef d = row_of_cells(3, 5);
+  d.comm_range = 130;  // a neighbour cell away (100 m), not two (200 m)
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  Rng rng(0);
+  env.reset(rng);
+  std::vector<double> r(3);
+  const auto step = [&](int a0, int a1, int a2) {
+    env.step(std::vector<int>{a0, a1, a2}, r, rng);
+    expect_truth_is_the_least_belief(env);
+  };
+  // Fan out to cells 2, 3 and 4: 0 and 2 are 200 m apart, 1 sits between them.
+  const int e = UavTeam::kEast, l = UavTeam::kLoiter;
+  step(e, e, e);
+  step(e, e, e);
+  step(l, e, e);
+  step(l, l, e);
+  step(l, l, l);
+  const auto x = [&](int i) { return env.world().body(i).position.x(); };
+  ASSERT_NEAR(x(0), 250, 5);
+  ASSERT_NEAR(x(1), 350, 5);
+  ASSERT_NEAR(x(2), 450, 5);
+  EXPECT_GT((env.world().body(0).position - env.world().body(2).position).norm(), 130);
+  EXPECT_TRUE(env.hears(0, 2)) << "relayed through vehicle 1";
+  EXPECT_FALSE(env.linked(0)) << "the base is 200 m from the nearest vehicle";
+  EXPECT_DOUBLE_EQ(env.belief(0, 0, 4), 0.0);  // what vehicle 2 sees, vehicle 0 knows
+  // Vehicle 1 goes home: the chain breaks, and 0 no longer learns what 2 sees.
+  step(l, UavTeam::kBase, l);
+  step(l, UavTeam::kBase, l);
+  step(l, UavTeam::kBase, l);
+  EXPECT_FALSE(env.hears(0, 2));
+  EXPECT_TRUE(env.linked(1));
+  EXPECT_DOUBLE_EQ(env.age(0, 4), 0.0);
+  EXPECT_GT(env.belief(0, 0, 4), 10.0);
+}
+
+TEST(UavTeamBeliefs, MessagesAreLostWithTheDropProbability) {
+  UavTeamDef d = three_types();
+  d.comm_drop = 0.3;
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  Rng rng(5);
+  env.reset(rng);
+  std::vector<int> a(3);
+  std::vector<double> r(3);
+  bool some_belief_lags = false;
+  for (int k = 0; k < 30; ++k) {
+    env.heuristic_action(a);
+    env.step(a, r, rng);
+    expect_truth_is_the_least_belief(env);
+    for (int i = 0; i < 3; ++i) some_belief_lags |= env.belief(i, 1, 1) != env.age(1, 1);
+  }
+  // 6 links (3 vehicles and the base) per exchange, 10 exchanges per decision, plus the reset's.
+  ASSERT_EQ(env.messages_sent(), 6 * (30 * 10 + 1));
+  const double n = static_cast<double>(env.messages_sent());
+  const double lost = static_cast<double>(env.messages_lost()) / n;
+  EXPECT_NEAR(lost, 0.3, 4 * std::sqrt(0.3 * 0.7 / n));
+  EXPECT_TRUE(some_belief_lags);
+}
+
+// A lone multi-rotor hovering over the base cell: the pass that begins at reset is detected
+// with detection_probability, and a detected cell stays seen (age 0) for the whole pass.
+TEST(UavTeamUncertainty, CellsAreDetectedWithTheDetectionProbability) {
+  UavTeamDef d;
+  d.team = {"multirotor"};
+  d.decision_seconds = 1;
+  d.detection_probability = 0.6;
+  const auto model = std::make_shared<const UavTeamModel>(d);
+  const int trials = 400;
+  int detected = 0;
+  std::vector<double> r(1);
+  for (int t = 0; t < trials; ++t) {
+    UavTeam env(model);
+    Rng rng(static_cast<std::uint64_t>(t));
+    env.reset(rng);
+    env.step(std::vector<int>{UavTeam::kLoiter}, r, rng);
+    ASSERT_EQ(env.passes(), 1);
+    const double a = env.age(0, 0);
+    ASSERT_TRUE(a == 0.0 || std::abs(a - 1.0) < 1e-9) << a;
+    detected += a == 0.0;
+    ASSERT_EQ(env.detections(), a == 0.0 ? 1 : 0);
+  }
+  const double p = static_cast<double>(detected) / trials;
+  EXPECT_NEAR(p, 0.6, 4 * std::sqrt(0.6 * 0.4 / trials));
+}
+
+TEST(UavTeamUncertainty, PartsFailAtTheirRatesAndTheBaseRepairsThem) {
+  UavTeamDef d;
+  d.team = {"multirotor"};
+  d.decision_seconds = 5;
+  d.sensor_failure_rate = 360;    // per hour: 1 - exp(-0.5) = 0.393 per 5 s decision
+  d.actuator_failure_rate = 144;  // 1 - exp(-0.2) = 0.181
+  const auto model = std::make_shared<const UavTeamModel>(d);
+  EXPECT_NEAR(model->sensor_failure_per_decision(), 1 - std::exp(-0.5), 1e-12);
+  EXPECT_NEAR(model->actuator_failure_per_decision(), 1 - std::exp(-0.2), 1e-12);
+  const int trials = 300;
+  int sensors = 0, actuators = 0;
+  std::vector<double> r(1);
+  std::vector<std::uint8_t> mask(UavTeam::kNumActions);
+  for (int t = 0; t < trials; ++t) {
+    UavTeam env(model);
+    Rng rng(static_cast<std::uint64_t>(1000 + t));
+    env.reset(rng);
+    env.step(std::vector<int>{UavTeam::kEast}, r, rng);  // away from the base by its end
+    ASSERT_FALSE(env.world().at_base(0));
+    sensors += !env.sensor_ok(0);
+    actuators += !env.actuator_ok(0);
+    if (env.actuator_ok(0)) continue;
+    // A failed actuator may only go home; asked to fly on, it flies home, and is repaired there.
+    env.action_mask(0, mask);
+    EXPECT_EQ(mask, (std::vector<std::uint8_t>{0, 0, 0, 0, 0, 1}));
+    for (int k = 0; k < 4 && !env.actuator_ok(0); ++k) {
+      env.step(std::vector<int>{UavTeam::kEast}, r, rng);
+    }
+    EXPECT_TRUE(env.actuator_ok(0) && env.sensor_ok(0)) << "not repaired at the base";
+    EXPECT_TRUE(env.world().at_base(0));
+  }
+  const double ps = 1 - std::exp(-0.5), pa = 1 - std::exp(-0.2);
+  EXPECT_NEAR(static_cast<double>(sensors) / trials, ps, 4 * std::sqrt(ps * (1 - ps) / trials));
+  EXPECT_NEAR(static_cast<double>(actuators) / trials, pa, 4 * std::sqrt(pa * (1 - pa) / trials));
+}
+
+TEST(UavTeamUncertainty, AFailedSensorSeesNothingAndHealthIsObserved) {
+  UavTeamDef d;
+  d.team = {"multirotor"};
+  d.rows = 1;
+  d.cols = 3;
+  d.cell_size = 100;
+  d.sensor_radius = 40;
+  d.sensor_failure_rate = 3.6e6;  // fails in the first decision for certain (1 - e^-10000)
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  Rng rng(0);
+  env.reset(rng);
+  EXPECT_EQ(env.observation_shape(0), std::vector<int>{9 + 9 + 2});
+  EXPECT_EQ(env.state_shape(), std::vector<int>{9 + 3 + 2});
+  std::vector<double> r(1);
+  env.step(std::vector<int>{UavTeam::kEast}, r, rng);
+  ASSERT_FALSE(env.sensor_ok(0));
+  env.step(std::vector<int>{UavTeam::kEast}, r, rng);  // over cell 2, blind
+  EXPECT_NEAR(env.age(0, 2), 20.0, 1e-9);
+  std::vector<float> obs(20), state(14);
+  env.observe(0, obs);
+  env.state(state);
+  EXPECT_FLOAT_EQ(obs[18], 1.0f);  // actuator
+  EXPECT_FLOAT_EQ(obs[19], 0.0f);  // sensor
+  EXPECT_FLOAT_EQ(state[13], 0.0f);
+}
+
+// The map's pixel (h, w) is centred at (x + (w + 1/2 - W/2) 2R/W, y + (h + 1/2 - H/2) 2R/H)
+// around the vehicle at (x, y).
+TEST(UavTeamObservations, MapsAreTheBeliefsAndTeamAroundTheVehicle) {
+  UavTeamDef d = row_of_cells(2, 4);
+  d.rows = 2;
+  d.comm_range = 500;
+  d.observation = ObservationKind::Map;
+  d.map_height = 16;
+  d.map_width = 16;
+  d.map_radius = 200;  // 25 m pixels
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  Rng rng(0);
+  env.reset(rng);
+  ASSERT_EQ(env.observation_shape(0), (std::vector<int>{5, 16, 16}));
+  std::vector<double> r(2);
+  env.step(std::vector<int>{UavTeam::kLoiter, UavTeam::kEast}, r, rng);
+  env.step(std::vector<int>{UavTeam::kLoiter, UavTeam::kLoiter}, r, rng);
+  std::vector<float> map(5 * 16 * 16);
+  env.observe(0, map);
+  const Vec3 own = env.world().body(0).position;
+  const auto plane = [&](int channel, int h, int w) {
+    return map[static_cast<std::size_t>((channel * 16 + h) * 16 + w)];
+  };
+  const double scale = 10.0 * 8;  // decision_seconds x cells
+  int outside = 0, base = 0;
+  for (int h = 0; h < 16; ++h) {
+    for (int w = 0; w < 16; ++w) {
+      const double x = own.x() + (w + 0.5 - 8) * 25, y = own.y() + (h + 0.5 - 8) * 25;
+      const bool out = x < 0 || y < 0 || x >= 400 || y >= 200;
+      EXPECT_EQ(plane(3, h, w), out ? 1.0f : 0.0f) << h << "," << w;
+      outside += out;
+      const double age =
+          out ? 0.0 : env.belief(0, static_cast<int>(y / 100), static_cast<int>(x / 100));
+      EXPECT_FLOAT_EQ(plane(0, h, w), static_cast<float>(age / scale)) << h << "," << w;
+      const bool in_base = std::hypot(x - 50, y - 50) <= 25;
+      EXPECT_EQ(plane(2, h, w), in_base ? 1.0f : 0.0f);
+      base += in_base;
+      EXPECT_FLOAT_EQ(plane(4, h, w), static_cast<float>(env.world().energy_fraction(0)));
+    }
+  }
+  EXPECT_GT(outside, 0);
+  EXPECT_GT(base, 0);
+  // Cell (1, 0), north of the base, was never seen: its pixels hold 20 s.
+  EXPECT_FLOAT_EQ(plane(0, 11, 7), static_cast<float>(20.0 / scale));
+  // The team-mate, heard, about 100 m east: one pixel, in the column of its offset.
+  const Vec3 mate = env.world().body(1).position;
+  ASSERT_NEAR(mate.x() - own.x(), 100, 5);
+  const int mw = static_cast<int>(std::floor((mate.x() - own.x()) / 25 + 8));
+  const int mh = static_cast<int>(std::floor((mate.y() - own.y()) / 25 + 8));
+  EXPECT_EQ(mw, 12);
+  float ones = 0;
+  for (int k = 0; k < 256; ++k) ones += map[256 + static_cast<std::size_t>(k)];
+  EXPECT_EQ(ones, 1.0f);
+  EXPECT_EQ(plane(1, mh, mw), 1.0f);
+}
+
+TEST(UavTeamObservations, AMapShowsOnlyTheTeamMatesHeard) {
+  UavTeamDef d = row_of_cells(2, 3);
+  d.comm_range = 0;
+  d.observation = ObservationKind::Map;
+  d.map_channels = {MapChannel::Teammates};
+  d.map_radius = 150;
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  Rng rng(0);
+  env.reset(rng);
+  std::vector<float> map(256);
+  env.observe(0, map);
+  EXPECT_EQ(std::count(map.begin(), map.end(), 1.0f), 0) << "no links at range 0";
+  UavTeamDef heard = d;
+  heard.comm_range = 100;
+  UavTeam env2(std::make_shared<const UavTeamModel>(heard));
+  env2.reset(rng);
+  env2.observe(0, map);
+  EXPECT_EQ(std::count(map.begin(), map.end(), 1.0f), 1);
+  EXPECT_EQ(map[8 * 16 + 8], 1.0f) << "10 m above: the centre pixel";
 }
 
 TEST(VehicleFile, TheShippedFileHoldsTheBuiltInModels) {
