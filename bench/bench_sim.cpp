@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <ode/ode.h>
 
+#include "core/vector_environment.hpp"
 #include "sim/uav_team.hpp"
 
 namespace {
@@ -44,20 +45,13 @@ void BM_TeamWorld(benchmark::State& state) {
 }
 BENCHMARK(BM_TeamWorld)->MinTime(1.0);
 
-void BM_MissionEnvironment(benchmark::State& state) {
-  UavTeamDef d;
-  d.team = {"multirotor", "helicopter", "fixed_wing"};
-  d.rows = 3;
-  d.cols = 4;
-  d.cell_size = 250;
-  d.sensor_radius = 130;
-  d.decision_seconds = 10;
-  d.max_decisions = 30;
+// The scripted patrol on the mission `d`, episode after episode.
+void fly_the_patrol(benchmark::State& state, const UavTeamDef& d) {
   UavTeam env(std::make_shared<const UavTeamModel>(d));
   marl::Rng rng(1);
   env.reset(rng);
-  std::vector<int> a(3);
-  std::vector<double> r(3);
+  std::vector<int> a(d.team.size());
+  std::vector<double> r(a.size());
   long decisions = 0;
   for (auto _ : state) {
     env.heuristic_action(a);
@@ -67,6 +61,18 @@ void BM_MissionEnvironment(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = benchmark::Counter(
       static_cast<double>(decisions) * d.decision_seconds, benchmark::Counter::kIsRate);
+}
+
+void BM_MissionEnvironment(benchmark::State& state) {
+  UavTeamDef d;
+  d.team = {"multirotor", "helicopter", "fixed_wing"};
+  d.rows = 3;
+  d.cols = 4;
+  d.cell_size = 250;
+  d.sensor_radius = 130;
+  d.decision_seconds = 10;
+  d.max_decisions = 30;
+  fly_the_patrol(state, d);
 }
 BENCHMARK(BM_MissionEnvironment)->MinTime(1.0);
 
@@ -94,23 +100,34 @@ UavTeamDef eight_over_ten_by_ten() {
 }
 
 void BM_MissionEightVehicles(benchmark::State& state) {
-  const UavTeamDef d = eight_over_ten_by_ten();
-  UavTeam env(std::make_shared<const UavTeamModel>(d));
-  marl::Rng rng(1);
-  env.reset(rng);
-  std::vector<int> a(8);
-  std::vector<double> r(8);
-  long decisions = 0;
-  for (auto _ : state) {
-    env.heuristic_action(a);
-    const marl::StepStatus s = env.step(a, r, rng);
-    ++decisions;
-    if (s.terminated || s.truncated) env.reset(rng);
-  }
-  state.counters["real_time_factor"] = benchmark::Counter(
-      static_cast<double>(decisions) * d.decision_seconds, benchmark::Counter::kIsRate);
+  fly_the_patrol(state, eight_over_ten_by_ten());
 }
 BENCHMARK(BM_MissionEightVehicles)->MinTime(2.0);
+
+// Vectorised collection: 4 copies of the 8-vehicle mission stepped together by 1 or 2 threads
+// (core/vector_environment.hpp), each copy on its own stream; env_steps counts decisions of all
+// copies.
+void BM_VectorMission(benchmark::State& state) {
+  const auto model = std::make_shared<const UavTeamModel>(eight_over_ten_by_ten());
+  const int copies = 4;
+  marl::VectorEnvironment envs([&] { return std::make_unique<UavTeam>(model); }, copies, 1,
+                               static_cast<int>(state.range(0)));
+  envs.reset();
+  std::vector<int> a(8 * copies);
+  std::vector<double> r(a.size());
+  std::vector<marl::StepStatus> status(copies);
+  long steps = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < copies; ++k) {
+      envs.env(k).heuristic_action(std::span(a).subspan(static_cast<std::size_t>(8 * k), 8));
+    }
+    envs.step(a, r, status);
+    steps += copies;
+  }
+  state.counters["env_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_VectorMission)->Arg(1)->Arg(2)->MinTime(2.0)->UseRealTime();
 
 // One observation of vehicle 0 after a few decisions of the 8-vehicle mission: argument 0 is
 // the feature vector, 16 and 32 the map of 5 planes at that side.

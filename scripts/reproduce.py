@@ -2,14 +2,15 @@
 """Rerun every experiment behind docs/results.md and regenerate it, with its figures.
 
     scripts/reproduce.py [--out results/reproduce] [--workers N] [--marl-run PATH]
-                         [--doc docs/results.md] [--figures docs/figures]
+                         [--doc docs/results.md] [--figures docs/figures] [--section mission]
 
 Runs the single configs (value iteration, TBVI, BlocksWorld, NFQ, DQN) and the sweeps of the
 report's Figures 12-17 and of CartPole through scripts/sweep.py (local backend, N workers),
 plots them with scripts/plot.py and writes the document from the runs' summary.json and
 curves.csv alone: no number in it is typed by hand. Finished runs are kept (sweep.py skips
 them), so an interrupted reproduction resumes; delete --out to start afresh. On a 2-core machine
-the whole set takes about 50 minutes.
+the whole set takes about 100 minutes; `--section mission` runs only the UAV mission's
+experiments (about 45 minutes) and replaces that section of the existing page.
 """
 
 import argparse
@@ -47,11 +48,21 @@ SINGLES = [
     ("pst4_one_sweep", "configs/pst3.yaml",
      ["environment.agents=4", "algorithm.max_iterations=1", "algorithm.threads=1"]),
 ]
+TEAM2, TEAM4 = "multirotor,helicopter", "multirotor,helicopter,fixed_wing,multirotor"
+TEAM8 = TEAM4 + "," + TEAM4
+# One episode of the scripted patrol per team size over range-limited links, for its last frame.
+MISSION_SINGLES = [
+    (f"uav_area10_frame{len(t.split(','))}", "configs/uav_area10_patrol.yaml",
+     [f"environment.team={t}", "environment.communication=range", "environment.comm_range=250",
+      "evaluation.episodes=1", "evaluation.video=true"])
+    for t in (TEAM2, TEAM4, TEAM8)]
+MISSION_SWEEPS = ["uav_team6x6", "uav_team6x6_cnn", "uav_team6x6_baselines", "uav_team6x6_comm",
+                  "uav_area10", "uav_area10_dqn", "uav_area10_baselines"]
 SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
           "uav_baselines", "team_rendezvous", "two_step", "pg_rendezvous", "pg_two_step",
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
-          "pst_dqn", "pst_team", "pst_pg", "pst_tbvi"]
+          "pst_dqn", "pst_team", "pst_pg", "pst_tbvi"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -817,6 +828,129 @@ VDN beats the scripted patrol on {wins} of {len(vdn)} seeds, IQL on {iql_wins} o
 """
 
 
+def section_mission(out, marl_run, figures, doc):
+    """The surveillance mission at the report's scale: maps and a CNN against feature vectors,
+    the price of limited communication, and 2, 4 and 8 vehicles over 10 x 10 cells."""
+    def ret(r):
+        return r["metrics"]["eval_return_mean"]
+
+    def rate(g):
+        return intc(np.mean([r["metrics"]["steps"] / r["summary"]["wall_time_s"] for r in g]))
+
+    def wall(g):
+        return f"{np.mean([r['summary']['wall_time_s'] for r in g]):.0f}"
+
+    features = sweep_groups(out, "uav_team6x6")["algorithm.type=vdn"]
+    cnn = sweep_groups(out, "uav_team6x6_cnn")["algorithm.type=vdn"]
+    base = sweep_groups(out, "uav_team6x6_baselines")
+    patrol, rand = base["algorithm.policy=heuristic"], base["algorithm.policy=random"]
+    cfg, cnn_cfg = features[0]["config"], cnn[0]["config"]["environment"]
+    seed_rows = [f"| {f['summary']['seed']} | {ret(f):.1f} | {ret(c):.1f} | {ret(p):.1f} | {ret(q):.1f} |"
+                 for f, c, p, q in zip(features, cnn, patrol, rand)]
+    summary_rows = [f"| {name} | {ci([ret(r) for r in g])[0]} | {s} | {w} |"
+                    for name, g, s, w in (
+                        ("VDN, feature vectors", features, rate(features), wall(features)),
+                        ("VDN, maps through a CNN", cnn, rate(cnn), wall(cnn)),
+                        ("scripted patrol", patrol, "", ""), ("random", rand, "", ""))]
+    cnn_wins = sum(ret(c) > ret(f) for c, f in zip(cnn, features))
+    cnn_beats_patrol = sum(ret(c) > ret(p) for c, p in zip(cnn, patrol))
+    feat_beats_patrol = sum(ret(f) > ret(p) for f, p in zip(features, patrol))
+
+    comm = sweep_groups(out, "uav_team6x6_comm")
+    comm_rows = []
+    for label, g in comm.items():
+        metres = int(label.split("environment.comm_range=")[1].split(",")[0])
+        what = ("the whole area: every belief is the truth" if metres >= 10000 else
+                "no links: each vehicle knows what it saw" if metres == 0 else
+                f"{metres} m, relayed")
+        comm_rows.append(f"| {intc(metres)} m | {what} | {ci([ret(r) for r in g])[0]} | "
+                         f"{', '.join(f'{ret(r):.1f}' for r in g)} |")
+
+    area = sweep_groups(out, "uav_area10")
+    dqn = sweep_groups(out, "uav_area10_dqn")
+    area_base = sweep_groups(out, "uav_area10_baselines")
+    area_rows = []
+    for team in (TEAM2, TEAM4, TEAM8):
+        n = len(team.split(","))
+        cells = [("vdn", area.get(f"environment.team={team},algorithm.type=vdn")),
+                 ("dqn (joint action)", dqn.get(f"environment.team={team},algorithm.type=dqn")),
+                 ("scripted patrol", area_base.get(f"environment.team={team},algorithm.policy=heuristic")),
+                 ("random", area_base.get(f"environment.team={team},algorithm.policy=random"))]
+        for name, g in cells:
+            if g is None:
+                continue
+            learned = name in ("vdn", "dqn (joint action)")
+            area_rows.append(f"| {n} | {name} | {ci([ret(r) for r in g])[0]} | "
+                             f"{rate(g) if learned else ''} | {wall(g) if learned else ''} |")
+    refused = refusal(marl_run, "configs/uav_area10.yaml",
+                      [f"environment.team={TEAM8}", "algorithm.type=dqn"])
+    area_cfg = next(iter(area.values()))[0]["config"]
+    frames = []
+    for t in (TEAM2, TEAM4, TEAM8):
+        n = len(t.split(","))
+        name = f"uav_area10_n{n}"
+        (figures / f"{name}.png").write_bytes(
+            (out / "runs" / f"uav_area10_frame{n}" / "evaluation.png").read_bytes())
+        frames.append(f"![{n} vehicles, the patrol's last frame]({fig_link(figures, doc, name)})")
+    return f"""## The surveillance mission at the report's scale
+
+```sh
+scripts/sweep.py configs/sweeps/uav_team6x6.yaml             # VDN on feature vectors, 3 seeds
+scripts/sweep.py configs/sweeps/uav_team6x6_cnn.yaml         # VDN on maps through a CNN
+scripts/sweep.py configs/sweeps/uav_team6x6_baselines.yaml   # scripted patrol and random
+scripts/sweep.py configs/sweeps/uav_team6x6_comm.yaml        # the price of limited links
+scripts/sweep.py configs/sweeps/uav_area10.yaml              # 2, 4, 8 vehicles over 10 x 10
+scripts/sweep.py configs/sweeps/uav_area10_dqn.yaml          # joint-action DQN where it fits
+scripts/sweep.py configs/sweeps/uav_area10_baselines.yaml
+```
+
+**Maps and a CNN against feature vectors.** A team of {cfg['environment']['team'].replace(',', ', ')}
+over {cfg['environment']['rows']} x {cfg['environment']['cols']} cells of {cfg['environment']['cell_size']:g} m,
+{intc(cfg['algorithm']['total_steps'])} decisions of VDN training each (`configs/uav_team6x6.yaml`: the
+own state, the team-mates heard and the believed ages of the 3 x 3 cells around;
+`configs/uav_team6x6_cnn.yaml`: {len(cnn_cfg['map_channels'].split(','))} planes of
+{cnn_cfg['map_height']} x {cnn_cfg['map_width']} pixels reaching {cnn_cfg['map_radius']:g} m around each
+vehicle, {cnn_cfg['map_channels'].replace(',', ', ')}, through two conv layers). Team return per
+episode, mean of the same {features[0]['metrics']['eval_episodes']} evaluation episodes per seed:
+
+| seed | VDN, features | VDN, CNN on maps | scripted patrol | random |
+| --- | --- | --- | --- | --- |
+{chr(10).join(seed_rows)}
+
+| policy | team return [95% t] | env steps/s | wall time (s) |
+| --- | --- | --- | --- |
+{chr(10).join(summary_rows)}
+
+The CNN beats the feature vectors on {cnn_wins} of {len(cnn)} seeds; against the scripted patrol
+the CNN wins on {cnn_beats_patrol} of {len(cnn)} seeds and the feature vectors on
+{feat_beats_patrol} of {len(features)}.
+
+**The price of limited communication.** The feature-vector learner of the first table with the
+age maps exchanged only over links (`communication: range`, no penalty for unlinked vehicles,
+so the reward is the same):
+
+| link range | what the vehicles share | team return [95% t] | per seed |
+| --- | --- | --- | --- |
+{chr(10).join(comm_rows)}
+
+**2, 4 and 8 vehicles over {area_cfg['environment']['rows']} x {area_cfg['environment']['cols']} cells**
+(`configs/uav_area10.yaml`: {intc(area_cfg['algorithm']['total_steps'])} decisions; teams
+{TEAM2}, {TEAM4} and the four twice; 3 seeds; env steps/s and wall time are whole runs on one
+core, two at a time):
+
+| vehicles | policy | team return [95% t] | env steps/s | wall time (s) |
+| --- | --- | --- | --- | --- |
+{chr(10).join(area_rows)}
+| 8 | dqn (joint action) | refused: {refused} | | |
+
+The scripted patrol's last frame for each team size over links of 250 m (cells shaded by true
+age; each cell's strip of squares: each vehicle's believed age, in the vehicle's colour; lines:
+links in range at the last exchange):
+
+{chr(10).join(frames)}
+"""
+
+
 def section_pst(runs, peaks, out, figures, doc):
     def wall(r):
         return r["summary"]["wall_time_s"]
@@ -958,6 +1092,17 @@ reports as diverged (`Tbvi.DivergenceIsReportedAsSuch`) instead of converged.
 """
 
 
+def replace_section(text, section):
+    """`text` with the section of the same "## " heading as `section` replaced by it (appended
+    where there is none)."""
+    heading = section.split("\n", 1)[0]
+    start = text.find(heading + "\n")
+    if start < 0:
+        return text.rstrip("\n") + "\n\n" + section
+    end = text.find("\n## ", start + len(heading))
+    return text[:start] + section + ("\n" + text[end + 1:] if end >= 0 else "")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default=str(ROOT / "results/reproduce"))
@@ -965,6 +1110,8 @@ def main(argv=None):
     parser.add_argument("--marl-run", default=os.environ.get("MARL_RUN"))
     parser.add_argument("--doc", default=str(ROOT / "docs/results.md"))
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
+    parser.add_argument("--section", choices=["mission"],
+                        help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
     if not marl_run.is_file():
@@ -972,9 +1119,18 @@ def main(argv=None):
                          "scripts/quickstart.sh or pass --marl-run")
     out, doc, figures = Path(args.out), Path(args.doc), Path(args.figures)
     figures.mkdir(parents=True, exist_ok=True)
+    if args.section == "mission":
+        for name, config, overrides in MISSION_SINGLES:
+            run_single(marl_run, out, name, config, overrides)
+        for name in MISSION_SWEEPS:
+            run_sweep(marl_run, out, name, args.workers)
+        doc.write_text(replace_section(doc.read_text(),
+                                       section_mission(out, marl_run, figures, doc)))
+        log(f"replaced its section of {doc}")
+        return 0
 
     peaks = {}
-    for name, config, overrides in SINGLES:
+    for name, config, overrides in SINGLES + MISSION_SINGLES:
         peaks[name] = run_single(marl_run, out, name, config, overrides)
     for name in SWEEPS:
         run_sweep(marl_run, out, name, args.workers)
@@ -995,7 +1151,8 @@ page and `docs/figures/`. Every number below comes from a run's
 
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
         "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc) + \
-        "\n" + section_uav4(out) + "\n" + section_scale(out, marl_run) + "\n" + \
+        "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
+        section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")

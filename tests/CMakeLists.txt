@@ -15,6 +15,7 @@ add_executable(marl_tests
   core/test_joint_action_space.cpp
   core/test_results.cpp
   core/test_rng.cpp
+  core/test_vector_environment.cpp
   envs/test_blocksworld.cpp
   envs/test_cartpole.cpp
   envs/test_gridworld.cpp

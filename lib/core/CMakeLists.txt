@@ -16,6 +16,7 @@ add_library(marl_core STATIC
   schema.cpp
   sections.cpp
   text.cpp
+  vector_environment.cpp
   ${MARL_VERSION_CPP})
 add_dependencies(marl_core marl_version_stamp)
 target_include_directories(marl_core PUBLIC ${PROJECT_SOURCE_DIR}/lib)

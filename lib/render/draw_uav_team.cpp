@@ -69,13 +69,29 @@ cv::Mat uav_team(const sim::UavTeam& env, int size) {
                      static_cast<int>(y0 + (d.rows * d.cell_size - p.y()) * scale));
   };
   const double full_age = d.decision_seconds * env.model().num_cells();
+  const auto shade = [&](double age) {
+    const double a = std::min(1.0, age / full_age);
+    return cv::Scalar(255 * (1 - a), 255 * (1 - 0.8 * a), 255);
+  };
+  // Where beliefs can differ from the truth, each cell's bottom strip shows them: one square
+  // per vehicle, in the vehicle's colour's order, shaded by the age it believes.
+  const bool beliefs = d.communication == sim::Communication::Range || d.comm_drop > 0;
+  const int n = env.num_agents();
   for (int r = 0; r < d.rows; ++r) {
     for (int c = 0; c < d.cols; ++c) {
-      const double a = std::min(1.0, env.age(r, c) / full_age);
-      const cv::Scalar shade(255 * (1 - a), 255 * (1 - 0.8 * a), 255);
       const cv::Point top_left = px(sim::Vec3(c * d.cell_size, (r + 1) * d.cell_size, 0));
       const cv::Point bottom_right = px(sim::Vec3((c + 1) * d.cell_size, r * d.cell_size, 0));
-      cv::rectangle(img, top_left, bottom_right, shade, cv::FILLED);
+      cv::rectangle(img, top_left, bottom_right, shade(env.age(r, c)), cv::FILLED);
+      if (beliefs) {
+        const int width = bottom_right.x - top_left.x;
+        const int side = std::max(2, width / (n + 1));
+        for (int i = 0; i < n; ++i) {
+          const cv::Point corner(top_left.x + 1 + i * side, bottom_right.y - side - 1);
+          cv::rectangle(img, corner, corner + cv::Point(side - 1, side - 1),
+                        shade(env.belief(i, r, c)), cv::FILLED);
+          cv::rectangle(img, corner, corner + cv::Point(side - 1, side - 1), agent_colour(i), 1);
+        }
+      }
       cv::rectangle(img, top_left, bottom_right, kGrid, 1);
     }
   }

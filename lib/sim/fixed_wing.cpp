@@ -295,7 +295,6 @@ FixedWingControls FixedWingAutopilot::step(const FixedWingParams& p, const BodyS
 
 Wrench fixed_wing_step(const FixedWingParams& p, FixedWingAutopilot& autopilot,
                        const BodyState& body, const Vec3& wind, const Goal& goal, double dt) {
-  const AirData air = air_data(body, wind);
   // Guidance, over the ground.
   const Vec3& pos = body.position;
   const Eigen::Vector2d to_target = goal.target.head<2>() - pos.head<2>();
@@ -319,14 +318,17 @@ Wrench fixed_wing_step(const FixedWingParams& p, FixedWingAutopilot& autopilot,
   command.bank = roll_feedforward - p.heading_gain * wrap_angle(course_cmd - course);
   command.altitude = goal.target.z();
   command.airspeed = std::max(p.cruise_speed, p.min_speed);
-  const FixedWingControls controls = autopilot.step(p, body, wind, command, dt);
+  return fixed_wing_wrench(p, body, wind, autopilot.step(p, body, wind, command, dt));
+}
 
+Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+                         const FixedWingControls& controls) {
   const Vec3 v = flip(body.rotation.transpose() * (body.velocity - wind));
   const BodyWrench bw = fixed_wing_forces(p, v, flip(body.rates), controls);
   Wrench w;
   w.force = body.rotation * flip(bw.force);
   w.torque = flip(bw.moment);
-  w.power = std::max(0.0, bw.thrust) * air.airspeed / p.propulsive_efficiency;
+  w.power = std::max(0.0, bw.thrust) * v.norm() / p.propulsive_efficiency;
   return w;
 }
 

@@ -146,6 +146,11 @@ class FixedWingAutopilot {
   double roll_integral_ = 0, altitude_integral_ = 0, speed_integral_ = 0, sideslip_integral_ = 0;
 };
 
+/// The world-frame force, body-frame (z up) torque and power of the airframe with `controls` in
+/// air moving at `wind`: fixed_wing_forces in this project's frames.
+Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+                         const FixedWingControls& controls);
+
 /// One physics step: guidance (straight to the target when far, a counter-clockwise orbit of
 /// loiter_radius around it when near: it cannot hover) gives the bank, the target's altitude and
 /// cruise speed go to the autopilot, whose surfaces and throttle give the aerodynamic force

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -209,6 +210,75 @@ TEST(Cli, PixelObservationsFeedAConvolutionalNetwork) {
   EXPECT_NE(summary.find("\"network_input\": \"1x16x16\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("conv 8 relu -> maxpool 2"), std::string::npos) << summary;
   EXPECT_NE(read_text(cwd.path() / "p/config.resolved.yaml").find("pixels:"), std::string::npos);
+}
+
+// The UAV mission's egocentric maps go through the conv layers of every learner with a
+// network: the joint-action DQN on the stacked maps of the state, the team learners and the
+// decentralized actor-critic on each vehicle's own map (with its id as planes).
+TEST(Cli, MapObservationsFeedEveryLearnersConvolutionalNetwork) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/uav_team6x6_cnn.yaml").string();
+  const std::string small =
+      " --quiet environment.team=multirotor,helicopter environment.max_decisions=5 "
+      "evaluation.episodes=1";
+  const std::string value =
+      " algorithm.total_steps=120 algorithm.learning_starts=40 "
+      "evaluation.every=120 replay.capacity=200";
+  const std::pair<std::string, std::string> runs[] = {
+      {"algorithm.type=dqn" + value, "10x12x12"},
+      {"algorithm.type=vdn" + value, ""},
+      {"algorithm.type=qmix" + value, ""},
+  };
+  int k = 0;
+  for (const auto& [overrides, input] : runs) {
+    const std::string out = " --out r" + std::to_string(k++);
+    const MarlRun r = run_marl(cwd.path(), config + small + " " + overrides + out);
+    ASSERT_EQ(r.exit_code, 0) << overrides << ": " << r.err;
+    const std::string summary =
+        read_text(cwd.path() / ("r" + std::to_string(k - 1)) / "summary.json");
+    EXPECT_NE(summary.find("conv 16 relu -> maxpool 2 -> conv 16 relu"), std::string::npos)
+        << summary;
+    if (!input.empty()) {
+      EXPECT_NE(summary.find("\"network_input\": \"" + input + "\""), std::string::npos) << summary;
+    }
+  }
+  // The actor-critic's section has no replay keys: the same mission with its own sections.
+  std::string text = read_text(config);
+  text = text.substr(0, text.find("algorithm:"));
+  text +=
+      "algorithm: {type: policy_gradient, gamma: 0.95, total_steps: 128, rollout_steps: 64}\n"
+      "network:\n  layers:\n    - {conv: 8, kernel: 3, activation: relu}\n"
+      "    - {dense: 32, activation: relu}\n"
+      "evaluation: {episodes: 1, every: 128}\n";
+  const std::size_t at = text.find("vehicles: vehicles.yaml");
+  text.replace(at, 23, "vehicles: " + (source_dir() / "configs/vehicles.yaml").string());
+  { std::ofstream(cwd.path() / "pg.yaml") << text; }
+  const MarlRun r = run_marl(cwd.path(), "pg.yaml" + small + " --out pg");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+// The mission's keys that only make sense together are refused together, in one line.
+TEST(Cli, InconsistentMissionKeysFailCleanly) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/uav_team6x6.yaml").string() + " --quiet ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"environment.comm_range=100",
+       "environment.comm_range: applies only with communication: range"},
+      {"environment.comm_period=3",
+       "environment.comm_period: decision_seconds must be a whole number of comm periods"},
+      {"environment.map_channels=ages,walls",
+       "environment.map_channels: unknown channel 'walls'; expected ages, teammates, base, "
+       "outside, energy or health"},
+      {"environment.map_channels=ages,ages",
+       "environment.map_channels: channel 'ages' listed twice"},
+  };
+  for (const auto& [override_, message] : cases) {
+    const MarlRun r = run_marl(cwd.path(), config + override_ + " --out bad");
+    EXPECT_EQ(r.exit_code, 2) << override_;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(cwd.path() / "bad"));
+  }
 }
 
 TEST(Cli, OverridesAndSeedReachTheResolvedConfig) {

@@ -53,6 +53,14 @@ class ComparisonTest(unittest.TestCase):
         exact = reproduce.permutation_test([1, 2, 3], [10, 11, 12], 20000)
         self.assertAlmostEqual(exact, 0.1, delta=0.01)
 
+    def test_one_section_is_replaced_in_place_or_appended(self):
+        page = "# Title\n\nintro\n\n## A\n\nold a\n\n## B\n\nold b\n"
+        self.assertEqual(reproduce.replace_section(page, "## A\n\nnew a\n"),
+                         "# Title\n\nintro\n\n## A\n\nnew a\n\n## B\n\nold b\n")
+        self.assertEqual(reproduce.replace_section(page, "## B\n\nnew b\n"),
+                         "# Title\n\nintro\n\n## A\n\nold a\n\n## B\n\nnew b\n")
+        self.assertEqual(reproduce.replace_section(page, "## C\n\nc\n"), page + "\n## C\n\nc\n")
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,0 +1,105 @@
+#include "core/vector_environment.hpp"
+
+#include <exception>
+#include <stdexcept>
+
+#include "core/parallel.hpp"
+
+namespace marl {
+
+VectorEnvironment::VectorEnvironment(const Factory& make, int copies, std::uint64_t seed,
+                                     int threads) {
+  if (copies < 1) throw std::invalid_argument("a vector of environments needs a copy");
+  for (int k = 0; k < copies; ++k) {
+    envs_.push_back(make());
+    rngs_.push_back(substream(seed, static_cast<std::uint64_t>(k)));
+  }
+  agents_ = envs_[0]->num_agents();
+  threads_ = std::clamp(resolve_threads(threads), 1, copies);
+  errors_.resize(static_cast<std::size_t>(threads_));
+  for (int i = 1; i < threads_; ++i) workers_.emplace_back([this, i] { worker(i); });
+}
+
+VectorEnvironment::~VectorEnvironment() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+// Each thread takes the same contiguous share of the copies every time.
+void VectorEnvironment::worker(int t) {
+  std::uint64_t seen = 0;
+  for (;;) {
+    const std::function<void(int)>* work;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      work = work_;
+    }
+    const Share s = share_of(envs_.size(), t, threads());
+    try {
+      for (std::size_t k = s.begin; k < s.end; ++k) (*work)(static_cast<int>(k));
+    } catch (...) {
+      errors_[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+    {
+      std::lock_guard lock(mutex_);
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+}
+
+void VectorEnvironment::run(const std::function<void(int)>& work) {
+  {
+    std::lock_guard lock(mutex_);
+    work_ = &work;
+    pending_ = static_cast<int>(workers_.size());
+    ++generation_;
+  }
+  wake_.notify_all();
+  const Share s = share_of(envs_.size(), 0, threads());
+  try {
+    for (std::size_t k = s.begin; k < s.end; ++k) work(static_cast<int>(k));
+  } catch (...) {
+    errors_[0] = std::current_exception();
+  }
+  {
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [&] { return pending_ == 0; });
+  }
+  for (auto& e : errors_) {
+    if (e) {
+      const std::exception_ptr first = e;
+      for (auto& other : errors_) other = nullptr;
+      std::rethrow_exception(first);
+    }
+  }
+}
+
+void VectorEnvironment::reset() {
+  run([this](int k) {
+    envs_[static_cast<std::size_t>(k)]->reset(rngs_[static_cast<std::size_t>(k)]);
+  });
+}
+
+void VectorEnvironment::step(std::span<const int> joint_actions, std::span<double> rewards,
+                             std::span<StepStatus> status) {
+  const auto n = static_cast<std::size_t>(agents_);
+  if (joint_actions.size() != envs_.size() * n || rewards.size() != envs_.size() * n ||
+      status.size() != envs_.size()) {
+    throw std::invalid_argument("one joint action, reward block and status per copy");
+  }
+  run([&](int copy) {
+    const auto k = static_cast<std::size_t>(copy);
+    Environment& env = *envs_[k];
+    status[k] = env.step(joint_actions.subspan(k * n, n), rewards.subspan(k * n, n), rngs_[k]);
+    if (status[k].terminated || status[k].truncated) env.reset(rngs_[k]);
+  });
+}
+
+}  // namespace marl
