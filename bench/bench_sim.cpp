@@ -122,6 +122,7 @@ void BM_VectorMission(benchmark::State& state) {
       envs.env(k).heuristic_action(std::span(a).subspan(static_cast<std::size_t>(8 * k), 8));
     }
     envs.step(a, r, status);
+    envs.reset_finished(status);
     steps += copies;
   }
   state.counters["env_steps_per_s"] =

@@ -98,7 +98,14 @@ void VectorEnvironment::step(std::span<const int> joint_actions, std::span<doubl
     const auto k = static_cast<std::size_t>(copy);
     Environment& env = *envs_[k];
     status[k] = env.step(joint_actions.subspan(k * n, n), rewards.subspan(k * n, n), rngs_[k]);
-    if (status[k].terminated || status[k].truncated) env.reset(rngs_[k]);
+  });
+}
+
+void VectorEnvironment::reset_finished(std::span<const StepStatus> status) {
+  if (status.size() != envs_.size()) throw std::invalid_argument("one status per copy");
+  run([&](int copy) {
+    const auto k = static_cast<std::size_t>(copy);
+    if (status[k].terminated || status[k].truncated) envs_[k]->reset(rngs_[k]);
   });
 }
 

@@ -17,8 +17,8 @@ namespace marl {
 /// K copies of an environment stepped together, each on its own random stream (copy k draws
 /// from substream(seed, k)), by a pool of threads that lives as long as the vector: copy k's
 /// episode is the same whichever thread steps it, so results do not depend on the thread count.
-/// A copy whose episode ends is reset at once; its status says how the episode ended and its
-/// observations are then the new episode's first (the convention of batched RL collectors).
+/// A step leaves finished copies as they ended, so that a collector can read their last
+/// observation (the s' of its transition); reset_finished() then starts their next episodes.
 class VectorEnvironment {
  public:
   /// Makes one copy.
@@ -46,9 +46,11 @@ class VectorEnvironment {
   /// Resets every copy (in parallel).
   void reset();
   /// Steps copy k with joint_actions[k * agents, (k + 1) * agents), writing its rewards at the
-  /// same place and its status at status[k]; resets the copies that finished.
+  /// same place and its status at status[k].
   void step(std::span<const int> joint_actions, std::span<double> rewards,
             std::span<StepStatus> status);
+  /// Resets (in parallel) every copy whose status says its episode ended.
+  void reset_finished(std::span<const StepStatus> status);
 
  private:
   void run(const std::function<void(int copy)>& work);

@@ -1,5 +1,6 @@
 // Vectorised environments: copy k's episode is that of one environment stepped alone on
-// substream(seed, k), on any number of threads; finished copies start their next episode.
+// substream(seed, k), on any number of threads; a finished copy keeps its last state until it
+// is reset.
 #include "core/vector_environment.hpp"
 
 #include <gtest/gtest.h>
@@ -38,6 +39,7 @@ std::vector<double> trace(int copies, int threads, int steps) {
       envs.env(k).heuristic_action(std::span(actions).subspan(static_cast<std::size_t>(k) * n, n));
     }
     envs.step(actions, rewards, status);
+    envs.reset_finished(status);
     for (int k = 0; k < copies; ++k) {
       const auto& env = dynamic_cast<const sim::UavTeam&>(envs.env(k));
       for (int i = 0; i < env.num_agents(); ++i) {
@@ -57,7 +59,7 @@ TEST(VectorEnvironment, TheSameEpisodesOnAnyNumberOfThreads) {
   EXPECT_EQ(trace(5, 8, 10), one) << "more threads than copies";
 }
 
-TEST(VectorEnvironment, CopyKIsOneEnvironmentOnItsOwnStreamResetWhenItEnds) {
+TEST(VectorEnvironment, CopyKIsOneEnvironmentOnItsOwnStreamResetWhenAsked) {
   const auto model = windy_mission();
   const int copies = 3, steps = 6;  // the episodes last 4 decisions: each copy resets once
   VectorEnvironment envs([&] { return std::make_unique<sim::UavTeam>(model); }, copies, 7, 2);
@@ -77,12 +79,20 @@ TEST(VectorEnvironment, CopyKIsOneEnvironmentOnItsOwnStreamResetWhenItEnds) {
       alone[static_cast<std::size_t>(k)]->heuristic_action(std::span(actions).subspan(2 * k, 2));
     }
     envs.step(actions, rewards, status);
+    std::vector<double> last_positions;
+    for (int k = 0; k < copies; ++k) {
+      const auto& v = dynamic_cast<const sim::UavTeam&>(envs.env(k));
+      last_positions.push_back(v.world().body(1).position.x());
+    }
+    envs.reset_finished(status);
     for (int k = 0; k < copies; ++k) {
       sim::UavTeam& a = *alone[static_cast<std::size_t>(k)];
       const StepStatus st =
           a.step(std::span(actions).subspan(2 * k, 2), own, rngs[static_cast<std::size_t>(k)]);
       EXPECT_EQ(st.truncated, status[static_cast<std::size_t>(k)].truncated);
       EXPECT_EQ(own[0], rewards[static_cast<std::size_t>(2 * k)]) << "copy " << k << " step " << s;
+      // Before the reset, the copy still showed the state its episode ended in.
+      EXPECT_EQ(last_positions[static_cast<std::size_t>(k)], a.world().body(1).position.x());
       if (st.truncated) a.reset(rngs[static_cast<std::size_t>(k)]);
       const auto& v = dynamic_cast<const sim::UavTeam&>(envs.env(k));
       EXPECT_EQ(v.world().body(1).position, a.world().body(1).position);
