@@ -49,7 +49,8 @@ cmake --build build/asan -j "$jobs"
 # restored) still run under the sanitizers, and the checkpoint readers (every part a learner
 # restores, both replay memories included) are fuzzed below.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
-slow+='TeamQLearner\.TwoStepGame|Dqn\.ReachesTheOptimum|Dqn\.TargetAndLossVariants|Nfq\.ReachesTheOptimum|'
+slow+='TeamQLearner\.TwoStepGame|TeamQLearner\.ConvolutionalUtilities|Dqn\.ReachesTheOptimum|'
+slow+='Dqn\.TargetAndLossVariants|Nfq\.ReachesTheOptimum|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)

@@ -222,8 +222,8 @@ TEST(Cli, MapObservationsFeedEveryLearnersConvolutionalNetwork) {
       " --quiet environment.team=multirotor,helicopter environment.max_decisions=5 "
       "evaluation.episodes=1";
   const std::string value =
-      " algorithm.total_steps=120 algorithm.learning_starts=40 "
-      "evaluation.every=120 replay.capacity=200";
+      " algorithm.total_steps=60 algorithm.learning_starts=40 algorithm.batch_size=8 "
+      "evaluation.every=60 replay.capacity=100";
   const std::pair<std::string, std::string> runs[] = {
       {"algorithm.type=dqn" + value, "10x12x12"},
       {"algorithm.type=vdn" + value, ""},

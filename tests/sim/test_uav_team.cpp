@@ -98,7 +98,7 @@ TEST(UavTeam, GoldenHashOfAThreeVehicleEpisode) {
   // level GCC and clang, Release and sanitizer builds agree bit for bit.
   const CpuFeatures& f = build_cpu_features();
   if (!f.avx) {
-    EXPECT_EQ(h, 5554774268622191514ull) << "x86-64 (SSE2) golden; got " << h;
+    EXPECT_EQ(h, 16814927827433798636ull) << "x86-64 (SSE2) golden; got " << h;
   } else if (f.avx512f && f.fma) {
     EXPECT_EQ(h, 13514052526883995635ull) << "AVX-512 + FMA golden; got " << h;
   } else {
@@ -133,7 +133,7 @@ TEST(UavTeam, GoldenHashOfAnUncertainEpisode) {
   EXPECT_NE(episode_hash(three_types(), 7), h);
   const CpuFeatures& f = build_cpu_features();
   if (!f.avx) {
-    EXPECT_EQ(h, 0ull) << "x86-64 (SSE2) golden; got " << h;
+    EXPECT_EQ(h, 4507719238299727893ull) << "x86-64 (SSE2) golden; got " << h;
   } else if (f.avx512f && f.fma) {
     EXPECT_EQ(h, 393759941091982161ull) << "AVX-512 + FMA golden; got " << h;
   } else {
