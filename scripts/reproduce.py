@@ -54,7 +54,7 @@ TEAM8 = TEAM4 + "," + TEAM4
 MISSION_SINGLES = [
     (f"uav_area10_frame{len(t.split(','))}", "configs/uav_area10_patrol.yaml",
      [f"environment.team={t}", "environment.communication=range", "environment.comm_range=250",
-      "evaluation.episodes=1", "evaluation.video=true"])
+      "evaluation.episodes=1", "evaluation.video=true", "evaluation.frame_size=720"])
     for t in (TEAM2, TEAM4, TEAM8)]
 MISSION_SWEEPS = ["uav_team6x6", "uav_team6x6_cnn", "uav_team6x6_baselines", "uav_team6x6_comm",
                   "uav_area10", "uav_area10_dqn", "uav_area10_baselines"]
@@ -857,7 +857,7 @@ def section_mission(out, marl_run, figures, doc):
     feat_beats_patrol = sum(ret(f) > ret(p) for f, p in zip(features, patrol))
 
     comm = sweep_groups(out, "uav_team6x6_comm")
-    comm_rows = []
+    comm_rows, intervals = [], []
     for label, g in comm.items():
         metres = int(label.split("environment.comm_range=")[1].split(",")[0])
         what = ("the whole area: every belief is the truth" if metres >= 10000 else
@@ -865,11 +865,21 @@ def section_mission(out, marl_run, figures, doc):
                 f"{metres} m, relayed")
         comm_rows.append(f"| {intc(metres)} m | {what} | {ci([ret(r) for r in g])[0]} | "
                          f"{', '.join(f'{ret(r):.1f}' for r in g)} |")
+        intervals.append(plot.interval([ret(r) for r in g], "t")[1:])
+    whole = next((g for label, g in comm.items() if "comm_range=10000" in label), [])
+    same = [ret(a) for a in whole] == [ret(f) for f in features]
+    same_text = (" The 10 km row repeats the first table's feature-vector runs to the last digit: "
+                 "links that reach everything are unlimited communication." if same else "")
+    overlap = all(a[0] <= b[1] and b[0] <= a[1] for a in intervals for b in intervals)
+    comm_verdict = ("The intervals overlap: this learner's spread from seed to seed is larger than "
+                    "what the link range changes, and three seeds do not separate the ranges."
+                    if overlap else "Some intervals are disjoint: the link range matters beyond "
+                    "this learner's spread from seed to seed.")
 
     area = sweep_groups(out, "uav_area10")
     dqn = sweep_groups(out, "uav_area10_dqn")
     area_base = sweep_groups(out, "uav_area10_baselines")
-    area_rows = []
+    area_rows, patrol_wins = [], []
     for team in (TEAM2, TEAM4, TEAM8):
         n = len(team.split(","))
         cells = [("vdn", area.get(f"environment.team={team},algorithm.type=vdn")),
@@ -880,8 +890,16 @@ def section_mission(out, marl_run, figures, doc):
             if g is None:
                 continue
             learned = name in ("vdn", "dqn (joint action)")
+            if learned:
+                patrol_g = cells[2][1]
+                patrol_wins.append(np.mean([ret(r) for r in g]) <
+                                   np.mean([ret(r) for r in patrol_g]))
             area_rows.append(f"| {n} | {name} | {ci([ret(r) for r in g])[0]} | "
                              f"{rate(g) if learned else ''} | {wall(g) if learned else ''} |")
+    area_verdict = ("The scripted patrol's mean beats every learner's at every team size within "
+                    "this budget." if all(patrol_wins) else
+                    f"A learner's mean beats the scripted patrol's in {patrol_wins.count(False)} "
+                    f"of {len(patrol_wins)} rows.")
     refused = refusal(marl_run, "configs/uav_area10.yaml",
                       [f"environment.team={TEAM8}", "algorithm.type=dqn"])
     area_cfg = next(iter(area.values()))[0]["config"]
@@ -933,6 +951,8 @@ so the reward is the same):
 | --- | --- | --- | --- |
 {chr(10).join(comm_rows)}
 
+{comm_verdict}{same_text}
+
 **2, 4 and 8 vehicles over {area_cfg['environment']['rows']} x {area_cfg['environment']['cols']} cells**
 (`configs/uav_area10.yaml`: {intc(area_cfg['algorithm']['total_steps'])} decisions; teams
 {TEAM2}, {TEAM4} and the four twice; 3 seeds; env steps/s and wall time are whole runs on one
@@ -942,6 +962,9 @@ core, two at a time):
 | --- | --- | --- | --- | --- |
 {chr(10).join(area_rows)}
 | 8 | dqn (joint action) | refused: {refused} | | |
+
+{area_verdict} These learners act on feature vectors, whose 3 x 3 window covers 9 of the 100
+cells.
 
 The scripted patrol's last frame for each team size over links of 250 m (cells shaded by true
 age; each cell's strip of squares: each vehicle's believed age, in the vehicle's colour; lines:
