@@ -9,8 +9,8 @@ report's Figures 12-17 and of CartPole through scripts/sweep.py (local backend, 
 plots them with scripts/plot.py and writes the document from the runs' summary.json and
 curves.csv alone: no number in it is typed by hand. Finished runs are kept (sweep.py skips
 them), so an interrupted reproduction resumes; delete --out to start afresh. On a 2-core machine
-the whole set takes about 100 minutes; `--section mission` runs only the UAV mission's
-experiments (about 45 minutes) and replaces that section of the existing page.
+the whole set takes about 100 minutes; `--section mission` (or `uav4`) runs only that section's
+experiments (the mission's take about 45 minutes) and replaces it in the existing page.
 """
 
 import argparse
@@ -1133,7 +1133,7 @@ def main(argv=None):
     parser.add_argument("--marl-run", default=os.environ.get("MARL_RUN"))
     parser.add_argument("--doc", default=str(ROOT / "docs/results.md"))
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
-    parser.add_argument("--section", choices=["mission"],
+    parser.add_argument("--section", choices=["mission", "uav4"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1142,13 +1142,17 @@ def main(argv=None):
                          "scripts/quickstart.sh or pass --marl-run")
     out, doc, figures = Path(args.out), Path(args.doc), Path(args.figures)
     figures.mkdir(parents=True, exist_ok=True)
-    if args.section == "mission":
-        for name, config, overrides in MISSION_SINGLES:
+    if args.section:
+        singles, sweeps, section = {
+            "mission": (MISSION_SINGLES, MISSION_SWEEPS,
+                        lambda: section_mission(out, marl_run, figures, doc)),
+            "uav4": ([], ["uav_team4", "uav_team4_baselines"], lambda: section_uav4(out)),
+        }[args.section]
+        for name, config, overrides in singles:
             run_single(marl_run, out, name, config, overrides)
-        for name in MISSION_SWEEPS:
+        for name in sweeps:
             run_sweep(marl_run, out, name, args.workers)
-        doc.write_text(replace_section(doc.read_text(),
-                                       section_mission(out, marl_run, figures, doc)))
+        doc.write_text(replace_section(doc.read_text(), section()))
         log(f"replaced its section of {doc}")
         return 0
 

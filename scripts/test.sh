@@ -50,7 +50,8 @@ cmake --build build/asan -j "$jobs"
 # restores, both replay memories included) are fuzzed below.
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
 slow+='TeamQLearner\.TwoStepGame|TeamQLearner\.ConvolutionalUtilities|Dqn\.ReachesTheOptimum|'
-slow+='Dqn\.TargetAndLossVariants|Nfq\.ReachesTheOptimum|'
+slow+='Dqn\.TargetAndLossVariants|Dqn\.CopiesOfTheEnvironment|Nfq\.ReachesTheOptimum|'
+slow+='TeamQLearner\.CopiesOfTheEnvironment|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)

@@ -20,6 +20,11 @@ RunContext::RunContext(Environment& env, const RngStreams& rngs, EvaluationSetti
       console_(console),
       progress_(progress, console, progress.label) {}
 
+const std::function<std::unique_ptr<Environment>()>& RunContext::environment_factory() const {
+  if (!factory_) throw std::logic_error("RunContext: no environment factory was set");
+  return factory_;
+}
+
 Environment& RunContext::evaluation_env() {
   if (!evaluation_env_) {
     if (!factory_) throw std::logic_error("this run cannot build an evaluation environment");

@@ -69,6 +69,8 @@ class RunContext {
   void set_environment_factory(std::function<std::unique_ptr<Environment>()> factory) {
     factory_ = std::move(factory);
   }
+  /// The factory of more instances of the training environment (a logic error without one).
+  const std::function<std::unique_ptr<Environment>()>& environment_factory() const;
   /// The run's named random streams.
   const RngStreams& rngs() const { return rngs_; }
   /// The evaluation settings of the config.

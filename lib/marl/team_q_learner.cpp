@@ -8,6 +8,7 @@
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
+#include "core/vector_environment.hpp"
 #include "nn/serialization.hpp"
 #include "rl/exact_policy_value.hpp"
 
@@ -249,16 +250,30 @@ void TeamQLearner::run(RunContext& ctx) {
   std::vector<std::uint8_t> masks(un * A), next_masks(un * A);
   std::vector<int> joint(un);
   std::vector<double> rewards(un);
-  auto observe_all = [&](std::vector<float>& o, std::vector<std::uint8_t>& m,
-                         std::vector<float>& s) {
+  auto observe = [&](const Environment& e, std::vector<float>& o, std::vector<std::uint8_t>& m,
+                     std::vector<float>& s) {
     std::fill(o.begin(), o.end(), 0.0f);
     std::fill(m.begin(), m.end(), std::uint8_t{0});
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      env.observe(i, {o.data() + ui * d, static_cast<std::size_t>(observation_size(env, i))});
-      env.action_mask(i, {m.data() + ui * A, static_cast<std::size_t>(actions_[ui])});
+      e.observe(i, {o.data() + ui * d, static_cast<std::size_t>(observation_size(e, i))});
+      e.action_mask(i, {m.data() + ui * A, static_cast<std::size_t>(actions_[ui])});
     }
-    env.state(s);
+    e.state(s);
+  };
+  auto observe_all = [&](std::vector<float>& o, std::vector<std::uint8_t>& m,
+                         std::vector<float>& s) { observe(env, o, m, s); };
+  // Each agent's epsilon-greedy action over its valid actions, from `o` and `m`.
+  auto choose = [&](double eps, const std::vector<float>& o, const std::vector<std::uint8_t>& m,
+                    std::span<int> out) {
+    for (int i = 0; i < n; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const std::span<const std::uint8_t> mask{m.data() + ui * A,
+                                               static_cast<std::size_t>(actions_[ui])};
+      out[ui] = explore_rng.bernoulli(eps)
+                    ? random_valid_action(mask, explore_rng)
+                    : online_.act(i, {o.data() + ui * d, d}, mask, explore_rng);
+    }
   };
 
   const std::unique_ptr<rl::ExactPolicyValue> exact = rl::ExactPolicyValue::create(env, def_.gamma);
@@ -328,34 +343,9 @@ void TeamQLearner::run(RunContext& ctx) {
   } else {
     record.reset(env, env_rng);
   }
-  observe_all(obs, masks, state);
-  for (long long step = first_step; step <= def_.total_steps; ++step) {
-    const double eps = def_.epsilon.at(step);
-    for (int i = 0; i < n; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      const std::span<const std::uint8_t> mask{masks.data() + ui * A,
-                                               static_cast<std::size_t>(actions_[ui])};
-      joint[ui] = explore_rng.bernoulli(eps)
-                      ? random_valid_action(mask, explore_rng)
-                      : online_.act(i, {obs.data() + ui * d, d}, mask, explore_rng);
-    }
-    const StepStatus status = record.step(env, joint, rewards, env_rng);
-    for (double r : rewards) episode_return += r;
-    observe_all(next_obs, next_masks, next_state);
-    // Truncation is not termination: the target still bootstraps from s'.
-    replay.add({obs, next_obs, state, next_state, joint, rewards, masks, next_masks, status});
-    if (status.terminated || status.truncated) {
-      train_return = episode_return;
-      episode_return = 0;
-      ++episode;
-      record.reset(env, env_rng);
-      observe_all(obs, masks, state);
-    } else {
-      obs.swap(next_obs);
-      masks.swap(next_masks);
-      state.swap(next_state);
-    }
-
+  // What follows environment step `step` (epsilon `eps`): an update when one is due, the
+  // targets' tick, and an evaluation with its curve row when one is due.
+  const auto learn = [&](long long step, double eps) {
     if (step >= def_.learning_starts && step % def_.train_frequency == 0 && replay.size() > 0) {
       replay.sample(static_cast<std::size_t>(def_.batch_size), replay_rng, sample);
       const double loss = update(replay, sample.indices, sample.weights, stats);
@@ -395,8 +385,87 @@ void TeamQLearner::run(RunContext& ctx) {
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       stats.reset();
     }
-    if (step < def_.total_steps && ctx.checkpoint_due(step)) {
-      ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
+  };
+
+  if (def_.collection.copies > 1) {
+    // K copies stepped together: actions chosen in copy order from the one exploration stream,
+    // transitions stored in copy order, then each of the K steps gets its turn to learn, as if
+    // they had come one after another. Copy k draws from substream(environment seed, k).
+    const auto K = static_cast<std::size_t>(def_.collection.copies);
+    VectorEnvironment copies(ctx.environment_factory(), def_.collection.copies, env_rng.next_u64(),
+                             def_.collection.threads);
+    std::vector<std::vector<float>> obs_k(K, obs), state_k(K, state);
+    std::vector<std::vector<std::uint8_t>> masks_k(K, masks);
+    std::vector<int> joints(K * un);
+    std::vector<double> rewards_k(K * un), returns(K, 0.0);
+    std::vector<StepStatus> status(K);
+    copies.reset();
+    for (std::size_t k = 0; k < K; ++k) {
+      observe(copies.env(static_cast<int>(k)), obs_k[k], masks_k[k], state_k[k]);
+    }
+    for (long long step = 0; step < def_.total_steps;) {
+      const auto batch = static_cast<std::size_t>(
+          std::min<long long>(def_.collection.copies, def_.total_steps - step));
+      for (std::size_t k = 0; k < K; ++k) {
+        const long long at = step + 1 + static_cast<long long>(std::min(k, batch - 1));
+        choose(def_.epsilon.at(at), obs_k[k], masks_k[k], {joints.data() + k * un, un});
+      }
+      copies.step(joints, rewards_k, status);
+      std::vector<StepStatus> ended(K);  // copies beyond `batch` are not counted this round
+      for (std::size_t k = 0; k < batch; ++k) {
+        const std::span<const int> joint_k{joints.data() + k * un, un};
+        const std::span<const double> reward_k{rewards_k.data() + k * un, un};
+        for (double r : reward_k) returns[k] += r;
+        observe(copies.env(static_cast<int>(k)), next_obs, next_masks, next_state);
+        replay.add({obs_k[k], next_obs, state_k[k], next_state, joint_k, reward_k, masks_k[k],
+                    next_masks, status[k]});
+        obs_k[k].swap(next_obs);
+        masks_k[k].swap(next_masks);
+        state_k[k].swap(next_state);
+        if (status[k].terminated || status[k].truncated) {
+          train_return = returns[k];
+          returns[k] = 0;
+          ++episode;
+          ended[k] = status[k];
+        }
+      }
+      copies.reset_finished(ended);
+      for (std::size_t k = 0; k < batch; ++k) {
+        if (ended[k].terminated || ended[k].truncated) {
+          observe(copies.env(static_cast<int>(k)), obs_k[k], masks_k[k], state_k[k]);
+        }
+      }
+      for (std::size_t k = 0; k < batch; ++k) {
+        const long long at = step + 1 + static_cast<long long>(k);
+        learn(at, def_.epsilon.at(at));
+      }
+      step += static_cast<long long>(batch);
+    }
+  } else {
+    observe_all(obs, masks, state);
+    for (long long step = first_step; step <= def_.total_steps; ++step) {
+      const double eps = def_.epsilon.at(step);
+      choose(eps, obs, masks, joint);
+      const StepStatus status = record.step(env, joint, rewards, env_rng);
+      for (double r : rewards) episode_return += r;
+      observe_all(next_obs, next_masks, next_state);
+      // Truncation is not termination: the target still bootstraps from s'.
+      replay.add({obs, next_obs, state, next_state, joint, rewards, masks, next_masks, status});
+      if (status.terminated || status.truncated) {
+        train_return = episode_return;
+        episode_return = 0;
+        ++episode;
+        record.reset(env, env_rng);
+        observe_all(obs, masks, state);
+      } else {
+        obs.swap(next_obs);
+        masks.swap(next_masks);
+        state.swap(next_state);
+      }
+      learn(step, eps);
+      if (step < def_.total_steps && ctx.checkpoint_due(step)) {
+        ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
+      }
     }
   }
 
@@ -446,6 +515,7 @@ Fields<TeamQDef> team_q_fields(Mixing mixing) {
   f.add("train_frequency", &TeamQDef::train_frequency, "environment steps per update")
       .in_range(1, 1e6);
   f.add("batch_size", &TeamQDef::batch_size, "team transitions per minibatch").in_range(1, 1e5);
+  rl::add_collection_keys(f, &TeamQDef::collection);
   rl::add_target_keys(f, &TeamQDef::target);
   f.add("double_dqn", &TeamQDef::double_dqn,
         "double Q targets: the online utilities pick each agent's next action");

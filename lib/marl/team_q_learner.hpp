@@ -36,8 +36,9 @@ struct TeamQDef {
   bool share_parameters = true;  ///< one utility network with the agent id in its input
   bool own_reward = false;       ///< iql: each agent learns from its own reward, not the team's
   rl::ReferenceDef reference;
-  QMixer<float>::Def mixer;  ///< qmix only
-  nn::NetworkDef network;    ///< the utility network (input: observation [+ agent id])
+  rl::CollectionDef collection;  ///< one environment, or copies stepped together
+  QMixer<float>::Def mixer;      ///< qmix only
+  nn::NetworkDef network;        ///< the utility network (input: observation [+ agent id])
   nn::OptimizerDef optimizer;
   rl::ReplayDef replay;
 };
@@ -57,7 +58,9 @@ class TeamQLearner final : public Algorithm {
   bool reads_state() const override { return def_.mixing == Mixing::Monotonic; }
   bool reads_observations() const override { return true; }
   bool can_evaluate_saved() const override { return true; }
-  bool resumable() const override { return true; }
+  /// With several environment copies a run writes no checkpoints, so an interrupted one starts
+  /// again.
+  bool resumable() const override { return def_.collection.copies == 1; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 

@@ -10,6 +10,7 @@
 #include "core/joint_action_space.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
+#include "core/vector_environment.hpp"
 #include "nn/serialization.hpp"
 #include "rl/convergence.hpp"
 #include "rl/exact_policy_value.hpp"
@@ -104,30 +105,9 @@ void Dqn::run(RunContext& ctx) {
   } else {
     record.reset(env, env_rng);
   }
-  online_.encode(env, obs);
-  for (long long step = first_step; step <= def_.total_steps; ++step) {
-    const double eps = def_.epsilon.at(step);
-    const int a = epsilon_greedy(online_, env, eps, explore_rng);
-    online_.decode_action(a, joint);
-    const StepStatus status = record.step(env, joint, rewards, env_rng);
-    double team = 0;
-    for (double r : rewards) team += r;
-    episode_return += team;
-    online_.encode(env, next_obs);
-    // Truncation is not termination: the target still bootstraps from s'.
-    if (masked) online_.joint_mask(env, next_mask);
-    replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated, next_mask);
-    const bool episode_ended = status.terminated || status.truncated;
-    if (episode_ended) {
-      train_return = episode_return;
-      episode_return = 0;
-      ++episode;
-      record.reset(env, env_rng);
-      online_.encode(env, obs);
-    } else {
-      obs.swap(next_obs);
-    }
-
+  // What follows environment step `step` (epsilon `eps`): an update when one is due, the
+  // target's tick, and an evaluation with its curve row when one is due.
+  const auto learn = [&](long long step, double eps) {
     if (step >= def_.learning_starts && step % def_.train_frequency == 0 && replay.size() > 0) {
       replay.sample(static_cast<std::size_t>(B), replay_rng, sample);
       batch.gather(replay, sample.indices);
@@ -180,8 +160,37 @@ void Dqn::run(RunContext& ctx) {
       ctx.progress(step, def_.total_steps, last_eval.return_mean);
       stats.reset();
     }
-    if (step < def_.total_steps && ctx.checkpoint_due(step)) {
-      ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
+  };
+
+  if (def_.collection.copies > 1) {
+    collect_from_copies(ctx, replay, learn, episode, train_return);
+  } else {
+    online_.encode(env, obs);
+    for (long long step = first_step; step <= def_.total_steps; ++step) {
+      const double eps = def_.epsilon.at(step);
+      const int a = epsilon_greedy(online_, env, eps, explore_rng);
+      online_.decode_action(a, joint);
+      const StepStatus status = record.step(env, joint, rewards, env_rng);
+      double team = 0;
+      for (double r : rewards) team += r;
+      episode_return += team;
+      online_.encode(env, next_obs);
+      // Truncation is not termination: the target still bootstraps from s'.
+      if (masked) online_.joint_mask(env, next_mask);
+      replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated, next_mask);
+      if (status.terminated || status.truncated) {
+        train_return = episode_return;
+        episode_return = 0;
+        ++episode;
+        record.reset(env, env_rng);
+        online_.encode(env, obs);
+      } else {
+        obs.swap(next_obs);
+      }
+      learn(step, eps);
+      if (step < def_.total_steps && ctx.checkpoint_due(step)) {
+        ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
+      }
     }
   }
 
@@ -209,6 +218,72 @@ void Dqn::run(RunContext& ctx) {
   ctx.print(report.str());
 }
 
+// K copies of the environment (the run's factory) stepped together: the K actions are chosen in
+// copy order from the one exploration stream, the copies step in parallel, their transitions
+// enter the replay in copy order, and then each of the K environment steps gets its turn to
+// learn, as if they had come one after another. Copy k draws from substream(environment seed,
+// k), so the run does not depend on env_threads.
+void Dqn::collect_from_copies(RunContext& ctx, Replay& replay,
+                              const std::function<void(long long, double)>& learn,
+                              long long& episode, double& train_return) {
+  const int K = def_.collection.copies;
+  Rng environment_stream = ctx.rngs().stream("environment");
+  VectorEnvironment copies(ctx.environment_factory(), K, environment_stream.next_u64(),
+                           def_.collection.threads);
+  Rng explore_rng = ctx.rngs().stream("exploration");
+  const auto agents = static_cast<std::size_t>(copies.agents());
+  const auto d = static_cast<std::size_t>(online_.input_size());
+  const auto uk = static_cast<std::size_t>(K);
+  const bool masked = copies.env(0).forbids_masked_actions();
+  std::vector<std::uint8_t> next_mask(masked ? static_cast<std::size_t>(online_.joint_actions())
+                                             : 0);
+  std::vector<int> actions(uk), joints(uk * agents);
+  std::vector<double> rewards(uk * agents), returns(uk, 0.0);
+  std::vector<StepStatus> status(uk);
+  std::vector<float> obs(uk * d), next_obs(d);
+  copies.reset();
+  for (int k = 0; k < K; ++k)
+    online_.encode(copies.env(k), {obs.data() + static_cast<std::size_t>(k) * d, d});
+  for (long long step = 0; step < def_.total_steps;) {
+    const int batch = static_cast<int>(std::min<long long>(K, def_.total_steps - step));
+    std::vector<StepStatus> done(uk);  // copies beyond `batch` take no step this round
+    for (int k = 0; k < K; ++k) {
+      const auto uk_ = static_cast<std::size_t>(k);
+      const double eps = def_.epsilon.at(step + 1 + std::min(k, batch - 1));
+      actions[uk_] = epsilon_greedy(online_, copies.env(k), eps, explore_rng);
+      online_.decode_action(actions[uk_], {joints.data() + uk_ * agents, agents});
+    }
+    copies.step(joints, rewards, status);
+    for (int k = 0; k < batch; ++k) {
+      const auto uk_ = static_cast<std::size_t>(k);
+      double team = 0;
+      for (std::size_t i = 0; i < agents; ++i) team += rewards[uk_ * agents + i];
+      returns[uk_] += team;
+      online_.encode(copies.env(k), next_obs);
+      if (masked) online_.joint_mask(copies.env(k), next_mask);
+      std::span<float> o{obs.data() + uk_ * d, d};
+      replay.add(o, actions[uk_], static_cast<float>(team), next_obs, status[uk_].terminated,
+                 next_mask);
+      std::copy(next_obs.begin(), next_obs.end(), o.begin());
+      if (status[uk_].terminated || status[uk_].truncated) {
+        train_return = returns[uk_];
+        returns[uk_] = 0;
+        ++episode;
+        done[uk_] = status[uk_];
+      }
+    }
+    copies.reset_finished(done);
+    for (int k = 0; k < batch; ++k) {
+      if (done[static_cast<std::size_t>(k)].terminated ||
+          done[static_cast<std::size_t>(k)].truncated) {
+        online_.encode(copies.env(k), {obs.data() + static_cast<std::size_t>(k) * d, d});
+      }
+    }
+    for (int k = 0; k < batch; ++k) learn(step + 1 + k, def_.epsilon.at(step + 1 + k));
+    step += batch;
+  }
+}
+
 ReturnStats Dqn::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                 const RngStreams& rngs, int episodes) {
   return online_.evaluate_saved(run_dir, env, rngs, episodes, def_.gamma);
@@ -234,6 +309,7 @@ const Fields<DqnDef>& dqn_fields() {
     add_loss_keys(f, &DqnDef::loss);
     f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
              "the environment's global state, or a one-hot of its tabular state");
+    add_collection_keys(f, &DqnDef::collection);
     f.add("max_joint_actions", &DqnDef::max_joint_actions,
           "refuse environments whose joint action space prod_i |A_i| is larger (the network has "
           "one output per joint action)")

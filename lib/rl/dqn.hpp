@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,7 +30,8 @@ struct DqnDef {
   bool one_hot_input = false;  ///< one-hot of the tabular state instead of the global state
   /// Joint action spaces above this are refused: the output layer grows as prod_i |A_i|.
   double max_joint_actions = 4096;
-  ReferenceDef reference;  ///< what steps_to_convergence judges (Auto resolved when built)
+  CollectionDef collection;  ///< one environment, or copies stepped together
+  ReferenceDef reference;    ///< what steps_to_convergence judges (Auto resolved when built)
   nn::NetworkDef network;
   nn::OptimizerDef optimizer;
   ReplayDef replay;
@@ -46,7 +48,9 @@ class Dqn final : public Algorithm {
   void run(RunContext& ctx) override;
   bool reads_state() const override { return !def_.one_hot_input; }
   bool can_evaluate_saved() const override { return true; }
-  bool resumable() const override { return true; }
+  /// With several environment copies a run writes no checkpoints (each copy's episode would
+  /// need its own record), so an interrupted one starts again.
+  bool resumable() const override { return def_.collection.copies == 1; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 
@@ -55,6 +59,10 @@ class Dqn final : public Algorithm {
   const nn::Network<float>& network() const { return online_.net(); }
 
  private:
+  void collect_from_copies(RunContext& ctx, Replay& replay,
+                           const std::function<void(long long, double)>& learn, long long& episode,
+                           double& train_return);
+
   DqnDef def_;
   QNetwork online_;
   std::unique_ptr<nn::Network<float>> target_;

@@ -89,6 +89,30 @@ INSTANTIATE_TEST_SUITE_P(Mixings, TeamLearnerOnRendezvous,
                                                                                 : "Qmix");
                          });
 
+// VDN collecting from four copies of Rendezvous at once: the optimum still, and the same run on
+// one thread and on two.
+TEST(TeamQLearner, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
+  const auto model = fully_observed_rendezvous();
+  Rendezvous probe(model);
+  std::string first;
+  for (int threads : {1, 2}) {
+    TeamQDef def = rendezvous_def(Mixing::Sum);
+    def.collection = {4, threads};
+    TeamQLearner learner(probe, def);
+    EXPECT_FALSE(learner.resumable());
+    testing::TempDir dir;
+    const Outcome o = run<Rendezvous>(learner, model, 0, dir.path());
+    EXPECT_NEAR(o.policy_value, o.optimal_value, 0.02) << threads << " threads";
+    const std::string curve = testing::read_text(dir.path() / "curves.csv");
+    ASSERT_NE(curve.find("\n40000,"), std::string::npos) << "a curve to the last step";
+    if (threads == 1) {
+      first = curve;
+    } else {
+      EXPECT_EQ(curve, first);
+    }
+  }
+}
+
 // configs/team/two_step_qmix.yaml: uniform exploration throughout, as in the paper's section 6.1.
 TeamQDef two_step_def(Mixing mixing) {
   TeamQDef def;

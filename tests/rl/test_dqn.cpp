@@ -60,6 +60,44 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
   EXPECT_EQ(reached, 3);
 }
 
+// Four copies of the grid world collected together: the same optimum, and the same run (curve
+// and network, bit for bit) on one thread and on two.
+TEST(Dqn, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
+  auto model = testing::textbook_world();
+  std::string first_curve, first_model;
+  for (int threads : {1, 2}) {
+    GridWorld env(model);
+    DqnDef def = small_dqn();
+    def.collection = {4, threads};
+    Dqn dqn(env, def);
+    EXPECT_FALSE(dqn.resumable()) << "copies write no checkpoints";
+    testing::TempDir dir;
+    const RngStreams rngs(0);
+    RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir.path(), nullptr);
+    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
+    dqn.run(ctx);
+    ctx.finish();
+    const auto [value, optimum] =
+        testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
+          out[0] = static_cast<float>(model->row_of(s));
+          out[1] = static_cast<float>(model->col_of(s));
+        });
+    EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << threads << " threads";
+    EXPECT_EQ(testing::metric(ctx, "steps"), 30000.0);
+    const std::string curve = testing::read_text(dir.path() / "curves.csv");
+    const std::string weights = testing::read_text(dir.path() / "model.bin");
+    ASSERT_NE(curve.find("\n30000,"), std::string::npos) << "a curve to the last step";
+    ASSERT_FALSE(weights.empty());
+    if (threads == 1) {
+      first_curve = curve;
+      first_model = weights;
+    } else {
+      EXPECT_EQ(curve, first_curve);
+      EXPECT_EQ(weights, first_model);
+    }
+  }
+}
+
 // The short Rendezvous setting of configs/dqn_rendezvous.yaml: a network of 12% of the tabular
 // parameter count reaches the optimum within 0.02 and stays there, on both seeds.
 TEST(Dqn, ReachesTheOptimumOnTwoAgentRendezvous) {
