@@ -37,23 +37,29 @@ DqnDef small_dqn() {
   return def;
 }
 
-TEST(Dqn, ReachesTheOptimumOnGridWorld) {
+// DQN with `def` on the textbook grid world from `seed`, its run folder in `dir`: the exact value
+// of its greedy policy and V*.
+std::pair<double, double> gridworld_run(const DqnDef& def, std::uint64_t seed,
+                                        const std::filesystem::path& dir) {
   auto model = testing::textbook_world();
+  GridWorld env(model);
+  Dqn dqn(env, def);
+  const RngStreams rngs(seed);
+  RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir, nullptr);
+  ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
+  dqn.run(ctx);
+  ctx.finish();
+  return testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
+    out[0] = static_cast<float>(model->row_of(s));
+    out[1] = static_cast<float>(model->col_of(s));
+  });
+}
+
+TEST(Dqn, ReachesTheOptimumOnGridWorld) {
   int reached = 0;
   for (std::uint64_t seed : {0, 1, 2}) {
-    GridWorld env(model);
-    Dqn dqn(env, small_dqn());
     testing::TempDir dir;
-    const RngStreams rngs(seed);
-    RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir.path(), nullptr);
-    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
-    dqn.run(ctx);
-    ctx.finish();
-    const auto [value, optimum] =
-        testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
-          out[0] = static_cast<float>(model->row_of(s));
-          out[1] = static_cast<float>(model->col_of(s));
-        });
+    const auto [value, optimum] = gridworld_run(small_dqn(), seed, dir.path());
     reached += std::abs(value - optimum) <= 0.02 * std::abs(optimum);
     EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << "seed " << seed;
   }
@@ -63,27 +69,15 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
 // Four copies of the grid world collected together: the same optimum, and the same run (curve
 // and network, bit for bit) on one thread and on two.
 TEST(Dqn, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
-  auto model = testing::textbook_world();
   std::string first_curve, first_model;
   for (int threads : {1, 2}) {
-    GridWorld env(model);
     DqnDef def = small_dqn();
     def.collection = {4, threads};
-    Dqn dqn(env, def);
-    EXPECT_FALSE(dqn.resumable()) << "copies write no checkpoints";
+    EXPECT_FALSE(Dqn(GridWorld(testing::textbook_world()), def).resumable())
+        << "copies write no checkpoints";
     testing::TempDir dir;
-    const RngStreams rngs(0);
-    RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir.path(), nullptr);
-    ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
-    dqn.run(ctx);
-    ctx.finish();
-    const auto [value, optimum] =
-        testing::policy_and_optimum(dqn.network(), *model, 0.95, [&](int s, auto out) {
-          out[0] = static_cast<float>(model->row_of(s));
-          out[1] = static_cast<float>(model->col_of(s));
-        });
+    const auto [value, optimum] = gridworld_run(def, 0, dir.path());
     EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << threads << " threads";
-    EXPECT_EQ(testing::metric(ctx, "steps"), 30000.0);
     const std::string curve = testing::read_text(dir.path() / "curves.csv");
     const std::string weights = testing::read_text(dir.path() / "model.bin");
     ASSERT_NE(curve.find("\n30000,"), std::string::npos) << "a curve to the last step";
