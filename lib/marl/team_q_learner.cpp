@@ -411,7 +411,8 @@ void TeamQLearner::run(RunContext& ctx) {
         choose(def_.epsilon.at(at), obs_k[k], masks_k[k], {joints.data() + k * un, un});
       }
       copies.step(joints, rewards_k, status);
-      std::vector<StepStatus> ended(K);  // copies beyond `batch` are not counted this round
+      // In the run's last round the copies beyond `batch` step too, but are not counted.
+      std::vector<StepStatus> ended(K);
       for (std::size_t k = 0; k < batch; ++k) {
         const std::span<const int> joint_k{joints.data() + k * un, un};
         const std::span<const double> reward_k{rewards_k.data() + k * un, un};

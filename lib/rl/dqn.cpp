@@ -246,7 +246,8 @@ void Dqn::collect_from_copies(RunContext& ctx, Replay& replay,
     online_.encode(copies.env(k), {obs.data() + static_cast<std::size_t>(k) * d, d});
   for (long long step = 0; step < def_.total_steps;) {
     const int batch = static_cast<int>(std::min<long long>(K, def_.total_steps - step));
-    std::vector<StepStatus> done(uk);  // copies beyond `batch` take no step this round
+    // In the run's last round the copies beyond `batch` step too, but are not counted.
+    std::vector<StepStatus> done(uk);
     for (int k = 0; k < K; ++k) {
       const auto uk_ = static_cast<std::size_t>(k);
       const double eps = def_.epsilon.at(step + 1 + std::min(k, batch - 1));
