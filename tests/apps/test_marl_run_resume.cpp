@@ -129,8 +129,10 @@ std::vector<Learner> learners() {
        configs + "two_step.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
                  "replay.prioritized=true",
        5},
+      // 16,000 steps: the last case's kill point (6 rows) leaves 10,000 steps, not 2,000, so the
+      // poller of a loaded machine still catches the run between two checkpoints.
       {"pg",
-       configs + "pg_rendezvous.yaml algorithm.total_steps=8000 evaluation.every=1000 "
+       configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "
                  "evaluation.episodes=20 experiment.checkpoint_every=1500",
        5},
       {"pg-centralized",
