@@ -42,7 +42,7 @@ rl::ReplayDef replay_def() {
   return def;
 }
 
-const team::TeamLayout kLayout{2, 3, 4, 5};
+const team::TeamLayout kLayout{2, 3, 4, 5, {}, {}};
 
 struct Parts {
   std::shared_ptr<const envs::GridWorldModel> world = std::make_shared<const envs::GridWorldModel>(
