@@ -11,13 +11,20 @@ VectorEnvironment::VectorEnvironment(const Factory& make, int copies, std::uint6
                                      int threads) {
   if (copies < 1) throw std::invalid_argument("a vector of environments needs a copy");
   for (int k = 0; k < copies; ++k) {
-    envs_.push_back(make());
+    owned_.push_back(make());
+    envs_.push_back(owned_.back().get());
     rngs_.push_back(substream(seed, static_cast<std::uint64_t>(k)));
   }
+  records_.resize(envs_.size());
   agents_ = envs_[0]->num_agents();
   threads_ = std::clamp(resolve_threads(threads), 1, copies);
   errors_.resize(static_cast<std::size_t>(threads_));
   for (int i = 1; i < threads_; ++i) workers_.emplace_back([this, i] { worker(i); });
+}
+
+VectorEnvironment::VectorEnvironment(Environment& env, Rng rng)
+    : envs_{&env}, rngs_{rng}, records_(1), agents_(env.num_agents()) {
+  errors_.resize(1);
 }
 
 VectorEnvironment::~VectorEnvironment() {
@@ -82,22 +89,29 @@ void VectorEnvironment::run(const std::function<void(int)>& work) {
 }
 
 void VectorEnvironment::reset() {
-  run([this](int k) {
-    envs_[static_cast<std::size_t>(k)]->reset(rngs_[static_cast<std::size_t>(k)]);
+  run([this](int copy) {
+    const auto k = static_cast<std::size_t>(copy);
+    records_[k].reset(*envs_[k], rngs_[k]);
   });
 }
 
 void VectorEnvironment::step(std::span<const int> joint_actions, std::span<double> rewards,
                              std::span<StepStatus> status) {
+  step(joint_actions, rewards, status, {});
+}
+
+void VectorEnvironment::step(std::span<const int> joint_actions, std::span<double> rewards,
+                             std::span<StepStatus> status, std::span<const std::uint8_t> active) {
   const auto n = static_cast<std::size_t>(agents_);
   if (joint_actions.size() != envs_.size() * n || rewards.size() != envs_.size() * n ||
-      status.size() != envs_.size()) {
-    throw std::invalid_argument("one joint action, reward block and status per copy");
+      status.size() != envs_.size() || (!active.empty() && active.size() != envs_.size())) {
+    throw std::invalid_argument("one joint action, reward block, status and flag per copy");
   }
   run([&](int copy) {
     const auto k = static_cast<std::size_t>(copy);
-    Environment& env = *envs_[k];
-    status[k] = env.step(joint_actions.subspan(k * n, n), rewards.subspan(k * n, n), rngs_[k]);
+    if (!active.empty() && !active[k]) return;
+    status[k] = records_[k].step(*envs_[k], joint_actions.subspan(k * n, n),
+                                 rewards.subspan(k * n, n), rngs_[k]);
   });
 }
 
@@ -105,8 +119,20 @@ void VectorEnvironment::reset_finished(std::span<const StepStatus> status) {
   if (status.size() != envs_.size()) throw std::invalid_argument("one status per copy");
   run([&](int copy) {
     const auto k = static_cast<std::size_t>(copy);
-    if (status[k].terminated || status[k].truncated) envs_[k]->reset(rngs_[k]);
+    if (status[k].terminated || status[k].truncated) records_[k].reset(*envs_[k], rngs_[k]);
   });
+}
+
+void VectorEnvironment::save(StateWriter& w) const {
+  w.put(static_cast<std::int64_t>(envs_.size()));
+  for (std::size_t k = 0; k < envs_.size(); ++k) records_[k].save(w, rngs_[k]);
+}
+
+void VectorEnvironment::restore(StateReader& r) {
+  if (r.get<std::int64_t>() != static_cast<std::int64_t>(envs_.size())) {
+    r.fail("holds another number of environment copies than this run's");
+  }
+  for (std::size_t k = 0; k < envs_.size(); ++k) records_[k].restore(r, *envs_[k], rngs_[k]);
 }
 
 }  // namespace marl

@@ -9,7 +9,9 @@
 #include <thread>
 #include <vector>
 
+#include "core/checkpoint.hpp"
 #include "core/environment.hpp"
+#include "core/episode_record.hpp"
 #include "core/rng.hpp"
 
 namespace marl {
@@ -27,6 +29,9 @@ class VectorEnvironment {
   /// `copies` environments from `make`, stepped by `threads` threads (the caller's included).
   /// (0 threads: one per core; never more threads than copies.)
   VectorEnvironment(const Factory& make, int copies, std::uint64_t seed, int threads);
+  /// One copy that is `env` itself (not owned), drawing from `rng`, stepped on the caller's
+  /// thread: a learner's one-environment run through this vector is the run without it.
+  VectorEnvironment(Environment& env, Rng rng);
   /// Stops and joins the pool.
   ~VectorEnvironment();
   VectorEnvironment(const VectorEnvironment&) = delete;             ///< the pool holds `this`
@@ -49,15 +54,27 @@ class VectorEnvironment {
   /// same place and its status at status[k].
   void step(std::span<const int> joint_actions, std::span<double> rewards,
             std::span<StepStatus> status);
+  /// The same for the copies whose `active` flag is set (one per copy); the others stand still
+  /// and keep their status.
+  void step(std::span<const int> joint_actions, std::span<double> rewards,
+            std::span<StepStatus> status, std::span<const std::uint8_t> active);
   /// Resets (in parallel) every copy whose status says its episode ended.
   void reset_finished(std::span<const StepStatus> status);
+
+  /// Every copy's stream and episode so far.
+  void save(StateWriter& w) const;
+  /// Reads what save() wrote and replays each copy's episode, leaving the copies and their
+  /// streams as they were at save(); a replay that ends elsewhere fails on `r`.
+  void restore(StateReader& r);
 
  private:
   void run(const std::function<void(int copy)>& work);
   void worker(int t);
 
-  std::vector<std::unique_ptr<Environment>> envs_;
+  std::vector<std::unique_ptr<Environment>> owned_;
+  std::vector<Environment*> envs_;
   std::vector<Rng> rngs_;
+  std::vector<EpisodeRecord> records_;
   int agents_ = 1;
   int threads_ = 1;
   std::vector<std::thread> workers_;

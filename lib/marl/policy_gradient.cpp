@@ -5,13 +5,13 @@
 #include <numeric>
 #include <sstream>
 
-#include "core/episode_record.hpp"
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "marl/policy_heads.hpp"
 #include "nn/loss.hpp"
 #include "nn/serialization.hpp"
+#include "rl/collector.hpp"
 #include "rl/exact_policy_value.hpp"
 #include "rl/learner_parts.hpp"
 
@@ -216,7 +216,6 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
 void PolicyGradient::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
-  Rng env_rng = ctx.rngs().stream("environment");
   Rng explore_rng = ctx.rngs().stream("exploration");
   Rng update_rng = ctx.rngs().stream("replay");
   if (agents_) {
@@ -226,18 +225,23 @@ void PolicyGradient::run(RunContext& ctx) {
   }
   critic_->initialize(init_rng);
 
-  const int n = layout_.agents, T = def_.rollout_steps;
-  const auto A = uz(layout_.max_actions), d = uz(layout_.observation_size);
+  rl::Collector collector(ctx, def_.collection, def_.total_steps);
+  VectorEnvironment& copies = collector.copies();
+  const int n = layout_.agents, T = def_.rollout_steps, K = collector.size();
+  const auto A = uz(layout_.max_actions), d = uz(layout_.observation_size),
+             S = uz(layout_.state_size);
   const int C = agents_ ? n : 1;
   const int din = agents_ ? agents_->input_size() : layout_.state_size;
-  Rollout r = make_rollout(T);
+  // A rollout of T rounds: the entry of copy k in round t is t * K + k, so that the run's last
+  // round, which may count fewer copies, still leaves the counted entries in front.
+  Rollout r = make_rollout(T * K);
 
-  std::vector<float> obs(d), state(uz(layout_.state_size));
-  std::vector<int> joint(uz(n));
-  std::vector<double> rewards(uz(n));
-  nn::Matrix<float> act_in(din, C), v_in(layout_.state_size, 1);
-  auto value_of_state = [&]() {
-    env.state({v_in.data(), uz(layout_.state_size)});
+  std::vector<float> obs(d);
+  std::vector<std::uint8_t> masks(uz(K) * uz(n) * A);
+  nn::Matrix<float> act_in(din, static_cast<Eigen::Index>(K) * C), states(S, K), v_in(S, 1);
+  std::vector<double> last_value(uz(K), 0.0), gae(uz(K), 0.0);
+  auto value_of = [&](const Environment& e) {
+    e.state({v_in.data(), S});
     return static_cast<double>(critic_->forward(v_in)(0, 0));
   };
 
@@ -246,24 +250,24 @@ void PolicyGradient::run(RunContext& ctx) {
       def_.reference, exact ? exact->optimal_value() : std::numeric_limits<double>::quiet_NaN());
   const JointPolicy greedy = greedy_policy();
   using Col = CurveWriter::Column;
-  using K = CurveWriter::ColumnKind;
-  ctx.begin_curve({Col{"step", K::Int}, Col{"episode", K::Int}, Col{"eval_return_mean"},
+  using CK = CurveWriter::ColumnKind;
+  ctx.begin_curve({Col{"step", CK::Int}, Col{"episode", CK::Int}, Col{"eval_return_mean"},
                    Col{"eval_return_std"}, Col{"train_return"}, Col{"policy_loss"},
                    Col{"value_loss"}, Col{"entropy"}, Col{"clip_fraction"}, Col{"policy_value"}});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  double train_return = nan, episode_return = 0, policy_value = nan;
+  double policy_value = nan;
   double policy_loss = nan, value_loss = nan, entropy = nan, clip_fraction = nan;
-  long long episode = 0, updates = 0;
+  long long updates = 0;
   ReturnStats last_eval;
   auto evaluate = [&](long long at) {
     last_eval = rl::evaluate_greedy(ctx, greedy, def_.gamma);
     if (exact) policy_value = exact->value_of(greedy, ctx.evaluation_env());
     judge.add(at, policy_value, last_eval.return_mean);
     const double row[] = {static_cast<double>(at),
-                          static_cast<double>(episode),
+                          static_cast<double>(collector.episodes()),
                           last_eval.return_mean,
                           last_eval.return_std,
-                          train_return,
+                          collector.last_return(),
                           policy_loss,
                           value_loss,
                           entropy,
@@ -272,10 +276,8 @@ void PolicyGradient::run(RunContext& ctx) {
     ctx.log(row);
     ctx.progress(at, def_.total_steps, last_eval.return_mean);
   };
-  long long step = 0;
-  // Everything the later rollouts depend on, taken after an update; the training episode, which
-  // runs on across rollouts, is replayed from its reset.
-  EpisodeRecord record;
+  // Everything the later rollouts depend on, taken after an update; the copies' episodes, which
+  // run on across rollouts, are replayed from their resets.
   const auto networks = [&](auto&& each) {
     if (agents_) {
       for (int k = 0; k < agents_->num_networks(); ++k) {
@@ -287,12 +289,12 @@ void PolicyGradient::run(RunContext& ctx) {
     each(*critic_, critic_optimizer_.get());
   };
   const auto save = [&](StateWriter& w) {
-    for (const long long v : {step, episode, updates}) w.put(v);
-    for (const double v : {train_return, episode_return, policy_value, policy_loss, value_loss,
-                           entropy, clip_fraction}) {
+    w.put(collector.steps());
+    w.put(updates);
+    for (const double v : {policy_value, policy_loss, value_loss, entropy, clip_fraction}) {
       w.put(v);
     }
-    record.save(w, env_rng);
+    collector.save(w);
     w.put(explore_rng);
     w.put(update_rng);
     last_eval.save(w);
@@ -302,14 +304,12 @@ void PolicyGradient::run(RunContext& ctx) {
   };
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader rd(restored->learner, restored->file);
-    step = rd.get_in<long long>(1, def_.total_steps - 1, "step");
-    episode = rd.get_in<long long>(0, step, "episode");
+    const auto step = rd.get_in<long long>(1, def_.total_steps - 1, "step");
     updates = rd.get_in<long long>(1, step, "update count");
-    for (double* v : {&train_return, &episode_return, &policy_value, &policy_loss, &value_loss,
-                      &entropy, &clip_fraction}) {
+    for (double* v : {&policy_value, &policy_loss, &value_loss, &entropy, &clip_fraction}) {
       *v = rd.get<double>();
     }
-    record.restore(rd, env, env_rng);
+    collector.restore(rd, step);
     explore_rng = rd.get<Rng>();
     update_rng = rd.get<Rng>();
     last_eval.load(rd);
@@ -318,82 +318,106 @@ void PolicyGradient::run(RunContext& ctx) {
         [&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::load_state(rd, net, opt); });
     if (!rd.at_end()) rd.fail("holds more than policy_gradient's state");
   } else {
-    record.reset(env, env_rng);
+    collector.start();
   }
-  while (step < def_.total_steps) {
-    const int steps = static_cast<int>(std::min<long long>(T, def_.total_steps - step));
-    r.steps = steps;
-    for (int t = 0; t < steps; ++t) {
-      const auto ut = uz(t);
-      env.state({r.states.col(t).data(), uz(layout_.state_size)});
-      for (int i = 0; i < n; ++i) {
-        std::span<std::uint8_t> mask{&r.masks[(ut * uz(n) + uz(i)) * A], A};
-        std::fill(mask.begin(), mask.end(), std::uint8_t{0});
-        env.action_mask(i, mask.first(uz(actions_[uz(i)])));
-        if (agents_) {
-          std::fill(obs.begin(), obs.end(), 0.0f);
-          env.observe(i, {obs.data(), uz(flat_size(env.observation_shape(i)))});
-          agents_->encode(i, obs, {act_in.col(i).data(), uz(din)});
+  while (collector.steps() < def_.total_steps) {
+    const long long begin = collector.steps();
+    int round = 0, counted = K;
+    // Every copy's masks, actor input and state; one forward of the actor and one of the critic
+    // for the round; the heads sampled in copy and agent order.
+    const auto choose = [&](int counting, std::span<int> joints) {
+      counted = counting;
+      for (int k = 0; k < K; ++k) {
+        const Environment& e = copies.env(k);
+        e.state({states.col(k).data(), S});
+        for (int i = 0; i < n; ++i) {
+          std::span<std::uint8_t> mask{&masks[(uz(k) * uz(n) + uz(i)) * A], A};
+          std::fill(mask.begin(), mask.end(), std::uint8_t{0});
+          e.action_mask(i, mask.first(uz(actions_[uz(i)])));
+          if (agents_) {
+            std::fill(obs.begin(), obs.end(), 0.0f);
+            e.observe(i, {obs.data(), uz(flat_size(e.observation_shape(i)))});
+            agents_->encode(i, obs, {act_in.col(k * C + i).data(), uz(din)});
+          }
         }
+        if (!agents_) act_in.col(k) = states.col(k);
       }
-      if (!agents_) act_in.col(0) = r.states.col(t);
-      r.inputs.middleCols(static_cast<Eigen::Index>(t) * C, C) = act_in;
       const nn::Matrix<float> logits =
-          agents_ ? agents_->forward(act_in, C) : nn::Matrix<float>(actor_->forward(act_in));
-      double team_logp = 0;
-      for (int i = 0; i < n; ++i) {
-        const auto ui = uz(i);
-        const float* base = logits.data() + (agents_ ? i * logits.rows() : offsets_[ui]);
-        const std::span<const float> z{base, uz(actions_[ui])};
-        const std::span<const std::uint8_t> mask{&r.masks[(ut * uz(n) + ui) * A], z.size()};
-        joint[ui] = sample_head(z, mask, probs_, explore_rng);
-        r.actions[ut * uz(n) + ui] = joint[ui];
-        const double logp = head_log_prob(z, mask, joint[ui], probs_);
-        if (agents_) {
-          r.logp_old[ut * uz(n) + ui] = logp;
-        } else {
-          team_logp += logp;
+          agents_ ? agents_->forward(act_in, K * C) : nn::Matrix<float>(actor_->forward(act_in));
+      const nn::Matrix<float> values = critic_->forward(states);
+      for (int k = 0; k < K; ++k) {
+        const auto e = uz(round) * uz(K) + uz(k);
+        const bool kept = k < counted;
+        double team_logp = 0;
+        for (int i = 0; i < n; ++i) {
+          const auto ui = uz(i);
+          const Eigen::Index col = static_cast<Eigen::Index>(k) * C + (agents_ ? i : 0);
+          const float* base = logits.data() + col * logits.rows() + (agents_ ? 0 : offsets_[ui]);
+          const std::span<const float> z{base, uz(actions_[ui])};
+          const std::span<const std::uint8_t> mask{&masks[(uz(k) * uz(n) + ui) * A], z.size()};
+          const int a = sample_head(z, mask, probs_, explore_rng);
+          joints[uz(k) * uz(n) + ui] = a;
+          const double logp = head_log_prob(z, mask, a, probs_);
+          if (!kept) continue;
+          r.actions[e * uz(n) + ui] = a;
+          if (agents_) {
+            r.logp_old[e * uz(n) + ui] = logp;
+          } else {
+            team_logp += logp;
+          }
         }
+        if (!kept) {
+          // A copy whose step the run drops: its segment ends in this state.
+          last_value[uz(k)] = static_cast<double>(values(0, k));
+          continue;
+        }
+        if (!agents_) r.logp_old[e] = team_logp;
+        r.values[e] = static_cast<double>(values(0, k));
+        r.states.col(static_cast<Eigen::Index>(e)) = states.col(k);
+        r.inputs.middleCols(static_cast<Eigen::Index>(e) * C, C) = act_in.middleCols(k * C, C);
+        std::copy_n(&masks[uz(k) * uz(n) * A], uz(n) * A, &r.masks[e * uz(n) * A]);
       }
-      if (!agents_) r.logp_old[ut] = team_logp;
-      r.values[ut] = static_cast<double>(critic_->forward(r.states.col(t))(0, 0));
-      const StepStatus status = record.step(env, joint, rewards, env_rng);
+    };
+    const auto store = [&](int k, std::span<const int>, std::span<const double> rewards,
+                           StepStatus status) {
+      const auto e = uz(round) * uz(K) + uz(k);
       double team = 0;
       for (double x : rewards) team += x;
-      episode_return += team;
-      r.rewards[ut] = team;
-      r.terminated[ut] = status.terminated;
-      r.done[ut] = status.terminated || status.truncated;
+      r.rewards[e] = team;
+      r.terminated[e] = status.terminated;
+      r.done[e] = status.terminated || status.truncated;
       // A cut episode bootstraps from V of the state it was cut in (truncation is not
       // termination).
-      r.cut_values[ut] = status.truncated && !status.terminated ? value_of_state() : 0.0;
-      if (r.done[ut]) {
-        train_return = episode_return;
-        episode_return = 0;
-        ++episode;
-        record.reset(env, env_rng);
-      }
-      ++step;
+      r.cut_values[e] = status.truncated && !status.terminated ? value_of(copies.env(k)) : 0.0;
+    };
+    for (; round < T && collector.steps() < def_.total_steps; ++round) {
+      const long long before = collector.steps();
+      collector.round(choose, store, [](int) {});
       // The last evaluation comes after the last update, so it is of the saved policy.
-      if (step % ctx.evaluation().every == 0 && step != def_.total_steps) evaluate(step);
+      for (long long at = before + 1; at <= collector.steps(); ++at) {
+        if (at % ctx.evaluation().every == 0 && at != def_.total_steps) evaluate(at);
+      }
     }
-    // GAE(lambda) backwards over the rollout; the last step bootstraps from V of the state the
-    // rollout stopped in.
-    const double last_value = value_of_state();
-    double gae = 0;
+    const int steps = static_cast<int>(collector.steps() - begin);
+    // Copies that took every round bootstrap from V of the state the rollout stopped in.
+    for (int k = 0; k < counted; ++k) last_value[uz(k)] = value_of(copies.env(k));
+    // GAE(lambda) backwards over each copy's segment of the rollout.
+    std::fill(gae.begin(), gae.end(), 0.0);
     for (int t = steps - 1; t >= 0; --t) {
-      const auto ut = uz(t);
+      const auto ut = uz(t), k = uz(t % K);
       const double next_value = r.terminated[ut] ? 0.0
                                 : r.done[ut]     ? r.cut_values[ut]
-                                : t + 1 < steps  ? r.values[ut + 1]
-                                                 : last_value;
+                                : t + K < steps  ? r.values[ut + uz(K)]
+                                                 : last_value[k];
       const double delta = r.rewards[ut] + def_.gamma * next_value - r.values[ut];
-      gae = delta + (r.done[ut] ? 0.0 : def_.gamma * def_.gae_lambda * gae);
-      r.advantages[ut] = gae;
-      r.returns[ut] = gae + r.values[ut];
+      gae[k] = delta + (r.done[ut] ? 0.0 : def_.gamma * def_.gae_lambda * gae[k]);
+      r.advantages[ut] = gae[k];
+      r.returns[ut] = gae[k] + r.values[ut];
     }
+    r.steps = steps;
     r.advantages.resize(uz(steps));
     update(r, update_rng, policy_loss, value_loss, entropy, clip_fraction);
+    const long long step = collector.steps();
     require_finite(policy_loss, "step", step, "the policy loss");
     require_finite(value_loss, "step", step, "the value loss");
     if (agents_) {
@@ -404,7 +428,7 @@ void PolicyGradient::run(RunContext& ctx) {
       actor_->require_finite_params("step", step, "the actor");
     }
     critic_->require_finite_params("step", step, "the critic");
-    r.advantages.resize(uz(T));
+    r.advantages.resize(uz(T) * uz(K));
     ++updates;
     if (step == def_.total_steps) evaluate(step);
     if (step < def_.total_steps && ctx.checkpoint_due(step)) ctx.save_checkpoint(step, save);
@@ -418,7 +442,7 @@ void PolicyGradient::run(RunContext& ctx) {
   nn::save_network(ctx.run_dir() / "critic.bin", *critic_, critic_optimizer_.get());
   judge.set_metrics(ctx);
   ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
-  ctx.set_metric("episodes", static_cast<std::int64_t>(episode));
+  ctx.set_metric("episodes", static_cast<std::int64_t>(collector.episodes()));
   ctx.set_metric("updates", static_cast<std::int64_t>(updates));
   set_evaluation_metrics(ctx, last_eval);
   for (std::size_t i = 0; i < last_eval.agent_return_means.size(); ++i) {
@@ -430,9 +454,9 @@ void PolicyGradient::run(RunContext& ctx) {
   ctx.set_metric("parameters", static_cast<std::int64_t>(num_params()));
   std::ostringstream report;
   report << "policy_gradient (" << (agents_ ? "decentralized" : "centralized")
-         << "): " << def_.total_steps << " steps, " << episode << " episodes, " << updates
-         << " updates; greedy return " << last_eval.return_mean << " +- " << last_eval.return_std
-         << " over " << last_eval.episodes << " episodes";
+         << "): " << def_.total_steps << " steps, " << collector.episodes() << " episodes, "
+         << updates << " updates; greedy return " << last_eval.return_mean << " +- "
+         << last_eval.return_std << " over " << last_eval.episodes << " episodes";
   const std::string verdict = judge.report();
   if (!verdict.empty() && exact) report << "; policy value " << policy_value;
   report << verdict << "\nactor "
@@ -460,7 +484,8 @@ const Fields<PolicyGradientDef>& policy_gradient_fields() {
     Fields<D> f;
     f.add("gamma", &D::gamma, "discount factor").in_range(0, 1);
     f.add("total_steps", &D::total_steps, "environment steps to train").in_range(1, 1e10);
-    f.add("rollout_steps", &D::rollout_steps, "environment steps per update (n-step rollouts)")
+    f.add("rollout_steps", &D::rollout_steps,
+          "steps of each environment copy per update (n-step rollouts)")
         .in_range(1, 1e6);
     f.add("gae_lambda", &D::gae_lambda, "GAE lambda: 1 Monte-Carlo returns, 0 one-step TD")
         .in_range(0, 1);
@@ -475,6 +500,7 @@ const Fields<PolicyGradientDef>& policy_gradient_fields() {
              "decentralized: one actor shared by the agents on their own observation and id "
              "(MAPPO); centralized: one actor on the global state with a softmax head per "
              "agent. The critic sees the global state either way");
+    rl::add_collection_keys(f, &D::collection);
     rl::add_reference_keys(f, &D::reference);
     f.check([](const D& d, const Params& p) {
       if (d.minibatches > d.rollout_steps) {

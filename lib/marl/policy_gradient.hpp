@@ -9,13 +9,14 @@
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
 #include "rl/convergence.hpp"
+#include "rl/learner_parts.hpp"
 
 namespace marl::team {
 
 struct PolicyGradientDef {
   double gamma = 0.99;
   long long total_steps = 100000;
-  int rollout_steps = 128;     ///< environment steps per update (n-step rollouts)
+  int rollout_steps = 128;     ///< rounds of the copies per update (n-step rollouts)
   double gae_lambda = 0.95;    ///< GAE(lambda); 1 is the Monte-Carlo return, 0 one-step TD
   double entropy_coef = 0.01;  ///< bonus on the sum of the heads' entropies
   double clip = 0.2;           ///< PPO clipping; 0 is the plain advantage actor-critic
@@ -26,6 +27,7 @@ struct PolicyGradientDef {
   /// agents share an actor on their own observation plus agent id (MAPPO); the critic is on the
   /// global state either way.
   bool decentralized = true;
+  rl::CollectionDef collection;  ///< a rollout holds rollout_steps steps of every copy
   rl::ReferenceDef reference;
   nn::NetworkDef network;  ///< the hidden layers of the actor and of the critic
   nn::OptimizerDef optimizer;

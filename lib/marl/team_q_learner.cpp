@@ -4,12 +4,11 @@
 #include <limits>
 #include <sstream>
 
-#include "core/episode_record.hpp"
 #include "core/evaluation.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
-#include "core/vector_environment.hpp"
 #include "nn/serialization.hpp"
+#include "rl/collector.hpp"
 #include "rl/exact_policy_value.hpp"
 
 namespace marl::team {
@@ -229,7 +228,6 @@ void TeamQLearner::require_finite_parameters(long long step) const {
 void TeamQLearner::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
-  Rng env_rng = ctx.rngs().stream("environment");
   Rng explore_rng = ctx.rngs().stream("exploration");
   Rng replay_rng = ctx.rngs().stream("replay");
   Rng policy_rng = ctx.rngs().stream("policy");
@@ -245,11 +243,15 @@ void TeamQLearner::run(RunContext& ctx) {
   const auto d = static_cast<std::size_t>(layout_.observation_size);
   const auto A = static_cast<std::size_t>(layout_.max_actions);
   const auto un = static_cast<std::size_t>(n);
-  std::vector<float> obs(un * d), next_obs(un * d),
-      state(static_cast<std::size_t>(layout_.state_size)), next_state(state.size());
-  std::vector<std::uint8_t> masks(un * A), next_masks(un * A);
-  std::vector<int> joint(un);
-  std::vector<double> rewards(un);
+  rl::Collector collector(ctx, def_.collection, def_.total_steps);
+  VectorEnvironment& copies = collector.copies();
+  const auto K = static_cast<std::size_t>(collector.size());
+  // Each copy's observations, masks and state, and the s' of the transition being stored.
+  std::vector<std::vector<float>> obs(K, std::vector<float>(un * d)),
+      state(K, std::vector<float>(static_cast<std::size_t>(layout_.state_size)));
+  std::vector<std::vector<std::uint8_t>> masks(K, std::vector<std::uint8_t>(un * A));
+  std::vector<float> next_obs(un * d), next_state(state[0].size());
+  std::vector<std::uint8_t> next_masks(un * A);
   auto observe = [&](const Environment& e, std::vector<float>& o, std::vector<std::uint8_t>& m,
                      std::vector<float>& s) {
     std::fill(o.begin(), o.end(), 0.0f);
@@ -261,11 +263,9 @@ void TeamQLearner::run(RunContext& ctx) {
     }
     e.state(s);
   };
-  auto observe_all = [&](std::vector<float>& o, std::vector<std::uint8_t>& m,
-                         std::vector<float>& s) { observe(env, o, m, s); };
   // Each agent's epsilon-greedy action over its valid actions, from `o` and `m`.
-  auto choose = [&](double eps, const std::vector<float>& o, const std::vector<std::uint8_t>& m,
-                    std::span<int> out) {
+  auto choose_joint = [&](double eps, const std::vector<float>& o,
+                          const std::vector<std::uint8_t>& m, std::span<int> out) {
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       const std::span<const std::uint8_t> mask{m.data() + ui * A,
@@ -283,20 +283,16 @@ void TeamQLearner::run(RunContext& ctx) {
 
   ctx.begin_curve(rl::QCurve::columns());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  long long episode = 0;
-  double train_return = nan, episode_return = 0, policy_value = nan;
+  double policy_value = nan;
   rl::UpdateStats stats;
   ReturnStats last_eval;
   rl::ReplaySample sample;
-  // Everything the rest of the run depends on; the training episode is replayed from its reset.
-  EpisodeRecord record;
+  // Everything the rest of the run depends on; the copies' episodes are replayed from their
+  // resets.
   const auto save = [&](StateWriter& w, long long step) {
     w.put(step);
-    w.put(episode);
-    w.put(train_return);
-    w.put(episode_return);
+    collector.save(w);
     w.put(policy_value);
-    record.save(w, env_rng);
     w.put(explore_rng);
     w.put(replay_rng);
     w.put(policy_rng);
@@ -314,15 +310,10 @@ void TeamQLearner::run(RunContext& ctx) {
     }
     replay.save(w);
   };
-  long long first_step = 1;
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    first_step = r.get_in<long long>(1, def_.total_steps - 1, "step") + 1;
-    episode = r.get_in<long long>(0, first_step, "episode");
-    train_return = r.get<double>();
-    episode_return = r.get<double>();
+    collector.restore(r, r.get_in<long long>(1, def_.total_steps - 1, "step"));
     policy_value = r.get<double>();
-    record.restore(r, env, env_rng);
     explore_rng = r.get<Rng>();
     replay_rng = r.get<Rng>();
     policy_rng = r.get<Rng>();
@@ -341,7 +332,7 @@ void TeamQLearner::run(RunContext& ctx) {
     replay.load(r);
     if (!r.at_end()) r.fail("holds more than the team learner's state");
   } else {
-    record.reset(env, env_rng);
+    collector.start();
   }
   // What follows environment step `step` (epsilon `eps`): an update when one is due, the
   // targets' tick, and an evaluation with its curve row when one is due.
@@ -375,9 +366,9 @@ void TeamQLearner::run(RunContext& ctx) {
       judge.add(step, policy_value, last_eval.return_mean);
       rl::QCurve::Point point;
       point.step = step;
-      point.episode = episode;
+      point.episode = collector.episodes();
       point.evaluation = last_eval;
-      point.train_return = train_return;
+      point.train_return = collector.last_return();
       point.epsilon = eps;
       point.beta = def_.replay.prioritized ? replay.beta() : nan;
       point.policy_value = policy_value;
@@ -387,86 +378,41 @@ void TeamQLearner::run(RunContext& ctx) {
     }
   };
 
-  if (def_.collection.copies > 1) {
-    // K copies stepped together: actions chosen in copy order from the one exploration stream,
-    // transitions stored in copy order, then each of the K steps gets its turn to learn, as if
-    // they had come one after another. Copy k draws from substream(environment seed, k).
-    const auto K = static_cast<std::size_t>(def_.collection.copies);
-    VectorEnvironment copies(ctx.environment_factory(), def_.collection.copies, env_rng.next_u64(),
-                             def_.collection.threads);
-    std::vector<std::vector<float>> obs_k(K, obs), state_k(K, state);
-    std::vector<std::vector<std::uint8_t>> masks_k(K, masks);
-    std::vector<int> joints(K * un);
-    std::vector<double> rewards_k(K * un), returns(K, 0.0);
-    std::vector<StepStatus> status(K);
-    copies.reset();
-    for (std::size_t k = 0; k < K; ++k) {
-      observe(copies.env(static_cast<int>(k)), obs_k[k], masks_k[k], state_k[k]);
-    }
-    for (long long step = 0; step < def_.total_steps;) {
-      const auto batch = static_cast<std::size_t>(
-          std::min<long long>(def_.collection.copies, def_.total_steps - step));
+  // A round's actions are chosen in copy order from the one exploration stream, its transitions
+  // stored in copy order, and then each of its environment steps gets its turn to learn, as if
+  // they had come one after another.
+  for (std::size_t k = 0; k < K; ++k) {
+    observe(copies.env(static_cast<int>(k)), obs[k], masks[k], state[k]);
+  }
+  while (collector.steps() < def_.total_steps) {
+    const long long first = collector.steps();
+    const auto choose = [&](int counted, std::span<int> joints) {
       for (std::size_t k = 0; k < K; ++k) {
-        const long long at = step + 1 + static_cast<long long>(std::min(k, batch - 1));
-        choose(def_.epsilon.at(at), obs_k[k], masks_k[k], {joints.data() + k * un, un});
+        const long long at =
+            first + 1 + std::min<long long>(static_cast<long long>(k), counted - 1);
+        choose_joint(def_.epsilon.at(at), obs[k], masks[k], joints.subspan(k * un, un));
       }
-      copies.step(joints, rewards_k, status);
-      // In the run's last round the copies beyond `batch` step too, but are not counted.
-      std::vector<StepStatus> ended(K);
-      for (std::size_t k = 0; k < batch; ++k) {
-        const std::span<const int> joint_k{joints.data() + k * un, un};
-        const std::span<const double> reward_k{rewards_k.data() + k * un, un};
-        for (double r : reward_k) returns[k] += r;
-        observe(copies.env(static_cast<int>(k)), next_obs, next_masks, next_state);
-        replay.add({obs_k[k], next_obs, state_k[k], next_state, joint_k, reward_k, masks_k[k],
-                    next_masks, status[k]});
-        obs_k[k].swap(next_obs);
-        masks_k[k].swap(next_masks);
-        state_k[k].swap(next_state);
-        if (status[k].terminated || status[k].truncated) {
-          train_return = returns[k];
-          returns[k] = 0;
-          ++episode;
-          ended[k] = status[k];
-        }
-      }
-      copies.reset_finished(ended);
-      for (std::size_t k = 0; k < batch; ++k) {
-        if (ended[k].terminated || ended[k].truncated) {
-          observe(copies.env(static_cast<int>(k)), obs_k[k], masks_k[k], state_k[k]);
-        }
-      }
-      for (std::size_t k = 0; k < batch; ++k) {
-        const long long at = step + 1 + static_cast<long long>(k);
-        learn(at, def_.epsilon.at(at));
-      }
-      step += static_cast<long long>(batch);
-    }
-  } else {
-    observe_all(obs, masks, state);
-    for (long long step = first_step; step <= def_.total_steps; ++step) {
-      const double eps = def_.epsilon.at(step);
-      choose(eps, obs, masks, joint);
-      const StepStatus status = record.step(env, joint, rewards, env_rng);
-      for (double r : rewards) episode_return += r;
-      observe_all(next_obs, next_masks, next_state);
+    };
+    const auto store = [&](int copy, std::span<const int> joint, std::span<const double> rewards,
+                           StepStatus status) {
+      const auto k = static_cast<std::size_t>(copy);
+      observe(copies.env(copy), next_obs, next_masks, next_state);
       // Truncation is not termination: the target still bootstraps from s'.
-      replay.add({obs, next_obs, state, next_state, joint, rewards, masks, next_masks, status});
-      if (status.terminated || status.truncated) {
-        train_return = episode_return;
-        episode_return = 0;
-        ++episode;
-        record.reset(env, env_rng);
-        observe_all(obs, masks, state);
-      } else {
-        obs.swap(next_obs);
-        masks.swap(next_masks);
-        state.swap(next_state);
-      }
-      learn(step, eps);
-      if (step < def_.total_steps && ctx.checkpoint_due(step)) {
-        ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
-      }
+      replay.add(
+          {obs[k], next_obs, state[k], next_state, joint, rewards, masks[k], next_masks, status});
+      obs[k].swap(next_obs);
+      masks[k].swap(next_masks);
+      state[k].swap(next_state);
+    };
+    const auto restart = [&](int copy) {
+      const auto k = static_cast<std::size_t>(copy);
+      observe(copies.env(copy), obs[k], masks[k], state[k]);
+    };
+    const int counted = collector.round(choose, store, restart);
+    for (int k = 1; k <= counted; ++k) learn(first + k, def_.epsilon.at(first + k));
+    const long long step = collector.steps();
+    if (step < def_.total_steps && ctx.checkpoint_due(step)) {
+      ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
     }
   }
 
@@ -477,7 +423,7 @@ void TeamQLearner::run(RunContext& ctx) {
   }
   judge.set_metrics(ctx);
   ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
-  ctx.set_metric("episodes", static_cast<std::int64_t>(episode));
+  ctx.set_metric("episodes", static_cast<std::int64_t>(collector.episodes()));
   set_evaluation_metrics(ctx, last_eval);
   for (std::size_t i = 0; i < last_eval.agent_return_means.size(); ++i) {
     ctx.set_metric("eval_return_mean_agent" + std::to_string(i), last_eval.agent_return_means[i]);
@@ -487,9 +433,9 @@ void TeamQLearner::run(RunContext& ctx) {
   ctx.set_metric("parameters", static_cast<std::int64_t>(num_params()));
   if (mixer_) ctx.set_metric("mixer_parameters", static_cast<std::int64_t>(mixer_->num_params()));
   std::ostringstream report;
-  report << mixing_name(def_.mixing) << ": " << def_.total_steps << " steps, " << episode
-         << " episodes; greedy return " << last_eval.return_mean << " +- " << last_eval.return_std
-         << " over " << last_eval.episodes << " episodes";
+  report << mixing_name(def_.mixing) << ": " << def_.total_steps << " steps, "
+         << collector.episodes() << " episodes; greedy return " << last_eval.return_mean << " +- "
+         << last_eval.return_std << " over " << last_eval.episodes << " episodes";
   const std::string verdict = judge.report();
   if (!verdict.empty() && exact) report << "; policy value " << policy_value;
   report << verdict << "\nutility network " << online_.net(0).describe()

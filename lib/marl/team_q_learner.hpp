@@ -58,9 +58,7 @@ class TeamQLearner final : public Algorithm {
   bool reads_state() const override { return def_.mixing == Mixing::Monotonic; }
   bool reads_observations() const override { return true; }
   bool can_evaluate_saved() const override { return true; }
-  /// With several environment copies a run writes no checkpoints, so an interrupted one starts
-  /// again.
-  bool resumable() const override { return def_.collection.copies == 1; }
+  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 

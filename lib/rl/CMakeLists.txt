@@ -1,5 +1,6 @@
 add_library(marl_rl OBJECT
   baseline.cpp
+  collector.cpp
   dqn.cpp
   exact_policy_value.cpp
   factored_value_iteration.cpp

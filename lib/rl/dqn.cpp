@@ -5,13 +5,12 @@
 #include <limits>
 #include <sstream>
 
-#include "core/episode_record.hpp"
 #include "core/evaluation.hpp"
 #include "core/joint_action_space.hpp"
 #include "core/registry.hpp"
 #include "core/sections.hpp"
-#include "core/vector_environment.hpp"
 #include "nn/serialization.hpp"
+#include "rl/collector.hpp"
 #include "rl/convergence.hpp"
 #include "rl/exact_policy_value.hpp"
 
@@ -28,7 +27,6 @@ Dqn::Dqn(const Environment& env, DqnDef def)
 void Dqn::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
-  Rng env_rng = ctx.rngs().stream("environment");
   Rng explore_rng = ctx.rngs().stream("exploration");
   Rng replay_rng = ctx.rngs().stream("replay");
   online_.net().initialize(init_rng);
@@ -40,12 +38,17 @@ void Dqn::run(RunContext& ctx) {
   std::vector<std::uint8_t> next_mask(masked ? static_cast<std::size_t>(online_.joint_actions())
                                              : 0);
 
+  Collector collector(ctx, def_.collection, def_.total_steps);
+  VectorEnvironment& copies = collector.copies();
+  const auto K = static_cast<std::size_t>(collector.size());
   const auto agents = static_cast<std::size_t>(env.num_agents());
   const auto d = static_cast<std::size_t>(online_.input_size());
   const int B = def_.batch_size;
-  std::vector<int> joint(agents);
-  std::vector<double> rewards(agents);
-  std::vector<float> obs(d), next_obs(d);
+  std::vector<int> actions(K);
+  std::vector<float> obs(K * d), next_obs(d);
+  const auto obs_of = [&](int k) {
+    return std::span<float>(obs.data() + static_cast<std::size_t>(k) * d, d);
+  };
   TransitionBatch batch(online_.input_size(), B);
   nn::Matrix<float> y(1, B), grad(online_.joint_actions(), B);
   std::vector<double> td(static_cast<std::size_t>(B));
@@ -61,20 +64,14 @@ void Dqn::run(RunContext& ctx) {
 
   ctx.begin_curve(QCurve::columns());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  long long episode = 0;
-  double train_return = nan, episode_return = 0;
   UpdateStats stats;
   ReturnStats last_eval;
   double policy_value = nan;
-  long long first_step = 1;
-  // Everything the rest of the run depends on; the training episode is replayed from its reset.
-  EpisodeRecord record;
+  // Everything the rest of the run depends on; the copies' episodes are replayed from their
+  // resets.
   const auto save = [&](StateWriter& w, long long step) {
     w.put(step);
-    w.put(episode);
-    w.put(train_return);
-    w.put(episode_return);
-    record.save(w, env_rng);
+    collector.save(w);
     w.put(explore_rng);
     w.put(replay_rng);
     w.put(stats);
@@ -87,11 +84,7 @@ void Dqn::run(RunContext& ctx) {
   };
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    first_step = r.get_in<long long>(1, def_.total_steps - 1, "step") + 1;
-    episode = r.get_in<long long>(0, first_step, "episode");
-    train_return = r.get<double>();
-    episode_return = r.get<double>();
-    record.restore(r, env, env_rng);
+    collector.restore(r, r.get_in<long long>(1, def_.total_steps - 1, "step"));
     explore_rng = r.get<Rng>();
     replay_rng = r.get<Rng>();
     stats = r.get<UpdateStats>();
@@ -103,7 +96,7 @@ void Dqn::run(RunContext& ctx) {
     replay.load(r, online_.joint_actions());
     if (!r.at_end()) r.fail("holds more than dqn's state");
   } else {
-    record.reset(env, env_rng);
+    collector.start();
   }
   // What follows environment step `step` (epsilon `eps`): an update when one is due, the
   // target's tick, and an evaluation with its curve row when one is due.
@@ -149,9 +142,9 @@ void Dqn::run(RunContext& ctx) {
       judge.add(step, policy_value, last_eval.return_mean);
       QCurve::Point point;
       point.step = step;
-      point.episode = episode;
+      point.episode = collector.episodes();
       point.evaluation = last_eval;
-      point.train_return = train_return;
+      point.train_return = collector.last_return();
       point.epsilon = eps;
       point.beta = def_.replay.prioritized ? replay.beta() : nan;
       point.policy_value = policy_value;
@@ -162,42 +155,44 @@ void Dqn::run(RunContext& ctx) {
     }
   };
 
-  if (def_.collection.copies > 1) {
-    collect_from_copies(ctx, replay, learn, episode, train_return);
-  } else {
-    online_.encode(env, obs);
-    for (long long step = first_step; step <= def_.total_steps; ++step) {
-      const double eps = def_.epsilon.at(step);
-      const int a = epsilon_greedy(online_, env, eps, explore_rng);
-      online_.decode_action(a, joint);
-      const StepStatus status = record.step(env, joint, rewards, env_rng);
+  // A round's K actions are chosen in copy order from the one exploration stream, its
+  // transitions enter the replay in copy order, and then each of its environment steps gets its
+  // turn to learn, as if they had come one after another.
+  for (int k = 0; k < collector.size(); ++k) online_.encode(copies.env(k), obs_of(k));
+  while (collector.steps() < def_.total_steps) {
+    const long long first = collector.steps();
+    const auto choose = [&](int counted, std::span<int> joints) {
+      for (int k = 0; k < collector.size(); ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        const double eps = def_.epsilon.at(first + 1 + std::min(k, counted - 1));
+        actions[uk] = epsilon_greedy(online_, copies.env(k), eps, explore_rng);
+        online_.decode_action(actions[uk], joints.subspan(uk * agents, agents));
+      }
+    };
+    const auto store = [&](int k, std::span<const int>, std::span<const double> rewards,
+                           StepStatus status) {
       double team = 0;
       for (double r : rewards) team += r;
-      episode_return += team;
-      online_.encode(env, next_obs);
+      online_.encode(copies.env(k), next_obs);
       // Truncation is not termination: the target still bootstraps from s'.
-      if (masked) online_.joint_mask(env, next_mask);
-      replay.add(obs, a, static_cast<float>(team), next_obs, status.terminated, next_mask);
-      if (status.terminated || status.truncated) {
-        train_return = episode_return;
-        episode_return = 0;
-        ++episode;
-        record.reset(env, env_rng);
-        online_.encode(env, obs);
-      } else {
-        obs.swap(next_obs);
-      }
-      learn(step, eps);
-      if (step < def_.total_steps && ctx.checkpoint_due(step)) {
-        ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
-      }
+      if (masked) online_.joint_mask(copies.env(k), next_mask);
+      replay.add(obs_of(k), actions[static_cast<std::size_t>(k)], static_cast<float>(team),
+                 next_obs, status.terminated, next_mask);
+      std::copy(next_obs.begin(), next_obs.end(), obs_of(k).begin());
+    };
+    const int counted =
+        collector.round(choose, store, [&](int k) { online_.encode(copies.env(k), obs_of(k)); });
+    for (int k = 1; k <= counted; ++k) learn(first + k, def_.epsilon.at(first + k));
+    const long long step = collector.steps();
+    if (step < def_.total_steps && ctx.checkpoint_due(step)) {
+      ctx.save_checkpoint(step, [&](StateWriter& w) { save(w, step); });
     }
   }
 
   nn::save_network(ctx.run_dir() / "model.bin", online_.net(), optimizer_.get());
   judge.set_metrics(ctx);
   ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
-  ctx.set_metric("episodes", static_cast<std::int64_t>(episode));
+  ctx.set_metric("episodes", static_cast<std::int64_t>(collector.episodes()));
   set_evaluation_metrics(ctx, last_eval);
   if (exact) ctx.set_metric("policy_value", policy_value);
   ctx.set_metric("network", online_.net().describe());
@@ -208,81 +203,14 @@ void Dqn::run(RunContext& ctx) {
                    static_cast<std::int64_t>(m->num_states()) * m->num_actions());
   }
   std::ostringstream report;
-  report << "dqn: " << def_.total_steps << " steps, " << episode << " episodes; greedy return "
-         << last_eval.return_mean << " +- " << last_eval.return_std << " over "
-         << last_eval.episodes << " episodes";
+  report << "dqn: " << def_.total_steps << " steps, " << collector.episodes()
+         << " episodes; greedy return " << last_eval.return_mean << " +- " << last_eval.return_std
+         << " over " << last_eval.episodes << " episodes";
   const std::string verdict = judge.report();
   if (!verdict.empty() && exact) report << "; policy value " << policy_value;
   report << verdict;
   report << "\nnetwork " << online_.net().describe();
   ctx.print(report.str());
-}
-
-// K copies of the environment (the run's factory) stepped together: the K actions are chosen in
-// copy order from the one exploration stream, the copies step in parallel, their transitions
-// enter the replay in copy order, and then each of the K environment steps gets its turn to
-// learn, as if they had come one after another. Copy k draws from substream(environment seed,
-// k), so the run does not depend on env_threads.
-void Dqn::collect_from_copies(RunContext& ctx, Replay& replay,
-                              const std::function<void(long long, double)>& learn,
-                              long long& episode, double& train_return) {
-  const int K = def_.collection.copies;
-  Rng environment_stream = ctx.rngs().stream("environment");
-  VectorEnvironment copies(ctx.environment_factory(), K, environment_stream.next_u64(),
-                           def_.collection.threads);
-  Rng explore_rng = ctx.rngs().stream("exploration");
-  const auto agents = static_cast<std::size_t>(copies.agents());
-  const auto d = static_cast<std::size_t>(online_.input_size());
-  const auto uk = static_cast<std::size_t>(K);
-  const bool masked = copies.env(0).forbids_masked_actions();
-  std::vector<std::uint8_t> next_mask(masked ? static_cast<std::size_t>(online_.joint_actions())
-                                             : 0);
-  std::vector<int> actions(uk), joints(uk * agents);
-  std::vector<double> rewards(uk * agents), returns(uk, 0.0);
-  std::vector<StepStatus> status(uk);
-  std::vector<float> obs(uk * d), next_obs(d);
-  copies.reset();
-  for (int k = 0; k < K; ++k)
-    online_.encode(copies.env(k), {obs.data() + static_cast<std::size_t>(k) * d, d});
-  for (long long step = 0; step < def_.total_steps;) {
-    const int batch = static_cast<int>(std::min<long long>(K, def_.total_steps - step));
-    // In the run's last round the copies beyond `batch` step too, but are not counted.
-    std::vector<StepStatus> done(uk);
-    for (int k = 0; k < K; ++k) {
-      const auto uk_ = static_cast<std::size_t>(k);
-      const double eps = def_.epsilon.at(step + 1 + std::min(k, batch - 1));
-      actions[uk_] = epsilon_greedy(online_, copies.env(k), eps, explore_rng);
-      online_.decode_action(actions[uk_], {joints.data() + uk_ * agents, agents});
-    }
-    copies.step(joints, rewards, status);
-    for (int k = 0; k < batch; ++k) {
-      const auto uk_ = static_cast<std::size_t>(k);
-      double team = 0;
-      for (std::size_t i = 0; i < agents; ++i) team += rewards[uk_ * agents + i];
-      returns[uk_] += team;
-      online_.encode(copies.env(k), next_obs);
-      if (masked) online_.joint_mask(copies.env(k), next_mask);
-      std::span<float> o{obs.data() + uk_ * d, d};
-      replay.add(o, actions[uk_], static_cast<float>(team), next_obs, status[uk_].terminated,
-                 next_mask);
-      std::copy(next_obs.begin(), next_obs.end(), o.begin());
-      if (status[uk_].terminated || status[uk_].truncated) {
-        train_return = returns[uk_];
-        returns[uk_] = 0;
-        ++episode;
-        done[uk_] = status[uk_];
-      }
-    }
-    copies.reset_finished(done);
-    for (int k = 0; k < batch; ++k) {
-      if (done[static_cast<std::size_t>(k)].terminated ||
-          done[static_cast<std::size_t>(k)].truncated) {
-        online_.encode(copies.env(k), {obs.data() + static_cast<std::size_t>(k) * d, d});
-      }
-    }
-    for (int k = 0; k < batch; ++k) learn(step + 1 + k, def_.epsilon.at(step + 1 + k));
-    step += batch;
-  }
 }
 
 ReturnStats Dqn::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,

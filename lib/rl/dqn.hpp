@@ -48,9 +48,7 @@ class Dqn final : public Algorithm {
   void run(RunContext& ctx) override;
   bool reads_state() const override { return !def_.one_hot_input; }
   bool can_evaluate_saved() const override { return true; }
-  /// With several environment copies a run writes no checkpoints (each copy's episode would
-  /// need its own record), so an interrupted one starts again.
-  bool resumable() const override { return def_.collection.copies == 1; }
+  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 
@@ -59,10 +57,6 @@ class Dqn final : public Algorithm {
   const nn::Network<float>& network() const { return online_.net(); }
 
  private:
-  void collect_from_copies(RunContext& ctx, Replay& replay,
-                           const std::function<void(long long, double)>& learn, long long& episode,
-                           double& train_return);
-
   DqnDef def_;
   QNetwork online_;
   std::unique_ptr<nn::Network<float>> target_;

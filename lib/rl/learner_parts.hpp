@@ -160,10 +160,9 @@ void add_target_keys(Fields<Def>& f, TargetUpdater Def::*member) {
       .in_range(0, 1);
 }
 
-/// How a learner collects its transitions: from the run's own environment (copies = 1, with
-/// checkpoints), or from `copies` of it stepped together by `threads` threads
-/// (core/vector_environment.hpp), each copy on its own stream, the run the same for any thread
-/// count.
+/// How a learner collects its transitions: from the run's own environment (copies = 1), or from
+/// `copies` of it stepped together by `threads` threads (rl/collector.hpp), each copy on its own
+/// stream, the run the same for any thread count.
 struct CollectionDef {
   int copies = 1;
   int threads = 1;  ///< 0: one per core
@@ -172,8 +171,7 @@ struct CollectionDef {
 /// The keys envs and env_threads bound to a CollectionDef member.
 template <class Def>
 void add_collection_keys(Fields<Def>& f, CollectionDef Def::*member) {
-  f.add("envs", nested(member, &CollectionDef::copies),
-        "environment copies stepped together (more than 1: no checkpoints)")
+  f.add("envs", nested(member, &CollectionDef::copies), "environment copies stepped together")
       .in_range(1, 1024);
   f.add("env_threads", nested(member, &CollectionDef::threads),
         "threads stepping the copies (0: one per core; the results do not change)")

@@ -1,7 +1,5 @@
 #include "rl/nfq.hpp"
 
-#include "rl/learner_parts.hpp"
-
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -12,7 +10,9 @@
 #include "core/sections.hpp"
 #include "nn/loss.hpp"
 #include "nn/serialization.hpp"
+#include "rl/collector.hpp"
 #include "rl/exact_policy_value.hpp"
+#include "rl/learner_parts.hpp"
 
 namespace marl::rl {
 
@@ -24,22 +24,34 @@ Nfq::Nfq(const Environment& env, NfqDef def)
 void Nfq::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
-  Rng env_rng = ctx.rngs().stream("environment");
   Rng explore_rng = ctx.rngs().stream("exploration");
   Rng shuffle_rng = ctx.rngs().stream("replay");
   q_.net().initialize(init_rng);
+  const std::unique_ptr<VectorEnvironment> copies = make_copies(ctx, def_.collection);
+  const int K = copies->size();
+  const auto uK = static_cast<std::size_t>(K);
+  const auto agents = static_cast<std::size_t>(env.num_agents());
   const auto d = static_cast<std::size_t>(q_.input_size());
   std::vector<float> states, next_states, rewards_all;
   std::vector<int> actions;
   std::vector<std::uint8_t> terminals;
-  std::vector<int> joint(static_cast<std::size_t>(env.num_agents()));
-  std::vector<double> rewards(joint.size());
+  std::vector<int> joints(uK * agents), chosen(uK);
+  std::vector<double> rewards(uK * agents);
+  std::vector<StepStatus> status(uK);
+  std::vector<std::uint8_t> active(uK);
   std::vector<float> obs(d);
+  // Each copy's episode of a wave, appended to the set in copy order when the wave ends.
+  struct Episode {
+    std::vector<float> states, next_states, rewards;
+    std::vector<int> actions;
+    std::vector<std::uint8_t> terminals;
+  };
+  std::vector<Episode> wave(uK);
   const JointPolicy greedy_policy = q_.greedy_policy();
 
   using Col = CurveWriter::Column;
-  using K = CurveWriter::ColumnKind;
-  ctx.begin_curve({Col{"iteration", K::Int}, Col{"transitions", K::Int}, Col{"loss"},
+  using CK = CurveWriter::ColumnKind;
+  ctx.begin_curve({Col{"iteration", CK::Int}, Col{"transitions", CK::Int}, Col{"loss"},
                    Col{"eval_return_mean"}, Col{"eval_return_std"}, Col{"policy_value"}});
   // Where the model allows, the exact value of each round's greedy policy (see ExactPolicyValue).
   const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
@@ -49,11 +61,12 @@ void Nfq::run(RunContext& ctx) {
   nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
   std::vector<int> batch_actions(static_cast<std::size_t>(B));
   std::vector<float> targets;
-  // Every round starts its episodes with a reset, so a checkpoint between two rounds holds the
-  // transition set, the network and the streams, and no environment state.
+  // A copy is reset as soon as its episode ends, so between two rounds every copy stands at the
+  // start of an episode: a checkpoint holds the transition set, the network, the streams and
+  // the copies' resets.
   const auto save = [&](StateWriter& w, int it) {
     w.put(it);
-    w.put(env_rng);
+    copies->save(w);
     w.put(explore_rng);
     w.put(shuffle_rng);
     w.put(policy_value);
@@ -69,7 +82,7 @@ void Nfq::run(RunContext& ctx) {
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
     first = r.get_in<int>(1, def_.iterations - 1, "iteration") + 1;
-    env_rng = r.get<Rng>();
+    copies->restore(r);
     explore_rng = r.get<Rng>();
     shuffle_rng = r.get<Rng>();
     policy_value = r.get<double>();
@@ -89,26 +102,58 @@ void Nfq::run(RunContext& ctx) {
     }
     nn::load_state(r, q_.net(), optimizer_.get());
     if (!r.at_end()) r.fail("holds more than nfq's state");
+  } else {
+    copies->reset();
   }
   for (int it = first; it <= def_.iterations; ++it) {
-    for (int e = 0; e < def_.episodes_per_iteration; ++e) {
-      env.reset(env_rng);
-      StepStatus status;
-      do {
-        q_.encode(env, obs);
-        // The first round explores at random: the network knows nothing yet.
-        const int a = it == 1 ? random_joint_action(q_, explore_rng)
-                              : epsilon_greedy(q_, env, def_.epsilon, explore_rng);
-        q_.decode_action(a, joint);
-        status = env.step(joint, rewards, env_rng);
-        states.insert(states.end(), obs.begin(), obs.end());
-        q_.encode(env, obs);
-        next_states.insert(next_states.end(), obs.begin(), obs.end());
-        rewards_all.push_back(
-            static_cast<float>(std::accumulate(rewards.begin(), rewards.end(), 0.0)));
-        actions.push_back(a);
-        terminals.push_back(status.terminated ? 1 : 0);
-      } while (!status.terminated && !status.truncated);
+    // Waves of K episodes, one per copy (the last wave may use fewer), the actions of a step
+    // chosen in copy order.
+    for (int e0 = 0; e0 < def_.episodes_per_iteration; e0 += K) {
+      const int m = std::min(K, def_.episodes_per_iteration - e0);
+      for (std::size_t k = 0; k < uK; ++k) {
+        active[k] = static_cast<int>(k) < m;
+        wave[k] = Episode{};
+      }
+      for (int running = m; running > 0;) {
+        for (std::size_t k = 0; k < uK; ++k) {
+          if (!active[k]) continue;
+          const Environment& e = copies->env(static_cast<int>(k));
+          q_.encode(e, obs);
+          wave[k].states.insert(wave[k].states.end(), obs.begin(), obs.end());
+          // The first round explores at random: the network knows nothing yet.
+          chosen[k] = it == 1 ? random_joint_action(q_, explore_rng)
+                              : epsilon_greedy(q_, e, def_.epsilon, explore_rng);
+          q_.decode_action(chosen[k], {joints.data() + k * agents, agents});
+        }
+        copies->step(joints, rewards, status, active);
+        for (std::size_t k = 0; k < uK; ++k) {
+          if (!active[k]) continue;
+          Episode& ep = wave[k];
+          q_.encode(copies->env(static_cast<int>(k)), obs);
+          ep.next_states.insert(ep.next_states.end(), obs.begin(), obs.end());
+          double team = 0;
+          for (std::size_t i = 0; i < agents; ++i) team += rewards[k * agents + i];
+          ep.rewards.push_back(static_cast<float>(team));
+          ep.actions.push_back(chosen[k]);
+          ep.terminals.push_back(status[k].terminated ? 1 : 0);
+          if (status[k].terminated || status[k].truncated) {
+            active[k] = 0;
+            --running;
+          }
+        }
+      }
+      for (std::size_t k = 0; k < uK; ++k) {
+        if (static_cast<int>(k) >= m) break;
+        const Episode& ep = wave[k];
+        states.insert(states.end(), ep.states.begin(), ep.states.end());
+        next_states.insert(next_states.end(), ep.next_states.begin(), ep.next_states.end());
+        rewards_all.insert(rewards_all.end(), ep.rewards.begin(), ep.rewards.end());
+        actions.insert(actions.end(), ep.actions.begin(), ep.actions.end());
+        terminals.insert(terminals.end(), ep.terminals.begin(), ep.terminals.end());
+        status[k].truncated = true;  // every copy of the wave ended its episode
+      }
+      for (std::size_t k = static_cast<std::size_t>(m); k < uK; ++k) status[k] = StepStatus{};
+      copies->reset_finished(status);
     }
     // Frozen targets for the whole set under the current network.
     const std::size_t n = actions.size();
@@ -150,10 +195,12 @@ void Nfq::run(RunContext& ctx) {
       }
     }
     Rng eval_rng = ctx.rngs().stream("evaluation");
+    // On the evaluation instance: the copies stand at their next episodes' starts.
+    Environment& eval_env = ctx.evaluation_env();
     last_eval =
-        evaluate_policy(env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
+        evaluate_policy(eval_env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
     if (exact) {
-      policy_value = exact->greedy_value(q_, env);
+      policy_value = exact->greedy_value(q_, eval_env);
     }
     const double row[] = {
         static_cast<double>(it),
@@ -209,6 +256,7 @@ const Fields<NfqDef>& nfq_fields() {
     f.add("batch_size", &NfqDef::batch_size, "minibatch size of the fit").in_range(1, 1e6);
     f.choice("input", &NfqDef::one_hot_input, {{"state", false}, {"one_hot", true}},
              "the environment's global state, or a one-hot of its tabular state");
+    add_collection_keys(f, &NfqDef::collection);
     return f;
   }();
   return fields;

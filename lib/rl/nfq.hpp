@@ -5,6 +5,7 @@
 #include "core/algorithm.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
+#include "rl/learner_parts.hpp"
 #include "rl/q_network.hpp"
 
 namespace marl::rl {
@@ -17,6 +18,7 @@ struct NfqDef {
   int fit_epochs = 20;   ///< passes over the whole stored set per round
   int batch_size = 64;
   bool one_hot_input = false;
+  CollectionDef collection;  ///< each round's episodes, K at a time on K copies
   nn::NetworkDef network;
   nn::OptimizerDef optimizer;
 };

@@ -109,6 +109,11 @@ std::vector<Learner> learners() {
        configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
                  "experiment.checkpoint_every=2500",
        6},
+      // Copies of the environment stepped on two threads: each copy's episode in the checkpoint.
+      {"dqn-copies",
+       configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
+                 "experiment.checkpoint_every=2500 algorithm.envs=3 algorithm.env_threads=2",
+       6},
       {"per",
        configs + "cartpole_dqn.yaml algorithm.total_steps=9000 evaluation.every=1000 "
                  "evaluation.episodes=5 experiment.checkpoint_every=1000",
@@ -121,10 +126,15 @@ std::vector<Learner> learners() {
        250},
       {"nfq", configs + "nfq_gridworld.yaml algorithm.iterations=8 experiment.checkpoint_every=2",
        5},
+      {"nfq-copies",
+       configs + "nfq_gridworld.yaml algorithm.iterations=8 experiment.checkpoint_every=2 "
+                 "algorithm.envs=3 algorithm.env_threads=2",
+       5},
       {"factored-vi", configs + "pst3.yaml environment.agents=2 experiment.checkpoint_every=20",
        50},
       {"vdn", team, 8},
       {"iql", team + " algorithm.type=iql", 8},
+      {"vdn-copies", team + " algorithm.envs=3 algorithm.env_threads=2", 8},
       {"qmix-per",
        configs + "two_step.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
                  "replay.prioritized=true",
@@ -134,6 +144,11 @@ std::vector<Learner> learners() {
       {"pg",
        configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "
                  "evaluation.episodes=20 experiment.checkpoint_every=1500",
+       5},
+      {"pg-copies",
+       configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "
+                 "evaluation.episodes=20 experiment.checkpoint_every=1500 algorithm.envs=3 "
+                 "algorithm.env_threads=2",
        5},
       {"pg-centralized",
        configs +

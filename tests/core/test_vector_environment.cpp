@@ -113,5 +113,86 @@ TEST(VectorEnvironment, AnErrorInACopyReachesTheCaller) {
   EXPECT_NO_THROW(envs.step(actions, rewards, status)) << "the pool survives an error";
 }
 
+// A checkpoint in the middle of the copies' episodes: a new vector restored from it steps on
+// exactly as the saved one does, and the one-copy vector over a borrowed environment is that
+// environment stepped on the given stream.
+TEST(VectorEnvironment, ASavedVectorRestoresEveryCopyMidEpisode) {
+  const auto model = windy_mission();
+  const auto make = [&] { return std::make_unique<sim::UavTeam>(model); };
+  VectorEnvironment envs(make, 3, 11, 2);
+  envs.reset();
+  std::vector<int> actions(6);
+  std::vector<double> rewards(6), again(6);
+  std::vector<StepStatus> status(3), status_again(3);
+  const auto patrol = [&](VectorEnvironment& v) {
+    for (int k = 0; k < 3; ++k) v.env(k).heuristic_action(std::span(actions).subspan(2 * k, 2));
+  };
+  for (int s = 0; s < 6; ++s) {  // episodes of 4 decisions: one reset each, then 2 steps in
+    patrol(envs);
+    envs.step(actions, rewards, status);
+    envs.reset_finished(status);
+  }
+  StateWriter w;
+  envs.save(w);
+  VectorEnvironment restored(make, 3, 999, 1);  // another seed: the streams come from the file
+  StateReader r(w.bytes(), "checkpoint");
+  restored.restore(r);
+  EXPECT_TRUE(r.at_end());
+  for (int s = 0; s < 5; ++s) {
+    patrol(envs);
+    envs.step(actions, rewards, status);
+    restored.step(actions, again, status_again);
+    EXPECT_EQ(again, rewards) << "step " << s;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(status_again[static_cast<std::size_t>(k)].truncated,
+                status[static_cast<std::size_t>(k)].truncated);
+      const auto& a = dynamic_cast<const sim::UavTeam&>(envs.env(k));
+      const auto& b = dynamic_cast<const sim::UavTeam&>(restored.env(k));
+      EXPECT_EQ(a.world().body(0).position, b.world().body(0).position);
+    }
+    envs.reset_finished(status);
+    restored.reset_finished(status_again);
+  }
+  VectorEnvironment other(make, 2, 11, 1);
+  StateReader wrong(w.bytes(), "checkpoint");
+  EXPECT_THROW(other.restore(wrong), std::exception) << "another number of copies";
+
+  sim::UavTeam borrowed(model), alone(model);
+  VectorEnvironment one(borrowed, Rng(5));
+  Rng rng(5);
+  one.reset();
+  alone.reset(rng);
+  std::vector<int> joint(2);
+  std::vector<double> own(2), via(2);
+  std::vector<StepStatus> st(1);
+  for (int s = 0; s < 3; ++s) {
+    alone.heuristic_action(joint);
+    alone.step(joint, own, rng);
+    one.step(joint, via, st);
+    EXPECT_EQ(via, own);
+    EXPECT_EQ(borrowed.world().body(1).position, alone.world().body(1).position);
+  }
+}
+
+// A copy whose flag is clear stands still: its state and status stay as they were.
+TEST(VectorEnvironment, InactiveCopiesStandStill) {
+  const auto model = windy_mission();
+  VectorEnvironment envs([&] { return std::make_unique<sim::UavTeam>(model); }, 2, 3, 2);
+  envs.reset();
+  std::vector<int> actions(4, 0);
+  std::vector<double> rewards(4, -7.0);
+  std::vector<StepStatus> status(2);
+  status[1].truncated = true;
+  const std::vector<std::uint8_t> active = {1, 0};
+  const auto before = dynamic_cast<const sim::UavTeam&>(envs.env(1)).world().body(0).position;
+  envs.step(actions, rewards, status, active);
+  const auto& still = dynamic_cast<const sim::UavTeam&>(envs.env(1));
+  EXPECT_EQ(still.world().body(0).position, before);
+  EXPECT_EQ(still.decisions(), 0);
+  EXPECT_TRUE(status[1].truncated);
+  EXPECT_EQ(rewards[2], -7.0);
+  EXPECT_EQ(dynamic_cast<const sim::UavTeam&>(envs.env(0)).decisions(), 1);
+}
+
 }  // namespace
 }  // namespace marl

@@ -99,7 +99,6 @@ TEST(TeamQLearner, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount)
     TeamQDef def = rendezvous_def(Mixing::Sum);
     def.collection = {4, threads};
     TeamQLearner learner(probe, def);
-    EXPECT_FALSE(learner.resumable());
     testing::TempDir dir;
     const Outcome o = run<Rendezvous>(learner, model, 0, dir.path());
     EXPECT_NEAR(o.policy_value, o.optimal_value, 0.02) << threads << " threads";

@@ -73,8 +73,6 @@ TEST(Dqn, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
   for (int threads : {1, 2}) {
     DqnDef def = small_dqn();
     def.collection = {4, threads};
-    EXPECT_FALSE(Dqn(GridWorld(testing::textbook_world()), def).resumable())
-        << "copies write no checkpoints";
     testing::TempDir dir;
     const auto [value, optimum] = gridworld_run(def, 0, dir.path());
     EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << threads << " threads";

@@ -47,5 +47,47 @@ TEST(Nfq, ReachesTheOptimumOnGridWorld) {
   EXPECT_GE(near, 4) << "of 6 seeds within 2% of the optimum";
 }
 
+// Each round's episodes three at a time on three copies: as often at the optimum, and the same
+// run, curve and network bit for bit, on one thread and on two.
+TEST(Nfq, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
+  auto model = testing::textbook_world();
+  int near = 0;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    std::string first;
+    for (int threads : {1, 2}) {
+      if (seed > 0 && threads == 1) continue;  // one seed shows the thread count changes nothing
+      GridWorld env(model);
+      NfqDef def;
+      def.gamma = 0.95;
+      def.collection = {3, threads};
+      def.network = nn::parse_network_def(
+          "{layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]}");
+      Nfq nfq(env, def);
+      testing::TempDir dir;
+      const RngStreams rngs(seed);
+      RunContext ctx(env, rngs, EvaluationSettings{20, 1}, dir.path(), nullptr);
+      ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
+      nfq.run(ctx);
+      ctx.finish();
+      const std::string bytes = testing::read_text(dir.path() / "curves.csv") +
+                                testing::read_text(dir.path() / "model.bin");
+      if (threads == 1) {
+        first = bytes;
+        continue;
+      }
+      if (seed == 0) {
+        EXPECT_EQ(bytes, first);
+      }
+      const auto [value, optimum] = testing::policy_and_optimum(
+          nfq.network(), *model, 0.95, [&](int s, std::span<float> out) {
+            out[0] = static_cast<float>(model->row_of(s));
+            out[1] = static_cast<float>(model->col_of(s));
+          });
+      near += std::abs(value - optimum) <= 0.02 * optimum ? 1 : 0;
+    }
+  }
+  EXPECT_GE(near, 4) << "of 6 seeds within 2% of the optimum";
+}
+
 }  // namespace
 }  // namespace marl::rl
