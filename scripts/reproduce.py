@@ -26,6 +26,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
+import browser  # noqa: E402
 import plot  # noqa: E402
 import runs  # noqa: E402
 
@@ -56,8 +57,17 @@ MISSION_SINGLES = [
      [f"environment.team={t}", "environment.communication=range", "environment.comm_range=250",
       "evaluation.episodes=1", "evaluation.video=true", "evaluation.frame_size=720"])
     for t in (TEAM2, TEAM4, TEAM8)]
+# The 3-D viewer's picture: the scripted patrol and the random policy of eight vehicles over the
+# 10 x 10 area with links of 250 m, side by side.
+VIEWER_SINGLES = [
+    (f"viewer_{policy}", "configs/uav_area10_patrol.yaml",
+     [f"environment.team={TEAM8}", "environment.communication=range",
+      "environment.comm_range=250", f"algorithm.policy={policy}", "evaluation.episodes=1",
+      "evaluation.trajectory=true"]) for policy in ("heuristic", "random")]
+
 MISSION_SWEEPS = ["uav_team6x6", "uav_team6x6_cnn", "uav_team6x6_baselines", "uav_team6x6_comm",
-                  "uav_area10", "uav_area10_dqn", "uav_area10_baselines"]
+                  "uav_team6x6_cnn_comm", "uav_area10", "uav_area10_cnn", "uav_area10_dqn",
+                  "uav_area10_baselines"]
 SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole", "uav_team",
           "uav_baselines", "team_rendezvous", "two_step", "pg_rendezvous", "pg_two_step",
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
@@ -856,42 +866,69 @@ def section_mission(out, marl_run, figures, doc):
     cnn_beats_patrol = sum(ret(c) > ret(p) for c, p in zip(cnn, patrol))
     feat_beats_patrol = sum(ret(f) > ret(p) for f, p in zip(features, patrol))
 
+    def comm_table(groups, unlimited=None):
+        """The rows of a link-range table (unlimited first when given), and whether every pair
+        of intervals overlaps."""
+        rows, intervals = [], []
+        entries = ([("unlimited", unlimited)] if unlimited else []) + [
+            (int(label.split("environment.comm_range=")[1].split(",")[0]), g)
+            for label, g in groups.items()]
+        for metres, g in entries:
+            what = ("unlimited communication: every belief is the truth" if metres == "unlimited"
+                    else "the whole area: every belief is the truth" if metres >= 10000 else
+                    "no links: each vehicle knows what it saw" if metres == 0 else
+                    f"{metres} m, relayed")
+            shown = metres if metres == "unlimited" else f"{intc(metres)} m"
+            rows.append(f"| {shown} | {what} | {ci([ret(r) for r in g])[0]} | "
+                        f"{', '.join(f'{ret(r):.1f}' for r in g)} |")
+            intervals.append(plot.interval([ret(r) for r in g], "t")[1:])
+        overlap = all(a[0] <= b[1] and b[0] <= a[1] for a in intervals for b in intervals)
+        return rows, overlap
+
     comm = sweep_groups(out, "uav_team6x6_comm")
-    comm_rows, intervals = [], []
-    for label, g in comm.items():
-        metres = int(label.split("environment.comm_range=")[1].split(",")[0])
-        what = ("the whole area: every belief is the truth" if metres >= 10000 else
-                "no links: each vehicle knows what it saw" if metres == 0 else
-                f"{metres} m, relayed")
-        comm_rows.append(f"| {intc(metres)} m | {what} | {ci([ret(r) for r in g])[0]} | "
-                         f"{', '.join(f'{ret(r):.1f}' for r in g)} |")
-        intervals.append(plot.interval([ret(r) for r in g], "t")[1:])
+    comm_rows, overlap = comm_table(comm)
     whole = next((g for label, g in comm.items() if "comm_range=10000" in label), [])
     same = [ret(a) for a in whole] == [ret(f) for f in features]
     same_text = (" The 10 km row repeats the first table's feature-vector runs to the last digit: "
                  "links that reach everything are unlimited communication." if same else "")
-    overlap = all(a[0] <= b[1] and b[0] <= a[1] for a in intervals for b in intervals)
     comm_verdict = ("The intervals overlap: this learner's spread from seed to seed is larger than "
                     "what the link range changes, and three seeds do not separate the ranges."
                     if overlap else "Some intervals are disjoint: the link range matters beyond "
                     "this learner's spread from seed to seed.")
+    cnn_comm = sweep_groups(out, "uav_team6x6_cnn_comm")
+    cnn_comm_rows, cnn_overlap = comm_table(cnn_comm, cnn)
+    cnn_means = {label: np.mean([ret(r) for r in g]) for label, g in cnn_comm.items()}
+    cnn_zero = next(m for label, m in cnn_means.items() if "comm_range=0," in label + ",")
+    cnn_relayed = next(m for label, m in cnn_means.items() if "comm_range=0," not in label + ",")
+    cnn_unlimited = np.mean([ret(r) for r in cnn])
+    cnn_comm_verdict = (
+        f"Mean team return: {cnn_unlimited:.1f} unlimited, {cnn_relayed:.1f} relayed, "
+        f"{cnn_zero:.1f} without links; "
+        + ("the intervals overlap, so three seeds do not separate the ranges."
+           if cnn_overlap else "some intervals are disjoint: for the CNN the link range matters "
+           "beyond its spread from seed to seed."))
 
     area = sweep_groups(out, "uav_area10")
+    area_cnn = sweep_groups(out, "uav_area10_cnn")
     dqn = sweep_groups(out, "uav_area10_dqn")
     area_base = sweep_groups(out, "uav_area10_baselines")
-    area_rows, patrol_wins = [], []
+    area_rows, patrol_wins, cnn_better = [], [], []
     for team in (TEAM2, TEAM4, TEAM8):
         n = len(team.split(","))
-        cells = [("vdn", area.get(f"environment.team={team},algorithm.type=vdn")),
+        cells = [("vdn, feature vectors", area.get(f"environment.team={team},algorithm.type=vdn")),
+                 ("vdn, CNN on maps", area_cnn.get(f"environment.team={team},algorithm.type=vdn")),
                  ("dqn (joint action)", dqn.get(f"environment.team={team},algorithm.type=dqn")),
                  ("scripted patrol", area_base.get(f"environment.team={team},algorithm.policy=heuristic")),
                  ("random", area_base.get(f"environment.team={team},algorithm.policy=random"))]
+        if cells[0][1] and cells[1][1]:
+            cnn_better.append(np.mean([ret(r) for r in cells[1][1]]) >
+                              np.mean([ret(r) for r in cells[0][1]]))
         for name, g in cells:
             if g is None:
                 continue
-            learned = name in ("vdn", "dqn (joint action)")
+            learned = name.startswith(("vdn", "dqn"))
             if learned:
-                patrol_g = cells[2][1]
+                patrol_g = cells[3][1]
                 patrol_wins.append(np.mean([ret(r) for r in g]) <
                                    np.mean([ret(r) for r in patrol_g]))
             area_rows.append(f"| {n} | {name} | {ci([ret(r) for r in g])[0]} | "
@@ -900,9 +937,12 @@ def section_mission(out, marl_run, figures, doc):
                     "this budget." if all(patrol_wins) else
                     f"A learner's mean beats the scripted patrol's in {patrol_wins.count(False)} "
                     f"of {len(patrol_wins)} rows.")
+    area_verdict += (f" VDN's mean is better on the CNN's maps than on feature vectors at "
+                     f"{sum(cnn_better)} of {len(cnn_better)} team sizes.")
     refused = refusal(marl_run, "configs/uav_area10.yaml",
                       [f"environment.team={TEAM8}", "algorithm.type=dqn"])
     area_cfg = next(iter(area.values()))[0]["config"]
+    area_cnn_cfg = next(iter(area_cnn.values()))[0]["config"]["environment"]
     frames = []
     for t in (TEAM2, TEAM4, TEAM8):
         n = len(t.split(","))
@@ -917,7 +957,9 @@ scripts/sweep.py configs/sweeps/uav_team6x6.yaml             # VDN on feature ve
 scripts/sweep.py configs/sweeps/uav_team6x6_cnn.yaml         # VDN on maps through a CNN
 scripts/sweep.py configs/sweeps/uav_team6x6_baselines.yaml   # scripted patrol and random
 scripts/sweep.py configs/sweeps/uav_team6x6_comm.yaml        # the price of limited links
+scripts/sweep.py configs/sweeps/uav_team6x6_cnn_comm.yaml    # ... for the CNN learner
 scripts/sweep.py configs/sweeps/uav_area10.yaml              # 2, 4, 8 vehicles over 10 x 10
+scripts/sweep.py configs/sweeps/uav_area10_cnn.yaml          # ... VDN on maps through a CNN
 scripts/sweep.py configs/sweeps/uav_area10_dqn.yaml          # joint-action DQN where it fits
 scripts/sweep.py configs/sweeps/uav_area10_baselines.yaml
 ```
@@ -953,6 +995,16 @@ so the reward is the same):
 
 {comm_verdict}{same_text}
 
+The CNN learner on maps (`configs/uav_team6x6_cnn.yaml`, the maps' ages and team-mates being
+what each vehicle believes and heard; `configs/sweeps/uav_team6x6_cnn_comm.yaml`), its unlimited
+row the first table's CNN runs:
+
+| link range | what the vehicles share | team return [95% t] | per seed |
+| --- | --- | --- | --- |
+{chr(10).join(cnn_comm_rows)}
+
+{cnn_comm_verdict}
+
 **2, 4 and 8 vehicles over {area_cfg['environment']['rows']} x {area_cfg['environment']['cols']} cells**
 (`configs/uav_area10.yaml`: {intc(area_cfg['algorithm']['total_steps'])} decisions; teams
 {TEAM2}, {TEAM4} and the four twice; 3 seeds; env steps/s and wall time are whole runs on one
@@ -963,14 +1015,46 @@ core, two at a time):
 {chr(10).join(area_rows)}
 | 8 | dqn (joint action) | refused: {refused} | | |
 
-{area_verdict} These learners act on feature vectors, whose 3 x 3 window covers 9 of the 100
-cells.
+{area_verdict} The feature vectors' 3 x 3 window covers 9 of the 100 cells; the CNN's maps
+(`configs/uav_area10_cnn.yaml`: {area_cnn_cfg['map_height']} x {area_cnn_cfg['map_width']} pixels
+reaching {area_cnn_cfg['map_radius']:g} m around each vehicle, the network of the 6 x 6 runs) show
+the whole area from its centre.
 
 The scripted patrol's last frame for each team size over links of 250 m (cells shaded by true
 age; each cell's strip of squares: each vehicle's believed age, in the vehicle's colour; lines:
 links in range at the last exchange):
 
 {chr(10).join(frames)}
+"""
+
+
+def section_viewer(out, marl_run, figures, doc):
+    """The 3-D viewer: one page with the patrol and the random policy side by side."""
+    a, b = (out / "runs" / name for name, _, _ in VIEWER_SINGLES)
+    page = out / "viewer_compare.html"
+    subprocess.run([str(marl_run), "view", str(a), str(b), "--out", str(page)], check=True,
+                   capture_output=True)
+    t = 300.0
+    browser.screenshot(page, figures / "viewer_area10.png", t)
+    returns = [json.loads((r / "summary.json").read_text())["metrics"]["eval_return_mean"]
+               for r in (a, b)]
+    return f"""## The 3-D viewer
+
+```sh
+marl-run configs/uav_area10_patrol.yaml environment.team={TEAM8} \\
+    environment.communication=range environment.comm_range=250 evaluation.episodes=1 \\
+    evaluation.trajectory=true --out patrol             # and algorithm.policy=random --out random
+marl-run view patrol random --out compare.html
+```
+
+Eight vehicles over the 10 x 10 area with links of 250 m, the scripted patrol (team return
+{returns[0]:.1f} over the episode) and the random policy ({returns[1]:.1f}), side by side at
+t = {t:.0f} s of the same evaluation episode: cells by true age (green fresh, red old), the base
+in blue, each vehicle's shape, trail, altitude line and sensor footprint, the links of the last
+exchange in white. The page is one file with three.js inside; `tests/python/test_viewer.py`
+checks it in headless Chromium.
+
+![The 3-D viewer: patrol and random, 8 vehicles]({fig_link(figures, doc, "viewer_area10")})
 """
 
 
@@ -1133,7 +1217,7 @@ def main(argv=None):
     parser.add_argument("--marl-run", default=os.environ.get("MARL_RUN"))
     parser.add_argument("--doc", default=str(ROOT / "docs/results.md"))
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
-    parser.add_argument("--section", choices=["mission", "uav4"],
+    parser.add_argument("--section", choices=["mission", "uav4", "viewer"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1147,6 +1231,7 @@ def main(argv=None):
             "mission": (MISSION_SINGLES, MISSION_SWEEPS,
                         lambda: section_mission(out, marl_run, figures, doc)),
             "uav4": ([], ["uav_team4", "uav_team4_baselines"], lambda: section_uav4(out)),
+            "viewer": (VIEWER_SINGLES, [], lambda: section_viewer(out, marl_run, figures, doc)),
         }[args.section]
         for name, config, overrides in singles:
             run_single(marl_run, out, name, config, overrides)
@@ -1157,7 +1242,7 @@ def main(argv=None):
         return 0
 
     peaks = {}
-    for name, config, overrides in SINGLES + MISSION_SINGLES:
+    for name, config, overrides in SINGLES + MISSION_SINGLES + VIEWER_SINGLES:
         peaks[name] = run_single(marl_run, out, name, config, overrides)
     for name in SWEEPS:
         run_sweep(marl_run, out, name, args.workers)
@@ -1179,7 +1264,7 @@ page and `docs/figures/`. Every number below comes from a run's
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
         "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc) + \
         "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
-        section_scale(out, marl_run) + "\n" + \
+        section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")

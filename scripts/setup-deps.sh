@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages marl-run needs, skipping those already installed.
-#   scripts/setup-deps.sh          what building and running marl-run needs
+#   scripts/setup-deps.sh          what building and running marl-run needs (with Node and npm,
+#                                  which fetch the 3-D viewer's pinned three.js into
+#                                  viewer/node_modules from the npm registry)
 #   scripts/setup-deps.sh --test   also what the test suite, benchmarks and the Python scripts
 #                                  (plot, sweep, regress) need
 #   scripts/setup-deps.sh --peers  also the PyTorch and libtorch peers of the DQN benchmark
@@ -31,7 +33,14 @@ if [[ "${1:-}" == "--test" ]]; then
              clang-14 libclang-rt-14-dev
              python3 python3-numpy python3-matplotlib python3-yaml
              # a real one-node Slurm cluster for the sweep backend's test
-             slurmctld slurmd slurm-client munge)
+             slurmctld slurmd slurm-client munge
+             # the 3-D viewer's test in a real browser
+             chromium chromium-driver python3-selenium)
+fi
+# Node and npm from Debian, unless a node and npm are already on the PATH (another packaging
+# of Node would conflict with Debian's npm).
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  packages+=(nodejs npm)
 fi
 
 missing=()
@@ -40,15 +49,23 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-if ((${#missing[@]} == 0)); then
-  exit 0
+if ((${#missing[@]} > 0)); then
+  echo "setup-deps: installing ${missing[*]}"
+  sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}"
 fi
 
-echo "setup-deps: installing ${missing[*]}"
-sudo=()
-if [[ $(id -u) -ne 0 ]]; then
-  sudo=(sudo)
+# The viewer's JavaScript, exactly as viewer/package-lock.json pins it (marl-run builds it in).
+viewer="$(dirname "$0")/../viewer"
+pinned=$(sed -n 's/.*"three": "\([0-9.]*\)".*/\1/p' "$viewer/package.json")
+installed=$(sed -n 's/^  "version": "\([0-9.]*\)".*/\1/p' \
+  "$viewer/node_modules/three/package.json" 2> /dev/null || true)
+if [[ "$installed" != "$pinned" ]]; then
+  echo "setup-deps: npm ci in viewer/ (three $pinned)"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
 fi
-"${sudo[@]}" apt-get update -qq
-DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
-  "${missing[@]}"

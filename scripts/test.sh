@@ -51,17 +51,21 @@ cmake --build build/asan -j "$jobs"
 slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOptimum|'
 slow+='TeamQLearner\.TwoStepGame|TeamQLearner\.ConvolutionalUtilities|Dqn\.ReachesTheOptimum|'
 slow+='Dqn\.TargetAndLossVariants|Dqn\.CopiesOfTheEnvironment|Nfq\.ReachesTheOptimum|'
-slow+='TeamQLearner\.CopiesOfTheEnvironment|'
+slow+='TeamQLearner\.CopiesOfTheEnvironment|PolicyGradient\.CopiesOfTheEnvironment|'
+slow+='Nfq\.CopiesOfTheEnvironment|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
-slow+='(vi|dqn|per|tbvi_[a-z_]*|nfq|factored_vi|vdn|iql|qmix_per|pg) |'
+# (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds)
+slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
+slow+='qmix_per|pg) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and
 # evaluation) and network TBVI (network replicas on the evaluation threads) stay.
 slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
-slow+='(dqn|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|factored_vi|vdn|iql|qmix_per|pg|pg_centralized) )'
+slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|nfq_copies|factored_vi|vdn|'
+slow+='vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

@@ -17,6 +17,7 @@
 #include "core/floating_point.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
+#include "view.hpp"
 
 namespace {
 
@@ -25,8 +26,9 @@ constexpr int kExitBadInput = 2;
 
 const char* const kUsage =
     R"(usage: marl-run CONFIG.yaml [key.path=value ...] [--out DIR] [--seed N] [--quiet]
-       marl-run eval RUN_DIR [--episodes N] [--video]
+       marl-run eval RUN_DIR [--episodes N] [--video] [--trajectory]
        marl-run resume RUN_DIR [--quiet]
+       marl-run view RUN_DIR [RUN_DIR ...] [--out FILE.html]
        marl-run --list | --help | --version
 
 Runs the experiment described by CONFIG.yaml and writes its results to
@@ -35,11 +37,16 @@ summary.json and the algorithm's own files.
 
   eval RUN_DIR    reload the model a run saved and evaluate its greedy policy (the run's
                   seed and evaluation stream, so it repeats the run's last evaluation);
-                  --video also writes RUN_DIR/eval.avi (MJPG) and eval.png
+                  --video also writes RUN_DIR/eval.avi (MJPG) and eval.png; --trajectory
+                  RUN_DIR/eval.trajectory.jsonl, the flight the 3-D viewer shows (uav_team)
   resume RUN_DIR  continue a killed run from its last checkpoint (value_iteration and dqn
                   write one every experiment.checkpoint_seconds, default 300, or
                   experiment.checkpoint_every units); the finished folder is the same, byte
                   for byte, as if the run had never stopped
+  view RUN_DIR    write RUN_DIR/viewer.html, a 3-D replay of the run's recorded flight
+                  (evaluation.trajectory: true, or recorded now) that a browser opens from
+                  file:// with nothing to fetch; several runs play side by side on one
+                  clock (RUN_DIR/compare.html, or --out FILE.html)
   key.path=value  override a config value before validation, e.g. algorithm.gamma=0.95
                   or environment.map=configs/maps/4x5.txt (values are YAML)
   --out DIR       write the run into DIR (which must be empty or not exist)
@@ -126,10 +133,12 @@ Cli parse_cli(const std::vector<std::string>& args) {
 int evaluate(const std::vector<std::string>& args) {
   std::optional<std::string> run_dir;
   std::optional<int> episodes;
-  bool video = false;
+  bool video = false, trajectory = false;
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (args[i] == "--video") {
       video = true;
+    } else if (args[i] == "--trajectory") {
+      trajectory = true;
     } else if (args[i] == "--episodes" || args[i].starts_with("--episodes=")) {
       std::string text;
       if (args[i] == "--episodes") {
@@ -151,7 +160,7 @@ int evaluate(const std::vector<std::string>& args) {
     }
   }
   if (!run_dir) bad_cli("eval needs a run folder");
-  const marl::ReturnStats stats = marl::evaluate_saved_run(*run_dir, episodes, video);
+  const marl::ReturnStats stats = marl::evaluate_saved_run(*run_dir, episodes, video, trajectory);
   std::cout << "eval: greedy return " << marl::format_real(stats.return_mean) << " +- "
             << marl::format_real(stats.return_std) << " (std) over " << stats.episodes
             << " episodes, " << marl::format_real(stats.steps_mean) << " steps on average"
@@ -160,6 +169,10 @@ int evaluate(const std::vector<std::string>& args) {
     std::cout << "eval: video " << (std::filesystem::path(*run_dir) / "eval.avi").string()
               << ", last frame " << (std::filesystem::path(*run_dir) / "eval.png").string()
               << std::endl;
+  }
+  if (trajectory) {
+    std::cout << "eval: trajectory "
+              << (std::filesystem::path(*run_dir) / "eval.trajectory.jsonl").string() << std::endl;
   }
   return 0;
 }
@@ -197,6 +210,7 @@ int resume(const std::vector<std::string>& args) {
 int run(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "eval") return evaluate(args);
   if (!args.empty() && args[0] == "resume") return resume(args);
+  if (!args.empty() && args[0] == "view") return marl::app::view(args);
   for (const auto& a : args) {
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;

@@ -28,6 +28,10 @@ struct EvaluationSettings {
   bool video = false;  ///< after the run, replay the saved policy into evaluation.avi
   int video_episodes = 1;  ///< episodes in the video
   int frame_size = 480;    ///< pixels
+  /// After the run, replay the saved policy and write its flight (evaluation.trajectory.jsonl).
+  bool trajectory = false;
+  double trajectory_rate = 10;  ///< Hz: physics samples per second of flight
+  int trajectory_episodes = 1;  ///< episodes recorded
 };
 
 /// When a resumable learner writes its checkpoint (experiment.checkpoint_every and

@@ -22,6 +22,13 @@ bool EnvironmentHooks::set_video_check(std::function<std::string()> check) {
   return true;
 }
 
+bool EnvironmentHooks::set_trajectory_recorder(
+    TrajectoryRecorderHook hook, std::function<std::string(const Environment&)> check) {
+  trajectory_ = std::move(hook);
+  trajectory_check_ = std::move(check);
+  return true;
+}
+
 bool EnvironmentHooks::set_render_check(std::function<bool(const Environment&)> check) {
   render_check_ = std::move(check);
   return true;

@@ -37,6 +37,19 @@ struct VideoRequest {
 using VideoRecorderHook = std::function<void(Environment& env, const VideoRequest& request,
                                              const std::function<void(Environment&)>& play)>;
 
+/// Where and how the flight of the saved policy is recorded (evaluation.trajectory).
+struct TrajectoryRequest {
+  std::filesystem::path file;  ///< the .jsonl to write
+  double rate_hz = 10;         ///< samples per second of simulated time
+  int episodes = 1;            ///< episodes recorded
+  std::string label;           ///< what the policy is, for the viewer ("vdn, seed 0")
+};
+
+/// Plays `play` on an environment that records the first request.episodes episodes.
+using TrajectoryRecorderHook =
+    std::function<void(Environment& env, const TrajectoryRequest& request,
+                       const std::function<void(Environment&)>& play)>;
+
 /// The process-wide hooks that the render module fills during static initialisation: environment
 /// decorators by section, the video recorder and the render check.
 class EnvironmentHooks {
@@ -53,6 +66,10 @@ class EnvironmentHooks {
   /// Why videos cannot be written in this process ("" when they can), asked before a run that
   /// records one starts.
   bool set_video_check(std::function<std::string()> check);
+  /// Sets the one trajectory recorder (the sim module's), with what it says of an environment
+  /// it cannot record ("" for one it can).
+  bool set_trajectory_recorder(TrajectoryRecorderHook hook,
+                               std::function<std::string(const Environment&)> check);
 
   /// The environment with every decorator whose section is present applied (marking it used).
   std::unique_ptr<Environment> decorate(std::unique_ptr<Environment> env,
@@ -67,12 +84,20 @@ class EnvironmentHooks {
   bool can_render(const Environment& env) const { return render_check_ && render_check_(env); }
   /// Why videos cannot be written ("" when they can).
   std::string video_unavailable() const { return video_check_ ? video_check_() : std::string(); }
+  /// The trajectory recorder (empty in a build without one).
+  const TrajectoryRecorderHook& trajectory_recorder() const { return trajectory_; }
+  /// Why `env`'s flight cannot be recorded ("" when it can).
+  std::string trajectory_unavailable(const Environment& env) const {
+    return trajectory_check_ ? trajectory_check_(env) : "this build records no trajectories";
+  }
 
  private:
   std::vector<EnvironmentDecorator> decorators_;
   VideoRecorderHook video_;
   std::function<bool(const Environment&)> render_check_;
   std::function<std::string()> video_check_;
+  TrajectoryRecorderHook trajectory_;
+  std::function<std::string(const Environment&)> trajectory_check_;
 };
 
 }  // namespace marl

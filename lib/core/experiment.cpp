@@ -75,6 +75,15 @@ const Fields<EvaluationSettings>& evaluation_fields() {
         .in_range(1, 1000);
     f.add("frame_size", &EvaluationSettings::frame_size, "video frame width and height, pixels")
         .in_range(64, 4096);
+    f.add("trajectory", &EvaluationSettings::trajectory,
+          "after the run, replay the saved policy and write its flight, sampled at "
+          "trajectory_rate, to evaluation.trajectory.jsonl (the 3-D viewer's input; uav_team)");
+    f.add("trajectory_rate", &EvaluationSettings::trajectory_rate,
+          "samples per second of simulated flight (rounded to whole physics steps)")
+        .in_range(0.01, 1000);
+    f.add("trajectory_episodes", &EvaluationSettings::trajectory_episodes,
+          "episodes in the trajectory")
+        .in_range(1, 1000);
     return f;
   }();
   return fields;
@@ -416,6 +425,40 @@ void check_video(const ExperimentSpec& spec, const Environment& env, const Algor
   }
 }
 
+// The same for a trajectory: a recorder for this environment and a saved policy to replay.
+void check_trajectory(const ExperimentSpec& spec, const Environment& env,
+                      const Algorithm& algorithm, const SourceLocation& where) {
+  const EnvironmentHooks& hooks = EnvironmentHooks::global();
+  if (const std::string why = hooks.trajectory_unavailable(env); !why.empty()) {
+    throw InputError(where, "evaluation.trajectory",
+                     "environment '" + spec.environment.type + "': " + why);
+  }
+  if (!algorithm.can_evaluate_saved()) {
+    throw InputError(
+        where, "evaluation.trajectory",
+        "algorithm '" + spec.algorithm.type + "' saves no policy to replay into a trajectory");
+  }
+}
+
+// Replays the saved policy into `file`: the first `episodes` evaluation episodes of the run's
+// evaluation stream, so the trajectory is the start of the run's last evaluation.
+ReturnStats record_trajectory(const ExperimentSpec& spec, Environment& env, Algorithm& algorithm,
+                              const fs::path& run_dir, const fs::path& file, int episodes,
+                              int evaluated) {
+  // "baseline (random), seed 0": the policy of a baseline, the execution of an actor-critic.
+  std::string label = spec.algorithm.type;
+  for (const char* key : {"policy", "execution"}) {
+    if (spec.algorithm.params.find(key)) label += " (" + spec.algorithm.params.string(key) + ")";
+  }
+  const TrajectoryRequest request{file, spec.evaluation.trajectory_rate, episodes,
+                                  label + ", seed " + std::to_string(spec.seed)};
+  ReturnStats stats;
+  EnvironmentHooks::global().trajectory_recorder()(env, request, [&](Environment& recording) {
+    stats = algorithm.evaluate_saved(run_dir, recording, RngStreams(spec.seed), evaluated);
+  });
+  return stats;
+}
+
 }  // namespace
 
 namespace {
@@ -546,6 +589,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
         algo_entry.build(spec.algorithm.params,
                          AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
     check_decorator_sections(spec, *algorithm);
+    if (spec.evaluation.trajectory) {
+      check_trajectory(spec, *env, *algorithm, spec.evaluation_params.find("trajectory")->where);
+    }
     if (spec.evaluation.video) {
       check_video(spec, *env, *algorithm, spec.evaluation_params.find("video")->where);
     }
@@ -632,6 +678,11 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
       EnvironmentHooks::global().video_recorder()(*env, request, [&](Environment& recording) {
         algorithm->evaluate_saved(outcome.run_dir, recording, rngs, request.episodes);
       });
+    }
+    if (spec.evaluation.trajectory) {
+      record_trajectory(spec, *env, *algorithm, outcome.run_dir,
+                        outcome.run_dir / "evaluation.trajectory.jsonl",
+                        spec.evaluation.trajectory_episodes, spec.evaluation.trajectory_episodes);
     }
     // Only now does the folder look finished: the final curve, then the summary.
     ctx->finish();
@@ -729,7 +780,8 @@ void check_finished_run(const fs::path& run_dir) {
 
 }  // namespace
 
-ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes, bool video) {
+ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes, bool video,
+                               bool trajectory) {
   const fs::path config = run_dir / "config.resolved.yaml";
   std::error_code ec;
   if (!fs::is_regular_file(config, ec)) {
@@ -747,8 +799,17 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   std::unique_ptr<Algorithm> algorithm = algo_entry.build(
       spec.algorithm.params, AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
   const int n = episodes.value_or(spec.evaluation.episodes);
+  const SourceLocation config_where{(run_dir / "config.resolved.yaml").string(), 0, 0};
+  if (trajectory) {
+    check_trajectory(spec, *env, *algorithm, config_where);
+    // One evaluation gives the statistics; the recorder keeps its first trajectory_episodes.
+    ReturnStats stats =
+        record_trajectory(spec, *env, *algorithm, run_dir, run_dir / "eval.trajectory.jsonl",
+                          std::min(n, spec.evaluation.trajectory_episodes), n);
+    if (!video) return stats;
+  }
   if (!video) return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
-  check_video(spec, *env, *algorithm, {(run_dir / "config.resolved.yaml").string(), 0, 0});
+  check_video(spec, *env, *algorithm, config_where);
   // One evaluation gives the statistics; the recorder draws its first video_episodes episodes.
   ReturnStats stats;
   const VideoRequest request{run_dir / "eval.avi", run_dir / "eval.png", spec.evaluation.frame_size,

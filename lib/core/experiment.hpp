@@ -94,8 +94,10 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
 /// absent), with the run's seed and evaluation stream. Throws InputError for a folder that holds
 /// no run, a run whose summary.json does not say it completed, a file the run wrote that is gone,
 /// is no longer a regular file or whose size and checksum changed, and a run without a model.
+/// `video` also writes eval.avi and eval.png, `trajectory` eval.trajectory.jsonl (the first
+/// evaluation.trajectory_episodes episodes' flight).
 ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
-                               bool video = false);
+                               bool video = false, bool trajectory = false);
 
 /// Prints every registered component and section with its parameters and defaults.
 void print_component_list(std::ostream& out);

@@ -3,6 +3,7 @@ add_library(marl_sim OBJECT
   fixed_wing.cpp
   helicopter.cpp
   multirotor.cpp
+  trajectory.cpp
   uav_team.cpp
   vehicle.cpp
   vehicle_file.cpp

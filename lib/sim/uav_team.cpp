@@ -343,6 +343,7 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
         if (trail.size() > 60) trail.pop_front();
       }
     }
+    if (observer_) observer_(*this);
   }
   fail_and_repair(rng);
   ++decisions_;

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -145,6 +146,11 @@ class UavTeam final : public Environment {
   long long messages_lost() const { return messages_lost_; }
   long long passes() const { return passes_; }
   long long detections() const { return detections_; }
+  /// Called after every physics step while set (a recorder's view of the flight between two
+  /// decisions); not part of the episode's state, so resets keep it.
+  void set_physics_observer(std::function<void(const UavTeam&)> observer) {
+    observer_ = std::move(observer);
+  }
 
   int num_agents() const override { return world_.size(); }
   int num_actions(int) const override { return kNumActions; }
@@ -202,6 +208,7 @@ class UavTeam final : public Environment {
   long long messages_sent_ = 0, messages_lost_ = 0, passes_ = 0, detections_ = 0;
   int decisions_ = 0;
   bool done_ = true;
+  std::function<void(const UavTeam&)> observer_;
 };
 
 }  // namespace marl::sim
