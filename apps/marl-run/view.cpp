@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/experiment.hpp"
+#include "core/results.hpp"
 #include "viewer_assets.hpp"
 
 namespace marl::app {
@@ -67,35 +67,19 @@ void check_header(const fs::path& file, const std::string& text) {
   }
 }
 
-// `text` as a JSON string that is safe inside a <script> element: no "</" can close it.
+// `text` as a JSON string that is safe inside a <script> element: no "</" can close it ('<'
+// appears only inside the string, where \u003c means the same).
 std::string script_safe_json_string(std::string_view text) {
-  std::string out = "\"";
-  out.reserve(text.size() + text.size() / 8 + 2);
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '<':
-        out += "\\u003c";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-          out += buf;
-        } else {
-          out += c;
-        }
+  std::string quoted = json_quote(text), out;
+  out.reserve(quoted.size() + quoted.size() / 8);
+  for (const char c : quoted) {
+    if (c == '<') {
+      out += "\\u003c";
+    } else {
+      out += c;
     }
   }
-  return out + "\"";
+  return out;
 }
 
 // A script element holding `code`, which must not end the element early.
