@@ -80,23 +80,29 @@ bool RunContext::checkpoint_due(long long units) const {
 }
 
 void RunContext::save_checkpoint(long long units, const std::function<void(StateWriter&)>& save) {
+  // Counted first, then written into a buffer of that size: a replay memory of several gigabytes
+  // is held once more, not up to three times while a growing buffer moves.
+  StateWriter count = StateWriter::counting();
+  save(count);
   StateWriter learner;
+  learner.reserve(count.size());
   save(learner);
-  StateWriter w;
-  for (char c : kCheckpointMagic) w.put(c);
-  w.put(kCheckpointVersion);
-  w.put(static_cast<std::int64_t>(units));
-  w.put(curve_.bytes_written());
-  w.put(wall_.bytes_written());
-  w.put(static_cast<std::int64_t>(rows_));
-  w.put_text(learner.bytes());
-  std::string bytes = w.bytes();
-  const std::uint64_t checksum = fnv1a64(bytes);
-  bytes.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+  // The header, the learner's state and the checksum go to the file piece by piece: a replay
+  // memory of several gigabytes is held once, not copied into one buffer with the header.
+  StateWriter head;
+  for (char c : kCheckpointMagic) head.put(c);
+  head.put(kCheckpointVersion);
+  head.put(static_cast<std::int64_t>(units));
+  head.put(curve_.bytes_written());
+  head.put(wall_.bytes_written());
+  head.put(static_cast<std::int64_t>(rows_));
+  head.put(static_cast<std::uint64_t>(learner.bytes().size()));  // the learner state's length
+  const std::uint64_t checksum = fnv1a64(learner.bytes(), fnv1a64(head.bytes()));
+  const std::string_view tail(reinterpret_cast<const char*>(&checksum), sizeof checksum);
   // The new file complete under its own name first; then the old one steps aside. A kill between
   // the renames leaves checkpoint.new and checkpoint.prev.bin, both whole.
   const std::filesystem::path next = run_dir_ / "checkpoint.new";
-  write_file_atomically(next, bytes);
+  write_file_atomically(next, {head.bytes(), learner.bytes(), tail});
   std::error_code ec;
   if (std::filesystem::exists(run_dir_ / "checkpoint.bin", ec)) {
     std::filesystem::rename(run_dir_ / "checkpoint.bin", run_dir_ / "checkpoint.prev.bin", ec);

@@ -117,6 +117,7 @@ class RunContext {
   bool checkpoint_due(long long units) const;
   /// Writes checkpoint.bin atomically: the curve so far (its length), `units`, and what `save`
   /// writes of the learner's state; the previous checkpoint is kept as checkpoint.prev.bin.
+  /// `save` is called twice (to count the bytes, then to write them), so it must only read.
   void save_checkpoint(long long units, const std::function<void(StateWriter&)>& save);
   /// Removes the checkpoint files (the run completed).
   void remove_checkpoints() const;

@@ -18,18 +18,26 @@ namespace marl {
 /// writes its own (a replay memory, a network, a random stream).
 class StateWriter {
  public:
+  /// A writer that keeps what it is given.
+  StateWriter() = default;
+  /// A writer that only counts the bytes it is given, to reserve a keeping one's buffer.
+  static StateWriter counting() {
+    StateWriter w;
+    w.counting_ = true;
+    return w;
+  }
+
   /// One plain value.
   template <class V>
   requires std::is_trivially_copyable_v<V>
-  void put(const V& v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void put(const V& v) { append(reinterpret_cast<const char*>(&v), sizeof v); }
   /// An array, with its length.
   template <class V>
   requires std::is_trivially_copyable_v<V>
   void put_array(std::span<const V> values) {
     put(static_cast<std::uint64_t>(values.size()));
-    if (!values.empty()) {
-      bytes_.append(reinterpret_cast<const char*>(values.data()), sizeof(V) * values.size());
-    }
+    if (!values.empty())
+      append(reinterpret_cast<const char*>(values.data()), sizeof(V) * values.size());
   }
   /// A vector, with its length.
   template <class V>
@@ -39,11 +47,27 @@ class StateWriter {
   /// A string, with its length.
   void put_text(std::string_view text) { put_array(std::span<const char>(text)); }
 
-  /// Everything written so far.
+  /// Everything written so far (empty for a counting writer).
   const std::string& bytes() const { return bytes_; }
+  /// The bytes written so far (kept or counted).
+  std::size_t size() const { return counting_ ? counted_ : bytes_.size(); }
+  /// Makes room for `n` bytes in one allocation.
+  void reserve(std::size_t n) {
+    if (!counting_) bytes_.reserve(n);
+  }
 
  private:
+  void append(const char* data, std::size_t n) {
+    if (counting_) {
+      counted_ += n;
+    } else {
+      bytes_.append(data, n);
+    }
+  }
+
   std::string bytes_;
+  bool counting_ = false;
+  std::size_t counted_ = 0;
 };
 
 /// Reads what a StateWriter wrote; any mismatch (a short file, an array of another length than

@@ -500,7 +500,8 @@ void write_summary(const fs::path& run_dir, const JsonObject& summary, const std
 }
 
 MemoryBudget memory_budget(const ExperimentSpec& spec) {
-  return MemoryBudget(spec.memory_limit_gib, spec.experiment_params.find("memory_limit")->where);
+  return MemoryBudget(spec.memory_limit_gib, spec.experiment_params.find("memory_limit")->where,
+                      spec.checkpoint_every > 0 || spec.checkpoint_seconds > 0);
 }
 
 }  // namespace

@@ -50,7 +50,8 @@ std::string format_bytes(double bytes) {
   return text;
 }
 
-MemoryBudget::MemoryBudget(double limit_gib, SourceLocation where) : where_(std::move(where)) {
+MemoryBudget::MemoryBudget(double limit_gib, SourceLocation where, bool checkpoints)
+    : checkpoints_(checkpoints), where_(std::move(where)) {
   if (limit_gib > 0) {
     limit_ = limit_gib * 1024.0 * 1024.0 * 1024.0;
     source_ = "experiment.memory_limit";

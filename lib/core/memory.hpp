@@ -21,7 +21,8 @@ class MemoryBudget {
   static constexpr double kDefaultShare = 0.8;
 
   /// A budget of `limit_gib` GiB set at `where`; 0 means kDefaultShare of physical memory.
-  MemoryBudget(double limit_gib, SourceLocation where);
+  /// `checkpoints`: the run writes checkpoints, which hold a copy of its state while written.
+  MemoryBudget(double limit_gib, SourceLocation where, bool checkpoints = false);
 
   /// The limit in bytes.
   double limit_bytes() const { return limit_; }
@@ -36,6 +37,8 @@ class MemoryBudget {
                const std::string& key) const;
   /// Whether `bytes` fit.
   bool fits(double bytes) const { return bytes <= limit_; }
+  /// Whether the run writes checkpoints (a replay memory is then held twice while one is written).
+  bool checkpoints() const { return checkpoints_; }
 
   /// The budget of the run being built (set by the runner with ScopedMemoryBudget; otherwise the
   /// default). Components read it where they size their allocations; a global because every
@@ -44,6 +47,7 @@ class MemoryBudget {
 
  private:
   double limit_;
+  bool checkpoints_ = false;
   std::string source_;  // how the limit was set, for the message
   SourceLocation where_;
 };

@@ -16,11 +16,17 @@ namespace marl {
 namespace fs = std::filesystem;
 
 void write_file_atomically(const fs::path& path, std::string_view content) {
+  write_file_atomically(path, {content});
+}
+
+void write_file_atomically(const fs::path& path, std::initializer_list<std::string_view> pieces) {
   fs::path tmp = path;
   tmp += ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    for (const std::string_view content : pieces) {
+      out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    }
     out.flush();
     if (!out)
       throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <string_view>
@@ -16,6 +17,9 @@ namespace marl {
 /// Writes `content` to `path` through a temporary file in the same folder and a rename, so a
 /// reader never sees half a file.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+/// The same with the content in pieces, written one after another (never joined in memory).
+void write_file_atomically(const std::filesystem::path& path,
+                           std::initializer_list<std::string_view> pieces);
 
 /// A learning curve written row by row. Rows go to "<name>.partial", each row in one write and
 /// flushed, so a killed run keeps every finished row; finish() renames the file to its real name.

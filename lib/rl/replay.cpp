@@ -36,10 +36,17 @@ const ReplayDef& replay_section(const SectionValues& sections) {
 
 void require_replay_memory(double bytes, const SectionValues& sections) {
   const auto& entry = sections.entries().at("replay");
-  MemoryBudget::current().require(
-      bytes,
-      "the replay memory of " + std::to_string(replay_section(sections).capacity) + " transitions",
-      entry.where, "replay.capacity", "lower replay.capacity");
+  const MemoryBudget& budget = MemoryBudget::current();
+  const std::string what =
+      "the replay memory of " + std::to_string(replay_section(sections).capacity) + " transitions";
+  // A checkpoint holds a copy of the memory while it is written.
+  if (budget.checkpoints()) {
+    budget.require(
+        2 * bytes, what + " and its copy in a checkpoint", entry.where, "replay.capacity",
+        "lower replay.capacity, or write no checkpoints (experiment.checkpoint_seconds: 0)");
+  } else {
+    budget.require(bytes, what, entry.where, "replay.capacity", "lower replay.capacity");
+  }
 }
 
 void ReplayIndex::save(StateWriter& w) const {

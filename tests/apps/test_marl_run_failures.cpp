@@ -221,12 +221,14 @@ TEST(Failures, MemoryIsRefusedBeforeItIsAllocated) {
        "rendezvous2.yaml:8:12: error: algorithm.type: value iteration's compiled model (40960000 "
        "state-action pairs, about 2920080000 outcomes) has more outcomes than its 32-bit index "
        "holds; use factored_value_iteration, which stores no transition rows"},
+      // With checkpoints (the default) the memory counts twice: a checkpoint holds its copy.
       {config("cartpole_dqn.yaml") + " replay.capacity=1e8 experiment.memory_limit=4",
        "cartpole_dqn.yaml:23:9: error: replay.capacity: the replay memory of 100000000 "
-       "transitions would need about 9.15 GiB, more than the memory limit of 4.00 GiB "
-       "(experiment.memory_limit); lower replay.capacity, or raise experiment.memory_limit "
-       "(GiB)"},
-      {config("team_rendezvous.yaml") + " replay.capacity=1e8 experiment.memory_limit=4",
+       "transitions and its copy in a checkpoint would need about 18.3 GiB, more than the memory "
+       "limit of 4.00 GiB (experiment.memory_limit); lower replay.capacity, or write no "
+       "checkpoints (experiment.checkpoint_seconds: 0), or raise experiment.memory_limit (GiB)"},
+      {config("team_rendezvous.yaml") +
+           " replay.capacity=1e8 experiment.memory_limit=4 experiment.checkpoint_seconds=0",
        "team_rendezvous.yaml:28:9: error: replay.capacity: the replay memory of 100000000 "
        "transitions would need about 19.6 GiB, more than the memory limit of 4.00 GiB "
        "(experiment.memory_limit); lower replay.capacity, or raise experiment.memory_limit "

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/checkpoint.hpp"
 #include "core/rng.hpp"
 #include "core/text.hpp"
 #include "test_support.hpp"
@@ -52,6 +53,31 @@ TEST(WriteFileAtomically, ReplacesWholeFilesAndLeavesNoTemporary) {
   write_file_atomically(path, "second");
   EXPECT_EQ(testing::read_text(path), "second");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "summary.json.tmp"));
+}
+
+TEST(WriteFileAtomically, WritesPiecesOneAfterAnother) {
+  testing::TempDir dir;
+  const auto path = dir.path() / "f.bin";
+  write_file_atomically(path, {"head", "", "body", std::string_view("\0tail", 5)});
+  EXPECT_EQ(testing::read_text(path), std::string("headbody\0tail", 13));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "f.bin.tmp"));
+}
+
+// A checkpoint's buffer is sized by a counting pass of the same save: the two must agree.
+TEST(StateWriter, ACountingWriterCountsWhatAKeepingOneKeeps) {
+  const auto save = [](StateWriter& w) {
+    w.put(std::int64_t{7});
+    w.put_vector(std::vector<float>(1000, 1.5f));
+    w.put_text("text");
+    w.put_array(std::span<const int>());
+  };
+  StateWriter count = StateWriter::counting(), keep;
+  save(count);
+  keep.reserve(count.size());
+  save(keep);
+  EXPECT_EQ(count.size(), keep.bytes().size());
+  EXPECT_EQ(count.size(), 8u + 8 + 4000 + 8 + 4 + 8);
+  EXPECT_TRUE(count.bytes().empty());
 }
 
 TEST(JsonObject, EscapesAndKeepsOrder) {
