@@ -912,7 +912,7 @@ def section_mission(out, marl_run, figures, doc):
     area_cnn = sweep_groups(out, "uav_area10_cnn")
     dqn = sweep_groups(out, "uav_area10_dqn")
     area_base = sweep_groups(out, "uav_area10_baselines")
-    area_rows, patrol_wins, cnn_better = [], [], []
+    area_rows, patrol_wins, cnn_better, cnn_seeds_over_patrol = [], [], [], []
     for team in (TEAM2, TEAM4, TEAM8):
         n = len(team.split(","))
         cells = [("vdn, feature vectors", area.get(f"environment.team={team},algorithm.type=vdn")),
@@ -923,6 +923,9 @@ def section_mission(out, marl_run, figures, doc):
         if cells[0][1] and cells[1][1]:
             cnn_better.append(np.mean([ret(r) for r in cells[1][1]]) >
                               np.mean([ret(r) for r in cells[0][1]]))
+            patrol_mean = np.mean([ret(r) for r in cells[3][1]])
+            cnn_seeds_over_patrol.append(
+                (n, sum(ret(r) > patrol_mean for r in cells[1][1]), len(cells[1][1])))
         for name, g in cells:
             if g is None:
                 continue
@@ -938,7 +941,10 @@ def section_mission(out, marl_run, figures, doc):
                     f"A learner's mean beats the scripted patrol's in {patrol_wins.count(False)} "
                     f"of {len(patrol_wins)} rows.")
     area_verdict += (f" VDN's mean is better on the CNN's maps than on feature vectors at "
-                     f"{sum(cnn_better)} of {len(cnn_better)} team sizes.")
+                     f"{sum(cnn_better)} of {len(cnn_better)} team sizes; the CNN's seeds above "
+                     "the patrol's mean: " +
+                     ", ".join(f"{k} of {total} at n = {n}" for n, k, total in cnn_seeds_over_patrol)
+                     + ".")
     refused = refusal(marl_run, "configs/uav_area10.yaml",
                       [f"environment.team={TEAM8}", "algorithm.type=dqn"])
     area_cfg = next(iter(area.values()))[0]["config"]
