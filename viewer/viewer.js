@@ -322,20 +322,16 @@
       seg.needsUpdate = true;
       this.links.geometry.setDrawRange(0, s);
       // Cells by age (true or as one vehicle believes) at the last decision.
-      const d = e.decisions[lastAtOrBefore(e.decisions, this.time)];
+      const di = lastAtOrBefore(e.decisions, this.time), d = e.decisions[di];
       const ages = this.beliefOf >= 0 ? d.beliefs[this.beliefOf] : d.ages;
       this.cells.forEach((cell, c) => ageColour(ages[c], e.oldest, cell.material.color));
-      this.updatePanel(e, i, d);
+      this.updatePanel(e, i, di);
     }
 
-    updatePanel(e, frameIndex, d) {
-      const frame = e.frames[frameIndex];
+    updatePanel(e, frameIndex, di) {
+      const frame = e.frames[frameIndex], d = e.decisions[di], next = e.decisions[di + 1];
       let teamReturn = 0;
-      for (const x of e.decisions) {
-        if (x.t > this.time) break;
-        for (const r of x.rewards) teamReturn += r;
-      }
-      const next = e.decisions[e.decisions.indexOf(d) + 1];
+      for (let k = 0; k <= di; ++k) for (const r of e.decisions[k].rewards) teamReturn += r;
       const h = this.header;
       let html = '<h2>' + escapeHtml(this.name) + '</h2><div>' + escapeHtml(h.label) + '</div>' +
                  '<div>t = ' + this.time.toFixed(1) + ' s, decision ' + d.k + '</div>' +

@@ -14,10 +14,11 @@ namespace {
 
 // Fixed decimals: millimetres and millimetres per second, 1e-6 of a quaternion, 1e-5 of the
 // energy, a tenth of a second of age; enough for drawing, and the file stays small.
+// (A value that rounds to zero is written as 0, never as -0.)
 void number(std::ofstream& out, double v, int decimals) {
+  static constexpr double kHalfUnit[] = {0.5, 0.05, 5e-3, 5e-4, 5e-5, 5e-6, 5e-7};
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals,
-                std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v);
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < kHalfUnit[decimals] ? 0.0 : v);
   out << buf;
 }
 
