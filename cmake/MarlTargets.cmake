@@ -47,8 +47,14 @@ endif()
 #   marl_program(bench_replay marl_nn marl_rl)
 # A module left out shows as an undefined symbol at link time, never as a silently missing
 # component.
+# A program with the render module also needs its video and PNG writers, a module loaded at run
+# time (lib/render/media.cpp) that nothing links: the dependency makes building the program
+# alone (`--target marl-run`, as scripts/quickstart.sh does) build the writers too.
 function(marl_program target)
   target_link_libraries(${target} PRIVATE ${ARGN} marl_cpu marl_core marl_options)
+  if("marl_render" IN_LIST ARGN)
+    add_dependencies(${target} marl_media)
+  endif()
 endfunction()
 
 # Every component module, for the programs that offer all of them (marl-run, the tests).

@@ -5,9 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup-deps.sh
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DMARL_BUILD_TESTS=OFF -DMARL_BUILD_BENCH=OFF > /dev/null
-cmake --build build/release --target marl-run
+scripts/build.sh build/release
 
 config=configs/quickstart.yaml
 if [[ $# -gt 0 && "$1" != -* && "$1" != *=* ]]; then

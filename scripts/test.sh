@@ -20,6 +20,9 @@ scripts/api-docs.sh build/api
 echo "== Release build and tests"
 cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMARL_BUILD_TESTS=ON -DMARL_BUILD_BENCH=ON -DMARL_SANITIZE=OFF > /dev/null
+# marl-run alone first, as the quickstart builds it: what it needs at run time must come with it.
+cmake --build build/test -j "$jobs" --target marl-run
+tests/apps/test_quickstart_build.sh build/test
 cmake --build build/test -j "$jobs"
 ctest --test-dir build/test --output-on-failure -j "$jobs"
 

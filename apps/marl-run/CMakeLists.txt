@@ -17,6 +17,8 @@ endif()
 add_executable(marl-run main.cpp view.cpp viewer_assets.cpp)
 marl_program(marl-run ${MARL_ALL_MODULES})
 set_target_properties(marl-run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+include(GNUInstallDirs)
+install(TARGETS marl-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_source_files_properties(
   viewer_assets.cpp PROPERTIES
   OBJECT_DEPENDS "${MARL_THREE_JS};${MARL_VIEWER_DIR}/viewer.js;${MARL_VIEWER_DIR}/viewer.html"

@@ -18,5 +18,12 @@ target_include_directories(marl_media PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(marl_media PRIVATE OpenCV::imgcodecs OpenCV::videoio marl_options)
 set_target_properties(marl_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                                             OUTPUT_NAME marl_media PREFIX lib)
-target_compile_definitions(marl_render PRIVATE MARL_MEDIA_MODULE="$<TARGET_FILE:marl_media>")
-add_dependencies(marl_render marl_media)
+# Where marl-run looks for it: beside itself (a copied build), where `cmake --install` puts it
+# relative to the installed program, then where this build put it.
+include(GNUInstallDirs)
+install(TARGETS marl_media LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/marl-run)
+file(RELATIVE_PATH MARL_MEDIA_INSTALLED ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/marl-run/libmarl_media.so)
+target_compile_definitions(
+  marl_render PRIVATE MARL_MEDIA_MODULE="$<TARGET_FILE:marl_media>"
+                      MARL_MEDIA_INSTALLED="${MARL_MEDIA_INSTALLED}")

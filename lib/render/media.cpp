@@ -10,6 +10,9 @@
 #ifndef MARL_MEDIA_MODULE
 #define MARL_MEDIA_MODULE "libmarl_media.so"
 #endif
+#ifndef MARL_MEDIA_INSTALLED
+#define MARL_MEDIA_INSTALLED "../lib/marl-run/libmarl_media.so"
+#endif
 
 namespace marl::render {
 namespace {
@@ -19,22 +22,25 @@ struct Loaded {
   std::string error;
 };
 
-std::filesystem::path beside_the_program() {
+std::filesystem::path program_folder() {
   std::array<char, 4096> buffer{};
   const ssize_t n = readlink("/proc/self/exe", buffer.data(), buffer.size() - 1);
   if (n <= 0) return {};
   return std::filesystem::path(std::string(buffer.data(), static_cast<std::size_t>(n)))
-             .parent_path() /
-         "libmarl_media.so";
+      .parent_path();
 }
 
 const Loaded& load() {
   static const Loaded loaded = [] {
     Loaded l;
-    // Beside the program first (a copied or installed build), then where this build put it.
+    // Beside the program first (a copied build), then where `cmake --install` put it relative
+    // to the installed program, then where this build put it.
+    const std::filesystem::path folder = program_folder();
     std::string reasons;
     for (const std::filesystem::path& candidate :
-         {beside_the_program(), std::filesystem::path(MARL_MEDIA_MODULE)}) {
+         {folder.empty() ? folder : folder / "libmarl_media.so",
+          folder.empty() ? folder : (folder / MARL_MEDIA_INSTALLED).lexically_normal(),
+          std::filesystem::path(MARL_MEDIA_MODULE)}) {
       if (candidate.empty()) continue;
       void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
       if (!handle) {
