@@ -64,12 +64,12 @@ team::TeamReplay filled(envs::Rendezvous& env) {
   return replay;
 }
 
-void team_update(benchmark::State& state, team::Mixing mixing) {
+void team_update(benchmark::State& state, const char* mixer) {
   const int n = static_cast<int>(state.range(0));
   const auto model = rendezvous(n);
   envs::Rendezvous env(model);
   team::TeamQDef def;
-  def.mixing = mixing;
+  def.mixer = team::mixer_spec(mixer);
   def.batch_size = kBatch;
   def.double_dqn = true;
   def.network = network();
@@ -91,10 +91,10 @@ void team_update(benchmark::State& state, team::Mixing mixing) {
 }
 
 void BM_QmixUpdate(benchmark::State& state) {
-  team_update(state, team::Mixing::Monotonic);
+  team_update(state, "qmix");
 }
 void BM_VdnUpdate(benchmark::State& state) {
-  team_update(state, team::Mixing::Sum);
+  team_update(state, "vdn");
 }
 
 void BM_FactorizedActorCriticUpdate(benchmark::State& state) {

@@ -25,6 +25,7 @@ add_executable(marl_tests
   envs/test_rendezvous.cpp
   examples/example_environment.cpp
   examples/example_learner.cpp
+  examples/example_mixer.cpp
   examples/example_section.cpp
   examples/example_vehicle.cpp
   examples/test_examples.cpp

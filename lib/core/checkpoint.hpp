@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -143,6 +144,98 @@ class StateReader {
   std::string_view bytes_;
   std::size_t pos_ = 0;
   std::string where_;
+};
+
+/// Both directions of a checkpoint in one: a learner lists its state once, in a function
+/// `state(StateArchive&)`, and the archive writes each item (saving) or reads it back in the same
+/// order (restoring), so the two can never disagree (Acme's save and restore in one). While
+/// saving, nothing is changed: the function is called twice for one checkpoint (to count the
+/// bytes, then to write them).
+class StateArchive {
+ public:
+  /// An archive that writes to `w`.
+  explicit StateArchive(StateWriter& w) : writer_(&w) {}
+  /// An archive that reads from `r`.
+  explicit StateArchive(StateReader& r) : reader_(&r) {}
+
+  /// Whether this archive writes (a checkpoint being saved) rather than reads.
+  bool saving() const { return writer_ != nullptr; }
+
+  /// One plain value.
+  template <class V>
+  requires std::is_trivially_copyable_v<V>
+  void value(V& v) {
+    if (writer_) {
+      writer_->put(v);
+    } else {
+      v = reader_->get<V>();
+    }
+  }
+  /// Several plain values, in order.
+  template <class... V>
+  void values(V&... v) {
+    (value(v), ...);
+  }
+  /// A counter of the run, which must read back within [lo, hi] (StateReader::get_in).
+  template <class V>
+  requires std::is_arithmetic_v<V>
+  void counter(V& v, V lo, V hi, std::string_view what) {
+    if (writer_) {
+      writer_->put(v);
+    } else {
+      v = reader_->get_in<V>(lo, hi, what);
+    }
+  }
+  /// An array of the length this run gives it (a parameter vector): read back only into that
+  /// length.
+  template <class V>
+  requires std::is_trivially_copyable_v<V>
+  void array(std::span<V> v) {
+    if (writer_) {
+      writer_->put_array(std::span<const V>(v));
+    } else {
+      reader_->get_array(v);
+    }
+  }
+  /// A vector of whatever length it has.
+  template <class V>
+  void vector(std::vector<V>& v) {
+    if (writer_) {
+      writer_->put_vector(v);
+    } else {
+      reader_->get_vector(v);
+    }
+  }
+  /// A part with its own save(StateWriter&) const and load(StateReader&, extra...) (or
+  /// restore(StateReader&, extra...)).
+  template <class Part, class... Extra>
+  void part(Part& p, Extra&&... extra) {
+    if (writer_) {
+      p.save(*writer_);
+    } else if constexpr (requires { p.load(*reader_, std::forward<Extra>(extra)...); }) {
+      p.load(*reader_, std::forward<Extra>(extra)...);
+    } else {
+      p.restore(*reader_, std::forward<Extra>(extra)...);
+    }
+  }
+  /// The writer (nullptr while restoring) and the reader (nullptr while saving), for parts
+  /// whose two directions take different arguments.
+  StateWriter* writer() const { return writer_; }
+  StateReader* reader() const { return reader_; }
+  /// While restoring: an InputError about the checkpoint when `ok` is false.
+  void require(bool ok, const std::string& message) const {
+    if (reader_ && !ok) reader_->fail(message);
+  }
+  /// While restoring: refuses a checkpoint with bytes left over, naming whose state it was.
+  void finish(std::string_view whose) const {
+    if (reader_ && !reader_->at_end()) {
+      reader_->fail("holds more than " + std::string(whose) + "'s state");
+    }
+  }
+
+ private:
+  StateWriter* writer_ = nullptr;
+  StateReader* reader_ = nullptr;
 };
 
 }  // namespace marl

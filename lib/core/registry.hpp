@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/fields.hpp"
@@ -115,6 +116,18 @@ struct AlgorithmContext {
 
 /// The environments by `environment.type`.
 using EnvironmentRegistry = Registry<Environment>;
+
+/// The environment Env on a constant Model made from `args`, as an environment's build returns
+/// it: a model that refuses its definition (std::invalid_argument) is an InputError on `key`.
+template <class Env, class Model, class... Args>
+std::unique_ptr<Environment> environment_on_model(const Params& p, std::string_view key,
+                                                  Args&&... args) {
+  try {
+    return std::make_unique<Env>(std::make_shared<const Model>(std::forward<Args>(args)...));
+  } catch (const std::invalid_argument& e) {
+    p.fail(key, e.what());
+  }
+}
 /// The algorithms by `algorithm.type`; they are built knowing the environment.
 using AlgorithmRegistry = Registry<Algorithm, const AlgorithmContext&>;
 

@@ -616,11 +616,7 @@ std::unique_ptr<Environment> build_blocksworld(const BlocksWorldConfig& config, 
   } catch (const std::invalid_argument& e) {
     p.fail("start", e.what());
   }
-  try {
-    return std::make_unique<BlocksWorld>(std::make_shared<const BlocksWorldModel>(def));
-  } catch (const std::invalid_argument& e) {
-    p.fail("start", e.what());
-  }
+  return environment_on_model<BlocksWorld, BlocksWorldModel>(p, "start", def);
 }
 
 [[maybe_unused]] const bool registered =

@@ -229,12 +229,7 @@ const Fields<GridWorldConfig>& gridworld_fields() {
 
 std::unique_ptr<Environment> build_gridworld(const GridWorldConfig& config, const Params& p) {
   GridMap map = load_grid_map_param(p, "map");
-  try {
-    return std::make_unique<GridWorld>(
-        std::make_shared<const GridWorldModel>(std::move(map), config.def));
-  } catch (const std::invalid_argument& e) {
-    p.fail("map", e.what());
-  }
+  return environment_on_model<GridWorld, GridWorldModel>(p, "map", std::move(map), config.def);
 }
 
 [[maybe_unused]] const bool registered =

@@ -343,12 +343,8 @@ std::unique_ptr<Environment> build_matrix_game(const MatrixGameConfig& config, c
                      e.message() + " (the game file of " + p.section() + ".game at " +
                          p.find("game")->where.to_string() + ")");
   }
-  try {
-    return std::make_unique<MatrixGameEnv>(
-        std::make_shared<const MatrixGameModel>(std::move(game), config.repetitions));
-  } catch (const std::invalid_argument& e) {
-    p.fail("repetitions", e.what());
-  }
+  return environment_on_model<MatrixGameEnv, MatrixGameModel>(p, "repetitions", std::move(game),
+                                                              config.repetitions);
 }
 
 [[maybe_unused]] const bool registered =

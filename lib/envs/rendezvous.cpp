@@ -385,12 +385,7 @@ const Fields<RendezvousConfig>& rendezvous_fields() {
 
 std::unique_ptr<Environment> build_rendezvous(const RendezvousConfig& config, const Params& p) {
   GridMap map = load_grid_map_param(p, "map", GridMapOptions{.several_starts = true});
-  try {
-    return std::make_unique<Rendezvous>(
-        std::make_shared<const RendezvousModel>(std::move(map), config.def));
-  } catch (const std::invalid_argument& e) {
-    p.fail("map", e.what());
-  }
+  return environment_on_model<Rendezvous, RendezvousModel>(p, "map", std::move(map), config.def);
 }
 
 [[maybe_unused]] const bool registered =

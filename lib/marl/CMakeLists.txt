@@ -1,6 +1,10 @@
 add_library(marl_team OBJECT
   agent_networks.cpp
   decentralized_policy.cpp
+  mixers/independent.cpp
+  mixers/qmix.cpp
+  mixers/vdn.cpp
+  policy_actor.cpp
   policy_gradient.cpp
   policy_heads.cpp
   qmix_mixer.cpp

@@ -23,12 +23,6 @@ std::size_t uz(long long v) {
   return static_cast<std::size_t>(v);
 }
 
-int flat_size(const std::vector<int>& shape) {
-  int size = 1;
-  for (int d : shape) size *= d;
-  return size;
-}
-
 }  // namespace
 
 PolicyGradient::PolicyGradient(const Environment& env, PolicyGradientDef def)
@@ -38,66 +32,35 @@ PolicyGradient::PolicyGradient(const Environment& env, PolicyGradientDef def)
   const std::vector<int>& image = layout_.state_image;
   const nn::Shape state = image.size() == 3 ? nn::Shape{image[0], image[1], image[2]}
                                             : nn::Shape{layout_.state_size, 1, 1};
-  if (def_.decentralized) {
-    agents_ = std::make_unique<AgentNetworks>(layout_, actions_, def_.network, true);
-    actor_optimizer_.push_back(
-        std::make_unique<nn::Optimizer<float>>(def_.optimizer, agents_->net(0).num_params()));
-  } else {
-    int total = 0;
-    for (int a : actions_) {
-      offsets_.push_back(total);
-      total += a;
+  actor_ = make_policy_actor(def_.decentralized, layout_, actions_, def_.network, state);
+  actor_->networks([&](nn::Network<float>& net, bool first) {
+    if (first) {
+      actor_optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, net.num_params());
     }
-    actor_ = std::make_unique<nn::Network<float>>(def_.network, state, total);
-    actor_optimizer_.push_back(
-        std::make_unique<nn::Optimizer<float>>(def_.optimizer, actor_->num_params()));
-    single_.resize(layout_.state_size, 1);
-  }
+  });
   critic_ = std::make_unique<nn::Network<float>>(def_.network, state, 1);
   critic_optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, critic_->num_params());
   probs_.resize(uz(layout_.max_actions));
 }
 
 long long PolicyGradient::num_params() const {
-  return (agents_ ? agents_->num_params() : actor_->num_params()) + critic_->num_params();
+  return actor_->num_params() + critic_->num_params();
 }
 
 int PolicyGradient::actor_outputs() const {
-  return agents_ ? agents_->outputs() : actor_->output_size();
-}
-
-JointPolicy PolicyGradient::greedy_policy() {
-  if (agents_) {
-    // Rng unused by the greedy AgentNetworks; held by the returned function.
-    auto rng = std::make_shared<Rng>(0);
-    JointPolicy inner = as_joint_policy(*agents_, *rng);
-    return [inner, rng](const Environment& env, std::span<int> joint) { inner(env, joint); };
-  }
-  return [this](const Environment& env, std::span<int> joint) {
-    env.state({single_.data(), uz(layout_.state_size)});
-    const auto logits = actor_->forward(single_);
-    for (int i = 0; i < layout_.agents; ++i) {
-      const auto ui = uz(i);
-      mask_scratch_.assign(uz(actions_[ui]), 1);
-      env.action_mask(i, mask_scratch_);
-      std::vector<float> head(logits.data() + offsets_[ui],
-                              logits.data() + offsets_[ui] + actions_[ui]);
-      joint[ui] = masked_argmax(head, mask_scratch_);
-    }
-  };
+  return actor_->outputs();
 }
 
 PolicyGradient::Rollout PolicyGradient::make_rollout(int T) const {
-  const int n = layout_.agents, C = agents_ ? n : 1;
+  const int n = layout_.agents, C = actor_->columns();
   Rollout r;
   r.steps = T;
   r.columns_per_step = C;
-  r.inputs.setZero(agents_ ? agents_->input_size() : layout_.state_size,
-                   static_cast<Eigen::Index>(T) * C);
+  r.inputs.setZero(actor_->input_size(), static_cast<Eigen::Index>(T) * C);
   r.states.setZero(layout_.state_size, T);
   r.actions.assign(uz(T) * uz(n), 0);
   r.masks.assign(uz(T) * uz(n) * uz(layout_.max_actions), 1);
-  r.logp_old.assign(agents_ ? uz(T) * uz(n) : uz(T), 0.0);
+  r.logp_old.assign(actor_->ratio_per_agent() ? uz(T) * uz(n) : uz(T), 0.0);
   for (auto* v : {&r.rewards, &r.values, &r.cut_values, &r.advantages, &r.returns}) {
     v->assign(uz(T), 0.0);
   }
@@ -141,62 +104,44 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
         target(0, k) = static_cast<float>(r.returns[uz(t)]);
       }
       // Actor.
-      const nn::Matrix<float>* logits = nullptr;
-      nn::Matrix<float> central;
-      if (agents_) {
-        agents_->zero_grad();
-        logits = &agents_->forward(x, m * C);
-      } else {
-        actor_->zero_grad();
-        central = actor_->forward(x);
-        logits = &central;
-      }
-      grad.setZero(logits->rows(), logits->cols());
-      const int groups = agents_ ? m * n : m;
+      actor_->zero_grad();
+      const nn::ConstRef<float> logits = actor_->forward(x, m);
+      grad.setZero(logits.rows(), logits.cols());
+      const bool per_agent = actor_->ratio_per_agent();
+      const int groups = per_agent ? m * n : m;
       const double weight = 1.0 / groups;
       for (int k = 0; k < m; ++k) {
         const int t = order[uz(start + k)];
         const double adv = r.advantages[uz(t)];
         // A ratio group: one agent (decentralized) or the whole team (centralized).
-        for (int g = 0; g < (agents_ ? n : 1); ++g) {
-          const int first = agents_ ? g : 0, last = agents_ ? g + 1 : n;
-          auto head = [&](int i, float* base) {
-            const Eigen::Index col = static_cast<Eigen::Index>(k) * C + (agents_ ? i : 0);
-            const std::size_t offset = agents_ ? 0 : uz(offsets_[uz(i)]);
-            return std::span<float>(base + col * logits->rows() + static_cast<Eigen::Index>(offset),
-                                    uz(actions_[uz(i)]));
-          };
+        for (int g = 0; g < (per_agent ? n : 1); ++g) {
+          const int first = per_agent ? g : 0, last = per_agent ? g + 1 : n;
           double logp = 0;
           for (int i = first; i < last; ++i) {
-            const auto z = head(i, const_cast<float*>(logits->data()));
+            const auto z = actor_->head(const_cast<float*>(logits.data()), logits.rows(), k, i);
             const std::span<const std::uint8_t> mask{&r.masks[(uz(t) * uz(n) + uz(i)) * A],
                                                      z.size()};
             logp += head_log_prob(z, mask, r.actions[uz(t) * uz(n) + uz(i)], probs_);
           }
           double loss = 0;
           bool clipped = false;
-          const double old = r.logp_old[agents_ ? uz(t) * uz(n) + uz(g) : uz(t)];
+          const double old = r.logp_old[per_agent ? uz(t) * uz(n) + uz(g) : uz(t)];
           const double dlogp = surrogate_gradient(logp, old, adv, def_.clip, loss, clipped);
           policy_loss += loss * weight;
           clip_fraction += clipped ? 1 : 0;
           ++groups_seen;
           for (int i = first; i < last; ++i) {
-            const auto z = head(i, const_cast<float*>(logits->data()));
+            const auto z = actor_->head(const_cast<float*>(logits.data()), logits.rows(), k, i);
             const std::span<const std::uint8_t> mask{&r.masks[(uz(t) * uz(n) + uz(i)) * A],
                                                      z.size()};
             entropy += add_head_gradient(z, mask, r.actions[uz(t) * uz(n) + uz(i)], dlogp,
-                                         def_.entropy_coef, weight, head(i, grad.data()), probs_);
+                                         def_.entropy_coef, weight,
+                                         actor_->head(grad.data(), grad.rows(), k, i), probs_);
             ++heads_seen;
           }
         }
       }
-      if (agents_) {
-        agents_->backward(grad, m * C);
-        actor_optimizer_[0]->step(agents_->net(0).params(), agents_->net(0).grads());
-      } else {
-        actor_->backward(grad);
-        actor_optimizer_[0]->step(actor_->params(), actor_->grads());
-      }
+      actor_->learn(grad, m, *actor_optimizer_);
       // Critic: 0.5 (V(s) - return)^2, mean over the minibatch.
       critic_->zero_grad();
       const auto v = critic_->forward(s);
@@ -213,267 +158,223 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
   clip_fraction /= static_cast<double>(std::max<long long>(groups_seen, 1));
 }
 
-void PolicyGradient::run(RunContext& ctx) {
-  Environment& env = ctx.env();
-  Rng init_rng = ctx.rngs().stream("init");
-  Rng explore_rng = ctx.rngs().stream("exploration");
-  Rng update_rng = ctx.rngs().stream("replay");
-  if (agents_) {
-    agents_->initialize(init_rng);
-  } else {
-    actor_->initialize(init_rng);
-  }
-  critic_->initialize(init_rng);
+PolicyGradient::~PolicyGradient() = default;
 
-  rl::Collector collector(ctx, def_.collection, def_.total_steps);
-  VectorEnvironment& copies = collector.copies();
-  const int n = layout_.agents, T = def_.rollout_steps, K = collector.size();
-  const auto A = uz(layout_.max_actions), d = uz(layout_.observation_size),
-             S = uz(layout_.state_size);
-  const int C = agents_ ? n : 1;
-  const int din = agents_ ? agents_->input_size() : layout_.state_size;
+struct PolicyGradient::Run {
+  Rng explore, update_rng;
   // A rollout of T rounds: the entry of copy k in round t is t * K + k, so that the run's last
   // round, which may count fewer copies, still leaves the counted entries in front.
-  Rollout r = make_rollout(T * K);
+  Rollout r;
+  std::vector<std::uint8_t> masks;
+  nn::Matrix<float> act_in, states, v_in;
+  std::vector<double> last_value, gae;
+  JointPolicy greedy;
+  int round = 0;    ///< rounds of the rollout so far
+  int counted = 0;  ///< copies the latest round counts
+  long long updates = 0;
+  double policy_loss = std::numeric_limits<double>::quiet_NaN(), value_loss = policy_loss,
+         entropy = policy_loss, clip_fraction = policy_loss;
+};
 
-  std::vector<float> obs(d);
-  std::vector<std::uint8_t> masks(uz(K) * uz(n) * A);
-  nn::Matrix<float> act_in(din, static_cast<Eigen::Index>(K) * C), states(S, K), v_in(S, 1);
-  std::vector<double> last_value(uz(K), 0.0), gae(uz(K), 0.0);
-  auto value_of = [&](const Environment& e) {
-    e.state({v_in.data(), S});
-    return static_cast<double>(critic_->forward(v_in)(0, 0));
-  };
+rl::StepLearner::Loop PolicyGradient::loop() const {
+  return {"policy_gradient (" + actor_->name() + ")", def_.gamma, def_.total_steps, def_.collection,
+          def_.reference};
+}
 
-  const std::unique_ptr<rl::ExactPolicyValue> exact = rl::ExactPolicyValue::create(env, def_.gamma);
-  rl::ConvergenceJudge judge(
-      def_.reference, exact ? exact->optimal_value() : std::numeric_limits<double>::quiet_NaN());
-  const JointPolicy greedy = greedy_policy();
+void PolicyGradient::begin(RunContext& ctx) {
+  Rng init_rng = ctx.rngs().stream("init");
+  actor_->networks([&](nn::Network<float>& net, bool) { net.initialize(init_rng); });
+  critic_->initialize(init_rng);
+  const int K = collector().size(), T = def_.rollout_steps, C = actor_->columns();
+  const int din = actor_->input_size();
+  const auto S = static_cast<Eigen::Index>(layout_.state_size);
+  run_.reset(
+      new Run{ctx.rngs().stream("exploration"), ctx.rngs().stream("replay"), make_rollout(T * K),
+              std::vector<std::uint8_t>(uz(K) * uz(layout_.agents) * uz(layout_.max_actions)),
+              nn::Matrix<float>(din, static_cast<Eigen::Index>(K) * C), nn::Matrix<float>(S, K),
+              nn::Matrix<float>(S, 1), std::vector<double>(uz(K), 0.0),
+              std::vector<double>(uz(K), 0.0), actor_->greedy_policy()});
+  run_->counted = K;
+}
+
+double PolicyGradient::value_of(const Environment& e) {
+  Run& r = *run_;
+  e.state({r.v_in.data(), uz(layout_.state_size)});
+  return static_cast<double>(critic_->forward(r.v_in)(0, 0));
+}
+
+// Every copy's masks, actor input and state; one forward of the actor and one of the critic for
+// the round; the heads sampled in copy and agent order.
+void PolicyGradient::choose(long long, int counted, std::span<int> joints) {
+  Run& run = *run_;
+  Rollout& r = run.r;
+  const VectorEnvironment& copies = collector().copies();
+  const int n = layout_.agents, K = collector().size(), C = actor_->columns();
+  const auto A = uz(layout_.max_actions), S = uz(layout_.state_size);
+  run.counted = counted;
+  for (int k = 0; k < K; ++k) {
+    const Environment& e = copies.env(k);
+    e.state({run.states.col(k).data(), S});
+    for (int i = 0; i < n; ++i) {
+      std::span<std::uint8_t> mask{&run.masks[(uz(k) * uz(n) + uz(i)) * A], A};
+      std::fill(mask.begin(), mask.end(), std::uint8_t{0});
+      e.action_mask(i, mask.first(uz(actions_[uz(i)])));
+    }
+    actor_->encode(e, run.states.col(k), run.act_in, k);
+  }
+  nn::Matrix<float> logits = actor_->forward(run.act_in, K);
+  const nn::Matrix<float> values = critic_->forward(run.states);
+  const bool per_agent = actor_->ratio_per_agent();
+  for (int k = 0; k < K; ++k) {
+    const auto e = uz(run.round) * uz(K) + uz(k);
+    const bool kept = k < counted;
+    double team_logp = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto ui = uz(i);
+      const std::span<const float> z = actor_->head(logits.data(), logits.rows(), k, i);
+      const std::span<const std::uint8_t> mask{&run.masks[(uz(k) * uz(n) + ui) * A], z.size()};
+      const int a = sample_head(z, mask, probs_, run.explore);
+      joints[uz(k) * uz(n) + ui] = a;
+      const double logp = head_log_prob(z, mask, a, probs_);
+      if (!kept) continue;
+      r.actions[e * uz(n) + ui] = a;
+      if (per_agent) {
+        r.logp_old[e * uz(n) + ui] = logp;
+      } else {
+        team_logp += logp;
+      }
+    }
+    if (!kept) {
+      // A copy whose step the run drops: its segment ends in this state.
+      run.last_value[uz(k)] = static_cast<double>(values(0, k));
+      continue;
+    }
+    if (!per_agent) r.logp_old[e] = team_logp;
+    r.values[e] = static_cast<double>(values(0, k));
+    r.states.col(static_cast<Eigen::Index>(e)) = run.states.col(k);
+    r.inputs.middleCols(static_cast<Eigen::Index>(e) * C, C) = run.act_in.middleCols(k * C, C);
+    std::copy_n(&run.masks[uz(k) * uz(n) * A], uz(n) * A, &r.masks[e * uz(n) * A]);
+  }
+}
+
+void PolicyGradient::store(int k, std::span<const int>, std::span<const double> rewards,
+                           StepStatus status) {
+  Rollout& r = run_->r;
+  const auto e = uz(run_->round) * uz(collector().size()) + uz(k);
+  double team = 0;
+  for (double x : rewards) team += x;
+  r.rewards[e] = team;
+  r.terminated[e] = status.terminated;
+  r.done[e] = status.terminated || status.truncated;
+  // A cut episode bootstraps from V of the state it was cut in (truncation is not termination).
+  r.cut_values[e] =
+      status.truncated && !status.terminated ? value_of(collector().copies().env(k)) : 0.0;
+}
+
+// The rollout ends after rollout_steps rounds or with the run: GAE(lambda) advantages, then the
+// update. Checkpoints fall between rollouts.
+bool PolicyGradient::after_round(long long step) {
+  Run& run = *run_;
+  Rollout& r = run.r;
+  const int K = collector().size();
+  if (++run.round < def_.rollout_steps && step < def_.total_steps) return false;
+  // Every round but the run's last counts every copy.
+  const int steps = (run.round - 1) * K + run.counted;
+  // Copies that took every round bootstrap from V of the state the rollout stopped in.
+  for (int k = 0; k < run.counted; ++k)
+    run.last_value[uz(k)] = value_of(collector().copies().env(k));
+  // GAE(lambda) backwards over each copy's segment of the rollout.
+  std::fill(run.gae.begin(), run.gae.end(), 0.0);
+  for (int t = steps - 1; t >= 0; --t) {
+    const auto ut = uz(t), k = uz(t % K);
+    const double next_value = r.terminated[ut] ? 0.0
+                              : r.done[ut]     ? r.cut_values[ut]
+                              : t + K < steps  ? r.values[ut + uz(K)]
+                                               : run.last_value[k];
+    const double delta = r.rewards[ut] + def_.gamma * next_value - r.values[ut];
+    run.gae[k] = delta + (r.done[ut] ? 0.0 : def_.gamma * def_.gae_lambda * run.gae[k]);
+    r.advantages[ut] = run.gae[k];
+    r.returns[ut] = run.gae[k] + r.values[ut];
+  }
+  r.steps = steps;
+  r.advantages.resize(uz(steps));
+  update(r, run.update_rng, run.policy_loss, run.value_loss, run.entropy, run.clip_fraction);
+  require_finite(run.policy_loss, "step", step, "the policy loss");
+  require_finite(run.value_loss, "step", step, "the value loss");
+  actor_->networks([&](nn::Network<float>& net, bool) {
+    net.require_finite_params("step", step,
+                              actor_->ratio_per_agent() ? "an agent's actor" : "the actor");
+  });
+  critic_->require_finite_params("step", step, "the critic");
+  r.advantages.resize(uz(def_.rollout_steps) * uz(K));
+  ++run.updates;
+  run.round = 0;
+  return true;
+}
+
+ReturnStats PolicyGradient::evaluate(RunContext& ctx) {
+  return rl::evaluate_greedy(ctx, run_->greedy, def_.gamma);
+}
+
+double PolicyGradient::exact_value(rl::ExactPolicyValue& exact, Environment& env) {
+  return exact.value_of(run_->greedy, env);
+}
+
+std::vector<CurveWriter::Column> PolicyGradient::curve_columns() const {
   using Col = CurveWriter::Column;
   using CK = CurveWriter::ColumnKind;
-  ctx.begin_curve({Col{"step", CK::Int}, Col{"episode", CK::Int}, Col{"eval_return_mean"},
-                   Col{"eval_return_std"}, Col{"train_return"}, Col{"policy_loss"},
-                   Col{"value_loss"}, Col{"entropy"}, Col{"clip_fraction"}, Col{"policy_value"}});
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  double policy_value = nan;
-  double policy_loss = nan, value_loss = nan, entropy = nan, clip_fraction = nan;
-  long long updates = 0;
-  ReturnStats last_eval;
-  auto evaluate = [&](long long at) {
-    last_eval = rl::evaluate_greedy(ctx, greedy, def_.gamma);
-    if (exact) policy_value = exact->value_of(greedy, ctx.evaluation_env());
-    judge.add(at, policy_value, last_eval.return_mean);
-    const double row[] = {static_cast<double>(at),
-                          static_cast<double>(collector.episodes()),
-                          last_eval.return_mean,
-                          last_eval.return_std,
-                          collector.last_return(),
-                          policy_loss,
-                          value_loss,
-                          entropy,
-                          clip_fraction,
-                          policy_value};
-    ctx.log(row);
-    ctx.progress(at, def_.total_steps, last_eval.return_mean);
-  };
-  // Everything the later rollouts depend on, taken after an update; the copies' episodes, which
-  // run on across rollouts, are replayed from their resets.
-  const auto networks = [&](auto&& each) {
-    if (agents_) {
-      for (int k = 0; k < agents_->num_networks(); ++k) {
-        each(agents_->net(k), k == 0 ? actor_optimizer_[0].get() : nullptr);
-      }
-    } else {
-      each(*actor_, actor_optimizer_[0].get());
-    }
-    each(*critic_, critic_optimizer_.get());
-  };
-  const auto save = [&](StateWriter& w) {
-    w.put(collector.steps());
-    w.put(updates);
-    for (const double v : {policy_value, policy_loss, value_loss, entropy, clip_fraction}) {
-      w.put(v);
-    }
-    collector.save(w);
-    w.put(explore_rng);
-    w.put(update_rng);
-    last_eval.save(w);
-    judge.save(w);
-    networks(
-        [&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::save_state(w, net, opt); });
-  };
-  if (const RestoredCheckpoint* restored = ctx.restored()) {
-    StateReader rd(restored->learner, restored->file);
-    const auto step = rd.get_in<long long>(1, def_.total_steps - 1, "step");
-    updates = rd.get_in<long long>(1, step, "update count");
-    for (double* v : {&policy_value, &policy_loss, &value_loss, &entropy, &clip_fraction}) {
-      *v = rd.get<double>();
-    }
-    collector.restore(rd, step);
-    explore_rng = rd.get<Rng>();
-    update_rng = rd.get<Rng>();
-    last_eval.load(rd);
-    judge.load(rd);
-    networks(
-        [&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::load_state(rd, net, opt); });
-    if (!rd.at_end()) rd.fail("holds more than policy_gradient's state");
-  } else {
-    collector.start();
-  }
-  while (collector.steps() < def_.total_steps) {
-    const long long begin = collector.steps();
-    int round = 0, counted = K;
-    // Every copy's masks, actor input and state; one forward of the actor and one of the critic
-    // for the round; the heads sampled in copy and agent order.
-    const auto choose = [&](int counting, std::span<int> joints) {
-      counted = counting;
-      for (int k = 0; k < K; ++k) {
-        const Environment& e = copies.env(k);
-        e.state({states.col(k).data(), S});
-        for (int i = 0; i < n; ++i) {
-          std::span<std::uint8_t> mask{&masks[(uz(k) * uz(n) + uz(i)) * A], A};
-          std::fill(mask.begin(), mask.end(), std::uint8_t{0});
-          e.action_mask(i, mask.first(uz(actions_[uz(i)])));
-          if (agents_) {
-            std::fill(obs.begin(), obs.end(), 0.0f);
-            e.observe(i, {obs.data(), uz(flat_size(e.observation_shape(i)))});
-            agents_->encode(i, obs, {act_in.col(k * C + i).data(), uz(din)});
-          }
-        }
-        if (!agents_) act_in.col(k) = states.col(k);
-      }
-      const nn::Matrix<float> logits =
-          agents_ ? agents_->forward(act_in, K * C) : nn::Matrix<float>(actor_->forward(act_in));
-      const nn::Matrix<float> values = critic_->forward(states);
-      for (int k = 0; k < K; ++k) {
-        const auto e = uz(round) * uz(K) + uz(k);
-        const bool kept = k < counted;
-        double team_logp = 0;
-        for (int i = 0; i < n; ++i) {
-          const auto ui = uz(i);
-          const Eigen::Index col = static_cast<Eigen::Index>(k) * C + (agents_ ? i : 0);
-          const float* base = logits.data() + col * logits.rows() + (agents_ ? 0 : offsets_[ui]);
-          const std::span<const float> z{base, uz(actions_[ui])};
-          const std::span<const std::uint8_t> mask{&masks[(uz(k) * uz(n) + ui) * A], z.size()};
-          const int a = sample_head(z, mask, probs_, explore_rng);
-          joints[uz(k) * uz(n) + ui] = a;
-          const double logp = head_log_prob(z, mask, a, probs_);
-          if (!kept) continue;
-          r.actions[e * uz(n) + ui] = a;
-          if (agents_) {
-            r.logp_old[e * uz(n) + ui] = logp;
-          } else {
-            team_logp += logp;
-          }
-        }
-        if (!kept) {
-          // A copy whose step the run drops: its segment ends in this state.
-          last_value[uz(k)] = static_cast<double>(values(0, k));
-          continue;
-        }
-        if (!agents_) r.logp_old[e] = team_logp;
-        r.values[e] = static_cast<double>(values(0, k));
-        r.states.col(static_cast<Eigen::Index>(e)) = states.col(k);
-        r.inputs.middleCols(static_cast<Eigen::Index>(e) * C, C) = act_in.middleCols(k * C, C);
-        std::copy_n(&masks[uz(k) * uz(n) * A], uz(n) * A, &r.masks[e * uz(n) * A]);
-      }
-    };
-    const auto store = [&](int k, std::span<const int>, std::span<const double> rewards,
-                           StepStatus status) {
-      const auto e = uz(round) * uz(K) + uz(k);
-      double team = 0;
-      for (double x : rewards) team += x;
-      r.rewards[e] = team;
-      r.terminated[e] = status.terminated;
-      r.done[e] = status.terminated || status.truncated;
-      // A cut episode bootstraps from V of the state it was cut in (truncation is not
-      // termination).
-      r.cut_values[e] = status.truncated && !status.terminated ? value_of(copies.env(k)) : 0.0;
-    };
-    for (; round < T && collector.steps() < def_.total_steps; ++round) {
-      const long long before = collector.steps();
-      collector.round(choose, store, [](int) {});
-      // The last evaluation comes after the last update, so it is of the saved policy.
-      for (long long at = before + 1; at <= collector.steps(); ++at) {
-        if (at % ctx.evaluation().every == 0 && at != def_.total_steps) evaluate(at);
-      }
-    }
-    const int steps = static_cast<int>(collector.steps() - begin);
-    // Copies that took every round bootstrap from V of the state the rollout stopped in.
-    for (int k = 0; k < counted; ++k) last_value[uz(k)] = value_of(copies.env(k));
-    // GAE(lambda) backwards over each copy's segment of the rollout.
-    std::fill(gae.begin(), gae.end(), 0.0);
-    for (int t = steps - 1; t >= 0; --t) {
-      const auto ut = uz(t), k = uz(t % K);
-      const double next_value = r.terminated[ut] ? 0.0
-                                : r.done[ut]     ? r.cut_values[ut]
-                                : t + K < steps  ? r.values[ut + uz(K)]
-                                                 : last_value[k];
-      const double delta = r.rewards[ut] + def_.gamma * next_value - r.values[ut];
-      gae[k] = delta + (r.done[ut] ? 0.0 : def_.gamma * def_.gae_lambda * gae[k]);
-      r.advantages[ut] = gae[k];
-      r.returns[ut] = gae[k] + r.values[ut];
-    }
-    r.steps = steps;
-    r.advantages.resize(uz(steps));
-    update(r, update_rng, policy_loss, value_loss, entropy, clip_fraction);
-    const long long step = collector.steps();
-    require_finite(policy_loss, "step", step, "the policy loss");
-    require_finite(value_loss, "step", step, "the value loss");
-    if (agents_) {
-      for (int k = 0; k < agents_->num_networks(); ++k) {
-        agents_->net(k).require_finite_params("step", step, "an agent's actor");
-      }
-    } else {
-      actor_->require_finite_params("step", step, "the actor");
-    }
-    critic_->require_finite_params("step", step, "the critic");
-    r.advantages.resize(uz(T) * uz(K));
-    ++updates;
-    if (step == def_.total_steps) evaluate(step);
-    if (step < def_.total_steps && ctx.checkpoint_due(step)) ctx.save_checkpoint(step, save);
-  }
+  return {Col{"step", CK::Int},   Col{"episode", CK::Int}, Col{"eval_return_mean"},
+          Col{"eval_return_std"}, Col{"train_return"},     Col{"policy_loss"},
+          Col{"value_loss"},      Col{"entropy"},          Col{"clip_fraction"},
+          Col{"policy_value"}};
+}
 
-  if (agents_) {
-    agents_->save(ctx.run_dir(), actor_optimizer_);
-  } else {
-    nn::save_network(ctx.run_dir() / "model.bin", *actor_, actor_optimizer_[0].get());
-  }
+std::vector<double> PolicyGradient::curve_row(const rl::StepEvaluation& e) {
+  const Run& r = *run_;
+  return {static_cast<double>(e.step),
+          static_cast<double>(e.episodes),
+          e.evaluation->return_mean,
+          e.evaluation->return_std,
+          e.train_return,
+          r.policy_loss,
+          r.value_loss,
+          r.entropy,
+          r.clip_fraction,
+          e.policy_value};
+}
+
+// Everything the later rollouts depend on, taken after an update.
+void PolicyGradient::state(StateArchive& a) {
+  Run& r = *run_;
+  a.counter(r.updates, 1LL, collector().steps(), "update count");
+  a.values(r.policy_loss, r.value_loss, r.entropy, r.clip_fraction, r.explore, r.update_rng);
+  networks([&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::state(a, net, opt); });
+}
+
+void PolicyGradient::finish(RunContext& ctx) {
+  actor_->save(ctx.run_dir(), actor_optimizer_.get());
   nn::save_network(ctx.run_dir() / "critic.bin", *critic_, critic_optimizer_.get());
-  judge.set_metrics(ctx);
-  ctx.set_metric("steps", static_cast<std::int64_t>(def_.total_steps));
-  ctx.set_metric("episodes", static_cast<std::int64_t>(collector.episodes()));
-  ctx.set_metric("updates", static_cast<std::int64_t>(updates));
-  set_evaluation_metrics(ctx, last_eval);
-  for (std::size_t i = 0; i < last_eval.agent_return_means.size(); ++i) {
-    ctx.set_metric("eval_return_mean_agent" + std::to_string(i), last_eval.agent_return_means[i]);
-  }
-  if (exact) ctx.set_metric("policy_value", policy_value);
-  ctx.set_metric("network", agents_ ? agents_->net(0).describe() : actor_->describe());
+  ctx.set_metric("updates", static_cast<std::int64_t>(run_->updates));
+  actor_->networks([&](nn::Network<float>& net, bool first) {
+    if (first) ctx.set_metric("network", net.describe());
+  });
   ctx.set_metric("critic", critic_->describe());
   ctx.set_metric("parameters", static_cast<std::int64_t>(num_params()));
-  std::ostringstream report;
-  report << "policy_gradient (" << (agents_ ? "decentralized" : "centralized")
-         << "): " << def_.total_steps << " steps, " << collector.episodes() << " episodes, "
-         << updates << " updates; greedy return " << last_eval.return_mean << " +- "
-         << last_eval.return_std << " over " << last_eval.episodes << " episodes";
-  const std::string verdict = judge.report();
-  if (!verdict.empty() && exact) report << "; policy value " << policy_value;
-  report << verdict << "\nactor "
-         << (agents_ ? agents_->net(0).describe() + ", shared by the agents"
-                     : actor_->describe() + ", one head per agent");
-  ctx.print(report.str());
+}
+
+std::string PolicyGradient::report_counts() const {
+  return ", " + std::to_string(run_->updates) + " updates";
+}
+
+std::string PolicyGradient::describe() const {
+  return "actor " + actor_->describe();
 }
 
 ReturnStats PolicyGradient::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                            const RngStreams& rngs, int episodes) {
-  if (agents_) {
-    agents_->load(run_dir);
-  } else {
-    nn::load_network(run_dir / "model.bin", *actor_);
-  }
+  actor_->load(run_dir);
   Rng rng = rngs.stream("evaluation");
-  return evaluate_policy(env, greedy_policy(), episodes, def_.gamma, rng);
+  return evaluate_policy(env, actor_->greedy_policy(), episodes, def_.gamma, rng);
 }
 
 namespace {
@@ -482,8 +383,7 @@ const Fields<PolicyGradientDef>& policy_gradient_fields() {
   static const Fields<PolicyGradientDef> fields = [] {
     using D = PolicyGradientDef;
     Fields<D> f;
-    f.add("gamma", &D::gamma, "discount factor").in_range(0, 1);
-    f.add("total_steps", &D::total_steps, "environment steps to train").in_range(1, 1e10);
+    rl::add_step_keys(f);
     f.add("rollout_steps", &D::rollout_steps,
           "steps of each environment copy per update (n-step rollouts)")
         .in_range(1, 1e6);
@@ -520,10 +420,7 @@ const Fields<PolicyGradientDef>& policy_gradient_fields() {
 std::unique_ptr<Algorithm> build_policy_gradient(PolicyGradientDef def, const Params& p,
                                                  const AlgorithmContext& context) {
   const Environment& env = context.env;
-  if (def.reference.kind == rl::ReferenceDef::Kind::Optimum &&
-      !rl::ExactPolicyValue::available(env)) {
-    p.fail("reference", rl::ExactPolicyValue::kWhenUnavailable);
-  }
+  rl::check_reference(def.reference, env, p);
   const TeamLayout layout = TeamLayout::of(env);
   for (int i = 0; def.decentralized && i < env.num_agents(); ++i) {
     if (env.observation_shape(i).size() != 1 && layout.observation_image.empty()) {

@@ -3,19 +3,19 @@
 #include <memory>
 #include <vector>
 
-#include "core/algorithm.hpp"
 #include "marl/agent_networks.hpp"
+#include "marl/policy_actor.hpp"
 #include "marl/team_replay.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
 #include "rl/convergence.hpp"
 #include "rl/learner_parts.hpp"
+#include "rl/step_learner.hpp"
 
 namespace marl::team {
 
-struct PolicyGradientDef {
-  double gamma = 0.99;
-  long long total_steps = 100000;
+struct PolicyGradientDef : rl::StepKeys {
+  PolicyGradientDef() { total_steps = 100000; }
   int rollout_steps = 128;     ///< rounds of the copies per update (n-step rollouts)
   double gae_lambda = 0.95;    ///< GAE(lambda); 1 is the Monte-Carlo return, 0 one-step TD
   double entropy_coef = 0.01;  ///< bonus on the sum of the heads' entropies
@@ -39,15 +39,13 @@ struct PolicyGradientDef {
 /// n-step rollouts (truncation bootstraps from V of the cut state); entropy bonus; optional PPO
 /// clipping over several epochs of minibatches. Evaluation is greedy (each head's mode, which
 /// is the joint policy's mode).
-class PolicyGradient final : public Algorithm {
+class PolicyGradient final : public rl::StepLearner {
  public:
   PolicyGradient(const Environment& env, PolicyGradientDef def);
+  ~PolicyGradient() override;
 
-  void run(RunContext& ctx) override;
   bool reads_state() const override { return true; }
   bool reads_observations() const override { return def_.decentralized; }
-  bool can_evaluate_saved() const override { return true; }
-  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 
@@ -75,20 +73,43 @@ class PolicyGradient final : public Algorithm {
               double& clip_fraction);
 
  private:
-  JointPolicy greedy_policy();
+  /// V(s) of the critic in `e`'s state.
+  double value_of(const Environment& e);
+  /// `each(network, optimizer)` for every trained network: the actor's, then the critic.
+  template <class Each>
+  void networks(Each&& each) {
+    actor_->networks([&](nn::Network<float>& net, bool first) {
+      each(net, first ? actor_optimizer_.get() : nullptr);
+    });
+    each(*critic_, critic_optimizer_.get());
+  }
+
+  Loop loop() const override;
+  void begin(RunContext& ctx) override;
+  std::vector<CurveWriter::Column> curve_columns() const override;
+  void observe(int) override {}  // the actor reads each copy as it chooses
+  void choose(long long first, int counted, std::span<int> joints) override;
+  void store(int copy, std::span<const int> joint, std::span<const double> rewards,
+             StepStatus status) override;
+  bool after_round(long long steps) override;
+  ReturnStats evaluate(RunContext& ctx) override;
+  double exact_value(rl::ExactPolicyValue& exact, Environment& env) override;
+  std::vector<double> curve_row(const rl::StepEvaluation& e) override;
+  void state(StateArchive& a) override;
+  void finish(RunContext& ctx) override;
+  std::string report_counts() const override;
+  std::string describe() const override;
+
+  struct Run;  ///< what a run keeps between its steps (from begin())
+  std::unique_ptr<Run> run_;
 
   PolicyGradientDef def_;
   TeamLayout layout_;
   std::vector<int> actions_;
-  std::vector<int> offsets_;                   ///< centralized: each head's first logit
-  std::unique_ptr<AgentNetworks> agents_;      ///< decentralized actor
-  std::unique_ptr<nn::Network<float>> actor_;  ///< centralized actor
+  std::unique_ptr<PolicyActor> actor_;  ///< the execution: decentralized or centralized
+  std::unique_ptr<nn::Optimizer<float>> actor_optimizer_;
   std::unique_ptr<nn::Network<float>> critic_;
-  std::vector<std::unique_ptr<nn::Optimizer<float>>> actor_optimizer_;  ///< one, as save() takes
   std::unique_ptr<nn::Optimizer<float>> critic_optimizer_;
-  nn::Matrix<float> single_;
-  std::vector<float> obs_scratch_;
-  std::vector<std::uint8_t> mask_scratch_;
   std::vector<double> probs_;
 };
 

@@ -3,41 +3,28 @@
 #include <memory>
 #include <vector>
 
-#include "core/algorithm.hpp"
+#include "core/registry.hpp"
 #include "marl/agent_networks.hpp"
-#include "marl/qmix_mixer.hpp"
+#include "marl/mixer.hpp"
 #include "marl/team_replay.hpp"
 #include "nn/loss.hpp"
 #include "nn/optimizer.hpp"
 #include "rl/convergence.hpp"
 #include "rl/learner_parts.hpp"
 #include "rl/replay.hpp"
+#include "rl/step_learner.hpp"
 
 namespace marl::team {
 
-/// How the agents' utilities Q_i(o_i, a_i) make the value that is trained.
-enum class Mixing {
-  Independent,  ///< iql: each Q_i is its own DQN target (Tan 1993; Tampuu et al. 2017)
-  Sum,          ///< vdn: Q_tot = sum_i Q_i (Sunehag et al. 2018)
-  Monotonic,    ///< qmix: Q_tot = QMixer(Q_1..Q_n; s) (Rashid et al. 2018)
-};
-
-struct TeamQDef {
-  Mixing mixing = Mixing::Sum;
-  double gamma = 0.99;
-  long long total_steps = 50000;
-  long long learning_starts = 1000;
-  int train_frequency = 1;
-  int batch_size = 32;
+struct TeamQDef : rl::ReplayStepKeys {
+  MixerSpec mixer;  ///< how the utilities are mixed (register_mixer sets it from the config)
   rl::TargetUpdater target;
   bool double_dqn = false;
   rl::EpsilonSchedule epsilon;
   nn::LossDef loss;
   bool share_parameters = true;  ///< one utility network with the agent id in its input
-  bool own_reward = false;       ///< iql: each agent learns from its own reward, not the team's
   rl::ReferenceDef reference;
   rl::CollectionDef collection;  ///< one environment, or copies stepped together
-  QMixer<float>::Def mixer;      ///< qmix only
   nn::NetworkDef network;        ///< the utility network (input: observation [+ agent id])
   nn::OptimizerDef optimizer;
   rl::ReplayDef replay;
@@ -47,18 +34,17 @@ struct TeamQDef {
 /// Q_i(o_i, a_i) over its own actions from its own observation, so the network has max_i |A_i|
 /// outputs however many agents there are, and the greedy team policy is each agent's masked
 /// argmax (an AgentNetworks as DecentralizedPolicy). Training is centralized: team transitions
-/// from a TeamReplay, the team reward, and for qmix the global state. Everything else is the
-/// dqn learner's parts: epsilon schedule (per agent, over valid actions), TD target with double
-/// Q, target networks, uniform or prioritized replay.
-class TeamQLearner final : public Algorithm {
+/// from a TeamReplay, the team reward, and the global state where the mixer reads it; a Mixer
+/// (mixer.hpp, one file each: iql, vdn, qmix) makes the values trained from the utilities.
+/// Everything else is the dqn learner's parts: epsilon schedule (per agent, over valid actions),
+/// TD target with double Q, target networks, uniform or prioritized replay.
+class TeamQLearner final : public rl::StepLearner {
  public:
   TeamQLearner(const Environment& env, TeamQDef def);
+  ~TeamQLearner() override;
 
-  void run(RunContext& ctx) override;
-  bool reads_state() const override { return def_.mixing == Mixing::Monotonic; }
+  bool reads_state() const override { return mixer_->reads_state(); }
   bool reads_observations() const override { return true; }
-  bool can_evaluate_saved() const override { return true; }
-  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 
@@ -78,15 +64,100 @@ class TeamQLearner final : public Algorithm {
   TeamLayout layout_;
   std::vector<int> actions_;
   AgentNetworks online_, target_;
-  std::unique_ptr<QMixer<float>> mixer_, target_mixer_;
+  std::unique_ptr<Mixer> mixer_, target_mixer_;
   std::vector<std::unique_ptr<nn::Optimizer<float>>> optimizers_;  ///< agents' nets, then mixer's
   // Update scratch.
   nn::Matrix<float> x_, x_next_, s_, s_next_, q_chosen_, q_next_, y_, grad_, g_tot_;
+  std::vector<float> value_weights_;  ///< a per-agent mixer's importance weights
   std::vector<int> best_;
   std::vector<double> td_;
 
   // A Divergence at `step` if a parameter of an agent's or the mixer's network is not finite.
   void require_finite_parameters(long long step) const;
+  /// `each(online, target, optimizer)` for every trained network: the agents', then the mixer's.
+  template <class Each>
+  void networks(Each&& each) {
+    std::size_t o = 0;
+    for (int k = 0; k < online_.num_networks(); ++k) {
+      each(online_.net(k), target_.net(k), optimizers_[o++].get());
+    }
+    const std::vector<nn::Network<float>*> mixing = mixer_->networks();
+    const std::vector<nn::Network<float>*> target_mixing = target_mixer_->networks();
+    for (std::size_t k = 0; k < mixing.size(); ++k) {
+      each(*mixing[k], *target_mixing[k], optimizers_[o++].get());
+    }
+  }
+  /// Every agent's observation and mask and the global state of `e`.
+  void read(const Environment& e, std::vector<float>& o, std::vector<std::uint8_t>& m,
+            std::vector<float>& s) const;
+
+  Loop loop() const override;
+  void begin(RunContext& ctx) override;
+  std::vector<CurveWriter::Column> curve_columns() const override { return rl::QCurve::columns(); }
+  void observe(int copy) override;
+  void choose(long long first, int counted, std::span<int> joints) override;
+  void store(int copy, std::span<const int> joint, std::span<const double> rewards,
+             StepStatus status) override;
+  void learn(long long step) override;
+  ReturnStats evaluate(RunContext& ctx) override;
+  double exact_value(rl::ExactPolicyValue& exact, Environment& env) override;
+  std::vector<double> curve_row(const rl::StepEvaluation& e) override;
+  void state(StateArchive& a) override;
+  void finish(RunContext& ctx) override;
+  std::string describe() const override;
+
+  struct Run;  ///< what a run keeps between its steps (from begin())
+  std::unique_ptr<Run> run_;
 };
+
+/// The keys of every team Q-learner, whatever its mixer, bound to the TeamQDef a Def derives
+/// from; the reference keys close the table (add_team_q_reference_keys), after the mixer's own.
+template <class Def>
+void add_team_q_keys(Fields<Def>& f) {
+  rl::add_replay_step_keys(f, "team transitions per minibatch");
+  rl::add_collection_keys(f, &TeamQDef::collection);
+  rl::add_target_keys(f, &TeamQDef::target);
+  f.add("double_dqn", &TeamQDef::double_dqn,
+        "double Q targets: the online utilities pick each agent's next action");
+  rl::add_epsilon_keys(f, &TeamQDef::epsilon);
+  rl::add_loss_keys(f, &TeamQDef::loss);
+  f.add("share_parameters", &TeamQDef::share_parameters,
+        "one utility network for all agents, with the one-hot agent id appended to the input");
+}
+
+/// The team Q-learner of a read config section (the environment checked against it).
+std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
+                                                const AlgorithmContext& context);
+
+/// Registers the team Q-learner of mixer M as the algorithm `name`: its keys are every team
+/// learner's, then the mixer's own (M::Def, bound by M::add_keys), then the reference keys.
+/// A mixer is one file: the class and this one line,
+///   const bool registered = register_mixer<SumMixer>("vdn", "value decomposition ...");
+template <class M>
+bool register_mixer(const char* name, const char* summary) {
+  struct Def : TeamQDef {
+    typename M::Def keys;
+  };
+  static const Fields<Def> fields = [] {
+    Fields<Def> f;
+    add_team_q_keys(f);
+    M::add_keys(f, &Def::keys);
+    rl::add_reference_keys(f, &TeamQDef::reference);
+    return f;
+  }();
+  const std::string algorithm = name;
+  const auto make = [](const typename M::Def& keys) -> MixerFactory {
+    return [keys](int agents, int state_size) {
+      return std::make_unique<M>(keys, agents, state_size);
+    };
+  };
+  add_mixer_spec({algorithm, make(typename M::Def{})});
+  return AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+      algorithm, summary, fields,
+      [algorithm, make](Def def, const Params& p, const AlgorithmContext& context) {
+        def.mixer = {algorithm, make(def.keys)};
+        return build_team_q_learner(std::move(def), p, context);
+      }));
+}
 
 }  // namespace marl::team

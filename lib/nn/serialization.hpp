@@ -28,5 +28,14 @@ template <class T>
 void save_state(StateWriter& w, const Network<T>& network, Optimizer<T>* optimizer = nullptr);
 template <class T>
 void load_state(StateReader& r, Network<T>& network, Optimizer<T>* optimizer = nullptr);
+/// save_state or load_state, as the archive goes.
+template <class T>
+void state(StateArchive& a, Network<T>& network, Optimizer<T>* optimizer = nullptr) {
+  if (a.saving()) {
+    save_state(*a.writer(), network, optimizer);
+  } else {
+    load_state(*a.reader(), network, optimizer);
+  }
+}
 
 }  // namespace marl::nn

@@ -7,8 +7,10 @@ add_library(marl_rl OBJECT
   features.cpp
   learner_parts.cpp
   nfq.cpp
+  planner_curve.cpp
   q_network.cpp
   replay.cpp
+  step_learner.cpp
   sum_tree.cpp
   tabular.cpp
   tbvi.cpp

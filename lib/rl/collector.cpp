@@ -24,22 +24,14 @@ Collector::Collector(RunContext& ctx, const CollectionDef& def, long long total_
   ended_.resize(K);
 }
 
-void Collector::save(StateWriter& w) const {
-  w.put(episodes_);
-  w.put(last_return_);
-  w.put_vector(returns_);
-  copies_->save(w);
-}
-
-void Collector::restore(StateReader& r, long long steps) {
-  steps_ = steps;
-  episodes_ = r.get_in<long long>(0, steps, "episode");
-  last_return_ = r.get<double>();
-  r.get_vector(returns_);
-  if (returns_.size() != static_cast<std::size_t>(size())) {
-    r.fail("holds another number of environment copies than this run's");
-  }
-  copies_->restore(r);
+void Collector::state(StateArchive& a) {
+  a.counter(steps_, 1LL, total_steps_ - 1, "step");
+  a.counter(episodes_, 0LL, steps_, "episode");
+  a.value(last_return_);
+  a.vector(returns_);
+  a.require(returns_.size() == static_cast<std::size_t>(size()),
+            "holds another number of environment copies than this run's");
+  a.part(*copies_);
 }
 
 }  // namespace marl::rl

@@ -79,10 +79,9 @@ class Collector {
     return counted;
   }
 
-  /// The counts, returns and every copy's episode so far.
-  void save(StateWriter& w) const;
-  /// Reads what save() wrote, after `steps` counted steps, and replays the copies' episodes.
-  void restore(StateReader& r, long long steps);
+  /// The counts, returns and every copy's episode so far, both ways (restoring replays the
+  /// copies' episodes). A checkpoint is taken between rounds, before the last.
+  void state(StateArchive& a);
 
  private:
   std::unique_ptr<VectorEnvironment> copies_;

@@ -3,6 +3,7 @@
 #include "core/checkpoint.hpp"
 
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -76,7 +77,7 @@ struct ReferenceDef {
 
 /// Adds the three reference keys, bound to the ReferenceDef member `member` of Def.
 template <class Def>
-void add_reference_keys(Fields<Def>& f, ReferenceDef Def::*member) {
+void add_reference_keys(Fields<Def>& f, std::type_identity_t<ReferenceDef Def::*> member) {
   using Kind = ReferenceDef::Kind;
   f.choice("reference", nested(member, &ReferenceDef::kind),
            {{"auto", Kind::Auto},

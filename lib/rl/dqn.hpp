@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "core/algorithm.hpp"
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
@@ -13,15 +12,11 @@
 #include "rl/learner_parts.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
+#include "rl/step_learner.hpp"
 
 namespace marl::rl {
 
-struct DqnDef {
-  double gamma = 0.99;
-  long long total_steps = 50000;
-  long long learning_starts = 1000;
-  int train_frequency = 1;  ///< environment steps per update
-  int batch_size = 32;
+struct DqnDef : ReplayStepKeys {
   int epochs = 1;        ///< gradient passes over each sampled batch (report Figure 12)
   TargetUpdater target;  ///< hard copy every hard_every steps, or Polyak averaging per update
   bool double_dqn = false;
@@ -41,14 +36,12 @@ struct DqnDef {
 /// minibatch updates of the online network towards r + gamma max_a' Q_target(s', a') (double DQN:
 /// Q_target(s', argmax_a' Q_online(s', a'))), target network by hard copies or Polyak averaging.
 /// Multi-agent environments are learned centrally over the joint action (agent 0 fastest).
-class Dqn final : public Algorithm {
+class Dqn final : public StepLearner {
  public:
   Dqn(const Environment& env, DqnDef def);
+  ~Dqn() override;
 
-  void run(RunContext& ctx) override;
   bool reads_state() const override { return !def_.one_hot_input; }
-  bool can_evaluate_saved() const override { return true; }
-  bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 
@@ -57,10 +50,30 @@ class Dqn final : public Algorithm {
   const nn::Network<float>& network() const { return online_.net(); }
 
  private:
+  Loop loop() const override;
+  void begin(RunContext& ctx) override;
+  std::vector<CurveWriter::Column> curve_columns() const override { return QCurve::columns(); }
+  void observe(int copy) override;
+  void choose(long long first, int counted, std::span<int> joints) override;
+  void store(int copy, std::span<const int> joint, std::span<const double> rewards,
+             StepStatus status) override;
+  void learn(long long step) override;
+  ReturnStats evaluate(RunContext& ctx) override;
+  double exact_value(ExactPolicyValue& exact, Environment& env) override;
+  std::vector<double> curve_row(const StepEvaluation& e) override;
+  void state(StateArchive& a) override;
+  void finish(RunContext& ctx) override;
+  std::string describe() const override;
+
+  /// One minibatch update after environment step `step`.
+  void update(long long step);
+
   DqnDef def_;
   QNetwork online_;
   std::unique_ptr<nn::Network<float>> target_;
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
+  struct Run;  ///< what a run keeps between its steps (from begin())
+  std::unique_ptr<Run> run_;
 };
 
 }  // namespace marl::rl

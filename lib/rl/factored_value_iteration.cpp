@@ -272,18 +272,19 @@ void FactoredValueIteration::run(RunContext& ctx) {
   ctx.begin_curve({Col{"iteration", K::Int}, Col{"bellman_residual"}, Col{"q_start"}});
   // A checkpoint holds the values after a sweep: the next sweep depends on nothing else.
   FactoredSolution from;
+  const auto state_of_run = [&](StateArchive& a, FactoredSolution& s) {
+    a.counter(s.sweeps, 1, def_.max_iterations - 1, "sweep");
+    a.values(s.residual, s.start_value);
+    a.vector(s.values);
+    a.require(s.values.size() == static_cast<std::size_t>(index.size()),
+              "holds values of " + std::to_string(s.values.size()) + " states where this run has " +
+                  std::to_string(static_cast<std::size_t>(index.size())));
+    a.finish("factored_value_iteration");
+  };
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    from.sweeps = r.get_in<int>(1, def_.max_iterations - 1, "sweep");
-    from.residual = r.get<double>();
-    from.start_value = r.get<double>();
-    r.get_vector(from.values);
-    if (from.values.size() != static_cast<std::size_t>(index.size())) {
-      r.fail("holds values of " + std::to_string(from.values.size()) +
-             " states where this run has " +
-             std::to_string(static_cast<std::size_t>(index.size())));
-    }
-    if (!r.at_end()) r.fail("holds more than factored_value_iteration's state");
+    StateArchive a(r);
+    state_of_run(a, from);
   }
   const int first_sweep = from.sweeps;
   const auto start = std::chrono::steady_clock::now();
@@ -299,10 +300,9 @@ void FactoredValueIteration::run(RunContext& ctx) {
         ctx.progress(s.sweeps, def_.max_iterations, s.start_value);
         if (!s.converged && s.sweeps < def_.max_iterations && ctx.checkpoint_due(s.sweeps)) {
           ctx.save_checkpoint(s.sweeps, [&](StateWriter& w) {
-            w.put(s.sweeps);
-            w.put(s.residual);
-            w.put(s.start_value);
-            w.put_vector(s.values);
+            StateArchive a(w);
+            // Saving only reads the solution.
+            state_of_run(a, const_cast<FactoredSolution&>(s));
           });
         }
       },

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "core/algorithm.hpp"
@@ -36,7 +37,7 @@ struct EpsilonSchedule {
 /// epsilon_schedule) bound to its EpsilonSchedule member, with the check that an exponential
 /// schedule starts and ends above 0.
 template <class Def>
-void add_epsilon_keys(Fields<Def>& f, EpsilonSchedule Def::*member) {
+void add_epsilon_keys(Fields<Def>& f, std::type_identity_t<EpsilonSchedule Def::*> member) {
   f.add("epsilon_start", nested(member, &EpsilonSchedule::start), "exploration at the first step")
       .in_range(0, 1);
   f.add("epsilon_end", nested(member, &EpsilonSchedule::end), "exploration after the decay")
@@ -56,7 +57,7 @@ void add_epsilon_keys(Fields<Def>& f, EpsilonSchedule Def::*member) {
 
 /// The keys of the TD loss (loss, huber_delta) bound to a LossDef member.
 template <class Def>
-void add_loss_keys(Fields<Def>& f, nn::LossDef Def::*member) {
+void add_loss_keys(Fields<Def>& f, std::type_identity_t<nn::LossDef Def::*> member) {
   f.choice("loss", nested(member, &nn::LossDef::kind),
            {{"mse", nn::LossKind::SquaredError}, {"huber", nn::LossKind::Huber}},
            "squared error (eq. 4.14) or Huber");
@@ -151,7 +152,7 @@ struct TargetUpdater {
 
 /// The keys target_update and tau bound to a TargetUpdater member.
 template <class Def>
-void add_target_keys(Fields<Def>& f, TargetUpdater Def::*member) {
+void add_target_keys(Fields<Def>& f, std::type_identity_t<TargetUpdater Def::*> member) {
   f.add("target_update", nested(member, &TargetUpdater::hard_every),
         "hard target copy every this many steps (tau 0)")
       .in_range(0, 1e10);
@@ -170,7 +171,7 @@ struct CollectionDef {
 
 /// The keys envs and env_threads bound to a CollectionDef member.
 template <class Def>
-void add_collection_keys(Fields<Def>& f, CollectionDef Def::*member) {
+void add_collection_keys(Fields<Def>& f, std::type_identity_t<CollectionDef Def::*> member) {
   f.add("envs", nested(member, &CollectionDef::copies), "environment copies stepped together")
       .in_range(1, 1024);
   f.add("env_threads", nested(member, &CollectionDef::threads),

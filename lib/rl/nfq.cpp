@@ -21,6 +21,119 @@ Nfq::Nfq(const Environment& env, NfqDef def)
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, q_.net().num_params());
 }
 
+void Nfq::Transitions::append(const Transitions& more) {
+  states.insert(states.end(), more.states.begin(), more.states.end());
+  next_states.insert(next_states.end(), more.next_states.begin(), more.next_states.end());
+  rewards.insert(rewards.end(), more.rewards.begin(), more.rewards.end());
+  actions.insert(actions.end(), more.actions.begin(), more.actions.end());
+  terminals.insert(terminals.end(), more.terminals.begin(), more.terminals.end());
+}
+
+void Nfq::collect(VectorEnvironment& copies, int it, Rng& explore_rng, Transitions& set) {
+  const int K = copies.size();
+  const auto uK = static_cast<std::size_t>(K);
+  const auto agents = static_cast<std::size_t>(copies.agents());
+  std::vector<int> joints(uK * agents), chosen(uK);
+  std::vector<double> rewards(uK * agents);
+  std::vector<StepStatus> status(uK);
+  std::vector<std::uint8_t> active(uK);
+  std::vector<float> obs(static_cast<std::size_t>(q_.input_size()));
+  std::vector<Transitions> wave(uK);  // each copy's episode of the wave
+  for (int e0 = 0; e0 < def_.episodes_per_iteration; e0 += K) {
+    const int m = std::min(K, def_.episodes_per_iteration - e0);
+    for (std::size_t k = 0; k < uK; ++k) {
+      active[k] = static_cast<int>(k) < m;
+      wave[k] = Transitions{};
+    }
+    for (int running = m; running > 0;) {
+      for (std::size_t k = 0; k < uK; ++k) {
+        if (!active[k]) continue;
+        const Environment& e = copies.env(static_cast<int>(k));
+        q_.encode(e, obs);
+        wave[k].states.insert(wave[k].states.end(), obs.begin(), obs.end());
+        // The first round explores at random: the network knows nothing yet.
+        chosen[k] = it == 1 ? random_joint_action(q_, explore_rng)
+                            : epsilon_greedy(q_, e, def_.epsilon, explore_rng);
+        q_.decode_action(chosen[k], {joints.data() + k * agents, agents});
+      }
+      copies.step(joints, rewards, status, active);
+      for (std::size_t k = 0; k < uK; ++k) {
+        if (!active[k]) continue;
+        Transitions& ep = wave[k];
+        q_.encode(copies.env(static_cast<int>(k)), obs);
+        ep.next_states.insert(ep.next_states.end(), obs.begin(), obs.end());
+        double team = 0;
+        for (std::size_t i = 0; i < agents; ++i) team += rewards[k * agents + i];
+        ep.rewards.push_back(static_cast<float>(team));
+        ep.actions.push_back(chosen[k]);
+        ep.terminals.push_back(status[k].terminated ? 1 : 0);
+        if (status[k].terminated || status[k].truncated) {
+          active[k] = 0;
+          --running;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < static_cast<std::size_t>(m); ++k) {
+      set.append(wave[k]);
+      status[k].truncated = true;  // every copy of the wave ended its episode
+    }
+    for (std::size_t k = static_cast<std::size_t>(m); k < uK; ++k) status[k] = StepStatus{};
+    copies.reset_finished(status);
+  }
+}
+
+void Nfq::freeze_targets(const Transitions& set, std::vector<float>& targets) {
+  const auto d = static_cast<std::size_t>(q_.input_size());
+  const auto B = static_cast<std::size_t>(def_.batch_size);
+  const std::size_t n = set.actions.size();
+  targets.resize(n);
+  for (std::size_t i0 = 0; i0 < n; i0 += B) {
+    const auto count = static_cast<Eigen::Index>(std::min(B, n - i0));
+    nn::Matrix<float> batch(q_.input_size(), count);
+    for (Eigen::Index k = 0; k < count; ++k) {
+      std::copy_n(set.next_states.data() + (i0 + static_cast<std::size_t>(k)) * d, d,
+                  batch.col(k).data());
+    }
+    const auto q = q_.net().forward(batch);
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const std::size_t i = i0 + static_cast<std::size_t>(k);
+      targets[i] = set.rewards[i] +
+                   (set.terminals[i] ? 0.0f : static_cast<float>(def_.gamma) * q.col(k).maxCoeff());
+    }
+  }
+}
+
+double Nfq::fit(const Transitions& set, const std::vector<float>& targets, Rng& shuffle_rng,
+                long long& steps) {
+  const auto d = static_cast<std::size_t>(q_.input_size());
+  const auto B = static_cast<Eigen::Index>(def_.batch_size);
+  const std::size_t n = set.actions.size();
+  nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
+  std::vector<int> batch_actions(static_cast<std::size_t>(B));
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  double loss = 0;
+  steps = 0;
+  for (int epoch = 0; epoch < def_.fit_epochs; ++epoch) {
+    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[shuffle_rng.below(i)]);
+    for (std::size_t i0 = 0; i0 + static_cast<std::size_t>(B) <= n;
+         i0 += static_cast<std::size_t>(B)) {
+      for (Eigen::Index k = 0; k < B; ++k) {
+        const std::size_t i = order[i0 + static_cast<std::size_t>(k)];
+        std::copy_n(set.states.data() + i * d, d, x.col(k).data());
+        y(0, k) = targets[i];
+        batch_actions[static_cast<std::size_t>(k)] = set.actions[i];
+      }
+      q_.net().zero_grad();
+      loss += nn::loss_and_gradient<float>({}, q_.net().forward(x), y, {}, batch_actions, grad);
+      q_.net().backward(grad);
+      optimizer_->step(q_.net().params(), q_.net().grads());
+      ++steps;
+    }
+  }
+  return loss;
+}
+
 void Nfq::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng init_rng = ctx.rngs().stream("init");
@@ -28,25 +141,9 @@ void Nfq::run(RunContext& ctx) {
   Rng shuffle_rng = ctx.rngs().stream("replay");
   q_.net().initialize(init_rng);
   const std::unique_ptr<VectorEnvironment> copies = make_copies(ctx, def_.collection);
-  const int K = copies->size();
-  const auto uK = static_cast<std::size_t>(K);
-  const auto agents = static_cast<std::size_t>(env.num_agents());
   const auto d = static_cast<std::size_t>(q_.input_size());
-  std::vector<float> states, next_states, rewards_all;
-  std::vector<int> actions;
-  std::vector<std::uint8_t> terminals;
-  std::vector<int> joints(uK * agents), chosen(uK);
-  std::vector<double> rewards(uK * agents);
-  std::vector<StepStatus> status(uK);
-  std::vector<std::uint8_t> active(uK);
-  std::vector<float> obs(d);
-  // Each copy's episode of a wave, appended to the set in copy order when the wave ends.
-  struct Episode {
-    std::vector<float> states, next_states, rewards;
-    std::vector<int> actions;
-    std::vector<std::uint8_t> terminals;
-  };
-  std::vector<Episode> wave(uK);
+  Transitions set;
+  std::vector<float> targets;
   const JointPolicy greedy_policy = q_.greedy_policy();
 
   using Col = CurveWriter::Column;
@@ -57,154 +154,55 @@ void Nfq::run(RunContext& ctx) {
   const std::unique_ptr<ExactPolicyValue> exact = ExactPolicyValue::create(env, def_.gamma);
   double policy_value = std::numeric_limits<double>::quiet_NaN();
   ReturnStats last_eval;
-  const auto B = static_cast<Eigen::Index>(def_.batch_size);
-  nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
-  std::vector<int> batch_actions(static_cast<std::size_t>(B));
-  std::vector<float> targets;
   // A copy is reset as soon as its episode ends, so between two rounds every copy stands at the
   // start of an episode: a checkpoint holds the transition set, the network, the streams and
   // the copies' resets.
-  const auto save = [&](StateWriter& w, int it) {
-    w.put(it);
-    copies->save(w);
-    w.put(explore_rng);
-    w.put(shuffle_rng);
-    w.put(policy_value);
-    last_eval.save(w);
-    w.put_vector(states);
-    w.put_vector(next_states);
-    w.put_vector(rewards_all);
-    w.put_vector(actions);
-    w.put_vector(terminals);
-    nn::save_state(w, q_.net(), optimizer_.get());
+  const auto state_of_run = [&](StateArchive& a, int& it) {
+    a.counter(it, 1, def_.iterations - 1, "iteration");
+    a.part(*copies);
+    a.values(explore_rng, shuffle_rng, policy_value);
+    a.part(last_eval);
+    a.vector(set.states);
+    a.vector(set.next_states);
+    a.vector(set.rewards);
+    a.vector(set.actions);
+    a.vector(set.terminals);
+    if (!a.saving()) {
+      const std::size_t n = set.actions.size();
+      a.require(set.states.size() == n * d && set.next_states.size() == n * d &&
+                    set.rewards.size() == n && set.terminals.size() == n,
+                "holds transition arrays of different lengths");
+      for (const int action : set.actions) {
+        a.require(action >= 0 && action < q_.joint_actions(),
+                  "holds an action outside this run's actions");
+      }
+    }
+    nn::state(a, q_.net(), optimizer_.get());
+    a.finish("nfq");
   };
   int first = 1;
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    first = r.get_in<int>(1, def_.iterations - 1, "iteration") + 1;
-    copies->restore(r);
-    explore_rng = r.get<Rng>();
-    shuffle_rng = r.get<Rng>();
-    policy_value = r.get<double>();
-    last_eval.load(r);
-    r.get_vector(states);
-    r.get_vector(next_states);
-    r.get_vector(rewards_all);
-    r.get_vector(actions);
-    r.get_vector(terminals);
-    const std::size_t n = actions.size();
-    if (states.size() != n * d || next_states.size() != n * d || rewards_all.size() != n ||
-        terminals.size() != n) {
-      r.fail("holds transition arrays of different lengths");
-    }
-    for (const int a : actions) {
-      if (a < 0 || a >= q_.joint_actions()) r.fail("holds an action outside this run's actions");
-    }
-    nn::load_state(r, q_.net(), optimizer_.get());
-    if (!r.at_end()) r.fail("holds more than nfq's state");
+    StateArchive a(r);
+    state_of_run(a, first);
+    ++first;
   } else {
     copies->reset();
   }
   for (int it = first; it <= def_.iterations; ++it) {
-    // Waves of K episodes, one per copy (the last wave may use fewer), the actions of a step
-    // chosen in copy order.
-    for (int e0 = 0; e0 < def_.episodes_per_iteration; e0 += K) {
-      const int m = std::min(K, def_.episodes_per_iteration - e0);
-      for (std::size_t k = 0; k < uK; ++k) {
-        active[k] = static_cast<int>(k) < m;
-        wave[k] = Episode{};
-      }
-      for (int running = m; running > 0;) {
-        for (std::size_t k = 0; k < uK; ++k) {
-          if (!active[k]) continue;
-          const Environment& e = copies->env(static_cast<int>(k));
-          q_.encode(e, obs);
-          wave[k].states.insert(wave[k].states.end(), obs.begin(), obs.end());
-          // The first round explores at random: the network knows nothing yet.
-          chosen[k] = it == 1 ? random_joint_action(q_, explore_rng)
-                              : epsilon_greedy(q_, e, def_.epsilon, explore_rng);
-          q_.decode_action(chosen[k], {joints.data() + k * agents, agents});
-        }
-        copies->step(joints, rewards, status, active);
-        for (std::size_t k = 0; k < uK; ++k) {
-          if (!active[k]) continue;
-          Episode& ep = wave[k];
-          q_.encode(copies->env(static_cast<int>(k)), obs);
-          ep.next_states.insert(ep.next_states.end(), obs.begin(), obs.end());
-          double team = 0;
-          for (std::size_t i = 0; i < agents; ++i) team += rewards[k * agents + i];
-          ep.rewards.push_back(static_cast<float>(team));
-          ep.actions.push_back(chosen[k]);
-          ep.terminals.push_back(status[k].terminated ? 1 : 0);
-          if (status[k].terminated || status[k].truncated) {
-            active[k] = 0;
-            --running;
-          }
-        }
-      }
-      for (std::size_t k = 0; k < uK; ++k) {
-        if (static_cast<int>(k) >= m) break;
-        const Episode& ep = wave[k];
-        states.insert(states.end(), ep.states.begin(), ep.states.end());
-        next_states.insert(next_states.end(), ep.next_states.begin(), ep.next_states.end());
-        rewards_all.insert(rewards_all.end(), ep.rewards.begin(), ep.rewards.end());
-        actions.insert(actions.end(), ep.actions.begin(), ep.actions.end());
-        terminals.insert(terminals.end(), ep.terminals.begin(), ep.terminals.end());
-        status[k].truncated = true;  // every copy of the wave ended its episode
-      }
-      for (std::size_t k = static_cast<std::size_t>(m); k < uK; ++k) status[k] = StepStatus{};
-      copies->reset_finished(status);
-    }
-    // Frozen targets for the whole set under the current network.
-    const std::size_t n = actions.size();
-    targets.resize(n);
-    for (std::size_t i0 = 0; i0 < n; i0 += static_cast<std::size_t>(B)) {
-      const auto count =
-          static_cast<Eigen::Index>(std::min<std::size_t>(static_cast<std::size_t>(B), n - i0));
-      nn::Matrix<float> batch(q_.input_size(), count);
-      for (Eigen::Index k = 0; k < count; ++k) {
-        std::copy_n(next_states.data() + (i0 + static_cast<std::size_t>(k)) * d, d,
-                    batch.col(k).data());
-      }
-      const auto q = q_.net().forward(batch);
-      for (Eigen::Index k = 0; k < count; ++k) {
-        const std::size_t i = i0 + static_cast<std::size_t>(k);
-        targets[i] = rewards_all[i] +
-                     (terminals[i] ? 0.0f : static_cast<float>(def_.gamma) * q.col(k).maxCoeff());
-      }
-    }
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    double loss = 0;
+    collect(*copies, it, explore_rng, set);
+    freeze_targets(set, targets);
     long long steps = 0;
-    for (int epoch = 0; epoch < def_.fit_epochs; ++epoch) {
-      for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[shuffle_rng.below(i)]);
-      for (std::size_t i0 = 0; i0 + static_cast<std::size_t>(B) <= n;
-           i0 += static_cast<std::size_t>(B)) {
-        for (Eigen::Index k = 0; k < B; ++k) {
-          const std::size_t i = order[i0 + static_cast<std::size_t>(k)];
-          std::copy_n(states.data() + i * d, d, x.col(k).data());
-          y(0, k) = targets[i];
-          batch_actions[static_cast<std::size_t>(k)] = actions[i];
-        }
-        q_.net().zero_grad();
-        loss += nn::loss_and_gradient<float>({}, q_.net().forward(x), y, {}, batch_actions, grad);
-        q_.net().backward(grad);
-        optimizer_->step(q_.net().params(), q_.net().grads());
-        ++steps;
-      }
-    }
+    const double loss = fit(set, targets, shuffle_rng, steps);
     Rng eval_rng = ctx.rngs().stream("evaluation");
     // On the evaluation instance: the copies stand at their next episodes' starts.
     Environment& eval_env = ctx.evaluation_env();
     last_eval =
         evaluate_policy(eval_env, greedy_policy, ctx.evaluation().episodes, def_.gamma, eval_rng);
-    if (exact) {
-      policy_value = exact->greedy_value(q_, eval_env);
-    }
+    if (exact) policy_value = exact->greedy_value(q_, eval_env);
     const double row[] = {
         static_cast<double>(it),
-        static_cast<double>(n),
+        static_cast<double>(set.actions.size()),
         steps > 0 ? loss / static_cast<double>(steps) : std::numeric_limits<double>::quiet_NaN(),
         last_eval.return_mean,
         last_eval.return_std,
@@ -215,12 +213,16 @@ void Nfq::run(RunContext& ctx) {
     q_.net().require_finite_params("iteration", it, "the Q-network");
     ctx.progress(it, def_.iterations, last_eval.return_mean);
     if (it < def_.iterations && ctx.checkpoint_due(it)) {
-      ctx.save_checkpoint(it, [&](StateWriter& w) { save(w, it); });
+      ctx.save_checkpoint(it, [&](StateWriter& w) {
+        StateArchive a(w);
+        int done = it;
+        state_of_run(a, done);
+      });
     }
   }
   nn::save_network(ctx.run_dir() / "model.bin", q_.net(), optimizer_.get());
   ctx.set_metric("iterations", static_cast<std::int64_t>(def_.iterations));
-  ctx.set_metric("transitions", static_cast<std::int64_t>(actions.size()));
+  ctx.set_metric("transitions", static_cast<std::int64_t>(set.actions.size()));
   set_evaluation_metrics(ctx, last_eval);
   if (exact) {
     ctx.set_metric("policy_value", policy_value);
@@ -229,7 +231,7 @@ void Nfq::run(RunContext& ctx) {
   ctx.set_metric("network", q_.net().describe());
   ctx.set_metric("parameters", static_cast<std::int64_t>(q_.net().num_params()));
   std::ostringstream report;
-  report << "nfq: " << def_.iterations << " rounds, " << actions.size()
+  report << "nfq: " << def_.iterations << " rounds, " << set.actions.size()
          << " transitions; greedy return " << last_eval.return_mean << " +- "
          << last_eval.return_std << " over " << last_eval.episodes << " episodes";
   ctx.print(report.str());

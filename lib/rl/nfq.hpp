@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "core/algorithm.hpp"
+#include "core/vector_environment.hpp"
 #include "nn/network.hpp"
 #include "nn/optimizer.hpp"
 #include "rl/learner_parts.hpp"
@@ -40,6 +41,23 @@ class Nfq final : public Algorithm {
   const nn::Network<float>& network() const { return q_.net(); }
 
  private:
+  /// The growing set of transitions (s and s' of transition i at [i * d, (i + 1) * d)).
+  struct Transitions {
+    std::vector<float> states, next_states, rewards;
+    std::vector<int> actions;
+    std::vector<std::uint8_t> terminals;
+    void append(const Transitions& more);
+  };
+  /// Round `it`'s episodes, in waves of one episode per copy (the last wave may use fewer), the
+  /// actions of a step chosen in copy order, appended to `set` in copy order as a wave ends.
+  void collect(VectorEnvironment& copies, int it, Rng& explore_rng, Transitions& set);
+  /// The frozen targets r + gamma max_a' Q(s', a') of the whole set under the current network.
+  void freeze_targets(const Transitions& set, std::vector<float>& targets);
+  /// fit_epochs passes of shuffled minibatches towards `targets`; the summed loss, and the
+  /// gradient steps taken in `steps`.
+  double fit(const Transitions& set, const std::vector<float>& targets, Rng& shuffle_rng,
+             long long& steps);
+
   NfqDef def_;
   QNetwork q_;
   std::unique_ptr<nn::Optimizer<float>> optimizer_;

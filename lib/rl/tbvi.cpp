@@ -13,6 +13,7 @@
 #include "core/text.hpp"
 #include "nn/loss.hpp"
 #include "nn/serialization.hpp"
+#include "rl/planner_curve.hpp"
 #include "rl/tabular.hpp"
 
 namespace marl::rl {
@@ -179,6 +180,55 @@ std::vector<EvaluationWorker> Tbvi::evaluation_workers(
   return workers;
 }
 
+int Tbvi::explore(int s, Rng& explore_rng) {
+  if (!explore_rng.bernoulli(def_.epsilon)) return greedy(s);
+  if (!masked_) return static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(actions_)));
+  valid_.clear();
+  for (int b = 0; b < actions_; ++b) {
+    if (model_.action_valid(s, b)) valid_.push_back(b);
+  }
+  return valid_[explore_rng.below(valid_.size())];
+}
+
+double Tbvi::backup_target(int s, int a, Rng& model_rng, long long& model_calls) {
+  model_.transitions(s, a, out_);
+  // The next states whose values the target needs, with their weights.
+  next_states_.clear();
+  weights_.clear();
+  if (def_.samples == 0) {
+    // The expectation itself (the limit of many samples), from the transitions just read.
+    for (const auto& t : out_) {
+      next_states_.push_back(t.next_state);
+      weights_.push_back(t.probability);
+    }
+    model_calls += static_cast<long long>(out_.size());
+  } else {
+    probabilities_.resize(out_.size());
+    for (std::size_t i = 0; i < out_.size(); ++i) probabilities_[i] = out_[i].probability;
+    sampled_.assign(out_.size(), 0);
+    for (int j = 0; j < def_.samples; ++j) {
+      ++sampled_[out_.size() == 1
+                     ? 0
+                     : static_cast<std::size_t>(model_rng.categorical(probabilities_))];
+    }
+    for (std::size_t i = 0; i < out_.size(); ++i) {
+      if (sampled_[i] == 0) continue;
+      next_states_.push_back(out_[i].next_state);
+      weights_.push_back(static_cast<double>(sampled_[i]) / def_.samples);
+    }
+    model_calls += def_.samples;
+  }
+  next_values_.resize(next_states_.size());
+  max_q_many(next_states_, next_values_);
+  double target = 0;
+  for (std::size_t i = 0, k = 0; i < out_.size() && k < next_states_.size(); ++i) {
+    if (out_[i].next_state != next_states_[k]) continue;
+    target += weights_[k] * (out_[i].reward + def_.gamma * next_values_[k]);
+    ++k;
+  }
+  return target;
+}
+
 void Tbvi::run(RunContext& ctx) {
   Environment& env = ctx.env();
   Rng env_rng = ctx.rngs().stream("environment");
@@ -187,9 +237,8 @@ void Tbvi::run(RunContext& ctx) {
   const auto agents = static_cast<std::size_t>(env.num_agents());
   std::vector<int> joint(agents);
   std::vector<double> rewards(agents);
-  std::vector<Transition> out;
-  std::vector<double> probabilities, weights, next_values, targets;
-  std::vector<int> next_states, sampled, visited_states, visited_actions, valid;
+  std::vector<double> targets;
+  std::vector<int> visited_states, visited_actions;
   const auto initial = model_.initial_distribution();
   if (net_) {
     Rng init_rng = ctx.rngs().stream("init");
@@ -199,109 +248,40 @@ void Tbvi::run(RunContext& ctx) {
   // weights are only read, so those threads share them).
   std::vector<std::unique_ptr<nn::Network<float>>> replicas;
 
-  using Col = CurveWriter::Column;
-  using K = CurveWriter::ColumnKind;
-  ctx.begin_curve({Col{"trajectory", K::Int}, Col{"backups", K::Int}, Col{"model_calls", K::Int},
-                   Col{"max_delta"}, Col{"q_start"}, Col{"eval_return_mean"},
-                   Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
-                   Col{"eval_steps_mean"}});
+  const PlannerCurve curve{"trajectory", "max_delta", "the largest |delta| of the trajectory"};
+  ctx.begin_curve(curve.columns());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  long long backups = 0, model_calls = 0;
-  int trajectory = 0, quiet_trajectories = 0;
-  bool converged = false;
-  double max_delta = nan, q_start = 0;
-  ReturnStats last_eval;
+  Progress at;
+  at.max_delta = nan;
   // Trajectories start with a reset, so a checkpoint between two holds no environment state.
+  const auto state_of_run = [&](StateArchive& a) {
+    a.counter(at.trajectory, 1, def_.max_trajectories - 1, "trajectory");
+    a.counter(at.quiet_trajectories, 0, at.trajectory, "quiet trajectory count");
+    a.counter(at.backups, 0LL, std::numeric_limits<long long>::max(), "backup count");
+    a.counter(at.model_calls, 0LL, std::numeric_limits<long long>::max(), "model calls");
+    a.values(at.max_delta, at.q_start, env_rng, explore_rng, model_rng);
+    a.part(at.last_eval);
+    if (net_) {
+      nn::state(a, *net_, optimizer_.get());
+    } else {
+      a.array(std::span<double>(theta_));
+    }
+    a.finish("tbvi");
+  };
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    trajectory = r.get_in<int>(1, def_.max_trajectories - 1, "trajectory");
-    quiet_trajectories = r.get_in<int>(0, trajectory, "quiet trajectory count");
-    backups = r.get_in<long long>(0, std::numeric_limits<long long>::max(), "backup count");
-    model_calls = r.get_in<long long>(0, std::numeric_limits<long long>::max(), "model calls");
-    max_delta = r.get<double>();
-    q_start = r.get<double>();
-    env_rng = r.get<Rng>();
-    explore_rng = r.get<Rng>();
-    model_rng = r.get<Rng>();
-    last_eval.load(r);
-    if (net_) {
-      nn::load_state(r, *net_, optimizer_.get());
-    } else {
-      r.get_array(std::span<double>(theta_));
-    }
-    if (!r.at_end()) r.fail("holds more than tbvi's state");
+    StateArchive a(r);
+    state_of_run(a);
   }
-  const auto save = [&](StateWriter& w) {
-    w.put(trajectory);
-    w.put(quiet_trajectories);
-    w.put(backups);
-    w.put(model_calls);
-    w.put(max_delta);
-    w.put(q_start);
-    w.put(env_rng);
-    w.put(explore_rng);
-    w.put(model_rng);
-    last_eval.save(w);
-    if (net_) {
-      nn::save_state(w, *net_, optimizer_.get());
-    } else {
-      w.put_vector(theta_);
-    }
-  };
-  while (trajectory < def_.max_trajectories && !converged) {
-    ++trajectory;
-    max_delta = 0;
+  while (at.trajectory < def_.max_trajectories && !at.converged) {
+    ++at.trajectory;
+    at.max_delta = 0;
     env.reset(env_rng);
     StepStatus status;
     do {
       const int s = env.tabular_state();
-      int a = 0;
-      if (!explore_rng.bernoulli(def_.epsilon)) {
-        a = greedy(s);
-      } else if (!masked_) {
-        a = static_cast<int>(explore_rng.below(static_cast<std::uint64_t>(actions_)));
-      } else {
-        valid.clear();
-        for (int b = 0; b < actions_; ++b) {
-          if (model_.action_valid(s, b)) valid.push_back(b);
-        }
-        a = valid[explore_rng.below(valid.size())];
-      }
-      model_.transitions(s, a, out);
-      // The next states whose values the target needs, with their weights.
-      next_states.clear();
-      weights.clear();
-      if (def_.samples == 0) {
-        // The expectation itself (the limit of many samples), from the transitions just read.
-        for (const auto& t : out) {
-          next_states.push_back(t.next_state);
-          weights.push_back(t.probability);
-        }
-        model_calls += static_cast<long long>(out.size());
-      } else {
-        probabilities.resize(out.size());
-        for (std::size_t i = 0; i < out.size(); ++i) probabilities[i] = out[i].probability;
-        sampled.assign(out.size(), 0);
-        for (int j = 0; j < def_.samples; ++j) {
-          ++sampled[out.size() == 1
-                        ? 0
-                        : static_cast<std::size_t>(model_rng.categorical(probabilities))];
-        }
-        for (std::size_t i = 0; i < out.size(); ++i) {
-          if (sampled[i] == 0) continue;
-          next_states.push_back(out[i].next_state);
-          weights.push_back(static_cast<double>(sampled[i]) / def_.samples);
-        }
-        model_calls += def_.samples;
-      }
-      next_values.resize(next_states.size());
-      max_q_many(next_states, next_values);
-      double target = 0;
-      for (std::size_t i = 0, k = 0; i < out.size() && k < next_states.size(); ++i) {
-        if (out[i].next_state != next_states[k]) continue;
-        target += weights[k] * (out[i].reward + def_.gamma * next_values[k]);
-        ++k;
-      }
+      const int a = explore(s, explore_rng);
+      const double target = backup_target(s, a, model_rng, at.model_calls);
       const double delta = target - q(s, a);
       if (net_) {
         visited_states.push_back(s);
@@ -310,12 +290,12 @@ void Tbvi::run(RunContext& ctx) {
       } else {
         update(s, a, def_.alpha * delta);
       }
-      ++backups;
+      ++at.backups;
       // NaN-propagating: a diverged value must never read as a quiet trajectory.
-      if (!(std::fabs(delta) <= max_delta)) max_delta = std::fabs(delta);
+      if (!(std::fabs(delta) <= at.max_delta)) at.max_delta = std::fabs(delta);
       model_.joint_action(a, joint);
       status = env.step(joint, rewards, env_rng);
-      ++model_calls;
+      ++at.model_calls;
     } while (!status.terminated && !status.truncated);
     if (net_) {
       fit_network(visited_states, visited_actions, targets);
@@ -323,39 +303,35 @@ void Tbvi::run(RunContext& ctx) {
       visited_actions.clear();
       targets.clear();
     }
-    quiet_trajectories = max_delta < def_.threshold ? quiet_trajectories + 1 : 0;
-    converged = quiet_trajectories >= def_.consecutive;
+    at.quiet_trajectories = at.max_delta < def_.threshold ? at.quiet_trajectories + 1 : 0;
+    at.converged = at.quiet_trajectories >= def_.consecutive;
 
-    q_start = 0;
-    for (const auto& [s, p] : initial) q_start += p * max_q(s);
+    at.q_start = 0;
+    for (const auto& [s, p] : initial) at.q_start += p * max_q(s);
     ReturnStats eval{0, nan, nan, nan, nan, {}};
-    const bool diverged = !std::isfinite(max_delta) || !std::isfinite(q_start);
-    const bool last = converged || diverged || trajectory == def_.max_trajectories;
-    if (trajectory % ctx.evaluation().every == 0 || last) {
+    const bool diverged = !std::isfinite(at.max_delta) || !std::isfinite(at.q_start);
+    const bool last = at.converged || diverged || at.trajectory == def_.max_trajectories;
+    if (at.trajectory % ctx.evaluation().every == 0 || last) {
       Rng rng = ctx.rngs().stream("evaluation");
       std::vector<EvaluationWorker> workers = evaluation_workers(ctx, replicas);
       eval = evaluate_policy(workers, ctx.evaluation().episodes, def_.gamma, rng);
-      last_eval = eval;
+      at.last_eval = eval;
     }
-    const double row[] = {static_cast<double>(trajectory),
-                          static_cast<double>(backups),
-                          static_cast<double>(model_calls),
-                          max_delta,
-                          q_start,
-                          eval.return_mean,
-                          eval.return_std,
-                          eval.discounted_return_mean,
-                          eval.steps_mean};
-    ctx.log(row);
-    // The curve keeps this last row; the run stops here as diverged.
-    require_finite(max_delta, "trajectory", trajectory, "the largest |delta| of the trajectory");
-    require_finite(q_start, "trajectory", trajectory, "the value of the start state");
-    ctx.progress(trajectory, converged ? trajectory : def_.max_trajectories, last_eval.return_mean);
-    if (!converged && trajectory < def_.max_trajectories && ctx.checkpoint_due(trajectory)) {
-      ctx.save_checkpoint(trajectory, save);
+    curve.log(ctx, at.trajectory, static_cast<double>(at.backups),
+              static_cast<double>(at.model_calls), at.max_delta, at.q_start, eval,
+              at.converged ? at.trajectory : def_.max_trajectories, at.last_eval.return_mean);
+    if (!at.converged && at.trajectory < def_.max_trajectories &&
+        ctx.checkpoint_due(at.trajectory)) {
+      ctx.save_checkpoint(at.trajectory, [&](StateWriter& w) {
+        StateArchive a(w);
+        state_of_run(a);
+      });
     }
   }
+  finish(ctx, at);
+}
 
+void Tbvi::finish(RunContext& ctx, const Progress& at) const {
   const int S = model_.num_states();
   std::vector<int> policy(static_cast<std::size_t>(S), -1);
   std::vector<double> values(static_cast<std::size_t>(S), 0.0);
@@ -372,18 +348,18 @@ void Tbvi::run(RunContext& ctx) {
     picture = console_picture(whole);
   }
   // The exact value of the greedy policy against the optimum, where the model allows.
-  if (const auto exact = ExactPolicyValue::create(env, def_.gamma)) {
+  if (const auto exact = ExactPolicyValue::create(ctx.env(), def_.gamma)) {
     ctx.set_metric("policy_value", exact->value(policy));
     ctx.set_metric("optimal_value", exact->optimal_value());
   }
 
-  ctx.set_metric("converged", converged);
-  ctx.set_metric("trajectories", static_cast<std::int64_t>(trajectory));
-  ctx.set_metric("backups", static_cast<std::int64_t>(backups));
-  ctx.set_metric("model_calls", static_cast<std::int64_t>(model_calls));
-  ctx.set_metric("max_delta", max_delta);
-  ctx.set_metric("q_start", q_start);
-  set_evaluation_metrics(ctx, last_eval);
+  ctx.set_metric("converged", at.converged);
+  ctx.set_metric("trajectories", static_cast<std::int64_t>(at.trajectory));
+  ctx.set_metric("backups", static_cast<std::int64_t>(at.backups));
+  ctx.set_metric("model_calls", static_cast<std::int64_t>(at.model_calls));
+  ctx.set_metric("max_delta", at.max_delta);
+  ctx.set_metric("q_start", at.q_start);
+  set_evaluation_metrics(ctx, at.last_eval);
   if (net_) {
     ctx.set_metric("network", net_->describe());
     ctx.set_metric("network_input", net_->input_shape().to_string());
@@ -394,11 +370,11 @@ void Tbvi::run(RunContext& ctx) {
   }
 
   std::ostringstream report;
-  report << "tbvi: " << (converged ? "converged" : "NOT converged") << " after " << trajectory
-         << " trajectories (" << backups << " backups, " << model_calls
-         << " model calls; last max |delta| " << max_delta << ")\nvalue of the start state "
-         << q_start << "; greedy policy return " << last_eval.return_mean << " +- "
-         << last_eval.return_std << " (std) over " << last_eval.episodes << " episodes\n"
+  report << "tbvi: " << (at.converged ? "converged" : "NOT converged") << " after " << at.trajectory
+         << " trajectories (" << at.backups << " backups, " << at.model_calls
+         << " model calls; last max |delta| " << at.max_delta << ")\nvalue of the start state "
+         << at.q_start << "; greedy policy return " << at.last_eval.return_mean << " +- "
+         << at.last_eval.return_std << " (std) over " << at.last_eval.episodes << " episodes\n"
          << picture;
   ctx.print(report.str());
 }

@@ -76,6 +76,21 @@ class Tbvi final : public Algorithm {
   void max_q_many(std::span<const int> states, std::span<double> out) const;
   void fit_network(std::span<const int> states, std::span<const int> actions,
                    std::span<const double> targets);
+  /// The epsilon-greedy action of the trajectory in `state` (over the valid actions).
+  int explore(int state, Rng& explore_rng);
+  /// The backup's target for (state, action): the expectation over the model's transitions, or
+  /// over def_.samples of them drawn from `model_rng`; counts the transitions read.
+  double backup_target(int state, int action, Rng& model_rng, long long& model_calls);
+  /// Where a run stands after a trajectory (what the curve, the checkpoints and the summary say).
+  struct Progress {
+    long long backups = 0, model_calls = 0;
+    int trajectory = 0, quiet_trajectories = 0;
+    bool converged = false;
+    double max_delta, q_start = 0;
+    ReturnStats last_eval;
+  };
+  /// values.csv and policy.txt, the summary's metrics, the model file and the report.
+  void finish(RunContext& ctx, const Progress& at) const;
 
   const TabularModel& model_;
   TbviDef def_;
@@ -87,6 +102,10 @@ class Tbvi final : public Algorithm {
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
   nn::Matrix<float> inputs_;  ///< scaled state coordinates, one column per state
   mutable nn::Matrix<float> batch_;
+  // A backup's scratch.
+  std::vector<Transition> out_;
+  std::vector<double> probabilities_, weights_, next_values_;
+  std::vector<int> next_states_, sampled_, valid_;
 };
 
 }  // namespace marl::rl

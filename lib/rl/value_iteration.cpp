@@ -9,6 +9,7 @@
 #include "core/memory.hpp"
 #include "core/registry.hpp"
 #include "core/text.hpp"
+#include "rl/planner_curve.hpp"
 
 namespace marl::rl {
 
@@ -30,28 +31,28 @@ void ValueIteration::run(RunContext& ctx) {
     model_.joint_action(greedy_action({q_.data() + s * A, A}), action);
   };
 
-  using Col = CurveWriter::Column;
-  using K = CurveWriter::ColumnKind;
   // backups: Q(s, a) updates; model_calls: transitions read (the compiled model's entries once
   // when it was built, then once per sweep), the same axes as TBVI's curve.
   const auto entries = static_cast<double>(m.next_state.size());
-  ctx.begin_curve({Col{"iteration", K::Int}, Col{"backups", K::Int}, Col{"model_calls", K::Int},
-                   Col{"bellman_residual"}, Col{"q_start"}, Col{"eval_return_mean"},
-                   Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
-                   Col{"eval_steps_mean"}});
+  const PlannerCurve curve{"iteration", "bellman_residual", "the Bellman residual"};
+  ctx.begin_curve(curve.columns());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   double residual = nan, q_start = 0;
   ReturnStats last_eval;
   int iteration = 0;
   bool converged = false;
+  // Everything the later sweeps depend on: Q (the evaluations restart their stream each time).
+  const auto state_of_run = [&](StateArchive& a) {
+    a.counter(iteration, 1, def_.max_iterations - 1, "iteration");
+    a.values(residual, q_start);
+    a.part(last_eval);
+    a.array(std::span<double>(q_));
+    a.finish("value iteration");
+  };
   if (const RestoredCheckpoint* restored = ctx.restored()) {
     StateReader r(restored->learner, restored->file);
-    iteration = r.get_in<int>(1, def_.max_iterations - 1, "iteration");
-    residual = r.get<double>();
-    q_start = r.get<double>();
-    last_eval.load(r);
-    r.get_array(std::span<double>(q_));
-    if (!r.at_end()) r.fail("holds more than value iteration's state");
+    StateArchive a(r);
+    state_of_run(a);
   }
   while (iteration < def_.max_iterations && !converged) {
     residual = bellman_sweep(m, def_.gamma, q_, q_next, v, ctx.threads());
@@ -72,28 +73,13 @@ void ValueIteration::run(RunContext& ctx) {
                              def_.gamma, rng);
       last_eval = eval;
     }
-    const double row[] = {static_cast<double>(iteration),
-                          static_cast<double>(iteration) * static_cast<double>(S * A),
-                          entries * (iteration + 1),
-                          residual,
-                          q_start,
-                          eval.return_mean,
-                          eval.return_std,
-                          eval.discounted_return_mean,
-                          eval.steps_mean};
-    ctx.log(row);
-    // Rewards near the largest double overflow the values: stop there, as diverged.
-    require_finite(residual, "iteration", iteration, "the Bellman residual");
-    require_finite(q_start, "iteration", iteration, "the value of the start state");
-    ctx.progress(iteration, converged ? iteration : def_.max_iterations, last_eval.return_mean);
-    // Everything the later sweeps depend on: Q (the evaluations restart their stream each time).
+    curve.log(ctx, iteration, static_cast<double>(iteration) * static_cast<double>(S * A),
+              entries * (iteration + 1), residual, q_start, eval,
+              converged ? iteration : def_.max_iterations, last_eval.return_mean);
     if (!converged && ctx.checkpoint_due(iteration)) {
       ctx.save_checkpoint(iteration, [&](StateWriter& w) {
-        w.put(iteration);
-        w.put(residual);
-        w.put(q_start);
-        last_eval.save(w);
-        w.put_vector(q_);
+        StateArchive a(w);
+        state_of_run(a);
       });
     }
   }

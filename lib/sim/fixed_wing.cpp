@@ -334,18 +334,6 @@ Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const 
 
 namespace {
 
-class FixedWingDynamics final : public VehicleDynamics {
- public:
-  explicit FixedWingDynamics(const FixedWingParams& p) : p_(p), autopilot_(p) {}
-  Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) override {
-    return fixed_wing_step(p_, autopilot_, body, wind, goal, dt);
-  }
-
- private:
-  const FixedWingParams& p_;
-  FixedWingAutopilot autopilot_;
-};
-
 const Fields<FixedWingParams>& fixed_wing_fields() {
   static const Fields<FixedWingParams> fields = [] {
     using P = FixedWingParams;
@@ -448,7 +436,7 @@ const Fields<FixedWingParams>& fixed_wing_fields() {
 }  // namespace
 
 std::unique_ptr<VehicleDynamics> FixedWingParams::make_dynamics() const {
-  return std::make_unique<FixedWingDynamics>(*this);
+  return stepped_dynamics(*this, FixedWingAutopilot(*this), &fixed_wing_step);
 }
 
 BodyState FixedWingParams::start_state(const Vec3& position) const {

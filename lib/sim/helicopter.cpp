@@ -62,19 +62,6 @@ Wrench helicopter_step(const HelicopterParams& p, HelicopterActuators& a, const 
 
 namespace {
 
-class HelicopterDynamics final : public VehicleDynamics {
- public:
-  explicit HelicopterDynamics(const HelicopterParams& p)
-      : p_(p), actuators_(HelicopterActuators::hovering(p)) {}
-  Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) override {
-    return helicopter_step(p_, actuators_, body, wind, goal, dt);
-  }
-
- private:
-  const HelicopterParams& p_;
-  HelicopterActuators actuators_;
-};
-
 const Fields<HelicopterParams>& helicopter_fields() {
   static const Fields<HelicopterParams> fields = [] {
     Fields<HelicopterParams> f;
@@ -104,7 +91,7 @@ const Fields<HelicopterParams>& helicopter_fields() {
 }  // namespace
 
 std::unique_ptr<VehicleDynamics> HelicopterParams::make_dynamics() const {
-  return std::make_unique<HelicopterDynamics>(*this);
+  return stepped_dynamics(*this, HelicopterActuators::hovering(*this), &helicopter_step);
 }
 
 }  // namespace marl::sim

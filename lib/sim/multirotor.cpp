@@ -68,20 +68,6 @@ Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
 
 namespace {
 
-class MultiRotorDynamics final : public VehicleDynamics {
- public:
-  explicit MultiRotorDynamics(const MultiRotorParams& p)
-      : p_(p), mixer_(p), actuators_(MultiRotorActuators::hovering(p)) {}
-  Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) override {
-    return multirotor_step(p_, mixer_, actuators_, body, wind, goal, dt);
-  }
-
- private:
-  const MultiRotorParams& p_;
-  MultiRotorMixer mixer_;
-  MultiRotorActuators actuators_;
-};
-
 const Fields<MultiRotorParams>& multirotor_fields() {
   static const Fields<MultiRotorParams> fields = [] {
     Fields<MultiRotorParams> f;
@@ -118,7 +104,13 @@ const Fields<MultiRotorParams>& multirotor_fields() {
 }  // namespace
 
 std::unique_ptr<VehicleDynamics> MultiRotorParams::make_dynamics() const {
-  return std::make_unique<MultiRotorDynamics>(*this);
+  return stepped_dynamics(
+      *this, MultiRotorActuators::hovering(*this),
+      [mixer = MultiRotorMixer(*this)](const MultiRotorParams& p, MultiRotorActuators& actuators,
+                                       const BodyState& body, const Vec3& wind, const Goal& goal,
+                                       double dt) {
+        return multirotor_step(p, mixer, actuators, body, wind, goal, dt);
+      });
 }
 
 }  // namespace marl::sim

@@ -733,11 +733,7 @@ std::unique_ptr<Environment> build_uav_team(const UavTeamConfig& config, const P
   if (d.team.size() > 1 && d.altitude_step < 5) {
     p.fail("altitude_step", "vehicles closer than 5 m in altitude would collide at the base");
   }
-  try {
-    return std::make_unique<UavTeam>(std::make_shared<const UavTeamModel>(d));
-  } catch (const std::invalid_argument& e) {
-    p.fail("decision_seconds", e.what());
-  }
+  return environment_on_model<UavTeam, UavTeamModel>(p, "decision_seconds", d);
 }
 
 [[maybe_unused]] const bool registered =

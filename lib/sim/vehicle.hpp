@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/fields.hpp"
@@ -55,6 +56,22 @@ class VehicleDynamics {
   /// The wrench for one physics step in air moving at `wind` (world frame, m/s).
   virtual Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) = 0;
 };
+
+/// A kind's dynamics in one line of its make_dynamics(): the controller and actuator state
+/// `state`, stepped by `step(params, state, body, wind, goal, dt)` (the kind's step function).
+template <class P, class State, class Step>
+std::unique_ptr<VehicleDynamics> stepped_dynamics(const P& params, State state, Step step) {
+  struct Stepped final : VehicleDynamics {
+    Stepped(const P& p, State s, Step f) : params(p), state(std::move(s)), f(std::move(f)) {}
+    Wrench step(const BodyState& body, const Vec3& wind, const Goal& goal, double dt) override {
+      return f(params, state, body, wind, goal, dt);
+    }
+    const P& params;
+    State state;
+    Step f;
+  };
+  return std::make_unique<Stepped>(params, std::move(state), std::move(step));
+}
 
 /// The constant description of one vehicle (MuJoCo's model): what every kind has, its rigid body
 /// and energy store (a battery or a fuel tank, both counted in joules), and in each kind's

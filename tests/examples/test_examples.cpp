@@ -80,6 +80,37 @@ TEST(Examples, TheLearnerReachesTheOptimumAndReadsItsSection) {
   EXPECT_THROW(run_experiment(unused, options), InputError);
 }
 
+// The mixer of one file is an algorithm with every team learner's keys and its own. A weighted
+// sum of utilities is still a sum of per-agent functions, the class VDN learns: trained to
+// convergence on the two-step game it finds VDN's 7 (Rashid et al. 2018, Table 1), not QMIX's
+// 8, on every seed. (At the config's 5000 steps one seed in five is still at 8 on its way; at
+// 20000 every one of five is at 7.)
+TEST(Examples, TheMixerTrainsOnTheTwoStepGameAsPublishedForVdn) {
+  testing::TempDir dir;
+  RunOptions options;
+  for (int seed = 0; seed < 3; ++seed) {
+    options.out_dir = dir.path() / ("run" + std::to_string(seed));
+    ConfigDocument doc = ConfigDocument::from_file(testing::source_dir() / "configs/two_step.yaml");
+    doc.apply_override("algorithm.type=example_weighted_vdn");
+    doc.apply_override("algorithm.initial_weight=0.5");
+    doc.apply_override("algorithm.total_steps=20000");
+    doc.apply_override("experiment.seed=" + std::to_string(seed));
+    const RunOutcome outcome = run_experiment(resolve_experiment(doc, "two_step"), options);
+    const std::string summary = testing::read_text(outcome.run_dir / "summary.json");
+    EXPECT_NE(summary.find("\"eval_return_mean\": 7,"), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"mixer_parameters\": 4,"), std::string::npos) << summary;
+    const std::string resolved = testing::read_text(outcome.run_dir / "config.resolved.yaml");
+    EXPECT_NE(resolved.find("  initial_weight: 0.5\n"), std::string::npos) << resolved;
+    // The weights are saved with the utilities.
+    EXPECT_TRUE(std::filesystem::exists(outcome.run_dir / "mixer0.bin"));
+  }
+  // Its keys are checked like every other component's.
+  ConfigDocument bad = ConfigDocument::from_file(testing::source_dir() / "configs/two_step.yaml");
+  bad.apply_override("algorithm.type=example_weighted_vdn");
+  bad.apply_override("algorithm.initial_weight=-1");
+  EXPECT_THROW(resolve_experiment(bad, "two_step"), InputError);
+}
+
 // The vehicle kind: read from a vehicle file, flown to a waypoint 30 m away in the ODE world.
 TEST(Examples, TheVehicleKindIsReadFromTheFileAndFlies) {
   testing::TempDir dir;

@@ -39,9 +39,9 @@ Outcome run(TeamQLearner& learner, const std::shared_ptr<const Model>& model, st
 }
 
 // configs/team/vdn_rendezvous.yaml and its iql and qmix siblings.
-TeamQDef rendezvous_def(Mixing mixing) {
+TeamQDef rendezvous_def(const std::string& mixer) {
   TeamQDef def;
-  def.mixing = mixing;
+  def.mixer = mixer_spec(mixer);
   def.gamma = 0.95;
   def.total_steps = 40000;
   def.learning_starts = 1000;
@@ -64,7 +64,7 @@ std::shared_ptr<const RendezvousModel> fully_observed_rendezvous() {
       RendezvousDef{.view_radius = 10});
 }
 
-class TeamLearnerOnRendezvous : public ::testing::TestWithParam<Mixing> {};
+class TeamLearnerOnRendezvous : public ::testing::TestWithParam<std::string> {};
 
 // Each learner's decentralized greedy policy, valued exactly on the joint model, ends within
 // 0.02 of V*(start) = 0.3277 and stays there (docs/results.md has 5 seeds of each).
@@ -81,12 +81,11 @@ TEST_P(TeamLearnerOnRendezvous, ReachesTheValueIterationOptimum) {
   EXPECT_EQ(learner.agents().net(0).output_size(), 5);
 }
 
-INSTANTIATE_TEST_SUITE_P(Mixings, TeamLearnerOnRendezvous,
-                         ::testing::Values(Mixing::Independent, Mixing::Sum, Mixing::Monotonic),
+INSTANTIATE_TEST_SUITE_P(Mixings, TeamLearnerOnRendezvous, ::testing::Values("iql", "vdn", "qmix"),
                          [](const auto& info) {
-                           return std::string(info.param == Mixing::Independent ? "Iql"
-                                              : info.param == Mixing::Sum       ? "Vdn"
-                                                                                : "Qmix");
+                           std::string name = info.param;
+                           name[0] = static_cast<char>(name[0] - 'a' + 'A');
+                           return name;
                          });
 
 // VDN collecting from four copies of Rendezvous at once: the optimum still, and the same run on
@@ -96,7 +95,7 @@ TEST(TeamQLearner, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount)
   Rendezvous probe(model);
   std::string first;
   for (int threads : {1, 2}) {
-    TeamQDef def = rendezvous_def(Mixing::Sum);
+    TeamQDef def = rendezvous_def("vdn");
     def.collection = {4, threads};
     TeamQLearner learner(probe, def);
     testing::TempDir dir;
@@ -113,9 +112,9 @@ TEST(TeamQLearner, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount)
 }
 
 // configs/team/two_step_qmix.yaml: uniform exploration throughout, as in the paper's section 6.1.
-TeamQDef two_step_def(Mixing mixing) {
+TeamQDef two_step_def(const std::string& mixer) {
   TeamQDef def;
-  def.mixing = mixing;
+  def.mixer = mixer_spec(mixer);
   def.gamma = 0.99;
   def.total_steps = 5000;
   def.learning_starts = 100;
@@ -136,14 +135,13 @@ TEST(TeamQLearner, TwoStepGameQmixFindsEightVdnAndIqlSevenAsPublished) {
   const auto model = two_step();
   MatrixGameEnv probe(model);
   for (std::uint64_t seed : {0, 1}) {
-    for (Mixing m : {Mixing::Monotonic, Mixing::Sum, Mixing::Independent}) {
+    for (const char* m : {"qmix", "vdn", "iql"}) {
       TeamQLearner learner(probe, two_step_def(m));
       testing::TempDir dir;
       const Outcome o = run<MatrixGameEnv>(learner, model, seed, dir.path(), {1, 500});
       EXPECT_NEAR(o.optimal_value, 0.99 * 8, 1e-12);
       // Rashid et al. 2018, Table 1 and Figure 3: QMIX's greedy policy earns 8, VDN's 7.
-      EXPECT_EQ(o.eval_return, m == Mixing::Monotonic ? 8.0 : 7.0)
-          << "mixing " << static_cast<int>(m) << " seed " << seed;
+      EXPECT_EQ(o.eval_return, std::string(m) == "qmix" ? 8.0 : 7.0) << m << " seed " << seed;
     }
   }
 }
@@ -173,7 +171,7 @@ TEST(TeamQLearner, ConvolutionalUtilitiesOnImageObservationsReachThePublishedVal
   const auto model = two_step();
   TwoStepAsPlanes probe(model);
   ASSERT_EQ(TeamLayout::of(probe).observation_image.size(), 3u);
-  for (Mixing m : {Mixing::Monotonic, Mixing::Sum}) {
+  for (const char* m : {"qmix", "vdn"}) {
     TeamQDef def = two_step_def(m);
     def.network = nn::parse_network_def(
         "{layers: [{conv: 8, kernel: 2, activation: relu}, {dense: 32, activation: relu}]}");
@@ -197,15 +195,14 @@ TEST(TeamQLearner, ConvolutionalUtilitiesOnImageObservationsReachThePublishedVal
     ctx.set_environment_factory([&] { return std::make_unique<TwoStepAsPlanes>(model); });
     learner.run(ctx);
     ctx.finish();
-    EXPECT_EQ(testing::metric(ctx, "eval_return_mean"), m == Mixing::Monotonic ? 8.0 : 7.0)
-        << "mixing " << static_cast<int>(m);
+    EXPECT_EQ(testing::metric(ctx, "eval_return_mean"), std::string(m) == "qmix" ? 8.0 : 7.0) << m;
   }
 }
 
 TEST(TeamQLearner, NeverChoosesAMaskedAction) {
   const auto model = std::make_shared<const MatrixGameModel>(
       load_matrix_game(testing::source_dir() / "configs/games/climbing.yaml"), 1);
-  for (Mixing m : {Mixing::Independent, Mixing::Sum, Mixing::Monotonic}) {
+  for (const char* m : {"iql", "vdn", "qmix"}) {
     testing::MaskedClimbing probe(model);
     TeamQDef def = two_step_def(m);
     def.total_steps = 2000;
@@ -216,7 +213,7 @@ TEST(TeamQLearner, NeverChoosesAMaskedAction) {
     testing::MaskedClimbing::violations = 0;
     testing::TempDir dir;
     const Outcome o = run<testing::MaskedClimbing>(learner, model, 0, dir.path(), {20, 200});
-    EXPECT_EQ(testing::MaskedClimbing::violations, 0) << static_cast<int>(m);
+    EXPECT_EQ(testing::MaskedClimbing::violations, 0) << m;
     EXPECT_LT(o.eval_return, 11.0);  // the masked optimum (a0, a0) is out of reach
   }
 }
@@ -224,7 +221,7 @@ TEST(TeamQLearner, NeverChoosesAMaskedAction) {
 TEST(TeamQLearner, OneSeedGivesTheSameBytesAndSavedPoliciesEvaluateAlike) {
   const auto model = two_step();
   MatrixGameEnv probe(model);
-  TeamQDef def = two_step_def(Mixing::Monotonic);
+  TeamQDef def = two_step_def("qmix");
   def.total_steps = 1500;
   def.share_parameters = false;
   def.replay.prioritized = true;

@@ -1,0 +1,156 @@
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/algorithm.hpp"
+#include "core/checkpoint.hpp"
+#include "core/evaluation.hpp"
+#include "core/fields.hpp"
+#include "rl/collector.hpp"
+#include "rl/convergence.hpp"
+#include "rl/exact_policy_value.hpp"
+#include "rl/learner_parts.hpp"
+
+namespace marl::rl {
+
+/// The keys every learner stepped by StepLearner has: the discount and the run's length.
+struct StepKeys {
+  double gamma = 0.99;
+  long long total_steps = 50000;
+};
+
+/// The keys of the learners that update from a replay memory as they step.
+struct ReplayStepKeys : StepKeys {
+  long long learning_starts = 1000;
+  int train_frequency = 1;  ///< environment steps per update
+  int batch_size = 32;
+};
+
+/// gamma and total_steps, bound to the StepKeys a Def derives from.
+template <class Def>
+void add_step_keys(Fields<Def>& f) {
+  f.add("gamma", &StepKeys::gamma, "discount factor").in_range(0, 1);
+  f.add("total_steps", &StepKeys::total_steps, "environment steps to train").in_range(1, 1e10);
+}
+
+/// The step keys and learning_starts, train_frequency and batch_size, bound to the
+/// ReplayStepKeys a Def derives from.
+template <class Def>
+void add_replay_step_keys(Fields<Def>& f, const char* batch_doc) {
+  add_step_keys(f);
+  f.add("learning_starts", &ReplayStepKeys::learning_starts, "steps before the first update")
+      .in_range(0, 1e10);
+  f.add("train_frequency", &ReplayStepKeys::train_frequency, "environment steps per update")
+      .in_range(1, 1e6);
+  f.add("batch_size", &ReplayStepKeys::batch_size, batch_doc).in_range(1, 1e5);
+}
+
+/// What one curve row of a step learner reports besides the learner's own statistics.
+struct StepEvaluation {
+  long long step = 0;             ///< environment steps so far
+  long long episodes = 0;         ///< training episodes finished
+  const ReturnStats* evaluation;  ///< the greedy policy's evaluation
+  double train_return;            ///< the last training episode's team return (NaN before one)
+  double policy_value;            ///< the exact value of the greedy policy (NaN where unknown)
+};
+
+/// The QCurve row (the value learners' curve) of evaluation `e`, with the exploration `epsilon`,
+/// the replay's importance exponent `beta` (NaN for uniform replay) and the update statistics
+/// since the last row, which then start afresh.
+std::vector<double> q_curve_row(const StepEvaluation& e, double epsilon, double beta,
+                                UpdateStats& stats, int batch_size);
+
+/// Refuses `reference: optimum` (InputError on the reference key) where `env` has no exact model.
+void check_reference(const ReferenceDef& reference, const Environment& env, const Params& p);
+
+/// The skeleton of the learners that collect transitions step by step through a Collector
+/// (dqn, iql, vdn, qmix, policy_gradient). Its run() owns the loop: collection rounds, the
+/// learning cadence, evaluations with their curve rows and the convergence judge, the checkpoint
+/// trigger, the final metrics and the report. A learner supplies what is its own: how it acts,
+/// what it keeps of a transition, how and when it learns, its curve columns, its state and its
+/// saved files. docs/design.md, "Adding a learner".
+///
+/// A round steps every copy once; then each of its counted environment steps gets its turn to
+/// learn() in order, as if they had come one after another, each followed by an evaluation when
+/// one is due (every evaluation.every steps); after_round() then ends the round (an update at the
+/// end of a rollout), the last step's evaluation follows it, and a checkpoint is written when one
+/// is due and after_round() allows it.
+class StepLearner : public Algorithm {
+ public:
+  void run(RunContext& ctx) final;
+  bool can_evaluate_saved() const override { return true; }
+  bool resumable() const override { return true; }
+
+ protected:
+  /// The loop's settings: the learner's name in the report ("dqn"), discount and length, how it
+  /// collects and what its convergence is judged against.
+  struct Loop {
+    std::string name;
+    double gamma = 0.99;
+    long long total_steps = 0;
+    CollectionDef collection;
+    ReferenceDef reference;
+  };
+  virtual Loop loop() const = 0;
+
+  /// Set-up before the first round (or before restoring a checkpoint): networks initialised from
+  /// the run's streams, buffers sized for the copies (collector() is ready).
+  virtual void begin(RunContext& ctx) = 0;
+  /// The curve's columns.
+  virtual std::vector<CurveWriter::Column> curve_columns() const = 0;
+
+  /// Copy `copy` stands at the start of an episode (or of the run, or of a restored run): what
+  /// the learner reads of it before choosing.
+  virtual void observe(int copy) = 0;
+  /// Every copy's joint action for the round whose first counted step is `first` + 1 (copy k at
+  /// joints[k * agents, (k + 1) * agents)); only the first `counted` copies' steps count.
+  virtual void choose(long long first, int counted, std::span<int> joints) = 0;
+  /// Counted copy `copy`'s transition, the copy still where the step left it.
+  virtual void store(int copy, std::span<const int> joint, std::span<const double> rewards,
+                     StepStatus status) = 0;
+  /// What follows environment step `step` (an update when one is due, a target's tick).
+  virtual void learn(long long step) { (void)step; }
+  /// The end of a round after `steps` steps; returns whether a checkpoint may be written now
+  /// (a rollout learner: only between rollouts).
+  virtual bool after_round(long long steps) {
+    (void)steps;
+    return true;
+  }
+
+  /// The greedy policy's evaluation on the run's evaluation instance.
+  virtual ReturnStats evaluate(RunContext& ctx) = 0;
+  /// The exact value of the greedy policy where the model allows.
+  virtual double exact_value(ExactPolicyValue& exact, Environment& env) = 0;
+  /// The curve row of evaluation `e` (the learner's statistics since the last row, which it then
+  /// starts afresh).
+  virtual std::vector<double> curve_row(const StepEvaluation& e) = 0;
+
+  /// The learner's part of a checkpoint, both ways (StateArchive), after the loop's own part.
+  virtual void state(StateArchive& a) = 0;
+  /// After the last evaluation: the model files and the learner's own metrics.
+  virtual void finish(RunContext& ctx) = 0;
+  /// What the report adds to its counts (", 12 updates"), and its last line (the network).
+  virtual std::string report_counts() const { return {}; }
+  virtual std::string describe() const = 0;
+
+  /// The run's collector (from begin() on, during run()).
+  Collector& collector() { return *collector_; }
+  const Collector& collector() const { return *collector_; }
+
+ private:
+  void evaluate_at(RunContext& ctx, long long step);
+  void report(RunContext& ctx) const;
+
+  std::unique_ptr<Collector> collector_;
+  std::unique_ptr<ExactPolicyValue> exact_;
+  std::unique_ptr<ConvergenceJudge> judge_;
+  Loop loop_;
+  ReturnStats last_eval_;
+  double policy_value_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+}  // namespace marl::rl
