@@ -39,10 +39,11 @@ summary.json and the algorithm's own files.
                   seed and evaluation stream, so it repeats the run's last evaluation);
                   --video also writes RUN_DIR/eval.avi (MJPG) and eval.png; --trajectory
                   RUN_DIR/eval.trajectory.jsonl, the flight the 3-D viewer shows (uav_team)
-  resume RUN_DIR  continue a killed run from its last checkpoint (value_iteration and dqn
-                  write one every experiment.checkpoint_seconds, default 300, or
-                  experiment.checkpoint_every units); the finished folder is the same, byte
-                  for byte, as if the run had never stopped
+  resume RUN_DIR  continue a killed run from its last checkpoint (every learner writes one
+                  every experiment.checkpoint_seconds, default 300, or
+                  experiment.checkpoint_every units; the baseline learns nothing and writes
+                  none); the finished folder is the same, byte for byte, as if the run had
+                  never stopped
   view RUN_DIR    write RUN_DIR/viewer.html, a 3-D replay of the run's recorded flight
                   (evaluation.trajectory: true, or recorded now) that a browser opens from
                   file:// with nothing to fetch; several runs play side by side on one

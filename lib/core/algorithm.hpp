@@ -24,13 +24,14 @@ namespace marl {
 /// The `evaluation:` section: how often and how long the greedy policy is evaluated, and its video.
 struct EvaluationSettings {
   int episodes = 100;  ///< greedy evaluation episodes per evaluation
-  int every = 1;       ///< evaluate every this many iterations (or steps, for step-based learners)
+  int every = 1;       ///< evaluate every this many of the algorithm's units (sweeps, steps, ...)
   bool video = false;  ///< after the run, replay the saved policy into evaluation.avi
   int video_episodes = 1;  ///< episodes in the video
   int frame_size = 480;    ///< pixels
-  /// After the run, replay the saved policy and write its flight (evaluation.trajectory.jsonl).
+  /// After the run, replay the saved policy and write what the environment's recorder records of
+  /// it (EnvironmentHooks::trajectory_recorder) to evaluation.trajectory.jsonl.
   bool trajectory = false;
-  double trajectory_rate = 10;  ///< Hz: physics samples per second of flight
+  double trajectory_rate = 10;  ///< Hz: samples per second of simulated time
   int trajectory_episodes = 1;  ///< episodes recorded
 };
 
@@ -39,8 +40,10 @@ struct EvaluationSettings {
 /// comes first; 0 turns that trigger off. The learner takes it at its next point of rest (an
 /// episode boundary), so a checkpoint never changes what the run computes.
 struct CheckpointSettings {
-  long long every = 0;   ///< learner units (steps, iterations); 0: off
-  double seconds = 300;  ///< wall-clock seconds; 0: off
+  /// The default of experiment.checkpoint_seconds: a killed run loses five minutes at most.
+  static constexpr double kDefaultSeconds = 300;
+  long long every = 0;               ///< learner units (steps, iterations); 0: off
+  double seconds = kDefaultSeconds;  ///< wall-clock seconds; 0: off
 };
 
 /// A checkpoint read back for `marl-run resume`: where the learner was, and its state.

@@ -66,7 +66,9 @@ const Fields<EvaluationSettings>& evaluation_fields() {
     Fields<EvaluationSettings> f;
     f.add("episodes", &EvaluationSettings::episodes, "greedy-policy episodes per evaluation")
         .in_range(1, 1e9);
-    f.add("every", &EvaluationSettings::every, "evaluate every this many iterations")
+    f.add("every", &EvaluationSettings::every,
+          "evaluate every this many of the algorithm's units: sweeps, trajectories or rounds "
+          "for the planners and nfq, environment steps for dqn and the team learners")
         .in_range(1, 1e9);
     f.add("video", &EvaluationSettings::video,
           "after the run, replay the saved policy and write evaluation.avi (MJPG) and "
@@ -76,10 +78,11 @@ const Fields<EvaluationSettings>& evaluation_fields() {
     f.add("frame_size", &EvaluationSettings::frame_size, "video frame width and height, pixels")
         .in_range(64, 4096);
     f.add("trajectory", &EvaluationSettings::trajectory,
-          "after the run, replay the saved policy and write its flight, sampled at "
-          "trajectory_rate, to evaluation.trajectory.jsonl (the 3-D viewer's input; uav_team)");
+          "after the run, replay the saved policy and write what the environment's recorder "
+          "records of it, sampled at trajectory_rate, to evaluation.trajectory.jsonl (the 3-D "
+          "viewer's input; environments with a recorder: uav_team)");
     f.add("trajectory_rate", &EvaluationSettings::trajectory_rate,
-          "samples per second of simulated flight (rounded to whole physics steps)")
+          "samples per second of simulated time (rounded to whole simulation steps)")
         .in_range(0.01, 1000);
     f.add("trajectory_episodes", &EvaluationSettings::trajectory_episodes,
           "episodes in the trajectory")

@@ -22,18 +22,19 @@ struct ComponentChoice {
 
 /// A config after validation: every key known, typed and range-checked, defaults filled in.
 struct ExperimentSpec {
-  std::string name;                 ///< names the results folder
-  std::uint64_t seed = 0;           ///< the one seed of every random stream
-  double memory_limit_gib = 0;      ///< experiment.memory_limit (0: the default share)
-  long long checkpoint_every = 0;   ///< experiment.checkpoint_every
-  double checkpoint_seconds = 300;  ///< experiment.checkpoint_seconds
-  int threads = 0;                  ///< experiment.threads; 0: one per core
-  ComponentChoice environment;      ///< the `environment:` section
-  ComponentChoice algorithm;        ///< the `algorithm:` section
-  EvaluationSettings evaluation;    ///< the `evaluation:` section
-  Params experiment_params;         ///< `experiment:` as validated (for error locations)
-  Params evaluation_params;         ///< `evaluation:` as validated (for error locations)
-  SectionValues sections;           ///< module sections (network, optimizer, ...)
+  std::string name;                ///< names the results folder
+  std::uint64_t seed = 0;          ///< the one seed of every random stream
+  double memory_limit_gib = 0;     ///< experiment.memory_limit (0: the default share)
+  long long checkpoint_every = 0;  ///< experiment.checkpoint_every
+  double checkpoint_seconds =
+      CheckpointSettings::kDefaultSeconds;  ///< experiment.checkpoint_seconds
+  int threads = 0;                          ///< experiment.threads; 0: one per core
+  ComponentChoice environment;              ///< the `environment:` section
+  ComponentChoice algorithm;                ///< the `algorithm:` section
+  EvaluationSettings evaluation;            ///< the `evaluation:` section
+  Params experiment_params;                 ///< `experiment:` as validated (for error locations)
+  Params evaluation_params;                 ///< `evaluation:` as validated (for error locations)
+  SectionValues sections;                   ///< module sections (network, optimizer, ...)
 
   /// The fully resolved config as YAML; running it reproduces this experiment. Module sections
   /// appear when a component used them.
@@ -42,12 +43,13 @@ struct ExperimentSpec {
 
 /// The `experiment:` section.
 struct ExperimentDef {
-  std::string name;                 ///< empty: the config file's name
-  std::uint64_t seed = 0;           ///< the one seed of every random stream
-  double memory_limit = 0.0;        ///< GiB the run may plan to use; 0: a share of physical memory
-  long long checkpoint_every = 0;   ///< learner units between checkpoints; 0: by time only
-  double checkpoint_seconds = 300;  ///< seconds between checkpoints; 0: by units only
-  int threads = 0;                  ///< worker threads of the learner; 0: one per core
+  std::string name;                ///< empty: the config file's name
+  std::uint64_t seed = 0;          ///< the one seed of every random stream
+  double memory_limit = 0.0;       ///< GiB the run may plan to use; 0: a share of physical memory
+  long long checkpoint_every = 0;  ///< learner units between checkpoints; 0: by time only
+  /// Seconds between checkpoints; 0: by units only.
+  double checkpoint_seconds = CheckpointSettings::kDefaultSeconds;
+  int threads = 0;  ///< worker threads of the learner; 0: one per core
 };
 
 /// The key table of `experiment:` (also shown by `marl-run --list`).

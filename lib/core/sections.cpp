@@ -1,5 +1,7 @@
 #include "core/sections.hpp"
 
+#include <algorithm>
+
 namespace marl {
 
 SectionRegistry& SectionRegistry::global() {
@@ -10,6 +12,9 @@ SectionRegistry& SectionRegistry::global() {
 bool SectionRegistry::add(SectionDef def) {
   if (find(def.name)) throw std::logic_error("section '" + def.name + "' registered twice");
   entries_.push_back(std::move(def));
+  // By name, so that what lists and checks them does not depend on the link order.
+  std::sort(entries_.begin(), entries_.end(),
+            [](const SectionDef& a, const SectionDef& b) { return a.name < b.name; });
   return true;
 }
 

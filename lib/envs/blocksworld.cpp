@@ -502,7 +502,7 @@ std::string BlocksWorldModel::render_policy(std::span<const int> greedy,
 }
 
 BlocksWorld::BlocksWorld(std::shared_ptr<const BlocksWorldModel> model)
-    : model_(std::move(model)) {}
+    : TabularEpisode("BlocksWorld"), model_(std::move(model)) {}
 
 void BlocksWorld::reset(Rng& rng) {
   const auto& def = model_->def();
@@ -515,15 +515,6 @@ void BlocksWorld::reset(Rng& rng) {
   }
   steps_ = 0;
   done_ = false;
-}
-
-void BlocksWorld::set_tabular_state(int state) {
-  if (state < 0 || state >= model_->num_states()) {
-    throw std::out_of_range("BlocksWorld state " + std::to_string(state) + " out of range");
-  }
-  state_ = state;
-  steps_ = 0;
-  done_ = model_->is_terminal(state);
 }
 
 StepStatus BlocksWorld::step(std::span<const int> joint_action, std::span<double> rewards,

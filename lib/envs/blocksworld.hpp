@@ -9,6 +9,7 @@
 #include "core/environment.hpp"
 #include "core/tabular_model.hpp"
 #include "envs/stacks.hpp"
+#include "envs/tabular_episode.hpp"
 
 namespace marl::envs {
 
@@ -111,7 +112,7 @@ class BlocksWorldModel final : public TabularModel {
   std::uint64_t id_;  ///< tells this model's cached layout from another's
 };
 
-class BlocksWorld final : public Environment {
+class BlocksWorld final : public TabularEpisode {
  public:
   explicit BlocksWorld(std::shared_ptr<const BlocksWorldModel> model);
 
@@ -127,16 +128,11 @@ class BlocksWorld final : public Environment {
   void observe(int agent, std::span<float> out) const override;
   void state(std::span<float> out) const override { observe(0, out); }
   const TabularModel* tabular_model() const override { return model_.get(); }
-  int tabular_state() const override { return state_; }
-  void set_tabular_state(int state) override;
   /// 1 where the action can change the configuration; invalid actions leave it unchanged.
   void action_mask(int agent, std::span<std::uint8_t> mask) const override;
 
  private:
   std::shared_ptr<const BlocksWorldModel> model_;
-  int state_ = 0;
-  int steps_ = 0;
-  bool done_ = true;
 };
 
 }  // namespace marl::envs

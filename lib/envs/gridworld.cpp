@@ -146,22 +146,14 @@ std::string GridWorldModel::render_policy(std::span<const int> greedy,
   return policy + value_grid;
 }
 
-GridWorld::GridWorld(std::shared_ptr<const GridWorldModel> model) : model_(std::move(model)) {}
+GridWorld::GridWorld(std::shared_ptr<const GridWorldModel> model)
+    : TabularEpisode("GridWorld"), model_(std::move(model)) {}
 
 void GridWorld::reset(Rng& rng) {
   const auto& starts = model_->start_states();
   state_ = starts.size() == 1 ? starts[0] : starts[rng.below(starts.size())];
   steps_ = 0;
   done_ = false;
-}
-
-void GridWorld::set_tabular_state(int state) {
-  if (state < 0 || state >= model_->num_states()) {
-    throw std::out_of_range("GridWorld state " + std::to_string(state) + " out of range");
-  }
-  state_ = state;
-  steps_ = 0;
-  done_ = model_->is_terminal(state);
 }
 
 StepStatus GridWorld::step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) {

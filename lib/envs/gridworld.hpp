@@ -6,6 +6,7 @@
 #include "core/environment.hpp"
 #include "core/tabular_model.hpp"
 #include "envs/grid_map.hpp"
+#include "envs/tabular_episode.hpp"
 
 namespace marl::envs {
 
@@ -79,7 +80,7 @@ class GridWorldModel final : public TabularModel {
 };
 
 /// One episode's mutable state over a shared constant model.
-class GridWorld final : public Environment {
+class GridWorld final : public TabularEpisode {
  public:
   explicit GridWorld(std::shared_ptr<const GridWorldModel> model);
 
@@ -97,14 +98,9 @@ class GridWorld final : public Environment {
   void observe(int agent, std::span<float> out) const override;
   void state(std::span<float> out) const override { observe(0, out); }
   const TabularModel* tabular_model() const override { return model_.get(); }
-  int tabular_state() const override { return state_; }
-  void set_tabular_state(int state) override;
 
  private:
   std::shared_ptr<const GridWorldModel> model_;
-  int state_ = 0;
-  int steps_ = 0;
-  bool done_ = true;
 };
 
 }  // namespace marl::envs

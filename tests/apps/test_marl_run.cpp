@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "core/registry.hpp"
+#include "core/text.hpp"
+#include "sim/vehicle.hpp"
 #include "test_support.hpp"
 
 namespace marl {
@@ -299,6 +302,18 @@ struct BadConfig {
   std::string message;  // the whole stderr line, after the config's folder
 };
 
+// The components of a registry that marl-run offers, as its messages list them: the registry of
+// this test program less its how-to examples (tests/examples, named example_*), so that a new
+// component changes no expected message.
+template <class RegistryT>
+std::string offered(const RegistryT& registry) {
+  std::vector<std::string> names;
+  for (const std::string& name : registry.names()) {
+    if (!name.starts_with("example_")) names.push_back(name);
+  }
+  return join_alternatives(names);
+}
+
 // One clear message (one line on stderr) naming file, line, column and key; exit code 2; no
 // results folder created.
 TEST(Cli, BadConfigsFailCleanly) {
@@ -332,13 +347,12 @@ TEST(Cli, BadConfigsFailCleanly) {
        "you mean 'gridworld'?"},
       {"10_missing_section.yaml",
        "10_missing_section.yaml: error: algorithm: missing required section (expected a mapping "
-       "with 'type: <one of baseline, dqn, factored_value_iteration, iql, nfq, policy_gradient, "
-       "qmix, tbvi, value_iteration "
-       "or "
-       "vdn>')"},
+       "with 'type: <one of " +
+           offered(AlgorithmRegistry::global()) + ">')"},
       {"11_missing_type.yaml",
        "11_missing_type.yaml:4:3: error: environment.type: missing required key (expected one "
-       "of blocksworld, cartpole, gridworld, matrix_game, pst, rendezvous or uav_team)"},
+       "of " +
+           offered(EnvironmentRegistry::global()) + ")"},
       {"12_missing_required.yaml",
        "12_missing_required.yaml:4:3: error: environment.map: missing required key (expected "
        "the path of an existing file)"},
@@ -399,7 +413,8 @@ TEST(Cli, BadConfigsFailCleanly) {
            "(vehicles named at 31_bad_vehicle_file.yaml:5:13)"},
       {"32_unknown_vehicle_type.yaml",
        "32_unknown_vehicle_type.yaml:6:9: error: environment.team: unknown vehicle type 'blimp'; "
-       "expected fixed_wing, helicopter or multirotor"},
+       "expected " +
+           offered(sim::VehicleKindRegistry::global())},
       {"33_pixels_unused.yaml",
        "33_pixels_unused.yaml:7:3: error: pixels: algorithm 'value_iteration' with these "
        "settings does not learn from the global state, so this section would be ignored; "
