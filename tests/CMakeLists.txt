@@ -8,6 +8,7 @@ add_executable(marl_tests
   apps/test_marl_run.cpp
   apps/test_marl_run_failures.cpp
   apps/test_marl_run_resume.cpp
+  core/test_checkpoint.cpp
   core/test_config.cpp
   core/test_cpu.cpp
   core/test_evaluation.cpp

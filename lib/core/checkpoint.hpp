@@ -218,9 +218,10 @@ class StateArchive {
       p.restore(*reader_, std::forward<Extra>(extra)...);
     }
   }
-  /// The writer (nullptr while restoring) and the reader (nullptr while saving), for parts
-  /// whose two directions take different arguments.
+  /// The writer (nullptr while restoring), for a part whose two directions take different
+  /// arguments.
   StateWriter* writer() const { return writer_; }
+  /// The reader (nullptr while saving), likewise.
   StateReader* reader() const { return reader_; }
   /// While restoring: an InputError about the checkpoint when `ok` is false.
   void require(bool ok, const std::string& message) const {
