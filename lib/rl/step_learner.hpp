@@ -72,7 +72,7 @@ void check_reference(const ReferenceDef& reference, const Environment& env, cons
 /// learning cadence, evaluations with their curve rows and the convergence judge, the checkpoint
 /// trigger, the final metrics and the report. A learner supplies what is its own: how it acts,
 /// what it keeps of a transition, how and when it learns, its curve columns, its state and its
-/// saved files. docs/design.md, "Adding a learner".
+/// saved files. docs/design.md, "One loop for the step learners".
 ///
 /// A round steps every copy once; then each of its counted environment steps gets its turn to
 /// learn() in order, as if they had come one after another, each followed by an evaluation when
