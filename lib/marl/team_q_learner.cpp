@@ -39,11 +39,13 @@ TeamQLearner::TeamQLearner(const Environment& env, TeamQDef def)
   def_.reference = def_.reference.resolve(rl::ExactPolicyValue::available(env));
   mixer_ = def_.mixer.make(layout_.agents, layout_.state_size);
   target_mixer_ = def_.mixer.make(layout_.agents, layout_.state_size);
+  mixer_nets_ = mixer_->networks();
+  target_mixer_nets_ = target_mixer_->networks();
   for (int k = 0; k < online_.num_networks(); ++k) {
     optimizers_.push_back(
         std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net(k).num_params()));
   }
-  for (nn::Network<float>* net : mixer_->networks()) {
+  for (nn::Network<float>* net : mixer_nets_) {
     optimizers_.push_back(
         std::make_unique<nn::Optimizer<float>>(def_.optimizer, net->num_params()));
   }
@@ -117,12 +119,13 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   // target mixer's), the reward alone after termination.
   const bool per_agent = mixer_->per_agent();
   const int V = per_agent ? n : 1;  // values trained per transition
+  const bool own_rewards = mixer_->own_rewards();
   const nn::Matrix<float>& next = target_mixer_->forward(q_next_, s_next_);
   y_.resize(1, static_cast<Eigen::Index>(V) * B);
   for (int i = 0; i < V; ++i) {
     for (int k = 0; k < B; ++k) {
       const std::size_t slot = indices[static_cast<std::size_t>(k)];
-      const double r = mixer_->own_rewards() ? replay.reward(slot, i) : replay.team_reward(slot);
+      const double r = own_rewards ? replay.reward(slot, i) : replay.team_reward(slot);
       const Eigen::Index c = static_cast<Eigen::Index>(i) * B + k;
       y_(0, c) = static_cast<float>(r + (replay.terminated(slot) ? 0.0 : def_.gamma * next(0, c)));
     }
@@ -130,7 +133,7 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
 
   // The online utilities of the actions taken, mixed, against the targets.
   online_.zero_grad();
-  for (nn::Network<float>* net : mixer_->networks()) net->zero_grad();
+  for (nn::Network<float>* net : mixer_nets_) net->zero_grad();
   const nn::Matrix<float>& q = online_.forward(x_, B);
   q_chosen_.resize(n, B);
   for (int i = 0; i < n; ++i) {
@@ -141,10 +144,12 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   }
   const nn::Matrix<float>& values = mixer_->forward(q_chosen_, s_);
   // Every agent's value of a transition weighs as the transition.
-  value_weights_.resize(weights.size() * static_cast<std::size_t>(V));
-  for (int i = 0; i < V; ++i) {
-    std::copy(weights.begin(), weights.end(),
-              value_weights_.begin() + static_cast<std::ptrdiff_t>(i) * B);
+  if (per_agent) {
+    value_weights_.resize(weights.size() * static_cast<std::size_t>(V));
+    for (int i = 0; i < V; ++i) {
+      std::copy(weights.begin(), weights.end(),
+                value_weights_.begin() + static_cast<std::ptrdiff_t>(i) * B);
+    }
   }
   g_tot_.resize(1, values.cols());
   const double loss = nn::loss_and_gradient<float>(
@@ -184,7 +189,7 @@ void TeamQLearner::require_finite_parameters(long long step) const {
   for (int k = 0; k < online_.num_networks(); ++k) {
     online_.net(k).require_finite_params("step", step, "an agent network");
   }
-  for (const nn::Network<float>* net : mixer_->networks()) {
+  for (const nn::Network<float>* net : mixer_nets_) {
     net->require_finite_params("step", step, "the mixer");
   }
 }
@@ -337,14 +342,13 @@ void TeamQLearner::state(StateArchive& a) {
 
 void TeamQLearner::finish(RunContext& ctx) {
   online_.save(ctx.run_dir(), optimizers_);
-  const std::vector<nn::Network<float>*> mixing = mixer_->networks();
-  for (std::size_t k = 0; k < mixing.size(); ++k) {
-    nn::save_network(ctx.run_dir() / ("mixer" + std::to_string(k) + ".bin"), *mixing[k],
+  for (std::size_t k = 0; k < mixer_nets_.size(); ++k) {
+    nn::save_network(ctx.run_dir() / ("mixer" + std::to_string(k) + ".bin"), *mixer_nets_[k],
                      optimizers_[static_cast<std::size_t>(online_.num_networks()) + k].get());
   }
   ctx.set_metric("network", online_.net(0).describe());
   ctx.set_metric("parameters", static_cast<std::int64_t>(num_params()));
-  if (!mixer_->networks().empty()) {
+  if (!mixer_nets_.empty()) {
     ctx.set_metric("mixer_parameters", static_cast<std::int64_t>(mixer_->num_params()));
   }
 }

@@ -65,6 +65,8 @@ class TeamQLearner final : public rl::StepLearner {
   std::vector<int> actions_;
   AgentNetworks online_, target_;
   std::unique_ptr<Mixer> mixer_, target_mixer_;
+  /// The mixers' own networks, taken once (networks() is called on every step otherwise).
+  std::vector<nn::Network<float>*> mixer_nets_, target_mixer_nets_;
   std::vector<std::unique_ptr<nn::Optimizer<float>>> optimizers_;  ///< agents' nets, then mixer's
   // Update scratch.
   nn::Matrix<float> x_, x_next_, s_, s_next_, q_chosen_, q_next_, y_, grad_, g_tot_;
@@ -81,10 +83,8 @@ class TeamQLearner final : public rl::StepLearner {
     for (int k = 0; k < online_.num_networks(); ++k) {
       each(online_.net(k), target_.net(k), optimizers_[o++].get());
     }
-    const std::vector<nn::Network<float>*> mixing = mixer_->networks();
-    const std::vector<nn::Network<float>*> target_mixing = target_mixer_->networks();
-    for (std::size_t k = 0; k < mixing.size(); ++k) {
-      each(*mixing[k], *target_mixing[k], optimizers_[o++].get());
+    for (std::size_t k = 0; k < mixer_nets_.size(); ++k) {
+      each(*mixer_nets_[k], *target_mixer_nets_[k], optimizers_[o++].get());
     }
   }
   /// Every agent's observation and mask and the global state of `e`.
