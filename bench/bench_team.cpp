@@ -1,9 +1,11 @@
 // One minibatch update of the team learners at n = 2, 4, 8 agents on 10x10 Rendezvous, against
 // the centralized joint-action DQN update at the same n, in one run: QMIX (32 team transitions),
 // VDN, and the factorized actor-critic (one PPO pass over 256 steps in 4 minibatches), all with
-// the 64-64 ReLU network of configs/scale_rendezvous.yaml. The joint-action DQN has 5^n outputs:
-// at n = 8 (390,625) it is refused, as marl-run refuses it. scripts/reproduce.py reads the JSON
-// output and reports the ratios.
+// the 64-64 ReLU network of configs/scale_rendezvous.yaml. BM_VdnCnnUpdate is the update of
+// configs/uav_area10_cnn.yaml (VDN, double DQN, 5 x 12 x 12 maps through conv-pool-conv-dense) at
+// n = 2, 4, 8 on the surveillance mission; bench/compare_cnn.py times the same work in PyTorch. The
+// joint-action DQN has 5^n outputs: at n = 8 (390,625) it is refused, as marl-run refuses it.
+// scripts/reproduce.py reads the JSON output and reports the ratios.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -17,6 +19,7 @@
 #include "rl/learner_parts.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
+#include "sim/uav_team.hpp"
 
 namespace {
 
@@ -36,8 +39,8 @@ nn::NetworkDef network() {
       "{layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]}");
 }
 
-// A team memory of 1,000 steps of random play.
-team::TeamReplay filled(envs::Rendezvous& env) {
+// A team memory of `steps` steps of random play.
+team::TeamReplay filled(Environment& env, int steps = 1000) {
   const team::TeamLayout layout = team::TeamLayout::of(env);
   rl::ReplayDef def;
   def.capacity = 1000;
@@ -51,7 +54,7 @@ team::TeamReplay filled(envs::Rendezvous& env) {
   std::vector<std::uint8_t> masks(n * static_cast<std::size_t>(layout.max_actions), 1);
   Rng rng(1);
   env.reset(rng);
-  for (int t = 0; t < 1000; ++t) {
+  for (int t = 0; t < steps; ++t) {
     for (std::size_t i = 0; i < n; ++i) env.observe(static_cast<int>(i), {&obs[i * d], d});
     env.state(s);
     for (auto& a : joint) a = static_cast<int>(rng.below(5));
@@ -64,17 +67,11 @@ team::TeamReplay filled(envs::Rendezvous& env) {
   return replay;
 }
 
-void team_update(benchmark::State& state, const char* mixer) {
-  const int n = static_cast<int>(state.range(0));
-  const auto model = rendezvous(n);
-  envs::Rendezvous env(model);
-  team::TeamQDef def;
-  def.mixer = team::mixer_spec(mixer);
+void time_updates(benchmark::State& state, Environment& env, team::TeamQDef def, int replay_steps) {
   def.batch_size = kBatch;
   def.double_dqn = true;
-  def.network = network();
   team::TeamQLearner learner(env, def);
-  const team::TeamReplay replay = filled(env);
+  const team::TeamReplay replay = filled(env, replay_steps);
   Rng rng(2);
   rl::ReplaySample sample;
   rl::UpdateStats stats;
@@ -85,9 +82,40 @@ void team_update(benchmark::State& state, const char* mixer) {
     for (auto& i : sample.indices) i = static_cast<std::size_t>(rng.below(replay.size()));
     benchmark::DoNotOptimize(learner.update(replay, sample.indices, sample.weights, stats));
   }
-  state.counters["agents"] = n;
+  state.counters["agents"] = env.num_agents();
   state.counters["parameters"] = static_cast<double>(learner.num_params());
   state.SetItemsProcessed(state.iterations());
+}
+
+void team_update(benchmark::State& state, const char* mixer) {
+  envs::Rendezvous env(rendezvous(static_cast<int>(state.range(0))));
+  team::TeamQDef def;
+  def.mixer = team::mixer_spec(mixer);
+  def.network = network();
+  time_updates(state, env, def, 1000);
+}
+
+// configs/uav_area10_cnn.yaml's mission, network and update; the team repeats its four kinds.
+void BM_VdnCnnUpdate(benchmark::State& state) {
+  sim::UavTeamDef mission;
+  const char* const kinds[] = {"multirotor", "helicopter", "fixed_wing", "multirotor"};
+  mission.team.clear();
+  for (int i = 0; i < state.range(0); ++i) mission.team.emplace_back(kinds[i % 4]);
+  mission.rows = mission.cols = 10;
+  mission.cell_size = 100;
+  mission.sensor_radius = 60;
+  mission.physics_dt = 0.05;  // the replay's contents do not change the update's cost
+  mission.observation = sim::ObservationKind::Map;
+  mission.map_height = mission.map_width = 12;
+  mission.map_radius = 500;
+  sim::UavTeam env(std::make_shared<const sim::UavTeamModel>(mission));
+  team::TeamQDef def;
+  def.mixer = team::mixer_spec("vdn");
+  def.network = nn::parse_network_def(
+      "{layers: [{conv: 16, kernel: 3, activation: relu}, {maxpool: 2},"
+      " {conv: 16, kernel: 3, activation: relu}, {dense: 64, activation: relu}]}");
+  def.loss.kind = nn::LossKind::Huber;
+  time_updates(state, env, def, 200);
 }
 
 void BM_QmixUpdate(benchmark::State& state) {
@@ -168,6 +196,7 @@ BENCHMARK(BM_JointActionDqnUpdate)->Arg(2)->Arg(4)->Arg(8);
 BENCHMARK(BM_VdnUpdate)->Arg(2)->Arg(4)->Arg(8);
 BENCHMARK(BM_QmixUpdate)->Arg(2)->Arg(4)->Arg(8);
 BENCHMARK(BM_FactorizedActorCriticUpdate)->Arg(2)->Arg(4)->Arg(8);
+BENCHMARK(BM_VdnCnnUpdate)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -36,6 +36,7 @@ add_executable(marl_tests
   marl/test_qmix_mixer.cpp
   marl/test_team_q_learner.cpp
   marl/test_team_replay.cpp
+  nn/test_conv_kernels.cpp
   nn/test_dense_kernels.cpp
   nn/test_gradients.cpp
   nn/test_model.cpp

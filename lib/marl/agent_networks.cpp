@@ -103,6 +103,30 @@ int AgentNetworks::act(int agent, std::span<const float> observation,
   return masked_argmax({q.data(), own}, mask.first(own));
 }
 
+void AgentNetworks::act_all(std::span<const Query> queries, std::span<int> actions) {
+  const auto din = static_cast<std::size_t>(input_size_);
+  for (int k = 0; k < num_networks(); ++k) {
+    asked_.clear();
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      if (shared_ || queries[q].agent == k) asked_.push_back(q);
+    }
+    if (asked_.empty()) continue;
+    queries_.resize(input_size_, static_cast<Eigen::Index>(asked_.size()));
+    for (std::size_t c = 0; c < asked_.size(); ++c) {
+      const Query& query = queries[asked_[c]];
+      encode(query.agent, query.observation,
+             {queries_.col(static_cast<Eigen::Index>(c)).data(), din});
+    }
+    const auto q = nets_[static_cast<std::size_t>(k)]->forward(queries_);
+    for (std::size_t c = 0; c < asked_.size(); ++c) {
+      const Query& query = queries[asked_[c]];
+      const auto own = static_cast<std::size_t>(actions_[static_cast<std::size_t>(query.agent)]);
+      actions[asked_[c]] =
+          masked_argmax({q.col(static_cast<Eigen::Index>(c)).data(), own}, query.mask.first(own));
+    }
+  }
+}
+
 std::filesystem::path AgentNetworks::file(const std::filesystem::path& dir, int k) const {
   return dir / (shared_ ? std::string("model.bin") : "model_agent" + std::to_string(k) + ".bin");
 }

@@ -53,6 +53,15 @@ class AgentNetworks final : public DecentralizedPolicy {
   /// The greedy action (DecentralizedPolicy).
   int act(int agent, std::span<const float> observation, std::span<const std::uint8_t> mask,
           Rng& rng) override;
+  /// One agent's observation and valid actions, for act_all().
+  struct Query {
+    int agent;
+    std::span<const float> observation;
+    std::span<const std::uint8_t> mask;
+  };
+  /// The greedy action of every query, in one forward per network (a team's decision, over
+  /// every environment copy): the actions act() gives one at a time, the same bytes.
+  void act_all(std::span<const Query> queries, std::span<int> actions);
 
   /// model.bin (shared) or model_agent<i>.bin (one per agent) in `dir`, with the optimizers.
   void save(const std::filesystem::path& dir,
@@ -69,7 +78,8 @@ class AgentNetworks final : public DecentralizedPolicy {
   nn::Shape input_shape_;
   int input_size_;
   std::vector<std::unique_ptr<nn::Network<float>>> nets_;
-  nn::Matrix<float> out_, single_, block_;
+  nn::Matrix<float> out_, single_, block_, queries_;
+  std::vector<std::size_t> asked_;  ///< act_all(): the queries of one network
 };
 
 }  // namespace marl::team

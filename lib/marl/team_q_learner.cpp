@@ -207,6 +207,10 @@ struct TeamQLearner::Run {
   rl::ReplaySample sample;
   rl::UpdateStats stats;  ///< since the last curve row
   JointPolicy greedy;     ///< every agent's greedy action, on policy_rng
+  // choose(): the greedy queries of one decision, where their actions go, and the actions.
+  std::vector<AgentNetworks::Query> queries;
+  std::vector<std::size_t> greedy_slots;
+  std::vector<int> greedy_actions;
 };
 
 rl::StepLearner::Loop TeamQLearner::loop() const {
@@ -238,6 +242,9 @@ void TeamQLearner::begin(RunContext& ctx) {
                      std::vector<std::uint8_t>(n * A),
                      {},
                      {},
+                     {},
+                     {},
+                     {},
                      {}});
   run_->greedy = as_joint_policy(online_, run_->policy_rng);
 }
@@ -262,24 +269,32 @@ void TeamQLearner::observe(int copy) {
 }
 
 // Each agent's epsilon-greedy action over its valid actions, in copy and agent order from the one
-// exploration stream.
+// exploration stream (a greedy action draws nothing), the greedy ones in one forward.
 void TeamQLearner::choose(long long first, int counted, std::span<int> joints) {
   Run& r = *run_;
   const auto n = static_cast<std::size_t>(layout_.agents);
   const auto d = static_cast<std::size_t>(layout_.observation_size);
   const auto A = static_cast<std::size_t>(layout_.max_actions);
+  r.queries.clear();
+  r.greedy_slots.clear();
   for (std::size_t k = 0; k < r.obs.size(); ++k) {
     const long long at = first + 1 + std::min<long long>(static_cast<long long>(k), counted - 1);
     const double eps = def_.epsilon.at(at);
     for (std::size_t i = 0; i < n; ++i) {
       const std::span<const std::uint8_t> mask{r.masks[k].data() + i * A,
                                                static_cast<std::size_t>(actions_[i])};
-      joints[k * n + i] =
-          r.explore.bernoulli(eps)
-              ? random_valid_action(mask, r.explore)
-              : online_.act(static_cast<int>(i), {r.obs[k].data() + i * d, d}, mask, r.explore);
+      if (r.explore.bernoulli(eps)) {
+        joints[k * n + i] = random_valid_action(mask, r.explore);
+      } else {
+        r.queries.push_back({static_cast<int>(i), {r.obs[k].data() + i * d, d}, mask});
+        r.greedy_slots.push_back(k * n + i);
+      }
     }
   }
+  r.greedy_actions.resize(r.queries.size());
+  online_.act_all(r.queries, r.greedy_actions);
+  for (std::size_t q = 0; q < r.queries.size(); ++q)
+    joints[r.greedy_slots[q]] = r.greedy_actions[q];
 }
 
 void TeamQLearner::store(int copy, std::span<const int> joint, std::span<const double> rewards,

@@ -2,6 +2,7 @@ add_library(marl_nn OBJECT
   activation.cpp
   conv2d.cpp
   dense.cpp
+  conv_kernels.cpp
   dense_kernels.cpp
   init.cpp
   loss.cpp

@@ -18,7 +18,40 @@ Conv2D<T>::Conv2D(Def def, Shape input)
       out_h_(conv_extent(input.height, def.kernel, def.stride, def.padding)),
       out_w_(conv_extent(input.width, def.kernel, def.stride, def.padding)),
       patch_(input.channels * def.kernel * def.kernel),
-      positions_(out_h_ * out_w_) {}
+      positions_(out_h_ * out_w_),
+      padded_{input.channels, input.height + 2 * def.padding, input.width + 2 * def.padding},
+      fp_(kernels::whole_packets<T>(def.filters)),
+      index_(kernels::ConvIndex::of(padded_.channels, padded_.height, padded_.width, def.kernel,
+                                    def.stride)) {
+  const auto z = static_cast<std::size_t>(fp_);
+  hwc_.resize(static_cast<std::size_t>(positions_) * z);
+  dz_.resize(hwc_.size());
+  if (def.padding > 0) image_.resize(static_cast<std::size_t>(padded_.size()));
+  if (def.padding == 0) {
+    channel_sums_.resize(static_cast<std::size_t>(input.channels) * z);
+    folded_bias_.resize(z);
+    dz_sums_.resize(z);
+    constant_.resize(static_cast<std::size_t>(input.channels));
+  }
+  if (fp_ != def.filters) {
+    wt_.resize(static_cast<std::size_t>(patch_ + 1) * z);
+    dwt_.resize(static_cast<std::size_t>(patch_) * z);
+  }
+  if (def.stride == 1) {
+    const int k = def.kernel;
+    back_index_ =
+        kernels::ConvIndex::of(def.filters, out_h_ + 2 * (k - 1), out_w_ + 2 * (k - 1), k, 1);
+    cp_ = kernels::whole_packets<T>(input.channels);
+    w_rotated_.resize(static_cast<std::size_t>(back_index_.patch() * cp_));
+    dy_padded_.resize(
+        static_cast<std::size_t>(def.filters * (out_h_ + 2 * (k - 1)) * (out_w_ + 2 * (k - 1))));
+    dx_hwc_.resize(static_cast<std::size_t>(padded_.height * padded_.width * cp_));
+  } else {
+    // input_gradient_by_scatter's patch gradients and padded image.
+    dx_hwc_.resize(static_cast<std::size_t>(patch_ * positions_));
+    image_.resize(static_cast<std::size_t>(padded_.size()));
+  }
+}
 
 template <class T>
 Shape Conv2D<T>::output_shape(const Def& d, const Params& options, Shape input) {
@@ -46,95 +79,145 @@ void Conv2D<T>::initialize(InitScheme scheme, Rng& rng) {
 }
 
 template <class T>
-void Conv2D<T>::reserve(int batch) {
-  const Eigen::Index rows = static_cast<Eigen::Index>(positions_) * batch;
-  if (cols_.rows() < rows) {
-    cols_.resize(rows, patch_);
-    z_.resize(rows, def_.filters);
-    dcols_.resize(rows, patch_);
-  }
-}
-
-template <class T>
-void Conv2D<T>::valid_columns(int kj, int& lo, int& hi) const {
-  const int s = def_.stride, first = def_.padding - kj, last = input_.width - 1 + def_.padding - kj;
-  lo = first <= 0 ? 0 : (first + s - 1) / s;
-  hi = last < 0 ? 0 : last / s + 1;
-  hi = std::min(hi, out_w_);
-  lo = std::min(lo, hi);
-}
-
-template <class T>
-void Conv2D<T>::im2col(const T* image, T* cols, Eigen::Index stride) const {
-  const int k = def_.kernel, H = input_.height, W = input_.width, s = def_.stride;
-  int r = 0;
+const T* Conv2D<T>::padded(const T* x) {
+  const int p = def_.padding;
+  if (p == 0) return x;
+  const int H = input_.height, W = input_.width, Hp = padded_.height, Wp = padded_.width;
+  std::fill(image_.begin(), image_.end(), T(0));
   for (int c = 0; c < input_.channels; ++c) {
-    const T* plane = image + static_cast<std::size_t>(c) * H * W;
-    for (int ki = 0; ki < k; ++ki) {
-      for (int kj = 0; kj < k; ++kj, ++r) {
-        T* row = cols + r * stride;
-        int lo, hi;
-        valid_columns(kj, lo, hi);
-        for (int oh = 0; oh < out_h_; ++oh) {
-          T* d = row + oh * out_w_;
-          const int ih = oh * s - def_.padding + ki;
-          if (ih < 0 || ih >= H) {
-            std::fill(d, d + out_w_, T(0));
-            continue;
-          }
-          const T* src = plane + ih * W - def_.padding + kj;
-          std::fill(d, d + lo, T(0));
-          for (int ow = lo; ow < hi; ++ow) d[ow] = src[ow * s];
-          std::fill(d + hi, d + out_w_, T(0));
-        }
+    for (int h = 0; h < H; ++h) {
+      const T* row = x + (c * H + h) * W;
+      std::copy(row, row + W, image_.data() + (c * Hp + h + p) * Wp + p);
+    }
+  }
+  return image_.data();
+}
+
+template <class T>
+const T* Conv2D<T>::packed_weights() {
+  const int F = def_.filters;
+  if (fp_ == F) return w_;  // (filters x patch) column-major is (patch x filters) row-major
+  std::fill(wt_.begin(), wt_.end(), T(0));
+  for (int r = 0; r <= patch_; ++r) {  // the last row is the bias
+    std::copy(w_ + r * F, w_ + (r + 1) * F, wt_.data() + r * fp_);
+  }
+  return wt_.data();
+}
+
+template <class T>
+bool Conv2D<T>::find_constant_channels(const T* image) {
+  if (def_.padding > 0) return false;  // the padding makes a constant plane vary at its edges
+  const int HW = input_.height * input_.width;
+  bool any = false;
+  for (int c = 0; c < input_.channels; ++c) {
+    constant_[static_cast<std::size_t>(c)] = kernels::all_equal(image + c * HW, HW);
+    any = any || constant_[static_cast<std::size_t>(c)];
+  }
+  return any;
+}
+
+template <class T>
+const kernels::ConvIndex& Conv2D<T>::varying_index() {
+  if (varying_cached_ && constant_ == varying_of_) return varying_index_;
+  const int kk = def_.kernel * def_.kernel;
+  varying_index_.offsets.clear();
+  for (int c = 0; c < input_.channels; ++c) {
+    if (constant_[static_cast<std::size_t>(c)]) continue;
+    for (int r = c * kk; r < (c + 1) * kk; ++r) {
+      varying_index_.offsets.push_back(index_.offsets[static_cast<std::size_t>(r)]);
+    }
+  }
+  varying_index_.bases = index_.bases;
+  varying_of_ = constant_;
+  varying_cached_ = true;
+  varying_wt_valid_ = false;
+  return varying_index_;
+}
+
+template <class T>
+void Conv2D<T>::correlate_sample(const T* image, const T* wt, const T* bias) {
+  if (!find_constant_channels(image)) {
+    return kernels::correlate(index_, image, wt, bias, fp_, hwc_.data());
+  }
+  const int kk = def_.kernel * def_.kernel, HW = input_.height * input_.width;
+  const kernels::ConvIndex& index = varying_index();
+  if (!varying_wt_valid_) {
+    varying_wt_.clear();
+    for (int c = 0; c < input_.channels; ++c) {
+      if (!constant_[static_cast<std::size_t>(c)]) {
+        varying_wt_.insert(varying_wt_.end(), wt + c * kk * fp_, wt + (c + 1) * kk * fp_);
       }
+    }
+    varying_wt_valid_ = true;
+  }
+  std::copy(bias, bias + fp_, folded_bias_.begin());
+  for (int c = 0; c < input_.channels; ++c) {
+    if (!constant_[static_cast<std::size_t>(c)]) continue;
+    const T v = image[c * HW];
+    const T* sums = channel_sums_.data() + c * fp_;
+    for (Eigen::Index f = 0; f < fp_; ++f) folded_bias_[static_cast<std::size_t>(f)] += v * sums[f];
+  }
+  kernels::correlate(index, image, varying_wt_.data(), folded_bias_.data(), fp_, hwc_.data());
+}
+
+template <class T>
+void Conv2D<T>::add_weight_gradient(const T* image, T* dwt) {
+  if (!find_constant_channels(image)) {
+    return kernels::add_weight_gradient(index_, image, dz_.data(), fp_, dwt);
+  }
+  if (varying_dwt_open_ && constant_ != varying_of_) flush_varying_gradient(dwt);
+  const kernels::ConvIndex& index = varying_index();
+  if (!varying_dwt_open_) {
+    varying_dwt_.assign(static_cast<std::size_t>(index.patch() * fp_), T(0));
+    varying_dwt_open_ = true;
+  }
+  kernels::add_weight_gradient(index, image, dz_.data(), fp_, varying_dwt_.data());
+  std::fill(dz_sums_.begin(), dz_sums_.end(), T(0));
+  for (int p = 0; p < positions_; ++p) {
+    for (Eigen::Index f = 0; f < fp_; ++f)
+      dz_sums_[static_cast<std::size_t>(f)] += dz_[p * fp_ + f];
+  }
+  const int kk = def_.kernel * def_.kernel, HW = input_.height * input_.width;
+  for (int c = 0; c < input_.channels; ++c) {
+    if (!constant_[static_cast<std::size_t>(c)]) continue;
+    const T v = image[c * HW];
+    for (int r = c * kk; r < (c + 1) * kk; ++r) {
+      for (Eigen::Index f = 0; f < fp_; ++f)
+        dwt[r * fp_ + f] += v * dz_sums_[static_cast<std::size_t>(f)];
     }
   }
 }
 
 template <class T>
-void Conv2D<T>::col2im_add(const T* cols, Eigen::Index stride, T* image) const {
-  const int k = def_.kernel, H = input_.height, W = input_.width, s = def_.stride;
-  int r = 0;
+void Conv2D<T>::flush_varying_gradient(T* dwt) {
+  if (!varying_dwt_open_) return;
+  const int kk = def_.kernel * def_.kernel;
+  const T* from = varying_dwt_.data();
   for (int c = 0; c < input_.channels; ++c) {
-    T* plane = image + static_cast<std::size_t>(c) * H * W;
-    for (int ki = 0; ki < k; ++ki) {
-      for (int kj = 0; kj < k; ++kj, ++r) {
-        const T* row = cols + r * stride;
-        int lo, hi;
-        valid_columns(kj, lo, hi);
-        for (int oh = 0; oh < out_h_; ++oh) {
-          const int ih = oh * s - def_.padding + ki;
-          if (ih < 0 || ih >= H) continue;
-          const T* g = row + oh * out_w_;
-          T* dst = plane + ih * W - def_.padding + kj;
-          for (int ow = lo; ow < hi; ++ow) dst[ow * s] += g[ow];
-        }
-      }
-    }
+    if (varying_of_[static_cast<std::size_t>(c)]) continue;
+    T* to = dwt + c * kk * fp_;
+    for (Eigen::Index i = 0; i < kk * fp_; ++i) to[i] += *from++;
   }
+  varying_dwt_open_ = false;
 }
 
 template <class T>
 void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
-  const auto batch = x.cols();
-  reserve(static_cast<int>(batch));
-  const Eigen::Index rows = positions_ * batch, stride = cols_.rows();
-  const Eigen::Map<const Matrix<T>> w(w_, def_.filters, patch_);
-  const T* b = w_ + static_cast<std::size_t>(def_.filters) * patch_;
-  for (Eigen::Index s = 0; s < batch; ++s) {
-    im2col(x.col(s).data(), cols_.data() + s * positions_, stride);
-  }
-  auto z = z_.topRows(rows);
-  z.noalias() = cols_.topRows(rows) * w.transpose();
-  // Row s * positions + p of z is position p of sample s; outputs are channel-major.
-  for (Eigen::Index s = 0; s < batch; ++s) {
-    T* out = y.col(s).data();
-    for (int f = 0; f < def_.filters; ++f) {
-      const T* src = z_.col(f).data() + s * positions_;
-      T* dst = out + f * positions_;
-      for (int p = 0; p < positions_; ++p) dst[p] = src[p] + b[f];
+  const T* wt = packed_weights();
+  const T* bias = wt + static_cast<std::size_t>(patch_) * fp_;
+  if (def_.padding == 0) {
+    // The weights changed since the last forward, perhaps: the sums and the cache follow them.
+    const int kk = def_.kernel * def_.kernel;
+    std::fill(channel_sums_.begin(), channel_sums_.end(), T(0));
+    for (int r = 0; r < patch_; ++r) {
+      T* sums = channel_sums_.data() + (r / kk) * fp_;
+      for (Eigen::Index f = 0; f < fp_; ++f) sums[f] += wt[r * fp_ + f];
     }
+    varying_wt_valid_ = false;
+  }
+  for (Eigen::Index s = 0; s < x.cols(); ++s) {
+    correlate_sample(padded(x.col(s).data()), wt, bias);
+    kernels::to_channel_major(hwc_.data(), def_.filters, positions_, fp_, y.col(s).data());
   }
   apply_activation<T>(def_.activation, static_cast<T>(def_.leaky_slope), y);
 }
@@ -142,25 +225,99 @@ void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
 template <class T>
 void Conv2D<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
   multiply_by_derivative<T>(def_.activation, static_cast<T>(def_.leaky_slope), y, dy);
-  const auto batch = x.cols();
-  const Eigen::Index rows = positions_ * batch, stride = cols_.rows();
-  for (Eigen::Index s = 0; s < batch; ++s) {
+  const int F = def_.filters;
+  T* dwt = fp_ == F ? dw_ : dwt_.data();
+  if (fp_ != F) std::fill(dwt_.begin(), dwt_.end(), T(0));
+  Eigen::Map<Vector<T>> db(dw_ + static_cast<std::size_t>(F) * patch_, F);
+  for (Eigen::Index s = 0; s < x.cols(); ++s) {
     const T* g = dy.col(s).data();
-    for (int f = 0; f < def_.filters; ++f) {
-      std::copy(g + f * positions_, g + (f + 1) * positions_, z_.col(f).data() + s * positions_);
+    db += Eigen::Map<const Matrix<T>>(g, positions_, F).colwise().sum().transpose();
+    kernels::to_position_major(g, F, positions_, fp_, dz_.data());
+    add_weight_gradient(padded(x.col(s).data()), dwt);
+  }
+  flush_varying_gradient(dwt);
+  if (fp_ != F) {
+    for (int r = 0; r < patch_; ++r) {
+      for (int f = 0; f < F; ++f) dw_[r * F + f] += dwt_[r * fp_ + f];
     }
   }
-  const auto dz = z_.topRows(rows);
-  Eigen::Map<Matrix<T>> dw(dw_, def_.filters, patch_);
-  Eigen::Map<Vector<T>> db(dw_ + static_cast<std::size_t>(def_.filters) * patch_, def_.filters);
-  dw.noalias() += dz.transpose() * cols_.topRows(rows);
-  db += dz.colwise().sum().transpose();
-  if (need_dx) {
-    const Eigen::Map<const Matrix<T>> w(w_, def_.filters, patch_);
-    dcols_.topRows(rows).noalias() = dz * w;
-    dx.setZero();
-    for (Eigen::Index s = 0; s < batch; ++s) {
-      col2im_add(dcols_.data() + s * positions_, stride, dx.col(s).data());
+  if (!need_dx) return;
+  if (def_.stride == 1) {
+    input_gradient_by_correlation(dy, dx);
+  } else {
+    input_gradient_by_scatter(dy, dx);
+  }
+}
+
+template <class T>
+void Conv2D<T>::input_gradient_by_correlation(MutRef<T> dy, MutRef<T> dx) {
+  const int F = def_.filters, C = input_.channels, k = def_.kernel;
+  // w_rotated(r', c) with r' = (f, a, b) over the output gradient's channels: W(f, c, k-1-a,
+  // k-1-b).
+  std::fill(w_rotated_.begin(), w_rotated_.end(), T(0));
+  for (int f = 0; f < F; ++f) {
+    for (int a = 0; a < k; ++a) {
+      for (int b = 0; b < k; ++b) {
+        T* row = w_rotated_.data() + ((f * k + a) * k + b) * cp_;
+        for (int c = 0; c < C; ++c) {
+          row[c] = w_[f + ((c * k + k - 1 - a) * k + k - 1 - b) * F];
+        }
+      }
+    }
+  }
+  const int Hg = out_h_ + 2 * (k - 1), Wg = out_w_ + 2 * (k - 1);
+  const int Wp = padded_.width, p = def_.padding, H = input_.height, W = input_.width;
+  std::fill(dy_padded_.begin(), dy_padded_.end(), T(0));
+  for (Eigen::Index s = 0; s < dy.cols(); ++s) {
+    const T* g = dy.col(s).data();
+    for (int f = 0; f < F; ++f) {
+      for (int h = 0; h < out_h_; ++h) {
+        const T* row = g + (f * out_h_ + h) * out_w_;
+        std::copy(row, row + out_w_, dy_padded_.data() + (f * Hg + h + k - 1) * Wg + k - 1);
+      }
+    }
+    kernels::correlate<T>(back_index_, dy_padded_.data(), w_rotated_.data(), nullptr, cp_,
+                          dx_hwc_.data());
+    // dx_hwc is position-major over the padded input; the padding's gradients are dropped.
+    T* out = dx.col(s).data();
+    if (p == 0) {
+      kernels::to_channel_major(dx_hwc_.data(), C, H * W, cp_, out);
+      continue;
+    }
+    for (int h = 0; h < H; ++h) {
+      for (int w = 0; w < W; ++w) {
+        const T* at = dx_hwc_.data() + ((h + p) * Wp + w + p) * cp_;
+        for (int c = 0; c < C; ++c) out[(c * H + h) * W + w] = at[c];
+      }
+    }
+  }
+}
+
+template <class T>
+void Conv2D<T>::input_gradient_by_scatter(MutRef<T> dy, MutRef<T> dx) {
+  const int F = def_.filters, H = input_.height, W = input_.width, p = def_.padding;
+  const int Wp = padded_.width;
+  const Eigen::Map<const Matrix<T>> w(w_, F, patch_);
+  Eigen::Map<Matrix<T>> dcols(dx_hwc_.data(), patch_, positions_);
+  Buffer& image = image_;
+  for (Eigen::Index s = 0; s < dy.cols(); ++s) {
+    // dcols (patch x positions) = W^T dz, with dz the channel-major gradient (positions x F).
+    dcols.noalias() =
+        w.transpose() * Eigen::Map<const Matrix<T>>(dy.col(s).data(), positions_, F).transpose();
+    std::fill(image.begin(), image.end(), T(0));
+    for (int q = 0; q < positions_; ++q) {
+      const int base = index_.bases[static_cast<std::size_t>(q)];
+      for (int r = 0; r < patch_; ++r) {
+        image[static_cast<std::size_t>(index_.offsets[static_cast<std::size_t>(r)] + base)] +=
+            dcols(r, q);
+      }
+    }
+    T* out = dx.col(s).data();
+    for (int c = 0; c < input_.channels; ++c) {
+      for (int h = 0; h < H; ++h) {
+        const T* row = image.data() + (c * padded_.height + h + p) * Wp + p;
+        std::copy(row, row + W, out + (c * H + h) * W);
+      }
     }
   }
 }

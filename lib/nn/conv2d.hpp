@@ -1,15 +1,22 @@
 #pragma once
 
 #include "nn/activation.hpp"
+#include "nn/conv_kernels.hpp"
 #include "nn/layer.hpp"
 
 namespace marl::nn {
 
 /// 2-D convolution (cross-correlation, as in every deep-learning library) with square kernels,
-/// stride and zero padding, by im2col: one matrix product for the whole batch,
-/// (positions * batch x patch) times (patch x filters). The patch matrix is stored with positions
-/// running fastest, so building it, scattering the products into channel-major outputs and the
-/// reverse in backward are all contiguous runs.
+/// stride and zero padding, one sample at a time on the kernels of conv_kernels.hpp, which read
+/// the image in place (no patch matrix). The input gradient of a stride-1 layer is the forward
+/// kernel again: the correlation of the output gradient, padded by kernel - 1, with the kernels
+/// rotated by 180 degrees and their channels and filters swapped.
+///
+/// Without padding, a channel that is one value over the whole image (an agent's index as a
+/// plane of ones, a vehicle's energy level) adds that value times the sum of each filter's
+/// weights on it to every output, so the forward folds it into the bias and correlates the other
+/// channels only: the same sums in another order. The weight gradient of such a channel is the
+/// value times the sum of the output gradients, the same for every kernel element.
 struct ConvDef {
   int filters = 1;
   int kernel = 3;
@@ -37,28 +44,52 @@ class Conv2D final : public Layer<T> {
   }
   void bind(T* params, T* grads) override;
   void initialize(InitScheme scheme, Rng& rng) override;
-  void reserve(int batch) override;
   void forward(ConstRef<T> x, MutRef<T> y) override;
   void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) override;
 
  private:
-  /// Patch matrix rows of one sample: element (p, r) at cols[r * stride + p].
-  void im2col(const T* image, T* cols, Eigen::Index stride) const;
-  void col2im_add(const T* cols, Eigen::Index stride, T* image) const;
-  /// The output columns [lo, hi) whose input column ow * stride - padding + kj is inside the
-  /// image.
-  void valid_columns(int kj, int& lo, int& hi) const;
+  using Buffer = kernels::Scratch<T>;
+  /// The image of one sample as the kernels read it: `x` itself, or its zero-padded copy.
+  const T* padded(const T* x);
+  /// The weights (patch x fp, row-major) and bias (fp) with the filters padded to fp: the
+  /// layer's own parameters when the filters fill whole packets.
+  const T* packed_weights();
+  /// Marks the constant channels of one (unpadded) image in constant_; whether it has any.
+  bool find_constant_channels(const T* image);
+  /// The patch offsets of the channels constant_ does not mark (the cached set if unchanged).
+  const kernels::ConvIndex& varying_index();
+  /// Correlates one sample, its constant channels folded into the bias (see above).
+  void correlate_sample(const T* image, const T* wt, const T* bias);
+  /// Adds one sample's weight gradient, its constant channels' from the sums of dz_.
+  void add_weight_gradient(const T* image, T* dwt);
+  /// dwt += varying_dwt_, the rows of the varying channels the latter holds.
+  void flush_varying_gradient(T* dwt);
+  void input_gradient_by_correlation(MutRef<T> dy, MutRef<T> dx);
+  void input_gradient_by_scatter(MutRef<T> dy, MutRef<T> dx);
 
   Def def_;
   Shape input_;
   int out_h_, out_w_;
   int patch_;      ///< channels * kernel * kernel
   int positions_;  ///< out_h * out_w
+  Shape padded_;   ///< the input with its padding
+  Eigen::Index fp_;
+  kernels::ConvIndex index_;  ///< the forward's and the weight gradient's, on padded inputs
   T* w_ = nullptr;
   T* dw_ = nullptr;
-  Matrix<T> cols_;   ///< (positions * batch) x patch, kept from forward for the weight gradient
-  Matrix<T> z_;      ///< (positions * batch) x filters: products, then their gradients
-  Matrix<T> dcols_;  ///< (positions * batch) x patch
+  Buffer image_, wt_, hwc_, dz_, dwt_;
+  // Constant channels: the weights' sums per channel and filter (channels x fp), the bias of one
+  // sample; the index of the varying channels of the last sample that had constant ones, and
+  // their weights and accumulated weight gradient.
+  Buffer channel_sums_, folded_bias_, varying_wt_, varying_dwt_, dz_sums_;
+  kernels::ConvIndex varying_index_;
+  std::vector<char> constant_, varying_of_;  ///< per channel: this sample's, and the cached set
+  bool varying_cached_ = false, varying_wt_valid_ = false, varying_dwt_open_ = false;
+  // The input gradient of a stride-1 layer as a correlation (see above); the outputs are
+  // positions of the padded input and its channels are padded to whole packets (cp_).
+  kernels::ConvIndex back_index_;
+  Eigen::Index cp_ = 0;
+  Buffer w_rotated_, dy_padded_, dx_hwc_;
 };
 
 }  // namespace marl::nn

@@ -1,28 +1,22 @@
 #include "nn/dense_kernels.hpp"
 
-// Eigen's packet types are vector types with alignment attributes, which a template argument
-// drops (GCC warns); Eigen's own PacketBlock instantiations do the same inside system headers.
-#pragma GCC diagnostic ignored "-Wignored-attributes"
+#include "nn/packets.hpp"
 
 namespace marl::nn::kernels {
 
 namespace {
 
-namespace ei = Eigen::internal;
+using namespace packets;
 
 // Above this many weights a layer goes to Eigen, whose blocking keeps a large W in cache where
 // these kernels stream it once per four columns of the result. With 32 vector registers
 // (AVX-512) the 4 x 4 tile is ahead of Eigen up to 256 x 256; with 16 (SSE, AVX2) the 2 x 4 tile
 // is level with it at 64 x 64 and 10-25% behind at 128 and 256 (bench: docs/benchmarks.md).
-constexpr Index kMaxSmallWeights = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 65536 : 8192;
+constexpr Index kMaxSmallWeights = kVectorRegisters >= 32 ? 65536 : 8192;
 
-template <class T>
-using Packet = typename ei::packet_traits<T>::type;
-template <class T>
-constexpr Index kLanes = ei::unpacket_traits<Packet<T>>::size;
 // Packets of rows per register tile: 4 x 4 accumulators fit 32 vector registers (AVX-512),
 // 2 x 4 fit 16 (SSE, AVX).
-constexpr int kRowPackets = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 4 : 2;
+constexpr int kRowPackets = kVectorRegisters >= 32 ? 4 : 2;
 constexpr int kCols = 4;
 
 template <class T>
@@ -208,30 +202,10 @@ void row_block(Index r, const T* dy, Index lddy, Index m, const T* x, Index ldx,
   }
 }
 
-// out (cols x rows, column-major) = a^T, a square of packets at a time (Eigen's transposed
-// assignment goes one element at a time, six times slower at 64 x 64).
 template <class T>
 void transpose_into(const T* a, Index rows, Index cols, Scratch<T>& scratch) {
-  using P = Packet<T>;
-  constexpr Index L = kLanes<T>;
   scratch.resize(static_cast<std::size_t>(rows * cols));
-  T* out = scratch.data();
-  Index i = 0;
-  for (; i + L <= rows; i += L) {
-    Index j = 0;
-    for (; j + L <= cols; j += L) {
-      ei::PacketBlock<P, L> block;
-      for (Index q = 0; q < L; ++q) block.packet[q] = ei::ploadu<P>(a + i + (j + q) * rows);
-      ei::ptranspose(block);
-      for (Index q = 0; q < L; ++q) ei::pstoreu(out + j + (i + q) * cols, block.packet[q]);
-    }
-    for (; j < cols; ++j) {
-      for (Index r = i; r < i + L; ++r) out[j + r * cols] = a[r + j * rows];
-    }
-  }
-  for (; i < rows; ++i) {
-    for (Index j = 0; j < cols; ++j) out[j + i * cols] = a[i + j * rows];
-  }
+  transpose(a, rows, cols, scratch.data());
 }
 
 }  // namespace
@@ -305,12 +279,35 @@ void transposed_product(const T* w, Index m, Index k, const T* dy, Index lddy, I
                                     T(0));
 }
 
+template <class T>
+void transpose(const T* a, Index rows, Index cols, T* out) {
+  using P = Packet<T>;
+  constexpr Index L = kLanes<T>;
+  Index i = 0;
+  for (; i + L <= rows; i += L) {
+    Index j = 0;
+    for (; j + L <= cols; j += L) {
+      ei::PacketBlock<P, L> block;
+      for (Index q = 0; q < L; ++q) block.packet[q] = ei::ploadu<P>(a + i + (j + q) * rows);
+      ei::ptranspose(block);
+      for (Index q = 0; q < L; ++q) ei::pstoreu(out + j + (i + q) * cols, block.packet[q]);
+    }
+    for (; j < cols; ++j) {
+      for (Index r = i; r < i + L; ++r) out[j + r * cols] = a[r + j * rows];
+    }
+  }
+  for (; i < rows; ++i) {
+    for (Index j = 0; j < cols; ++j) out[j + i * cols] = a[i + j * rows];
+  }
+}
+
 #define MARL_DENSE_KERNELS(T)                                                                     \
   template void dense_forward<T>(const T*, Index, Index, const T*, Index, Index, T*, Index,       \
                                  Activation, T, Scratch<T>&);                                     \
   template void add_outer_products<T>(const T*, Index, Index, const T*, Index, Index, Index, T*); \
   template void transposed_product<T>(const T*, Index, Index, const T*, Index, Index, T*, Index,  \
-                                      Scratch<T>&);
+                                      Scratch<T>&);                                               \
+  template void transpose<T>(const T*, Index, Index, T*);
 MARL_DENSE_KERNELS(float)
 MARL_DENSE_KERNELS(double)
 #undef MARL_DENSE_KERNELS

@@ -37,4 +37,10 @@ template <class T>
 void transposed_product(const T* w, Index m, Index k, const T* dy, Index lddy, Index n, T* dx,
                         Index lddx, Scratch<T>& scratch);
 
+/// out (cols x rows, column-major) = a^T for a (rows x cols, column-major), a square of packets
+/// at a time (Eigen's transposed assignment goes one element at a time, six times slower at
+/// 64 x 64).
+template <class T>
+void transpose(const T* a, Index rows, Index cols, T* out);
+
 }  // namespace marl::nn::kernels

@@ -14,7 +14,10 @@ MaxPool<T>::MaxPool(int size, int stride, Shape input)
       stride_(stride),
       input_(input),
       out_h_((input.height - size) / stride + 1),
-      out_w_((input.width - size) / stride + 1) {}
+      out_w_((input.width - size) / stride + 1),
+      cp_(kernels::whole_packets<T>(input.channels)),
+      in_hwc_(static_cast<std::size_t>(input.height * input.width * cp_)),
+      out_hwc_(static_cast<std::size_t>(out_h_ * out_w_ * cp_)) {}
 
 template <class T>
 MaxPool<T>::MaxPool(const MaxPoolDef& def, Shape input)
@@ -34,43 +37,20 @@ Shape MaxPool<T>::output_shape(const MaxPoolDef& def, const Params& options, Sha
 
 template <class T>
 void MaxPool<T>::reserve(int batch) {
-  const std::size_t needed =
-      static_cast<std::size_t>(input_.channels) * out_h_ * out_w_ * static_cast<std::size_t>(batch);
-  if (argmax_.size() < needed) argmax_.resize(needed);
+  const auto needed =
+      static_cast<std::size_t>(out_h_ * out_w_ * cp_) * static_cast<std::size_t>(batch);
+  if (first_.size() < needed) first_.resize(needed);
 }
 
 template <class T>
 void MaxPool<T>::forward(ConstRef<T> x, MutRef<T> y) {
   reserve(static_cast<int>(x.cols()));
-  const int H = input_.height, W = input_.width;
-  const std::size_t out_size = static_cast<std::size_t>(input_.channels) * out_h_ * out_w_;
+  const int C = input_.channels, HW = input_.height * input_.width, O = out_h_ * out_w_;
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
-    const T* in = x.col(s).data();
-    T* out = y.col(s).data();
-    int* arg = argmax_.data() + static_cast<std::size_t>(s) * out_size;
-    for (int c = 0; c < input_.channels; ++c) {
-      for (int oh = 0; oh < out_h_; ++oh) {
-        const int row_start = c * H * W + oh * stride_ * W;
-        for (int ow = 0; ow < out_w_; ++ow) {
-          const int corner = row_start + ow * stride_;
-          int best = corner;
-          T value = in[corner];
-          for (int i = 0; i < size_; ++i) {
-            const int row = corner + i * W;
-            for (int j = 0; j < size_; ++j) {
-              // Selects instead of a branch: which element wins is data-dependent and
-              // unpredictable, and a mispredicted branch per element dominated the layer.
-              const T v = in[row + j];
-              const bool larger = v > value;
-              value = larger ? v : value;
-              best = larger ? row + j : best;
-            }
-          }
-          *out++ = value;
-          *arg++ = best;
-        }
-      }
-    }
+    kernels::to_position_major(x.col(s).data(), C, HW, cp_, in_hwc_.data());
+    kernels::max_pool(in_hwc_.data(), cp_, input_.height, input_.width, size_, stride_,
+                      out_hwc_.data(), first_.data() + s * O * cp_);
+    kernels::to_channel_major(out_hwc_.data(), C, O, cp_, y.col(s).data());
   }
 }
 
@@ -78,11 +58,17 @@ template <class T>
 void MaxPool<T>::backward(ConstRef<T> x, ConstRef<T>, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
   if (!need_dx) return;
   dx.setZero();
-  const std::size_t out_size = static_cast<std::size_t>(input_.channels) * out_h_ * out_w_;
+  const int W = input_.width, O = out_h_ * out_w_;
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
-    const int* arg = argmax_.data() + static_cast<std::size_t>(s) * out_size;
-    for (std::size_t o = 0; o < out_size; ++o) {
-      dx(arg[o], s) += dy(static_cast<Eigen::Index>(o), s);
+    const T* first = first_.data() + s * O * cp_;
+    const T* g = dy.col(s).data();
+    T* d = dx.col(s).data();
+    for (int o = 0; o < O; ++o) {
+      const int corner = (o / out_w_) * stride_ * W + (o % out_w_) * stride_;
+      for (int c = 0; c < input_.channels; ++c) {
+        const int e = static_cast<int>(first[o * cp_ + c]);
+        d[c * input_.height * W + corner + (e / size_) * W + e % size_] += g[c * O + o];
+      }
     }
   }
 }

@@ -2,12 +2,15 @@
 
 #include <vector>
 
+#include "nn/conv_kernels.hpp"
 #include "nn/layer.hpp"
 
 namespace marl::nn {
 
 /// Max pooling per channel over size x size windows (stride defaults to the size: windows do not
-/// overlap). The gradient goes to the first maximum of each window.
+/// overlap). The gradient goes to the first maximum of each window (row by row). The forward
+/// runs position-major, a packet of channels per load (conv_kernels.hpp), between two
+/// transposes.
 struct MaxPoolDef {
   int size = 0;
   int stride = 0;  ///< 0: the window size
@@ -29,7 +32,10 @@ class MaxPool final : public Layer<T> {
   int size_, stride_;
   Shape input_;
   int out_h_, out_w_;
-  std::vector<int> argmax_;  ///< input index of each output element, per sample
+  Eigen::Index cp_;                       ///< channels rounded up to whole packets
+  kernels::Scratch<T> in_hwc_, out_hwc_;  ///< one sample, position-major
+  /// Per sample, position-major: the window element of each output's first maximum.
+  kernels::Scratch<T> first_;
 };
 
 struct FlattenDef {

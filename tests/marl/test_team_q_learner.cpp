@@ -167,6 +167,38 @@ class TwoStepAsPlanes final : private TwoStepGame, public EnvironmentWrapper {
   }
 };
 
+// A decision's greedy actions in one forward per network are those of one forward per agent:
+// the team learner acts through act_all(), a saved policy through act().
+TEST(AgentNetworks, ActAllGivesTheActionsOfActOneAtATime) {
+  TwoStepAsPlanes probe(two_step());
+  const TeamLayout layout = TeamLayout::of(probe);
+  const std::vector<int> actions(2, probe.num_actions(0));
+  for (const char* topology :
+       {"{layers: [{conv: 8, kernel: 2, activation: relu}, {dense: 32, activation: relu}]}",
+        "{layers: [{dense: 16, activation: relu}]}"}) {
+    for (const bool share : {true, false}) {
+      AgentNetworks nets(layout, actions, nn::parse_network_def(topology), share);
+      Rng rng(5);
+      nets.initialize(rng);
+      const auto d = static_cast<std::size_t>(layout.observation_size);
+      std::vector<float> obs(12 * d);
+      // Plane values that repeat, so some samples have constant planes and others do not.
+      for (auto& v : obs) v = static_cast<float>(rng.below(3)) - 1.0f;
+      const std::vector<std::uint8_t> mask(2, 1);
+      std::vector<AgentNetworks::Query> queries;
+      for (std::size_t q = 0; q < 12; ++q) {
+        queries.push_back({static_cast<int>(q % 2), {obs.data() + q * d, d}, mask});
+      }
+      std::vector<int> together(queries.size());
+      nets.act_all(queries, together);
+      for (std::size_t q = 0; q < queries.size(); ++q) {
+        EXPECT_EQ(together[q], nets.act(queries[q].agent, queries[q].observation, mask, rng))
+            << topology << (share ? " shared" : " per agent") << ", query " << q;
+      }
+    }
+  }
+}
+
 TEST(TeamQLearner, ConvolutionalUtilitiesOnImageObservationsReachThePublishedValues) {
   const auto model = two_step();
   TwoStepAsPlanes probe(model);

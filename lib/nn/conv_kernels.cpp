@@ -1,0 +1,230 @@
+#include "nn/conv_kernels.hpp"
+
+#include <algorithm>
+
+#include "nn/packets.hpp"
+
+namespace marl::nn::kernels {
+
+namespace {
+
+using namespace packets;
+
+// Accumulators a tile may hold, leaving registers for the weights and the broadcast.
+constexpr int kAccumulators = kVectorRegisters >= 32 ? 24 : 12;
+// Output positions per tile: one broadcast of the image each per step, one pointer each.
+constexpr int kTilePositions = 8;
+
+constexpr int tile_positions(int filter_packets) {
+  return std::min(kTilePositions, kAccumulators / filter_packets);
+}
+
+// out(p.., f..) = sum_r image[offsets[r] + bases[p]] wt(r, f..) for NR positions from p and
+// FP packets of filters from f: the weights of a step are FP packet loads shared by the NR
+// positions, the image element of each position one broadcast shared by the FP packets.
+template <int FP, int NR, class T>
+EIGEN_ALWAYS_INLINE void correlate_tile(const ConvIndex& index, const T* image, const T* wt,
+                                        const T* bias, Index fp, Index p, Index f, T* out) {
+  using P = Packet<T>;
+  constexpr Index L = kLanes<T>;
+  const T* at[NR];
+  for (int q = 0; q < NR; ++q) at[q] = image + index.bases[static_cast<std::size_t>(p + q)];
+  P acc[NR][FP];
+  for (int u = 0; u < FP; ++u) {
+    const P init = bias ? ei::ploadu<P>(bias + f + u * L) : ei::pset1<P>(T(0));
+    for (int q = 0; q < NR; ++q) acc[q][u] = init;
+  }
+  const int* offsets = index.offsets.data();
+  const T* w = wt + f;
+  for (int r = 0, R = index.patch(); r < R; ++r, w += fp) {
+    P wv[FP];
+    for (int u = 0; u < FP; ++u) wv[u] = ei::ploadu<P>(w + u * L);
+    const int o = offsets[r];
+    for (int q = 0; q < NR; ++q) {
+      const P x = ei::pset1<P>(at[q][o]);
+      for (int u = 0; u < FP; ++u) acc[q][u] = ei::pmadd(wv[u], x, acc[q][u]);
+    }
+  }
+  for (int q = 0; q < NR; ++q) {
+    for (int u = 0; u < FP; ++u) ei::pstoreu(out + (p + q) * fp + f + u * L, acc[q][u]);
+  }
+}
+
+template <int FP, class T>
+void correlate_filters(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp,
+                       Index f, T* out) {
+  constexpr int NR = tile_positions(FP);
+  const Index positions = index.positions();
+  Index p = 0;
+  for (; p + NR <= positions; p += NR) {
+    correlate_tile<FP, NR>(index, image, wt, bias, fp, p, f, out);
+  }
+  for (; p < positions; ++p) correlate_tile<FP, 1>(index, image, wt, bias, fp, p, f, out);
+}
+
+// dwt(r.., f..) += sum_p image[offsets[r] + bases[p]] dz(p, f..) for NR patch elements from r
+// and FP packets of filters from f.
+template <int FP, int NR, class T>
+EIGEN_ALWAYS_INLINE void gradient_tile(const ConvIndex& index, const T* image, const T* dz,
+                                       Index fp, Index r, Index f, T* dwt) {
+  using P = Packet<T>;
+  constexpr Index L = kLanes<T>;
+  const T* at[NR];
+  for (int q = 0; q < NR; ++q) at[q] = image + index.offsets[static_cast<std::size_t>(r + q)];
+  P acc[NR][FP];
+  for (int q = 0; q < NR; ++q) {
+    for (int u = 0; u < FP; ++u) acc[q][u] = ei::ploadu<P>(dwt + (r + q) * fp + f + u * L);
+  }
+  const int* bases = index.bases.data();
+  const T* g = dz + f;
+  for (int p = 0, positions = index.positions(); p < positions; ++p, g += fp) {
+    P gv[FP];
+    for (int u = 0; u < FP; ++u) gv[u] = ei::ploadu<P>(g + u * L);
+    const int b = bases[p];
+    for (int q = 0; q < NR; ++q) {
+      const P x = ei::pset1<P>(at[q][b]);
+      for (int u = 0; u < FP; ++u) acc[q][u] = ei::pmadd(gv[u], x, acc[q][u]);
+    }
+  }
+  for (int q = 0; q < NR; ++q) {
+    for (int u = 0; u < FP; ++u) ei::pstoreu(dwt + (r + q) * fp + f + u * L, acc[q][u]);
+  }
+}
+
+template <int FP, class T>
+void gradient_filters(const ConvIndex& index, const T* image, const T* dz, Index fp, Index f,
+                      T* dwt) {
+  constexpr int NR = tile_positions(FP);
+  const Index patch = index.patch();
+  Index r = 0;
+  for (; r + NR <= patch; r += NR) gradient_tile<FP, NR>(index, image, dz, fp, r, f, dwt);
+  for (; r < patch; ++r) gradient_tile<FP, 1>(index, image, dz, fp, r, f, dwt);
+}
+
+// Calls kernel<FP>(f) over the filters' packets, up to four at a time.
+template <class T, class Kernel>
+void by_filter_packets(Index fp, Kernel&& kernel) {
+  constexpr Index L = kLanes<T>;
+  for (Index f = 0; f < fp;) {
+    const Index left = (fp - f) / L;
+    if (left >= 4) {
+      kernel.template operator()<4>(f);
+      f += 4 * L;
+    } else if (left == 3) {
+      kernel.template operator()<3>(f);
+      f += 3 * L;
+    } else if (left == 2) {
+      kernel.template operator()<2>(f);
+      f += 2 * L;
+    } else {
+      kernel.template operator()<1>(f);
+      f += L;
+    }
+  }
+}
+
+}  // namespace
+
+ConvIndex ConvIndex::of(int channels, int height, int width, int kernel, int stride) {
+  ConvIndex index;
+  for (int c = 0; c < channels; ++c) {
+    for (int ki = 0; ki < kernel; ++ki) {
+      for (int kj = 0; kj < kernel; ++kj) index.offsets.push_back((c * height + ki) * width + kj);
+    }
+  }
+  const int out_h = (height - kernel) / stride + 1, out_w = (width - kernel) / stride + 1;
+  for (int oh = 0; oh < out_h; ++oh) {
+    for (int ow = 0; ow < out_w; ++ow) index.bases.push_back((oh * width + ow) * stride);
+  }
+  return index;
+}
+
+template <class T>
+Index whole_packets(Index count) {
+  constexpr Index L = kLanes<T>;
+  return (count + L - 1) / L * L;
+}
+
+template <class T>
+void correlate(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp,
+               T* out) {
+  by_filter_packets<T>(
+      fp, [&]<int FP>(Index f) { correlate_filters<FP>(index, image, wt, bias, fp, f, out); });
+}
+
+template <class T>
+void add_weight_gradient(const ConvIndex& index, const T* image, const T* dz, Index fp, T* dwt) {
+  by_filter_packets<T>(
+      fp, [&]<int FP>(Index f) { gradient_filters<FP>(index, image, dz, fp, f, dwt); });
+}
+
+template <class T>
+bool all_equal(const T* x, Index n) {
+  const T v = x[0];
+  // An or-reduction of comparisons, which the compiler vectorises, a block at a time so a
+  // varying image is told early.
+  for (Index i = 0; i < n; i += 64) {
+    unsigned differ = 0;
+    for (Index j = i, end = std::min(n, i + 64); j < end; ++j) differ |= x[j] != v;
+    if (differ) return false;
+  }
+  return true;
+}
+
+template <class T>
+void to_position_major(const T* chw, Index channels, Index positions, Index cp, T* hwc) {
+  // chw is a positions x channels column-major matrix; its transpose is position-major.
+  if (cp == channels) return transpose(chw, positions, channels, hwc);
+  for (Index p = 0; p < positions; ++p) {
+    for (Index c = 0; c < channels; ++c) hwc[p * cp + c] = chw[c * positions + p];
+    for (Index c = channels; c < cp; ++c) hwc[p * cp + c] = T(0);
+  }
+}
+
+template <class T>
+void to_channel_major(const T* hwc, Index channels, Index positions, Index cp, T* chw) {
+  if (cp == channels) return transpose(hwc, channels, positions, chw);
+  for (Index c = 0; c < channels; ++c) {
+    for (Index p = 0; p < positions; ++p) chw[c * positions + p] = hwc[p * cp + c];
+  }
+}
+
+template <class T>
+void max_pool(const T* in, Index cp, int height, int width, int size, int stride, T* out,
+              T* first) {
+  using P = Packet<T>;
+  constexpr Index L = kLanes<T>;
+  const int out_h = (height - size) / stride + 1, out_w = (width - size) / stride + 1;
+  for (int oh = 0; oh < out_h; ++oh) {
+    for (int ow = 0; ow < out_w; ++ow, out += cp, first += cp) {
+      const T* corner = in + (oh * stride * width + ow * stride) * cp;
+      for (Index c = 0; c < cp; c += L) {
+        P best = ei::ploadu<P>(corner + c);
+        P at = ei::pset1<P>(T(0));
+        for (int e = 1; e < size * size; ++e) {
+          const P v = ei::ploadu<P>(corner + ((e / size) * width + e % size) * cp + c);
+          // Strictly larger (false for a NaN on either side): ties keep the first.
+          const P larger = ei::pcmp_lt(best, v);
+          best = ei::pselect(larger, v, best);
+          at = ei::pselect(larger, ei::pset1<P>(static_cast<T>(e)), at);
+        }
+        ei::pstoreu(out + c, best);
+        ei::pstoreu(first + c, at);
+      }
+    }
+  }
+}
+
+#define MARL_CONV_KERNELS(T)                                                             \
+  template Index whole_packets<T>(Index);                                                \
+  template void correlate<T>(const ConvIndex&, const T*, const T*, const T*, Index, T*); \
+  template void add_weight_gradient<T>(const ConvIndex&, const T*, const T*, Index, T*); \
+  template bool all_equal<T>(const T*, Index);                                           \
+  template void to_position_major<T>(const T*, Index, Index, Index, T*);                 \
+  template void to_channel_major<T>(const T*, Index, Index, Index, T*);                  \
+  template void max_pool<T>(const T*, Index, int, int, int, int, T*, T*);
+MARL_CONV_KERNELS(float)
+MARL_CONV_KERNELS(double)
+#undef MARL_CONV_KERNELS
+
+}  // namespace marl::nn::kernels
