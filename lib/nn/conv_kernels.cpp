@@ -35,8 +35,9 @@ EIGEN_ALWAYS_INLINE void correlate_tile(const ConvIndex& index, const T* image, 
     for (int q = 0; q < NR; ++q) acc[q][u] = init;
   }
   const int* offsets = index.offsets.data();
-  const T* w = wt + f;
-  for (int r = 0, R = index.patch(); r < R; ++r, w += fp) {
+  // No pointer into wt before the first row: with every channel folded away it has none.
+  for (int r = 0, R = index.patch(); r < R; ++r) {
+    const T* w = wt + r * fp + f;
     P wv[FP];
     for (int u = 0; u < FP; ++u) wv[u] = ei::ploadu<P>(w + u * L);
     const int o = offsets[r];

@@ -16,6 +16,9 @@ namespace marl::sim {
 
 namespace {
 
+// A bounding box of no cells (rows and columns lo > hi).
+constexpr std::array<int, 4> kNoBox{0, -1, 0, -1};
+
 // A whole number of `step`-long steps in `span`, or 0.
 int whole_steps(double span, double step) {
   const double steps = span / step;
@@ -93,8 +96,10 @@ UavTeam::UavTeam(std::shared_ptr<const UavTeamModel> model)
   route_index_.assign(n, 0);
   refuelling_.assign(n, 0);
   trails_.resize(n);
-  ages_.assign(cells, 0.0);
-  beliefs_.assign(n * cells, 0.0);
+  seen_.assign(cells, 0);
+  belief_seen_.assign(n * cells, 0);
+  age_of_steps_.assign(1, 0.0);
+  view_box_.assign(n, kNoBox);
   in_view_.assign(n * cells, 0);
   detected_.assign(n * cells, 0);
   const UavTeamDef& d = model_->def();
@@ -142,8 +147,10 @@ void UavTeam::reset(Rng& rng) {
   gusts_.reset(rng);
   for (std::size_t i = 0; i < n; ++i)
     trails_[i].assign(1, world_.body(static_cast<int>(i)).position);
-  std::fill(ages_.begin(), ages_.end(), 0.0);
-  std::fill(beliefs_.begin(), beliefs_.end(), 0.0);
+  tick_ = 0;
+  std::fill(seen_.begin(), seen_.end(), 0);
+  std::fill(belief_seen_.begin(), belief_seen_.end(), 0);
+  std::fill(view_box_.begin(), view_box_.end(), kNoBox);
   std::fill(in_view_.begin(), in_view_.end(), std::uint8_t{0});
   std::fill(detected_.begin(), detected_.end(), std::uint8_t{0});
   std::fill(sensor_ok_.begin(), sensor_ok_.end(), std::uint8_t{1});
@@ -151,27 +158,43 @@ void UavTeam::reset(Rng& rng) {
   messages_sent_ = messages_lost_ = passes_ = detections_ = 0;
   decisions_ = 0;
   done_ = false;
-  sense(0, rng);
+  sense(false, rng);
   exchange(rng);
 }
 
-// Ages grow by dt; then each working sensor resets, in the truth and in its own belief, the
-// cells of its footprint that it detected on their current pass. A pass begins when a cell's
-// centre enters the footprint and is detected with detection_probability, drawn once for the
-// pass (a sensor that misses a cell keeps missing it until the cell leaves the footprint).
-void UavTeam::sense(double dt, Rng& rng) {
+void UavTeam::end_passes_outside(int i, std::array<int, 4> box) {
+  const auto [row_lo, row_hi, col_lo, col_hi] = view_box_[static_cast<std::size_t>(i)];
+  std::uint8_t* in_view = in_view_.data() + static_cast<std::size_t>(i) * seen_.size();
+  for (int row = row_lo; row <= row_hi; ++row) {
+    for (int col = col_lo; col <= col_hi; ++col) {
+      if (row < box[0] || row > box[1] || col < box[2] || col > box[3]) in_view[cell(row, col)] = 0;
+    }
+  }
+  view_box_[static_cast<std::size_t>(i)] = box;
+}
+
+// Ages grow by one physics step; then each working sensor resets, in the truth and in its own
+// belief, the cells of its footprint that it detected on their current pass. A pass begins when
+// a cell's centre enters the footprint and is detected with detection_probability, drawn once
+// for the pass (a sensor that misses a cell keeps missing it until the cell leaves the
+// footprint).
+void UavTeam::sense(bool advance, Rng& rng) {
   const UavTeamDef& d = model_->def();
-  const std::size_t cells = ages_.size();
-  for (double& a : ages_) a += dt;
-  for (double& a : beliefs_) a += dt;
+  const std::size_t cells = seen_.size();
+  if (advance) {
+    ++tick_;
+    if (age_of_steps_.size() <= static_cast<std::size_t>(tick_)) {
+      age_of_steps_.push_back(age_of_steps_.back() + d.physics_dt);
+    }
+  }
   const double r2 = d.sensor_radius * d.sensor_radius;
   const bool certain = d.detection_probability >= 1;
   for (int i = 0; i < world_.size(); ++i) {
     std::uint8_t* in_view = in_view_.data() + static_cast<std::size_t>(i) * cells;
     std::uint8_t* detected = detected_.data() + static_cast<std::size_t>(i) * cells;
-    double* belief = beliefs_.data() + static_cast<std::size_t>(i) * cells;
+    long long* belief = belief_seen_.data() + static_cast<std::size_t>(i) * cells;
     if (world_.crash(i) != Crash::None || !sensor_ok_[static_cast<std::size_t>(i)]) {
-      std::fill(in_view, in_view + cells, std::uint8_t{0});
+      end_passes_outside(i, kNoBox);
       continue;
     }
     const Vec3& p = world_.body(i).position;
@@ -185,11 +208,7 @@ void UavTeam::sense(double dt, Rng& rng) {
     const auto [row_lo, row_hi] = span(p.y(), d.rows);
     const auto [col_lo, col_hi] = span(p.x(), d.cols);
     // Cells that left the footprint end their pass.
-    for (std::size_t c = 0; c < cells; ++c) {
-      if (!in_view[c]) continue;
-      const int row = static_cast<int>(c) / d.cols, col = static_cast<int>(c) % d.cols;
-      if (row < row_lo || row > row_hi || col < col_lo || col > col_hi) in_view[c] = 0;
-    }
+    end_passes_outside(i, {row_lo, row_hi, col_lo, col_hi});
     for (int row = row_lo; row <= row_hi; ++row) {
       for (int col = col_lo; col <= col_hi; ++col) {
         const std::size_t c = cell(row, col);
@@ -205,7 +224,7 @@ void UavTeam::sense(double dt, Rng& rng) {
           ++passes_;
           detections_ += detected[c];
         }
-        if (detected[c]) ages_[c] = belief[c] = 0;
+        if (detected[c]) seen_[c] = belief[c] = tick_;
       }
     }
   }
@@ -242,28 +261,30 @@ void UavTeam::exchange(Rng& rng) {
       parent[static_cast<std::size_t>(root(a))] = root(b);
     }
   }
-  const std::size_t cells = ages_.size();
-  std::vector<double> merged(cells);
+  const std::size_t cells = seen_.size();
+  std::vector<long long>& merged = merged_;
+  merged.resize(cells);
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     component_[ui] = root(i);
     linked_[ui] = root(i) == root(n);
   }
   for (int g = 0; g <= n; ++g) {
-    std::fill(merged.begin(), merged.end(), std::numeric_limits<double>::infinity());
+    // The least age is the latest sighting.
+    std::fill(merged.begin(), merged.end(), std::numeric_limits<long long>::min());
     int members = 0;
     for (int i = 0; i < n; ++i) {
       if (component_[static_cast<std::size_t>(i)] != g) continue;
       ++members;
-      const double* belief = beliefs_.data() + static_cast<std::size_t>(i) * cells;
-      for (std::size_t c = 0; c < cells; ++c) merged[c] = std::min(merged[c], belief[c]);
+      const long long* belief = belief_seen_.data() + static_cast<std::size_t>(i) * cells;
+      for (std::size_t c = 0; c < cells; ++c) merged[c] = std::max(merged[c], belief[c]);
     }
     if (members < 2) continue;
     for (int i = 0; i < n; ++i) {
       if (component_[static_cast<std::size_t>(i)] != g) continue;
       std::copy(
           merged.begin(), merged.end(),
-          beliefs_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i) * cells));
+          belief_seen_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i) * cells));
     }
   }
 }
@@ -334,7 +355,7 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
     } else {
       world_.step(goals_);
     }
-    sense(dt, rng);
+    sense(true, rng);
     if ((k + 1) % model_->physics_steps_per_exchange() == 0) exchange(rng);
     if (std::fmod(world_.time() + 0.5 * dt, 1.0) < dt) {
       for (int i = 0; i < n; ++i) {
@@ -349,8 +370,8 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
   ++decisions_;
 
   double mean_age = 0;
-  for (double a : ages_) mean_age += a;
-  mean_age /= static_cast<double>(ages_.size()) * d.decision_seconds;
+  for (long long t : seen_) mean_age += age_since(t);
+  mean_age /= static_cast<double>(seen_.size()) * d.decision_seconds;
   double energy = 0;
   int unlinked = 0;
   for (int i = 0; i < n; ++i) {
@@ -398,7 +419,7 @@ void UavTeam::state(std::span<float> out) const {
   for (int i = 0; i < n; ++i) vehicle_features(i, out.data() + i * kVehicleFeatures);
   const double scale = age_scale();
   std::size_t k = static_cast<std::size_t>(n * kVehicleFeatures);
-  for (double a : ages_) out[k++] = static_cast<float>(a / scale);
+  for (long long t : seen_) out[k++] = static_cast<float>(age_since(t) / scale);
   if (!model_->def().has_failures()) return;
   for (int i = 0; i < n; ++i) {
     out[k++] = actuator_ok(i) ? 1.0f : 0.0f;

@@ -119,10 +119,10 @@ class UavTeam final : public Environment {
   const UavTeamModel& model() const { return *model_; }
   const World& world() const { return world_; }
   /// Age of cell (row, col) in seconds since any vehicle last saw it (the truth).
-  double age(int row, int col) const { return ages_[cell(row, col)]; }
+  double age(int row, int col) const { return age_since(seen_[cell(row, col)]); }
   /// Age of cell (row, col) in vehicle `agent`'s belief.
   double belief(int agent, int row, int col) const {
-    return beliefs_[static_cast<std::size_t>(agent) * ages_.size() + cell(row, col)];
+    return age_since(belief_seen_[static_cast<std::size_t>(agent) * seen_.size() + cell(row, col)]);
   }
   const Vec3& waypoint(int agent) const { return goals_[static_cast<std::size_t>(agent)].target; }
   int decisions() const { return decisions_; }
@@ -187,7 +187,15 @@ class UavTeam final : public Environment {
   /// ages and the whole team.
   void observe_map(int agent, bool truth, std::span<float> out) const;
   double age_scale() const;
-  void sense(double dt, Rng& rng);
+  /// The age of a cell last seen at physics step `tick`: physics_dt added to 0 once per step
+  /// since, as ages grew when they were kept per cell, so every age is the same double.
+  double age_since(long long tick) const {
+    return age_of_steps_[static_cast<std::size_t>(tick_ - tick)];
+  }
+  /// One physics step of ageing (advance) and each working sensor's footprint.
+  void sense(bool advance, Rng& rng);
+  /// Ends the passes of vehicle i's cells outside the rows and columns [lo, hi] (none: lo > hi).
+  void end_passes_outside(int i, std::array<int, 4> box);
   void exchange(Rng& rng);
   void fail_and_repair(Rng& rng);
 
@@ -196,9 +204,17 @@ class UavTeam final : public Environment {
   Gusts gusts_;
   std::vector<Vec3> air_;  ///< per vehicle, the wind of the current physics step
   std::vector<Goal> goals_;
-  std::vector<double> ages_;                      ///< the truth, per cell (s)
-  std::vector<double> beliefs_;                   ///< per vehicle, per cell (s)
+  // Ages as the physics step at which a cell was last seen: a step ages every cell by counting
+  // one, not by adding to each (the sensing's cost was in those additions).
+  long long tick_ = 0;                  ///< physics steps since reset
+  std::vector<long long> seen_;         ///< the truth, per cell
+  std::vector<long long> belief_seen_;  ///< per vehicle, per cell
+  std::vector<double> age_of_steps_;    ///< [k]: physics_dt added to 0 k times; grows as needed
   std::vector<std::uint8_t> in_view_, detected_;  ///< per vehicle and cell: the current pass
+  /// Per vehicle, the rows and columns (row_lo, row_hi, col_lo, col_hi) of the last footprint's
+  /// bounding box: no cell outside it is in view.
+  std::vector<std::array<int, 4>> view_box_;
+  std::vector<long long> merged_;  ///< exchange(): one group's beliefs
   std::vector<std::uint8_t> linked_, sensor_ok_, actuator_ok_;
   std::vector<int> component_;            ///< per vehicle, its group of the last exchange
   std::vector<int> route_;                ///< cell indices of the patrol route
