@@ -10,3 +10,6 @@ foreach(name bench_value_iteration bench_nn bench_replay bench_sim bench_team)
   target_link_libraries(${name} PRIVATE benchmark::benchmark)
 endforeach()
 target_compile_definitions(bench_team PRIVATE MARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Not a Google Benchmark: the tables behind each vehicle kind's physics step.
+add_executable(physics_step physics_step.cpp)
+marl_program(physics_step marl_sim)

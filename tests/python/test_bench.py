@@ -1,6 +1,7 @@
-"""The benchmark scripts: start-up (bench/startup.py), threads (bench/threads.py) and the peer
-comparison (bench/compare.py) run end to end, and marl-run loads no image or video I/O library at
-start-up."""
+"""The benchmark scripts: start-up (bench/startup.py), threads (bench/threads.py), the peer
+comparisons (bench/compare.py, bench/compare_cnn.py), the surveillance learners' throughput
+(bench/team_throughput.py) and the physics-step tables (physics_step) run end to end, and
+marl-run loads no image or video I/O library at start-up."""
 
 import subprocess
 import sys
@@ -55,6 +56,44 @@ class PeerComparison(unittest.TestCase):
         proc = bench("compare.py", "--replay", "sometimes")
         self.assertNotEqual(proc.returncode, 0)
         self.assertIn("--replay takes per and/or uniform", proc.stderr)
+
+
+class CnnUpdateComparison(unittest.TestCase):
+    def test_smoke_run_times_the_update_and_pytorch_or_says_it_is_skipped(self):
+        bench_team = ROOT / "build/test/bench/bench_team"
+        proc = bench("compare_cnn.py", "--smoke", "--bench", f"test={bench_team}")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertIn("marl-run test", proc.stdout)
+        self.assertIn("nominal GFLOP/s", proc.stdout)
+        self.assertTrue("speed-up over PyTorch" in proc.stdout or "skipped: PyTorch" in proc.stdout,
+                        proc.stdout)
+
+    def test_bad_team_sizes_are_refused_with_one_line(self):
+        proc = bench("compare_cnn.py", "--agents", "3")
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("--agents takes sizes among 2, 4, 8", proc.stderr)
+
+
+class TeamThroughput(unittest.TestCase):
+    def test_smoke_run_gives_decisions_per_second_of_both_observations(self):
+        proc = bench("team_throughput.py", "--smoke", "--marl", f"test={MARL_RUN}")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertIn("| features | 2 | 1 |", proc.stdout)
+        self.assertIn("| maps | 2 | 1 |", proc.stdout)
+
+    def test_bad_kinds_are_refused_with_one_line(self):
+        proc = bench("team_throughput.py", "--kinds", "pixels")
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("--kinds takes features and/or maps", proc.stderr)
+
+
+class PhysicsStep(unittest.TestCase):
+    def test_tables_cover_every_vehicle_kind_and_the_patrol(self):
+        proc = subprocess.run([str(ROOT / "build/test/bench/physics_step"), "--episodes", "1"],
+                              capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        for row in ("| multirotor |", "| helicopter |", "| fixed_wing |", "| 0.0100 s |"):
+            self.assertIn(row, proc.stdout)
 
 
 if __name__ == "__main__":
