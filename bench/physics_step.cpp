@@ -90,28 +90,39 @@ UavTeamDef area10(int agents, double dt) {
   return d;
 }
 
-// The patrol's mean episode return over `episodes` seeds, and milliseconds per decision.
-std::pair<double, double> patrol(int agents, double dt, int episodes) {
+struct Patrol {
+  double mean = 0, sd = 0;  // of the episodes' returns
+  double ms = 0;            // per decision
+};
+
+// The patrol's episode returns over seeds 0 .. episodes - 1, and milliseconds per decision.
+Patrol patrol(int agents, double dt, int episodes) {
   UavTeam env(std::make_shared<const UavTeamModel>(area10(agents, dt)));
   std::vector<int> joint(static_cast<std::size_t>(agents));
-  std::vector<double> rewards(joint.size());
-  double total = 0;
+  std::vector<double> rewards(joint.size()), returns;
   long decisions = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int e = 0; e < episodes; ++e) {
     Rng rng(static_cast<std::uint64_t>(e));
     env.reset(rng);
     StepStatus s;
+    double total = 0;
     do {
       env.heuristic_action(joint);
       s = env.step(joint, rewards, rng);
       for (double r : rewards) total += r;
       ++decisions;
     } while (!s.terminated && !s.truncated);
+    returns.push_back(total);
   }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return {total / episodes, ms / static_cast<double>(decisions)};
+  Patrol p;
+  p.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
+      static_cast<double>(decisions);
+  for (double r : returns) p.mean += r / episodes;
+  for (double r : returns) p.sd += (r - p.mean) * (r - p.mean);
+  p.sd = episodes > 1 ? std::sqrt(p.sd / (episodes - 1)) : 0.0;
+  return p;
 }
 
 }  // namespace
@@ -162,14 +173,14 @@ int main(int argc, char** argv) {
     std::printf("| %.3f s | %.4f m/s | %.4f m |\n", dt, speed, height);
   }
   std::printf(
-      "\nThe patrol on configs/uav_area10.yaml's mission, mean return of %d episodes "
-      "(seeds 0-%d) and ms per decision\n\n| step | n = 4 return | n = 4 ms | n = 8 "
-      "return | n = 8 ms |\n| --- | --- | --- | --- | --- |\n",
+      "\nThe patrol on configs/uav_area10.yaml's mission: mean return of %d episodes (seeds "
+      "0-%d; the episodes' standard deviation) and ms per decision\n\n| step | n = 4 return | "
+      "n = 4 ms | n = 8 return | n = 8 ms |\n| --- | --- | --- | --- | --- |\n",
       episodes, episodes - 1);
   for (double dt : {0.0025, 0.005, 0.01, 0.02, 0.025, 0.05, 0.1}) {
-    const auto [r4, ms4] = patrol(4, dt, episodes);
-    const auto [r8, ms8] = patrol(8, dt, episodes);
-    std::printf("| %.4f s | %.2f | %.3f | %.2f | %.3f |\n", dt, r4, ms4, r8, ms8);
+    const Patrol four = patrol(4, dt, episodes), eight = patrol(8, dt, episodes);
+    std::printf("| %.4f s | %.2f (sd %.2f) | %.3f | %.2f (sd %.2f) | %.3f |\n", dt, four.mean,
+                four.sd, four.ms, eight.mean, eight.sd, eight.ms);
   }
   return 0;
 }

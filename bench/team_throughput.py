@@ -7,7 +7,9 @@
 
 Each case is configs/uav_area10.yaml (features) or configs/uav_area10_cnn.yaml (maps) with the
 team of configs/sweeps/uav_area10*.yaml for n vehicles, cut to --steps decisions (learning from
-decision 500, one update per decision, one greedy evaluation episode at the end). Decisions per
+decision 500, one update per decision, one greedy evaluation episode at the end; the replay
+memory holds --steps transitions, all a run makes, so a short run does not pay for zeroing the
+30,000 of a whole one). Decisions per
 second are --steps over summary.json's wall_time_s, which spans the whole run. Every build runs
 each case in turn before the next case, --runs rounds, so a slow spell of the machine falls on
 all of them; the table gives the median (min-max), and the ratio of the first build to each
@@ -42,6 +44,7 @@ def run(binary, config, agents, threads, steps, workdir, tag):
            f"experiment.threads={threads}", f"algorithm.total_steps={steps}",
            f"algorithm.learning_starts={min(500, steps // 2)}",
            f"algorithm.epsilon_decay_steps={steps}", f"optimizer.decay_steps={steps}",
+           f"replay.capacity={steps}",
            "evaluation.episodes=1", f"evaluation.every={steps}", "--quiet", "--out", out]
     subprocess.run(cmd, check=True)
     summary = json.loads(Path(out, "summary.json").read_text())

@@ -31,6 +31,7 @@ Conv2D<T>::Conv2D(Def def, Shape input)
     channel_sums_.resize(static_cast<std::size_t>(input.channels) * z);
     folded_bias_.resize(z);
     dz_sums_.resize(z);
+    constant_dw_.resize(static_cast<std::size_t>(input.channels) * z);
     constant_.resize(static_cast<std::size_t>(input.channels));
   }
   if (fp_ != def.filters) {
@@ -177,14 +178,13 @@ void Conv2D<T>::add_weight_gradient(const T* image, T* dwt) {
     for (Eigen::Index f = 0; f < fp_; ++f)
       dz_sums_[static_cast<std::size_t>(f)] += dz_[p * fp_ + f];
   }
-  const int kk = def_.kernel * def_.kernel, HW = input_.height * input_.width;
+  // Per channel for now; backward spreads the sums over the channel's kernel elements once.
+  const int HW = input_.height * input_.width;
   for (int c = 0; c < input_.channels; ++c) {
     if (!constant_[static_cast<std::size_t>(c)]) continue;
     const T v = image[c * HW];
-    for (int r = c * kk; r < (c + 1) * kk; ++r) {
-      for (Eigen::Index f = 0; f < fp_; ++f)
-        dwt[r * fp_ + f] += v * dz_sums_[static_cast<std::size_t>(f)];
-    }
+    T* sums = constant_dw_.data() + c * fp_;
+    for (Eigen::Index f = 0; f < fp_; ++f) sums[f] += v * dz_sums_[static_cast<std::size_t>(f)];
   }
 }
 
@@ -228,6 +228,7 @@ void Conv2D<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> d
   const int F = def_.filters;
   T* dwt = fp_ == F ? dw_ : dwt_.data();
   if (fp_ != F) std::fill(dwt_.begin(), dwt_.end(), T(0));
+  std::fill(constant_dw_.begin(), constant_dw_.end(), T(0));
   Eigen::Map<Vector<T>> db(dw_ + static_cast<std::size_t>(F) * patch_, F);
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
     const T* g = dy.col(s).data();
@@ -236,6 +237,13 @@ void Conv2D<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> d
     add_weight_gradient(padded(x.col(s).data()), dwt);
   }
   flush_varying_gradient(dwt);
+  if (def_.padding == 0) {
+    const int kk = def_.kernel * def_.kernel;
+    for (int r = 0; r < patch_; ++r) {
+      const T* sums = constant_dw_.data() + (r / kk) * fp_;
+      for (Eigen::Index f = 0; f < fp_; ++f) dwt[r * fp_ + f] += sums[f];
+    }
+  }
   if (fp_ != F) {
     for (int r = 0; r < patch_; ++r) {
       for (int f = 0; f < F; ++f) dw_[r * F + f] += dwt_[r * fp_ + f];

@@ -60,7 +60,8 @@ class Conv2D final : public Layer<T> {
   const kernels::ConvIndex& varying_index();
   /// Correlates one sample, its constant channels folded into the bias (see above).
   void correlate_sample(const T* image, const T* wt, const T* bias);
-  /// Adds one sample's weight gradient, its constant channels' from the sums of dz_.
+  /// Adds one sample's weight gradient; its constant channels' go to constant_dw_, from the sums
+  /// of dz_.
   void add_weight_gradient(const T* image, T* dwt);
   /// dwt += varying_dwt_, the rows of the varying channels the latter holds.
   void flush_varying_gradient(T* dwt);
@@ -80,8 +81,9 @@ class Conv2D final : public Layer<T> {
   Buffer image_, wt_, hwc_, dz_, dwt_;
   // Constant channels: the weights' sums per channel and filter (channels x fp), the bias of one
   // sample; the index of the varying channels of the last sample that had constant ones, and
-  // their weights and accumulated weight gradient.
-  Buffer channel_sums_, folded_bias_, varying_wt_, varying_dwt_, dz_sums_;
+  // their weights and accumulated weight gradient; one backward's sums of value x output
+  // gradient per constant channel and filter (channels x fp).
+  Buffer channel_sums_, folded_bias_, varying_wt_, varying_dwt_, dz_sums_, constant_dw_;
   kernels::ConvIndex varying_index_;
   std::vector<char> constant_, varying_of_;  ///< per channel: this sample's, and the cached set
   bool varying_cached_ = false, varying_wt_valid_ = false, varying_dwt_open_ = false;
