@@ -2,7 +2,8 @@
 // vehicle's flight departs from the same flight at a step four times finer than the old
 // default (0.0025 s), the fixed-wing's trimmed cruise against its test's limits, and the
 // scripted patrol's return and cost per decision on configs/uav_area10.yaml's mission at
-// n = 4 and 8. Prints markdown tables (docs/benchmarks.md, "The physics step").
+// n = 4 and 8, at one step for the team and at each kind's own (the default). Prints markdown
+// tables (docs/benchmarks.md, "The physics step").
 //
 //   physics_step [--episodes 3]
 #include <chrono>
@@ -177,9 +178,11 @@ int main(int argc, char** argv) {
       "0-%d; the episodes' standard deviation) and ms per decision\n\n| step | n = 4 return | "
       "n = 4 ms | n = 8 return | n = 8 ms |\n| --- | --- | --- | --- | --- |\n",
       episodes, episodes - 1);
-  for (double dt : {0.0025, 0.005, 0.01, 0.02, 0.025, 0.05, 0.1}) {
+  // 0: each kind at its own step (the default), the world at the smallest.
+  for (double dt : {0.0025, 0.005, 0.01, 0.02, 0.025, 0.05, 0.1, 0.0}) {
     const Patrol four = patrol(4, dt, episodes), eight = patrol(8, dt, episodes);
-    std::printf("| %.4f s | %.2f (sd %.2f) | %.3f | %.2f (sd %.2f) | %.3f |\n", dt, four.mean,
+    const std::string step = dt > 0 ? std::to_string(dt).substr(0, 6) + " s" : "each kind's own";
+    std::printf("| %s | %.2f (sd %.2f) | %.3f | %.2f (sd %.2f) | %.3f |\n", step.c_str(), four.mean,
                 four.sd, four.ms, eight.mean, eight.sd, eight.ms);
   }
   return 0;

@@ -2,8 +2,8 @@
 """Decisions per second of whole VDN runs on the surveillance mission: features and maps over
 10 x 10 cells, 2, 4 and 8 vehicles, one thread and two, for one or more marl-run builds.
 
-    bench/team_throughput.py [--marl LABEL=PATH ...] [--steps 2000] [--runs 1]
-                             [--agents 2,4,8] [--threads 1,2] [--smoke] [--json FILE]
+    bench/team_throughput.py [--marl LABEL=PATH ...] [--configs LABEL=DIR ...] [--steps 2000]
+                             [--runs 1] [--agents 2,4,8] [--threads 1,2] [--smoke] [--json FILE]
 
 Each case is configs/uav_area10.yaml (features) or configs/uav_area10_cnn.yaml (maps) with the
 team of configs/sweeps/uav_area10*.yaml for n vehicles, cut to --steps decisions (learning from
@@ -13,7 +13,9 @@ memory holds --steps transitions, all a run makes, so a short run does not pay f
 second are --steps over summary.json's wall_time_s, which spans the whole run. Every build runs
 each case in turn before the next case, --runs rounds, so a slow spell of the machine falls on
 all of them; the table gives the median (min-max), and the ratio of the first build to each
-other. --smoke: one short round at n = 2, one thread.
+other. --configs gives a build the source tree whose configs it reads (an older build may not
+know a newer vehicle file's keys); by default every build reads this tree's.
+--smoke: one short round at n = 2, one thread.
 """
 
 import argparse
@@ -38,9 +40,9 @@ def fail(message):
     sys.exit(2)
 
 
-def run(binary, config, agents, threads, steps, workdir, tag):
+def run(binary, root, config, agents, threads, steps, workdir, tag):
     out = os.path.join(workdir, tag)
-    cmd = [binary, str(ROOT / config), f"environment.team={TEAMS[agents]}",
+    cmd = [binary, str(Path(root) / config), f"environment.team={TEAMS[agents]}",
            f"experiment.threads={threads}", f"algorithm.total_steps={steps}",
            f"algorithm.learning_starts={min(500, steps // 2)}",
            f"algorithm.epsilon_decay_steps={steps}", f"optimizer.decay_steps={steps}",
@@ -62,6 +64,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--marl", action="append", default=[],
                     help="LABEL=PATH of a marl-run (the last = splits)")
+    ap.add_argument("--configs", action="append", default=[],
+                    help="LABEL=DIR: the source tree whose configs that build reads")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--runs", type=int, default=1)
     ap.add_argument("--agents", default="2,4,8")
@@ -90,6 +94,12 @@ def main(argv=None):
         impls.append((label or Path(path).parent.name, path))
     if not impls:
         fail("no marl-run build found; build one or pass --marl PATH")
+    roots = {label: ROOT for label, _ in impls}
+    for spec in args.configs:
+        label, _, path = spec.rpartition("=")
+        if label not in roots or not (Path(path) / "configs").is_dir():
+            fail(f"--configs {spec}: needs LABEL=DIR with a --marl LABEL and DIR/configs")
+        roots[label] = Path(path)
     cases = [(k, n, t) for k in kinds for n in agents for t in threads]
     rates = {label: {c: [] for c in cases} for label, _ in impls}
     with tempfile.TemporaryDirectory() as workdir:
@@ -98,7 +108,8 @@ def main(argv=None):
                 kind, n, t = case
                 for i, (label, path) in enumerate(impls):
                     rates[label][case].append(
-                        run(path, KINDS[kind], n, t, args.steps, workdir, f"{r}-{kind}-{n}-{t}-{i}"))
+                        run(path, roots[label], KINDS[kind], n, t, args.steps, workdir,
+                            f"{r}-{kind}-{n}-{t}-{i}"))
     print(f"VDN on the surveillance mission over 10 x 10 cells, {args.steps} decisions per run, "
           f"{args.runs} round(s): decisions per second, median (min-max)\n")
     header = "| observation | n | threads | " + " | ".join(label for label, _ in impls)

@@ -14,6 +14,7 @@ multirotor:
   max_tilt: 0.5              # rad, controller limit
   energy_capacity: 266400    # J: 5 Ah at 14.8 V
   refuel_power: 2000         # J/s regained within the base radius
+  physics_dt: 0.05           # s, the kind's physics step (docs/benchmarks.md)
 
 # A 5 kg single-rotor helicopter (700 class).
 helicopter:
@@ -26,6 +27,7 @@ helicopter:
   max_speed: 12              # m/s
   energy_capacity: 799200    # J: 10 Ah at 22.2 V
   refuel_power: 4000         # J/s
+  physics_dt: 0.05           # s
 
 # The Aerosonde, a six-degree-of-freedom model. Source of every airframe value (mass, inertia,
 # geometry, propeller, every aerodynamic coefficient, the stall blend): R. W. Beard and T. W.
@@ -80,6 +82,7 @@ fixed_wing:
   stall_sharpness: 50        # M of the blend
   energy_capacity: 43000000  # J: 4 kg of fuel at 43 MJ/kg and 25% engine efficiency
   refuel_power: 40000        # J/s
+  physics_dt: 0.01           # s
   surface_limit: 0.5         # rad, aileron, elevator and rudder
   propulsive_efficiency: 0.6
   cruise_speed: 25           # m/s

@@ -13,6 +13,7 @@ struct HelicopterParams final : VehicleParams {
     inertia = Vec3(0.18, 0.34, 0.28);      ///< kg m^2
     energy_capacity = 10.0 * 22.2 * 3600;  ///< 10 Ah, 6S: 799 kJ
     refuel_power = 4000;
+    physics_dt = 0.05;  ///< s (docs/benchmarks.md, "The physics step")
   }
 
   double hub_height = 0.25;                   ///< m above the centre of mass

@@ -13,6 +13,7 @@ struct MultiRotorParams final : VehicleParams {
     inertia = Vec3(0.029, 0.029, 0.055);  ///< kg m^2
     energy_capacity = 5.0 * 14.8 * 3600;  ///< 5 Ah, 4S lithium-polymer: 266 kJ
     refuel_power = 2000;
+    physics_dt = 0.05;  ///< s (docs/benchmarks.md, "The physics step")
   }
 
   double arm = 0.225;                 ///< m, centre to rotor

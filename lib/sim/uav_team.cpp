@@ -40,11 +40,46 @@ UavTeamModel::UavTeamModel(UavTeamDef def) : def_(std::move(def)) {
       def_.base_col >= def_.cols) {
     throw std::invalid_argument("the base cell is outside the area");
   }
-  steps_per_decision_ = whole_steps(def_.decision_seconds, def_.physics_dt);
+  team_ = std::make_shared<TeamModel>();
+  for (const std::string& kind : def_.team) {
+    const auto it = def_.vehicles.find(kind);
+    if (it == def_.vehicles.end()) throw std::invalid_argument("no model of kind '" + kind + "'");
+    team_->vehicles.push_back(it->second);
+  }
+  if (def_.physics_dt != 0 && !(def_.physics_dt >= 1e-4)) {
+    throw std::invalid_argument("physics_dt is 0 (each vehicle kind's own) or at least 1e-4 s");
+  }
+  // One step for the team, or each kind's own on a world stepping at the smallest of them.
+  double dt = def_.physics_dt;
+  if (dt == 0) {
+    dt = team_->vehicles.front()->physics_dt;
+    for (const VehicleModel& v : team_->vehicles) dt = std::min(dt, v->physics_dt);
+    for (const VehicleModel& v : team_->vehicles) {
+      const int span = whole_steps(v->physics_dt, dt);
+      if (span == 0) {
+        throw std::invalid_argument(
+            "the physics step of " + v->kind() + " (" + format_real(v->physics_dt) +
+            " s) is not a whole number of the team's smallest (" + format_real(dt) + " s)");
+      }
+      team_->vehicle_steps.push_back(span);
+    }
+    if (std::all_of(team_->vehicle_steps.begin(), team_->vehicle_steps.end(),
+                    [](int k) { return k == 1; })) {
+      team_->vehicle_steps.clear();
+    }
+  }
+  team_->physics_dt = dt;
+  steps_per_decision_ = whole_steps(def_.decision_seconds, dt);
   if (steps_per_decision_ == 0) {
     throw std::invalid_argument("decision_seconds must be a whole number of physics steps");
   }
-  steps_per_exchange_ = whole_steps(def_.comm_period, def_.physics_dt);
+  for (int span : team_->vehicle_steps) {
+    if (steps_per_decision_ % span != 0) {
+      throw std::invalid_argument(
+          "decision_seconds must be a whole number of every vehicle kind's physics step");
+    }
+  }
+  steps_per_exchange_ = whole_steps(def_.comm_period, dt);
   if (steps_per_exchange_ == 0 || steps_per_decision_ % steps_per_exchange_ != 0) {
     throw std::invalid_argument("decision_seconds must be a whole number of comm periods");
   }
@@ -55,13 +90,6 @@ UavTeamModel::UavTeamModel(UavTeamDef def) : def_(std::move(def)) {
   }
   sensor_failure_ = failure_probability(def_.sensor_failure_rate, def_.decision_seconds);
   actuator_failure_ = failure_probability(def_.actuator_failure_rate, def_.decision_seconds);
-  team_ = std::make_shared<TeamModel>();
-  for (const std::string& kind : def_.team) {
-    const auto it = def_.vehicles.find(kind);
-    if (it == def_.vehicles.end()) throw std::invalid_argument("no model of kind '" + kind + "'");
-    team_->vehicles.push_back(it->second);
-  }
-  team_->physics_dt = def_.physics_dt;
   team_->base = cell_centre(def_.base_row, def_.base_col);
   team_->base.z() = 0;
   team_->base_radius = 0.25 * def_.cell_size;
@@ -184,7 +212,7 @@ void UavTeam::sense(bool advance, Rng& rng) {
   if (advance) {
     ++tick_;
     if (age_of_steps_.size() <= static_cast<std::size_t>(tick_)) {
-      age_of_steps_.push_back(age_of_steps_.back() + d.physics_dt);
+      age_of_steps_.push_back(age_of_steps_.back() + model_->physics_dt());
     }
   }
   const double r2 = d.sensor_radius * d.sensor_radius;
@@ -345,7 +373,7 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
   }
   std::vector<double> used_before(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) used_before[static_cast<std::size_t>(i)] = world_.energy_used(i);
-  const double dt = d.physics_dt;
+  const double dt = model_->physics_dt();
   const bool windy = d.wind.speed > 0 || d.wind.has_gusts();
   for (int k = 0; k < model_->physics_steps_per_decision() && !world_.any_crash(); ++k) {
     if (windy) {
@@ -635,8 +663,10 @@ const Fields<UavTeamConfig>& uav_team_fields() {
     f.add("max_decisions", nested(&UavTeamConfig::def, &UavTeamDef::max_decisions),
           "decisions per episode")
         .in_range(1, 1e7);
-    f.add("physics_dt", nested(&UavTeamConfig::def, &UavTeamDef::physics_dt), "s, physics step")
-        .in_range(1e-4, 0.05);
+    f.add("physics_dt", nested(&UavTeamConfig::def, &UavTeamDef::physics_dt),
+          "s, every vehicle's physics step; 0: each kind's own (physics_dt in the vehicle file: "
+          "0.05 for the rotorcraft, 0.01 for the fixed-wing)")
+        .in_range(0, 0.05);
     f.add("age_weight", nested(&UavTeamConfig::def, &UavTeamDef::age_weight),
           "reward weight of the mean cell age")
         .at_least(0);

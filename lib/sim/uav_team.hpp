@@ -34,7 +34,9 @@ struct UavTeamDef {
   int base_row = 0, base_col = 0;
   double decision_seconds = 10;  ///< s of flight per decision
   int max_decisions = 60;
-  double physics_dt = 0.01;    ///< s
+  /// s, every vehicle's physics step; 0: each kind's own (VehicleParams::physics_dt), the world
+  /// stepping at the smallest of them.
+  double physics_dt = 0;
   double age_weight = 1.0;     ///< per decision: - weight * mean cell age, in decisions
   double energy_weight = 1.0;  ///< per decision: - weight * sum of energy drawn / capacity
   double crash_penalty = 50;   ///< once, when a crash ends the episode
@@ -69,6 +71,8 @@ class UavTeamModel {
   const UavTeamDef& def() const { return def_; }
   std::shared_ptr<const TeamModel> team() const { return team_; }
   int num_cells() const { return def_.rows * def_.cols; }
+  /// s, the world's physics step: physics_dt, or with 0 the smallest of the team's kinds' steps.
+  double physics_dt() const { return team_->physics_dt; }
   int physics_steps_per_decision() const { return steps_per_decision_; }
   Vec3 cell_centre(int row, int col) const;
   /// The cell under a horizontal position (clamped into the area).

@@ -86,6 +86,10 @@ struct VehicleParams {
   double inertia_xz = 0;
   double energy_capacity = 1;  ///< J when full
   double refuel_power = 0;     ///< J/s gained while at the base
+  /// s: the kind's physics step, the largest at which its flight stays within 2 m and 1% of
+  /// energy of the same flight at 0.0025 s over a 100 s circuit (docs/benchmarks.md, "The
+  /// physics step"); a mission takes it unless it sets physics_dt for the whole team.
+  double physics_dt = 0.01;
 
   /// The kind's registered name ("multirotor").
   virtual std::string kind() const = 0;
@@ -120,12 +124,15 @@ std::unique_ptr<VehicleParams> make_vehicle(const P& params, const Params&) {
   return std::make_unique<P>(params);
 }
 
-/// The keys every kind has in the vehicle file: mass, energy_capacity, refuel_power.
+/// The keys every kind has in the vehicle file: mass, energy_capacity, refuel_power, physics_dt.
 template <class P>
 void add_common_vehicle_fields(Fields<P>& f) {
   f.add("mass", &P::mass, "kg").greater_than(0);
   f.add("energy_capacity", &P::energy_capacity, "J, battery or fuel when full").greater_than(0);
   f.add("refuel_power", &P::refuel_power, "J/s regained while within the base radius").at_least(0);
+  f.add("physics_dt", &P::physics_dt,
+        "s, this kind's physics step when the mission leaves physics_dt at 0")
+      .in_range(1e-4, 0.05);
 }
 
 /// One model per registered kind, by kind name.

@@ -25,23 +25,36 @@ const char* crash_name(Crash crash) {
 // ODE handles: the library needs one process-wide initialisation; everything else is per world,
 // including its threading implementation, so worlds in different threads never share state.
 struct World::Ode {
-  dWorldID world = nullptr;
-  dThreadingImplementationID threading = nullptr;
-  std::vector<dBodyID> bodies;
+  struct Group {
+    int span = 1;  ///< world steps per step of its vehicles
+    dWorldID world = nullptr;
+    dThreadingImplementationID threading = nullptr;
+  };
+  std::vector<Group> groups;       ///< one ODE world per physics step among the vehicles
+  std::vector<dBodyID> bodies;     ///< per vehicle
+  std::vector<std::size_t> group;  ///< per vehicle
 
   Ode() {
     static std::once_flag init;
     std::call_once(init, [] { dInitODE2(0); });
-    world = dWorldCreate();
-    threading = dThreadingAllocateSelfThreadedImplementation();
-    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
-                                         threading);
-    dWorldSetGravity(world, 0, 0, -kGravity);
+  }
+  std::size_t group_of(int span) {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      if (groups[g].span == span) return g;
+    }
+    Group g{span, dWorldCreate(), dThreadingAllocateSelfThreadedImplementation()};
+    dWorldSetStepThreadingImplementation(g.world, dThreadingImplementationGetFunctions(g.threading),
+                                         g.threading);
+    dWorldSetGravity(g.world, 0, 0, -kGravity);
+    groups.push_back(g);
+    return groups.size() - 1;
   }
   ~Ode() {
-    dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
-    dThreadingFreeImplementation(threading);
-    dWorldDestroy(world);  // destroys the bodies too
+    for (Group& g : groups) {
+      dWorldSetStepThreadingImplementation(g.world, nullptr, nullptr);
+      dThreadingFreeImplementation(g.threading);
+      dWorldDestroy(g.world);  // destroys its bodies too
+    }
   }
 };
 
@@ -50,8 +63,16 @@ World::World(std::shared_ptr<const TeamModel> model)
   if (model_->vehicles.empty()) throw std::invalid_argument("a team needs at least one vehicle");
   if (!(model_->physics_dt > 0)) throw std::invalid_argument("physics_dt must be positive");
   const std::size_t n = model_->vehicles.size();
-  for (const VehicleModel& v : model_->vehicles) {
-    dBodyID b = dBodyCreate(ode_->world);
+  if (!model_->vehicle_steps.empty() &&
+      (model_->vehicle_steps.size() != n ||
+       std::any_of(model_->vehicle_steps.begin(), model_->vehicle_steps.end(),
+                   [](int k) { return k < 1; }))) {
+    throw std::invalid_argument("vehicle_steps needs one positive span per vehicle");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const VehicleModel& v = model_->vehicles[i];
+    ode_->group.push_back(ode_->group_of(span(i)));
+    dBodyID b = dBodyCreate(ode_->groups[ode_->group.back()].world);
     dMass m;
     const Vec3 j = v->inertia;
     dMassSetParameters(&m, v->mass, 0, 0, 0, j.x(), j.y(), j.z(), 0, v->inertia_xz, 0);
@@ -92,11 +113,13 @@ void World::reset(std::span<const BodyState> starts) {
     crash_[i] = Crash::None;
   }
   time_ = 0;
-  read_bodies();
+  steps_ = 0;
+  read_bodies(true);
 }
 
-void World::read_bodies() {
+void World::read_bodies(bool all) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (!all && steps_ % span(i) != 0) continue;  // not moved since its last step
     dBodyID b = ode_->bodies[i];
     const dReal* p = dBodyGetPosition(b);
     const dReal* v = dBodyGetLinearVel(b);
@@ -130,9 +153,12 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
   if (!wind.empty() && wind.size() != bodies_.size()) {
     throw std::invalid_argument("one air velocity per vehicle, or none for still air");
   }
-  const double dt = model_->physics_dt;
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    if (crash_[i] != Crash::None) continue;
+  const std::size_t n = bodies_.size();
+  // A vehicle steps on the world step that ends its span, from the state at the span's start.
+  const auto steps_now = [&](std::size_t i) { return (steps_ + 1) % span(i) == 0; };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (crash_[i] != Crash::None || !steps_now(i)) continue;
+    const double dt = span(i) * model_->physics_dt;
     Wrench w = dynamics_[i]->step(bodies_[i], wind.empty() ? Vec3::Zero() : wind[i], goals[i], dt);
     if (energy_[i] <= 0) w = Wrench{};  // an empty tank produces nothing
     dBodyAddForce(ode_->bodies[i], w.force.x(), w.force.y(), w.force.z());
@@ -140,13 +166,16 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
     energy_[i] = std::max(0.0, energy_[i] - w.power * dt);
     used_[i] += w.power * dt;
   }
-  dWorldStep(ode_->world, dt);
-  time_ += dt;
-  read_bodies();
+  for (const Ode::Group& g : ode_->groups) {
+    if ((steps_ + 1) % g.span == 0) dWorldStep(g.world, g.span * model_->physics_dt);
+  }
+  ++steps_;
+  time_ += model_->physics_dt;
+  read_bodies(false);
 
-  const std::size_t n = bodies_.size();
   for (std::size_t i = 0; i < n; ++i) {
-    if (crash_[i] != Crash::None) continue;
+    if (crash_[i] != Crash::None || (steps_ % span(i)) != 0) continue;
+    const double dt = span(i) * model_->physics_dt;
     const VehicleModel& v = model_->vehicles[i];
     const BodyState& s = bodies_[i];
     if (at_base(static_cast<int>(i))) {

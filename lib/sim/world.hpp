@@ -11,7 +11,10 @@ namespace marl::sim {
 /// The constant part of a UAV team world (MuJoCo's mjModel): the vehicles and the rules.
 struct TeamModel {
   std::vector<VehicleModel> vehicles;
-  double physics_dt = 0.01;    ///< s (100 Hz)
+  double physics_dt = 0.01;  ///< s (100 Hz): the world's step
+  /// Per vehicle, how many of the world's steps its own physics step spans (its controller and
+  /// its body advance once per span, by span x physics_dt); empty: every vehicle every step.
+  std::vector<int> vehicle_steps;
   double safety_radius = 3.0;  ///< m: two vehicles closer than this collide
   double crash_speed = 2.0;    ///< m/s: touching the ground faster is a crash (always, fixed-wing)
   Vec3 base = Vec3::Zero();    ///< refuelling point on the ground
@@ -25,6 +28,12 @@ const char* crash_name(Crash crash);
 /// the actuator states, energy and crash flags. Forces and torques are re-applied before every
 /// physics step (ODE clears them), and the world is advanced with dWorldStep, which draws no
 /// random numbers, so the same starts and goals give the same trajectory bit for bit.
+///
+/// Vehicles of different physics steps (TeamModel::vehicle_steps) live in one ODE world per
+/// step: a vehicle whose step spans k of the world's steps advances on every k-th world step,
+/// over its whole span at once, from the state it had at the span's start, so between its steps
+/// it stands where its last step left it. Bodies do not touch, so each vehicle's trajectory is
+/// bit for bit the one it flies alone at its own step.
 class World {
  public:
   explicit World(std::shared_ptr<const TeamModel> model);
@@ -54,7 +63,12 @@ class World {
   double energy_used(int i) const { return used_[static_cast<std::size_t>(i)]; }
 
  private:
-  void read_bodies();
+  /// The bodies' states from ODE: every vehicle's, or those that stepped at the last step.
+  void read_bodies(bool all);
+  /// How many world steps vehicle i's own step spans.
+  int span(std::size_t i) const {
+    return model_->vehicle_steps.empty() ? 1 : model_->vehicle_steps[i];
+  }
 
   std::shared_ptr<const TeamModel> model_;
   struct Ode;
@@ -64,6 +78,7 @@ class World {
   std::vector<double> energy_, used_;
   std::vector<Crash> crash_;
   double time_ = 0;
+  long long steps_ = 0;  ///< world steps since reset
 };
 
 }  // namespace marl::sim

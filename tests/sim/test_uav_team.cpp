@@ -43,6 +43,8 @@ UavTeamDef three_types() {
   d.decision_seconds = 10;
   d.max_decisions = 30;
   d.start_jitter = 10;
+  // One step for the whole team, as before each kind had its own: the golden hashes pin it.
+  d.physics_dt = 0.01;
   return d;
 }
 
@@ -140,6 +142,61 @@ TEST(UavTeam, GoldenHashOfAnUncertainEpisode) {
     GTEST_SKIP() << "no golden hash pinned for a build for " << build_cpu_description()
                  << " (this one: " << h << "); determinism was checked above";
   }
+}
+
+// With physics_dt left at 0 each kind flies at its own step (0.05 s for the rotorcraft, 0.01 s
+// for the fixed-wing) on a world stepping at 0.01 s: every vehicle's flight is the same bytes as
+// its flight alone in a world at its own step, since bodies do not touch.
+TEST(UavTeam, EachKindFliesAtItsOwnStepAsItWouldAlone) {
+  UavTeamDef d = three_types();
+  d.physics_dt = 0;
+  const UavTeamModel model(d);
+  EXPECT_DOUBLE_EQ(model.physics_dt(), 0.01);
+  EXPECT_EQ(model.team()->vehicle_steps, (std::vector<int>{5, 5, 1}));
+  EXPECT_EQ(model.physics_steps_per_decision(), 1000);
+  World team(model.team());
+  std::vector<std::unique_ptr<World>> alone;
+  std::vector<BodyState> starts;
+  for (int i = 0; i < 3; ++i) {
+    auto m = std::make_shared<TeamModel>(*model.team());
+    m->vehicles = {model.team()->vehicles[static_cast<std::size_t>(i)]};
+    m->physics_dt = m->vehicles[0]->physics_dt;
+    m->vehicle_steps.clear();
+    alone.push_back(std::make_unique<World>(m));
+    starts.push_back(m->vehicles[0]->start_state(Vec3(100.0 * i, 0, 40 + 10 * i)));
+    alone.back()->reset({&starts.back(), 1});
+  }
+  team.reset(starts);
+  const std::vector<Goal> goals = {
+      {Vec3(300, 200, 40), 0}, {Vec3(0, 300, 50), 0}, {Vec3(500, 400, 60), 0}};
+  for (int k = 1; k <= 2000; ++k) {  // 20 s
+    team.step(goals);
+    for (int i = 0; i < 3; ++i) {
+      const int span = model.team()->vehicle_steps[static_cast<std::size_t>(i)];
+      if (k % span != 0) continue;
+      World& w = *alone[static_cast<std::size_t>(i)];
+      w.step({&goals[static_cast<std::size_t>(i)], 1});
+      ASSERT_EQ(team.body(i).position, w.body(0).position) << "vehicle " << i << ", step " << k;
+      ASSERT_EQ(team.body(i).velocity, w.body(0).velocity) << "vehicle " << i;
+      ASSERT_EQ(team.body(i).rotation, w.body(0).rotation) << "vehicle " << i;
+      ASSERT_EQ(team.energy(i), w.energy(0)) << "vehicle " << i;
+    }
+  }
+  EXPECT_FALSE(team.any_crash());
+  EXPECT_GT((team.body(0).position - starts[0].position).norm(), 100) << "the multi-rotor flew";
+}
+
+TEST(UavTeam, KindStepsThatDoNotDivideAreRefused) {
+  UavTeamDef d = three_types();
+  d.physics_dt = 0;
+  auto odd = std::make_shared<MultiRotorParams>();
+  odd->physics_dt = 0.015;
+  d.vehicles["multirotor"] = odd;
+  EXPECT_THROW(UavTeamModel{d}, std::invalid_argument);
+  d.physics_dt = 0.00001;
+  EXPECT_THROW(UavTeamModel{d}, std::invalid_argument);
+  d.physics_dt = 0.02;  // one step for all: the kinds' own are not used
+  EXPECT_NO_THROW(UavTeamModel{d});
 }
 
 TEST(UavTeam, ShapesAndFeatures) {
@@ -559,6 +616,7 @@ TEST(VehicleFile, TheShippedFileHoldsTheBuiltInModels) {
     EXPECT_DOUBLE_EQ(f->mass, d->mass);
     EXPECT_DOUBLE_EQ(f->energy_capacity, d->energy_capacity) << kind;
     EXPECT_DOUBLE_EQ(f->refuel_power, d->refuel_power);
+    EXPECT_DOUBLE_EQ(f->physics_dt, d->physics_dt) << kind;
   }
   EXPECT_DOUBLE_EQ(params_of<MultiRotorParams>(v.at("multirotor")).k_thrust,
                    MultiRotorParams{}.k_thrust);
