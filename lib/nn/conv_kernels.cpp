@@ -12,94 +12,67 @@ using namespace packets;
 
 // Accumulators a tile may hold, leaving registers for the weights and the broadcast.
 constexpr int kAccumulators = kVectorRegisters >= 32 ? 24 : 12;
-// Output positions per tile: one broadcast of the image each per step, one pointer each.
+// Entries (output positions, or patch elements) per tile: one broadcast of the image each per
+// step, one pointer each.
 constexpr int kTilePositions = 8;
 
 constexpr int tile_positions(int filter_packets) {
   return std::min(kTilePositions, kAccumulators / filter_packets);
 }
 
-// out(p.., f..) = sum_r image[offsets[r] + bases[p]] wt(r, f..) for NR positions from p and
-// FP packets of filters from f: the weights of a step are FP packet loads shared by the NR
-// positions, the image element of each position one broadcast shared by the FP packets.
+// Both products are one tile: out(j.., f..) (op)= sum_s image[outer[j] + inner[s]] rows(s, f..)
+// for NR entries j of `outer` and FP packets of filters from f, rows (count x fp) row-major.
+// The correlation has outer = the positions' bases, inner = the patch's offsets and rows = the
+// weights, starting from the bias; the weight gradient has outer = the offsets, inner = the
+// bases and rows = the output gradient, adding to out. The rows of a step are FP packet loads
+// shared by the NR entries; the image element of each entry is one broadcast shared by the FP
+// packets.
 template <int FP, int NR, class T>
-EIGEN_ALWAYS_INLINE void correlate_tile(const ConvIndex& index, const T* image, const T* wt,
-                                        const T* bias, Index fp, Index p, Index f, T* out) {
+EIGEN_ALWAYS_INLINE void tile(const int* outer, const int* inner, int count, const T* image,
+                              const T* rows, const T* bias, bool accumulate, Index fp, Index f,
+                              T* out) {
   using P = Packet<T>;
   constexpr Index L = kLanes<T>;
   const T* at[NR];
-  for (int q = 0; q < NR; ++q) at[q] = image + index.bases[static_cast<std::size_t>(p + q)];
+  for (int q = 0; q < NR; ++q) at[q] = image + outer[q];
   P acc[NR][FP];
   for (int u = 0; u < FP; ++u) {
     const P init = bias ? ei::ploadu<P>(bias + f + u * L) : ei::pset1<P>(T(0));
-    for (int q = 0; q < NR; ++q) acc[q][u] = init;
+    for (int q = 0; q < NR; ++q) {
+      acc[q][u] = accumulate ? ei::ploadu<P>(out + q * fp + f + u * L) : init;
+    }
   }
-  const int* offsets = index.offsets.data();
-  // No pointer into wt before the first row: with every channel folded away it has none.
-  for (int r = 0, R = index.patch(); r < R; ++r) {
-    const T* w = wt + r * fp + f;
-    P wv[FP];
-    for (int u = 0; u < FP; ++u) wv[u] = ei::ploadu<P>(w + u * L);
-    const int o = offsets[r];
+  // No pointer into rows before the first: with every channel folded away there are none.
+  for (int s = 0; s < count; ++s) {
+    const T* row = rows + s * fp + f;
+    P rv[FP];
+    for (int u = 0; u < FP; ++u) rv[u] = ei::ploadu<P>(row + u * L);
+    const int o = inner[s];
     for (int q = 0; q < NR; ++q) {
       const P x = ei::pset1<P>(at[q][o]);
-      for (int u = 0; u < FP; ++u) acc[q][u] = ei::pmadd(wv[u], x, acc[q][u]);
+      for (int u = 0; u < FP; ++u) acc[q][u] = ei::pmadd(rv[u], x, acc[q][u]);
     }
   }
   for (int q = 0; q < NR; ++q) {
-    for (int u = 0; u < FP; ++u) ei::pstoreu(out + (p + q) * fp + f + u * L, acc[q][u]);
+    for (int u = 0; u < FP; ++u) ei::pstoreu(out + q * fp + f + u * L, acc[q][u]);
   }
 }
 
+// The tiles over all of `outer` (its entries' rows of out), NR entries at a time.
 template <int FP, class T>
-void correlate_filters(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp,
-                       Index f, T* out) {
+void tiles(const std::vector<int>& outer, const std::vector<int>& inner, const T* image,
+           const T* rows, const T* bias, bool accumulate, Index fp, Index f, T* out) {
   constexpr int NR = tile_positions(FP);
-  const Index positions = index.positions();
-  Index p = 0;
-  for (; p + NR <= positions; p += NR) {
-    correlate_tile<FP, NR>(index, image, wt, bias, fp, p, f, out);
+  const auto count = static_cast<int>(inner.size()), entries = static_cast<int>(outer.size());
+  int j = 0;
+  for (; j + NR <= entries; j += NR) {
+    tile<FP, NR>(outer.data() + j, inner.data(), count, image, rows, bias, accumulate, fp, f,
+                 out + j * fp);
   }
-  for (; p < positions; ++p) correlate_tile<FP, 1>(index, image, wt, bias, fp, p, f, out);
-}
-
-// dwt(r.., f..) += sum_p image[offsets[r] + bases[p]] dz(p, f..) for NR patch elements from r
-// and FP packets of filters from f.
-template <int FP, int NR, class T>
-EIGEN_ALWAYS_INLINE void gradient_tile(const ConvIndex& index, const T* image, const T* dz,
-                                       Index fp, Index r, Index f, T* dwt) {
-  using P = Packet<T>;
-  constexpr Index L = kLanes<T>;
-  const T* at[NR];
-  for (int q = 0; q < NR; ++q) at[q] = image + index.offsets[static_cast<std::size_t>(r + q)];
-  P acc[NR][FP];
-  for (int q = 0; q < NR; ++q) {
-    for (int u = 0; u < FP; ++u) acc[q][u] = ei::ploadu<P>(dwt + (r + q) * fp + f + u * L);
+  for (; j < entries; ++j) {
+    tile<FP, 1>(outer.data() + j, inner.data(), count, image, rows, bias, accumulate, fp, f,
+                out + j * fp);
   }
-  const int* bases = index.bases.data();
-  const T* g = dz + f;
-  for (int p = 0, positions = index.positions(); p < positions; ++p, g += fp) {
-    P gv[FP];
-    for (int u = 0; u < FP; ++u) gv[u] = ei::ploadu<P>(g + u * L);
-    const int b = bases[p];
-    for (int q = 0; q < NR; ++q) {
-      const P x = ei::pset1<P>(at[q][b]);
-      for (int u = 0; u < FP; ++u) acc[q][u] = ei::pmadd(gv[u], x, acc[q][u]);
-    }
-  }
-  for (int q = 0; q < NR; ++q) {
-    for (int u = 0; u < FP; ++u) ei::pstoreu(dwt + (r + q) * fp + f + u * L, acc[q][u]);
-  }
-}
-
-template <int FP, class T>
-void gradient_filters(const ConvIndex& index, const T* image, const T* dz, Index fp, Index f,
-                      T* dwt) {
-  constexpr int NR = tile_positions(FP);
-  const Index patch = index.patch();
-  Index r = 0;
-  for (; r + NR <= patch; r += NR) gradient_tile<FP, NR>(index, image, dz, fp, r, f, dwt);
-  for (; r < patch; ++r) gradient_tile<FP, 1>(index, image, dz, fp, r, f, dwt);
 }
 
 // Calls kernel<FP>(f) over the filters' packets, up to four at a time.
@@ -149,14 +122,17 @@ Index whole_packets(Index count) {
 template <class T>
 void correlate(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp,
                T* out) {
-  by_filter_packets<T>(
-      fp, [&]<int FP>(Index f) { correlate_filters<FP>(index, image, wt, bias, fp, f, out); });
+  by_filter_packets<T>(fp, [&]<int FP>(Index f) {
+    tiles<FP>(index.bases, index.offsets, image, wt, bias, false, fp, f, out);
+  });
 }
 
 template <class T>
 void add_weight_gradient(const ConvIndex& index, const T* image, const T* dz, Index fp, T* dwt) {
-  by_filter_packets<T>(
-      fp, [&]<int FP>(Index f) { gradient_filters<FP>(index, image, dz, fp, f, dwt); });
+  by_filter_packets<T>(fp, [&]<int FP>(Index f) {
+    tiles<FP>(index.offsets, index.bases, image, dz, static_cast<const T*>(nullptr), true, fp, f,
+              dwt);
+  });
 }
 
 template <class T>
