@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <span>
@@ -25,6 +26,13 @@ namespace marl::testing {
 
 inline std::filesystem::path source_dir() {
   return MARL_SOURCE_DIR;
+}
+
+// The tolerance of a sum of `terms` products of numbers below 1 in magnitude, against the same
+// sum in long double: the kernels' tests (dense and convolution).
+template <class T>
+double sum_tolerance(long terms) {
+  return 8 * static_cast<double>(terms) * std::numeric_limits<T>::epsilon();
 }
 
 inline std::string read_text(const std::filesystem::path& path) {

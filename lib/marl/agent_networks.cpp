@@ -111,13 +111,15 @@ void AgentNetworks::act_all(std::span<const Query> queries, std::span<int> actio
       if (shared_ || queries[q].agent == k) asked_.push_back(q);
     }
     if (asked_.empty()) continue;
-    queries_.resize(input_size_, static_cast<Eigen::Index>(asked_.size()));
+    // Kept at the largest count so far: how many act greedily changes from decision to decision.
+    const auto count = static_cast<Eigen::Index>(asked_.size());
+    if (queries_.cols() < count) queries_.resize(input_size_, count);
     for (std::size_t c = 0; c < asked_.size(); ++c) {
       const Query& query = queries[asked_[c]];
       encode(query.agent, query.observation,
              {queries_.col(static_cast<Eigen::Index>(c)).data(), din});
     }
-    const auto q = nets_[static_cast<std::size_t>(k)]->forward(queries_);
+    const auto q = nets_[static_cast<std::size_t>(k)]->forward(queries_.leftCols(count));
     for (std::size_t c = 0; c < asked_.size(); ++c) {
       const Query& query = queries[asked_[c]];
       const auto own = static_cast<std::size_t>(actions_[static_cast<std::size_t>(query.agent)]);

@@ -151,6 +151,14 @@ void Conv2D<T>::correlate_sample(const T* image, const T* wt, const T* bias) {
     }
     varying_wt_valid_ = true;
   }
+  if (!channel_sums_valid_) {
+    std::fill(channel_sums_.begin(), channel_sums_.end(), T(0));
+    for (int r = 0; r < patch_; ++r) {
+      T* sums = channel_sums_.data() + (r / kk) * fp_;
+      for (Eigen::Index f = 0; f < fp_; ++f) sums[f] += wt[r * fp_ + f];
+    }
+    channel_sums_valid_ = true;
+  }
   std::copy(bias, bias + fp_, folded_bias_.begin());
   for (int c = 0; c < input_.channels; ++c) {
     if (!constant_[static_cast<std::size_t>(c)]) continue;
@@ -205,16 +213,9 @@ template <class T>
 void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
   const T* wt = packed_weights();
   const T* bias = wt + static_cast<std::size_t>(patch_) * fp_;
-  if (def_.padding == 0) {
-    // The weights changed since the last forward, perhaps: the sums and the cache follow them.
-    const int kk = def_.kernel * def_.kernel;
-    std::fill(channel_sums_.begin(), channel_sums_.end(), T(0));
-    for (int r = 0; r < patch_; ++r) {
-      T* sums = channel_sums_.data() + (r / kk) * fp_;
-      for (Eigen::Index f = 0; f < fp_; ++f) sums[f] += wt[r * fp_ + f];
-    }
-    varying_wt_valid_ = false;
-  }
+  // The weights may have changed since the last forward: what is made from them is made again
+  // when a sample first needs it.
+  channel_sums_valid_ = varying_wt_valid_ = false;
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
     correlate_sample(padded(x.col(s).data()), wt, bias);
     kernels::to_channel_major(hwc_.data(), def_.filters, positions_, fp_, y.col(s).data());

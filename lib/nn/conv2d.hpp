@@ -87,6 +87,7 @@ class Conv2D final : public Layer<T> {
   kernels::ConvIndex varying_index_;
   std::vector<char> constant_, varying_of_;  ///< per channel: this sample's, and the cached set
   bool varying_cached_ = false, varying_wt_valid_ = false, varying_dwt_open_ = false;
+  bool channel_sums_valid_ = false;
   // The input gradient of a stride-1 layer as a correlation (see above); the outputs are
   // positions of the padded input and its channels are padded to whole packets (cp_).
   kernels::ConvIndex back_index_;

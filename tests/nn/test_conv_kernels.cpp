@@ -12,6 +12,7 @@
 #include "nn/conv2d.hpp"
 #include "nn/conv_kernels.hpp"
 #include "nn/pooling.hpp"
+#include "test_support.hpp"
 
 namespace marl::nn {
 namespace {
@@ -21,10 +22,9 @@ T uniform(Rng& rng) {
   return static_cast<T>(2 * rng.uniform() - 1);
 }
 
-// The tolerance of a sum of `terms` products of numbers below 1 in magnitude.
 template <class T>
 double tolerance(long terms) {
-  return 8 * static_cast<double>(terms) * std::numeric_limits<T>::epsilon();
+  return testing::sum_tolerance<T>(terms);
 }
 
 struct Geometry {

@@ -8,6 +8,7 @@
 
 #include "core/rng.hpp"
 #include "nn/dense_kernels.hpp"
+#include "test_support.hpp"
 
 namespace marl::nn::kernels {
 namespace {
@@ -35,10 +36,9 @@ long double activate(Activation f, long double v, long double slope) {
   return v;
 }
 
-// Relative to the size of the terms, so the tolerance is that of a sum of `depth` products.
 template <class T>
 double tolerance(Index depth) {
-  return 8 * static_cast<double>(depth) * std::numeric_limits<T>::epsilon();
+  return testing::sum_tolerance<T>(depth);
 }
 
 struct Case {
