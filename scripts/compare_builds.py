@@ -5,6 +5,10 @@ marl-run binaries and compares what the runs leave byte for byte: curves.csv, th
 values.csv, policy.txt and config.resolved.yaml. For a refactor that must not change a result.
 
   scripts/compare_builds.py OLD_MARL_RUN NEW_MARL_RUN [--only SUBSTRING] [--keep DIR]
+                            [--new-key NAME ...]
+
+--new-key NAME: a key the new build adds (with its default, which must not change a run): its
+lines in the new resolved config are passed over.
 
 Prints one line per run that differs and closes with "compared N runs; differences: D"; exits 1
 when D > 0, 2 when a run fails on either binary.
@@ -76,14 +80,16 @@ def run(binary, config, overrides, out):
                  f"{done.stderr.strip()[-500:]}")
 
 
-def same(a, b):
+def same(a, b, new_keys=()):
     """Whether two run files hold the same bytes; a resolved config's first line names the
-    binary that resolved it, so it is left out."""
+    binary that resolved it, so it is left out, and so are the new build's lines of `new_keys`."""
     if not (a.exists() and b.exists()):
         return False
     if a.name == "config.resolved.yaml":
-        first_out = lambda p: p.read_bytes().split(b"\n", 1)[-1]
-        return first_out(a) == first_out(b)
+        def lines(p, drop):
+            kept = p.read_text().split("\n")[1:]
+            return [l for l in kept if l.strip().split(":", 1)[0] not in drop]
+        return lines(a, ()) == lines(b, set(new_keys))
     return filecmp.cmp(a, b, shallow=False)
 
 
@@ -98,6 +104,8 @@ def main():
     parser.add_argument("new")
     parser.add_argument("--only", default="", help="only the cases whose name contains this")
     parser.add_argument("--keep", help="keep the run folders here")
+    parser.add_argument("--new-key", action="append", default=[],
+                        help="a key the new build adds: its resolved-config lines are passed over")
     args = parser.parse_args()
     work = pathlib.Path(args.keep or tempfile.mkdtemp(prefix="compare-builds-"))
     work.mkdir(parents=True, exist_ok=True)
@@ -111,7 +119,7 @@ def main():
         run(args.old, config, overrides, old)
         run(args.new, config, overrides, new)
         names = compared_files(old) | compared_files(new)
-        differing = sorted(n for n in names if not same(old / n, new / n))
+        differing = sorted(n for n in names if not same(old / n, new / n, args.new_key))
         compared += 1
         if differing:
             differences += 1

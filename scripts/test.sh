@@ -59,16 +59,18 @@ slow+='Nfq\.CopiesOfTheEnvironment|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
-# (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds)
+# (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds;
+# of the pipelined ones, the actor-critic's resume (a rollout part-way in the checkpoint, the
+# acting copies) and QMIX's thread test (the overlap on two threads) stay)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
-slow+='qmix_per|pg) |'
+slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and
-# evaluation) and network TBVI (network replicas on the evaluation threads) stay.
+# evaluation), network TBVI (network replicas on the evaluation threads) and pipelined QMIX stay.
 slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
 slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|nfq_copies|factored_vi|vdn|'
-slow+='vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized) )'
+slow+='vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|vdn_pipeline|pg_pipeline) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

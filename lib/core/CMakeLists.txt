@@ -9,6 +9,7 @@ add_library(marl_core STATIC
   fields.cpp
   joint_action_space.cpp
   memory.cpp
+  overlap.cpp
   floating_point.cpp
   progress.cpp
   results.cpp

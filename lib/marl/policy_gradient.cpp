@@ -165,11 +165,16 @@ struct PolicyGradient::Run {
   // A rollout of T rounds: the entry of copy k in round t is t * K + k, so that the run's last
   // round, which may count fewer copies, still leaves the counted entries in front.
   Rollout r;
+  // The latest round as chosen, per copy: masks, actor inputs, states, actions, their log
+  // probabilities (per ratio group) and V(s), moved into the rollout as the round is stored.
   std::vector<std::uint8_t> masks;
   nn::Matrix<float> act_in, states, v_in;
+  std::vector<int> actions;
+  std::vector<double> logp, values;
+  std::vector<double> probs;  ///< the heads' scratch while choosing
   std::vector<double> last_value, gae;
   JointPolicy greedy;
-  int round = 0;    ///< rounds of the rollout so far
+  int round = 0;    ///< rounds of the rollout stored so far, less the one stored last
   int counted = 0;  ///< copies the latest round counts
   long long updates = 0;
   double policy_loss = std::numeric_limits<double>::quiet_NaN(), value_loss = policy_loss,
@@ -188,13 +193,28 @@ void PolicyGradient::begin(RunContext& ctx) {
   const int K = collector().size(), T = def_.rollout_steps, C = actor_->columns();
   const int din = actor_->input_size();
   const auto S = static_cast<Eigen::Index>(layout_.state_size);
-  run_.reset(
-      new Run{ctx.rngs().stream("exploration"), ctx.rngs().stream("replay"), make_rollout(T * K),
-              std::vector<std::uint8_t>(uz(K) * uz(layout_.agents) * uz(layout_.max_actions)),
-              nn::Matrix<float>(din, static_cast<Eigen::Index>(K) * C), nn::Matrix<float>(S, K),
-              nn::Matrix<float>(S, 1), std::vector<double>(uz(K), 0.0),
-              std::vector<double>(uz(K), 0.0), actor_->greedy_policy()});
+  run_.reset(new Run{
+      ctx.rngs().stream("exploration"), ctx.rngs().stream("replay"), make_rollout(T * K),
+      std::vector<std::uint8_t>(uz(K) * uz(layout_.agents) * uz(layout_.max_actions)),
+      nn::Matrix<float>(din, static_cast<Eigen::Index>(K) * C), nn::Matrix<float>(S, K),
+      nn::Matrix<float>(S, 1), std::vector<int>(uz(K) * uz(layout_.agents)),
+      std::vector<double>(actor_->ratio_per_agent() ? uz(K) * uz(layout_.agents) : uz(K)),
+      std::vector<double>(uz(K)), std::vector<double>(uz(layout_.max_actions)),
+      std::vector<double>(uz(K), 0.0), std::vector<double>(uz(K), 0.0), actor_->greedy_policy()});
   run_->counted = K;
+  if (pipelined()) {
+    acting_actor_ = make_policy_actor(def_.decentralized, layout_, actions_, def_.network,
+                                      critic_->input_shape());
+    acting_critic_ = std::make_unique<nn::Network<float>>(def_.network, critic_->input_shape(), 1);
+  }
+}
+
+void PolicyGradient::refresh_acting() {
+  std::vector<nn::Network<float>*> to;
+  acting_actor_->networks([&](nn::Network<float>& net, bool) { to.push_back(&net); });
+  std::size_t k = 0;
+  actor_->networks([&](nn::Network<float>& net, bool) { to[k++]->copy_params_from(net); });
+  acting_critic_->copy_params_from(*critic_);
 }
 
 double PolicyGradient::value_of(const Environment& e) {
@@ -204,14 +224,15 @@ double PolicyGradient::value_of(const Environment& e) {
 }
 
 // Every copy's masks, actor input and state; one forward of the actor and one of the critic for
-// the round; the heads sampled in copy and agent order.
-void PolicyGradient::choose(long long, int counted, std::span<int> joints) {
+// the round; the heads sampled in copy and agent order. Only the round's own buffers are written
+// (store() moves them into the rollout), so a pipelined update may run meanwhile.
+void PolicyGradient::choose(long long, int, std::span<int> joints) {
   Run& run = *run_;
-  Rollout& r = run.r;
+  PolicyActor& actor = pipelined() ? *acting_actor_ : *actor_;
+  nn::Network<float>& critic = pipelined() ? *acting_critic_ : *critic_;
   const VectorEnvironment& copies = collector().copies();
-  const int n = layout_.agents, K = collector().size(), C = actor_->columns();
+  const int n = layout_.agents, K = collector().size();
   const auto A = uz(layout_.max_actions), S = uz(layout_.state_size);
-  run.counted = counted;
   for (int k = 0; k < K; ++k) {
     const Environment& e = copies.env(k);
     e.state({run.states.col(k).data(), S});
@@ -220,47 +241,50 @@ void PolicyGradient::choose(long long, int counted, std::span<int> joints) {
       std::fill(mask.begin(), mask.end(), std::uint8_t{0});
       e.action_mask(i, mask.first(uz(actions_[uz(i)])));
     }
-    actor_->encode(e, run.states.col(k), run.act_in, k);
+    actor.encode(e, run.states.col(k), run.act_in, k);
   }
-  nn::Matrix<float> logits = actor_->forward(run.act_in, K);
-  const nn::Matrix<float> values = critic_->forward(run.states);
-  const bool per_agent = actor_->ratio_per_agent();
+  nn::Matrix<float> logits = actor.forward(run.act_in, K);
+  const nn::Matrix<float> values = critic.forward(run.states);
+  const bool per_agent = actor.ratio_per_agent();
   for (int k = 0; k < K; ++k) {
-    const auto e = uz(run.round) * uz(K) + uz(k);
-    const bool kept = k < counted;
     double team_logp = 0;
     for (int i = 0; i < n; ++i) {
       const auto ui = uz(i);
-      const std::span<const float> z = actor_->head(logits.data(), logits.rows(), k, i);
+      const std::span<const float> z = actor.head(logits.data(), logits.rows(), k, i);
       const std::span<const std::uint8_t> mask{&run.masks[(uz(k) * uz(n) + ui) * A], z.size()};
-      const int a = sample_head(z, mask, probs_, run.explore);
+      const int a = sample_head(z, mask, run.probs, run.explore);
       joints[uz(k) * uz(n) + ui] = a;
-      const double logp = head_log_prob(z, mask, a, probs_);
-      if (!kept) continue;
-      r.actions[e * uz(n) + ui] = a;
+      run.actions[uz(k) * uz(n) + ui] = a;
+      const double logp = head_log_prob(z, mask, a, run.probs);
       if (per_agent) {
-        r.logp_old[e * uz(n) + ui] = logp;
+        run.logp[uz(k) * uz(n) + ui] = logp;
       } else {
         team_logp += logp;
       }
     }
-    if (!kept) {
-      // A copy whose step the run drops: its segment ends in this state.
-      run.last_value[uz(k)] = static_cast<double>(values(0, k));
-      continue;
-    }
-    if (!per_agent) r.logp_old[e] = team_logp;
-    r.values[e] = static_cast<double>(values(0, k));
-    r.states.col(static_cast<Eigen::Index>(e)) = run.states.col(k);
-    r.inputs.middleCols(static_cast<Eigen::Index>(e) * C, C) = run.act_in.middleCols(k * C, C);
-    std::copy_n(&run.masks[uz(k) * uz(n) * A], uz(n) * A, &r.masks[e * uz(n) * A]);
+    if (!per_agent) run.logp[uz(k)] = team_logp;
+    run.values[uz(k)] = static_cast<double>(values(0, k));
   }
 }
 
 void PolicyGradient::store(int k, std::span<const int>, std::span<const double> rewards,
                            StepStatus status) {
-  Rollout& r = run_->r;
-  const auto e = uz(run_->round) * uz(collector().size()) + uz(k);
+  Run& run = *run_;
+  Rollout& r = run.r;
+  const int n = layout_.agents, C = actor_->columns();
+  const auto A = uz(layout_.max_actions);
+  const auto e = uz(run.round) * uz(collector().size()) + uz(k);
+  const auto uk = uz(k);
+  std::copy_n(&run.actions[uk * uz(n)], uz(n), &r.actions[e * uz(n)]);
+  if (actor_->ratio_per_agent()) {
+    std::copy_n(&run.logp[uk * uz(n)], uz(n), &r.logp_old[e * uz(n)]);
+  } else {
+    r.logp_old[e] = run.logp[uk];
+  }
+  r.values[e] = run.values[uk];
+  r.states.col(static_cast<Eigen::Index>(e)) = run.states.col(k);
+  r.inputs.middleCols(static_cast<Eigen::Index>(e) * C, C) = run.act_in.middleCols(k * C, C);
+  std::copy_n(&run.masks[uk * uz(n) * A], uz(n) * A, &r.masks[e * uz(n) * A]);
   double team = 0;
   for (double x : rewards) team += x;
   r.rewards[e] = team;
@@ -271,18 +295,27 @@ void PolicyGradient::store(int k, std::span<const int>, std::span<const double> 
       status.truncated && !status.terminated ? value_of(collector().copies().env(k)) : 0.0;
 }
 
+// Where the rollout ends with this round, the copies bootstrap from V of the states they stand
+// in, by the critic that acted (before the update); a copy whose step the run drops ends its
+// segment in the state it chose in.
+void PolicyGradient::stored(int counted) {
+  Run& run = *run_;
+  const int K = collector().size();
+  run.counted = counted;
+  for (int k = counted; k < K; ++k) run.last_value[uz(k)] = run.values[uz(k)];
+  if (run.round + 1 < def_.rollout_steps && collector().steps() < def_.total_steps) return;
+  for (int k = 0; k < counted; ++k) run.last_value[uz(k)] = value_of(collector().copies().env(k));
+}
+
 // The rollout ends after rollout_steps rounds or with the run: GAE(lambda) advantages, then the
-// update. Checkpoints fall between rollouts.
-bool PolicyGradient::after_round(long long step) {
+// update.
+void PolicyGradient::after_round(long long step) {
   Run& run = *run_;
   Rollout& r = run.r;
   const int K = collector().size();
-  if (++run.round < def_.rollout_steps && step < def_.total_steps) return false;
+  if (++run.round < def_.rollout_steps && step < def_.total_steps) return;
   // Every round but the run's last counts every copy.
   const int steps = (run.round - 1) * K + run.counted;
-  // Copies that took every round bootstrap from V of the state the rollout stopped in.
-  for (int k = 0; k < run.counted; ++k)
-    run.last_value[uz(k)] = value_of(collector().copies().env(k));
   // GAE(lambda) backwards over each copy's segment of the rollout.
   std::fill(run.gae.begin(), run.gae.end(), 0.0);
   for (int t = steps - 1; t >= 0; --t) {
@@ -309,7 +342,6 @@ bool PolicyGradient::after_round(long long step) {
   r.advantages.resize(uz(def_.rollout_steps) * uz(K));
   ++run.updates;
   run.round = 0;
-  return true;
 }
 
 ReturnStats PolicyGradient::evaluate(RunContext& ctx) {
@@ -343,12 +375,25 @@ std::vector<double> PolicyGradient::curve_row(const rl::StepEvaluation& e) {
           e.policy_value};
 }
 
-// Everything the later rollouts depend on, taken after an update.
+// Everything the later rollouts depend on: the counts, the streams, the networks with their
+// optimizers, and the rollout so far (a checkpoint may fall inside one).
 void PolicyGradient::state(StateArchive& a) {
   Run& r = *run_;
-  a.counter(r.updates, 1LL, collector().steps(), "update count");
+  a.counter(r.updates, 0LL, collector().steps(), "update count");
+  a.counter(r.round, 0, def_.rollout_steps - 1, "rollout round");
+  a.counter(r.counted, 1, collector().size(), "copies counted");
   a.values(r.policy_loss, r.value_loss, r.entropy, r.clip_fraction, r.explore, r.update_rng);
   networks([&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::state(a, net, opt); });
+  Rollout& o = r.r;
+  a.array(std::span<float>(o.inputs.data(), static_cast<std::size_t>(o.inputs.size())));
+  a.array(std::span<float>(o.states.data(), static_cast<std::size_t>(o.states.size())));
+  a.array(std::span<int>(o.actions));
+  a.array(std::span<std::uint8_t>(o.masks));
+  a.array(std::span<std::uint8_t>(o.terminated));
+  a.array(std::span<std::uint8_t>(o.done));
+  for (auto* v : {&o.logp_old, &o.rewards, &o.values, &o.cut_values, &r.last_value}) {
+    a.array(std::span<double>(*v));
+  }
 }
 
 void PolicyGradient::finish(RunContext& ctx) {
@@ -401,6 +446,7 @@ const Fields<PolicyGradientDef>& policy_gradient_fields() {
              "(MAPPO); centralized: one actor on the global state with a softmax head per "
              "agent. The critic sees the global state either way");
     rl::add_collection_keys(f, &D::collection);
+    rl::add_pipeline_key(f, &D::collection);
     rl::add_reference_keys(f, &D::reference);
     f.check([](const D& d, const Params& p) {
       if (d.minibatches > d.rollout_steps) {

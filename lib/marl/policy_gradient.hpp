@@ -91,7 +91,9 @@ class PolicyGradient final : public rl::StepLearner {
   void choose(long long first, int counted, std::span<int> joints) override;
   void store(int copy, std::span<const int> joint, std::span<const double> rewards,
              StepStatus status) override;
-  bool after_round(long long steps) override;
+  void stored(int counted) override;
+  void refresh_acting() override;
+  void after_round(long long steps) override;
   ReturnStats evaluate(RunContext& ctx) override;
   double exact_value(rl::ExactPolicyValue& exact, Environment& env) override;
   std::vector<double> curve_row(const rl::StepEvaluation& e) override;
@@ -110,7 +112,11 @@ class PolicyGradient final : public rl::StepLearner {
   std::unique_ptr<nn::Optimizer<float>> actor_optimizer_;
   std::unique_ptr<nn::Network<float>> critic_;
   std::unique_ptr<nn::Optimizer<float>> critic_optimizer_;
-  std::vector<double> probs_;
+  std::vector<double> probs_;  ///< the update's scratch
+  // Pipelined: the actor and critic that choose, the online ones' parameters at the latest
+  // hand-over.
+  std::unique_ptr<PolicyActor> acting_actor_;
+  std::unique_ptr<nn::Network<float>> acting_critic_;
 };
 
 }  // namespace marl::team

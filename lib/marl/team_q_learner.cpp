@@ -247,6 +247,14 @@ void TeamQLearner::begin(RunContext& ctx) {
                      {},
                      {}});
   run_->greedy = as_joint_policy(online_, run_->policy_rng);
+  if (pipelined()) {
+    acting_ =
+        std::make_unique<AgentNetworks>(layout_, actions_, def_.network, def_.share_parameters);
+  }
+}
+
+void TeamQLearner::refresh_acting() {
+  acting_->copy_params_from(online_);
 }
 
 void TeamQLearner::read(const Environment& e, std::vector<float>& o, std::vector<std::uint8_t>& m,
@@ -292,7 +300,7 @@ void TeamQLearner::choose(long long first, int counted, std::span<int> joints) {
     }
   }
   r.greedy_actions.resize(r.queries.size());
-  online_.act_all(r.queries, r.greedy_actions);
+  (pipelined() ? *acting_ : online_).act_all(r.queries, r.greedy_actions);
   for (std::size_t q = 0; q < r.queries.size(); ++q)
     joints[r.greedy_slots[q]] = r.greedy_actions[q];
 }

@@ -64,6 +64,7 @@ class TeamQLearner final : public rl::StepLearner {
   TeamLayout layout_;
   std::vector<int> actions_;
   AgentNetworks online_, target_;
+  std::unique_ptr<AgentNetworks> acting_;  ///< pipelined: the ones that choose
   std::unique_ptr<Mixer> mixer_, target_mixer_;
   /// The mixers' own networks, taken once (networks() is called on every step otherwise).
   std::vector<nn::Network<float>*> mixer_nets_, target_mixer_nets_;
@@ -98,6 +99,7 @@ class TeamQLearner final : public rl::StepLearner {
   void choose(long long first, int counted, std::span<int> joints) override;
   void store(int copy, std::span<const int> joint, std::span<const double> rewards,
              StepStatus status) override;
+  void refresh_acting() override;
   void learn(long long step) override;
   ReturnStats evaluate(RunContext& ctx) override;
   double exact_value(rl::ExactPolicyValue& exact, Environment& env) override;
@@ -116,6 +118,7 @@ template <class Def>
 void add_team_q_keys(Fields<Def>& f) {
   rl::add_replay_step_keys(f, "team transitions per minibatch");
   rl::add_collection_keys(f, &TeamQDef::collection);
+  rl::add_pipeline_key(f, &TeamQDef::collection);
   rl::add_target_keys(f, &TeamQDef::target);
   f.add("double_dqn", &TeamQDef::double_dqn,
         "double Q targets: the online utilities pick each agent's next action");

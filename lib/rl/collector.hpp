@@ -44,17 +44,30 @@ class Collector {
   /// Resets every copy (the start of a run that was not restored).
   void start() { copies_->reset(); }
 
-  /// One round. `choose(counted, joints)` writes every copy's joint action (copy k at
-  /// joints[k * agents, (k + 1) * agents)); the copies step; `store(k, joint, rewards, status)`
-  /// sees each counted copy's transition while the copy is still where the step left it; the
-  /// copies whose episode ended are reset and handed to `restart(k)`. Returns the steps counted.
+  /// One round: act(), then hand_over(). Returns the steps counted.
   template <class Choose, class Store, class Restart>
   int round(Choose&& choose, Store&& store, Restart&& restart) {
-    const int K = size();
-    const auto n = static_cast<std::size_t>(copies_->agents());
-    const int counted = static_cast<int>(std::min<long long>(K, total_steps_ - steps_));
-    choose(counted, std::span<int>(joints_));
+    act(choose);
+    return hand_over(store, restart);
+  }
+
+  /// The first half of a round: `choose(counted, joints)` writes every copy's joint action (copy
+  /// k at joints[k * agents, (k + 1) * agents)); the copies step. It touches only the copies and
+  /// the round's own buffers, so a learner may update meanwhile (a pipelined run).
+  template <class Choose>
+  void act(Choose&& choose) {
+    counting_ = static_cast<int>(std::min<long long>(size(), total_steps_ - steps_));
+    choose(counting_, std::span<int>(joints_));
     copies_->step(joints_, rewards_, status_);
+  }
+
+  /// The second half: `store(k, joint, rewards, status)` sees each counted copy's transition
+  /// while the copy is still where the step left it; the copies whose episode ended are reset
+  /// and handed to `restart(k)`; then the counts move on. Returns the steps counted.
+  template <class Store, class Restart>
+  int hand_over(Store&& store, Restart&& restart) {
+    const int counted = counting_;
+    const auto n = static_cast<std::size_t>(copies_->agents());
     std::fill(ended_.begin(), ended_.end(), StepStatus{});
     for (int k = 0; k < counted; ++k) {
       const auto uk = static_cast<std::size_t>(k);
@@ -87,6 +100,7 @@ class Collector {
   std::unique_ptr<VectorEnvironment> copies_;
   long long total_steps_;
   long long steps_ = 0, episodes_ = 0;
+  int counting_ = 0;  ///< the steps the round between act() and hand_over() counts
   double last_return_;
   std::vector<double> returns_;
   std::vector<int> joints_;

@@ -77,6 +77,11 @@ void Dqn::begin(RunContext& ctx) {
                      TdTarget(def_.gamma, def_.double_dqn),
                      {},
                      {}});
+  if (pipelined()) acting_ = online_.replica();
+}
+
+void Dqn::refresh_acting() {
+  acting_->net().copy_params_from(online_.net());
 }
 
 void Dqn::observe(int copy) {
@@ -85,11 +90,12 @@ void Dqn::observe(int copy) {
 
 // A round's actions are chosen in copy order from the one exploration stream.
 void Dqn::choose(long long first, int counted, std::span<int> joints) {
+  QNetwork& q = pipelined() ? *acting_ : online_;
   const auto agents = static_cast<std::size_t>(collector().copies().agents());
   for (int k = 0; k < collector().size(); ++k) {
     const auto uk = static_cast<std::size_t>(k);
     const double eps = def_.epsilon.at(first + 1 + std::min(k, counted - 1));
-    run_->actions[uk] = epsilon_greedy(online_, collector().copies().env(k), eps, run_->explore);
+    run_->actions[uk] = epsilon_greedy(q, collector().copies().env(k), eps, run_->explore);
     online_.decode_action(run_->actions[uk], joints.subspan(uk * agents, agents));
   }
 }
@@ -208,6 +214,7 @@ const Fields<DqnDef>& dqn_fields() {
     f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
              "the environment's global state, or a one-hot of its tabular state");
     add_collection_keys(f, &DqnDef::collection);
+    add_pipeline_key(f, &DqnDef::collection);
     f.add("max_joint_actions", &DqnDef::max_joint_actions,
           "refuse environments whose joint action space prod_i |A_i| is larger (the network has "
           "one output per joint action)")

@@ -57,6 +57,7 @@ class Dqn final : public StepLearner {
   void choose(long long first, int counted, std::span<int> joints) override;
   void store(int copy, std::span<const int> joint, std::span<const double> rewards,
              StepStatus status) override;
+  void refresh_acting() override;
   void learn(long long step) override;
   ReturnStats evaluate(RunContext& ctx) override;
   double exact_value(ExactPolicyValue& exact, Environment& env) override;
@@ -70,6 +71,7 @@ class Dqn final : public StepLearner {
 
   DqnDef def_;
   QNetwork online_;
+  std::unique_ptr<QNetwork> acting_;  ///< pipelined: the one that chooses
   std::unique_ptr<nn::Network<float>> target_;
   std::unique_ptr<nn::Optimizer<float>> optimizer_;
   struct Run;  ///< what a run keeps between its steps (from begin())

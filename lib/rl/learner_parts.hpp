@@ -166,7 +166,8 @@ void add_target_keys(Fields<Def>& f, std::type_identity_t<TargetUpdater Def::*> 
 /// stream, the run the same for any thread count.
 struct CollectionDef {
   int copies = 1;
-  int threads = 1;  ///< 0: one per core
+  int threads = 1;        ///< 0: one per core
+  bool pipeline = false;  ///< a step learner's collection overlapped with its learning
 };
 
 /// The keys envs and env_threads bound to a CollectionDef member.
@@ -177,6 +178,14 @@ void add_collection_keys(Fields<Def>& f, std::type_identity_t<CollectionDef Def:
   f.add("env_threads", nested(member, &CollectionDef::threads),
         "threads stepping the copies (0: one per core; the results do not change)")
       .in_range(0, 1024);
+}
+
+/// The key pipeline bound to a CollectionDef member (the learners stepped by rl::StepLearner).
+template <class Def>
+void add_pipeline_key(Fields<Def>& f, std::type_identity_t<CollectionDef Def::*> member) {
+  f.add("pipeline", nested(member, &CollectionDef::pipeline),
+        "collect round k + 1 while learning from round k, on the policy one round old (two "
+        "threads where experiment.threads allows; the results do not depend on it)");
 }
 
 /// The training statistics between two curve rows of a Q-learner: mean loss per update and mean

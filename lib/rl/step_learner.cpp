@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "core/overlap.hpp"
+
 namespace marl::rl {
 
 void StepLearner::run(RunContext& ctx) {
@@ -16,9 +18,13 @@ void StepLearner::run(RunContext& ctx) {
   ctx.begin_curve(curve_columns());
 
   // Everything the rest of the run depends on; the copies' episodes are replayed from their
-  // resets.
+  // resets. Pipelined, the round still to learn from.
   const auto state_of_run = [&](StateArchive& a) {
     collector_->state(a);
+    if (pipelined()) {
+      a.counter(pending_counted_, 0, collector_->size(), "pending round");
+      pending_first_ = collector_->steps() - pending_counted_;
+    }
     a.value(policy_value_);
     a.part(last_eval_);
     a.part(*judge_);
@@ -33,29 +39,56 @@ void StepLearner::run(RunContext& ctx) {
     collector_->start();
   }
   for (int k = 0; k < collector_->size(); ++k) observe(k);
+  if (pipelined()) refresh_acting();
 
   const long long total = loop_.total_steps;
-  while (collector_->steps() < total) {
-    const long long first = collector_->steps();
-    const int counted = collector_->round(
-        [&](int counting, std::span<int> joints) { choose(first, counting, joints); },
+  const auto choose_round = [&](long long first) {
+    collector_->act([&](int counting, std::span<int> joints) { choose(first, counting, joints); });
+  };
+  const auto hand_over = [&] {
+    const int counted = collector_->hand_over(
         [&](int k, std::span<const int> joint, std::span<const double> rewards, StepStatus status) {
           store(k, joint, rewards, status);
         },
         [&](int k) { observe(k); });
-    for (long long step = first + 1; step <= first + counted; ++step) {
-      learn(step);
-      // The last step's evaluation waits for the end of its round: it is of the saved policy.
-      if (step % ctx.evaluation().every == 0 && step != total) evaluate_at(ctx, step);
-    }
+    stored(counted);
+    return counted;
+  };
+  const auto checkpoint_if_due = [&] {
     const long long steps = collector_->steps();
-    const bool may_checkpoint = after_round(steps);
-    if (steps == total) evaluate_at(ctx, steps);
-    if (may_checkpoint && steps < total && ctx.checkpoint_due(steps)) {
+    if (steps < total && ctx.checkpoint_due(steps)) {
       ctx.save_checkpoint(steps, [&](StateWriter& w) {
         StateArchive a(w);
         state_of_run(a);
       });
+    }
+  };
+  if (!pipelined()) {
+    while (collector_->steps() < total) {
+      const long long first = collector_->steps();
+      choose_round(first);
+      learn_round(ctx, first, hand_over());
+      checkpoint_if_due();
+    }
+  } else {
+    // Round k + 1 is collected while round k is learned from: the two touch disjoint state (the
+    // copies and the acting networks against the replay, the online networks and the curve), so
+    // one thread doing one after the other gives the same bytes.
+    Overlap overlap(ctx.threads());
+    while (collector_->steps() < total || pending_counted_ > 0) {
+      const long long first = collector_->steps();
+      const bool collect = first < total;
+      overlap.run(
+          [&] {
+            if (collect) choose_round(first);
+          },
+          [&] {
+            if (pending_counted_ > 0) learn_round(ctx, pending_first_, pending_counted_);
+          });
+      pending_first_ = first;
+      pending_counted_ = collect ? hand_over() : 0;
+      if (collect) refresh_acting();
+      checkpoint_if_due();
     }
   }
 
@@ -71,6 +104,17 @@ void StepLearner::run(RunContext& ctx) {
   }
   if (exact_) ctx.set_metric("policy_value", policy_value_);
   report(ctx);
+}
+
+void StepLearner::learn_round(RunContext& ctx, long long first, int counted) {
+  const long long total = loop_.total_steps;
+  for (long long step = first + 1; step <= first + counted; ++step) {
+    learn(step);
+    // The last step's evaluation waits for the end of its round: it is of the saved policy.
+    if (step % ctx.evaluation().every == 0 && step != total) evaluate_at(ctx, step);
+  }
+  after_round(first + counted);
+  if (first + counted == total) evaluate_at(ctx, total);
 }
 
 void StepLearner::evaluate_at(RunContext& ctx, long long step) {

@@ -78,7 +78,13 @@ void check_reference(const ReferenceDef& reference, const Environment& env, cons
 /// learn() in order, as if they had come one after another, each followed by an evaluation when
 /// one is due (every evaluation.every steps); after_round() then ends the round (an update at the
 /// end of a rollout), the last step's evaluation follows it, and a checkpoint is written when one
-/// is due and after_round() allows it.
+/// is due.
+///
+/// Pipelined (`algorithm.pipeline`), round k + 1 is collected while round k is learned from, on
+/// two threads where experiment.threads allows: round k + 1 acts on the acting copy of the
+/// networks, which took the online parameters when round k was handed over (a policy one round
+/// old), and its transitions are stored once round k's learning is done. The result is the same
+/// bytes on one thread and on several; a checkpoint holds the round still to learn from.
 class StepLearner : public Algorithm {
  public:
   void run(RunContext& ctx) final;
@@ -92,7 +98,7 @@ class StepLearner : public Algorithm {
     std::string name;
     double gamma = 0.99;
     long long total_steps = 0;
-    CollectionDef collection;
+    CollectionDef collection;  ///< with `pipeline`
     ReferenceDef reference;
   };
   virtual Loop loop() const = 0;
@@ -112,14 +118,16 @@ class StepLearner : public Algorithm {
   /// Counted copy `copy`'s transition, the copy still where the step left it.
   virtual void store(int copy, std::span<const int> joint, std::span<const double> rewards,
                      StepStatus status) = 0;
+  /// After the round's `counted` transitions are stored and its finished copies reset.
+  virtual void stored(int counted) { (void)counted; }
+  /// Pipelined: the acting copy takes the online parameters (at the start, after a restore and
+  /// after each round's hand-over). choose() acts on the acting copy; learn(), after_round() and
+  /// evaluate() may run meanwhile and touch only the online side.
+  virtual void refresh_acting() {}
   /// What follows environment step `step` (an update when one is due, a target's tick).
   virtual void learn(long long step) { (void)step; }
-  /// The end of a round after `steps` steps; returns whether a checkpoint may be written now
-  /// (a rollout learner: only between rollouts).
-  virtual bool after_round(long long steps) {
-    (void)steps;
-    return true;
-  }
+  /// The end of a round after `steps` steps (a rollout learner's update).
+  virtual void after_round(long long steps) { (void)steps; }
 
   /// The greedy policy's evaluation on the run's evaluation instance.
   virtual ReturnStats evaluate(RunContext& ctx) = 0;
@@ -140,8 +148,12 @@ class StepLearner : public Algorithm {
   /// The run's collector (from begin() on, during run()).
   Collector& collector() { return *collector_; }
   const Collector& collector() const { return *collector_; }
+  /// Whether the run is pipelined (from begin() on).
+  bool pipelined() const { return loop_.collection.pipeline; }
 
  private:
+  /// The learning of the round of `counted` steps after step `first`, its evaluations included.
+  void learn_round(RunContext& ctx, long long first, int counted);
   void evaluate_at(RunContext& ctx, long long step);
   void report(RunContext& ctx) const;
 
@@ -149,6 +161,9 @@ class StepLearner : public Algorithm {
   std::unique_ptr<ExactPolicyValue> exact_;
   std::unique_ptr<ConvergenceJudge> judge_;
   Loop loop_;
+  /// Pipelined: the round collected and stored but not yet learned from.
+  long long pending_first_ = 0;
+  int pending_counted_ = 0;
   ReturnStats last_eval_;
   double policy_value_ = std::numeric_limits<double>::quiet_NaN();
 };

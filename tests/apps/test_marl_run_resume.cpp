@@ -150,6 +150,23 @@ std::vector<Learner> learners() {
                  "evaluation.episodes=20 experiment.checkpoint_every=1500 algorithm.envs=3 "
                  "algorithm.env_threads=2",
        5},
+      // Pipelined (round k + 1 collected while round k is learned from, on two threads where
+      // there are): a checkpoint holds the round still to learn from, and the pg one a rollout
+      // part-way.
+      {"dqn-pipeline",
+       configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
+                 "experiment.checkpoint_every=2500 algorithm.envs=3 algorithm.pipeline=true",
+       6},
+      {"vdn-pipeline", team + " algorithm.envs=3 algorithm.pipeline=true", 8},
+      {"qmix-pipeline",
+       configs + "two_step.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
+                 "algorithm.envs=2 algorithm.pipeline=true",
+       5},
+      {"pg-pipeline",
+       configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "
+                 "evaluation.episodes=20 experiment.checkpoint_every=1500 algorithm.envs=3 "
+                 "algorithm.pipeline=true",
+       5},
       {"pg-centralized",
        configs +
            "pg_two_step.yaml algorithm.execution=centralized experiment.checkpoint_every=3000",

@@ -18,10 +18,11 @@ template <class Env, class Model>
 RunContext* run(PolicyGradient& learner, const std::shared_ptr<const Model>& model,
                 std::uint64_t seed, const std::filesystem::path& dir, EvaluationSettings evaluation,
                 std::unique_ptr<Env>& env, std::unique_ptr<RngStreams>& rngs,
-                std::unique_ptr<RunContext>& ctx) {
+                std::unique_ptr<RunContext>& ctx, int threads = 1) {
   env = std::make_unique<Env>(model);
   rngs = std::make_unique<RngStreams>(seed);
   ctx = std::make_unique<RunContext>(*env, *rngs, evaluation, dir, nullptr);
+  ctx->set_threads(threads);
   ctx->set_environment_factory([model] { return std::make_unique<Env>(model); });
   learner.run(*ctx);
   ctx->finish();
@@ -98,35 +99,39 @@ TEST(PolicyGradient, TwoStepGameReachesEight) {
 
 // Four copies of the game collected together, rollouts of 16 rounds (the 64 steps of an update
 // above): the optimum on every seed, and the same run, curve and networks bit for bit, on one
-// thread and on two.
+// thread and on two; pipelined (the first round of each rollout chosen before the update of the
+// one before), the optimum too, another run, and again the same on one thread and on two.
 TEST(PolicyGradient, CopiesOfTheEnvironmentReachEightTheSameOnAnyThreadCount) {
   const auto model = std::make_shared<const MatrixGameModel>(
       load_matrix_game(testing::source_dir() / "configs/games/two_step.yaml"), 1);
   MatrixGameEnv probe(model);
   for (std::uint64_t seed : {0, 1}) {
-    std::string first;
-    for (int threads : {1, 2}) {
-      PolicyGradientDef def = two_step_def(true);
-      def.rollout_steps = 16;
-      def.collection = {4, threads};
-      PolicyGradient learner(probe, def);
-      testing::TempDir dir;
-      std::unique_ptr<MatrixGameEnv> env;
-      std::unique_ptr<RngStreams> rngs;
-      std::unique_ptr<RunContext> ctx;
-      run(learner, model, seed, dir.path(), {1, 1000}, env, rngs, ctx);
-      EXPECT_NEAR(testing::metric(*ctx, "policy_value"), 0.99 * 8, 1e-9) << "seed " << seed;
-      EXPECT_EQ(testing::metric(*ctx, "steps"), 20000);
-      const std::string run_bytes = testing::read_text(dir.path() / "curves.csv") +
-                                    testing::read_text(dir.path() / "model.bin") +
-                                    testing::read_text(dir.path() / "critic.bin");
-      ASSERT_NE(run_bytes.find("\n20000,"), std::string::npos) << "a curve to the last step";
-      if (threads == 1) {
-        first = run_bytes;
-      } else {
-        EXPECT_EQ(run_bytes, first) << "seed " << seed;
+    std::string first[2];
+    for (bool pipeline : {false, true}) {
+      for (int threads : {1, 2}) {
+        PolicyGradientDef def = two_step_def(true);
+        def.rollout_steps = 16;
+        def.collection = {4, threads, pipeline};
+        PolicyGradient learner(probe, def);
+        testing::TempDir dir;
+        std::unique_ptr<MatrixGameEnv> env;
+        std::unique_ptr<RngStreams> rngs;
+        std::unique_ptr<RunContext> ctx;
+        run(learner, model, seed, dir.path(), {1, 1000}, env, rngs, ctx, threads);
+        EXPECT_NEAR(testing::metric(*ctx, "policy_value"), 0.99 * 8, 1e-9) << "seed " << seed;
+        EXPECT_EQ(testing::metric(*ctx, "steps"), 20000);
+        const std::string run_bytes = testing::read_text(dir.path() / "curves.csv") +
+                                      testing::read_text(dir.path() / "model.bin") +
+                                      testing::read_text(dir.path() / "critic.bin");
+        ASSERT_NE(run_bytes.find("\n20000,"), std::string::npos) << "a curve to the last step";
+        if (threads == 1) {
+          first[pipeline] = run_bytes;
+        } else {
+          EXPECT_EQ(run_bytes, first[pipeline]) << "seed " << seed << ", pipeline " << pipeline;
+        }
       }
     }
+    EXPECT_NE(first[0], first[1]) << "seed " << seed;
   }
 }
 

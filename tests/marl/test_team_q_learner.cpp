@@ -27,10 +27,12 @@ struct Outcome {
 
 template <class Env, class Model>
 Outcome run(TeamQLearner& learner, const std::shared_ptr<const Model>& model, std::uint64_t seed,
-            const std::filesystem::path& dir, EvaluationSettings evaluation = {50, 1000}) {
+            const std::filesystem::path& dir, EvaluationSettings evaluation = {50, 1000},
+            int threads = 1) {
   Env env(model);
   const RngStreams rngs(seed);
   RunContext ctx(env, rngs, evaluation, dir, nullptr);
+  ctx.set_threads(threads);
   ctx.set_environment_factory([&] { return std::make_unique<Env>(model); });
   learner.run(ctx);
   ctx.finish();
@@ -89,26 +91,30 @@ INSTANTIATE_TEST_SUITE_P(Mixings, TeamLearnerOnRendezvous, ::testing::Values("iq
                          });
 
 // VDN collecting from four copies of Rendezvous at once: the optimum still, and the same run on
-// one thread and on two.
+// one thread and on two; pipelined (acting one round behind the updates), the optimum too,
+// another run, and again the same on one thread and on two.
 TEST(TeamQLearner, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
   const auto model = fully_observed_rendezvous();
   Rendezvous probe(model);
-  std::string first;
-  for (int threads : {1, 2}) {
-    TeamQDef def = rendezvous_def("vdn");
-    def.collection = {4, threads};
-    TeamQLearner learner(probe, def);
-    testing::TempDir dir;
-    const Outcome o = run<Rendezvous>(learner, model, 0, dir.path());
-    EXPECT_NEAR(o.policy_value, o.optimal_value, 0.02) << threads << " threads";
-    const std::string curve = testing::read_text(dir.path() / "curves.csv");
-    ASSERT_NE(curve.find("\n40000,"), std::string::npos) << "a curve to the last step";
-    if (threads == 1) {
-      first = curve;
-    } else {
-      EXPECT_EQ(curve, first);
+  std::string first[2];
+  for (bool pipeline : {false, true}) {
+    for (int threads : {1, 2}) {
+      TeamQDef def = rendezvous_def("vdn");
+      def.collection = {4, threads, pipeline};
+      TeamQLearner learner(probe, def);
+      testing::TempDir dir;
+      const Outcome o = run<Rendezvous>(learner, model, 0, dir.path(), {50, 1000}, threads);
+      EXPECT_NEAR(o.policy_value, o.optimal_value, 0.02) << threads << " threads";
+      const std::string curve = testing::read_text(dir.path() / "curves.csv");
+      ASSERT_NE(curve.find("\n40000,"), std::string::npos) << "a curve to the last step";
+      if (threads == 1) {
+        first[pipeline] = curve;
+      } else {
+        EXPECT_EQ(curve, first[pipeline]) << "pipeline " << pipeline;
+      }
     }
   }
+  EXPECT_NE(first[0], first[1]);
 }
 
 // configs/team/two_step_qmix.yaml: uniform exploration throughout, as in the paper's section 6.1.

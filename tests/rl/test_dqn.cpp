@@ -40,12 +40,13 @@ DqnDef small_dqn() {
 // DQN with `def` on the textbook grid world from `seed`, its run folder in `dir`: the exact value
 // of its greedy policy and V*.
 std::pair<double, double> gridworld_run(const DqnDef& def, std::uint64_t seed,
-                                        const std::filesystem::path& dir) {
+                                        const std::filesystem::path& dir, int threads = 1) {
   auto model = testing::textbook_world();
   GridWorld env(model);
   Dqn dqn(env, def);
   const RngStreams rngs(seed);
   RunContext ctx(env, rngs, EvaluationSettings{100, 1000}, dir, nullptr);
+  ctx.set_threads(threads);
   ctx.set_environment_factory([&] { return std::make_unique<decltype(env)>(model); });
   dqn.run(ctx);
   ctx.finish();
@@ -67,27 +68,28 @@ TEST(Dqn, ReachesTheOptimumOnGridWorld) {
 }
 
 // Four copies of the grid world collected together: the same optimum, and the same run (curve
-// and network, bit for bit) on one thread and on two.
+// and network, bit for bit) on one thread and on two; pipelined (acting one round behind the
+// updates), the optimum too, another run, and again the same on one thread and on two.
 TEST(Dqn, CopiesOfTheEnvironmentReachTheOptimumTheSameOnAnyThreadCount) {
-  std::string first_curve, first_model;
-  for (int threads : {1, 2}) {
-    DqnDef def = small_dqn();
-    def.collection = {4, threads};
-    testing::TempDir dir;
-    const auto [value, optimum] = gridworld_run(def, 0, dir.path());
-    EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << threads << " threads";
-    const std::string curve = testing::read_text(dir.path() / "curves.csv");
-    const std::string weights = testing::read_text(dir.path() / "model.bin");
-    ASSERT_NE(curve.find("\n30000,"), std::string::npos) << "a curve to the last step";
-    ASSERT_FALSE(weights.empty());
-    if (threads == 1) {
-      first_curve = curve;
-      first_model = weights;
-    } else {
-      EXPECT_EQ(curve, first_curve);
-      EXPECT_EQ(weights, first_model);
+  std::string first[2];
+  for (bool pipeline : {false, true}) {
+    for (int threads : {1, 2}) {
+      DqnDef def = small_dqn();
+      def.collection = {4, threads, pipeline};
+      testing::TempDir dir;
+      const auto [value, optimum] = gridworld_run(def, 0, dir.path(), threads);
+      EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum)) << threads << " threads";
+      const std::string curve = testing::read_text(dir.path() / "curves.csv");
+      ASSERT_NE(curve.find("\n30000,"), std::string::npos) << "a curve to the last step";
+      const std::string bytes = curve + testing::read_text(dir.path() / "model.bin");
+      if (threads == 1) {
+        first[pipeline] = bytes;
+      } else {
+        EXPECT_EQ(bytes, first[pipeline]) << "pipeline " << pipeline;
+      }
     }
   }
+  EXPECT_NE(first[0], first[1]);
 }
 
 // The short Rendezvous setting of configs/dqn_rendezvous.yaml: a network of 12% of the tabular
