@@ -80,11 +80,33 @@ void Conv2D<T>::initialize(InitScheme scheme, Rng& rng) {
 }
 
 template <class T>
+void Conv2D<T>::set_layouts(bool input_position_major, bool output_position_major) {
+  input_pm_ = input_position_major;
+  output_pm_ = output_position_major;
+  const int k = def_.kernel;
+  if (input_pm_) {
+    index_ = kernels::ConvIndex::position_major(padded_.channels, padded_.height, padded_.width, k,
+                                                def_.stride);
+  }
+  if (output_pm_) {
+    back_index_ = kernels::ConvIndex::position_major(def_.filters, out_h_ + 2 * (k - 1),
+                                                     out_w_ + 2 * (k - 1), k, 1);
+  }
+}
+
+template <class T>
 const T* Conv2D<T>::padded(const T* x) {
   const int p = def_.padding;
   if (p == 0) return x;
   const int H = input_.height, W = input_.width, Hp = padded_.height, Wp = padded_.width;
   std::fill(image_.begin(), image_.end(), T(0));
+  if (input_pm_) {
+    const int C = input_.channels;
+    for (int h = 0; h < H; ++h) {
+      std::copy(x + h * W * C, x + (h + 1) * W * C, image_.data() + ((h + p) * Wp + p) * C);
+    }
+    return image_.data();
+  }
   for (int c = 0; c < input_.channels; ++c) {
     for (int h = 0; h < H; ++h) {
       const T* row = x + (c * H + h) * W;
@@ -106,15 +128,30 @@ const T* Conv2D<T>::packed_weights() {
 }
 
 template <class T>
-bool Conv2D<T>::find_constant_channels(const T* image) {
-  if (def_.padding > 0) return false;  // the padding makes a constant plane vary at its edges
+bool Conv2D<T>::find_constant_channels(const T* image, Eigen::Index s) {
+  // The padding makes a constant plane vary at its edges; a position-major input is a layer's
+  // output, whose planes are seldom constant.
+  if (def_.padding > 0 || input_pm_) return false;
   const int HW = input_.height * input_.width;
+  const auto C = static_cast<std::size_t>(input_.channels);
   bool any = false;
-  for (int c = 0; c < input_.channels; ++c) {
-    constant_[static_cast<std::size_t>(c)] = kernels::all_equal(image + c * HW, HW);
-    any = any || constant_[static_cast<std::size_t>(c)];
+  for (std::size_t c = 0; c < C; ++c) {
+    constant_[c] = kernels::all_equal(image + c * HW, HW);
+    any = any || constant_[c];
   }
+  const auto at = static_cast<std::size_t>(s) * C;
+  if (constant_of_samples_.size() < at + C) constant_of_samples_.resize(at + C);
+  std::copy(constant_.begin(), constant_.end(), constant_of_samples_.begin() + at);
   return any;
+}
+
+template <class T>
+bool Conv2D<T>::recall_constant_channels(Eigen::Index s) {
+  if (def_.padding > 0 || input_pm_) return false;
+  const auto C = static_cast<std::size_t>(input_.channels);
+  const auto from = constant_of_samples_.begin() + static_cast<std::ptrdiff_t>(s) * C;
+  std::copy(from, from + static_cast<std::ptrdiff_t>(C), constant_.begin());
+  return std::find(constant_.begin(), constant_.end(), char{1}) != constant_.end();
 }
 
 template <class T>
@@ -136,10 +173,10 @@ const kernels::ConvIndex& Conv2D<T>::varying_index() {
 }
 
 template <class T>
-void Conv2D<T>::correlate_sample(const T* image, const T* wt, const T* bias) {
-  if (!find_constant_channels(image)) {
-    return kernels::correlate(index_, image, wt, bias, fp_, hwc_.data());
-  }
+void Conv2D<T>::correlate_sample(const T* image, Eigen::Index s, const T* wt, const T* bias,
+                                 T* out) {
+  if (!find_constant_channels(image, s))
+    return kernels::correlate(index_, image, wt, bias, fp_, out);
   const int kk = def_.kernel * def_.kernel, HW = input_.height * input_.width;
   const kernels::ConvIndex& index = varying_index();
   if (!varying_wt_valid_) {
@@ -166,25 +203,23 @@ void Conv2D<T>::correlate_sample(const T* image, const T* wt, const T* bias) {
     const T* sums = channel_sums_.data() + c * fp_;
     for (Eigen::Index f = 0; f < fp_; ++f) folded_bias_[static_cast<std::size_t>(f)] += v * sums[f];
   }
-  kernels::correlate(index, image, varying_wt_.data(), folded_bias_.data(), fp_, hwc_.data());
+  kernels::correlate(index, image, varying_wt_.data(), folded_bias_.data(), fp_, out);
 }
 
 template <class T>
-void Conv2D<T>::add_weight_gradient(const T* image, T* dwt) {
-  if (!find_constant_channels(image)) {
-    return kernels::add_weight_gradient(index_, image, dz_.data(), fp_, dwt);
-  }
+void Conv2D<T>::add_weight_gradient(const T* image, Eigen::Index s, const T* dz, T* dwt) {
+  if (!recall_constant_channels(s))
+    return kernels::add_weight_gradient(index_, image, dz, fp_, dwt);
   if (varying_dwt_open_ && constant_ != varying_of_) flush_varying_gradient(dwt);
   const kernels::ConvIndex& index = varying_index();
   if (!varying_dwt_open_) {
     varying_dwt_.assign(static_cast<std::size_t>(index.patch() * fp_), T(0));
     varying_dwt_open_ = true;
   }
-  kernels::add_weight_gradient(index, image, dz_.data(), fp_, varying_dwt_.data());
+  kernels::add_weight_gradient(index, image, dz, fp_, varying_dwt_.data());
   std::fill(dz_sums_.begin(), dz_sums_.end(), T(0));
   for (int p = 0; p < positions_; ++p) {
-    for (Eigen::Index f = 0; f < fp_; ++f)
-      dz_sums_[static_cast<std::size_t>(f)] += dz_[p * fp_ + f];
+    for (Eigen::Index f = 0; f < fp_; ++f) dz_sums_[static_cast<std::size_t>(f)] += dz[p * fp_ + f];
   }
   // Per channel for now; backward spreads the sums over the channel's kernel elements once.
   const int HW = input_.height * input_.width;
@@ -216,9 +251,20 @@ void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
   // The weights may have changed since the last forward: what is made from them is made again
   // when a sample first needs it.
   channel_sums_valid_ = varying_wt_valid_ = false;
+  const int F = def_.filters;
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
-    correlate_sample(padded(x.col(s).data()), wt, bias);
-    kernels::to_channel_major(hwc_.data(), def_.filters, positions_, fp_, y.col(s).data());
+    T* out = y.col(s).data();
+    // A position-major output with whole packets of filters is the kernel's own layout.
+    if (output_pm_ && fp_ == F) {
+      correlate_sample(padded(x.col(s).data()), s, wt, bias, out);
+      continue;
+    }
+    correlate_sample(padded(x.col(s).data()), s, wt, bias, hwc_.data());
+    if (!output_pm_) {
+      kernels::to_channel_major(hwc_.data(), F, positions_, fp_, out);
+      continue;
+    }
+    for (int p = 0; p < positions_; ++p) std::copy_n(hwc_.data() + p * fp_, F, out + p * F);
   }
   apply_activation<T>(def_.activation, static_cast<T>(def_.leaky_slope), y);
 }
@@ -233,9 +279,19 @@ void Conv2D<T>::backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> d
   Eigen::Map<Vector<T>> db(dw_ + static_cast<std::size_t>(F) * patch_, F);
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
     const T* g = dy.col(s).data();
-    db += Eigen::Map<const Matrix<T>>(g, positions_, F).colwise().sum().transpose();
-    kernels::to_position_major(g, F, positions_, fp_, dz_.data());
-    add_weight_gradient(padded(x.col(s).data()), dwt);
+    const T* dz = dz_.data();
+    if (!output_pm_) {
+      db += Eigen::Map<const Matrix<T>>(g, positions_, F).colwise().sum().transpose();
+      kernels::to_position_major(g, F, positions_, fp_, dz_.data());
+    } else {
+      db += Eigen::Map<const Matrix<T>>(g, F, positions_).rowwise().sum();
+      if (fp_ == F) {
+        dz = g;
+      } else {
+        for (int p = 0; p < positions_; ++p) std::copy_n(g + p * F, F, dz_.data() + p * fp_);
+      }
+    }
+    add_weight_gradient(padded(x.col(s).data()), s, dz, dwt);
   }
   flush_varying_gradient(dwt);
   if (def_.padding == 0) {
@@ -279,16 +335,37 @@ void Conv2D<T>::input_gradient_by_correlation(MutRef<T> dy, MutRef<T> dx) {
   std::fill(dy_padded_.begin(), dy_padded_.end(), T(0));
   for (Eigen::Index s = 0; s < dy.cols(); ++s) {
     const T* g = dy.col(s).data();
-    for (int f = 0; f < F; ++f) {
+    if (output_pm_) {
       for (int h = 0; h < out_h_; ++h) {
-        const T* row = g + (f * out_h_ + h) * out_w_;
-        std::copy(row, row + out_w_, dy_padded_.data() + (f * Hg + h + k - 1) * Wg + k - 1);
+        std::copy_n(g + h * out_w_ * F, out_w_ * F,
+                    dy_padded_.data() + ((h + k - 1) * Wg + k - 1) * F);
       }
+    } else {
+      for (int f = 0; f < F; ++f) {
+        for (int h = 0; h < out_h_; ++h) {
+          const T* row = g + (f * out_h_ + h) * out_w_;
+          std::copy(row, row + out_w_, dy_padded_.data() + (f * Hg + h + k - 1) * Wg + k - 1);
+        }
+      }
+    }
+    T* out = dx.col(s).data();
+    // Unpadded, with whole packets of channels, a position-major input's gradient is the
+    // kernel's own output.
+    if (input_pm_ && p == 0 && cp_ == C) {
+      kernels::correlate<T>(back_index_, dy_padded_.data(), w_rotated_.data(), nullptr, cp_, out);
+      continue;
     }
     kernels::correlate<T>(back_index_, dy_padded_.data(), w_rotated_.data(), nullptr, cp_,
                           dx_hwc_.data());
     // dx_hwc is position-major over the padded input; the padding's gradients are dropped.
-    T* out = dx.col(s).data();
+    if (input_pm_) {
+      for (int h = 0; h < H; ++h) {
+        for (int w = 0; w < W; ++w) {
+          std::copy_n(dx_hwc_.data() + ((h + p) * Wp + w + p) * cp_, C, out + (h * W + w) * C);
+        }
+      }
+      continue;
+    }
     if (p == 0) {
       kernels::to_channel_major(dx_hwc_.data(), C, H * W, cp_, out);
       continue;

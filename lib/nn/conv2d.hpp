@@ -44,6 +44,10 @@ class Conv2D final : public Layer<T> {
   }
   void bind(T* params, T* grads) override;
   void initialize(InitScheme scheme, Rng& rng) override;
+  // Stride 1 only: the scatter of a strided layer's input gradient is channel-major.
+  bool reads_position_major() const override { return def_.stride == 1; }
+  bool writes_position_major() const override { return def_.stride == 1; }
+  void set_layouts(bool input_position_major, bool output_position_major) override;
   void forward(ConstRef<T> x, MutRef<T> y) override;
   void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) override;
 
@@ -54,15 +58,18 @@ class Conv2D final : public Layer<T> {
   /// The weights (patch x fp, row-major) and bias (fp) with the filters padded to fp: the
   /// layer's own parameters when the filters fill whole packets.
   const T* packed_weights();
-  /// Marks the constant channels of one (unpadded) image in constant_; whether it has any.
-  bool find_constant_channels(const T* image);
+  /// Marks the constant channels of sample `s`'s (unpadded) image in constant_, and remembers
+  /// them for the backward of this forward; whether it has any.
+  bool find_constant_channels(const T* image, Eigen::Index s);
+  /// The backward's: constant_ as the forward found it for sample `s`; whether it has any.
+  bool recall_constant_channels(Eigen::Index s);
   /// The patch offsets of the channels constant_ does not mark (the cached set if unchanged).
   const kernels::ConvIndex& varying_index();
   /// Correlates one sample, its constant channels folded into the bias (see above).
-  void correlate_sample(const T* image, const T* wt, const T* bias);
-  /// Adds one sample's weight gradient; its constant channels' go to constant_dw_, from the sums
-  /// of dz_.
-  void add_weight_gradient(const T* image, T* dwt);
+  void correlate_sample(const T* image, Eigen::Index s, const T* wt, const T* bias, T* out);
+  /// Adds one sample's weight gradient from its output gradient `dz` (positions x fp,
+  /// position-major); its constant channels' go to constant_dw_, from the sums of dz.
+  void add_weight_gradient(const T* image, Eigen::Index s, const T* dz, T* dwt);
   /// dwt += varying_dwt_, the rows of the varying channels the latter holds.
   void flush_varying_gradient(T* dwt);
   void input_gradient_by_correlation(MutRef<T> dy, MutRef<T> dx);
@@ -76,6 +83,7 @@ class Conv2D final : public Layer<T> {
   Shape padded_;   ///< the input with its padding
   Eigen::Index fp_;
   kernels::ConvIndex index_;  ///< the forward's and the weight gradient's, on padded inputs
+  bool input_pm_ = false, output_pm_ = false;  ///< position-major input, output (layer.hpp)
   T* w_ = nullptr;
   T* dw_ = nullptr;
   Buffer image_, wt_, hwc_, dz_, dwt_;
@@ -86,6 +94,7 @@ class Conv2D final : public Layer<T> {
   Buffer channel_sums_, folded_bias_, varying_wt_, varying_dwt_, dz_sums_, constant_dw_;
   kernels::ConvIndex varying_index_;
   std::vector<char> constant_, varying_of_;  ///< per channel: this sample's, and the cached set
+  std::vector<char> constant_of_samples_;    ///< the last forward's constant_, sample-major
   bool varying_cached_ = false, varying_wt_valid_ = false, varying_dwt_open_ = false;
   bool channel_sums_valid_ = false;
   // The input gradient of a stride-1 layer as a correlation (see above); the outputs are

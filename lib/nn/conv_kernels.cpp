@@ -113,6 +113,22 @@ ConvIndex ConvIndex::of(int channels, int height, int width, int kernel, int str
   return index;
 }
 
+ConvIndex ConvIndex::position_major(int channels, int height, int width, int kernel, int stride) {
+  ConvIndex index;
+  for (int c = 0; c < channels; ++c) {
+    for (int ki = 0; ki < kernel; ++ki) {
+      for (int kj = 0; kj < kernel; ++kj) index.offsets.push_back((ki * width + kj) * channels + c);
+    }
+  }
+  const int out_h = (height - kernel) / stride + 1, out_w = (width - kernel) / stride + 1;
+  for (int oh = 0; oh < out_h; ++oh) {
+    for (int ow = 0; ow < out_w; ++ow) {
+      index.bases.push_back((oh * width + ow) * stride * channels);
+    }
+  }
+  return index;
+}
+
 template <class T>
 Index whole_packets(Index count) {
   constexpr Index L = kLanes<T>;
@@ -192,6 +208,28 @@ void max_pool(const T* in, Index cp, int height, int width, int size, int stride
   }
 }
 
+template <class T>
+void max_pool_tiled_gradient(const T* dy, const T* first, Index cp, int height, int width, int size,
+                             T* dx) {
+  using P = Packet<T>;
+  constexpr Index L = kLanes<T>;
+  const int out_h = height / size, out_w = width / size;
+  const P zero = ei::pset1<P>(T(0));
+  for (int oh = 0; oh < out_h; ++oh) {
+    for (int ow = 0; ow < out_w; ++ow, dy += cp, first += cp) {
+      T* corner = dx + (oh * width + ow) * size * cp;
+      for (Index c = 0; c < cp; c += L) {
+        const P g = ei::ploadu<P>(dy + c), at = ei::ploadu<P>(first + c);
+        for (int e = 0; e < size * size; ++e) {
+          const P mine = ei::pcmp_eq(at, ei::pset1<P>(static_cast<T>(e)));
+          ei::pstoreu(corner + ((e / size) * width + e % size) * cp + c,
+                      ei::pselect(mine, g, zero));
+        }
+      }
+    }
+  }
+}
+
 #define MARL_CONV_KERNELS(T)                                                             \
   template Index whole_packets<T>(Index);                                                \
   template void correlate<T>(const ConvIndex&, const T*, const T*, const T*, Index, T*); \
@@ -199,7 +237,8 @@ void max_pool(const T* in, Index cp, int height, int width, int size, int stride
   template bool all_equal<T>(const T*, Index);                                           \
   template void to_position_major<T>(const T*, Index, Index, Index, T*);                 \
   template void to_channel_major<T>(const T*, Index, Index, Index, T*);                  \
-  template void max_pool<T>(const T*, Index, int, int, int, int, T*, T*);
+  template void max_pool<T>(const T*, Index, int, int, int, int, T*, T*);                \
+  template void max_pool_tiled_gradient<T>(const T*, const T*, Index, int, int, int, T*);
 MARL_CONV_KERNELS(float)
 MARL_CONV_KERNELS(double)
 #undef MARL_CONV_KERNELS

@@ -25,6 +25,9 @@ struct ConvIndex {
   /// A `kernel` x `kernel` window with `stride` over a channels x height x width image, without
   /// padding (a padded layer pads a copy of its input first).
   static ConvIndex of(int channels, int height, int width, int kernel, int stride);
+  /// The same window over a position-major image (element (c, h, w) at (h * width + w) *
+  /// channels + c); the patch elements keep their order, so the weights do not change.
+  static ConvIndex position_major(int channels, int height, int width, int kernel, int stride);
   int patch() const { return static_cast<int>(offsets.size()); }
   int positions() const { return static_cast<int>(bases.size()); }
 };
@@ -62,5 +65,13 @@ void to_channel_major(const T* hwc, Index channels, Index positions, Index cp, T
 /// A window whose first element is NaN has that NaN as its maximum; a later NaN is passed over.
 template <class T>
 void max_pool(const T* in, Index cp, int height, int width, int size, int stride, T* out, T* first);
+
+/// The input gradient of max_pool for windows that tile the input (stride = size, height and
+/// width multiples of it), both position-major with cp channels: each input element is in one
+/// window and gets that window's output gradient `dy` where `first` names it, else 0. Every
+/// element of dx (height * width x cp) is written once, a packet of channels at a time.
+template <class T>
+void max_pool_tiled_gradient(const T* dy, const T* first, Index cp, int height, int width, int size,
+                             T* dx);
 
 }  // namespace marl::nn::kernels

@@ -33,6 +33,16 @@ class Layer {
   virtual void initialize(InitScheme /*scheme*/, Rng& /*rng*/) {}
   virtual void reserve(int /*batch*/) {}
 
+  /// Position-major activations between two layers that both work position-major (element
+  /// (p, c) of an image at p * channels + c instead of c * positions + p), which saves the
+  /// transposes on either side: whether this layer can read its input so, and write its output
+  /// so. The network asks for a position-major output only where the next layer reads it; its
+  /// input, and what a dense layer reads, stay channel-major.
+  virtual bool reads_position_major() const { return false; }
+  virtual bool writes_position_major() const { return false; }
+  /// Called once by the network, before any forward, where either is position-major.
+  virtual void set_layouts(bool /*input_position_major*/, bool /*output_position_major*/) {}
+
   /// y = layer(x), one column per sample.
   virtual void forward(ConstRef<T> x, MutRef<T> y) = 0;
   /// From dy = dL/dy for the last forward(x) -> y: adds the parameter gradients to the bound

@@ -53,6 +53,17 @@ Network<T>::Network(const NetworkDef& spec, Shape input, int outputs)
     layers_.push_back(entries[i].builder->template make<T>(shapes_[i]));
     total += static_cast<std::size_t>(layers_.back()->num_params());
   }
+  // Between two layers that both can, the activations are position-major (layer.hpp).
+  bool input_position_major = false;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const bool output_position_major = i + 1 < layers_.size() &&
+                                       layers_[i]->writes_position_major() &&
+                                       layers_[i + 1]->reads_position_major();
+    if (input_position_major || output_position_major) {
+      layers_[i]->set_layouts(input_position_major, output_position_major);
+    }
+    input_position_major = output_position_major;
+  }
   params_ = Vector<T>::Zero(static_cast<Eigen::Index>(total));
   grads_ = Vector<T>::Zero(static_cast<Eigen::Index>(total));
   bind_layers();

@@ -46,28 +46,53 @@ template <class T>
 void MaxPool<T>::forward(ConstRef<T> x, MutRef<T> y) {
   reserve(static_cast<int>(x.cols()));
   const int C = input_.channels, HW = input_.height * input_.width, O = out_h_ * out_w_;
+  // Position-major neighbours with whole packets of channels are read and written in place.
+  const bool read_in_place = input_pm_ && cp_ == C, write_in_place = output_pm_ && cp_ == C;
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
-    kernels::to_position_major(x.col(s).data(), C, HW, cp_, in_hwc_.data());
-    kernels::max_pool(in_hwc_.data(), cp_, input_.height, input_.width, size_, stride_,
-                      out_hwc_.data(), first_.data() + s * O * cp_);
-    kernels::to_channel_major(out_hwc_.data(), C, O, cp_, y.col(s).data());
+    const T* in = read_in_place ? x.col(s).data() : in_hwc_.data();
+    if (!input_pm_) {
+      kernels::to_position_major(x.col(s).data(), C, HW, cp_, in_hwc_.data());
+    } else if (!read_in_place) {
+      for (int p = 0; p < HW; ++p)
+        std::copy_n(x.col(s).data() + p * C, C, in_hwc_.data() + p * cp_);
+    }
+    T* out = write_in_place ? y.col(s).data() : out_hwc_.data();
+    kernels::max_pool(in, cp_, input_.height, input_.width, size_, stride_, out,
+                      first_.data() + s * O * cp_);
+    if (!output_pm_) {
+      kernels::to_channel_major(out_hwc_.data(), C, O, cp_, y.col(s).data());
+    } else if (!write_in_place) {
+      for (int o = 0; o < O; ++o)
+        std::copy_n(out_hwc_.data() + o * cp_, C, y.col(s).data() + o * C);
+    }
   }
 }
 
 template <class T>
 void MaxPool<T>::backward(ConstRef<T> x, ConstRef<T>, MutRef<T> dy, MutRef<T> dx, bool need_dx) {
   if (!need_dx) return;
+  const int C = input_.channels, H = input_.height, W = input_.width, O = out_h_ * out_w_;
+  // Tiling windows between position-major neighbours with whole packets: one vectorised pass.
+  if (input_pm_ && output_pm_ && cp_ == C && stride_ == size_ && H % size_ == 0 && W % size_ == 0) {
+    for (Eigen::Index s = 0; s < x.cols(); ++s) {
+      kernels::max_pool_tiled_gradient(dy.col(s).data(), first_.data() + s * O * cp_, cp_, H, W,
+                                       size_, dx.col(s).data());
+    }
+    return;
+  }
   dx.setZero();
-  const int W = input_.width, O = out_h_ * out_w_;
+  // Where element (c, position) of the input and of the output lie in their layouts.
+  const int in_c = input_pm_ ? 1 : H * W, in_p = input_pm_ ? C : 1;
+  const int out_c = output_pm_ ? 1 : O, out_p = output_pm_ ? C : 1;
   for (Eigen::Index s = 0; s < x.cols(); ++s) {
     const T* first = first_.data() + s * O * cp_;
     const T* g = dy.col(s).data();
     T* d = dx.col(s).data();
     for (int o = 0; o < O; ++o) {
       const int corner = (o / out_w_) * stride_ * W + (o % out_w_) * stride_;
-      for (int c = 0; c < input_.channels; ++c) {
+      for (int c = 0; c < C; ++c) {
         const int e = static_cast<int>(first[o * cp_ + c]);
-        d[c * input_.height * W + corner + (e / size_) * W + e % size_] += g[c * O + o];
+        d[c * in_c + (corner + (e / size_) * W + e % size_) * in_p] += g[c * out_c + o * out_p];
       }
     }
   }

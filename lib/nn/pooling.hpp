@@ -10,7 +10,7 @@ namespace marl::nn {
 /// Max pooling per channel over size x size windows (stride defaults to the size: windows do not
 /// overlap). The gradient goes to the first maximum of each window (row by row). The forward
 /// runs position-major, a packet of channels per load (conv_kernels.hpp), between two
-/// transposes.
+/// transposes where its neighbours are channel-major.
 struct MaxPoolDef {
   int size = 0;
   int stride = 0;  ///< 0: the window size
@@ -25,6 +25,12 @@ class MaxPool final : public Layer<T> {
 
   Shape output_shape() const override { return {input_.channels, out_h_, out_w_}; }
   void reserve(int batch) override;
+  bool reads_position_major() const override { return true; }
+  bool writes_position_major() const override { return true; }
+  void set_layouts(bool input_position_major, bool output_position_major) override {
+    input_pm_ = input_position_major;
+    output_pm_ = output_position_major;
+  }
   void forward(ConstRef<T> x, MutRef<T> y) override;
   void backward(ConstRef<T> x, ConstRef<T> y, MutRef<T> dy, MutRef<T> dx, bool need_dx) override;
 
@@ -32,8 +38,9 @@ class MaxPool final : public Layer<T> {
   int size_, stride_;
   Shape input_;
   int out_h_, out_w_;
-  Eigen::Index cp_;                       ///< channels rounded up to whole packets
-  kernels::Scratch<T> in_hwc_, out_hwc_;  ///< one sample, position-major
+  Eigen::Index cp_;                            ///< channels rounded up to whole packets
+  bool input_pm_ = false, output_pm_ = false;  ///< position-major input, output (layer.hpp)
+  kernels::Scratch<T> in_hwc_, out_hwc_;       ///< one sample, position-major
   /// Per sample, position-major: the window element of each output's first maximum.
   kernels::Scratch<T> first_;
 };

@@ -128,6 +128,9 @@ UavTeam::UavTeam(std::shared_ptr<const UavTeamModel> model)
   belief_seen_.assign(n * cells, 0);
   age_of_steps_.assign(1, 0.0);
   view_box_.assign(n, kNoBox);
+  sensed_at_.assign(n, Vec3::Zero());
+  sensed_valid_.assign(n, 0);
+  sighted_.resize(n);
   in_view_.assign(n * cells, 0);
   detected_.assign(n * cells, 0);
   const UavTeamDef& d = model_->def();
@@ -179,6 +182,7 @@ void UavTeam::reset(Rng& rng) {
   std::fill(seen_.begin(), seen_.end(), 0);
   std::fill(belief_seen_.begin(), belief_seen_.end(), 0);
   std::fill(view_box_.begin(), view_box_.end(), kNoBox);
+  std::fill(sensed_valid_.begin(), sensed_valid_.end(), std::uint8_t{0});
   std::fill(in_view_.begin(), in_view_.end(), std::uint8_t{0});
   std::fill(detected_.begin(), detected_.end(), std::uint8_t{0});
   std::fill(sensor_ok_.begin(), sensor_ok_.end(), std::uint8_t{1});
@@ -221,11 +225,21 @@ void UavTeam::sense(bool advance, Rng& rng) {
     std::uint8_t* in_view = in_view_.data() + static_cast<std::size_t>(i) * cells;
     std::uint8_t* detected = detected_.data() + static_cast<std::size_t>(i) * cells;
     long long* belief = belief_seen_.data() + static_cast<std::size_t>(i) * cells;
-    if (world_.crash(i) != Crash::None || !sensor_ok_[static_cast<std::size_t>(i)]) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (world_.crash(i) != Crash::None || !sensor_ok_[ui]) {
       end_passes_outside(i, kNoBox);
+      sensed_valid_[ui] = 0;
       continue;
     }
     const Vec3& p = world_.body(i).position;
+    std::vector<int>& sighted = sighted_[ui];
+    if (sensed_valid_[ui] && p == sensed_at_[ui]) {
+      for (int c : sighted) seen_[static_cast<std::size_t>(c)] = belief[c] = tick_;
+      continue;
+    }
+    sensed_at_[ui] = p;
+    sensed_valid_[ui] = 1;
+    sighted.clear();
     // Only the cells whose centres can fall in the footprint: those of its bounding box.
     const auto span = [&](double centre, int count) {
       const int lo = static_cast<int>(std::ceil((centre - d.sensor_radius) / d.cell_size - 0.5));
@@ -252,7 +266,10 @@ void UavTeam::sense(bool advance, Rng& rng) {
           ++passes_;
           detections_ += detected[c];
         }
-        if (detected[c]) seen_[c] = belief[c] = tick_;
+        if (detected[c]) {
+          seen_[c] = belief[c] = tick_;
+          sighted.push_back(static_cast<int>(c));
+        }
       }
     }
   }

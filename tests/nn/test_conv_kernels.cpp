@@ -166,14 +166,43 @@ struct LayerCase {
 template <class T>
 using M = Matrix<T>;
 
-// The layer's forward and both gradients against the definitions, for a batch whose samples
-// have their own constant channels (as an agent's index plane differs between agents).
+// A batch of channel-major images (channels x positions each) in the position-major layout
+// (positions x channels) where `position_major`, and back.
 template <class T>
-void check_layer(const LayerCase& lc, Rng& rng) {
+M<T> to_layout(const M<T>& chw, int channels, bool position_major) {
+  if (!position_major) return chw;
+  M<T> out(chw.rows(), chw.cols());
+  const auto P = chw.rows() / channels;
+  for (Eigen::Index s = 0; s < chw.cols(); ++s) {
+    for (int c = 0; c < channels; ++c) {
+      for (Eigen::Index p = 0; p < P; ++p) out(p * channels + c, s) = chw(c * P + p, s);
+    }
+  }
+  return out;
+}
+template <class T>
+M<T> from_layout(const M<T>& x, int channels, bool position_major) {
+  if (!position_major) return x;
+  M<T> out(x.rows(), x.cols());
+  const auto P = x.rows() / channels;
+  for (Eigen::Index s = 0; s < x.cols(); ++s) {
+    for (int c = 0; c < channels; ++c) {
+      for (Eigen::Index p = 0; p < P; ++p) out(c * P + p, s) = x(p * channels + c, s);
+    }
+  }
+  return out;
+}
+
+// The layer's forward and both gradients against the definitions, for a batch whose samples
+// have their own constant channels (as an agent's index plane differs between agents), with its
+// input and output channel-major or position-major (between two layers that both work so).
+template <class T>
+void check_layer(const LayerCase& lc, Rng& rng, bool input_pm = false, bool output_pm = false) {
   SCOPED_TRACE(std::to_string(lc.channels) + "x" + std::to_string(lc.height) + "x" +
                std::to_string(lc.width) + " kernel " + std::to_string(lc.kernel) + " stride " +
                std::to_string(lc.stride) + " padding " + std::to_string(lc.padding) + " filters " +
-               std::to_string(lc.filters));
+               std::to_string(lc.filters) + (input_pm ? ", input position-major" : "") +
+               (output_pm ? ", output position-major" : ""));
   ConvDef def;
   def.filters = lc.filters;
   def.kernel = lc.kernel;
@@ -181,6 +210,7 @@ void check_layer(const LayerCase& lc, Rng& rng) {
   def.padding = lc.padding;
   const int C = lc.channels, H = lc.height, W = lc.width, K = lc.kernel, F = lc.filters;
   Conv2D<T> conv(def, {C, H, W});
+  if (input_pm || output_pm) conv.set_layouts(input_pm, output_pm);
   const Shape out = conv.output_shape();
   Vector<T> params(conv.num_params()), grads(conv.num_params());
   for (auto& v : params) v = uniform<T>(rng);
@@ -199,8 +229,9 @@ void check_layer(const LayerCase& lc, Rng& rng) {
       x.col(s).segment(lc.constant[k] * H * W, H * W).setConstant(s % 2 ? T(1) : uniform<T>(rng));
     }
   }
-  M<T> y(out.size(), batch);
-  conv.forward(x, y);
+  M<T> y_fed(out.size(), batch);
+  conv.forward(to_layout(x, C, input_pm), y_fed);
+  const M<T> y = from_layout(y_fed, F, output_pm);
   auto weight = [&](int f, int c, int i, int j) -> long double {
     return params[((c * K + i) * K + j) * F + f];
   };
@@ -228,10 +259,11 @@ void check_layer(const LayerCase& lc, Rng& rng) {
       }
     }
   }
-  M<T> dy(out.size(), batch), dx(C * H * W, batch);
-  for (Eigen::Index i = 0; i < dy.size(); ++i) dy.data()[i] = uniform<T>(rng);
-  const M<T> dy0 = dy;
-  conv.backward(x, y, dy, dx, true);
+  M<T> dy0(out.size(), batch), dx_fed(C * H * W, batch);
+  for (Eigen::Index i = 0; i < dy0.size(); ++i) dy0.data()[i] = uniform<T>(rng);
+  M<T> dy = to_layout(dy0, F, output_pm);
+  conv.backward(to_layout(x, C, input_pm), y_fed, dy, dx_fed, true);
+  const M<T> dx = from_layout(dx_fed, C, input_pm);
   auto grad_out = [&](int s, int f, int oh, int ow) -> long double {
     return dy0((f * out.height + oh) * out.width + ow, s);
   };
@@ -300,6 +332,18 @@ TEST(Conv2DLayer, ForwardAndBothGradientsAreTheSums) {
   }
 }
 
+// Between position-major neighbours (stride 1): the same sums, read and written in that layout.
+TEST(Conv2DLayer, PositionMajorInputsAndOutputsGiveTheSums) {
+  Rng rng(16);
+  for (const LayerCase& lc : kLayerCases) {
+    if (lc.stride != 1) continue;
+    for (const auto& [in, out] : {std::pair{true, false}, {false, true}, {true, true}}) {
+      check_layer<float>(lc, rng, in, out);
+      check_layer<double>(lc, rng, in, out);
+    }
+  }
+}
+
 // A sample's outputs do not depend on the batch it is in (acting takes one sample, the update
 // a batch of samples with other constant channels): the same bytes.
 TEST(Conv2DLayer, ASampleGivesTheSameBytesAloneAndInABatch) {
@@ -321,28 +365,49 @@ TEST(Conv2DLayer, ASampleGivesTheSameBytesAloneAndInABatch) {
   }
 }
 
-// The pooling layer's gradient goes to each window's first maximum.
-TEST(MaxPoolLayer, TheGradientGoesToTheFirstMaximum) {
-  MaxPool<double> pool(2, 2, {2, 4, 4});
-  M<double> x(32, 2);
-  Rng rng(15);
-  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<double>(rng.below(2));
-  M<double> y(8, 2), dy = M<double>::Constant(8, 2, 1.0), dx(32, 2);
-  pool.forward(x, y);
-  pool.backward(x, y, dy, dx, true);
-  for (int s = 0; s < 2; ++s) {
-    for (int c = 0; c < 2; ++c) {
-      for (int o = 0; o < 4; ++o) {
-        const int corner = c * 16 + (o / 2) * 8 + (o % 2) * 2;
-        const int window[] = {corner, corner + 1, corner + 4, corner + 5};
-        int first = window[0];
-        for (int e : window) {
-          if (x(e, s) > x(first, s)) first = e;
+// The pooling layer's gradient goes to each window's first maximum, whichever layouts its
+// neighbours have, with channels that fill whole packets (one vectorised pass between
+// position-major neighbours) and channels that do not.
+template <class T>
+void check_pool_layer(int channels) {
+  const int C = channels;
+  for (const auto& [in, out] :
+       {std::pair{false, false}, {true, false}, {false, true}, {true, true}}) {
+    SCOPED_TRACE(std::to_string(C) + " channels, input " + (in ? "position" : "channel") +
+                 "-major, output " + (out ? "position" : "channel") + "-major");
+    MaxPool<T> pool(2, 2, {C, 4, 4});
+    if (in || out) pool.set_layouts(in, out);
+    M<T> x(16 * C, 2);
+    Rng rng(15);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<T>(rng.below(2));
+    // Every output its own gradient, so each window's is seen to reach its own maximum.
+    M<T> dy0(4 * C, 2);
+    for (Eigen::Index i = 0; i < dy0.size(); ++i) dy0.data()[i] = static_cast<T>(i + 1);
+    M<T> y_fed(4 * C, 2), dy = to_layout(dy0, C, out), dx_fed(16 * C, 2);
+    pool.forward(to_layout(x, C, in), y_fed);
+    pool.backward(to_layout(x, C, in), y_fed, dy, dx_fed, true);
+    const M<T> y = from_layout(y_fed, C, out), dx = from_layout(dx_fed, C, in);
+    for (int s = 0; s < 2; ++s) {
+      for (int c = 0; c < C; ++c) {
+        for (int o = 0; o < 4; ++o) {
+          const int corner = c * 16 + (o / 2) * 8 + (o % 2) * 2;
+          const int window[] = {corner, corner + 1, corner + 4, corner + 5};
+          int first = window[0];
+          for (int e : window) {
+            if (x(e, s) > x(first, s)) first = e;
+          }
+          EXPECT_EQ(y(c * 4 + o, s), x(first, s));
+          for (int e : window) EXPECT_EQ(dx(e, s), e == first ? dy0(c * 4 + o, s) : T(0));
         }
-        EXPECT_EQ(y(c * 4 + o, s), x(first, s));
-        for (int e : window) EXPECT_EQ(dx(e, s), e == first ? 1.0 : 0.0);
       }
     }
+  }
+}
+
+TEST(MaxPoolLayer, TheGradientGoesToTheFirstMaximum) {
+  for (int channels : {2, 16}) {
+    check_pool_layer<float>(channels);
+    check_pool_layer<double>(channels);
   }
 }
 

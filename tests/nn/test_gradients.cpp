@@ -124,6 +124,21 @@ TEST(NetworkGradients, MaxPoolAndFlatten) {
       {2, 6, 6}, 3, 2, 302);
 }
 
+// Stride-1 convolutions and pools pass their activations to each other position-major
+// (layer.hpp): the chains of configs/uav_area10_cnn.yaml and others, with filter counts that fill
+// whole packets and others that do not, padding included.
+TEST(NetworkGradients, PositionMajorChainsOfConvolutionsAndPools) {
+  check_network_gradients(
+      "{layers: [{conv: 16, kernel: 3, activation: relu}, {maxpool: 2}, {conv: 16, kernel: 3, "
+      "activation: tanh}, {dense: 8, activation: tanh}]}",
+      {3, 12, 12}, 2, 3, 310);
+  check_network_gradients(
+      "{layers: [{conv: 5, kernel: 3, padding: 1, activation: tanh}, {conv: 3, kernel: 2, "
+      "activation: leaky_relu}, {maxpool: 2, stride: 1}, {conv: 6, kernel: 2, padding: 1}, "
+      "{maxpool: 2}, flatten]}",
+      {2, 7, 6}, 3, 2, 311);
+}
+
 // One forward of s and s' serves double DQN's loss (over s) and its target (over s'): the
 // backward of the first columns of a forward equals the backward of a forward of those alone.
 TEST(NetworkGradients, TheFirstColumnsOfAForwardAreDifferentiatedAlone) {
