@@ -2,12 +2,13 @@
 """One VDN update of configs/uav_area10_cnn.yaml's network: marl-run's builds against PyTorch.
 
     bench/compare_cnn.py [--agents 2,4,8] [--runs 3] [--bench LABEL=PATH ...] [--no-torch]
-                         [--smoke] [--json FILE]
+                         [--libtorch PATH] [--smoke] [--json FILE]
 
 marl-run's update is bench_team's BM_VdnCnnUpdate (the team learner's update() on 32 team
 transitions of the surveillance mission with 5 x 12 x 12 maps); PyTorch's is
 bench/peers/cnn_update_torch.py, the same layers, batch, double-DQN targets, Huber loss and
-Adam on one thread. Each round times every implementation once per team size, in turn, so a
+Adam on one thread; libtorch's is bench/peers/cnn_update_libtorch.cpp, the same in C++ (built
+with -DMARL_BUILD_PEERS=ON; found in build/peers or build/release unless --libtorch names it). Each round times every implementation once per team size, in turn, so a
 slow spell of the machine falls on all of them; the table gives the median milliseconds per
 update over the rounds, the first build's speed-up over every other implementation, and the
 first build's nominal GFLOP/s: the multiply-adds of three forwards and one backward of the whole
@@ -70,6 +71,15 @@ def run_torch(agents, seconds):
     return result["ms_per_update"]
 
 
+def run_libtorch(binary, agents, seconds):
+    proc = subprocess.run([str(binary), "--agents", str(agents), "--seconds", str(seconds)],
+                          check=True, capture_output=True, text=True)
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    if result["threads"] != 1:
+        fail(f"libtorch ran on {result['threads']} threads, not 1")
+    return result["ms_per_update"]
+
+
 def peak_gflops(bench_team):
     bench_nn = Path(bench_team).with_name("bench_nn")
     if not bench_nn.exists():
@@ -89,7 +99,8 @@ def main(argv=None):
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--bench", action="append", default=[],
                     help="LABEL=PATH of a bench_team (the last = splits)")
-    ap.add_argument("--no-torch", action="store_true", help="leave the PyTorch peer out")
+    ap.add_argument("--no-torch", action="store_true", help="leave the PyTorch peers out")
+    ap.add_argument("--libtorch", help="the cnn_update_libtorch binary")
     ap.add_argument("--smoke", action="store_true", help="one short round at n = 2")
     ap.add_argument("--json", help="also write the results here")
     args = ap.parse_args(argv)
@@ -113,12 +124,22 @@ def main(argv=None):
     if not impls:
         fail("no bench_team found; build one or pass --bench PATH")
     torch = not args.no_torch and torch_available()
-    names = [label for label, _ in impls] + (["PyTorch"] if torch else [])
+    libtorch = Path(args.libtorch) if args.libtorch else next(
+        (p for p in (ROOT / b / "bench/cnn_update_libtorch" for b in ("build/peers", "build/release"))
+         if p.exists()), None)
+    if args.libtorch and not libtorch.exists():
+        fail(f"no cnn_update_libtorch at {args.libtorch}")
+    libtorch = None if args.no_torch else libtorch
+    names = [label for label, _ in impls] + (["PyTorch"] if torch else []) + (
+        ["libtorch"] if libtorch else [])
     print(f"One VDN update of the uav_area10_cnn network (32 team transitions, double DQN, "
           f"Adam), {args.runs} alternated rounds, one thread")
     if not torch:
         print("  skipped: PyTorch (" + ("--no-torch" if args.no_torch else
               "python3-torch not installed: scripts/setup-deps.sh --peers") + ")")
+    if not libtorch:
+        print("  skipped: libtorch (" + ("--no-torch" if args.no_torch else
+              "configure with -DMARL_BUILD_PEERS=ON after scripts/setup-deps.sh --peers") + ")")
     times = {name: {n: [] for n in team_sizes} for name in names}
     for _ in range(args.runs):
         for n in team_sizes:
@@ -126,6 +147,8 @@ def main(argv=None):
                 times[label][n].append(run_bench(path, n, min_time))
             if torch:
                 times["PyTorch"][n].append(run_torch(n, seconds))
+            if libtorch:
+                times["libtorch"][n].append(run_libtorch(libtorch, n, seconds))
     peak = peak_gflops(impls[0][1])
     first = impls[0][0]
     width = max(len(name) for name in names) + 2

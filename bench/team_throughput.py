@@ -2,8 +2,9 @@
 """Decisions per second of whole VDN runs on the surveillance mission: features and maps over
 10 x 10 cells, 2, 4 and 8 vehicles, one thread and two, for one or more marl-run builds.
 
-    bench/team_throughput.py [--marl LABEL=PATH ...] [--configs LABEL=DIR ...] [--steps 2000]
-                             [--runs 1] [--agents 2,4,8] [--threads 1,2] [--smoke] [--json FILE]
+    bench/team_throughput.py [--marl LABEL=PATH ...] [--configs LABEL=DIR ...]
+                             [--set LABEL KEY=VALUE ...] [--steps 2000] [--runs 1]
+                             [--agents 2,4,8] [--threads 1,2] [--smoke] [--json FILE]
 
 Each case is configs/uav_area10.yaml (features) or configs/uav_area10_cnn.yaml (maps) with the
 team of configs/sweeps/uav_area10*.yaml for n vehicles, cut to --steps decisions (learning from
@@ -14,7 +15,8 @@ second are --steps over summary.json's wall_time_s, which spans the whole run. E
 each case in turn before the next case, --runs rounds, so a slow spell of the machine falls on
 all of them; the table gives the median (min-max), and the ratio of the first build to each
 other. --configs gives a build the source tree whose configs it reads (an older build may not
-know a newer vehicle file's keys); by default every build reads this tree's.
+know a newer vehicle file's keys); by default every build reads this tree's. --set gives a build's
+runs one more override (the same binary under two labels, one with algorithm.pipeline=true).
 --smoke: one short round at n = 2, one thread.
 """
 
@@ -40,9 +42,9 @@ def fail(message):
     sys.exit(2)
 
 
-def run(binary, root, config, agents, threads, steps, workdir, tag):
+def run(binary, root, config, agents, threads, steps, workdir, tag, extra=()):
     out = os.path.join(workdir, tag)
-    cmd = [binary, str(Path(root) / config), f"environment.team={TEAMS[agents]}",
+    cmd = [binary, str(Path(root) / config), *extra, f"environment.team={TEAMS[agents]}",
            f"experiment.threads={threads}", f"algorithm.total_steps={steps}",
            f"algorithm.learning_starts={min(500, steps // 2)}",
            f"algorithm.epsilon_decay_steps={steps}", f"optimizer.decay_steps={steps}",
@@ -66,6 +68,8 @@ def main(argv=None):
                     help="LABEL=PATH of a marl-run (the last = splits)")
     ap.add_argument("--configs", action="append", default=[],
                     help="LABEL=DIR: the source tree whose configs that build reads")
+    ap.add_argument("--set", nargs=2, action="append", default=[], metavar=("LABEL", "KEY=VALUE"),
+                    help="one more override for that build's runs")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--runs", type=int, default=1)
     ap.add_argument("--agents", default="2,4,8")
@@ -100,6 +104,11 @@ def main(argv=None):
         if label not in roots or not (Path(path) / "configs").is_dir():
             fail(f"--configs {spec}: needs LABEL=DIR with a --marl LABEL and DIR/configs")
         roots[label] = Path(path)
+    extras = {label: [] for label, _ in impls}
+    for label, override in args.set:
+        if label not in extras or "=" not in override:
+            fail(f"--set {label} {override}: needs a --marl LABEL and KEY=VALUE")
+        extras[label].append(override)
     cases = [(k, n, t) for k in kinds for n in agents for t in threads]
     rates = {label: {c: [] for c in cases} for label, _ in impls}
     with tempfile.TemporaryDirectory() as workdir:
@@ -109,7 +118,7 @@ def main(argv=None):
                 for i, (label, path) in enumerate(impls):
                     rates[label][case].append(
                         run(path, roots[label], KINDS[kind], n, t, args.steps, workdir,
-                            f"{r}-{kind}-{n}-{t}-{i}"))
+                            f"{r}-{kind}-{n}-{t}-{i}", extras[label]))
     print(f"VDN on the surveillance mission over 10 x 10 cells, {args.steps} decisions per run, "
           f"{args.runs} round(s): decisions per second, median (min-max)\n")
     header = "| observation | n | threads | " + " | ".join(label for label, _ in impls)

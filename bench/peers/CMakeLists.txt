@@ -1,4 +1,4 @@
-# The libtorch peer of marl-run's DQN (bench/peers/README.md), built only with
+# The libtorch peers of marl-run's DQN and CNN update (bench/peers/README.md), built only with
 # -DMARL_BUILD_PEERS=ON: Debian's libtorch-dev is large and nothing else needs it
 # (scripts/setup-deps.sh --peers installs it).
 find_package(Torch QUIET)
@@ -8,3 +8,7 @@ endif()
 add_executable(dqn_libtorch dqn_libtorch.cpp)
 target_link_libraries(dqn_libtorch PRIVATE ${TORCH_LIBRARIES} marl_options)
 set_target_properties(dqn_libtorch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(cnn_update_libtorch cnn_update_libtorch.cpp)
+target_link_libraries(cnn_update_libtorch PRIVATE ${TORCH_LIBRARIES} marl_options)
+set_target_properties(cnn_update_libtorch PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                     ${CMAKE_BINARY_DIR}/bench)

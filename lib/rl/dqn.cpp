@@ -43,7 +43,10 @@ struct Dqn::Run {
   ReplaySample sample;
   TdTarget td_target;
   GreedyReplicas replicas;  ///< the network for the other threads of an evaluation
-  UpdateStats stats;        ///< since the last curve row
+  UpdateStats stats;  ///< since the last curve row
+  // choose(): the copies that act greedily, and their actions.
+  std::vector<const Environment*> greedy_envs;
+  std::vector<int> greedy_copies, greedy_actions;
 
   std::span<float> obs_of(int k) { return {obs.data() + static_cast<std::size_t>(k) * d, d}; }
 };
@@ -76,6 +79,9 @@ void Dqn::begin(RunContext& ctx) {
                      {},
                      TdTarget(def_.gamma, def_.double_dqn),
                      {},
+                     {},
+                     {},
+                     {},
                      {}});
   if (pipelined()) acting_ = online_.replica();
 }
@@ -88,15 +94,32 @@ void Dqn::observe(int copy) {
   online_.encode(collector().copies().env(copy), run_->obs_of(copy));
 }
 
-// A round's actions are chosen in copy order from the one exploration stream.
+// A round's actions are chosen in copy order from the one exploration stream (a greedy action
+// draws nothing), the greedy ones in one forward.
 void Dqn::choose(long long first, int counted, std::span<int> joints) {
   QNetwork& q = pipelined() ? *acting_ : online_;
+  Run& r = *run_;
   const auto agents = static_cast<std::size_t>(collector().copies().agents());
+  r.greedy_envs.clear();
+  r.greedy_copies.clear();
+  for (int k = 0; k < collector().size(); ++k) {
+    const double eps = def_.epsilon.at(first + 1 + std::min(k, counted - 1));
+    const Environment& env = collector().copies().env(k);
+    if (r.explore.bernoulli(eps)) {
+      r.actions[static_cast<std::size_t>(k)] = exploring_action(q, env, r.explore);
+    } else {
+      r.greedy_envs.push_back(&env);
+      r.greedy_copies.push_back(k);
+    }
+  }
+  r.greedy_actions.resize(r.greedy_envs.size());
+  q.greedy_all(r.greedy_envs, r.greedy_actions);
+  for (std::size_t g = 0; g < r.greedy_copies.size(); ++g) {
+    r.actions[static_cast<std::size_t>(r.greedy_copies[g])] = r.greedy_actions[g];
+  }
   for (int k = 0; k < collector().size(); ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    const double eps = def_.epsilon.at(first + 1 + std::min(k, counted - 1));
-    run_->actions[uk] = epsilon_greedy(q, collector().copies().env(k), eps, run_->explore);
-    online_.decode_action(run_->actions[uk], joints.subspan(uk * agents, agents));
+    q.decode_action(r.actions[uk], joints.subspan(uk * agents, agents));
   }
 }
 

@@ -21,9 +21,13 @@ int random_joint_action(const QNetwork& q, Rng& rng) {
   return static_cast<int>(rng.below(static_cast<std::uint64_t>(q.joint_actions())));
 }
 
+int exploring_action(const QNetwork& q, const Environment& env, Rng& rng) {
+  return env.forbids_masked_actions() ? q.random_valid(env, rng) : random_joint_action(q, rng);
+}
+
 int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng) {
   if (!rng.bernoulli(epsilon)) return q.greedy(env);
-  return env.forbids_masked_actions() ? q.random_valid(env, rng) : random_joint_action(q, rng);
+  return exploring_action(q, env, rng);
 }
 
 ReturnStats evaluate_greedy(RunContext& ctx, const JointPolicy& greedy, double gamma) {

@@ -68,6 +68,9 @@ void add_loss_keys(Fields<Def>& f, std::type_identity_t<nn::LossDef Def::*> memb
 
 /// A uniformly random joint action of the network's output.
 int random_joint_action(const QNetwork& q, Rng& rng);
+/// A uniformly random joint action among those valid in `env`'s state where it forbids masked
+/// actions, else among all (epsilon_greedy's exploring draw).
+int exploring_action(const QNetwork& q, const Environment& env, Rng& rng);
 /// With probability epsilon a random joint action, else the greedy one.
 int epsilon_greedy(QNetwork& q, const Environment& env, double epsilon, Rng& rng);
 

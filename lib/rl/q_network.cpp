@@ -55,17 +55,31 @@ void QNetwork::decode_action(int joint, std::span<int> per_agent) const {
 
 int QNetwork::greedy(const Environment& env) {
   encode(env, {single_.data(), static_cast<std::size_t>(input_size_)});
-  const auto q = net_->forward(single_);
+  return best_of(net_->forward(single_), 0, env);
+}
+
+void QNetwork::greedy_all(std::span<const Environment* const> envs, std::span<int> actions) {
+  if (envs.empty()) return;
+  const auto d = static_cast<std::size_t>(input_size_);
+  batch_.resize(input_size_, static_cast<Eigen::Index>(envs.size()));
+  for (std::size_t k = 0; k < envs.size(); ++k) encode(*envs[k], {batch_.data() + k * d, d});
+  const auto q = net_->forward(batch_);
+  for (std::size_t k = 0; k < envs.size(); ++k) {
+    actions[k] = best_of(q, static_cast<Eigen::Index>(k), *envs[k]);
+  }
+}
+
+int QNetwork::best_of(nn::ConstRef<float> q, Eigen::Index k, const Environment& env) {
   Eigen::Index best = 0;
   if (!env.forbids_masked_actions()) {
-    q.col(0).maxCoeff(&best);
+    q.col(k).maxCoeff(&best);
     return static_cast<int>(best);
   }
   joint_mask_.resize(static_cast<std::size_t>(joint_actions()));
   joint_mask(env, joint_mask_);
   best = -1;
   for (Eigen::Index a = 0; a < q.rows(); ++a) {
-    if (joint_mask_[static_cast<std::size_t>(a)] && (best < 0 || q(a, 0) > q(best, 0))) best = a;
+    if (joint_mask_[static_cast<std::size_t>(a)] && (best < 0 || q(a, k) > q(best, k))) best = a;
   }
   if (best < 0) throw std::logic_error("no valid joint action in this state");
   return static_cast<int>(best);

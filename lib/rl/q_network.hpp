@@ -35,6 +35,10 @@ class QNetwork {
   /// The argmax of Q in the environment's state, among the valid joint actions where the
   /// environment forbids masked actions.
   int greedy(const Environment& env);
+  /// The greedy action of every environment of `envs` into `actions`, in one forward: the
+  /// actions greedy() gives one at a time, the same bytes (a column's outputs do not depend on
+  /// the batch).
+  void greedy_all(std::span<const Environment* const> envs, std::span<int> actions);
   JointPolicy greedy_policy();
   /// Writes the valid joint actions of the environment's state (every agent's action allowed by
   /// its mask) into `mask`, joint_actions() entries.
@@ -60,7 +64,9 @@ class QNetwork {
   nn::Shape input_shape_;
   nn::NetworkDef spec_;
   std::unique_ptr<nn::Network<float>> net_;
-  nn::Matrix<float> single_;
+  nn::Matrix<float> single_, batch_;
+  /// The best valid joint action of column `k` of q for `env`'s state.
+  int best_of(nn::ConstRef<float> q, Eigen::Index k, const Environment& env);
   mutable std::vector<std::uint8_t> agent_mask_, joint_mask_;
   mutable std::vector<int> per_agent_;
 };

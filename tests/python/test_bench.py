@@ -67,6 +67,13 @@ class CnnUpdateComparison(unittest.TestCase):
         self.assertIn("nominal GFLOP/s", proc.stdout)
         self.assertTrue("speed-up over PyTorch" in proc.stdout or "skipped: PyTorch" in proc.stdout,
                         proc.stdout)
+        self.assertTrue("speed-up over libtorch" in proc.stdout or "skipped: libtorch" in proc.stdout,
+                        proc.stdout)
+
+    def test_a_missing_libtorch_peer_is_refused_with_one_line(self):
+        proc = bench("compare_cnn.py", "--libtorch", "/nonexistent/cnn_update_libtorch")
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("no cnn_update_libtorch at /nonexistent", proc.stderr)
 
     def test_bad_team_sizes_are_refused_with_one_line(self):
         proc = bench("compare_cnn.py", "--agents", "3")
@@ -76,10 +83,19 @@ class CnnUpdateComparison(unittest.TestCase):
 
 class TeamThroughput(unittest.TestCase):
     def test_smoke_run_gives_decisions_per_second_of_both_observations(self):
-        proc = bench("team_throughput.py", "--smoke", "--marl", f"test={MARL_RUN}")
+        # The same binary twice, the second pipelined (--set): a column and a ratio each.
+        proc = bench("team_throughput.py", "--smoke", "--marl", f"test={MARL_RUN}", "--marl",
+                     f"piped={MARL_RUN}", "--set", "piped", "algorithm.pipeline=true")
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assertIn("| features | 2 | 1 |", proc.stdout)
         self.assertIn("| maps | 2 | 1 |", proc.stdout)
+        self.assertIn("| test | piped | test / piped |", proc.stdout)
+
+    def test_an_override_for_no_build_is_refused_with_one_line(self):
+        proc = bench("team_throughput.py", "--marl", f"test={MARL_RUN}", "--set", "other",
+                     "algorithm.pipeline=true")
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("--set other algorithm.pipeline=true: needs a --marl LABEL", proc.stderr)
 
     def test_bad_kinds_are_refused_with_one_line(self):
         proc = bench("team_throughput.py", "--kinds", "pixels")

@@ -283,6 +283,31 @@ namespace {
 
 // PST forbids masked actions: an untrained network's argmax often lands on one, the masked
 // greedy never does, and exploration draws uniformly among the valid joint actions.
+// Acting for every copy of a round in one forward chooses what one forward per copy chooses,
+// masks included (a column's outputs do not depend on the batch).
+TEST(QNetwork, GreedyActionsOfABatchAreThoseOfOneAtATime) {
+  envs::PstDef def;
+  def.agents = 2;
+  const auto model = std::make_shared<const envs::PstModel>(def);
+  envs::Pst probe(model);
+  QNetwork q(probe, nn::parse_network_def("{layers: [{dense: 16, activation: tanh}]}"), false);
+  Rng init(4);
+  q.net().initialize(init);
+  std::vector<std::unique_ptr<envs::Pst>> copies;
+  std::vector<const Environment*> envs;
+  for (int s = 0; s < model->num_states(); s += 37) {
+    if (model->is_terminal(s)) continue;
+    copies.push_back(std::make_unique<envs::Pst>(model));
+    copies.back()->set_tabular_state(s);
+    envs.push_back(copies.back().get());
+  }
+  std::vector<int> together(envs.size());
+  q.greedy_all(envs, together);
+  for (std::size_t k = 0; k < envs.size(); ++k) {
+    EXPECT_EQ(together[k], q.greedy(*envs[k])) << "copy " << k;
+  }
+}
+
 TEST(QNetwork, GreedyAndExplorationKeepToTheMasks) {
   envs::PstDef def;
   def.agents = 2;
