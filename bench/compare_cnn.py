@@ -53,7 +53,11 @@ def run_bench(binary, agents, min_time):
     proc = subprocess.run(
         [binary, f"--benchmark_filter=BM_VdnCnnUpdate/{agents}$", f"--benchmark_min_time={min_time}",
          "--benchmark_format=json"], check=True, capture_output=True, text=True)
-    runs = [b for b in json.loads(proc.stdout)["benchmarks"] if b["run_type"] == "iteration"]
+    try:
+        benchmarks = json.loads(proc.stdout)["benchmarks"]
+    except (json.JSONDecodeError, KeyError):  # an older bench_team matches no benchmark
+        benchmarks = []
+    runs = [b for b in benchmarks if b["run_type"] == "iteration"]
     if not runs:
         fail(f"{binary} has no BM_VdnCnnUpdate/{agents}")
     r = runs[0]

@@ -1,6 +1,7 @@
 // The evidence for each vehicle kind's physics step: at every candidate step, how far the
 // vehicle's flight departs from the same flight at a step four times finer than the old
-// default (0.0025 s), the fixed-wing's trimmed cruise against its test's limits, and the
+// default (0.0025 s), the fixed-wing's trimmed cruise against its test's limits, its loiter
+// (a held turn) against its radius, and the
 // scripted patrol's return and cost per decision on configs/uav_area10.yaml's mission at
 // n = 4 and 8, at one step for the team and at each kind's own (the default). Prints markdown
 // tables (docs/benchmarks.md, "The physics step").
@@ -76,6 +77,30 @@ void cruise(double dt, double& worst_speed, double& worst_height) {
     worst_speed = std::max(worst_speed, std::abs(w.body(0).velocity.norm() - p.cruise_speed));
     worst_height = std::max(worst_height, std::abs(w.body(0).position.z() - 100));
   }
+}
+
+// The fixed-wing's loiter: 30 s to settle into the circle around its goal, then 60 s of
+// turning (a bank held through every step): the mean and spread of its distance from the goal
+// against the loiter radius, and its worst height error.
+void loiter(double dt, double& mean_radius, double& radius_sd, double& worst_height) {
+  const auto p = params_of<FixedWingParams>(default_vehicle("fixed_wing"));
+  World w(alone("fixed_wing", dt));
+  const BodyState start = level_cruise(p, Vec3(0, 0, 100), 0);
+  w.reset({&start, 1});
+  const Goal centre{Vec3(0, 0, 100), 0};
+  for (int k = 0, steps = static_cast<int>(std::lround(30 / dt)); k < steps; ++k)
+    w.step({&centre, 1});
+  std::vector<double> radii;
+  worst_height = 0;
+  for (int k = 0, steps = static_cast<int>(std::lround(60 / dt)); k < steps; ++k) {
+    w.step({&centre, 1});
+    radii.push_back(w.body(0).position.head<2>().norm());
+    worst_height = std::max(worst_height, std::abs(w.body(0).position.z() - 100));
+  }
+  mean_radius = radius_sd = 0;
+  for (double r : radii) mean_radius += r / static_cast<double>(radii.size());
+  for (double r : radii) radius_sd += (r - mean_radius) * (r - mean_radius);
+  radius_sd = std::sqrt(radius_sd / static_cast<double>(radii.size() - 1));
 }
 
 UavTeamDef area10(int agents, double dt) {
@@ -172,6 +197,16 @@ int main(int argc, char** argv) {
     double speed = 0, height = 0;
     cruise(dt, speed, height);
     std::printf("| %.3f s | %.4f m/s | %.4f m |\n", dt, speed, height);
+  }
+  std::printf(
+      "\nFixed-wing loiter around its goal, 60 s after 30 s to settle (loiter radius %.0f m)\n\n"
+      "| step | mean distance | its standard deviation | worst height error |\n"
+      "| --- | --- | --- | --- |\n",
+      params_of<FixedWingParams>(default_vehicle("fixed_wing")).loiter_radius);
+  for (double dt : kCandidates) {
+    double mean = 0, sd = 0, height = 0;
+    loiter(dt, mean, sd, height);
+    std::printf("| %.3f s | %.2f m | %.2f m | %.3f m |\n", dt, mean, sd, height);
   }
   std::printf(
       "\nThe patrol on configs/uav_area10.yaml's mission: mean return of %d episodes (seeds "

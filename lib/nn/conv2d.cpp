@@ -22,7 +22,11 @@ Conv2D<T>::Conv2D(Def def, Shape input)
       padded_{input.channels, input.height + 2 * def.padding, input.width + 2 * def.padding},
       fp_(kernels::whole_packets<T>(def.filters)),
       index_(kernels::ConvIndex::of(padded_.channels, padded_.height, padded_.width, def.kernel,
-                                    def.stride)) {
+                                    def.stride)),
+      finish_(def.activation == Activation::Relu        ? kernels::Finish::Relu
+              : def.activation == Activation::LeakyRelu ? kernels::Finish::LeakyRelu
+                                                        : kernels::Finish::Store),
+      slope_(static_cast<T>(def.leaky_slope)) {
   const auto z = static_cast<std::size_t>(fp_);
   hwc_.resize(static_cast<std::size_t>(positions_) * z);
   dz_.resize(hwc_.size());
@@ -176,7 +180,7 @@ template <class T>
 void Conv2D<T>::correlate_sample(const T* image, Eigen::Index s, const T* wt, const T* bias,
                                  T* out) {
   if (!find_constant_channels(image, s))
-    return kernels::correlate(index_, image, wt, bias, fp_, out);
+    return kernels::correlate(index_, image, wt, bias, fp_, out, finish_, slope_);
   const int kk = def_.kernel * def_.kernel, HW = input_.height * input_.width;
   const kernels::ConvIndex& index = varying_index();
   if (!varying_wt_valid_) {
@@ -203,7 +207,8 @@ void Conv2D<T>::correlate_sample(const T* image, Eigen::Index s, const T* wt, co
     const T* sums = channel_sums_.data() + c * fp_;
     for (Eigen::Index f = 0; f < fp_; ++f) folded_bias_[static_cast<std::size_t>(f)] += v * sums[f];
   }
-  kernels::correlate(index, image, varying_wt_.data(), folded_bias_.data(), fp_, out);
+  kernels::correlate(index, image, varying_wt_.data(), folded_bias_.data(), fp_, out, finish_,
+                     slope_);
 }
 
 template <class T>
@@ -266,7 +271,10 @@ void Conv2D<T>::forward(ConstRef<T> x, MutRef<T> y) {
     }
     for (int p = 0; p < positions_; ++p) std::copy_n(hwc_.data() + p * fp_, F, out + p * F);
   }
-  apply_activation<T>(def_.activation, static_cast<T>(def_.leaky_slope), y);
+  // ReLU and leaky ReLU were applied as the kernel stored.
+  if (finish_ == kernels::Finish::Store) {
+    apply_activation<T>(def_.activation, static_cast<T>(def_.leaky_slope), y);
+  }
 }
 
 template <class T>

@@ -83,6 +83,8 @@ class Conv2D final : public Layer<T> {
   Shape padded_;   ///< the input with its padding
   Eigen::Index fp_;
   kernels::ConvIndex index_;  ///< the forward's and the weight gradient's, on padded inputs
+  kernels::Finish finish_;    ///< the activation the kernel applies as it stores (else none)
+  T slope_;                   ///< a leaky ReLU's
   bool input_pm_ = false, output_pm_ = false;  ///< position-major input, output (layer.hpp)
   T* w_ = nullptr;
   T* dw_ = nullptr;

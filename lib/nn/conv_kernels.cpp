@@ -27,10 +27,21 @@ constexpr int tile_positions(int filter_packets) {
 // bases and rows = the output gradient, adding to out. The rows of a step are FP packet loads
 // shared by the NR entries; the image element of each entry is one broadcast shared by the FP
 // packets.
-template <int FP, int NR, class T>
+// The store applies `store`'s activation: the same packet operations as the layer's
+// apply_activation (Eigen's array max, and select on v > 0), so the same bytes.
+template <Finish E, class P>
+EIGEN_ALWAYS_INLINE P finish(const P& v, const P& slope) {
+  if constexpr (E == Finish::Relu) return ei::pmax(v, ei::pset1<P>(0));
+  if constexpr (E == Finish::LeakyRelu) {
+    return ei::pselect(ei::pcmp_lt(ei::pset1<P>(0), v), v, ei::pmul(v, slope));
+  }
+  return v;
+}
+
+template <Finish E, int FP, int NR, class T>
 EIGEN_ALWAYS_INLINE void tile(const int* outer, const int* inner, int count, const T* image,
                               const T* rows, const T* bias, bool accumulate, Index fp, Index f,
-                              T* out) {
+                              T* out, T slope) {
   using P = Packet<T>;
   constexpr Index L = kLanes<T>;
   const T* at[NR];
@@ -53,25 +64,27 @@ EIGEN_ALWAYS_INLINE void tile(const int* outer, const int* inner, int count, con
       for (int u = 0; u < FP; ++u) acc[q][u] = ei::pmadd(rv[u], x, acc[q][u]);
     }
   }
+  const P slopes = ei::pset1<P>(slope);
   for (int q = 0; q < NR; ++q) {
-    for (int u = 0; u < FP; ++u) ei::pstoreu(out + q * fp + f + u * L, acc[q][u]);
+    for (int u = 0; u < FP; ++u)
+      ei::pstoreu(out + q * fp + f + u * L, finish<E>(acc[q][u], slopes));
   }
 }
 
 // The tiles over all of `outer` (its entries' rows of out), NR entries at a time.
-template <int FP, class T>
+template <Finish E, int FP, class T>
 void tiles(const std::vector<int>& outer, const std::vector<int>& inner, const T* image,
-           const T* rows, const T* bias, bool accumulate, Index fp, Index f, T* out) {
+           const T* rows, const T* bias, bool accumulate, Index fp, Index f, T* out, T slope) {
   constexpr int NR = tile_positions(FP);
   const auto count = static_cast<int>(inner.size()), entries = static_cast<int>(outer.size());
   int j = 0;
   for (; j + NR <= entries; j += NR) {
-    tile<FP, NR>(outer.data() + j, inner.data(), count, image, rows, bias, accumulate, fp, f,
-                 out + j * fp);
+    tile<E, FP, NR>(outer.data() + j, inner.data(), count, image, rows, bias, accumulate, fp, f,
+                    out + j * fp, slope);
   }
   for (; j < entries; ++j) {
-    tile<FP, 1>(outer.data() + j, inner.data(), count, image, rows, bias, accumulate, fp, f,
-                out + j * fp);
+    tile<E, FP, 1>(outer.data() + j, inner.data(), count, image, rows, bias, accumulate, fp, f,
+                   out + j * fp, slope);
   }
 }
 
@@ -136,18 +149,26 @@ Index whole_packets(Index count) {
 }
 
 template <class T>
-void correlate(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp,
-               T* out) {
+void correlate(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp, T* out,
+               Finish finish, T slope) {
   by_filter_packets<T>(fp, [&]<int FP>(Index f) {
-    tiles<FP>(index.bases, index.offsets, image, wt, bias, false, fp, f, out);
+    const auto& b = index.bases;
+    const auto& o = index.offsets;
+    if (finish == Finish::Relu) {
+      tiles<Finish::Relu, FP>(b, o, image, wt, bias, false, fp, f, out, slope);
+    } else if (finish == Finish::LeakyRelu) {
+      tiles<Finish::LeakyRelu, FP>(b, o, image, wt, bias, false, fp, f, out, slope);
+    } else {
+      tiles<Finish::Store, FP>(b, o, image, wt, bias, false, fp, f, out, slope);
+    }
   });
 }
 
 template <class T>
 void add_weight_gradient(const ConvIndex& index, const T* image, const T* dz, Index fp, T* dwt) {
   by_filter_packets<T>(fp, [&]<int FP>(Index f) {
-    tiles<FP>(index.offsets, index.bases, image, dz, static_cast<const T*>(nullptr), true, fp, f,
-              dwt);
+    tiles<Finish::Store, FP>(index.offsets, index.bases, image, dz, static_cast<const T*>(nullptr),
+                             true, fp, f, dwt, T(0));
   });
 }
 
@@ -230,14 +251,15 @@ void max_pool_tiled_gradient(const T* dy, const T* first, Index cp, int height, 
   }
 }
 
-#define MARL_CONV_KERNELS(T)                                                             \
-  template Index whole_packets<T>(Index);                                                \
-  template void correlate<T>(const ConvIndex&, const T*, const T*, const T*, Index, T*); \
-  template void add_weight_gradient<T>(const ConvIndex&, const T*, const T*, Index, T*); \
-  template bool all_equal<T>(const T*, Index);                                           \
-  template void to_position_major<T>(const T*, Index, Index, Index, T*);                 \
-  template void to_channel_major<T>(const T*, Index, Index, Index, T*);                  \
-  template void max_pool<T>(const T*, Index, int, int, int, int, T*, T*);                \
+#define MARL_CONV_KERNELS(T)                                                                    \
+  template Index whole_packets<T>(Index);                                                       \
+  template void correlate<T>(const ConvIndex&, const T*, const T*, const T*, Index, T*, Finish, \
+                             T);                                                                \
+  template void add_weight_gradient<T>(const ConvIndex&, const T*, const T*, Index, T*);        \
+  template bool all_equal<T>(const T*, Index);                                                  \
+  template void to_position_major<T>(const T*, Index, Index, Index, T*);                        \
+  template void to_channel_major<T>(const T*, Index, Index, Index, T*);                         \
+  template void max_pool<T>(const T*, Index, int, int, int, int, T*, T*);                       \
   template void max_pool_tiled_gradient<T>(const T*, const T*, Index, int, int, int, T*);
 MARL_CONV_KERNELS(float)
 MARL_CONV_KERNELS(double)

@@ -36,12 +36,17 @@ struct ConvIndex {
 template <class T>
 Index whole_packets(Index count);
 
+/// What correlate() applies as it stores: nothing, or the layer's ReLU or leaky ReLU (the
+/// activation fused, as in the dense kernels; tanh and sigmoid are applied after).
+enum class Finish { Store, Relu, LeakyRelu };
+
 /// out (positions x fp, position-major) = the correlation of `image` with the filters in `wt`
 /// (patch x fp, row-major: the filter-major weights of a layer with fp filters, which is how
-/// a (filters x patch) column-major matrix lies in memory), plus `bias` (fp; none if null).
+/// a (filters x patch) column-major matrix lies in memory), plus `bias` (fp; none if null), then
+/// `finish` (a leaky ReLU's `slope`).
 template <class T>
-void correlate(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp,
-               T* out);
+void correlate(const ConvIndex& index, const T* image, const T* wt, const T* bias, Index fp, T* out,
+               Finish finish = Finish::Store, T slope = T(0));
 
 /// dwt (patch x fp, row-major) += the correlation of `image` with dz (positions x fp,
 /// position-major): the weight gradient of one sample.

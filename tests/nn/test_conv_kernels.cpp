@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/rng.hpp"
@@ -340,6 +341,40 @@ TEST(Conv2DLayer, PositionMajorInputsAndOutputsGiveTheSums) {
     for (const auto& [in, out] : {std::pair{true, false}, {false, true}, {true, true}}) {
       check_layer<float>(lc, rng, in, out);
       check_layer<double>(lc, rng, in, out);
+    }
+  }
+}
+
+// ReLU and leaky ReLU are applied as the kernel stores: the same bytes as the linear layer's
+// output put through apply_activation, constant channels and position-major outputs included.
+TEST(Conv2DLayer, FusedActivationsAreTheLayersActivationAfterwards) {
+  Rng rng(17);
+  for (const Activation a : {Activation::Relu, Activation::LeakyRelu}) {
+    for (const bool pm : {false, true}) {
+      ConvDef def;
+      def.filters = 16;
+      def.activation = Activation::Linear;
+      def.leaky_slope = 0.1;
+      Conv2D<float> linear(def, {6, 10, 10});
+      def.activation = a;
+      Conv2D<float> fused(def, {6, 10, 10});
+      if (pm) {
+        linear.set_layouts(false, true);
+        fused.set_layouts(false, true);
+      }
+      Vector<float> params(linear.num_params()), grads = Vector<float>::Zero(linear.num_params());
+      for (auto& v : params) v = uniform<float>(rng);
+      linear.bind(params.data(), grads.data());
+      fused.bind(params.data(), grads.data());
+      M<float> x(600, 3);
+      for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = uniform<float>(rng);
+      x.col(1).segment(200, 100).setConstant(1.0f);
+      M<float> expected(linear.output_shape().size(), 3), got(expected.rows(), 3);
+      linear.forward(x, expected);
+      apply_activation<float>(a, 0.1f, expected);
+      fused.forward(x, got);
+      EXPECT_EQ(std::memcmp(expected.data(), got.data(), sizeof(float) * expected.size()), 0)
+          << (a == Activation::Relu ? "relu" : "leaky relu") << (pm ? ", position-major" : "");
     }
   }
 }

@@ -108,8 +108,13 @@ class PhysicsStep(unittest.TestCase):
         proc = subprocess.run([str(ROOT / "build/test/bench/physics_step"), "--episodes", "1"],
                               capture_output=True, text=True)
         self.assertEqual(proc.returncode, 0, proc.stderr)
-        for row in ("| multirotor |", "| helicopter |", "| fixed_wing |", "| 0.0100 s |"):
+        for row in ("| multirotor |", "| helicopter |", "| fixed_wing |", "| 0.0100 s |",
+                    "Fixed-wing loiter around its goal"):
             self.assertIn(row, proc.stdout)
+        # The loiter holds its 120 m radius at the fixed-wing's own step.
+        loiter = next(l for l in proc.stdout.splitlines()
+                      if l.startswith("| 0.010 s |") and l.count("|") == 5)
+        self.assertLess(abs(float(loiter.split("|")[2].split()[0]) - 120), 2.0, loiter)
 
 
 if __name__ == "__main__":
