@@ -67,6 +67,51 @@ const nn::Matrix<float>& AgentNetworks::forward(const nn::Matrix<float>& inputs,
   return out_;
 }
 
+void AgentNetworks::prepare_inputs(int batch) {
+  prepared_ = batch;
+  for (auto& n : nets_)
+    n->input_buffer(shared_ ? static_cast<Eigen::Index>(agents()) * batch : batch);
+}
+
+std::span<float> AgentNetworks::input(int agent, int k) {
+  const auto d = static_cast<std::size_t>(input_size_);
+  if (shared_) {
+    const Eigen::Index col = static_cast<Eigen::Index>(agent) * prepared_ + k;
+    return {nets_[0]->input_buffer(static_cast<Eigen::Index>(agents()) * prepared_).col(col).data(),
+            d};
+  }
+  return {nets_[static_cast<std::size_t>(agent)]->input_buffer(prepared_).col(k).data(), d};
+}
+
+const nn::Matrix<float>& AgentNetworks::forward_inputs() {
+  const int batch = prepared_;
+  out_.resize(outputs(), static_cast<Eigen::Index>(agents()) * batch);
+  if (shared_) {
+    out_ = nets_[0]->forward(nets_[0]->input_buffer(static_cast<Eigen::Index>(agents()) * batch));
+    return out_;
+  }
+  for (int i = 0; i < agents(); ++i) {
+    nn::Network<float>& net = *nets_[static_cast<std::size_t>(i)];
+    out_.middleCols(i * batch, batch) = net.forward(net.input_buffer(batch));
+  }
+  return out_;
+}
+
+const nn::Matrix<float>& AgentNetworks::forward_inputs_of(const AgentNetworks& other) {
+  const int batch = other.prepared_;
+  out_.resize(outputs(), static_cast<Eigen::Index>(agents()) * batch);
+  if (shared_) {
+    out_ = nets_[0]->forward(
+        other.nets_[0]->buffered_input(static_cast<Eigen::Index>(agents()) * batch));
+    return out_;
+  }
+  for (int i = 0; i < agents(); ++i) {
+    out_.middleCols(i * batch, batch) = nets_[static_cast<std::size_t>(i)]->forward(
+        other.nets_[static_cast<std::size_t>(i)]->buffered_input(batch));
+  }
+  return out_;
+}
+
 void AgentNetworks::backward(const nn::Matrix<float>& grad, int batch) {
   if (shared_) {
     nets_[0]->backward(grad);

@@ -42,6 +42,14 @@ class AgentNetworks final : public DecentralizedPolicy {
   /// Q for `inputs` holding `batch` columns per agent, agent-major (agent i's at i * batch);
   /// the result has the same layout and stays valid until the next forward().
   const nn::Matrix<float>& forward(const nn::Matrix<float>& inputs, int batch);
+  /// The networks' own input buffers for `batch` columns per agent (forward()'s layout):
+  /// write agent i's column k at input(i, k), then forward_inputs() runs them without copying
+  /// them. A later prepare_inputs() of more columns may move the buffers.
+  void prepare_inputs(int batch);
+  std::span<float> input(int agent, int k);
+  const nn::Matrix<float>& forward_inputs();
+  /// forward() of `other`'s prepared inputs (the target networks on the online ones').
+  const nn::Matrix<float>& forward_inputs_of(const AgentNetworks& other);
   /// Adds the parameter gradients of dL/dQ = `grad` (forward()'s layout) for the latest forward.
   void backward(const nn::Matrix<float>& grad, int batch);
   void zero_grad();
@@ -80,6 +88,7 @@ class AgentNetworks final : public DecentralizedPolicy {
   std::vector<std::unique_ptr<nn::Network<float>>> nets_;
   nn::Matrix<float> out_, single_, block_, queries_;
   std::vector<std::size_t> asked_;  ///< act_all(): the queries of one network
+  int prepared_ = 0;                ///< prepare_inputs()'s columns per agent
 };
 
 }  // namespace marl::team

@@ -60,15 +60,13 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   const int B = def_.batch_size, n = layout_.agents;
   const Eigen::Index nB = static_cast<Eigen::Index>(n) * B;
   const auto uB = static_cast<std::size_t>(B);
-  const auto din = static_cast<std::size_t>(online_.input_size());
-  x_.resize(online_.input_size(), nB);
-  x_next_.resize(online_.input_size(), nB);
+  // The next observations go straight into the online networks' input buffers (no copy into
+  // them); the target networks take them from there.
+  online_.prepare_inputs(B);
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < B; ++k) {
       const std::size_t slot = indices[static_cast<std::size_t>(k)];
-      const Eigen::Index col = static_cast<Eigen::Index>(i) * B + k;
-      online_.encode(i, replay.observation(slot, i), {x_.col(col).data(), din});
-      online_.encode(i, replay.next_observation(slot, i), {x_next_.col(col).data(), din});
+      online_.encode(i, replay.next_observation(slot, i), online_.input(i, k));
     }
   }
   if (mixer_->reads_state()) {
@@ -86,7 +84,7 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   // networks' choice for double Q), 0 after termination.
   best_.assign(static_cast<std::size_t>(nB), -1);
   if (def_.double_dqn) {
-    const nn::Matrix<float>& q = online_.forward(x_next_, B);
+    const nn::Matrix<float>& q = online_.forward_inputs();
     for (int i = 0; i < n; ++i) {
       const auto own = static_cast<std::size_t>(actions_[static_cast<std::size_t>(i)]);
       for (int k = 0; k < B; ++k) {
@@ -98,7 +96,7 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
       }
     }
   }
-  const nn::Matrix<float>& qt = target_.forward(x_next_, B);
+  const nn::Matrix<float>& qt = target_.forward_inputs_of(online_);
   q_next_.resize(n, B);
   for (int i = 0; i < n; ++i) {
     const auto own = static_cast<std::size_t>(actions_[static_cast<std::size_t>(i)]);
@@ -134,7 +132,14 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   // The online utilities of the actions taken, mixed, against the targets.
   online_.zero_grad();
   for (nn::Network<float>* net : mixer_nets_) net->zero_grad();
-  const nn::Matrix<float>& q = online_.forward(x_, B);
+  online_.prepare_inputs(B);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < B; ++k) {
+      online_.encode(i, replay.observation(indices[static_cast<std::size_t>(k)], i),
+                     online_.input(i, k));
+    }
+  }
+  const nn::Matrix<float>& q = online_.forward_inputs();
   q_chosen_.resize(n, B);
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < B; ++k) {

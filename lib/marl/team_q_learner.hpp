@@ -70,7 +70,7 @@ class TeamQLearner final : public rl::StepLearner {
   std::vector<nn::Network<float>*> mixer_nets_, target_mixer_nets_;
   std::vector<std::unique_ptr<nn::Optimizer<float>>> optimizers_;  ///< agents' nets, then mixer's
   // Update scratch.
-  nn::Matrix<float> x_, x_next_, s_, s_next_, q_chosen_, q_next_, y_, grad_, g_tot_;
+  nn::Matrix<float> s_, s_next_, q_chosen_, q_next_, y_, grad_, g_tot_;
   std::vector<float> value_weights_;  ///< a per-agent mixer's importance weights
   std::vector<int> best_;
   std::vector<double> td_;

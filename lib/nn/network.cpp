@@ -145,19 +145,27 @@ ConstRef<T> Network<T>::forward(ConstRef<T> x) {
     throw std::invalid_argument("network input has " + std::to_string(x.rows()) +
                                 " rows, expected " + std::to_string(input_.size()));
   }
+  // The network's own input buffer (input_buffer()) is used where it lies.
+  const bool in_place = x.data() == activations_[0].data() && activations_[0].cols() >= x.cols();
   batch_ = x.cols();
   reserve(static_cast<int>(batch_));
   auto input = activations_[0].leftCols(batch_);
   // Eigen copies a strided block element by element; a contiguous one is one memcpy.
-  if (x.outerStride() == x.rows()) {
+  if (!in_place && x.outerStride() == x.rows()) {
     std::copy_n(x.data(), x.size(), input.data());
-  } else {
+  } else if (!in_place) {
     input = x;
   }
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     layers_[i]->forward(activations_[i].leftCols(batch_), activations_[i + 1].leftCols(batch_));
   }
   return activations_.back().leftCols(batch_);
+}
+
+template <class T>
+MutRef<T> Network<T>::input_buffer(Eigen::Index cols) {
+  reserve(static_cast<int>(cols));
+  return activations_[0].leftCols(cols);
 }
 
 template <class T>

@@ -40,6 +40,11 @@ class Network {
   /// One column per sample in, one column per sample out; the result stays valid until the next
   /// forward(). backward() refers to the most recent forward().
   ConstRef<T> forward(ConstRef<T> x);
+  /// The network's own input buffer for a forward of `cols` samples: a caller that writes its
+  /// input there and passes it to forward() saves forward()'s copy of it.
+  MutRef<T> input_buffer(Eigen::Index cols);
+  /// The first `cols` columns of that buffer as they are (after input_buffer(cols) or more).
+  ConstRef<T> buffered_input(Eigen::Index cols) const { return activations_[0].leftCols(cols); }
   /// Adds dL/dparams for dL/doutput = dy (output_size x n) to grads(), for the first n samples
   /// of the last forward (n may be fewer than it had: one forward can serve a loss over some
   /// columns and a target over the rest); with input_gradient, also computes dL/dx of those n
