@@ -112,34 +112,35 @@ void by_filter_packets(Index fp, Kernel&& kernel) {
 
 }  // namespace
 
-ConvIndex ConvIndex::of(int channels, int height, int width, int kernel, int stride) {
+namespace {
+
+// The window's patch offsets (channel, kernel row, kernel column) and its positions' bases,
+// with element (c, h, w) of the image at at(c, h, w).
+template <class At>
+ConvIndex index_of(int channels, int height, int width, int kernel, int stride, At at) {
   ConvIndex index;
   for (int c = 0; c < channels; ++c) {
     for (int ki = 0; ki < kernel; ++ki) {
-      for (int kj = 0; kj < kernel; ++kj) index.offsets.push_back((c * height + ki) * width + kj);
+      for (int kj = 0; kj < kernel; ++kj) index.offsets.push_back(at(c, ki, kj));
     }
   }
   const int out_h = (height - kernel) / stride + 1, out_w = (width - kernel) / stride + 1;
   for (int oh = 0; oh < out_h; ++oh) {
-    for (int ow = 0; ow < out_w; ++ow) index.bases.push_back((oh * width + ow) * stride);
+    for (int ow = 0; ow < out_w; ++ow) index.bases.push_back(at(0, oh * stride, ow * stride));
   }
   return index;
 }
 
+}  // namespace
+
+ConvIndex ConvIndex::of(int channels, int height, int width, int kernel, int stride) {
+  return index_of(channels, height, width, kernel, stride,
+                  [&](int c, int h, int w) { return (c * height + h) * width + w; });
+}
+
 ConvIndex ConvIndex::position_major(int channels, int height, int width, int kernel, int stride) {
-  ConvIndex index;
-  for (int c = 0; c < channels; ++c) {
-    for (int ki = 0; ki < kernel; ++ki) {
-      for (int kj = 0; kj < kernel; ++kj) index.offsets.push_back((ki * width + kj) * channels + c);
-    }
-  }
-  const int out_h = (height - kernel) / stride + 1, out_w = (width - kernel) / stride + 1;
-  for (int oh = 0; oh < out_h; ++oh) {
-    for (int ow = 0; ow < out_w; ++ow) {
-      index.bases.push_back((oh * width + ow) * stride * channels);
-    }
-  }
-  return index;
+  return index_of(channels, height, width, kernel, stride,
+                  [&](int c, int h, int w) { return (h * width + w) * channels + c; });
 }
 
 template <class T>

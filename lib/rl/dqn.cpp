@@ -43,7 +43,7 @@ struct Dqn::Run {
   ReplaySample sample;
   TdTarget td_target;
   GreedyReplicas replicas;  ///< the network for the other threads of an evaluation
-  UpdateStats stats;  ///< since the last curve row
+  UpdateStats stats;        ///< since the last curve row
   // choose(): the copies that act greedily, and their actions.
   std::vector<const Environment*> greedy_envs;
   std::vector<int> greedy_copies, greedy_actions;
