@@ -21,7 +21,10 @@ class Overlap {
   Overlap(const Overlap&) = delete;             ///< the worker holds `this`
   Overlap& operator=(const Overlap&) = delete;  ///< the worker holds `this`
 
+  /// Whether there is a worker (else run() does one piece after the other).
   bool concurrent() const { return worker_.joinable(); }
+  /// `first` on this thread and `second` on the worker at once (or one after the other), back
+  /// when both are done; rethrows `first`'s exception, else `second`'s.
   void run(const std::function<void()>& first, const std::function<void()>& second);
 
  private:
