@@ -54,6 +54,20 @@ void AgentNetworks::encode(int agent, std::span<const float> observation,
             input.begin() + static_cast<std::ptrdiff_t>(first + plane), 1.0f);
 }
 
+template <class InputOf>
+const nn::Matrix<float>& AgentNetworks::forward_each(int batch, InputOf&& input_of) {
+  out_.resize(outputs(), static_cast<Eigen::Index>(agents()) * batch);
+  if (shared_) {
+    out_ = nets_[0]->forward(input_of(0, static_cast<Eigen::Index>(agents()) * batch));
+    return out_;
+  }
+  for (int i = 0; i < agents(); ++i) {
+    out_.middleCols(i * batch, batch) =
+        nets_[static_cast<std::size_t>(i)]->forward(input_of(i, batch));
+  }
+  return out_;
+}
+
 const nn::Matrix<float>& AgentNetworks::forward(const nn::Matrix<float>& inputs, int batch) {
   out_.resize(outputs(), inputs.cols());
   if (shared_) {
@@ -69,47 +83,30 @@ const nn::Matrix<float>& AgentNetworks::forward(const nn::Matrix<float>& inputs,
 
 void AgentNetworks::prepare_inputs(int batch) {
   prepared_ = batch;
-  for (auto& n : nets_)
-    n->input_buffer(shared_ ? static_cast<Eigen::Index>(agents()) * batch : batch);
+  prepared_at_.clear();
+  for (auto& n : nets_) {
+    prepared_at_.push_back(
+        n->input_buffer(shared_ ? static_cast<Eigen::Index>(agents()) * batch : batch).data());
+  }
 }
 
 std::span<float> AgentNetworks::input(int agent, int k) {
   const auto d = static_cast<std::size_t>(input_size_);
-  if (shared_) {
-    const Eigen::Index col = static_cast<Eigen::Index>(agent) * prepared_ + k;
-    return {nets_[0]->input_buffer(static_cast<Eigen::Index>(agents()) * prepared_).col(col).data(),
-            d};
-  }
-  return {nets_[static_cast<std::size_t>(agent)]->input_buffer(prepared_).col(k).data(), d};
+  const int net = shared_ ? 0 : agent, col = shared_ ? agent * prepared_ + k : k;
+  return {prepared_at_[static_cast<std::size_t>(net)] + static_cast<std::size_t>(col) * d, d};
 }
 
+// A network's forward of its own input buffer copies nothing (Network::input_buffer).
 const nn::Matrix<float>& AgentNetworks::forward_inputs() {
-  const int batch = prepared_;
-  out_.resize(outputs(), static_cast<Eigen::Index>(agents()) * batch);
-  if (shared_) {
-    out_ = nets_[0]->forward(nets_[0]->input_buffer(static_cast<Eigen::Index>(agents()) * batch));
-    return out_;
-  }
-  for (int i = 0; i < agents(); ++i) {
-    nn::Network<float>& net = *nets_[static_cast<std::size_t>(i)];
-    out_.middleCols(i * batch, batch) = net.forward(net.input_buffer(batch));
-  }
-  return out_;
+  return forward_each(prepared_, [&](int k, Eigen::Index cols) {
+    return nn::ConstRef<float>(nets_[static_cast<std::size_t>(k)]->input_buffer(cols));
+  });
 }
 
 const nn::Matrix<float>& AgentNetworks::forward_inputs_of(const AgentNetworks& other) {
-  const int batch = other.prepared_;
-  out_.resize(outputs(), static_cast<Eigen::Index>(agents()) * batch);
-  if (shared_) {
-    out_ = nets_[0]->forward(
-        other.nets_[0]->buffered_input(static_cast<Eigen::Index>(agents()) * batch));
-    return out_;
-  }
-  for (int i = 0; i < agents(); ++i) {
-    out_.middleCols(i * batch, batch) = nets_[static_cast<std::size_t>(i)]->forward(
-        other.nets_[static_cast<std::size_t>(i)]->buffered_input(batch));
-  }
-  return out_;
+  return forward_each(other.prepared_, [&](int k, Eigen::Index cols) {
+    return other.nets_[static_cast<std::size_t>(k)]->buffered_input(cols);
+  });
 }
 
 void AgentNetworks::backward(const nn::Matrix<float>& grad, int batch) {

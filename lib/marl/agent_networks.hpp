@@ -87,8 +87,13 @@ class AgentNetworks final : public DecentralizedPolicy {
   int input_size_;
   std::vector<std::unique_ptr<nn::Network<float>>> nets_;
   nn::Matrix<float> out_, single_, block_, queries_;
-  std::vector<std::size_t> asked_;  ///< act_all(): the queries of one network
-  int prepared_ = 0;                ///< prepare_inputs()'s columns per agent
+  std::vector<std::size_t> asked_;   ///< act_all(): the queries of one network
+  int prepared_ = 0;                 ///< prepare_inputs()'s columns per agent
+  std::vector<float*> prepared_at_;  ///< each network's input buffer, from prepare_inputs()
+  /// out_ = every network's forward of input_of(k, columns) over `batch` columns per agent
+  /// (network k's columns), agent-major.
+  template <class InputOf>
+  const nn::Matrix<float>& forward_each(int batch, InputOf&& input_of);
 };
 
 }  // namespace marl::team

@@ -206,15 +206,18 @@ void PolicyGradient::begin(RunContext& ctx) {
     acting_actor_ = make_policy_actor(def_.decentralized, layout_, actions_, def_.network,
                                       critic_->input_shape());
     acting_critic_ = std::make_unique<nn::Network<float>>(def_.network, critic_->input_shape(), 1);
+    std::vector<nn::Network<float>*> to;
+    acting_actor_->networks([&](nn::Network<float>& net, bool) { to.push_back(&net); });
+    std::size_t k = 0;
+    actor_->networks([&](nn::Network<float>& net, bool) {
+      acting_pairs_.push_back({&net, to[k++]});
+    });
+    acting_pairs_.push_back({critic_.get(), acting_critic_.get()});
   }
 }
 
 void PolicyGradient::refresh_acting() {
-  std::vector<nn::Network<float>*> to;
-  acting_actor_->networks([&](nn::Network<float>& net, bool) { to.push_back(&net); });
-  std::size_t k = 0;
-  actor_->networks([&](nn::Network<float>& net, bool) { to[k++]->copy_params_from(net); });
-  acting_critic_->copy_params_from(*critic_);
+  for (const auto& [online, acting] : acting_pairs_) acting->copy_params_from(*online);
 }
 
 double PolicyGradient::value_of(const Environment& e) {

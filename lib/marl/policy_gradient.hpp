@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "marl/agent_networks.hpp"
@@ -117,6 +118,8 @@ class PolicyGradient final : public rl::StepLearner {
   // hand-over.
   std::unique_ptr<PolicyActor> acting_actor_;
   std::unique_ptr<nn::Network<float>> acting_critic_;
+  /// (online, acting) for every network refresh_acting() copies.
+  std::vector<std::pair<nn::Network<float>*, nn::Network<float>*>> acting_pairs_;
 };
 
 }  // namespace marl::team

@@ -44,16 +44,10 @@ class Collector {
   /// Resets every copy (the start of a run that was not restored).
   void start() { copies_->reset(); }
 
-  /// One round: act(), then hand_over(). Returns the steps counted.
-  template <class Choose, class Store, class Restart>
-  int round(Choose&& choose, Store&& store, Restart&& restart) {
-    act(choose);
-    return hand_over(store, restart);
-  }
-
-  /// The first half of a round: `choose(counted, joints)` writes every copy's joint action (copy
-  /// k at joints[k * agents, (k + 1) * agents)); the copies step. It touches only the copies and
-  /// the round's own buffers, so a learner may update meanwhile (a pipelined run).
+  /// A round is act(), then hand_over(). The first half: `choose(counted, joints)` writes every
+  /// copy's joint action (copy k at joints[k * agents, (k + 1) * agents)); the copies step. It
+  /// touches only the copies and the round's own buffers, so a learner may update meanwhile (a
+  /// pipelined run).
   template <class Choose>
   void act(Choose&& choose) {
     counting_ = static_cast<int>(std::min<long long>(size(), total_steps_ - steps_));
