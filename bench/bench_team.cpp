@@ -162,7 +162,7 @@ void BM_JointActionDqnUpdate(benchmark::State& state) {
     state.SkipWithError("refused: 5^n joint actions exceed dqn's max_joint_actions (4096)");
     return;
   }
-  rl::QNetwork online(env, network(), false);
+  rl::QNetwork online(env, network(), rl::QInput::State);
   nn::Network<float> target(network(), online.input_shape(), online.joint_actions());
   nn::Optimizer<float> optimizer(nn::OptimizerDef{}, online.net().num_params());
   rl::Replay replay(rl::ReplayDef{}, online.input_size());

@@ -75,7 +75,7 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
           "pst_dqn", "pst_team", "pst_pg", "pst_tbvi", "pst_pg_entropy",
-          "pst_pg_popart", "pst3_dqn", "nonmonotonic"] + MISSION_SWEEPS
+          "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -691,6 +691,62 @@ centrally (cw_qmix: the greedy joint action, or a target above Q*^ there) or opt
 With weight 1 (every transition weighing fully) both settle for 0 again: the weighting, not the
 extra network, finds the optimum (`Cli.WeightedQmixWithoutItsWeightingMissesTheNonmonotonicOptimum`
 in tests/apps/test_marl_run.cpp).
+"""
+
+
+def section_memory(out):
+    rows = []
+    for sweep in ("tmaze_drqn", "tmaze_stack", "tmaze_pg"):
+        for g in sweep_groups(out, sweep).values():
+            c = g[0]["config"]
+            a = c["algorithm"]
+            if a["type"] == "policy_gradient":
+                gru = any("gru" in layer for layer in c["network"]["layers"])
+                memory = (f"gru actor, chunks of {intc(a['rollout_steps'] // a['minibatches'])} rounds"
+                          if gru else "none (a dense layer for the gru)")
+            elif a["type"] == "drqn":
+                memory = (f"gru {a['sequence_length']}-step chunks"
+                          + (f", {a['burn_in']} of burn-in" if a["burn_in"] else ""))
+            else:
+                memory = f"stack of {c.get('observation', {}).get('history', 1)}"
+            returns = [r["metrics"]["eval_return_mean"] for r in g]
+            first = [next((int(row["step"]) for row in r["rows"]
+                           if float(row["eval_return_mean"]) == 1.0), None) for r in g]
+            reached = [f for f in first if f is not None]
+            rows.append(f"| {a['type']} | {memory} | {', '.join(f'{v:g}' for v in returns)} | "
+                        f"{sum(v == 1.0 for v in returns)} of {len(g)} | "
+                        f"{intc(np.median(reached)) if reached else '-'} |")
+    c = sweep_groups(out, "tmaze_drqn")
+    base = next(iter(c.values()))[0]["config"]
+    length = base["environment"]["length"]
+    steps = intc(base["algorithm"]["total_steps"])
+    pg_steps = intc(next(iter(sweep_groups(out, "tmaze_pg").values()))[0]["config"]["algorithm"]["total_steps"])
+    episodes = base["evaluation"]["episodes"]
+    return f"""## Memory: recurrent agents on the T-maze (lib/nn/gru.cpp, lib/rl/drqn.cpp)
+
+```sh
+scripts/sweep.py configs/sweeps/tmaze_drqn.yaml    # drqn: whole episodes, 8-step chunks; 5 seeds
+scripts/sweep.py configs/sweeps/tmaze_stack.yaml   # dqn on stacks of 1, 8, 11 frames; 5 seeds
+scripts/sweep.py configs/sweeps/tmaze_pg.yaml      # the actor-critic with and without a gru
+```
+
+Bakker's T-maze (`environment.type: tmaze`) with a corridor of {length} cells: the cue seen at the
+start names the arm that pays +1 at the junction ({length + 1} steps on), the other pays -1. The
+optimal greedy return is exactly 1; a policy that cannot recall the cue guesses, about 0. Each
+run of drqn and dqn has {steps} steps, of the actor-critic {pg_steps}; the return is the greedy policy's over {episodes} evaluation episodes, and
+"first at 1" the median step of the first evaluation at the optimum.
+
+| learner | memory | greedy return per seed | seeds at 1 | first at 1 |
+| --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+A stack of k frames sees the cue at the junction only for k > {length}, so it has to grow with the
+corridor; the gru's state does not. The gru needs its training chunks to span the distance from
+the cue to the junction: with chunks of 8 steps the burn-in rebuilds the state that carries the
+cue, but no gradient reaches back to where it was seen (truncated backpropagation through time),
+and most seeds guess. The actor-critic replays each environment copy's rollout in chunks of
+consecutive rounds from the state its gru had when it acted there (recurrent MAPPO's chunks); its
+critic reads the global state, which is Markov, and has no gru.
 """
 
 
@@ -1407,7 +1463,8 @@ def main(argv=None):
     parser.add_argument("--doc", default=str(ROOT / "docs/results.md"))
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
     parser.add_argument("--section",
-                        choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap"],
+                        choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
+                                 "memory"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1423,6 +1480,7 @@ def main(argv=None):
             "uav4": ([], ["uav_team4", "uav_team4_baselines"], lambda: section_uav4(out)),
             "viewer": (VIEWER_SINGLES, [], lambda: section_viewer(out, marl_run, figures, doc)),
             "nonmonotonic": ([], ["nonmonotonic"], lambda: section_nonmonotonic(out)),
+            "memory": ([], ["tmaze_drqn", "tmaze_stack", "tmaze_pg"], lambda: section_memory(out)),
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
                         lambda: section_pst_gap(out)),
         }[args.section]
@@ -1456,7 +1514,7 @@ page and `docs/figures/`. Every number below comes from a run's
 
 """ + section_value_iteration(runs, peaks) + "\n" + section_deep(runs, out, figures, doc) + \
         "\n" + section_uav(runs, out, figures, doc) + "\n" + section_team(out, figures, doc) + \
-        "\n" + section_nonmonotonic(out) + "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
+        "\n" + section_nonmonotonic(out) + "\n" + section_memory(out) + "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
         section_pst_gap(out)

@@ -59,6 +59,7 @@ slow+='Nfq\.CopiesOfTheEnvironment|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='TeamQLearner\.ThreeStepReturns|Cli\.VdnWithAStateValue|TeamQLearner\.NonmonotonicGame|'
 slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntropySchedule|'
+slow+='Cli\.DrqnRemembersTheTMazeCue|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
 # (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds;
@@ -66,10 +67,11 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # acting copies) and QMIX's thread test (the overlap on two threads) stay; of the n-step ones,
 # VDN's with copies, its windows in the checkpoint; Weighted QMIX's thread test and its
 # command-line runs with and without the weighting stay, every line of its update; PopArt's
-# pipelined thread test stays, the reward scaler is unit-tested)
+# pipelined thread test stays, the reward scaler is unit-tested; drqn's thread test and its
+# short command-line run stay)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
-slow+='vdn_state_value|ow_qmix|vdn_reward_scaling|pg_value_norm) |'
+slow+='vdn_state_value|ow_qmix|vdn_reward_scaling|pg_value_norm|drqn) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and

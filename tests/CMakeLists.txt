@@ -25,6 +25,7 @@ add_executable(marl_tests
   envs/test_observation_history.cpp
   envs/test_pst.cpp
   envs/test_rendezvous.cpp
+  envs/test_tmaze.cpp
   examples/example_environment.cpp
   examples/example_learner.cpp
   examples/example_mixer.cpp
@@ -41,6 +42,7 @@ add_executable(marl_tests
   nn/test_conv_kernels.cpp
   nn/test_dense_kernels.cpp
   nn/test_gradients.cpp
+  nn/test_gru.cpp
   nn/test_model.cpp
   nn/test_training.cpp
   render/test_render.cpp
@@ -51,6 +53,7 @@ add_executable(marl_tests
   rl/test_n_step.cpp
   rl/test_nfq.cpp
   rl/test_replay.cpp
+  rl/test_sequence_replay.cpp
   rl/test_tbvi.cpp
   rl/test_value_iteration.cpp
   sim/test_fixed_wing.cpp

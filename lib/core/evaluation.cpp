@@ -34,10 +34,13 @@ struct EpisodeOutcome {
   double total = 0, discounted = 0, steps = 0;
 };
 
-void run_episode(Environment& env, const JointPolicy& policy, double gamma, Rng& rng,
-                 std::vector<int>& action, std::vector<double>& rewards, EpisodeOutcome& out,
+void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& action,
+                 std::vector<double>& rewards, EpisodeOutcome& out,
                  std::span<double> agent_returns) {
+  Environment& env = *w.env;
+  const JointPolicy& policy = w.policy;
   env.reset(rng);
+  if (w.episode_start) w.episode_start();
   double discount = 1;
   StepStatus status;
   do {
@@ -74,7 +77,7 @@ ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, d
     const Share share = share_of(n_episodes, t, threads);
     for (std::size_t e = share.begin; e < share.end; ++e) {
       Rng episode_rng = substream(seed, e);
-      run_episode(*w.env, w.policy, gamma, episode_rng, action, rewards, outcomes[e],
+      run_episode(w, gamma, episode_rng, action, rewards, outcomes[e],
                   {agent_returns.data() + e * agents, agents});
     }
   });

@@ -33,6 +33,9 @@ struct ReturnStats {
 struct EvaluationWorker {
   Environment* env;    ///< this thread's instance of the environment
   JointPolicy policy;  ///< this thread's policy
+  /// Called after each reset, before the policy's first action: where a policy keeps a memory
+  /// of its episode (a recurrent network's state), it starts afresh there.
+  std::function<void()> episode_start = {};
 };
 
 /// Runs `episodes` episodes of the policy from reset() to termination or the environment's step

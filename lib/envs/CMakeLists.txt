@@ -7,5 +7,6 @@ add_library(marl_envs OBJECT
   observation_history.cpp
   pst.cpp
   rendezvous.cpp
-  stacks.cpp)
+  stacks.cpp
+  tmaze.cpp)
 target_link_libraries(marl_envs PUBLIC marl_core PRIVATE marl_options)

@@ -41,6 +41,15 @@ class DecentralizedActor final : public PolicyActor {
   nn::ConstRef<float> forward(const nn::Matrix<float>& in, int steps) override {
     return agents_.forward(in, steps * agents_.agents());
   }
+  int state_size() const override { return agents_.net(0).state_size(); }
+  nn::ConstRef<float> forward_sequences(const nn::Matrix<float>& in, int steps, int sequences,
+                                        const float* initial,
+                                        std::span<const std::uint8_t> resets) override {
+    const int n = agents_.agents();
+    return agents_.net(0).forward_sequences(in.leftCols(static_cast<Eigen::Index>(steps) * n),
+                                            sequences * n, initial, resets);
+  }
+  nn::ConstRef<float> final_state() const override { return agents_.net(0).final_state(); }
   std::span<float> head(float* base, Eigen::Index rows, int k, int i) const override {
     const Eigen::Index col = static_cast<Eigen::Index>(k) * agents_.agents() + i;
     return {base + col * rows, uz(actions_[uz(i)])};
@@ -51,11 +60,32 @@ class DecentralizedActor final : public PolicyActor {
     optimizer.step(agents_.net(0).params(), agents_.net(0).grads());
   }
 
-  JointPolicy greedy_policy() override {
-    // Rng unused by the greedy AgentNetworks; held by the returned function.
-    auto rng = std::make_shared<Rng>(0);
-    JointPolicy inner = as_joint_policy(agents_, *rng);
-    return [inner, rng](const Environment& env, std::span<int> joint) { inner(env, joint); };
+  GreedyActor greedy_policy() override {
+    if (state_size() == 0) {
+      // Rng unused by the greedy AgentNetworks; held by the returned function.
+      auto rng = std::make_shared<Rng>(0);
+      JointPolicy inner = as_joint_policy(agents_, *rng);
+      return {[inner, rng](const Environment& env, std::span<int> joint) { inner(env, joint); },
+              {}};
+    }
+    // Every agent's gru state, one column each, zero at each episode's start.
+    const int n = agents_.agents();
+    auto state = std::make_shared<nn::Matrix<float>>(nn::Matrix<float>::Zero(state_size(), n));
+    return {[this, state, n](const Environment& env, std::span<int> joint) {
+              greedy_in_.resize(agents_.input_size(), n);
+              encode(env, greedy_in_.leftCols(0), greedy_in_, 0);  // reads no state
+              const nn::Matrix<float> logits =
+                  forward_sequences(greedy_in_, 1, 1, state->data(), {});
+              *state = final_state();
+              for (int i = 0; i < n; ++i) {
+                const auto ui = uz(i);
+                greedy_mask_.assign(uz(actions_[ui]), 1);
+                env.action_mask(i, greedy_mask_);
+                const std::span<const float> head{logits.col(i).data(), uz(actions_[ui])};
+                joint[ui] = masked_argmax(head, greedy_mask_);
+              }
+            },
+            [state] { state->setZero(); }};
   }
   void networks(const std::function<void(nn::Network<float>&, bool)>& each) override {
     for (int k = 0; k < agents_.num_networks(); ++k) each(agents_.net(k), k == 0);
@@ -75,6 +105,8 @@ class DecentralizedActor final : public PolicyActor {
   AgentNetworks agents_;
   std::vector<int> actions_;
   std::vector<float> obs_;
+  nn::Matrix<float> greedy_in_;  ///< the recurrent greedy policy's scratch
+  std::vector<std::uint8_t> greedy_mask_;
 };
 
 // One network on the global state, the agents' heads side by side in its output.
@@ -104,6 +136,13 @@ class CentralizedActor final : public PolicyActor {
   nn::ConstRef<float> forward(const nn::Matrix<float>& in, int) override {
     return actor_->forward(in);
   }
+  int state_size() const override { return actor_->state_size(); }
+  nn::ConstRef<float> forward_sequences(const nn::Matrix<float>& in, int steps, int sequences,
+                                        const float* initial,
+                                        std::span<const std::uint8_t> resets) override {
+    return actor_->forward_sequences(in.leftCols(steps), sequences, initial, resets);
+  }
+  nn::ConstRef<float> final_state() const override { return actor_->final_state(); }
   std::span<float> head(float* base, Eigen::Index rows, int k, int i) const override {
     return {base + static_cast<Eigen::Index>(k) * rows + offsets_[uz(i)], uz(actions_[uz(i)])};
   }
@@ -113,19 +152,23 @@ class CentralizedActor final : public PolicyActor {
     optimizer.step(actor_->params(), actor_->grads());
   }
 
-  JointPolicy greedy_policy() override {
-    return [this](const Environment& env, std::span<int> joint) {
-      env.state({single_.data(), uz(layout_.state_size)});
-      const auto logits = actor_->forward(single_);
-      for (int i = 0; i < layout_.agents; ++i) {
-        const auto ui = uz(i);
-        mask_.assign(uz(actions_[ui]), 1);
-        env.action_mask(i, mask_);
-        std::vector<float> head(logits.data() + offsets_[ui],
-                                logits.data() + offsets_[ui] + actions_[ui]);
-        joint[ui] = masked_argmax(head, mask_);
-      }
-    };
+  GreedyActor greedy_policy() override {
+    // A recurrent actor's state (no rows for a feed-forward one), zero at each episode's start.
+    auto state = std::make_shared<nn::Matrix<float>>(nn::Matrix<float>::Zero(state_size(), 1));
+    return {[this, state](const Environment& env, std::span<int> joint) {
+              env.state({single_.data(), uz(layout_.state_size)});
+              const auto logits = actor_->forward_sequences(single_, 1, state->data());
+              if (state->rows() > 0) *state = actor_->final_state();
+              for (int i = 0; i < layout_.agents; ++i) {
+                const auto ui = uz(i);
+                mask_.assign(uz(actions_[ui]), 1);
+                env.action_mask(i, mask_);
+                std::vector<float> head(logits.data() + offsets_[ui],
+                                        logits.data() + offsets_[ui] + actions_[ui]);
+                joint[ui] = masked_argmax(head, mask_);
+              }
+            },
+            [state] { state->setZero(); }};
   }
   void networks(const std::function<void(nn::Network<float>&, bool)>& each) override {
     each(*actor_, true);

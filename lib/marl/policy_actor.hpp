@@ -15,6 +15,13 @@
 
 namespace marl::team {
 
+/// A greedy policy for evaluation, and what clears its memory of the episode at each start
+/// (empty for a feed-forward actor): EvaluationWorker's two members.
+struct GreedyActor {
+  JointPolicy act;
+  std::function<void()> episode_start;
+};
+
 /// The actor of the factorized actor-critic as it executes (policy_gradient's `execution` key):
 /// what its network reads of a team step, where each agent's softmax head lies in its output,
 /// and which heads share a probability ratio. Decentralized (MAPPO): one network shared by the
@@ -39,6 +46,17 @@ class PolicyActor {
                       int k) = 0;
   /// The logits of the `steps` team steps of `in`, valid until the next forward.
   virtual nn::ConstRef<float> forward(const nn::Matrix<float>& in, int steps) = 0;
+  /// The recurrent state of each input column (0: a feed-forward actor, no gru).
+  virtual int state_size() const = 0;
+  /// forward() of `steps` team steps laid out step-major over `sequences` team sequences (team
+  /// step t * sequences + j is step t of sequence j), from the states `initial` (state_size() x
+  /// sequences * columns(); null: zeros), each column marked in `resets` (one per column, or
+  /// empty) starting again from zero: nn::Network::forward_sequences.
+  virtual nn::ConstRef<float> forward_sequences(const nn::Matrix<float>& in, int steps,
+                                                int sequences, const float* initial,
+                                                std::span<const std::uint8_t> resets) = 0;
+  /// The state after the last step of the latest forward (state_size() x its sequences' columns).
+  virtual nn::ConstRef<float> final_state() const = 0;
   /// Agent i's head of team step k in logits (or their gradient) of forward()'s layout at `base`.
   virtual std::span<float> head(float* base, Eigen::Index rows, int k, int i) const = 0;
   /// Clears the gradients before a minibatch.
@@ -47,8 +65,9 @@ class PolicyActor {
   /// `optimizer`.
   virtual void learn(const nn::Matrix<float>& grad, int steps, nn::Optimizer<float>& optimizer) = 0;
 
-  /// Each agent's most probable valid action (greedy evaluation).
-  virtual JointPolicy greedy_policy() = 0;
+  /// Each agent's most probable valid action (greedy evaluation); a recurrent actor's carries
+  /// its state through the episode.
+  virtual GreedyActor greedy_policy() = 0;
   /// `each(network, first)` for the actor's networks in a fixed order; `first` marks the one
   /// the optimizer trains.
   virtual void networks(const std::function<void(nn::Network<float>&, bool first)>& each) = 0;

@@ -32,7 +32,9 @@ PolicyGradient::PolicyGradient(const Environment& env, PolicyGradientDef def)
       acting_value_norm_(def_.value_normalization),
       layout_(TeamLayout::of(env)) {
   for (int i = 0; i < env.num_agents(); ++i) actions_.push_back(env.num_actions(i));
-  def_.reference = def_.reference.resolve(rl::ExactPolicyValue::available(env));
+  // A recurrent actor acts on the history: no exact value per state to judge it by.
+  def_.reference =
+      def_.reference.resolve(!def_.network.recurrent() && rl::ExactPolicyValue::available(env));
   const std::vector<int>& image = layout_.state_image;
   const nn::Shape state = image.size() == 3 ? nn::Shape{image[0], image[1], image[2]}
                                             : nn::Shape{layout_.state_size, 1, 1};
@@ -42,7 +44,8 @@ PolicyGradient::PolicyGradient(const Environment& env, PolicyGradientDef def)
       actor_optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, net.num_params());
     }
   });
-  critic_ = std::make_unique<nn::Network<float>>(def_.network, state, 1);
+  // The critic reads the global state, which is Markov: it needs no memory.
+  critic_ = std::make_unique<nn::Network<float>>(def_.network.without_recurrent(), state, 1);
   critic_optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, critic_->num_params());
   probs_.resize(uz(layout_.max_actions));
 }
@@ -70,8 +73,34 @@ PolicyGradient::Rollout PolicyGradient::make_rollout(int T) const {
   }
   r.terminated.assign(uz(T), 0);
   r.done.assign(uz(T), 0);
+  r.hidden.setZero(actor_->state_size(), static_cast<Eigen::Index>(T) * C);
   return r;
 }
+
+struct PolicyGradient::Run {
+  Rng explore, update_rng;
+  // A rollout of T rounds: the entry of copy k in round t is t * K + k, so that the run's last
+  // round, which may count fewer copies, still leaves the counted entries in front.
+  Rollout r;
+  // The latest round as chosen, per copy: masks, actor inputs, states, actions, their log
+  // probabilities (per ratio group) and V(s), moved into the rollout as the round is stored.
+  std::vector<std::uint8_t> masks;
+  nn::Matrix<float> act_in, states, v_in;
+  std::vector<int> actions;
+  std::vector<double> logp, values;
+  std::vector<double> probs;  ///< the heads' scratch while choosing
+  std::vector<double> last_value, gae;
+  GreedyActor greedy;
+  int round = 0;    ///< rounds of the rollout stored so far, less the one stored last
+  int counted = 0;  ///< copies the latest round counts
+  long long updates = 0;
+  double policy_loss = std::numeric_limits<double>::quiet_NaN(), value_loss = policy_loss,
+         entropy = policy_loss, clip_fraction = policy_loss;
+  std::vector<double> credit{};  ///< credit: the agents' credits of the step being stored
+  /// A recurrent actor's state per copy and column as it acts, and before the latest round's
+  /// forward (what store() keeps in the rollout).
+  nn::Matrix<float> acting_state{}, chosen_state{};
+};
 
 void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& value_loss,
                             double& entropy, double& clip_fraction) {
@@ -84,38 +113,90 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
     const double sd = std::sqrt(var / (T - 1));
     for (double& a : r.advantages) a = (a - mean) / (sd + 1e-8);
   }
-  std::vector<int> order(uz(T));
+  // A feed-forward actor's minibatches are shuffled steps. A recurrent one's are shuffled
+  // chunks: each copy's rollout cut into `minibatches` chunks of consecutive rounds (entry
+  // t * K + k is round t of copy k), each replayed as one sequence from the state the actor had
+  // at its first step (recurrent MAPPO's chunks), so a minibatch holds as many steps as the
+  // feed-forward one.
+  const bool recurrent = actor_->state_size() > 0;
+  const int K = recurrent ? collector().size() : 1;
+  const int rounds = (T + K - 1) / K;
+  const int chunk = recurrent ? std::max(1, (rounds + def_.minibatches - 1) / def_.minibatches) : 1;
+  const int chunks = (rounds + chunk - 1) / chunk;
+  std::vector<int> order(uz(recurrent ? chunks * K : T));
   std::iota(order.begin(), order.end(), 0);
-  const int per = std::max(1, T / def_.minibatches);
+  const int units = static_cast<int>(order.size());
+  const int per = std::max(1, units / def_.minibatches);
   policy_loss = value_loss = entropy = clip_fraction = 0;
   long long groups_seen = 0, heads_seen = 0, batches = 0;
-  nn::Matrix<float> x, s, grad, target, vgrad;
+  nn::Matrix<float> x, s, grad, target, vgrad, start_state;
+  std::vector<int> entries, valid;  ///< the rollout entry of each forward step (-1: none)
+  std::vector<std::uint8_t> resets;
   for (int epoch = 0; epoch < def_.epochs; ++epoch) {
     // Fisher-Yates from the run's own stream.
-    for (int k = T - 1; k > 0; --k) {
+    for (int k = units - 1; k > 0; --k) {
       std::swap(order[uz(k)], order[uz(rng.below(static_cast<std::uint64_t>(k) + 1))]);
     }
-    for (int start = 0; start < T; start += per) {
-      const int m = std::min(per, T - start);
-      x.resize(r.inputs.rows(), static_cast<Eigen::Index>(m) * C);
-      s.resize(layout_.state_size, m);
-      target.resize(1, m);
+    for (int start = 0; start < units; start += per) {
+      const int group = std::min(per, units - start);
+      entries.clear();
+      if (recurrent) {
+        // Unit u is chunk u / K of copy u % K; past the rollout's end, padding.
+        for (int t = 0; t < chunk; ++t) {
+          for (int j = 0; j < group; ++j) {
+            const int u = order[uz(start + j)], round = u / K * chunk + t;
+            const int e = round * K + u % K;
+            entries.push_back(round < rounds && e < T ? e : -1);
+          }
+        }
+      } else {
+        entries.assign(order.begin() + start, order.begin() + start + group);
+      }
+      const int m = static_cast<int>(entries.size());
+      x.setZero(r.inputs.rows(), static_cast<Eigen::Index>(m) * C);
+      valid.clear();
       for (int k = 0; k < m; ++k) {
-        const int t = order[uz(start + k)];
+        const int t = entries[uz(k)];
+        if (t < 0) continue;
+        valid.push_back(t);
         x.middleCols(static_cast<Eigen::Index>(k) * C, C) =
             r.inputs.middleCols(static_cast<Eigen::Index>(t) * C, C);
-        s.col(k) = r.states.col(t);
-        target(0, k) = static_cast<float>(value_norm_.normalize(r.returns[uz(t)]));
+      }
+      const int mv = static_cast<int>(valid.size());
+      s.resize(layout_.state_size, mv);
+      target.resize(1, mv);
+      for (int k = 0; k < mv; ++k) {
+        s.col(k) = r.states.col(valid[uz(k)]);
+        target(0, k) = static_cast<float>(value_norm_.normalize(r.returns[uz(valid[uz(k)])]));
+      }
+      if (recurrent) {
+        // A copy's state restarts at zero where its previous round ended an episode.
+        start_state.resize(actor_->state_size(), static_cast<Eigen::Index>(group) * C);
+        resets.assign(uz(m) * uz(C), 0);
+        for (int j = 0; j < group; ++j) {
+          const int u = order[uz(start + j)];
+          start_state.middleCols(static_cast<Eigen::Index>(j) * C, C) =
+              r.hidden.middleCols(static_cast<Eigen::Index>(u / K * chunk * K + u % K) * C, C);
+          for (int t = 1; t < chunk; ++t) {
+            const int previous = entries[uz((t - 1) * group + j)];
+            if (previous >= 0 && r.done[uz(previous)]) {
+              std::fill_n(resets.begin() + (t * group + j) * C, C, std::uint8_t{1});
+            }
+          }
+        }
       }
       // Actor.
       actor_->zero_grad();
-      const nn::ConstRef<float> logits = actor_->forward(x, m);
+      const nn::ConstRef<float> logits =
+          recurrent ? actor_->forward_sequences(x, m, group, start_state.data(), resets)
+                    : actor_->forward(x, m);
       grad.setZero(logits.rows(), logits.cols());
       const bool per_agent = actor_->ratio_per_agent();
-      const int groups = per_agent ? m * n : m;
+      const int groups = per_agent ? mv * n : mv;
       const double weight = 1.0 / groups;
       for (int k = 0; k < m; ++k) {
-        const int t = order[uz(start + k)];
+        const int t = entries[uz(k)];
+        if (t < 0) continue;
         const double adv = r.advantages[uz(t)];
         // A ratio group: one agent (decentralized) or the whole team (centralized).
         for (int g = 0; g < (per_agent ? n : 1); ++g) {
@@ -149,7 +230,7 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
       // Critic: 0.5 (V(s) - return)^2, mean over the minibatch.
       critic_->zero_grad();
       const auto v = critic_->forward(s);
-      vgrad.resize(1, m);
+      vgrad.resize(1, mv);
       value_loss += nn::loss_and_gradient<float>(nn::LossDef{}, v, target, {}, {}, vgrad);
       critic_->backward(vgrad);
       critic_optimizer_->step(critic_->params(), critic_->grads());
@@ -163,28 +244,6 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
 }
 
 PolicyGradient::~PolicyGradient() = default;
-
-struct PolicyGradient::Run {
-  Rng explore, update_rng;
-  // A rollout of T rounds: the entry of copy k in round t is t * K + k, so that the run's last
-  // round, which may count fewer copies, still leaves the counted entries in front.
-  Rollout r;
-  // The latest round as chosen, per copy: masks, actor inputs, states, actions, their log
-  // probabilities (per ratio group) and V(s), moved into the rollout as the round is stored.
-  std::vector<std::uint8_t> masks;
-  nn::Matrix<float> act_in, states, v_in;
-  std::vector<int> actions;
-  std::vector<double> logp, values;
-  std::vector<double> probs;  ///< the heads' scratch while choosing
-  std::vector<double> last_value, gae;
-  JointPolicy greedy;
-  int round = 0;    ///< rounds of the rollout stored so far, less the one stored last
-  int counted = 0;  ///< copies the latest round counts
-  long long updates = 0;
-  double policy_loss = std::numeric_limits<double>::quiet_NaN(), value_loss = policy_loss,
-         entropy = policy_loss, clip_fraction = policy_loss;
-  std::vector<double> credit{};  ///< credit: the agents' credits of the step being stored
-};
 
 rl::StepLearner::Loop PolicyGradient::loop() const {
   return {"policy_gradient (" + actor_->name() + ")",
@@ -211,10 +270,15 @@ void PolicyGradient::begin(RunContext& ctx) {
       std::vector<double>(uz(K)), std::vector<double>(uz(layout_.max_actions)),
       std::vector<double>(uz(K), 0.0), std::vector<double>(uz(K), 0.0), actor_->greedy_policy()});
   run_->counted = K;
+  if (const int H = actor_->state_size(); H > 0) {
+    run_->acting_state.setZero(H, static_cast<Eigen::Index>(K) * C);
+    run_->chosen_state.setZero(H, static_cast<Eigen::Index>(K) * C);
+  }
   if (pipelined()) {
     acting_actor_ = make_policy_actor(def_.decentralized, layout_, actions_, def_.network,
                                       critic_->input_shape());
-    acting_critic_ = std::make_unique<nn::Network<float>>(def_.network, critic_->input_shape(), 1);
+    acting_critic_ = std::make_unique<nn::Network<float>>(def_.network.without_recurrent(),
+                                                          critic_->input_shape(), 1);
     std::vector<nn::Network<float>*> to;
     acting_actor_->networks([&](nn::Network<float>& net, bool) { to.push_back(&net); });
     std::size_t k = 0;
@@ -256,7 +320,15 @@ void PolicyGradient::choose(long long, int, std::span<int> joints) {
     }
     actor.encode(e, run.states.col(k), run.act_in, k);
   }
-  nn::Matrix<float> logits = actor.forward(run.act_in, K);
+  nn::Matrix<float> logits;
+  if (actor.state_size() > 0) {
+    // Each copy's sequence goes on from its state, which the rollout keeps for the update.
+    run.chosen_state = run.acting_state;
+    logits = actor.forward_sequences(run.act_in, K, K, run.acting_state.data(), {});
+    run.acting_state = actor.final_state();
+  } else {
+    logits = actor.forward(run.act_in, K);
+  }
   const nn::Matrix<float> values = critic.forward(run.states);
   const bool per_agent = actor.ratio_per_agent();
   for (int k = 0; k < K; ++k) {
@@ -310,6 +382,13 @@ void PolicyGradient::store(int k, std::span<const int>, std::span<const double> 
   r.rewards[e] = team;
   r.terminated[e] = status.terminated;
   r.done[e] = status.terminated || status.truncated;
+  if (r.hidden.size() > 0) {
+    r.hidden.middleCols(static_cast<Eigen::Index>(e) * C, C) =
+        run.chosen_state.middleCols(static_cast<Eigen::Index>(k) * C, C);
+  }
+  if (r.done[e] && run.acting_state.size() > 0) {
+    run.acting_state.middleCols(static_cast<Eigen::Index>(k) * C, C).setZero();
+  }
   // A cut episode bootstraps from V of the state it was cut in (truncation is not termination).
   r.cut_values[e] =
       status.truncated && !status.terminated ? value_of(collector().copies().env(k)) : 0.0;
@@ -371,11 +450,15 @@ void PolicyGradient::after_round(long long step) {
 }
 
 ReturnStats PolicyGradient::evaluate(RunContext& ctx) {
-  return rl::evaluate_greedy(ctx, run_->greedy, def_.gamma);
+  EvaluationWorker worker{&ctx.evaluation_env(), run_->greedy.act, run_->greedy.episode_start};
+  Rng rng = ctx.rngs().stream("evaluation");
+  return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), ctx.evaluation().episodes,
+                         def_.gamma, rng);
 }
 
 double PolicyGradient::exact_value(rl::ExactPolicyValue& exact, Environment& env) {
-  return exact.value_of(run_->greedy, env);
+  if (actor_->state_size() > 0) return std::numeric_limits<double>::quiet_NaN();
+  return exact.value_of(run_->greedy.act, env);
 }
 
 std::vector<CurveWriter::Column> PolicyGradient::curve_columns() const {
@@ -421,6 +504,9 @@ void PolicyGradient::state(StateArchive& a) {
   for (auto* v : {&o.logp_old, &o.rewards, &o.values, &o.cut_values, &r.last_value}) {
     a.array(std::span<double>(*v));
   }
+  for (auto* m : {&r.acting_state, &o.hidden}) {
+    if (m->size() > 0) a.array(std::span<float>(m->data(), static_cast<std::size_t>(m->size())));
+  }
 }
 
 void PolicyGradient::finish(RunContext& ctx) {
@@ -446,7 +532,9 @@ ReturnStats PolicyGradient::evaluate_saved(const std::filesystem::path& run_dir,
                                            const RngStreams& rngs, int episodes) {
   actor_->load(run_dir);
   Rng rng = rngs.stream("evaluation");
-  return evaluate_policy(env, actor_->greedy_policy(), episodes, def_.gamma, rng);
+  const GreedyActor greedy = actor_->greedy_policy();
+  EvaluationWorker worker{&env, greedy.act, greedy.episode_start};
+  return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), episodes, def_.gamma, rng);
 }
 
 namespace {
@@ -472,7 +560,10 @@ const Fields<PolicyGradientDef>& policy_gradient_fields() {
     f.add("clip", &D::clip, "PPO ratio clipping; 0 is the plain advantage actor-critic")
         .in_range(0, 1);
     f.add("epochs", &D::epochs, "passes over each rollout").in_range(1, 1000);
-    f.add("minibatches", &D::minibatches, "minibatches per pass").in_range(1, 1e6);
+    f.add("minibatches", &D::minibatches,
+          "minibatches per pass (a gru actor: each copy's rollout cut into this many chunks of "
+          "consecutive rounds, a minibatch one chunk of every copy)")
+        .in_range(1, 1e6);
     f.add("normalize_advantages", &D::normalize_advantages,
           "standardize the advantages of each rollout");
     f.add("value_normalization", &D::value_normalization,
@@ -527,6 +618,16 @@ std::unique_ptr<Algorithm> build_policy_gradient(PolicyGradientDef def, const Pa
         "neither");
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
+  if (def.network.recurrent()) {
+    if (def.collection.pipeline) {
+      p.fail("pipeline", "a recurrent actor (a gru in network.layers) acts unpipelined");
+    }
+    if (def.reference.kind == rl::ReferenceDef::Kind::Optimum) {
+      p.fail("reference",
+             "a recurrent policy acts on the history, not the state, so it has no exact value "
+             "to judge against the optimum; use reference: value");
+    }
+  }
   def.optimizer = nn::optimizer_section(context.sections);
   return std::make_unique<PolicyGradient>(env, def);
 }

@@ -53,7 +53,10 @@ struct PolicyGradientDef : rl::StepKeys {
 /// sum_i |A_i|; a learned value baseline V(s) on the global state; GAE(lambda) advantages over
 /// n-step rollouts (truncation bootstraps from V of the cut state); entropy bonus; optional PPO
 /// clipping over several epochs of minibatches. Evaluation is greedy (each head's mode, which
-/// is the joint policy's mode).
+/// is the joint policy's mode). With a gru in `network` the actor is recurrent: its state is
+/// carried through each episode as it acts (one per copy and agent), the rollout keeps the state
+/// before every step, and the update replays chunks of each copy's consecutive rounds from the
+/// state at a chunk's first round; the critic is the same network without the gru.
 class PolicyGradient final : public rl::StepLearner {
  public:
   PolicyGradient(const Environment& env, PolicyGradientDef def);
@@ -78,6 +81,9 @@ class PolicyGradient final : public rl::StepLearner {
     std::vector<double> logp_old;     ///< per ratio group: [t * n + i] or [t]
     std::vector<double> rewards, values, cut_values, advantages, returns;
     std::vector<std::uint8_t> terminated, done;
+    /// A recurrent actor's state before each step, columns like `inputs` (no rows otherwise):
+    /// where the update's sequences start.
+    nn::Matrix<float> hidden;
   };
   /// A rollout of `steps` steps sized for this learner (zeros; all actions valid).
   Rollout make_rollout(int steps) const;

@@ -513,6 +513,7 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
     }
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
+  def.network.refuse_recurrent("the team learners (iql, vdn, qmix, cw_qmix, ow_qmix)");
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = rl::replay_section(context.sections);
   rl::require_replay_memory(TeamReplay::bytes(def.replay, layout), context.sections);

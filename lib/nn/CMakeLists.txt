@@ -4,6 +4,7 @@ add_library(marl_nn OBJECT
   dense.cpp
   conv_kernels.cpp
   dense_kernels.cpp
+  gru.cpp
   init.cpp
   loss.cpp
   network.cpp

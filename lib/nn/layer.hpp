@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "core/registry.hpp"
@@ -43,6 +45,16 @@ class Layer {
   /// Called once by the network, before any forward, where either is position-major.
   virtual void set_layouts(bool /*input_position_major*/, bool /*output_position_major*/) {}
 
+  /// A recurrent layer's state, carried from one step of a sequence to the next (0: none).
+  virtual int state_size() const { return 0; }
+  /// Before a forward of a recurrent layer: the columns are `sequences` sequences laid out
+  /// step-major (column t * sequences + b is step t of sequence b); `initial` (state_size x
+  /// sequences, column-major; null: zeros) is the state before step 0, and a nonzero `resets[c]`
+  /// restarts column c from a zero state (an episode's first step). Both stay the caller's and
+  /// must outlive the forward and its backward.
+  virtual void set_sequences(int /*sequences*/, const T* /*initial*/,
+                             std::span<const std::uint8_t> /*resets*/) {}
+
   /// y = layer(x), one column per sample.
   virtual void forward(ConstRef<T> x, MutRef<T> y) = 0;
   /// From dy = dL/dy for the last forward(x) -> y: adds the parameter gradients to the bound
@@ -60,6 +72,8 @@ class LayerBuilder {
   /// The layer's parameter count for an input shape, computed without building it (the network
   /// checks its memory first); 0 for layers without parameters.
   virtual double param_count(Shape input) const = 0;
+  /// Whether the layer carries a state along a sequence (Layer::state_size()).
+  virtual bool recurrent() const { return false; }
   virtual std::unique_ptr<Layer<float>> make_float(Shape input) const = 0;
   virtual std::unique_ptr<Layer<double>> make_double(Shape input) const = 0;
 
@@ -91,6 +105,13 @@ class LayerBuilderFor final : public LayerBuilder {
       return L<float>::param_count(def_, input);
     } else {
       return 0;
+    }
+  }
+  bool recurrent() const override {
+    if constexpr (requires { L<float>::kRecurrent; }) {
+      return L<float>::kRecurrent;
+    } else {
+      return false;
     }
   }
   std::unique_ptr<Layer<float>> make_float(Shape input) const override {

@@ -52,6 +52,14 @@ Network<T>::Network(const NetworkDef& spec, Shape input, int outputs)
   for (std::size_t i = 0; i < entries.size(); ++i) {
     layers_.push_back(entries[i].builder->template make<T>(shapes_[i]));
     total += static_cast<std::size_t>(layers_.back()->num_params());
+    if (layers_.back()->state_size() > 0) {
+      // One state per sequence step: what a learner carries, saves and resets is one vector.
+      if (recurrent_layer_ >= 0) {
+        throw InputError(spec_.where, "network.layers",
+                         "a network takes one recurrent layer (gru), and this one has two");
+      }
+      recurrent_layer_ = static_cast<int>(i);
+    }
   }
   // Between two layers that both can, the activations are position-major (layer.hpp).
   bool input_position_major = false;
@@ -140,7 +148,40 @@ void Network<T>::reserve(int batch) {
 }
 
 template <class T>
+int Network<T>::state_size() const {
+  return recurrent() ? layers_[static_cast<std::size_t>(recurrent_layer_)]->state_size() : 0;
+}
+
+template <class T>
 ConstRef<T> Network<T>::forward(ConstRef<T> x) {
+  if (recurrent()) return forward_sequences(x, static_cast<int>(x.cols()), nullptr);
+  return run_forward(x);
+}
+
+template <class T>
+ConstRef<T> Network<T>::forward_sequences(ConstRef<T> x, int sequences, const T* initial,
+                                          std::span<const std::uint8_t> resets) {
+  if (sequences < 1 || x.cols() % sequences != 0) {
+    throw std::invalid_argument("a forward of " + std::to_string(x.cols()) +
+                                " columns cannot hold " + std::to_string(sequences) +
+                                " sequences of equal length");
+  }
+  sequences_ = sequences;
+  if (recurrent()) {
+    layers_[static_cast<std::size_t>(recurrent_layer_)]->set_sequences(sequences, initial, resets);
+  }
+  return run_forward(x);
+}
+
+template <class T>
+ConstRef<T> Network<T>::final_state() const {
+  if (!recurrent()) throw std::logic_error("final_state of a network without a recurrent layer");
+  const auto& out = activations_[static_cast<std::size_t>(recurrent_layer_) + 1];
+  return out.middleCols(batch_ - sequences_, sequences_);
+}
+
+template <class T>
+ConstRef<T> Network<T>::run_forward(ConstRef<T> x) {
   if (x.rows() != input_.size()) {
     throw std::invalid_argument("network input has " + std::to_string(x.rows()) +
                                 " rows, expected " + std::to_string(input_.size()));
@@ -172,6 +213,9 @@ template <class T>
 void Network<T>::backward(ConstRef<T> dy, bool input_gradient) {
   if (dy.rows() != outputs_ || dy.cols() > batch_ || dy.cols() < 1) {
     throw std::invalid_argument("output gradient does not match the last forward batch");
+  }
+  if (recurrent() && dy.cols() != batch_) {
+    throw std::invalid_argument("a recurrent network's backward takes every column of its forward");
   }
   // Every layer keeps its per-sample forward state sample-major, so the first n samples' state
   // is the first n columns (or n blocks) of it.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,20 @@ class Network {
   std::string describe() const;
 
   void reserve(int batch);
+  /// Whether a layer carries a state along a sequence (a gru), and that state's size.
+  bool recurrent() const { return recurrent_layer_ >= 0; }
+  int state_size() const;
+  /// The forward of `sequences` sequences laid out step-major (column t * sequences + b is step t
+  /// of sequence b), from the states `initial` (state_size() x sequences, column-major; null:
+  /// zeros), each column whose `resets` entry is nonzero starting again from zero (Layer::
+  /// set_sequences; both must outlive the backward). A feed-forward network takes it column by
+  /// column, as forward() does; a recurrent network's forward(x) is this with every column a
+  /// sequence of one step from zero.
+  ConstRef<T> forward_sequences(ConstRef<T> x, int sequences, const T* initial,
+                                std::span<const std::uint8_t> resets = {});
+  /// The recurrent layer's state after the last step of the last forward (state_size() x its
+  /// sequences): what the next step of each sequence starts from.
+  ConstRef<T> final_state() const;
   /// One column per sample in, one column per sample out; the result stays valid until the next
   /// forward(). backward() refers to the most recent forward().
   ConstRef<T> forward(ConstRef<T> x);
@@ -48,7 +63,7 @@ class Network {
   /// Adds dL/dparams for dL/doutput = dy (output_size x n) to grads(), for the first n samples
   /// of the last forward (n may be fewer than it had: one forward can serve a loss over some
   /// columns and a target over the rest); with input_gradient, also computes dL/dx of those n
-  /// (see input_gradient()).
+  /// (see input_gradient()). A recurrent network's backward takes every column of its forward.
   void backward(ConstRef<T> dy, bool input_gradient = false);
   ConstRef<T> input_gradient() const;
   void zero_grad() { grads_.setZero(); }
@@ -84,6 +99,7 @@ class Network {
 
  private:
   void bind_layers();
+  ConstRef<T> run_forward(ConstRef<T> x);
 
   NetworkDef spec_;
   Shape input_;
@@ -95,6 +111,8 @@ class Network {
   std::vector<Matrix<T>> deltas_;       ///< gradients with respect to activations_
   Eigen::Index batch_ = 0;              ///< samples of the last forward
   Eigen::Index backward_batch_ = 0;     ///< samples of the last backward
+  int recurrent_layer_ = -1;            ///< the gru's index, -1 for none
+  Eigen::Index sequences_ = 0;          ///< sequences of the last forward
   std::string topology_text_;
 };
 

@@ -23,6 +23,28 @@ std::string init_scheme_name(InitScheme scheme) {
   throw std::logic_error("an initialisation scheme without a name");
 }
 
+bool NetworkDef::recurrent() const {
+  for (const auto& e : layers) {
+    if (e.builder->recurrent()) return true;
+  }
+  return false;
+}
+
+NetworkDef NetworkDef::without_recurrent() const {
+  NetworkDef out = *this;
+  std::erase_if(out.layers, [](const LayerEntry& e) { return e.builder->recurrent(); });
+  return out;
+}
+
+void NetworkDef::refuse_recurrent(const std::string& learner) const {
+  if (recurrent()) {
+    throw InputError(where, "network.layers",
+                     learner +
+                         " trains on single steps, so a gru would remember nothing; drqn "
+                         "trains a recurrent Q-network on sequences");
+  }
+}
+
 const Fields<NetworkDef>& network_fields() {
   static const Fields<NetworkDef> fields = [] {
     Fields<NetworkDef> f;

@@ -36,6 +36,15 @@ struct NetworkDef {
 
   /// One line per layer with every option, the same text for the same topology.
   std::string to_text() const;
+  /// Whether a layer carries a state along a sequence (a gru).
+  bool recurrent() const;
+  /// The same topology with its recurrent layers left out (a critic of the Markov global state
+  /// beside a recurrent actor).
+  NetworkDef without_recurrent() const;
+  /// Throws InputError on network.layers where recurrent(): for the learners that train on
+  /// single transitions, whose gru would see every step as a sequence of one (no memory at all).
+  /// `learner` names the one refusing.
+  void refuse_recurrent(const std::string& learner) const;
 };
 
 /// The keys of `network:` besides `layers` (init, output_activation).

@@ -2,6 +2,7 @@ add_library(marl_rl OBJECT
   baseline.cpp
   collector.cpp
   dqn.cpp
+  drqn.cpp
   exact_policy_value.cpp
   factored_value_iteration.cpp
   features.cpp
@@ -10,6 +11,7 @@ add_library(marl_rl OBJECT
   planner_curve.cpp
   q_network.cpp
   replay.cpp
+  sequence_replay.cpp
   step_learner.cpp
   sum_tree.cpp
   tabular.cpp

@@ -18,7 +18,7 @@
 namespace marl::rl {
 
 Dqn::Dqn(const Environment& env, DqnDef def)
-    : def_(std::move(def)), online_(env, def_.network, def_.one_hot_input) {
+    : def_(std::move(def)), online_(env, def_.network, def_.input) {
   def_.reference = def_.reference.resolve(ExactPolicyValue::available(env));
   target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
                                                  online_.joint_actions());
@@ -272,8 +272,7 @@ const Fields<DqnDef>& dqn_fields() {
     f.add("double_dqn", &DqnDef::double_dqn, "double DQN targets");
     add_epsilon_keys(f, &DqnDef::epsilon);
     add_loss_keys(f, &DqnDef::loss);
-    f.choice("input", &DqnDef::one_hot_input, {{"state", false}, {"one_hot", true}},
-             "the environment's global state, or a one-hot of its tabular state");
+    add_q_input_key(f, &DqnDef::input);
     add_collection_keys(f, &DqnDef::collection);
     add_pipeline_key(f, &DqnDef::collection);
     f.add("max_joint_actions", &DqnDef::max_joint_actions,
@@ -288,22 +287,13 @@ const Fields<DqnDef>& dqn_fields() {
 
 std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const AlgorithmContext& context) {
   const Environment& env = context.env;
-  const JointActionSpace space = JointActionSpace::of(env);
-  if (space.size() > def.max_joint_actions) {
-    char size[32];
-    std::snprintf(size, sizeof size, "%.6g", space.size());
-    p.fail("max_joint_actions",
-           "the " + std::to_string(space.agents()) + " agents have " + size +
-               " joint actions, more than max_joint_actions (" +
-               std::to_string(static_cast<long long>(def.max_joint_actions)) +
-               "); dqn learns one output per joint action. The team learners iql, vdn, qmix "
-               "and policy_gradient learn one output per agent action instead");
-  }
-  if (def.one_hot_input && !env.tabular_model()) {
+  check_joint_actions(env, def.max_joint_actions, "dqn", p);
+  if (def.input == QInput::OneHot && !env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
   check_reference(def.reference, env, p);
   def.network = context.sections.get<nn::NetworkDef>("network");
+  def.network.refuse_recurrent("dqn");
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = replay_section(context.sections);
   auto dqn = std::make_unique<Dqn>(env, def);  // the network's memory is checked as it is built

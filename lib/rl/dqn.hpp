@@ -22,7 +22,7 @@ struct DqnDef : ReplayStepKeys {
   bool double_dqn = false;
   EpsilonSchedule epsilon;
   nn::LossDef loss;
-  bool one_hot_input = false;  ///< one-hot of the tabular state instead of the global state
+  QInput input = QInput::State;  ///< what the network reads (QInput)
   /// Joint action spaces above this are refused: the output layer grows as prod_i |A_i|.
   double max_joint_actions = 4096;
   CollectionDef collection;  ///< one environment, or copies stepped together
@@ -41,7 +41,8 @@ class Dqn final : public StepLearner {
   Dqn(const Environment& env, DqnDef def);
   ~Dqn() override;
 
-  bool reads_state() const override { return !def_.one_hot_input; }
+  bool reads_state() const override { return def_.input == QInput::State; }
+  bool reads_observations() const override { return def_.input == QInput::Observations; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
 

@@ -1,6 +1,7 @@
 #include "rl/learner_parts.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +20,21 @@ double EpsilonSchedule::at(long long step) const {
 
 int random_joint_action(const QNetwork& q, Rng& rng) {
   return static_cast<int>(rng.below(static_cast<std::uint64_t>(q.joint_actions())));
+}
+
+void check_joint_actions(const Environment& env, double max_joint_actions, const char* learner,
+                         const Params& p) {
+  const JointActionSpace space = JointActionSpace::of(env);
+  if (space.size() > max_joint_actions) {
+    char size[32];
+    std::snprintf(size, sizeof size, "%.6g", space.size());
+    p.fail("max_joint_actions",
+           "the " + std::to_string(space.agents()) + " agents have " + size +
+               " joint actions, more than max_joint_actions (" +
+               std::to_string(static_cast<long long>(max_joint_actions)) + "); " + learner +
+               " learns one output per joint action. The team learners iql, vdn, qmix and "
+               "policy_gradient learn one output per agent action instead");
+  }
 }
 
 int exploring_action(const QNetwork& q, const Environment& env, Rng& rng) {

@@ -153,6 +153,18 @@ void add_reward_scaling_key(Fields<Def>& f, std::type_identity_t<bool Def::*> me
         "in the rewards'); the scale reached is the summary's reward_scale");
 }
 
+/// The `input` key of a Q-network (QInput) bound to a QInput member.
+template <class Def>
+void add_q_input_key(Fields<Def>& f, std::type_identity_t<QInput Def::*> member) {
+  f.choice("input", member,
+           {{"state", QInput::State},
+            {"one_hot", QInput::OneHot},
+            {"observations", QInput::Observations}},
+           "what the network reads: the environment's global state, a one-hot of its tabular "
+           "state, or the agents' own observations one after another (a partially observed "
+           "task; observation.history stacks them)");
+}
+
 /// The keys of the TD loss (loss, huber_delta) bound to a LossDef member.
 template <class Def>
 void add_loss_keys(Fields<Def>& f, std::type_identity_t<nn::LossDef Def::*> member) {
@@ -168,6 +180,10 @@ void add_loss_keys(Fields<Def>& f, std::type_identity_t<nn::LossDef Def::*> memb
 /// an n-step window's running discounts are the same doubles).
 std::vector<double> discount_powers(double gamma);
 
+/// Refuses (InputError on max_joint_actions) an environment whose joint action space is larger
+/// than `max_joint_actions`, for a `learner` with one output per joint action.
+void check_joint_actions(const Environment& env, double max_joint_actions, const char* learner,
+                         const Params& p);
 /// A uniformly random joint action of the network's output.
 int random_joint_action(const QNetwork& q, Rng& rng);
 /// A uniformly random joint action among those valid in `env`'s state where it forbids masked

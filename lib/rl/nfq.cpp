@@ -17,7 +17,7 @@
 namespace marl::rl {
 
 Nfq::Nfq(const Environment& env, NfqDef def)
-    : def_(std::move(def)), q_(env, def_.network, def_.one_hot_input) {
+    : def_(std::move(def)), q_(env, def_.network, def_.input) {
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, q_.net().num_params());
 }
 
@@ -256,7 +256,7 @@ const Fields<NfqDef>& nfq_fields() {
     f.add("fit_epochs", &NfqDef::fit_epochs, "passes over the whole transition set per round")
         .in_range(1, 1e6);
     f.add("batch_size", &NfqDef::batch_size, "minibatch size of the fit").in_range(1, 1e6);
-    f.choice("input", &NfqDef::one_hot_input, {{"state", false}, {"one_hot", true}},
+    f.choice("input", &NfqDef::input, {{"state", QInput::State}, {"one_hot", QInput::OneHot}},
              "the environment's global state, or a one-hot of its tabular state");
     add_collection_keys(f, &NfqDef::collection);
     return f;
@@ -265,7 +265,7 @@ const Fields<NfqDef>& nfq_fields() {
 }
 
 std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const AlgorithmContext& context) {
-  if (def.one_hot_input && !context.env.tabular_model()) {
+  if (def.input == QInput::OneHot && !context.env.tabular_model()) {
     p.fail("input", "one_hot needs an environment with a tabular model");
   }
   if (context.env.forbids_masked_actions()) {
@@ -274,6 +274,7 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
                      "masked ones; use dqn, which keeps the masks of s'");
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
+  def.network.refuse_recurrent("nfq");
   def.optimizer = nn::optimizer_section(context.sections);
   return std::make_unique<Nfq>(context.env, def);
 }

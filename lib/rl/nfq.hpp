@@ -18,8 +18,8 @@ struct NfqDef {
   double epsilon = 0.2;  ///< exploration while collecting (the first round is random)
   int fit_epochs = 20;   ///< passes over the whole stored set per round
   int batch_size = 64;
-  bool one_hot_input = false;
-  CollectionDef collection;  ///< each round's episodes, K at a time on K copies
+  QInput input = QInput::State;  ///< what the network reads (QInput)
+  CollectionDef collection;      ///< each round's episodes, K at a time on K copies
   nn::NetworkDef network;
   nn::OptimizerDef optimizer;
 };
@@ -33,7 +33,8 @@ class Nfq final : public Algorithm {
   Nfq(const Environment& env, NfqDef def);
 
   void run(RunContext& ctx) override;
-  bool reads_state() const override { return !def_.one_hot_input; }
+  bool reads_state() const override { return def_.input == QInput::State; }
+  bool reads_observations() const override { return def_.input == QInput::Observations; }
   bool can_evaluate_saved() const override { return true; }
   bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,

@@ -7,26 +7,36 @@
 
 namespace marl::rl {
 
-QNetwork::QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_hot_input)
-    : one_hot_input_(one_hot_input), space_(JointActionSpace::of(env)) {
+QNetwork::QNetwork(const Environment& env, const nn::NetworkDef& spec, QInput input)
+    : input_(input), space_(JointActionSpace::of(env)) {
   if (!space_.indexable()) {
     throw std::invalid_argument("a joint-action Q-network needs fewer than 2^31 joint actions");
   }
-  if (one_hot_input_) {
-    input_size_ = env.tabular_model()->num_states();
-  } else {
-    for (int d : env.state_shape()) input_size_ *= d;
+  std::vector<int> shape = env.state_shape();
+  if (input_ == QInput::OneHot) {
+    shape = {env.tabular_model()->num_states()};
+  } else if (input_ == QInput::Observations) {
+    shape = env.observation_shape(0);
+    if (env.num_agents() > 1) {
+      int total = 0;
+      for (int i = 0; i < env.num_agents(); ++i) {
+        int size = 1;
+        for (int d : env.observation_shape(i)) size *= d;
+        total += size;
+      }
+      shape = {total};
+    }
   }
-  const std::vector<int> shape = env.state_shape();
-  input_shape_ = !one_hot_input_ && shape.size() == 3 ? nn::Shape{shape[0], shape[1], shape[2]}
-                                                      : nn::Shape{input_size_, 1, 1};
+  for (int d : shape) input_size_ *= d;
+  input_shape_ =
+      shape.size() == 3 ? nn::Shape{shape[0], shape[1], shape[2]} : nn::Shape{input_size_, 1, 1};
   spec_ = spec;
   net_ = std::make_unique<nn::Network<float>>(spec, input_shape_, joint_actions());
   single_.resize(input_size_, 1);
 }
 
 QNetwork::QNetwork(const QNetwork& source, Replica)
-    : one_hot_input_(source.one_hot_input_),
+    : input_(source.input_),
       space_(source.space_),
       input_size_(source.input_size_),
       input_shape_(source.input_shape_),
@@ -41,11 +51,19 @@ std::unique_ptr<QNetwork> QNetwork::replica() const {
 }
 
 void QNetwork::encode(const Environment& env, std::span<float> out) const {
-  if (one_hot_input_) {
+  if (input_ == QInput::OneHot) {
     std::fill(out.begin(), out.end(), 0.0f);
     out[static_cast<std::size_t>(env.tabular_state())] = 1.0f;
-  } else {
+  } else if (input_ == QInput::State) {
     env.state(out);
+  } else {
+    std::size_t at = 0;
+    for (int i = 0; i < env.num_agents(); ++i) {
+      std::size_t size = 1;
+      for (int d : env.observation_shape(i)) size *= static_cast<std::size_t>(d);
+      env.observe(i, out.subspan(at, size));
+      at += size;
+    }
   }
 }
 

@@ -14,13 +14,17 @@
 
 namespace marl::rl {
 
+/// What a Q-network reads of an environment: its global state, a one-hot of its tabular state, or
+/// what the agents observe (their observations one after another, agent 0 first: a partially
+/// observed task, and the only input observation.history stacks).
+enum class QInput { State, OneHot, Observations };
+
 /// A network that gives Q over an environment's joint action, shared by the deep learners: the
-/// encoding of the environment as network input (its global state, or a one-hot of its tabular
-/// state), the decoding of a joint action into one action per agent (agent 0 fastest, as in the
-/// tabular models), and the greedy policy.
+/// encoding of the environment as network input (QInput), the decoding of a joint action into one
+/// action per agent (agent 0 fastest, as in the tabular models), and the greedy policy.
 class QNetwork {
  public:
-  QNetwork(const Environment& env, const nn::NetworkDef& spec, bool one_hot_input);
+  QNetwork(const Environment& env, const nn::NetworkDef& spec, QInput input);
 
   int input_size() const { return input_size_; }
   /// (channels, height, width) of a 3-dimensional state (pixels), else (input_size, 1, 1).
@@ -43,6 +47,9 @@ class QNetwork {
   /// Writes the valid joint actions of the environment's state (every agent's action allowed by
   /// its mask) into `mask`, joint_actions() entries.
   void joint_mask(const Environment& env, std::span<std::uint8_t> mask) const;
+  /// The best valid joint action of column `k` of q (joint_actions() x columns) for `env`'s
+  /// state.
+  int best_of(nn::ConstRef<float> q, Eigen::Index k, const Environment& env);
   /// A uniformly drawn valid joint action (each agent's action uniform among its valid ones).
   int random_valid(const Environment& env, Rng& rng) const;
 
@@ -58,15 +65,13 @@ class QNetwork {
   struct Replica {};
   QNetwork(const QNetwork& source, Replica);
 
-  bool one_hot_input_;
+  QInput input_;
   JointActionSpace space_;
   int input_size_ = 1;
   nn::Shape input_shape_;
   nn::NetworkDef spec_;
   std::unique_ptr<nn::Network<float>> net_;
   nn::Matrix<float> single_, batch_;
-  /// The best valid joint action of column `k` of q for `env`'s state.
-  int best_of(nn::ConstRef<float> q, Eigen::Index k, const Environment& env);
   mutable std::vector<std::uint8_t> agent_mask_, joint_mask_;
   mutable std::vector<int> per_agent_;
 };

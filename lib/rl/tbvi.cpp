@@ -447,6 +447,7 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
   }
   if (def.representation == TbviDef::Representation::Network) {
     def.network = context.sections.get<nn::NetworkDef>("network");
+    def.network.refuse_recurrent("tbvi");
     def.optimizer = nn::optimizer_section(context.sections);
   }
   const double S = model->num_states();

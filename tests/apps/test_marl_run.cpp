@@ -224,6 +224,113 @@ TEST(Cli, WeightedQmixWithoutItsWeightingMissesTheNonmonotonicOptimum) {
   }
 }
 
+// Of `seeds` runs of `args` with seeds 0, 1, ... (in folders prefix0, prefix1, ...), how many
+// ended with a greedy return of exactly 1 (the T-maze's optimum).
+int runs_at_one(const fs::path& d, const std::string& args, int seeds, const std::string& prefix) {
+  int at_one = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const std::string out = prefix + std::to_string(seed);
+    EXPECT_EQ(
+        run_marl(d, args + " experiment.seed=" + std::to_string(seed) + " --quiet --out " + out)
+            .exit_code,
+        0)
+        << out;
+    at_one +=
+        read_text(d / out / "summary.json").find("\"eval_return_mean\": 1,") != std::string::npos;
+  }
+  return at_one;
+}
+
+// The last evaluation's return as summary.json writes it.
+std::string last_eval_return(const fs::path& run) {
+  const std::string summary = read_text(run / "summary.json");
+  const auto at = summary.find("\"eval_return_mean\": ");
+  if (at == std::string::npos) return "(none)";
+  return summary.substr(at + 20, summary.find(',', at) - at - 20);
+}
+
+// The T-maze (configs/tmaze_drqn.yaml): drqn's gru carries the cue to the junction and its
+// greedy policy earns the optimum, 1, on at least 4 of 5 seeds (5 of 5 on this build); dqn on a
+// stack of the last 8 observations cannot see the cue there and guesses on every seed (its
+// return over the 50 evaluation episodes is 1 only if it guessed all 50 right).
+TEST(Cli, DrqnRemembersTheTMazeCueWhereAStackOfEightFramesGuesses) {
+  TempDir cwd;
+  EXPECT_GE(runs_at_one(cwd.path(), (source_dir() / "configs/tmaze_drqn.yaml").string(), 5, "drqn"),
+            4);
+  EXPECT_EQ(
+      runs_at_one(cwd.path(), (source_dir() / "configs/tmaze_stack.yaml").string(), 3, "stack"), 0);
+}
+
+// drqn's saved model evaluated by `eval` repeats the run's last evaluation (the gru's state
+// reset at each episode's start, as in training); what it cannot train is refused in one line.
+TEST(Cli, DrqnEvalReproducesItsLastEvaluationAndItsLimitsAreRefused) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string config = (source_dir() / "configs/tmaze_drqn.yaml").string();
+  ASSERT_EQ(run_marl(d, config + " algorithm.total_steps=3000 --quiet --out a").exit_code, 0);
+  const MarlRun eval = run_marl(d, "eval a");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "a") + " +- ", 0), 0u)
+      << eval.out;
+  const std::pair<std::string, std::string> refused[] = {
+      {(source_dir() / "configs/tmaze_stack.yaml").string() + " 'network.layers=[{gru: 8}]'",
+       "network.layers: dqn trains on single steps, so a gru would remember nothing"},
+      {config + " 'network.layers=[{dense: 8}]'", "network.layers: drqn's network needs a gru"},
+      {config + " algorithm.reference=optimum", "algorithm.reference: a recurrent policy"},
+      {config + " replay.prioritized=true", "replay.prioritized: drqn samples its sequences"},
+  };
+  for (const auto& [args, message] : refused) {
+    const MarlRun r = run_marl(d, args + " --quiet --out refused");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+// The actor-critic with a gru actor on the T-maze (configs/tmaze_pg.yaml): the greedy policy
+// earns the optimum, 1, on at least 4 of 5 seeds (5 of 5 on this build); the same actor without
+// the gru guesses on every seed.
+TEST(Cli, RecurrentActorCriticRemembersTheTMazeCueAndWithoutItsGruGuesses) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/tmaze_pg.yaml").string();
+  EXPECT_GE(runs_at_one(cwd.path(), config, 5, "gru"), 4);
+  EXPECT_EQ(runs_at_one(cwd.path(),
+                        config + " 'network.layers=[{dense: 32, activation: relu}, {dense: 32, "
+                                 "activation: relu}]'",
+                        3, "dense"),
+            0);
+}
+
+// The update replays what the gru actor did: from each chunk's stored state, restarting at each
+// episode's start, the log-probabilities of the actions taken are those of acting, so with a
+// learning rate too small to move the parameters no probability ratio leaves [1 - 1e-4,
+// 1 + 1e-4] over two epochs of four chunked minibatches (a wrong start state or a missed restart
+// moves them by far more); the run's eval repeats its last evaluation with the state reset per
+// episode.
+TEST(Cli, RecurrentActorCriticReplaysItsRolloutsAsTheyWereActed) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string config = (source_dir() / "configs/tmaze_pg.yaml").string();
+  ASSERT_EQ(
+      run_marl(d, config + " algorithm.epochs=2 algorithm.minibatches=4 algorithm.clip=0.0001 "
+                           "algorithm.envs=3 algorithm.total_steps=6000 evaluation.every=600 "
+                           "evaluation.episodes=5 optimizer.learning_rate=1e-12 --quiet --out a")
+          .exit_code,
+      0);
+  const auto rows = testing::read_curve(d / "a/curves.csv");
+  ASSERT_EQ(rows.size(), 10u);
+  for (const auto& row : rows) EXPECT_EQ(row.at("clip_fraction"), 0.0) << row.at("step");
+  ASSERT_EQ(run_marl(d, config + " algorithm.total_steps=8000 --quiet --out b").exit_code, 0);
+  const MarlRun eval = run_marl(d, "eval b");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "b") + " +- ", 0), 0u)
+      << eval.out;
+  const MarlRun refused = run_marl(d, config + " algorithm.pipeline=true --quiet --out c");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("algorithm.pipeline: a recurrent actor"), std::string::npos)
+      << refused.err;
+}
+
 // Reward scaling (rl::RewardScaler) on QMIX, and with PopArt (rl::ValueNormalizer) on the
 // actor-critic: the optimum still (8 on the two-step game, V* on two-agent Rendezvous), with the
 // scale reached in the summary (1 / sd of the discounted team return: about 0.31 for returns up

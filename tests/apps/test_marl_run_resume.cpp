@@ -153,6 +153,13 @@ std::vector<Learner> learners() {
        configs + "nonmonotonic.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
                  "algorithm.central_hidden=64",
        5},
+      // Deep recurrent Q-learning: each copy's gru state and each copy's ring of episode steps
+      // (their in-episode indices included) in the checkpoint; chunks with burn-in.
+      {"drqn",
+       configs + "tmaze_drqn.yaml algorithm.total_steps=20000 evaluation.every=1000 "
+                 "evaluation.episodes=20 experiment.checkpoint_every=1500 algorithm.envs=2 "
+                 "algorithm.env_threads=2 algorithm.sequence_length=8 algorithm.burn_in=4",
+       5},
       {"qmix-per",
        configs + "two_step.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
                  "replay.prioritized=true",
@@ -168,6 +175,13 @@ std::vector<Learner> learners() {
        configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "
                  "evaluation.episodes=20 experiment.checkpoint_every=1500 "
                  "algorithm.value_normalization=true algorithm.envs=2 algorithm.pipeline=true",
+       5},
+      // A gru actor: each copy's state as it acts and the states the rollout's chunks start
+      // from in the checkpoint (a rollout part-way); episodes restart it within a chunk.
+      {"pg-gru",
+       configs + "pg_rendezvous.yaml algorithm.total_steps=120000 evaluation.every=2000 "
+                 "evaluation.episodes=20 experiment.checkpoint_every=7500 algorithm.envs=2 "
+                 "'network.layers=[{dense: 32, activation: relu}, {gru: 32}]'",
        5},
       {"pg-copies",
        configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "

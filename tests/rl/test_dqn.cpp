@@ -301,7 +301,8 @@ TEST(QNetwork, GreedyActionsOfABatchAreThoseOfOneAtATime) {
   def.agents = 2;
   const auto model = std::make_shared<const envs::PstModel>(def);
   envs::Pst probe(model);
-  QNetwork q(probe, nn::parse_network_def("{layers: [{dense: 16, activation: tanh}]}"), false);
+  QNetwork q(probe, nn::parse_network_def("{layers: [{dense: 16, activation: tanh}]}"),
+             QInput::State);
   Rng init(4);
   q.net().initialize(init);
   std::vector<std::unique_ptr<envs::Pst>> copies;
@@ -324,7 +325,8 @@ TEST(QNetwork, GreedyAndExplorationKeepToTheMasks) {
   def.agents = 2;
   const auto model = std::make_shared<const envs::PstModel>(def);
   envs::Pst env(model);
-  QNetwork q(env, nn::parse_network_def("{layers: [{dense: 16, activation: tanh}]}"), false);
+  QNetwork q(env, nn::parse_network_def("{layers: [{dense: 16, activation: tanh}]}"),
+             QInput::State);
   Rng init(3);
   q.net().initialize(init);
   int unmasked_invalid = 0;

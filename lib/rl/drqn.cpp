@@ -1,0 +1,334 @@
+#include "rl/drqn.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "core/registry.hpp"
+#include "core/sections.hpp"
+#include "nn/serialization.hpp"
+
+namespace marl::rl {
+
+Drqn::Drqn(const Environment& env, DrqnDef def)
+    : def_(std::move(def)), online_(env, def_.network, def_.input) {
+  def_.reference = def_.reference.resolve(false);
+  target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
+                                                 online_.joint_actions());
+  optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
+}
+
+Drqn::~Drqn() = default;
+
+namespace {
+
+// The greedy policy of a recurrent Q-network on one evaluation thread: its own state, zero at
+// each episode's start.
+class RecurrentGreedy {
+ public:
+  explicit RecurrentGreedy(QNetwork& q)
+      : q_(&q), state_(nn::Matrix<float>::Zero(q.net().state_size(), 1)), x_(q.input_size(), 1) {}
+  void start() { state_.setZero(); }
+  void act(const Environment& env, std::span<int> action) {
+    q_->encode(env, {x_.data(), static_cast<std::size_t>(x_.rows())});
+    const auto q = q_->net().forward_sequences(x_, 1, state_.data());
+    state_ = q_->net().final_state();
+    q_->decode_action(q_->best_of(q, 0, env), action);
+  }
+
+ private:
+  QNetwork* q_;
+  nn::Matrix<float> state_, x_;
+};
+
+ReturnStats evaluate_recurrent(std::span<QNetwork* const> qs, std::span<Environment* const> envs,
+                               int episodes, double gamma, Rng& rng) {
+  std::vector<std::unique_ptr<RecurrentGreedy>> policies;
+  std::vector<EvaluationWorker> workers;
+  for (std::size_t w = 0; w < envs.size(); ++w) {
+    RecurrentGreedy* p = policies.emplace_back(std::make_unique<RecurrentGreedy>(*qs[w])).get();
+    workers.push_back({envs[w], [p](const Environment& e, std::span<int> a) { p->act(e, a); },
+                       [p] { p->start(); }});
+  }
+  return evaluate_policy(workers, episodes, gamma, rng);
+}
+
+}  // namespace
+
+struct Drqn::Run {
+  Rng explore, replay_rng;
+  bool masked;
+  SequenceReplay replay;
+  std::size_t d;
+  int A;
+  nn::Matrix<float> obs;     ///< each copy's current input (a column each)
+  nn::Matrix<float> hidden;  ///< each copy's recurrent state
+  std::vector<float> next_obs;
+  std::vector<std::uint8_t> next_mask;
+  std::vector<int> actions;  ///< each copy's joint action of the round
+  SequenceBatch batch;
+  nn::Matrix<float> online_start, target_start;  ///< the states after the burn-in
+  nn::Matrix<float> target_q, y, grad;
+  std::vector<float> weights;
+  SequenceTargets targets;
+  UpdateStats stats;
+  std::vector<std::unique_ptr<QNetwork>> replicas;  ///< the other threads of an evaluation
+};
+
+StepLearner::Loop Drqn::loop() const {
+  return {"drqn",          def_.gamma,     def_.total_steps,
+          def_.collection, def_.reference, def_.reward_scaling};
+}
+
+void Drqn::begin(RunContext& ctx) {
+  Rng init_rng = ctx.rngs().stream("init");
+  online_.net().initialize(init_rng);
+  target_->copy_params_from(online_.net());
+  const bool masked = ctx.env().forbids_masked_actions();
+  const int A = online_.joint_actions();
+  const int K = collector().size();
+  run_.reset(new Run{ctx.rngs().stream("exploration"),
+                     ctx.rngs().stream("replay"),
+                     masked,
+                     SequenceReplay(def_.replay.capacity, K, online_.input_size(), masked ? A : 0),
+                     static_cast<std::size_t>(online_.input_size()),
+                     A,
+                     nn::Matrix<float>::Zero(online_.input_size(), K),
+                     nn::Matrix<float>::Zero(online_.net().state_size(), K),
+                     std::vector<float>(static_cast<std::size_t>(online_.input_size())),
+                     std::vector<std::uint8_t>(masked ? static_cast<std::size_t>(A) : 0),
+                     std::vector<int>(static_cast<std::size_t>(K)),
+                     {},
+                     {},
+                     {},
+                     {},
+                     {},
+                     {},
+                     {},
+                     SequenceTargets(def_.gamma),
+                     {},
+                     {}});
+}
+
+void Drqn::observe(int copy) {
+  online_.encode(collector().copies().env(copy), {run_->obs.col(copy).data(), run_->d});
+}
+
+// Every copy's network steps in one forward, exploring or not, so its state follows the
+// episode; then the copies draw from the exploration stream in copy order, as dqn's do.
+void Drqn::choose(long long first, int counted, std::span<int> joints) {
+  Run& r = *run_;
+  const int K = collector().size();
+  const auto q = online_.net().forward_sequences(r.obs, K, r.hidden.data());
+  r.hidden = online_.net().final_state();
+  const auto agents = static_cast<std::size_t>(collector().copies().agents());
+  for (int k = 0; k < K; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    const double eps = def_.epsilon.at(first + 1 + std::min(k, counted - 1));
+    const Environment& env = collector().copies().env(k);
+    r.actions[uk] = r.explore.bernoulli(eps) ? exploring_action(online_, env, r.explore)
+                                             : online_.best_of(q, k, env);
+    online_.decode_action(r.actions[uk], joints.subspan(uk * agents, agents));
+  }
+}
+
+void Drqn::store(int copy, std::span<const int>, std::span<const double> rewards,
+                 StepStatus status) {
+  Run& r = *run_;
+  double team = 0;
+  for (double x : rewards) team += x;
+  count_reward(copy, team, status);
+  const Environment& env = collector().copies().env(copy);
+  online_.encode(env, r.next_obs);
+  if (r.masked) online_.joint_mask(env, r.next_mask);
+  const bool ended = status.terminated || status.truncated;
+  r.replay.add(copy, {r.obs.col(copy).data(), r.d}, r.actions[static_cast<std::size_t>(copy)],
+               static_cast<float>(team), r.next_obs, status.terminated, ended, r.next_mask);
+  std::copy(r.next_obs.begin(), r.next_obs.end(), r.obs.col(copy).data());
+  if (ended) r.hidden.col(copy).setZero();  // the copy's next step starts an episode
+}
+
+void Drqn::learn(long long step) {
+  if (step >= def_.learning_starts && step % def_.train_frequency == 0 && run_->replay.size() > 0) {
+    update(step);
+  }
+  def_.target.after_tick(step, online_.net(), *target_);
+}
+
+void Drqn::update(long long step) {
+  Run& r = *run_;
+  SequenceBatch& b = r.batch;
+  const int B = def_.batch_size, L = def_.sequence.length;
+  r.replay.sample(B, def_.sequence, r.replay_rng, b);
+  if (const auto scale = static_cast<float>(reward_scale()); scale != 1.0f) {
+    for (float& reward : b.rewards) reward *= scale;
+  }
+  nn::Network<float>& online = online_.net();
+  // The burn-in only rebuilds each sequence's state: a forward of each network, no gradient.
+  const float* online_start = nullptr;
+  const float* target_start = nullptr;
+  if (def_.sequence.burn_in > 0) {
+    online.forward_sequences(b.burn, B, nullptr, b.burn_resets);
+    r.online_start = online.final_state();
+    target_->forward_sequences(b.burn, B, nullptr, b.burn_resets);
+    r.target_start = target_->final_state();
+    online_start = r.online_start.data();
+    target_start = r.target_start.data();
+  }
+  r.target_q = target_->forward_sequences(b.inputs, B, target_start, b.input_resets);
+  const auto q = online.forward_sequences(b.inputs, B, online_start, b.input_resets);
+
+  const auto steps = static_cast<std::size_t>(L * B);
+  const SequenceTargets::Sums sums = r.targets.compute(
+      b, q, r.target_q, def_.n_step, def_.double_dqn, r.y, r.weights, def_.td_lambda);
+  r.grad.setZero(r.A, static_cast<Eigen::Index>(steps) + B);
+  online.zero_grad();
+  const double loss = nn::loss_and_gradient<float>(
+      def_.loss, q.leftCols(static_cast<Eigen::Index>(steps)), r.y, r.weights,
+      {b.actions.data(), steps}, r.grad.leftCols(static_cast<Eigen::Index>(steps)));
+  require_finite(loss, "step", step, "the TD loss");
+  online.backward(r.grad);
+  optimizer_->step(online.params(), online.grads());
+  online.require_finite_params("step", step, "the Q-network");
+  r.stats.add_loss(loss);
+  r.stats.add_sample(sums.abs_td / sums.valid, sums.q / sums.valid);
+  r.stats.count_update();
+  def_.target.after_update(online, *target_);
+}
+
+ReturnStats Drqn::evaluate(RunContext& ctx) {
+  const std::vector<Environment*> envs = ctx.evaluation_envs(ctx.evaluation_env());
+  Run& r = *run_;
+  std::vector<QNetwork*> qs{&online_};
+  for (std::size_t w = 1; w < envs.size(); ++w) {
+    if (r.replicas.size() < w) {
+      r.replicas.push_back(online_.replica());
+    } else {
+      r.replicas[w - 1]->net().copy_params_from(online_.net());
+    }
+    qs.push_back(r.replicas[w - 1].get());
+  }
+  Rng rng = ctx.rngs().stream("evaluation");
+  return evaluate_recurrent(qs, envs, ctx.evaluation().episodes, def_.gamma, rng);
+}
+
+double Drqn::exact_value(ExactPolicyValue&, Environment&) {
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<double> Drqn::curve_row(const StepEvaluation& e) {
+  return q_curve_row(e, def_.epsilon.at(e.step), std::numeric_limits<double>::quiet_NaN(),
+                     run_->stats, 1);
+}
+
+void Drqn::state(StateArchive& a) {
+  Run& r = *run_;
+  a.values(r.explore, r.replay_rng, r.stats);
+  nn::state(a, online_.net(), optimizer_.get());
+  nn::state(a, *target_);
+  a.part(r.replay, online_.joint_actions());
+  a.array(std::span<float>(r.hidden.data(), static_cast<std::size_t>(r.hidden.size())));
+}
+
+void Drqn::finish(RunContext& ctx) {
+  nn::save_network(ctx.run_dir() / "model.bin", online_.net(), optimizer_.get());
+  ctx.set_metric("network", online_.net().describe());
+  ctx.set_metric("network_input", online_.net().input_shape().to_string());
+  ctx.set_metric("parameters", static_cast<std::int64_t>(online_.net().num_params()));
+}
+
+std::string Drqn::describe() const {
+  return "network " + online_.net().describe();
+}
+
+ReturnStats Drqn::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
+                                 const RngStreams& rngs, int episodes) {
+  nn::load_network(run_dir / "model.bin", online_.net());
+  Rng rng = rngs.stream("evaluation");
+  QNetwork* q = &online_;
+  Environment* e = &env;
+  return evaluate_recurrent({&q, 1}, {&e, 1}, episodes, def_.gamma, rng);
+}
+
+namespace {
+
+const Fields<DrqnDef>& drqn_fields() {
+  static const Fields<DrqnDef> fields = [] {
+    Fields<DrqnDef> f;
+    add_replay_step_keys(f, "sequences per minibatch");
+    add_target_keys(f, &DrqnDef::target);
+    f.add("double_dqn", &DrqnDef::double_dqn, "double DQN targets");
+    add_epsilon_keys(f, &DrqnDef::epsilon);
+    add_loss_keys(f, &DrqnDef::loss);
+    add_q_input_key(f, &DrqnDef::input);
+    f.add("sequence_length", nested(&DrqnDef::sequence, &SequenceDef::length),
+          "steps of the chunks trained by backpropagation through time, cut from each "
+          "episode's start (at least the episode's length trains whole episodes)")
+        .in_range(1, 10000);
+    f.add("burn_in", nested(&DrqnDef::sequence, &SequenceDef::burn_in),
+          "earlier steps of the episode run before a chunk to rebuild its recurrent state, "
+          "without gradient (0: each chunk starts from a zero state)")
+        .in_range(0, 10000);
+    f.add("td_lambda", &DrqnDef::td_lambda,
+          "lambda of TD(lambda) targets within each chunk (uncorrected lambda-returns from the "
+          "chunk's end; 1: the chunk's whole return); 0: n_step returns")
+        .in_range(0, 1);
+    f.check([](const DrqnDef& d, const Params& p) {
+      if (d.td_lambda > 0 && d.n_step > 1) {
+        p.fail("td_lambda", "lambda-returns and n_step returns are two targets: set one");
+      }
+    });
+    add_collection_keys(f, &DrqnDef::collection);
+    f.add("max_joint_actions", &DrqnDef::max_joint_actions,
+          "refuse environments whose joint action space prod_i |A_i| is larger (the network has "
+          "one output per joint action)")
+        .in_range(1, 1e9);
+    add_reference_keys(f, &DrqnDef::reference);
+    return f;
+  }();
+  return fields;
+}
+
+std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
+                                      const AlgorithmContext& context) {
+  const Environment& env = context.env;
+  check_joint_actions(env, def.max_joint_actions, "drqn", p);
+  if (def.input == QInput::OneHot && !env.tabular_model()) {
+    p.fail("input", "one_hot needs an environment with a tabular model");
+  }
+  if (def.reference.kind == ReferenceDef::Kind::Optimum) {
+    p.fail("reference",
+           "a recurrent policy acts on the history, not the state, so it has no exact value "
+           "to judge against the optimum; use reference: value");
+  }
+  def.network = context.sections.get<nn::NetworkDef>("network");
+  if (!def.network.recurrent()) {
+    throw InputError(def.network.where, "network.layers",
+                     "drqn's network needs a gru layer (without one it is dqn on chunks: use "
+                     "dqn)");
+  }
+  def.optimizer = nn::optimizer_section(context.sections);
+  def.replay = replay_section(context.sections);
+  if (def.replay.prioritized) {
+    throw InputError(context.sections.where("replay"), "replay.prioritized",
+                     "drqn samples its sequences uniformly");
+  }
+  if (def.replay.capacity < static_cast<std::size_t>(def.collection.copies)) {
+    p.fail("envs", "replay.capacity must hold at least one step of each environment copy");
+  }
+  auto drqn = std::make_unique<Drqn>(env, def);
+  const bool masked = env.forbids_masked_actions();
+  require_replay_memory(SequenceReplay::bytes(def.replay.capacity, drqn->input_size(),
+                                              masked ? drqn->joint_actions() : 0),
+                        context.sections);
+  return drqn;
+}
+
+[[maybe_unused]] const bool registered =
+    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+        "drqn",
+        "deep recurrent Q-learning: a gru network trained on replayed chunks of episodes, its "
+        "state carried through each episode",
+        drqn_fields(), &build_drqn));
+
+}  // namespace
+}  // namespace marl::rl
