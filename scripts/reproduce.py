@@ -75,7 +75,8 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
           "pst_dqn", "pst_team", "pst_pg", "pst_tbvi", "pst_pg_entropy",
-          "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg"] + MISSION_SWEEPS
+          "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg",
+          "uav_area10_pg_gru", "uav_area10_pg_comm"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -706,7 +707,8 @@ def section_memory(out):
                           if gru else "none (a dense layer for the gru)")
             elif a["type"] == "drqn":
                 memory = (f"gru {a['sequence_length']}-step chunks"
-                          + (f", {a['burn_in']} of burn-in" if a["burn_in"] else ""))
+                          + (f", {a['burn_in']} of burn-in" if a["burn_in"] else "")
+                          + (f", TD(lambda = {a['td_lambda']:g})" if a.get("td_lambda") else ""))
             else:
                 memory = f"stack of {c.get('observation', {}).get('history', 1)}"
             returns = [r["metrics"]["eval_return_mean"] for r in g]
@@ -732,9 +734,10 @@ scripts/sweep.py configs/sweeps/tmaze_pg.yaml      # the actor-critic with and w
 
 Bakker's T-maze (`environment.type: tmaze`) with a corridor of {length} cells: the cue seen at the
 start names the arm that pays +1 at the junction ({length + 1} steps on), the other pays -1. The
-optimal greedy return is exactly 1; a policy that cannot recall the cue guesses, about 0. Each
-run of drqn and dqn has {steps} steps, of the actor-critic {pg_steps}; the return is the greedy policy's over {episodes} evaluation episodes, and
-"first at 1" the median step of the first evaluation at the optimum.
+optimal greedy return is exactly 1; a policy that cannot recall the cue guesses, about 0. The
+runs of drqn and dqn have {steps} steps, those of the actor-critic {pg_steps}; the return is the
+greedy policy's over {episodes} evaluation episodes, and "first at 1" the median step of the
+first evaluation at the optimum.
 
 | learner | memory | greedy return per seed | seeds at 1 | first at 1 |
 | --- | --- | --- | --- | --- |
@@ -744,9 +747,47 @@ A stack of k frames sees the cue at the junction only for k > {length}, so it ha
 corridor; the gru's state does not. The gru needs its training chunks to span the distance from
 the cue to the junction: with chunks of 8 steps the burn-in rebuilds the state that carries the
 cue, but no gradient reaches back to where it was seen (truncated backpropagation through time),
-and most seeds guess. The actor-critic replays each environment copy's rollout in chunks of
+and most seeds guess. Lambda-returns (`td_lambda`) reach the optimum at the same evaluation as
+one-step targets: the decision that pays is the last one, a step from its reward. The
+actor-critic replays each environment copy's rollout in chunks of
 consecutive rounds from the state its gru had when it acted there (recurrent MAPPO's chunks); its
 critic reads the global state, which is Markov, and has no gru.
+"""
+
+
+def section_mission_memory(out):
+    patrol = next(g for g in sweep_groups(out, "uav_area10_baselines").values()
+                  if g[0]["config"]["algorithm"]["policy"] == "heuristic"
+                  and len(g[0]["config"]["environment"]["team"].split(",")) == 4)
+    patrol_mean = float(np.mean([r["metrics"]["eval_return_mean"] for r in patrol]))
+    rows = []
+    for sweep, actor in (("uav_area10_pg_comm", "dense"), ("uav_area10_pg_gru", "gru")):
+        for g in sweep_groups(out, sweep).values():
+            c = g[0]["config"]
+            values = [r["metrics"]["eval_return_mean"] for r in g]
+            rows.append((int(c["algorithm"]["total_steps"]), c["environment"]["comm_range"], actor,
+                         f"| {intc(c['algorithm']['total_steps'])} | {c['environment']['comm_range']:g} m "
+                         f"| {actor} | {ci(values)[0]} | {', '.join(f'{v:.1f}' for v in values)} | "
+                         f"{sum(v > patrol_mean for v in values)} of {len(g)} | "
+                         f"{np.mean([r['summary']['wall_time_s'] for r in g]):.0f} s |"))
+    rows.sort(key=lambda row: row[:3])
+    return f"""## Memory on the mission: a gru actor without links
+
+```sh
+scripts/sweep.py configs/sweeps/uav_area10_pg_gru.yaml    # gru actor, links of 0 and 200 m
+scripts/sweep.py configs/sweeps/uav_area10_pg_comm.yaml   # the same without the gru
+```
+
+Four vehicles over 10 x 10 cells (`configs/uav_area10_pg.yaml`), the actor-critic acting
+decentralized on each vehicle's own feature vector, under `communication: range` without a
+penalty: with links of 0 m each vehicle's map of the ages is only what it saw itself, with 200 m
+it merges the maps of the vehicles it reaches. `configs/uav_area10_pg_gru.yaml` puts a gru of 64
+in the actor (the critic, on the global state, has none). Team return per episode, mean of the
+same 10 evaluation episodes per seed; the scripted patrol scores {patrol_mean:.1f}.
+
+| decisions | links | actor | mean [95% CI] | per seed | seeds above the patrol | wall time |
+| --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(row[3] for row in rows)}
 """
 
 
@@ -1464,7 +1505,7 @@ def main(argv=None):
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
-                                 "memory"],
+                                 "memory", "mission_memory"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1481,6 +1522,8 @@ def main(argv=None):
             "viewer": (VIEWER_SINGLES, [], lambda: section_viewer(out, marl_run, figures, doc)),
             "nonmonotonic": ([], ["nonmonotonic"], lambda: section_nonmonotonic(out)),
             "memory": ([], ["tmaze_drqn", "tmaze_stack", "tmaze_pg"], lambda: section_memory(out)),
+            "mission_memory": ([], ["uav_area10_pg_comm", "uav_area10_pg_gru",
+                                    "uav_area10_baselines"], lambda: section_mission_memory(out)),
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
                         lambda: section_pst_gap(out)),
         }[args.section]
@@ -1517,7 +1560,7 @@ page and `docs/figures/`. Every number below comes from a run's
         "\n" + section_nonmonotonic(out) + "\n" + section_memory(out) + "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
-        section_pst_gap(out)
+        section_pst_gap(out) + "\n" + section_mission_memory(out)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0

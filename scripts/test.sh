@@ -67,11 +67,12 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # acting copies) and QMIX's thread test (the overlap on two threads) stay; of the n-step ones,
 # VDN's with copies, its windows in the checkpoint; Weighted QMIX's thread test and its
 # command-line runs with and without the weighting stay, every line of its update; PopArt's
-# pipelined thread test stays, the reward scaler is unit-tested; drqn's thread test and its
-# short command-line run stay)
+# pipelined thread test stays, the reward scaler is unit-tested; drqn's and the gru actor's
+# thread tests and their short command-line runs stay; cw_qmix shares ow_qmix's code but for
+# its weight, which its command-line run covers)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
-slow+='vdn_state_value|ow_qmix|vdn_reward_scaling|pg_value_norm|drqn) |'
+slow+='vdn_state_value|ow_qmix|cw_qmix|vdn_reward_scaling|pg_value_norm|drqn|pg_gru|dqn_popart) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and
@@ -79,7 +80,7 @@ slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
 slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|nfq_copies|factored_vi|vdn|'
 slow+='vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|vdn_pipeline|pg_pipeline|'
-slow+='dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling) )'
+slow+='dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|dqn_popart) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

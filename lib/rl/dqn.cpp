@@ -63,6 +63,8 @@ struct Dqn::Run {
   std::vector<const Environment*> greedy_envs;
   std::vector<int> greedy_copies, greedy_actions;
   std::unique_ptr<NStepWindow<DqnFirst>> window;  ///< n_step > 1
+  ValueNormalizer value_norm{};                   ///< value_normalization
+  std::vector<double> targets{};                  ///< a batch's targets in the rewards' units
 
   std::span<float> obs_of(int k) { return {obs.data() + static_cast<std::size_t>(k) * d, d}; }
 };
@@ -101,6 +103,7 @@ void Dqn::begin(RunContext& ctx) {
                      {},
                      {},
                      {}});
+  run_->value_norm = ValueNormalizer(def_.value_normalization);
   if (def_.n_step > 1) {
     run_->window =
         std::make_unique<NStepWindow<DqnFirst>>(def_.n_step, def_.gamma, collector().size());
@@ -189,11 +192,23 @@ void Dqn::update(long long step) {
   // Double DQN: one forward of s and s' serves the loss and the target's argmax.
   const auto q_both = r.td_target.double_q() ? online_.net().forward(r.batch.states)
                                              : online_.net().forward(r.batch.observations());
-  r.td_target.compute(q_both.rightCols(B), *target_, r.batch, r.y);
+  r.td_target.compute(q_both.rightCols(B), *target_, r.batch, r.y, &r.value_norm);
+  const bool normalized = r.value_norm.enabled();
+  if (normalized) {
+    // PopArt: the statistics take the targets, both networks keep their values in the rewards'
+    // units, and the loss is on the standardised targets.
+    r.targets.assign(r.y.data(), r.y.data() + B);
+    r.value_norm.update(r.targets, online_.net(), target_.get());
+    for (Eigen::Index k = 0; k < B; ++k) {
+      r.y(0, k) = static_cast<float>(r.value_norm.normalize(r.y(0, k)));
+    }
+  }
   for (int e = 0; e < def_.epochs; ++e) {
     online_.net().zero_grad();
-    const nn::ConstRef<float> q = e == 0 ? nn::ConstRef<float>(q_both.leftCols(B))
-                                         : online_.net().forward(r.batch.observations());
+    // The first pass reuses the forward of s, unless a rescaled output layer made it stale.
+    const nn::ConstRef<float> q = e == 0 && !normalized
+                                      ? nn::ConstRef<float>(q_both.leftCols(B))
+                                      : online_.net().forward(r.batch.observations());
     if (e == 0) {
       for (Eigen::Index k = 0; k < B; ++k) {
         const auto uk = static_cast<std::size_t>(k);
@@ -238,6 +253,7 @@ void Dqn::state(StateArchive& a) {
   nn::state(a, *target_);
   a.part(r.replay, online_.joint_actions());
   if (r.window) r.window->state(a);
+  if (r.value_norm.enabled()) r.value_norm.state(a);
 }
 
 void Dqn::finish(RunContext& ctx) {
@@ -270,6 +286,11 @@ const Fields<DqnDef>& dqn_fields() {
         .in_range(1, 1e4);
     add_target_keys(f, &DqnDef::target);
     f.add("double_dqn", &DqnDef::double_dqn, "double DQN targets");
+    f.add("value_normalization", &DqnDef::value_normalization,
+          "PopArt: the network learns its targets standardised by the running mean and sd of "
+          "every target seen, its output layer (and the target network's) rescaled as those "
+          "change so that its values stay (van Hasselt et al. 2016); the curve's loss, "
+          "td_error_abs_mean and q_mean are then in standardised units");
     add_epsilon_keys(f, &DqnDef::epsilon);
     add_loss_keys(f, &DqnDef::loss);
     add_q_input_key(f, &DqnDef::input);

@@ -20,6 +20,7 @@ struct DqnDef : ReplayStepKeys {
   int epochs = 1;        ///< gradient passes over each sampled batch (report Figure 12)
   TargetUpdater target;  ///< hard copy every hard_every steps, or Polyak averaging per update
   bool double_dqn = false;
+  bool value_normalization = false;  ///< PopArt on the Q-network (rl::ValueNormalizer)
   EpsilonSchedule epsilon;
   nn::LossDef loss;
   QInput input = QInput::State;  ///< what the network reads (QInput)
@@ -36,6 +37,10 @@ struct DqnDef : ReplayStepKeys {
 /// minibatch updates of the online network towards r + gamma max_a' Q_target(s', a') (double DQN:
 /// Q_target(s', argmax_a' Q_online(s', a'))), target network by hard copies or Polyak averaging.
 /// Multi-agent environments are learned centrally over the joint action (agent 0 fastest).
+/// With value_normalization the networks learn PopArt-standardised values: the targets, in the
+/// rewards' units, update the running mean and sd of every target seen, both networks' output
+/// layers are rescaled so that their values in those units stay, and the loss is on the
+/// standardised targets (the greedy action, an argmax, is unchanged by the standardisation).
 class Dqn final : public StepLearner {
  public:
   Dqn(const Environment& env, DqnDef def);

@@ -137,7 +137,8 @@ void TdTarget::compute(nn::Network<float>& online, nn::Network<float>& target,
 }
 
 void TdTarget::compute(nn::ConstRef<float> q_online, nn::Network<float>& target,
-                       const TransitionBatch& batch, nn::Matrix<float>& y) const {
+                       const TransitionBatch& batch, nn::Matrix<float>& y,
+                       const ValueNormalizer* norm) const {
   const Eigen::Index B = batch.size();
   online_best_.resize(static_cast<std::size_t>(B));
   const auto mask_of = [&](Eigen::Index k) -> const std::uint8_t* {
@@ -169,6 +170,7 @@ void TdTarget::compute(nn::ConstRef<float> q_online, nn::Network<float>& target,
     } else {
       bootstrap = q_next.col(k).maxCoeff();
     }
+    if (norm != nullptr && norm->enabled()) bootstrap = norm->denormalize(bootstrap);
     const double discount = discounts_[batch.steps[uk]];
     y(0, k) =
         static_cast<float>(batch.rewards[uk] + (batch.terminal[uk] ? 0.0 : discount * bootstrap));
@@ -308,13 +310,16 @@ double ValueNormalizer::sd() const {
   return enabled_ ? moments_.sd_or_one() : 1.0;
 }
 
-void ValueNormalizer::update(std::span<const double> targets, nn::Network<float>& critic) {
+void ValueNormalizer::update(std::span<const double> targets, nn::Network<float>& critic,
+                             nn::Network<float>* other) {
   if (!enabled_) return;
   const double mean_before = mean(), sd_before = sd();
   for (double y : targets) moments_.add(y);
   // sd' v' + mu' = sd v + mu for every v: v' = (sd / sd') v + (mu - mu') / sd'.
-  critic.rescale_output(static_cast<float>(sd_before / sd()),
-                        static_cast<float>((mean_before - mean()) / sd()));
+  const auto scale = static_cast<float>(sd_before / sd());
+  const auto shift = static_cast<float>((mean_before - mean()) / sd());
+  critic.rescale_output(scale, shift);
+  if (other != nullptr) other->rescale_output(scale, shift);
 }
 
 void ValueNormalizer::state(StateArchive& a) {

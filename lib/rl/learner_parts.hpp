@@ -134,9 +134,10 @@ class ValueNormalizer {
   /// A critic's output in the targets' units, and a target in the critic's.
   double denormalize(double output) const { return sd() * output + mean(); }
   double normalize(double target) const { return (target - mean()) / sd(); }
-  /// Counts `targets` into the moments and rescales `critic`'s output layer so that its
-  /// denormalized outputs do not change.
-  void update(std::span<const double> targets, nn::Network<float>& critic);
+  /// Counts `targets` into the moments and rescales `critic`'s output layer (and `other`'s, a
+  /// target network of it, where given) so that their denormalized outputs do not change.
+  void update(std::span<const double> targets, nn::Network<float>& critic,
+              nn::Network<float>* other = nullptr);
   void state(StateArchive& a);
 
  private:
@@ -250,9 +251,11 @@ class TdTarget {
   void compute(nn::Network<float>& online, nn::Network<float>& target, const TransitionBatch& batch,
                nn::Matrix<float>& y) const;
   /// The same with the online network's Q(s', .) (actions x batch) already computed, as the
-  /// right half of its forward of `batch.states`; read only for double DQN.
+  /// right half of its forward of `batch.states`; read only for double DQN. Where the networks
+  /// learn PopArt-normalised values, `norm` turns the target's output into the rewards' units.
   void compute(nn::ConstRef<float> online_next, nn::Network<float>& target,
-               const TransitionBatch& batch, nn::Matrix<float>& y) const;
+               const TransitionBatch& batch, nn::Matrix<float>& y,
+               const ValueNormalizer* norm = nullptr) const;
   bool double_q() const { return double_q_; }
 
  private:

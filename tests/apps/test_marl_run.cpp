@@ -255,7 +255,11 @@ std::string last_eval_return(const fs::path& run) {
 // return over the 50 evaluation episodes is 1 only if it guessed all 50 right).
 TEST(Cli, DrqnRemembersTheTMazeCueWhereAStackOfEightFramesGuesses) {
   TempDir cwd;
-  EXPECT_GE(runs_at_one(cwd.path(), (source_dir() / "configs/tmaze_drqn.yaml").string(), 5, "drqn"),
+  // 8,000 steps, two thirds of the config's: the same outcome in less of the suite's time.
+  EXPECT_GE(runs_at_one(
+                cwd.path(),
+                (source_dir() / "configs/tmaze_drqn.yaml").string() + " algorithm.total_steps=8000",
+                5, "drqn"),
             4);
   EXPECT_EQ(
       runs_at_one(cwd.path(), (source_dir() / "configs/tmaze_stack.yaml").string(), 3, "stack"), 0);

@@ -144,6 +144,11 @@ std::vector<Learner> learners() {
       {"vdn-reward-scaling", team + " algorithm.envs=2 algorithm.reward_scaling=true", 8},
       // Each copy's steps still waiting for their n-step returns are in the checkpoint.
       {"vdn-n-step", team + " algorithm.envs=2 algorithm.n_step=4", 8},
+      // PopArt's statistics in the checkpoint (both networks' rescaled layers with them).
+      {"dqn-popart",
+       configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
+                 "experiment.checkpoint_every=2500 algorithm.value_normalization=true",
+       6},
       {"dqn-n-step",
        configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
                  "experiment.checkpoint_every=2500 algorithm.n_step=3",
@@ -156,9 +161,15 @@ std::vector<Learner> learners() {
       // Deep recurrent Q-learning: each copy's gru state and each copy's ring of episode steps
       // (their in-episode indices included) in the checkpoint; chunks with burn-in.
       {"drqn",
-       configs + "tmaze_drqn.yaml algorithm.total_steps=20000 evaluation.every=1000 "
-                 "evaluation.episodes=20 experiment.checkpoint_every=1500 algorithm.envs=2 "
-                 "algorithm.env_threads=2 algorithm.sequence_length=8 algorithm.burn_in=4",
+       configs + "tmaze_drqn.yaml algorithm.total_steps=40000 evaluation.every=2000 "
+                 "evaluation.episodes=20 experiment.checkpoint_every=3000 algorithm.envs=2 "
+                 "algorithm.env_threads=2 algorithm.sequence_length=8 algorithm.burn_in=4 "
+                 "algorithm.batch_size=8 'network.layers=[{gru: 16}]'",
+       5},
+      // Centrally weighted: Q*^ at the greedy joint action in every weight.
+      {"cw-qmix",
+       configs + "nonmonotonic.yaml algorithm.type=cw_qmix algorithm.total_steps=6000 "
+                 "experiment.checkpoint_every=1000 algorithm.central_hidden=64",
        5},
       {"qmix-per",
        configs + "two_step.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "

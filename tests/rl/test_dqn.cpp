@@ -275,6 +275,17 @@ TEST(Dqn, TargetAndLossVariantsReachTheOptimum) {
   }
 }
 
+// PopArt (value_normalization): the networks learn standardised values, the targets' mean and
+// sd tracked and both output layers rescaled as they change; the greedy policy still reaches
+// the optimum.
+TEST(Dqn, ValueNormalisationReachesTheOptimum) {
+  DqnDef def = small_dqn();
+  def.value_normalization = true;
+  testing::TempDir dir;
+  const auto [value, optimum] = gridworld_run(def, 0, dir.path());
+  EXPECT_NEAR(value, optimum, 0.02 * std::abs(optimum));
+}
+
 // Three-step returns (rl/n_step.hpp) from two copies of the grid world, each copy with its own
 // window: the optimum, as with one-step targets.
 TEST(Dqn, ThreeStepReturnsReachTheOptimum) {
