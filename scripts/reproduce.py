@@ -76,7 +76,8 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
           "pst_dqn", "pst_team", "pst_pg", "pst_tbvi", "pst_pg_entropy",
           "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg",
-          "uav_area10_pg_gru", "uav_area10_pg_comm"] + MISSION_SWEEPS
+          "uav_area10_pg_gru", "uav_area10_pg_comm", "rendezvous4_vdn",
+          "rendezvous4_pg"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -788,6 +789,62 @@ same 10 evaluation episodes per seed; the scripted patrol scores {patrol_mean:.1
 | decisions | links | actor | mean [95% CI] | per seed | seeds above the patrol | wall time |
 | --- | --- | --- | --- | --- | --- | --- |
 {chr(10).join(row[3] for row in rows)}
+
+The gru does not pay here: at every budget and link range its mean is at or below the dense
+actor's, within the seeds' spread. A vehicle's feature vector already holds what memory would
+keep, its own map of the ages (merged with what its links bring), so the history adds little to
+the current observation. The budget does: from 30,000 to 100,000 decisions both actors gain
+about 150 and beat the patrol on every seed, and with links of 200 m the dense actor comes
+within about 1% of -594, the return estimated for an evenly phased sweep (the patrol's
+boustrophedon with the vehicles spread evenly along it and no deadhead lap; not built as a
+policy).
+"""
+
+
+def section_rendezvous4(out):
+    rows = []
+    for sweep in ("rendezvous4_vdn", "rendezvous4_pg"):
+        for g in sweep_groups(out, sweep).values():
+            c = g[0]["config"]
+            a = c["algorithm"]
+            if a["type"] == "policy_gradient":
+                gru = any("gru" in layer for layer in c["network"]["layers"])
+                what = f"policy_gradient, {'gru' if gru else 'dense'} actor | - | -"
+            else:
+                what = (f"{a['type']} | {a['n_step']} | over {intc(a['epsilon_decay_steps'])} "
+                        f"({100 * a['epsilon_decay_steps'] / a['total_steps']:.0f}%)")
+            meetings = [r["metrics"]["eval_terminated_fraction"] for r in g]
+            returns = [r["metrics"]["eval_return_mean"] for r in g]
+            trained = [r["metrics"]["episodes"] for r in g]
+            rows.append(f"| {what} | {', '.join(f'{m:g}' for m in meetings)} | {ci(returns)[0]} | "
+                        f"{intc(np.mean(trained))} |")
+    base = next(iter(sweep_groups(out, "rendezvous4_vdn").values()))[0]["config"]
+    steps = intc(base["algorithm"]["total_steps"])
+    episodes = base["evaluation"]["episodes"]
+    return f"""## Rendezvous with four agents: multi-step returns, recurrence, exploration
+
+```sh
+scripts/sweep.py configs/sweeps/rendezvous4_vdn.yaml   # VDN: n_step 1, 3; epsilon over 10%, 90%
+scripts/sweep.py configs/sweeps/rendezvous4_pg.yaml    # the actor-critic, dense and gru actors
+```
+
+Four agents on the 10 x 10 map (`configs/scale_rendezvous.yaml`, view radius 3), {steps} steps
+per run, ten times the scale study's budget; three seeds. "Meetings" is the fraction of the
+{episodes} greedy evaluation episodes that ended with all four agents on a meeting point (the
+episode's only terminal state; `eval_terminated_fraction` in summary.json), per seed.
+
+| learner | n_step | exploration annealed | meetings per evaluation episode | team return [95% CI] | training episodes |
+| --- | --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+Training episodes count the meetings too: {intc(int(base["algorithm"]["total_steps"]) // int(base["environment"]["max_steps"]))} is every episode to the step cap. The
+bottleneck is exploration. A meeting needs all four agents on one point at once, which four
+agents exploring on their own seldom produce; until the team has seen one, the targets carry
+no reward to propagate, so multi-step returns (n_step 3 against 1) and memory (the gru actor)
+change nothing measurable, and annealing over nine tenths of the run keeps the agents wandering
+longer. With exploration annealed over the first tenth, one seed in three finds a meeting point
+and then meets in every evaluation episode, with either n_step; the others, and the actor-critic
+with either actor, never meet.
 """
 
 
@@ -1505,7 +1562,7 @@ def main(argv=None):
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
-                                 "memory", "mission_memory"],
+                                 "memory", "mission_memory", "rendezvous4"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1522,6 +1579,8 @@ def main(argv=None):
             "viewer": (VIEWER_SINGLES, [], lambda: section_viewer(out, marl_run, figures, doc)),
             "nonmonotonic": ([], ["nonmonotonic"], lambda: section_nonmonotonic(out)),
             "memory": ([], ["tmaze_drqn", "tmaze_stack", "tmaze_pg"], lambda: section_memory(out)),
+            "rendezvous4": ([], ["rendezvous4_vdn", "rendezvous4_pg"],
+                            lambda: section_rendezvous4(out)),
             "mission_memory": ([], ["uav_area10_pg_comm", "uav_area10_pg_gru",
                                     "uav_area10_baselines"], lambda: section_mission_memory(out)),
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
@@ -1560,7 +1619,8 @@ page and `docs/figures/`. Every number below comes from a run's
         "\n" + section_nonmonotonic(out) + "\n" + section_memory(out) + "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
-        section_pst_gap(out) + "\n" + section_mission_memory(out)
+        section_pst_gap(out) + "\n" + section_mission_memory(out) + "\n" + \
+        section_rendezvous4(out)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0

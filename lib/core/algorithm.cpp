@@ -3,6 +3,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <ostream>
 #include <stdexcept>
 
@@ -64,7 +65,7 @@ constexpr char kCheckpointMagic[8] = {'M', 'A', 'R', 'L', 'C', 'K', 'P', 'T'};
 // the learner's); a version-1 checkpoint is passed over, and resume starts the run again.
 // 3: the actor-critic's rollout so far and a pipelined run's pending round. 4: the replay
 // memories' n-step counts and the n-step windows. 5: the step learners' reward scalers.
-constexpr std::uint32_t kCheckpointVersion = 5;
+constexpr std::uint32_t kCheckpointVersion = 6;  // 6: evaluations count terminated episodes
 }  // namespace
 
 void RunContext::set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
@@ -186,6 +187,10 @@ void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats) {
   ctx.set_metric("eval_return_std", stats.return_std);
   ctx.set_metric("eval_discounted_return_mean", stats.discounted_return_mean);
   ctx.set_metric("eval_episodes", static_cast<std::int64_t>(stats.episodes));
+  // Where an episode can end before the step cap (a meeting, a goal, a crash): how often it did.
+  ctx.set_metric("eval_terminated_fraction",
+                 stats.episodes > 0 ? static_cast<double>(stats.terminated) / stats.episodes
+                                    : std::numeric_limits<double>::quiet_NaN());
 }
 
 }  // namespace marl

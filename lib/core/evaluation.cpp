@@ -15,6 +15,7 @@ void ReturnStats::save(StateWriter& w) const {
   w.put(return_std);
   w.put(discounted_return_mean);
   w.put(steps_mean);
+  w.put(terminated);
   w.put_vector(agent_return_means);
 }
 
@@ -24,6 +25,7 @@ void ReturnStats::load(StateReader& r) {
   return_std = r.get<double>();
   discounted_return_mean = r.get<double>();
   steps_mean = r.get<double>();
+  terminated = r.get_in<int>(0, episodes, "terminated episodes");
   r.get_vector(agent_return_means);
 }
 
@@ -32,6 +34,7 @@ namespace {
 // What one episode adds to the statistics.
 struct EpisodeOutcome {
   double total = 0, discounted = 0, steps = 0;
+  bool terminated = false;
 };
 
 void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& action,
@@ -56,6 +59,7 @@ void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& 
     discount *= gamma;
     out.steps += 1;
   } while (!status.terminated && !status.truncated);
+  out.terminated = status.terminated;
 }
 
 }  // namespace
@@ -92,6 +96,7 @@ ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, d
     sum_sq += o.total * o.total;
     discounted_sum += o.discounted;
     steps_sum += o.steps;
+    stats.terminated += o.terminated ? 1 : 0;
     for (std::size_t i = 0; i < agents; ++i)
       stats.agent_return_means[i] += agent_returns[e * agents + i];
   }

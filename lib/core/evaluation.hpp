@@ -21,6 +21,7 @@ struct ReturnStats {
   double discounted_return_mean = 0;  ///< mean discounted team return
   double steps_mean = 0;              ///< mean episode length
   std::vector<double> agent_return_means;  ///< each agent's own undiscounted return, averaged
+  int terminated = 0;  ///< episodes that reached a terminal state (the rest hit the step cap)
 
   /// Into a checkpoint.
   void save(StateWriter& w) const;
