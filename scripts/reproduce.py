@@ -75,7 +75,7 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
           "pst_dqn", "pst_team", "pst_pg", "pst_tbvi", "pst_pg_entropy",
-          "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg",
+          "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team",
           "uav_area10_pg_gru", "uav_area10_pg_comm", "rendezvous4_vdn",
           "rendezvous4_pg"] + MISSION_SWEEPS
 
@@ -698,11 +698,15 @@ in tests/apps/test_marl_run.cpp).
 
 def section_memory(out):
     rows = []
-    for sweep in ("tmaze_drqn", "tmaze_stack", "tmaze_pg"):
+    for sweep in ("tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team"):
         for g in sweep_groups(out, sweep).values():
             c = g[0]["config"]
             a = c["algorithm"]
-            if a["type"] == "policy_gradient":
+            if a["type"] in ("iql", "vdn", "qmix"):
+                gru = any("gru" in layer for layer in c["network"]["layers"])
+                memory = (f"gru utilities, {a['sequence_length']}-step chunks" if gru
+                          else "none (a dense layer for the gru)")
+            elif a["type"] == "policy_gradient":
                 gru = any("gru" in layer for layer in c["network"]["layers"])
                 memory = (f"gru actor, chunks of {intc(a['rollout_steps'] // a['minibatches'])} rounds"
                           if gru else "none (a dense layer for the gru)")
@@ -731,14 +735,15 @@ def section_memory(out):
 scripts/sweep.py configs/sweeps/tmaze_drqn.yaml    # drqn: whole episodes, 8-step chunks; 5 seeds
 scripts/sweep.py configs/sweeps/tmaze_stack.yaml   # dqn on stacks of 1, 8, 11 frames; 5 seeds
 scripts/sweep.py configs/sweeps/tmaze_pg.yaml      # the actor-critic with and without a gru
+scripts/sweep.py configs/sweeps/tmaze_team.yaml    # iql, vdn, qmix with and without a gru
 ```
 
 Bakker's T-maze (`environment.type: tmaze`) with a corridor of {length} cells: the cue seen at the
 start names the arm that pays +1 at the junction ({length + 1} steps on), the other pays -1. The
 optimal greedy return is exactly 1; a policy that cannot recall the cue guesses, about 0. The
-runs of drqn and dqn have {steps} steps, those of the actor-critic {pg_steps}; the return is the
-greedy policy's over {episodes} evaluation episodes, and "first at 1" the median step of the
-first evaluation at the optimum.
+runs of drqn, dqn and the team learners have {steps} steps, the actor-critic's {pg_steps}; the
+return is the greedy policy's over {episodes} evaluation episodes, and "first at 1" the median
+step of the first evaluation at the optimum.
 
 | learner | memory | greedy return per seed | seeds at 1 | first at 1 |
 | --- | --- | --- | --- | --- |
@@ -752,7 +757,13 @@ and most seeds guess. Lambda-returns (`td_lambda`) reach the optimum at the same
 one-step targets: the decision that pays is the last one, a step from its reward. The
 actor-critic replays each environment copy's rollout in chunks of
 consecutive rounds from the state its gru had when it acted there (recurrent MAPPO's chunks); its
-critic reads the global state, which is Markov, and has no gru.
+critic reads the global state, which is Markov, and has no gru. The team learners (a team of
+one here) replay chunks of team steps the same way and mix each step's utilities as any batch of
+transitions. QMIX with gru utilities is unstable on this task: its greedy policy can reach the
+optimum during training and lose it again (on the second seed: 1 at 6,000 steps, -0.92 from
+8,000 on), which is not a plateau. With one agent its monotonic mixing can only rescale the
+utility and add a bias of the global state (which holds the cue), so it has nothing VDN lacks;
+why it unlearns was not investigated.
 """
 
 
@@ -1578,7 +1589,8 @@ def main(argv=None):
             "uav4": ([], ["uav_team4", "uav_team4_baselines"], lambda: section_uav4(out)),
             "viewer": (VIEWER_SINGLES, [], lambda: section_viewer(out, marl_run, figures, doc)),
             "nonmonotonic": ([], ["nonmonotonic"], lambda: section_nonmonotonic(out)),
-            "memory": ([], ["tmaze_drqn", "tmaze_stack", "tmaze_pg"], lambda: section_memory(out)),
+            "memory": ([], ["tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team"],
+                       lambda: section_memory(out)),
             "rendezvous4": ([], ["rendezvous4_vdn", "rendezvous4_pg"],
                             lambda: section_rendezvous4(out)),
             "mission_memory": ([], ["uav_area10_pg_comm", "uav_area10_pg_gru",

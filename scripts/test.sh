@@ -59,7 +59,7 @@ slow+='Nfq\.CopiesOfTheEnvironment|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='TeamQLearner\.ThreeStepReturns|Cli\.VdnWithAStateValue|TeamQLearner\.NonmonotonicGame|'
 slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntropySchedule|'
-slow+='Cli\.DrqnRemembersTheTMazeCue|'
+slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeCue|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
 # (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds;
@@ -72,7 +72,8 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # its weight, which its command-line run covers)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
-slow+='vdn_state_value|ow_qmix|cw_qmix|vdn_reward_scaling|pg_value_norm|drqn|pg_gru|dqn_popart) |'
+slow+='vdn_state_value|ow_qmix|cw_qmix|vdn_reward_scaling|pg_value_norm|drqn|pg_gru|dqn_popart|'
+slow+='qmix_gru) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and

@@ -10,6 +10,7 @@ add_library(marl_team OBJECT
   policy_gradient.cpp
   policy_heads.cpp
   qmix_mixer.cpp
+  recurrent_team_q_learner.cpp
   team_q_learner.cpp
   team_replay.cpp)
 target_link_libraries(marl_team PUBLIC marl_core marl_nn marl_rl PRIVATE marl_options)

@@ -8,6 +8,7 @@
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "marl/central_value.hpp"
+#include "marl/recurrent_team_q_learner.hpp"
 #include "nn/serialization.hpp"
 #include "rl/collector.hpp"
 #include "rl/exact_policy_value.hpp"
@@ -513,9 +514,15 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
     }
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
-  def.network.refuse_recurrent("the team learners (iql, vdn, qmix, cw_qmix, ow_qmix)");
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = rl::replay_section(context.sections);
+  if (def.network.recurrent()) {
+    return make_recurrent_team_q_learner(env, def, p, context.sections);
+  }
+  const char* const recurrent_only = "applies to recurrent agents only (a gru in network.layers)";
+  if (def.sequence.length != 0) p.fail("sequence_length", recurrent_only);
+  if (def.sequence.burn_in != 0) p.fail("burn_in", recurrent_only);
+  if (def.td_lambda != 0) p.fail("td_lambda", recurrent_only);
   rl::require_replay_memory(TeamReplay::bytes(def.replay, layout), context.sections);
   return std::make_unique<TeamQLearner>(env, def);
 }

@@ -12,6 +12,7 @@
 #include "rl/convergence.hpp"
 #include "rl/learner_parts.hpp"
 #include "rl/replay.hpp"
+#include "rl/sequence_replay.hpp"
 #include "rl/step_learner.hpp"
 
 namespace marl::team {
@@ -27,6 +28,9 @@ struct TeamQDef : rl::ReplayStepKeys {
   /// then their sum, and iql's reward: own each agent's.
   bool credit = false;
   rl::ReferenceDef reference;
+  /// A gru in `network`: the chunks trained (length 0: whole episodes up to the step limit).
+  rl::SequenceDef sequence{0, 0};
+  double td_lambda = 0;          ///< a gru in `network`: lambda-returns within each chunk
   rl::CollectionDef collection;  ///< one environment, or copies stepped together
   nn::NetworkDef network;        ///< the utility network (input: observation [+ agent id])
   nn::OptimizerDef optimizer;
@@ -142,6 +146,7 @@ void add_team_q_keys(Fields<Def>& f) {
         "one utility network for all agents, with the one-hot agent id appended to the input");
   rl::add_credit_key(f, &TeamQDef::credit,
                      " (the team's reward is their sum, iql's reward: own each agent's)");
+  rl::add_sequence_keys(f, &TeamQDef::sequence, &TeamQDef::td_lambda, "a gru in network.layers: ");
 }
 
 /// The team Q-learner of a read config section (the environment checked against it).

@@ -147,8 +147,8 @@ const Fields<GruDef>& gru_fields() {
 
 [[maybe_unused]] const bool registered = LayerRegistry::global().add(LayerRegistry::component(
     "gru",
-    "gated recurrent unit: the learners that can train it on sequences (drqn) carry its state "
-    "through each episode",
+    "gated recurrent unit: the learners that train it on sequences (drqn, iql, vdn, qmix, "
+    "policy_gradient's actor) carry its state through each episode",
     gru_fields(), &make_layer_builder<Gru, GruDef>));
 }  // namespace
 

@@ -40,8 +40,8 @@ void NetworkDef::refuse_recurrent(const std::string& learner) const {
   if (recurrent()) {
     throw InputError(where, "network.layers",
                      learner +
-                         " trains on single steps, so a gru would remember nothing; drqn "
-                         "trains a recurrent Q-network on sequences");
+                         " trains on single steps, so a gru would remember nothing; drqn, iql, "
+                         "vdn, qmix and policy_gradient train one on sequences");
   }
 }
 

@@ -141,8 +141,9 @@ void Drqn::store(int copy, std::span<const int>, std::span<const double> rewards
   online_.encode(env, r.next_obs);
   if (r.masked) online_.joint_mask(env, r.next_mask);
   const bool ended = status.terminated || status.truncated;
-  r.replay.add(copy, {r.obs.col(copy).data(), r.d}, r.actions[static_cast<std::size_t>(copy)],
-               static_cast<float>(team), r.next_obs, status.terminated, ended, r.next_mask);
+  const float reward = static_cast<float>(team);
+  r.replay.add(copy, {r.obs.col(copy).data(), r.d}, {&r.actions[static_cast<std::size_t>(copy)], 1},
+               {&reward, 1}, r.next_obs, status.terminated, ended, r.next_mask);
   std::copy(r.next_obs.begin(), r.next_obs.end(), r.obs.col(copy).data());
   if (ended) r.hidden.col(copy).setZero();  // the copy's next step starts an episode
 }
@@ -260,18 +261,7 @@ const Fields<DrqnDef>& drqn_fields() {
     add_epsilon_keys(f, &DrqnDef::epsilon);
     add_loss_keys(f, &DrqnDef::loss);
     add_q_input_key(f, &DrqnDef::input);
-    f.add("sequence_length", nested(&DrqnDef::sequence, &SequenceDef::length),
-          "steps of the chunks trained by backpropagation through time, cut from each "
-          "episode's start (at least the episode's length trains whole episodes)")
-        .in_range(1, 10000);
-    f.add("burn_in", nested(&DrqnDef::sequence, &SequenceDef::burn_in),
-          "earlier steps of the episode run before a chunk to rebuild its recurrent state, "
-          "without gradient (0: each chunk starts from a zero state)")
-        .in_range(0, 10000);
-    f.add("td_lambda", &DrqnDef::td_lambda,
-          "lambda of TD(lambda) targets within each chunk (uncorrected lambda-returns from the "
-          "chunk's end; 1: the chunk's whole return); 0: n_step returns")
-        .in_range(0, 1);
+    add_sequence_keys(f, &DrqnDef::sequence, &DrqnDef::td_lambda, "");
     f.check([](const DrqnDef& d, const Params& p) {
       if (d.td_lambda > 0 && d.n_step > 1) {
         p.fail("td_lambda", "lambda-returns and n_step returns are two targets: set one");
@@ -299,6 +289,13 @@ std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
     p.fail("reference",
            "a recurrent policy acts on the history, not the state, so it has no exact value "
            "to judge against the optimum; use reference: value");
+  }
+  if (def.sequence.length == 0) {
+    if (env.step_limit() == 0) {
+      p.fail("sequence_length",
+             "0 trains whole episodes, and this environment's have no step limit: give a length");
+    }
+    def.sequence.length = env.step_limit();
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
   if (!def.network.recurrent()) {

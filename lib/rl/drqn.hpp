@@ -22,8 +22,8 @@ struct DrqnDef : ReplayStepKeys {
   nn::LossDef loss;
   QInput input = QInput::Observations;
   double max_joint_actions = 4096;
-  SequenceDef sequence;
-  double td_lambda = 0;  ///< > 0: lambda-returns within each chunk (SequenceTargets)
+  SequenceDef sequence{0, 0};  ///< length 0: whole episodes (the environment's step limit)
+  double td_lambda = 0;        ///< > 0: lambda-returns within each chunk (SequenceTargets)
   CollectionDef collection;
   ReferenceDef reference;
   nn::NetworkDef network;  ///< with one gru layer

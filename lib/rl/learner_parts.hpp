@@ -17,6 +17,7 @@
 #include "nn/network.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
+#include "rl/sequence_replay.hpp"
 
 namespace marl::rl {
 
@@ -164,6 +165,29 @@ void add_q_input_key(Fields<Def>& f, std::type_identity_t<QInput Def::*> member)
            "what the network reads: the environment's global state, a one-hot of its tabular "
            "state, or the agents' own observations one after another (a partially observed "
            "task; observation.history stacks them)");
+}
+
+/// The keys of recurrent training, sequence_length, burn_in and td_lambda (rl::SequenceDef,
+/// rl::SequenceTargets), bound to a SequenceDef member and a lambda member; `when` starts each
+/// doc line (what makes a learner that also trains without a gru use them).
+template <class Def>
+void add_sequence_keys(Fields<Def>& f, std::type_identity_t<SequenceDef Def::*> sequence,
+                       std::type_identity_t<double Def::*> lambda, const std::string& when) {
+  f.add("sequence_length", nested(sequence, &SequenceDef::length),
+        when +
+            "steps of the chunks trained by backpropagation through time, cut from each "
+            "episode's start; 0: whole episodes (the environment's step limit)")
+      .in_range(0, 10000);
+  f.add("burn_in", nested(sequence, &SequenceDef::burn_in),
+        when +
+            "earlier steps of the episode run before a chunk to rebuild the recurrent "
+            "states, without gradient (0: each chunk starts from a zero state)")
+      .in_range(0, 10000);
+  f.add("td_lambda", lambda,
+        when +
+            "lambda of TD(lambda) targets within each chunk (uncorrected lambda-returns from "
+            "the chunk's end; 1: the chunk's whole return); 0: n_step returns")
+      .in_range(0, 1);
 }
 
 /// The keys of the TD loss (loss, huber_delta) bound to a LossDef member.

@@ -8,10 +8,12 @@
 namespace marl::rl {
 
 SequenceReplay::SequenceReplay(std::size_t capacity, int copies, int observation_size,
-                               int mask_size)
+                               int mask_size, int actions, int rewards)
     : per_ring_(capacity / static_cast<std::size_t>(std::max(copies, 1))),
       d_(static_cast<std::size_t>(observation_size)),
-      mask_size_(static_cast<std::size_t>(mask_size)) {
+      mask_size_(static_cast<std::size_t>(mask_size)),
+      actions_(static_cast<std::size_t>(actions)),
+      rewards_(static_cast<std::size_t>(rewards)) {
   if (copies < 1 || per_ring_ == 0) {
     throw std::invalid_argument("a sequence replay needs at least one step per copy");
   }
@@ -19,8 +21,8 @@ SequenceReplay::SequenceReplay(std::size_t capacity, int copies, int observation
   for (Ring& ring : rings_) {
     ring.observations.assign(per_ring_ * d_, 0.0f);
     ring.next_observations.assign(per_ring_ * d_, 0.0f);
-    ring.rewards.assign(per_ring_, 0.0f);
-    ring.actions.assign(per_ring_, 0);
+    ring.rewards.assign(per_ring_ * rewards_, 0.0f);
+    ring.actions.assign(per_ring_ * actions_, 0);
     ring.episode_steps.assign(per_ring_, 0);
     ring.terminated.assign(per_ring_, 0);
     ring.ended.assign(per_ring_, 0);
@@ -28,9 +30,10 @@ SequenceReplay::SequenceReplay(std::size_t capacity, int copies, int observation
   }
 }
 
-double SequenceReplay::bytes(std::size_t capacity, int observation_size, int mask_size) {
-  const double per = 2.0 * observation_size * sizeof(float) + sizeof(float) + 2 * sizeof(int) + 2 +
-                     static_cast<double>(mask_size);
+double SequenceReplay::bytes(std::size_t capacity, int observation_size, int mask_size, int actions,
+                             int rewards) {
+  const double per = 2.0 * observation_size * sizeof(float) + rewards * sizeof(float) +
+                     (actions + 1.0) * sizeof(int) + 2 + static_cast<double>(mask_size);
   return static_cast<double>(capacity) * per;
 }
 
@@ -40,16 +43,18 @@ std::size_t SequenceReplay::size() const {
   return n;
 }
 
-void SequenceReplay::add(int copy, std::span<const float> observation, int action, float reward,
-                         std::span<const float> next_observation, bool terminated, bool ended,
-                         std::span<const std::uint8_t> next_mask) {
+void SequenceReplay::add(int copy, std::span<const float> observation, std::span<const int> actions,
+                         std::span<const float> rewards, std::span<const float> next_observation,
+                         bool terminated, bool ended, std::span<const std::uint8_t> next_mask) {
   Ring& ring = rings_.at(static_cast<std::size_t>(copy));
   const std::size_t s = ring.next;
   std::copy(observation.begin(), observation.end(), ring.observations.begin() + s * d_);
   std::copy(next_observation.begin(), next_observation.end(),
             ring.next_observations.begin() + s * d_);
-  ring.rewards[s] = reward;
-  ring.actions[s] = action;
+  std::copy_n(rewards.begin(), rewards_,
+              ring.rewards.begin() + static_cast<std::ptrdiff_t>(s * rewards_));
+  std::copy_n(actions.begin(), actions_,
+              ring.actions.begin() + static_cast<std::ptrdiff_t>(s * actions_));
   ring.episode_steps[s] = ring.episode_step;
   ring.terminated[s] = terminated ? 1 : 0;
   ring.ended[s] = ended ? 1 : 0;
@@ -70,13 +75,15 @@ void SequenceReplay::sample(int sequences, const SequenceDef& def, Rng& rng,
   out.length = L;
   out.burn_in = burn_in;
   out.mask_size = mask_size_;
+  out.action_size = actions_;
+  out.reward_size = rewards_;
   out.burn.setZero(d, static_cast<Eigen::Index>(burn_in) * B);
   out.burn_resets.assign(static_cast<std::size_t>(burn_in * B), 0);
   out.inputs.setZero(d, static_cast<Eigen::Index>(L + 1) * B);
   out.input_resets.assign(static_cast<std::size_t>((L + 1) * B), 0);
   const auto steps = static_cast<std::size_t>(L * B);
-  out.actions.assign(steps, 0);
-  out.rewards.assign(steps, 0.0f);
+  out.actions.assign(steps * actions_, 0);
+  out.rewards.assign(steps * rewards_, 0.0f);
   out.valid.assign(steps, 0);
   out.terminated.assign(steps, 0);
   out.next_masks.assign(steps * mask_size_, 1);
@@ -113,8 +120,10 @@ void SequenceReplay::sample(int sequences, const SequenceDef& def, Rng& rng,
       last = slot(ring, start + static_cast<std::size_t>(len));
       const std::size_t at = out.index(len, b);
       put(out.inputs, at, ring.observations, last);
-      out.actions[at] = ring.actions[last];
-      out.rewards[at] = ring.rewards[last];
+      std::copy_n(ring.actions.begin() + static_cast<std::ptrdiff_t>(last * actions_), actions_,
+                  out.actions.begin() + static_cast<std::ptrdiff_t>(at * actions_));
+      std::copy_n(ring.rewards.begin() + static_cast<std::ptrdiff_t>(last * rewards_), rewards_,
+                  out.rewards.begin() + static_cast<std::ptrdiff_t>(at * rewards_));
       out.valid[at] = 1;
       out.terminated[at] = ring.terminated[last];
       std::copy_n(ring.next_masks.begin() + static_cast<std::ptrdiff_t>(last * mask_size_),
@@ -129,6 +138,40 @@ void SequenceReplay::sample(int sequences, const SequenceDef& def, Rng& rng,
 
 SequenceTargets::SequenceTargets(double gamma) : discounts_(discount_powers(gamma)) {}
 
+void SequenceTargets::count(const SequenceBatch& b) {
+  const auto B = static_cast<std::size_t>(b.sequences);
+  lengths_.assign(B, 0);
+  for (std::size_t i = 0; i < b.valid.size(); ++i) lengths_[i % B] += b.valid[i];
+}
+
+void SequenceTargets::returns(const SequenceBatch& b, std::span<const double> rewards,
+                              std::span<const double> bootstrap, int n_step, double lambda,
+                              float* y) const {
+  for (int s = 0; s < b.sequences; ++s) {
+    const int len = lengths_[static_cast<std::size_t>(s)];
+    double g_next = 0;  // lambda: G_{t+1}
+    for (int t = len; t-- > 0;) {
+      const std::size_t i = b.index(t, s);
+      double g = 0;
+      if (lambda > 0) {
+        const double v = b.terminated[i] ? 0.0 : bootstrap[i];
+        const double ahead = t + 1 == len ? v : (1 - lambda) * v + lambda * g_next;
+        g = rewards[i] + (b.terminated[i] ? 0.0 : discounts_[1] * ahead);
+        g_next = g;
+      } else {
+        // Termination can only be a chunk's last step, so it ends the sum where m reaches it.
+        const int m = std::min(n_step, len - t);
+        for (int k = 0; k < m; ++k) {
+          g += discounts_[static_cast<std::size_t>(k)] * rewards[b.index(t + k, s)];
+        }
+        const std::size_t last = b.index(t + m - 1, s);
+        if (!b.terminated[last]) g += discounts_[static_cast<std::size_t>(m)] * bootstrap[last];
+      }
+      y[i] = static_cast<float>(g);
+    }
+  }
+}
+
 SequenceTargets::Sums SequenceTargets::compute(const SequenceBatch& b, nn::ConstRef<float> online_q,
                                                nn::ConstRef<float> target_q, int n_step,
                                                bool double_q, nn::Matrix<float>& y,
@@ -136,18 +179,22 @@ SequenceTargets::Sums SequenceTargets::compute(const SequenceBatch& b, nn::Const
   const int B = b.sequences, L = b.length;
   const auto steps = static_cast<std::size_t>(L * B);
   const Eigen::Index actions = online_q.rows();
-  lengths_.assign(static_cast<std::size_t>(B), 0);
-  for (std::size_t i = 0; i < steps; ++i) lengths_[i % static_cast<std::size_t>(B)] += b.valid[i];
+  count(b);
   Sums sums;
   for (const int len : lengths_) sums.valid += len;
   y.resize(1, static_cast<Eigen::Index>(steps));
   weights.assign(steps, 0.0f);
   const auto& chooser = double_q ? online_q : target_q;
-  // V(s) after step t of sequence s: Q_target at a*, among the actions valid there.
-  const auto value_after = [&](int t, int s) {
-    const std::size_t last = b.index(t, s);
-    const auto next = static_cast<Eigen::Index>(b.index(t + 1, s));
-    const std::uint8_t* mask = b.mask_size > 0 ? b.next_masks.data() + last * b.mask_size : nullptr;
+  // V(s) after each real step that did not terminate: Q_target at a*, among the actions valid
+  // there.
+  rewards_.assign(steps, 0.0);
+  bootstrap_.assign(steps, 0.0);
+  for (std::size_t i = 0; i < steps; ++i) {
+    if (!b.valid[i]) continue;
+    rewards_[i] = b.rewards[i];
+    if (b.terminated[i]) continue;
+    const auto next = static_cast<Eigen::Index>(i) + B;
+    const std::uint8_t* mask = b.mask_size > 0 ? b.next_masks.data() + i * b.mask_size : nullptr;
     Eigen::Index best = -1;
     for (Eigen::Index a = 0; a < actions; ++a) {
       if ((mask == nullptr || mask[a]) && (best < 0 || chooser(a, next) > chooser(best, next))) {
@@ -155,39 +202,21 @@ SequenceTargets::Sums SequenceTargets::compute(const SequenceBatch& b, nn::Const
       }
     }
     if (best < 0) throw std::logic_error("no valid action after a replayed step");
-    return static_cast<double>(target_q(best, next));
-  };
+    bootstrap_[i] = target_q(best, next);
+  }
+  returns(b, rewards_, bootstrap_, n_step, lambda, y.data());
   for (int s = 0; s < B; ++s) {
-    const int len = lengths_[static_cast<std::size_t>(s)];
-    double g_next = 0;  // lambda: G_{t+1}
-    for (int t = len; t-- > 0;) {
+    for (int t = 0; t < L; ++t) {
       const std::size_t i = b.index(t, s);
-      double g = 0;
-      if (lambda > 0) {
-        const double v = b.terminated[i] ? 0.0 : value_after(t, s);
-        const double ahead = t + 1 == len ? v : (1 - lambda) * v + lambda * g_next;
-        g = b.rewards[i] + (b.terminated[i] ? 0.0 : discounts_[1] * ahead);
-        g_next = g;
-      } else {
-        // Termination can only be a chunk's last step, so it ends the sum where m reaches it.
-        const int m = std::min(n_step, len - t);
-        for (int k = 0; k < m; ++k) {
-          g += discounts_[static_cast<std::size_t>(k)] * b.rewards[b.index(t + k, s)];
-        }
-        if (!b.terminated[b.index(t + m - 1, s)]) {
-          g += discounts_[static_cast<std::size_t>(m)] * value_after(t + m - 1, s);
-        }
+      const auto col = static_cast<Eigen::Index>(i);
+      const double qa = online_q(b.actions[i], col);
+      if (!b.valid[i]) {
+        y(0, col) = static_cast<float>(qa);  // padding: no error, no gradient
+        continue;
       }
-      const double qa = online_q(b.actions[i], static_cast<Eigen::Index>(i));
-      y(0, static_cast<Eigen::Index>(i)) = static_cast<float>(g);
       weights[i] = static_cast<float>(steps) / static_cast<float>(sums.valid);
-      sums.abs_td += std::abs(g - qa);
+      sums.abs_td += std::abs(static_cast<double>(y(0, col)) - qa);
       sums.q += qa;
-    }
-    // Padding: no error, no gradient.
-    for (int t = len; t < L; ++t) {
-      const std::size_t i = b.index(t, s);
-      y(0, static_cast<Eigen::Index>(i)) = online_q(b.actions[i], static_cast<Eigen::Index>(i));
     }
   }
   return sums;

@@ -34,10 +34,12 @@ struct SequenceBatch {
   /// `input_resets` marks the first step of a sequence without burn-in.
   nn::Matrix<float> inputs;
   std::vector<std::uint8_t> input_resets;
-  /// Per trained step (length x sequences, step-major): taken action, reward, whether the step
-  /// is real (1) or padding (0), whether it terminated the episode.
+  /// Per trained step (length x sequences, step-major): the taken actions (action_size each)
+  /// and rewards (reward_size each: a team's agents have one each), whether the step is real
+  /// (1) or padding (0), whether it terminated the episode.
   std::vector<int> actions;
   std::vector<float> rewards;
+  std::size_t action_size = 1, reward_size = 1;
   std::vector<std::uint8_t> valid, terminated;
   /// The actions valid after each trained step (mask_size per step), where the memory keeps them.
   std::vector<std::uint8_t> next_masks;
@@ -75,10 +77,20 @@ class SequenceTargets {
                int n_step, bool double_q, nn::Matrix<float>& y, std::vector<float>& weights,
                double lambda = 0);
 
+  /// The same targets from values already worked out: after count(b), y[i] for every real step
+  /// i (b.index's order) from its reward `rewards[i]` and `bootstrap[i]`, the value of the state
+  /// after it (read where the step did not terminate); padding is left as it is. (A team's
+  /// learner calls it once per trained value, with the mixer's bootstrap.)
+  void count(const SequenceBatch& b);
+  void returns(const SequenceBatch& b, std::span<const double> rewards,
+               std::span<const double> bootstrap, int n_step, double lambda, float* y) const;
+  /// The real steps of sequence s (after count()).
+  int length(int s) const { return lengths_[static_cast<std::size_t>(s)]; }
+
  private:
-  std::vector<double> discounts_;  ///< [k]: gamma^k
-  std::vector<int> lengths_;       ///< real steps of each sequence
-  std::vector<double> bootstrap_;  ///< V(s_{t+1}) of each step (lambda-returns)
+  std::vector<double> discounts_;            ///< [k]: gamma^k
+  std::vector<int> lengths_;                 ///< real steps of each sequence
+  std::vector<double> rewards_, bootstrap_;  ///< compute()'s per step
 };
 
 /// The replay memory of a recurrent learner: each collection copy's steps in order in its own
@@ -86,18 +98,22 @@ class SequenceTargets {
 /// draws steps uniformly over all rings and trains the chunk (SequenceDef) each belongs to.
 class SequenceReplay {
  public:
-  SequenceReplay(std::size_t capacity, int copies, int observation_size, int mask_size);
+  /// Steps of `observation_size` numbers, `actions` actions and `rewards` rewards each (a
+  /// team's: one per agent), with `mask_size` flags of the actions valid after them (0: none).
+  SequenceReplay(std::size_t capacity, int copies, int observation_size, int mask_size,
+                 int actions = 1, int rewards = 1);
   /// The bytes such a memory allocates.
-  static double bytes(std::size_t capacity, int observation_size, int mask_size);
+  static double bytes(std::size_t capacity, int observation_size, int mask_size, int actions = 1,
+                      int rewards = 1);
 
   std::size_t size() const;
   int copies() const { return static_cast<int>(rings_.size()); }
   /// Copy `copy`'s next step: what it observed and did, its reward and next observation (the
   /// actions valid there, where kept), whether the episode terminated, and whether it ended
   /// (terminated or truncated: the copy's next step starts an episode).
-  void add(int copy, std::span<const float> observation, int action, float reward,
-           std::span<const float> next_observation, bool terminated, bool ended,
-           std::span<const std::uint8_t> next_mask = {});
+  void add(int copy, std::span<const float> observation, std::span<const int> actions,
+           std::span<const float> rewards, std::span<const float> next_observation, bool terminated,
+           bool ended, std::span<const std::uint8_t> next_mask = {});
   /// `sequences` chunks into `out`, each drawn by a uniformly drawn step.
   void sample(int sequences, const SequenceDef& def, Rng& rng, SequenceBatch& out) const;
 
@@ -118,7 +134,7 @@ class SequenceReplay {
   }
 
   std::size_t per_ring_;
-  std::size_t d_, mask_size_;
+  std::size_t d_, mask_size_, actions_, rewards_;
   std::vector<Ring> rings_;
 };
 

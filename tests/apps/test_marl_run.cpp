@@ -265,6 +265,44 @@ TEST(Cli, DrqnRemembersTheTMazeCueWhereAStackOfEightFramesGuesses) {
       runs_at_one(cwd.path(), (source_dir() / "configs/tmaze_stack.yaml").string(), 3, "stack"), 0);
 }
 
+// The team learners with recurrent agents (configs/tmaze_vdn.yaml): VDN's gru utilities earn
+// the optimum on at least 4 of 5 seeds (5 of 5 on this build), iql's too on seed 0; without the
+// gru VDN guesses; what recurrent agents cannot train is refused in one line, and the run's
+// `eval` repeats its last evaluation.
+TEST(Cli, RecurrentTeamLearnersRememberTheTMazeCue) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  // 8,000 steps, two thirds of the config's: the same outcome in less of the suite's time.
+  const std::string config =
+      (source_dir() / "configs/tmaze_vdn.yaml").string() + " algorithm.total_steps=8000";
+  EXPECT_GE(runs_at_one(d, config, 5, "vdn"), 4);
+  EXPECT_EQ(runs_at_one(d, config + " algorithm.type=iql", 1, "iql"), 1);
+  EXPECT_EQ(runs_at_one(d,
+                        config + " 'network.layers=[{dense: 32, activation: relu}, {dense: 32, "
+                                 "activation: relu}]' algorithm.sequence_length=0",
+                        3, "dense"),
+            0);
+  const MarlRun eval = run_marl(d, "eval vdn0");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "vdn0") + " +- ", 0), 0u)
+      << eval.out;
+  const std::pair<std::string, std::string> refused[] = {
+      {config + " algorithm.type=ow_qmix", "Weighted QMIX's unrestricted Q*^ takes single"},
+      {config + " algorithm.share_parameters=false",
+       "algorithm.share_parameters: recurrent agents share one utility network"},
+      {config + " 'network.layers=[{dense: 8}]'",
+       "algorithm.sequence_length: applies to recurrent agents only"},
+      {config + " algorithm.td_lambda=0.5 algorithm.n_step=3",
+       "algorithm.td_lambda: lambda-returns and n_step returns are two targets"},
+  };
+  for (const auto& [args, message] : refused) {
+    const MarlRun r = run_marl(d, args + " --quiet --out refused");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
 // drqn's saved model evaluated by `eval` repeats the run's last evaluation (the gru's state
 // reset at each episode's start, as in training); what it cannot train is refused in one line.
 TEST(Cli, DrqnEvalReproducesItsLastEvaluationAndItsLimitsAreRefused) {

@@ -138,6 +138,13 @@ std::vector<Learner> learners() {
       {"vdn", team, 8},
       {"iql", team + " algorithm.type=iql", 8},
       {"vdn-copies", team + " algorithm.envs=3 algorithm.env_threads=2", 8},
+      // Recurrent agents: each copy's agents' states, its ring of team steps and their episode
+      // indices in the checkpoint; chunks with burn-in, QMIX's mixer on every step.
+      {"qmix-gru",
+       team + " algorithm.type=qmix 'network.layers=[{dense: 32, activation: relu}, {gru: 16}]' "
+              "algorithm.sequence_length=10 algorithm.burn_in=5 algorithm.envs=2 "
+              "algorithm.batch_size=8",
+       8},
       // VDN's state value V(s): the mixer's network and its optimizer in the checkpoint.
       {"vdn-state-value", team + " algorithm.state_value=16", 8},
       // The reward scaler's statistics and each copy's return so far in the checkpoint.

@@ -16,14 +16,21 @@ std::vector<float> obs(int episode, int step) {
   return {static_cast<float>(100 * episode + step)};
 }
 
+const int kNoAction[1] = {0};
+const float kNoReward[1] = {0.0f};
+
 // Episode 1: steps 0..6, terminated at step 6. Episode 2: steps 0..2, truncated at step 2.
 // Each step's action is its step index mod 3, its reward the step index.
 void add_two_episodes(SequenceReplay& replay, int copy) {
   for (int t = 0; t < 7; ++t) {
-    replay.add(copy, obs(1, t), t % 3, static_cast<float>(t), obs(1, t + 1), t == 6, t == 6);
+    const int a = t % 3;
+    const float r = static_cast<float>(t);
+    replay.add(copy, obs(1, t), {&a, 1}, {&r, 1}, obs(1, t + 1), t == 6, t == 6);
   }
   for (int t = 0; t < 3; ++t) {
-    replay.add(copy, obs(2, t), t % 3, static_cast<float>(t), obs(2, t + 1), false, t == 2);
+    const int a = t % 3;
+    const float r = static_cast<float>(t);
+    replay.add(copy, obs(2, t), {&a, 1}, {&r, 1}, obs(2, t + 1), false, t == 2);
   }
 }
 
@@ -86,7 +93,8 @@ TEST(SequenceReplay, EachCopyKeepsItsOwnEpisodesInOrder) {
   SequenceReplay replay(40, 2, 1, 0);
   for (int t = 0; t < 7; ++t) {
     for (int copy = 0; copy < 2; ++copy) {
-      replay.add(copy, obs(1 + 2 * copy, t), 0, 0.0f, obs(1 + 2 * copy, t + 1), false, t == 6);
+      replay.add(copy, obs(1 + 2 * copy, t), kNoAction, kNoReward, obs(1 + 2 * copy, t + 1), false,
+                 t == 6);
     }
   }
   SequenceBatch b;
@@ -104,7 +112,9 @@ TEST(SequenceReplay, EachCopyKeepsItsOwnEpisodesInOrder) {
 
 TEST(SequenceReplay, AnOverwrittenEpisodeStartClipsTheChunkToTheOldestStep) {
   SequenceReplay replay(5, 1, 1, 0);
-  for (int t = 0; t < 8; ++t) replay.add(0, obs(1, t), 0, 0.0f, obs(1, t + 1), false, false);
+  for (int t = 0; t < 8; ++t) {
+    replay.add(0, obs(1, t), kNoAction, kNoReward, obs(1, t + 1), false, false);
+  }
   // Steps 3..7 are kept; with length 4 the chunks are [3] (the rest of its chunk, from step 0,
   // is gone) and [4..7].
   SequenceBatch b;
