@@ -76,7 +76,8 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
           "pst_dqn", "pst_team", "pst_pg", "pst_tbvi", "pst_pg_entropy",
           "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team",
-          "uav_area10_pg_gru", "uav_area10_pg_comm", "rendezvous4_vdn",
+          "uav_area10_pg_gru", "uav_area10_pg_comm", "uav_area10_vdn_gru", "uav_area10_vdn_comm",
+          "rendezvous4_vdn",
           "rendezvous4_pg"] + MISSION_SWEEPS
 
 
@@ -773,39 +774,50 @@ def section_mission_memory(out):
                   and len(g[0]["config"]["environment"]["team"].split(",")) == 4)
     patrol_mean = float(np.mean([r["metrics"]["eval_return_mean"] for r in patrol]))
     rows = []
-    for sweep, actor in (("uav_area10_pg_comm", "dense"), ("uav_area10_pg_gru", "gru")):
+    for sweep, learner, memory in (("uav_area10_pg_comm", "actor-critic", "none"),
+                                   ("uav_area10_pg_gru", "actor-critic", "gru actor"),
+                                   ("uav_area10_vdn_comm", "VDN", "none"),
+                                   ("uav_area10_vdn_gru", "VDN", "gru utilities")):
         for g in sweep_groups(out, sweep).values():
             c = g[0]["config"]
             values = [r["metrics"]["eval_return_mean"] for r in g]
-            rows.append((int(c["algorithm"]["total_steps"]), c["environment"]["comm_range"], actor,
-                         f"| {intc(c['algorithm']['total_steps'])} | {c['environment']['comm_range']:g} m "
-                         f"| {actor} | {ci(values)[0]} | {', '.join(f'{v:.1f}' for v in values)} | "
+            rows.append((learner, int(c["algorithm"]["total_steps"]), c["environment"]["comm_range"],
+                         memory,
+                         f"| {learner} | {intc(c['algorithm']['total_steps'])} | "
+                         f"{c['environment']['comm_range']:g} m | {memory} | {ci(values)[0]} | "
+                         f"{', '.join(f'{v:.1f}' for v in values)} | "
                          f"{sum(v > patrol_mean for v in values)} of {len(g)} | "
                          f"{np.mean([r['summary']['wall_time_s'] for r in g]):.0f} s |"))
-    rows.sort(key=lambda row: row[:3])
-    return f"""## Memory on the mission: a gru actor without links
+    rows.sort(key=lambda row: row[:4])
+    return f"""## Memory on the mission: recurrent agents without links
 
 ```sh
 scripts/sweep.py configs/sweeps/uav_area10_pg_gru.yaml    # gru actor, links of 0 and 200 m
 scripts/sweep.py configs/sweeps/uav_area10_pg_comm.yaml   # the same without the gru
+scripts/sweep.py configs/sweeps/uav_area10_vdn_gru.yaml   # VDN, gru utilities, no links
+scripts/sweep.py configs/sweeps/uav_area10_vdn_comm.yaml  # the same without the gru
 ```
 
-Four vehicles over 10 x 10 cells (`configs/uav_area10_pg.yaml`), the actor-critic acting
-decentralized on each vehicle's own feature vector, under `communication: range` without a
-penalty: with links of 0 m each vehicle's map of the ages is only what it saw itself, with 200 m
-it merges the maps of the vehicles it reaches. `configs/uav_area10_pg_gru.yaml` puts a gru of 64
-in the actor (the critic, on the global state, has none). Team return per episode, mean of the
-same 10 evaluation episodes per seed; the scripted patrol scores {patrol_mean:.1f}.
+Four vehicles over 10 x 10 cells, each acting decentralized on its own feature vector, under
+`communication: range` without a penalty: with links of 0 m each vehicle's map of the ages is
+only what it saw itself, with 200 m it merges the maps of the vehicles it reaches.
+`configs/uav_area10_pg_gru.yaml` puts a gru of 64 in the actor-critic's actor (the critic, on
+the global state, has none); `configs/uav_area10_vdn_gru.yaml` puts one in VDN's utility
+network, trained on chunks of 20 decisions after 10 of burn-in. Team return per episode, mean
+of the same 10 evaluation episodes per seed; the scripted patrol scores {patrol_mean:.1f}.
 
-| decisions | links | actor | mean [95% CI] | per seed | seeds above the patrol | wall time |
-| --- | --- | --- | --- | --- | --- | --- |
-{chr(10).join(row[3] for row in rows)}
+| learner | decisions | links | memory | mean [95% CI] | per seed | seeds above the patrol | wall time |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(row[4] for row in rows)}
 
-The gru does not pay here: at every budget and link range its mean is at or below the dense
-actor's, within the seeds' spread. A vehicle's feature vector already holds what memory would
-keep, its own map of the ages (merged with what its links bring), so the history adds little to
-the current observation. The budget does: from 30,000 to 100,000 decisions both actors gain
-about 150 and beat the patrol on every seed, and with links of 200 m the dense actor comes
+The gru does not pay for the actor-critic: at every budget and link range its mean is at or
+below the dense actor's, within the seeds' spread. A vehicle's feature vector already holds what
+memory would keep, its own map of the ages (merged with what its links bring), so the history
+adds little to the current observation. VDN's gru utilities score about 150 above its dense
+ones without links, but the intervals overlap and both stay far below the patrol: plain VDN is
+the weak learner of the mission (its credit and state-value variants are the ones that beat the
+patrol, "What closes the gap" above), and memory does not change that. The budget does: from 30,000 to 100,000 decisions both actors
+gain about 150 and beat the patrol on every seed, and with links of 200 m the dense actor comes
 within about 1% of -594, the return estimated for an evenly phased sweep (the patrol's
 boustrophedon with the vehicles spread evenly along it and no deadhead lap; not built as a
 policy).
@@ -1594,6 +1606,7 @@ def main(argv=None):
             "rendezvous4": ([], ["rendezvous4_vdn", "rendezvous4_pg"],
                             lambda: section_rendezvous4(out)),
             "mission_memory": ([], ["uav_area10_pg_comm", "uav_area10_pg_gru",
+                                    "uav_area10_vdn_comm", "uav_area10_vdn_gru",
                                     "uav_area10_baselines"], lambda: section_mission_memory(out)),
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
                         lambda: section_pst_gap(out)),
