@@ -60,6 +60,7 @@ slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGr
 slow+='TeamQLearner\.ThreeStepReturns|Cli\.VdnWithAStateValue|TeamQLearner\.NonmonotonicGame|'
 slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntropySchedule|'
 slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeCue|'
+slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
 # (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds;
@@ -67,9 +68,11 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # acting copies) and QMIX's thread test (the overlap on two threads) stay; of the n-step ones,
 # VDN's with copies, its windows in the checkpoint; Weighted QMIX's thread test and its
 # command-line runs with and without the weighting stay, every line of its update; PopArt's
-# pipelined thread test stays, the reward scaler is unit-tested; drqn's and the gru actor's
-# thread tests and their short command-line runs stay; cw_qmix shares ow_qmix's code but for
-# its weight, which its command-line run covers)
+# pipelined thread test stays, the reward scaler is unit-tested; of the recurrent learners the
+# gru actor's thread test and the short command-line runs of drqn, the gru actor and the
+# recurrent team learners stay, their convergence runs and drqn's and qmix-gru's thread tests
+# (minutes each under the sanitizers) do not; cw_qmix shares ow_qmix's code but for its
+# weight, which its command-line run covers)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
 slow+='vdn_state_value|ow_qmix|cw_qmix|vdn_reward_scaling|pg_value_norm|drqn|pg_gru|dqn_popart|'
@@ -81,7 +84,8 @@ slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
 slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|nfq_copies|factored_vi|vdn|'
 slow+='vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|vdn_pipeline|pg_pipeline|'
-slow+='dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|dqn_popart) )'
+slow+='dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|dqn_popart|drqn|'
+slow+='qmix_gru) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

@@ -267,8 +267,7 @@ TEST(Cli, DrqnRemembersTheTMazeCueWhereAStackOfEightFramesGuesses) {
 
 // The team learners with recurrent agents (configs/tmaze_vdn.yaml): VDN's gru utilities earn
 // the optimum on at least 4 of 5 seeds (5 of 5 on this build), iql's too on seed 0; without the
-// gru VDN guesses; what recurrent agents cannot train is refused in one line, and the run's
-// `eval` repeats its last evaluation.
+// gru VDN guesses.
 TEST(Cli, RecurrentTeamLearnersRememberTheTMazeCue) {
   TempDir cwd;
   const fs::path d = cwd.path();
@@ -282,9 +281,24 @@ TEST(Cli, RecurrentTeamLearnersRememberTheTMazeCue) {
                                  "activation: relu}]' algorithm.sequence_length=0",
                         3, "dense"),
             0);
-  const MarlRun eval = run_marl(d, "eval vdn0");
+}
+
+// A short run of QMIX with recurrent agents, chunks with burn-in and two copies (every line of
+// the recurrent team learner, for the sanitizers): its `eval` repeats its last evaluation; what
+// recurrent agents cannot train is refused in one line.
+TEST(Cli, RecurrentTeamLearnersEvalAndTheirLimitsAreRefused) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string config = (source_dir() / "configs/tmaze_vdn.yaml").string();
+  ASSERT_EQ(run_marl(d, config + " algorithm.type=qmix algorithm.total_steps=1500 "
+                                 "algorithm.learning_starts=200 algorithm.sequence_length=6 "
+                                 "algorithm.burn_in=4 algorithm.envs=2 algorithm.batch_size=4 "
+                                 "evaluation.every=500 evaluation.episodes=5 --quiet --out a")
+                .exit_code,
+            0);
+  const MarlRun eval = run_marl(d, "eval a");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "vdn0") + " +- ", 0), 0u)
+  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "a") + " +- ", 0), 0u)
       << eval.out;
   const std::pair<std::string, std::string> refused[] = {
       {config + " algorithm.type=ow_qmix", "Weighted QMIX's unrestricted Q*^ takes single"},
