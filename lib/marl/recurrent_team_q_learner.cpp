@@ -38,7 +38,8 @@ class RecurrentTeamGreedy {
       env.observe(i, {obs_.data(), uz(size)});
       agents_->encode(i, obs_, {in_.col(i).data(), uz(in_.rows())});
     }
-    const nn::Matrix<float> q = agents_->net(0).forward_sequences(in_, n, state_.data());
+    // The state is copied out before the outputs are read: final_state() refers to the forward.
+    const nn::ConstRef<float> q = agents_->net(0).forward_sequences(in_, n, state_.data());
     state_ = agents_->net(0).final_state();
     for (int i = 0; i < n; ++i) {
       const auto ui = uz(i);
@@ -196,7 +197,8 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     const int K = collector().size(), n = layout_.agents;
     const auto A = uz(layout_.max_actions);
     encode_all(r.obs, r.act_in);
-    const nn::Matrix<float> q = online_.net(0).forward_sequences(r.act_in, K * n, r.hidden.data());
+    const nn::ConstRef<float> q =
+        online_.net(0).forward_sequences(r.act_in, K * n, r.hidden.data());
     r.hidden = online_.net(0).final_state();
     for (int k = 0; k < K; ++k) {
       const double eps = def_.epsilon.at(first + 1 + std::min(k, counted - 1));
@@ -312,7 +314,8 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     const bool values_per_agent = mixer_->per_agent();
     const int V = values_per_agent ? n : 1;
     const double scale = reward_scale();
-    const nn::Matrix<float> next = target_mixer_->forward(u.q_next, u.s_next);
+    // The target mixer's buffer, not the online one's: both stay valid.
+    const nn::Matrix<float>& next = target_mixer_->forward(u.q_next, u.s_next);
     const nn::Matrix<float>& values = mixer_->forward(u.q_chosen, u.s);
     targets_.count(b);
     int valid = 0;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -249,6 +250,25 @@ std::string last_eval_return(const fs::path& run) {
   return summary.substr(at + 20, summary.find(',', at) - at - 20);
 }
 
+// Each of `refused` (arguments, the message expected) exits 2 with one line naming the key.
+void expect_refused(const fs::path& d,
+                    std::span<const std::pair<std::string, std::string>> refused) {
+  for (const auto& [args, message] : refused) {
+    const MarlRun r = run_marl(d, args + " --quiet --out refused");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+// `marl-run eval RUN` of a saved model repeats the run's last evaluation.
+void expect_eval_repeats(const fs::path& d, const std::string& run) {
+  const MarlRun eval = run_marl(d, "eval " + run);
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / run) + " +- ", 0), 0u)
+      << eval.out;
+}
+
 // The T-maze (configs/tmaze_drqn.yaml): drqn's gru carries the cue to the junction and its
 // greedy policy earns the optimum, 1, on at least 4 of 5 seeds (5 of 5 on this build); dqn on a
 // stack of the last 8 observations cannot see the cue there and guesses on every seed (its
@@ -296,10 +316,7 @@ TEST(Cli, RecurrentTeamLearnersEvalAndTheirLimitsAreRefused) {
                                  "evaluation.every=500 evaluation.episodes=5 --quiet --out a")
                 .exit_code,
             0);
-  const MarlRun eval = run_marl(d, "eval a");
-  ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "a") + " +- ", 0), 0u)
-      << eval.out;
+  expect_eval_repeats(d, "a");
   const std::pair<std::string, std::string> refused[] = {
       {config + " algorithm.type=ow_qmix", "Weighted QMIX's unrestricted Q*^ takes single"},
       {config + " algorithm.share_parameters=false",
@@ -309,12 +326,7 @@ TEST(Cli, RecurrentTeamLearnersEvalAndTheirLimitsAreRefused) {
       {config + " algorithm.td_lambda=0.5 algorithm.n_step=3",
        "algorithm.td_lambda: lambda-returns and n_step returns are two targets"},
   };
-  for (const auto& [args, message] : refused) {
-    const MarlRun r = run_marl(d, args + " --quiet --out refused");
-    EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  }
+  expect_refused(d, refused);
 }
 
 // drqn's saved model evaluated by `eval` repeats the run's last evaluation (the gru's state
@@ -324,10 +336,7 @@ TEST(Cli, DrqnEvalReproducesItsLastEvaluationAndItsLimitsAreRefused) {
   const fs::path d = cwd.path();
   const std::string config = (source_dir() / "configs/tmaze_drqn.yaml").string();
   ASSERT_EQ(run_marl(d, config + " algorithm.total_steps=3000 --quiet --out a").exit_code, 0);
-  const MarlRun eval = run_marl(d, "eval a");
-  ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "a") + " +- ", 0), 0u)
-      << eval.out;
+  expect_eval_repeats(d, "a");
   const std::pair<std::string, std::string> refused[] = {
       {(source_dir() / "configs/tmaze_stack.yaml").string() + " 'network.layers=[{gru: 8}]'",
        "network.layers: dqn trains on single steps, so a gru would remember nothing"},
@@ -335,12 +344,7 @@ TEST(Cli, DrqnEvalReproducesItsLastEvaluationAndItsLimitsAreRefused) {
       {config + " algorithm.reference=optimum", "algorithm.reference: a recurrent policy"},
       {config + " replay.prioritized=true", "replay.prioritized: drqn samples its sequences"},
   };
-  for (const auto& [args, message] : refused) {
-    const MarlRun r = run_marl(d, args + " --quiet --out refused");
-    EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  }
+  expect_refused(d, refused);
 }
 
 // The actor-critic with a gru actor on the T-maze (configs/tmaze_pg.yaml): the greedy policy
@@ -377,10 +381,7 @@ TEST(Cli, RecurrentActorCriticReplaysItsRolloutsAsTheyWereActed) {
   ASSERT_EQ(rows.size(), 10u);
   for (const auto& row : rows) EXPECT_EQ(row.at("clip_fraction"), 0.0) << row.at("step");
   ASSERT_EQ(run_marl(d, config + " algorithm.total_steps=8000 --quiet --out b").exit_code, 0);
-  const MarlRun eval = run_marl(d, "eval b");
-  ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  EXPECT_EQ(eval.out.rfind("eval: greedy return " + last_eval_return(d / "b") + " +- ", 0), 0u)
-      << eval.out;
+  expect_eval_repeats(d, "b");
   const MarlRun refused = run_marl(d, config + " algorithm.pipeline=true --quiet --out c");
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("algorithm.pipeline: a recurrent actor"), std::string::npos)
