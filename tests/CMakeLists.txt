@@ -20,6 +20,7 @@ add_executable(marl_tests
   core/test_vector_environment.cpp
   envs/test_blocksworld.cpp
   envs/test_cartpole.cpp
+  envs/test_every_environment.cpp
   envs/test_gridworld.cpp
   envs/test_matrix_game.cpp
   envs/test_observation_history.cpp

@@ -64,6 +64,20 @@ inline MarlRun run_marl(const std::filesystem::path& cwd, const std::string& arg
   return r;
 }
 
+// Whether this build (and so the marl-run it tests) runs under AddressSanitizer: its
+// allocator reserves more address space, and its runs are several times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 // Runs a shell command in `cwd`; its exit code.
 inline int shell(const std::filesystem::path& cwd, const std::string& command) {
   const std::string line = "cd '" + cwd.string() + "' && { " + command + "; }";
@@ -173,6 +187,7 @@ class MaskedClimbing final : public Environment {
   std::vector<int> observation_shape(int a) const override { return inner_.observation_shape(a); }
   std::vector<int> state_shape() const override { return inner_.state_shape(); }
   void reset(Rng& rng) override { inner_.reset(rng); }
+  int step_limit() const override { return inner_.step_limit(); }
   StepStatus step(std::span<const int> joint, std::span<double> rewards, Rng& rng) override {
     violations += joint[0] == 0;
     return inner_.step(joint, rewards, rng);

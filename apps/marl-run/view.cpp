@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/experiment.hpp"
 #include "core/results.hpp"
+#include "core/text.hpp"
 #include "viewer_assets.hpp"
 
 namespace marl::app {
@@ -24,14 +25,6 @@ constexpr int kTrajectoryVersion = 1;
 
 [[noreturn]] void bad_view(const std::string& message) {
   throw InputError({"command line", 0, 0}, "", message + " (see marl-run --help)");
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The run's trajectory: the one its evaluation wrote, the one `eval --trajectory` wrote, or a
@@ -47,9 +40,8 @@ fs::path trajectory_of(const fs::path& run_dir) {
   return run_dir / "eval.trajectory.jsonl";
 }
 
-// Refuses a file that is not a trajectory of the version this viewer reads.
-void check_header(const fs::path& file, const std::string& text) {
-  const std::string first = text.substr(0, text.find('\n'));
+// Refuses a file that is not a trajectory of the version this viewer reads, on its first line.
+void check_header(const fs::path& file, const std::string& first) {
   YAML::Node header;
   try {
     header = YAML::Load(first);
@@ -68,9 +60,11 @@ void check_header(const fs::path& file, const std::string& text) {
 }
 
 // `text` as a JSON string that is safe inside a <script> element: no "</" can close it ('<'
-// appears only inside the string, where \u003c means the same).
-std::string script_safe_json_string(std::string_view text) {
+// appears only inside the string, where \u003c means the same). Without its quotes when `bare`
+// (one piece of a longer string).
+std::string script_safe_json_string(std::string_view text, bool bare = false) {
   std::string quoted = json_quote(text), out;
+  if (bare) quoted = quoted.substr(1, quoted.size() - 2);
   out.reserve(quoted.size() + quoted.size() / 8);
   for (const char c : quoted) {
     if (c == '<') {
@@ -103,6 +97,30 @@ std::string run_name(const fs::path& run_dir) {
   return (p.parent_path().filename() / p.filename()).string();
 }
 
+// The trajectory open at its start, its first line checked before anything else is read (a
+// 3 GB file that is no trajectory used to be read whole first).
+std::ifstream open_trajectory(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::string first;
+  char c;
+  while (first.size() < 4096 && in.get(c) && c != '\n') first += c;
+  check_header(file, first);
+  in.clear();
+  in.seekg(0);
+  return in;
+}
+
+// Writes `in` into `out` as the inside of a JSON string, a line at a time: memory stays at one
+// line whatever the trajectory's size.
+void stream_json_string(std::istream& in, std::ostream& out) {
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!in.eof()) line += '\n';
+    out << script_safe_json_string(line, true);
+  }
+}
+
 }  // namespace
 
 int view(const std::vector<std::string>& args) {
@@ -119,34 +137,51 @@ int view(const std::vector<std::string>& args) {
     }
   }
   if (runs.empty()) bad_view("view needs a run folder (or several, side by side)");
-  std::string data = "[";
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (!fs::is_directory(runs[k])) {
-      throw InputError({runs[k].string(), 0, 0}, "", "not a run folder");
-    }
-    const fs::path file = trajectory_of(runs[k]);
-    const std::string text = read_file(file);
-    check_header(file, text);
-    data += std::string(k ? ", " : "") +
-            "{\"name\": " + script_safe_json_string(run_name(runs[k])) +
-            ", \"text\": " + script_safe_json_string(text) + "}";
+  std::error_code ec;
+  if (out && fs::is_directory(*out, ec)) {
+    bad_view("--out " + printable(out->string()) +
+             " is a folder; give the file to write, such as " +
+             printable((*out / "viewer.html").string()));
   }
-  data += "]";
+  // Every run is checked, as eval checks it, and its trajectory's first line read, before the
+  // page is written.
+  std::vector<fs::path> files;
+  for (const fs::path& run : runs) {
+    if (!fs::is_directory(run, ec)) {
+      throw InputError({printable(run.string()), 0, 0}, "", "not a run folder");
+    }
+    (void)check_saved_run(run);
+    files.push_back(trajectory_of(run));
+    (void)open_trajectory(files.back());
+  }
   const fs::path target =
       out ? *out : runs[0] / (runs.size() == 1 ? "viewer.html" : "compare.html");
   std::string page(viewer_html());
-  replace(page, "<!--MARL-RUNS-->",
-          "<script type=\"application/json\" id=\"marl-runs\">" + data + "</script>");
   replace(page, "<!--MARL-THREE-->", script(three_js()));
   replace(page, "<!--MARL-VIEWER-->", script(viewer_script()));
+  constexpr std::string_view kRuns = "<!--MARL-RUNS-->";
+  const auto at = page.find(kRuns);
+  if (at == std::string::npos) throw std::logic_error("the viewer page lost a placeholder");
   const fs::path temporary = target.string() + ".partial";
-  {
+  try {
     std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
-    f << page;
+    f << std::string_view(page).substr(0, at)
+      << "<script type=\"application/json\" id=\"marl-runs\">[";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      std::ifstream in = open_trajectory(files[k]);
+      f << (k ? ", " : "") << "{\"name\": " << script_safe_json_string(run_name(runs[k]))
+        << ", \"text\": \"";
+      stream_json_string(in, f);
+      f << "\"}";
+    }
+    f << "]</script>" << std::string_view(page).substr(at + kRuns.size());
     f.close();
     if (!f) throw std::runtime_error("cannot write " + temporary.string());
+    fs::rename(temporary, target);
+  } catch (...) {
+    fs::remove(temporary, ec);
+    throw;
   }
-  fs::rename(temporary, target);
   std::cout << "view: open file://" << fs::absolute(target).lexically_normal().string()
             << " in a browser (everything is in the file; nothing is fetched)" << std::endl;
   return 0;

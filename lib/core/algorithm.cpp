@@ -1,5 +1,6 @@
 #include "core/algorithm.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -51,8 +52,21 @@ void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
   if (restored_) {
     curve_ =
         CurveWriter::resume(run_dir_ / "curves.csv", std::move(columns), restored_curve_bytes_);
-    wall_ =
-        CurveWriter::resume(run_dir_ / "curves_wall.csv", std::move(wall), restored_wall_bytes_);
+    // Wall-clock times are not results: when their file was lost or cut, the rows up to the
+    // checkpoint get NaN times (and the summary a count of them) and the run goes on.
+    std::error_code ec;
+    const auto wall_size = std::filesystem::file_size(run_dir_ / "curves_wall.csv.partial", ec);
+    if (!ec && wall_size >= restored_wall_bytes_) {
+      wall_ =
+          CurveWriter::resume(run_dir_ / "curves_wall.csv", std::move(wall), restored_wall_bytes_);
+      return;
+    }
+    wall_ = CurveWriter(run_dir_ / "curves_wall.csv", std::move(wall));
+    for (long long row = 0; row < rows_; ++row) {
+      const double lost[] = {static_cast<double>(row), std::numeric_limits<double>::quiet_NaN()};
+      wall_.append(lost);
+    }
+    wall_times_lost_ = rows_;
     return;
   }
   curve_ = CurveWriter(run_dir_ / "curves.csv", std::move(columns));
@@ -65,7 +79,8 @@ constexpr char kCheckpointMagic[8] = {'M', 'A', 'R', 'L', 'C', 'K', 'P', 'T'};
 // the learner's); a version-1 checkpoint is passed over, and resume starts the run again.
 // 3: the actor-critic's rollout so far and a pipelined run's pending round. 4: the replay
 // memories' n-step counts and the n-step windows. 5: the step learners' reward scalers.
-constexpr std::uint32_t kCheckpointVersion = 6;  // 6: evaluations count terminated episodes
+// 6: evaluations count terminated episodes; 7: the run's resolved config, checked on resume
+constexpr std::uint32_t kCheckpointVersion = 7;
 }  // namespace
 
 void RunContext::set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
@@ -101,6 +116,7 @@ void RunContext::save_checkpoint(long long units, const std::function<void(State
   head.put(curve_.bytes_written());
   head.put(wall_.bytes_written());
   head.put(static_cast<std::int64_t>(rows_));
+  head.put_text(config_);
   head.put(static_cast<std::uint64_t>(learner.bytes().size()));  // the learner state's length
   const std::uint64_t checksum = fnv1a64(learner.bytes(), fnv1a64(head.bytes()));
   const std::string_view tail(reinterpret_cast<const char*>(&checksum), sizeof checksum);
@@ -126,33 +142,43 @@ void RunContext::remove_checkpoints() const {
   }
 }
 
-std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path) {
+std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path, std::string* why) {
+  auto refuse = [why](const char* reason) -> std::optional<CheckpointFile> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  if (!std::filesystem::exists(path, ec)) return refuse("");
+  if (!std::filesystem::is_regular_file(path, ec)) return refuse("not a regular file");
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < sizeof(std::uint64_t)) return std::nullopt;
+  if (bytes.size() < sizeof(std::uint64_t)) return refuse("truncated");
   const std::size_t end = bytes.size() - sizeof(std::uint64_t);
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + end, sizeof stored);
-  if (fnv1a64(std::string_view(bytes).substr(0, end)) != stored) return std::nullopt;
+  if (fnv1a64(std::string_view(bytes).substr(0, end)) != stored) {
+    return refuse("corrupt: its checksum does not match (truncated or overwritten)");
+  }
   try {
     StateReader r(std::string_view(bytes).substr(0, end), path.string());
     for (char c : kCheckpointMagic) {
-      if (r.get<char>() != c) return std::nullopt;
+      if (r.get<char>() != c) return refuse("not a marl-run checkpoint");
     }
-    if (r.get<std::uint32_t>() != kCheckpointVersion) return std::nullopt;
+    if (r.get<std::uint32_t>() != kCheckpointVersion) {
+      return refuse("written by another version of marl-run (another checkpoint format)");
+    }
     CheckpointFile file;
     file.restored.units = r.get<std::int64_t>();
     file.curve_bytes = r.get<std::uint64_t>();
     file.wall_bytes = r.get<std::uint64_t>();
     file.rows = r.get<std::int64_t>();
+    file.config = r.get_text();
     file.restored.learner = r.get_text();
     file.restored.file = path.string();
-    if (!r.at_end()) return std::nullopt;
+    if (!r.at_end()) return refuse("corrupt: bytes after its end");
     return file;
   } catch (const InputError&) {
-    return std::nullopt;
+    return refuse("corrupt: its header cannot be read");
   }
 }
 
@@ -162,6 +188,23 @@ void RunContext::log(std::span<const double> row) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double wall[] = {static_cast<double>(rows_++), elapsed};
   wall_.append(wall);
+  if (row.empty()) return;
+  last_at_ = row[0];
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (std::isinf(row[i])) {
+      throw Divergence(curve_.columns()[0].name, static_cast<long long>(row[0]),
+                       "the curve's " + curve_.columns()[i].name, row[i]);
+    }
+  }
+}
+
+void RunContext::set_metric(const std::string& key, Value value) {
+  if (const double* v = std::get_if<double>(&value); v && std::isinf(*v)) {
+    const auto& columns = curve_.columns();
+    throw Divergence(columns.empty() ? "unit" : columns[0].name, static_cast<long long>(last_at_),
+                     "the result " + key, *v);
+  }
+  metrics_.set(key, std::move(value));
 }
 
 void RunContext::write_artifact(std::string_view name, std::string_view content) const {

@@ -86,13 +86,16 @@ class RunContext {
   /// The learning curve (curves.csv): declare the columns once, then append rows. The wall-clock
   /// time of each row goes to curves_wall.csv, so curves.csv stays identical between runs.
   void begin_curve(std::vector<CurveWriter::Column> columns);
-  /// Appends one row, a value per declared column.
+  /// Appends one row, a value per declared column. A row with an infinity (a return or value
+  /// that overflowed) is kept, and the run stops there as diverged (a Divergence in the unit of
+  /// the first column). NaN stays what it is in a curve: no value this row.
   void log(std::span<const double> row);
 
   /// A further result file in the run folder (values.csv, policy.txt, a model).
   void write_artifact(std::string_view name, std::string_view content) const;
-  /// A final metric for summary.json.
-  void set_metric(const std::string& key, Value value) { metrics_.set(key, std::move(value)); }
+  /// A final metric for summary.json; an infinite one stops the run as diverged (at the last
+  /// curve row), since a result of -inf is an overflow, not an answer.
+  void set_metric(const std::string& key, Value value);
   /// A line for the person watching (nothing when running quietly).
   void print(std::string_view text) const;
   /// `done` of `total` units of work so far, and the latest evaluation return (NaN if none).
@@ -108,6 +111,9 @@ class RunContext {
   /// The worker threads a learner may use (experiment.threads resolved: at least 1). Results
   /// never depend on it.
   int threads() const { return threads_; }
+  /// The run's resolved config, written into every checkpoint so that resume can refuse a
+  /// config edited since (the runner sets it).
+  void set_config(std::string resolved_yaml) { config_ = std::move(resolved_yaml); }
   /// Sets threads() (the runner, from experiment.threads; at least 1).
   void set_threads(int threads) { threads_ = std::max(1, threads); }
   /// Makes this context resume from `restored`: begin_curve continues the curve files at the
@@ -124,6 +130,9 @@ class RunContext {
   void save_checkpoint(long long units, const std::function<void(StateWriter&)>& save);
   /// Removes the checkpoint files (the run completed).
   void remove_checkpoints() const;
+  /// The curve rows whose wall-clock times were lost before a resume (their file gone or cut);
+  /// they are NaN in curves_wall.csv.
+  long long wall_times_lost() const { return wall_times_lost_; }
   /// The metrics set so far.
   const JsonObject& metrics() const { return metrics_; }
   /// The run folder.
@@ -142,12 +151,15 @@ class RunContext {
   CurveWriter curve_;
   CurveWriter wall_;
   long long rows_ = 0;
+  double last_at_ = 0;
+  long long wall_times_lost_ = 0;  ///< the first column of the last row: where the run stands
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   JsonObject metrics_;
   CheckpointSettings checkpoints_;
   long long last_checkpoint_units_ = 0;
   std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
   int threads_ = 1;
+  std::string config_;
   std::optional<RestoredCheckpoint> restored_;
   std::uint64_t restored_curve_bytes_ = 0, restored_wall_bytes_ = 0;
 };
@@ -158,11 +170,14 @@ struct CheckpointFile {
   std::uint64_t curve_bytes = 0;  ///< curves.csv.partial's length at the checkpoint
   std::uint64_t wall_bytes = 0;   ///< curves_wall.csv.partial's length
   long long rows = 0;             ///< curve rows at the checkpoint
+  std::string config;             ///< the run's config.resolved.yaml when it was written
 };
 
 /// The checkpoint in `path`, or nothing when the file is missing, truncated, corrupted (its
-/// checksum) or of another format version.
-std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path);
+/// checksum) or of another format version; then `why` (if given) says which, empty when the file
+/// does not exist.
+std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path,
+                                              std::string* why = nullptr);
 
 /// The final greedy evaluation as summary metrics (eval_return_mean, eval_return_std,
 /// eval_discounted_return_mean, eval_episodes).

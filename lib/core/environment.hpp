@@ -42,8 +42,11 @@ class Environment {
   virtual StepStatus step(std::span<const int> joint_action, std::span<double> rewards,
                           Rng& rng) = 0;
 
-  /// The steps after which an episode is truncated (0: no cap), for observation.time.
-  virtual int step_limit() const { return 0; }
+  /// The most steps an episode can take, positive: the cap where it is truncated, or a proven
+  /// bound where it always terminates sooner. Every environment has one, so no evaluation or
+  /// training episode can run forever; the evaluation loop enforces it (tests/envs check every
+  /// registered environment against it), and observation.time divides by it.
+  virtual int step_limit() const = 0;
 
   /// Whether step() also works out each agent's own credit for the step (credit()).
   virtual bool has_credit() const { return false; }

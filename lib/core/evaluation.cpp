@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -44,6 +45,7 @@ void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& 
   const JointPolicy& policy = w.policy;
   env.reset(rng);
   if (w.episode_start) w.episode_start();
+  const int limit = env.step_limit();
   double discount = 1;
   StepStatus status;
   do {
@@ -58,8 +60,31 @@ void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& 
     out.discounted += discount * team;
     discount *= gamma;
     out.steps += 1;
+    if (!status.terminated && !status.truncated && out.steps >= limit) {
+      // An environment's bound is part of its contract: past it, the episode may never end.
+      throw std::logic_error("an evaluation episode passed the environment's step limit of " +
+                             std::to_string(limit) + " steps without ending");
+    }
   } while (!status.terminated && !status.truncated);
   out.terminated = status.terminated;
+}
+
+// Rewards near the largest double overflow a return. The mean is then an infinity, also where
+// overflows of both signs met (NaN): curves and metrics read an infinity as a diverged run, while
+// a NaN there means "no value".
+double overflowed_as_infinite(double value) {
+  return std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
+}
+
+// The mean of `n` values that add up to `sum`: where the sum overflowed and the values did not (a
+// goal reward of 1e308 in every episode), they are scaled before they are added, so that only a
+// mean past the largest double is an infinity.
+template <class Value>
+double mean_of(double sum, std::size_t n, Value value) {
+  if (std::isfinite(sum)) return sum / static_cast<double>(n);
+  double scaled = 0;
+  for (std::size_t e = 0; e < n; ++e) scaled += value(e) / static_cast<double>(n);
+  return overflowed_as_infinite(scaled);
 }
 
 }  // namespace
@@ -102,13 +127,30 @@ ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, d
   }
   if (episodes > 0) {
     const double n = episodes;
-    stats.return_mean = sum / n;
-    stats.discounted_return_mean = discounted_sum / n;
+    stats.return_mean = mean_of(sum, n_episodes, [&](std::size_t e) { return outcomes[e].total; });
+    stats.discounted_return_mean =
+        mean_of(discounted_sum, n_episodes, [&](std::size_t e) { return outcomes[e].discounted; });
     stats.steps_mean = steps_sum / n;
-    for (double& r : stats.agent_return_means) r /= n;
+    for (std::size_t i = 0; i < agents; ++i) {
+      stats.agent_return_means[i] =
+          mean_of(stats.agent_return_means[i], n_episodes,
+                  [&](std::size_t e) { return agent_returns[e * agents + i]; });
+    }
     if (episodes > 1) {
       const double var = (sum_sq - n * stats.return_mean * stats.return_mean) / (n - 1);
       stats.return_std = std::sqrt(std::max(0.0, var));
+      if (!std::isfinite(var) && std::isfinite(stats.return_mean)) {
+        // Returns above 1e154 overflow their squares: the spread of the returns scaled to at most
+        // 1, then scaled back (two passes; the one above keeps its bits for every other run).
+        double scale = 0;
+        for (const EpisodeOutcome& o : outcomes) scale = std::max(scale, std::abs(o.total));
+        double squares = 0;
+        for (const EpisodeOutcome& o : outcomes) {
+          const double d = o.total / scale - stats.return_mean / scale;
+          squares += d * d;
+        }
+        stats.return_std = scale * std::sqrt(squares / (n - 1));
+      }
     }
   }
   return stats;

@@ -43,7 +43,9 @@ struct EvaluationWorker {
 /// cap, shared out among the workers, one thread each. Episode e draws from its own stream
 /// (substream e of one seed drawn from `rng`) and the statistics are summed in episode order, so
 /// the numbers are the same for any number of workers. Returns are team returns (the sum over
-/// agents).
+/// agents). Returns that overflow a double give infinite means (never NaN), which a run's curve
+/// and metrics report as a divergence. An episode that passes the environment's step_limit()
+/// without ending is a std::logic_error: no evaluation runs forever.
 ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, double gamma,
                             Rng& rng);
 /// One policy on several environments at once: for a policy that is safe to call from several

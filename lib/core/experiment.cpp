@@ -523,12 +523,73 @@ ClaimedFolder claim_for_resume(const fs::path& dir) {
 }
 
 // The newest whole checkpoint of a run folder: checkpoint.new (written, not yet renamed), then
-// checkpoint.bin, then checkpoint.prev.bin; a truncated or corrupted one is passed over.
-std::optional<CheckpointFile> newest_checkpoint(const fs::path& dir) {
+// checkpoint.bin, then checkpoint.prev.bin; a truncated or corrupted one is passed over, and
+// `passed_over` says which and why ("checkpoint.bin: corrupt: ...").
+std::optional<CheckpointFile> newest_checkpoint(const fs::path& dir,
+                                                std::vector<std::string>& passed_over) {
   for (const char* name : {"checkpoint.new", "checkpoint.bin", "checkpoint.prev.bin"}) {
-    if (auto file = read_checkpoint(dir / name)) return file;
+    std::string why;
+    if (auto file = read_checkpoint(dir / name, &why)) return file;
+    if (!why.empty()) passed_over.push_back(std::string(name) + ": " + why);
   }
   return std::nullopt;
+}
+
+// The first key whose value differs between two resolved configs ("algorithm.gamma"), with both
+// values as written; empty when they are the same.
+struct ConfigChange {
+  std::string key, before, after;
+};
+std::optional<ConfigChange> first_change(const YAML::Node& before, const YAML::Node& after,
+                                         const std::string& path) {
+  auto text = [](const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return std::string("(absent)");
+    if (n.IsScalar()) return n.Scalar();
+    YAML::Emitter out;
+    out << YAML::Flow << n;
+    return std::string(out.c_str());
+  };
+  if (before.IsMap() && after.IsMap()) {
+    for (const auto& kv : after) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string sub = path.empty() ? key : path + "." + key;
+      if (auto change = first_change(before[key], kv.second, sub)) return change;
+    }
+    for (const auto& kv : before) {
+      const std::string key = kv.first.as<std::string>();
+      if (!after[key]) {
+        return ConfigChange{path.empty() ? key : path + "." + key, text(kv.second), "(absent)"};
+      }
+    }
+    return std::nullopt;
+  }
+  if (text(before) != text(after)) return ConfigChange{path, text(before), text(after)};
+  return std::nullopt;
+}
+
+// A resume continues the run as its checkpoint was configured: a config.resolved.yaml edited
+// since would make a hybrid run (the old steps under one gamma, the rest under another) that
+// still says "completed", so it is refused at the first key that differs.
+void check_resumed_config(const fs::path& run_dir, const std::string& checkpointed,
+                          const std::string& resolved) {
+  const auto change = first_change(YAML::Load(checkpointed), YAML::Load(resolved), "");
+  if (!change) return;
+  const fs::path file = run_dir / "config.resolved.yaml";
+  const ConfigDocument doc = ConfigDocument::from_file(file);
+  YAML::Node node = doc.root();
+  std::string_view rest = change->key;
+  while (!rest.empty() && node.IsMap()) {
+    const std::size_t dot = rest.find('.');
+    const YAML::Node next = node[std::string(rest.substr(0, dot))];
+    if (!next) break;
+    node.reset(next);
+    rest = dot == std::string_view::npos ? std::string_view() : rest.substr(dot + 1);
+  }
+  throw InputError(doc.location(node, change->key), change->key,
+                   "changed since the run's last checkpoint (" + printable(change->before) +
+                       " then, " + printable(change->after) +
+                       " now); resume continues the run as it was configured: undo the edit, "
+                       "or start a new run with the new value");
 }
 
 }  // namespace
@@ -571,6 +632,14 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   const ScopedMemoryBudget scoped_budget(budget);
   RunOutcome outcome;
   JsonObject& summary = outcome.summary;
+  // The estimate beside the measure: what the builders planned and the process's peak.
+  const auto record_memory = [&] {
+    JsonObject memory;
+    memory.set("limit_bytes", budget.limit_bytes());
+    memory.set("planned_bytes", budget.planned_bytes());
+    memory.set("peak_resident_bytes", static_cast<std::int64_t>(peak_resident_bytes()));
+    summary.set_object("memory", std::move(memory));
+  };
   summary.set("experiment", spec.name);
   summary.set("seed", static_cast<std::int64_t>(spec.seed));
   summary.set("environment", spec.environment.type);
@@ -627,9 +696,21 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   std::optional<CheckpointFile> checkpoint;
   const FolderClaim claim(resume ? claim_for_resume(*resume) : create_run_dir(spec, options));
   outcome.run_dir = claim.dir();
+  const std::string resolved = spec.resolved_yaml();
   if (resume) {
     // An algorithm that writes no checkpoints (a baseline, which learns nothing) starts again.
-    if (algorithm->resumable()) checkpoint = newest_checkpoint(*resume);
+    std::vector<std::string> passed_over;
+    if (algorithm->resumable()) checkpoint = newest_checkpoint(*resume, passed_over);
+    if (checkpoint) check_resumed_config(*resume, checkpoint->config, resolved);
+    if (!checkpoint && !passed_over.empty()) {
+      std::string joined;
+      for (const auto& p : passed_over) joined += (joined.empty() ? "" : "; ") + p;
+      summary.set("checkpoints_passed_over", joined);
+      if (options.console) {
+        *options.console << "marl-run: no usable checkpoint (" << printable(joined) << ")"
+                         << std::endl;
+      }
+    }
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(*resume, ec)) {
       const std::string name = entry.path().filename().string();
@@ -662,10 +743,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   if (progress.label.empty()) progress.label = spec.algorithm.type;
   std::optional<RunContext> ctx;
   try {
-    if (!resume) {
-      write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
-    }
+    if (!resume) write_file_atomically(outcome.run_dir / "config.resolved.yaml", resolved);
     ctx.emplace(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
+    ctx->set_config(resolved);
     ctx->set_checkpoints({spec.checkpoint_every, spec.checkpoint_seconds});
     ctx->set_threads(resolve_threads(spec.threads));
     if (checkpoint) {
@@ -700,6 +780,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     summary.set("diverged_unit", d.unit());
     summary.set("diverged_quantity", d.quantity());
     summary.set("wall_time_s", wall_time());
+    record_memory();
     if (ctx) summary.set_object("metrics", ctx->metrics());
     write_summary(outcome.run_dir, summary, d.what());
     throw;
@@ -708,6 +789,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     summary.set("status", "failed");
     summary.set("error", message);
     summary.set("wall_time_s", wall_time());
+    record_memory();
     if (ctx) summary.set_object("metrics", ctx->metrics());
     write_summary(outcome.run_dir, summary, message);
     if (dynamic_cast<const InputError*>(&e) == nullptr && message != e.what()) {
@@ -717,6 +799,10 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   }
   summary.set("status", "completed");
   summary.set("wall_time_s", wall_time());
+  record_memory();
+  if (ctx->wall_times_lost() > 0) {
+    summary.set("wall_times_lost_rows", static_cast<std::int64_t>(ctx->wall_times_lost()));
+  }
   summary.set_object("metrics", ctx->metrics());
   summary.set_object("files", file_manifest(outcome.run_dir));
   write_summary(outcome.run_dir, summary, "");
@@ -767,13 +853,18 @@ void check_finished_run(const fs::path& run_dir) {
     if (!fs::is_regular_file(file, ec)) {
       throw InputError({where, 0, 0}, "", "is not a regular file; refusing to read it");
     }
-    std::string fingerprint;
-    try {
-      fingerprint = file_fingerprint(file);
-    } catch (const std::exception& e) {
-      throw InputError({where, 0, 0}, "", e.what());
+    // The size first: a file of another size has changed, and is not read through to say so.
+    const std::string& written = kv.second.Scalar();
+    const std::string size = std::to_string(fs::file_size(file, ec));
+    std::string fingerprint = size + ":(not read)";
+    if (written.starts_with(size + ":")) {
+      try {
+        fingerprint = file_fingerprint(file);
+      } catch (const std::exception& e) {
+        throw InputError({where, 0, 0}, "", e.what());
+      }
     }
-    if (fingerprint != kv.second.Scalar()) {
+    if (fingerprint != written) {
       throw InputError({where, 0, 0}, "",
                        "changed since the run wrote it (size and checksum " + fingerprint +
                            ", the run wrote " + printable(kv.second.Scalar()) +
@@ -784,17 +875,20 @@ void check_finished_run(const fs::path& run_dir) {
 
 }  // namespace
 
-ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes, bool video,
-                               bool trajectory) {
+ExperimentSpec check_saved_run(const fs::path& run_dir) {
   const fs::path config = run_dir / "config.resolved.yaml";
   std::error_code ec;
   if (!fs::is_regular_file(config, ec)) {
-    throw InputError({run_dir.string(), 0, 0}, "",
+    throw InputError({printable(run_dir.string()), 0, 0}, "",
                      "not a run folder (it has no config.resolved.yaml)");
   }
   check_finished_run(run_dir);
-  const ConfigDocument doc = ConfigDocument::from_file(config);
-  const ExperimentSpec spec = resolve_experiment(doc, run_dir.filename().string());
+  return resolve_experiment(ConfigDocument::from_file(config), run_dir.filename().string());
+}
+
+ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episodes, bool video,
+                               bool trajectory) {
+  const ExperimentSpec spec = check_saved_run(run_dir);
   const MemoryBudget budget = memory_budget(spec);
   const ScopedMemoryBudget scoped_budget(budget);
   const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);

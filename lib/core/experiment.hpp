@@ -101,6 +101,11 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
 ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
                                bool video = false, bool trajectory = false);
 
+/// The checks evaluate_saved_run makes of a run folder before it builds anything (a completed
+/// run whose files are the ones it wrote, a config that resolves), and the run's spec. `view`
+/// makes them too.
+ExperimentSpec check_saved_run(const std::filesystem::path& run_dir);
+
 /// Prints every registered component and section with its parameters and defaults.
 void print_component_list(std::ostream& out);
 

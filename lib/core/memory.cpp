@@ -5,12 +5,28 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <string>
 
 namespace marl {
 
 namespace {
 const MemoryBudget* g_current = nullptr;
+
+const MemoryBudget& fallback_budget() {
+  static const MemoryBudget fallback(0, {"the default memory limit", 0, 0});
+  return fallback;
+}
 }  // namespace
+
+std::size_t peak_resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  }
+  return 0;
+}
 
 void advise_huge_pages(const void* data, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -67,9 +83,17 @@ MemoryBudget::MemoryBudget(double limit_gib, SourceLocation where, bool checkpoi
 
 void MemoryBudget::require(double bytes, const std::string& what, const SourceLocation& where,
                            const std::string& key_path, const std::string& remedy) const {
-  if (fits(bytes)) return;
+  if (fits(bytes)) {
+    plan(bytes);
+    return;
+  }
+  // With a plan before it, both: this part's size says what to lower, the sum why it is refused.
+  const double planned = planned_bytes();
+  const std::string sum = format_bytes(planned + bytes);
+  const std::string beside =
+      sum != format_bytes(bytes) ? " (" + sum + " with the rest of the run)" : "";
   throw InputError(where, key_path,
-                   what + " would need about " + format_bytes(bytes) +
+                   what + " would need about " + format_bytes(bytes) + beside +
                        ", more than the memory limit of " + format_bytes(limit_) + " (" + source_ +
                        "); " + remedy + ", or raise experiment.memory_limit (GiB)");
 }
@@ -81,10 +105,12 @@ void MemoryBudget::require(double bytes, const std::string& what, const Params& 
   require(bytes, what, entry ? entry->where : params.section_where(), path, "lower " + path);
 }
 
+void MemoryBudget::plan(double bytes) const {
+  if (this != &fallback_budget()) planned_.fetch_add(bytes, std::memory_order_relaxed);
+}
+
 const MemoryBudget& MemoryBudget::current() {
-  if (g_current) return *g_current;
-  static const MemoryBudget fallback(0, {"the default memory limit", 0, 0});
-  return fallback;
+  return g_current ? *g_current : fallback_budget();
 }
 
 ScopedMemoryBudget::ScopedMemoryBudget(const MemoryBudget& budget) : previous_(g_current) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -29,14 +30,22 @@ class MemoryBudget {
 
   /// Refuses `what`, estimated at `bytes`, with an InputError at `where` about `key_path` (the
   /// config key that sets its size): the message gives the estimate, the limit and `remedy` (what
-  /// to change, "lower replay.capacity"), and names experiment.memory_limit.
+  /// to change, "lower replay.capacity"), and names experiment.memory_limit. The estimates add up:
+  /// `what` must fit beside everything required before it (a network, its target copy, the replay
+  /// memory), and an accepted one is added to planned_bytes().
   void require(double bytes, const std::string& what, const SourceLocation& where,
                const std::string& key_path, const std::string& remedy) const;
   /// The same about `key` of the section `params`, with the remedy "lower <section>.<key>".
   void require(double bytes, const std::string& what, const Params& params,
                const std::string& key) const;
-  /// Whether `bytes` fit.
-  bool fits(double bytes) const { return bytes <= limit_; }
+  /// Whether `bytes` fit beside what is planned.
+  bool fits(double bytes) const { return planned_bytes() + bytes <= limit_; }
+  /// Adds `bytes` to the plan without a check (what fits() accepted and is now allocated). The
+  /// default budget outside a run plans nothing: a sum over unrelated objects would mean nothing.
+  void plan(double bytes) const;
+  /// What the run has planned so far: the sum of the accepted estimates (summary.json's
+  /// memory.planned_bytes, beside the measured peak).
+  double planned_bytes() const { return planned_.load(std::memory_order_relaxed); }
   /// Whether the run writes checkpoints (a replay memory is then held twice while one is written).
   bool checkpoints() const { return checkpoints_; }
 
@@ -47,6 +56,8 @@ class MemoryBudget {
 
  private:
   double limit_;
+  // Added to as the builders make their requests (replicas may be built on worker threads).
+  mutable std::atomic<double> planned_ = 0;
   bool checkpoints_ = false;
   std::string source_;  // how the limit was set, for the message
   SourceLocation where_;
@@ -78,6 +89,9 @@ class ScopedMemoryBudget {
  private:
   const MemoryBudget* previous_;
 };
+
+/// The most resident memory this process has held so far (VmHWM), 0 if unknown.
+std::size_t peak_resident_bytes();
 
 /// The machine's physical memory in bytes (sysconf), 0 if unknown.
 double physical_memory_bytes();

@@ -127,6 +127,7 @@ class BlocksWorld final : public TabularEpisode {
   StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override;
   void observe(int agent, std::span<float> out) const override;
   void state(std::span<float> out) const override { observe(0, out); }
+  int step_limit() const override { return model_->def().max_steps; }
   const TabularModel* tabular_model() const override { return model_.get(); }
   /// 1 where the action can change the configuration; invalid actions leave it unchanged.
   void action_mask(int agent, std::span<std::uint8_t> mask) const override;

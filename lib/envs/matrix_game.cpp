@@ -1,9 +1,11 @@
 #include "envs/matrix_game.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/config.hpp"
 #include "core/registry.hpp"
@@ -86,6 +88,26 @@ class GameReader {
                    std::to_string(game.stages.size()) + " stages, numbered from 0)");
         }
       }
+    }
+    if (const std::vector<int> cycle = stage_cycle(game); !cycle.empty()) {
+      // Name the entry that closes the cycle: the last stage's next back to the first.
+      const std::size_t last = static_cast<std::size_t>(cycle.back());
+      const int first = cycle.front();
+      auto [node, path] = next_of_stage(last);
+      const std::string prefix = "stages[" + std::to_string(last) + "].next";
+      for (const auto& [entry_node, entry_path] : next_at_) {
+        if (entry_path.starts_with(prefix) && entry_node.IsScalar() &&
+            entry_node.Scalar() == std::to_string(first)) {
+          std::tie(node, path) = std::pair{entry_node, entry_path};
+          break;
+        }
+      }
+      std::string loop;
+      for (int s : cycle) loop += std::to_string(s) + " -> ";
+      fail(node, path,
+           "the stages " + loop + std::to_string(first) +
+               " form a cycle, so a play could never end; every stage must lead on to a later "
+               "one or to -1 (a matrix game is finite)");
     }
     game.actions = actions_;
     return game;
@@ -211,6 +233,72 @@ class GameReader {
 
 }  // namespace
 
+std::vector<int> stage_cycle(const MatrixGame& game) {
+  // Depth-first search with colours: 0 unvisited, 1 on the current path, 2 finished.
+  const std::size_t n = game.stages.size();
+  std::vector<int> colour(n, 0), parent(n, -1);
+  for (std::size_t root = 0; root < n; ++root) {
+    if (colour[root]) continue;
+    std::vector<std::pair<int, std::size_t>> stack{{static_cast<int>(root), 0}};
+    colour[root] = 1;
+    while (!stack.empty()) {
+      auto& [stage, edge] = stack.back();
+      const auto& next = game.stages[static_cast<std::size_t>(stage)].next;
+      if (edge == next.size()) {
+        colour[static_cast<std::size_t>(stage)] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const int to = next[edge++];
+      if (to < 0 || to >= static_cast<int>(n)) continue;
+      if (colour[static_cast<std::size_t>(to)] == 1) {
+        std::vector<int> cycle;
+        for (int s = stage; s != to; s = parent[static_cast<std::size_t>(s)]) cycle.push_back(s);
+        cycle.push_back(to);
+        std::reverse(cycle.begin(), cycle.end());
+        return cycle;
+      }
+      if (colour[static_cast<std::size_t>(to)] == 0) {
+        colour[static_cast<std::size_t>(to)] = 1;
+        parent[static_cast<std::size_t>(to)] = stage;
+        stack.emplace_back(to, 0);
+      }
+    }
+  }
+  return {};
+}
+
+int longest_play(const MatrixGame& game) {
+  if (!stage_cycle(game).empty()) {
+    throw std::invalid_argument("the stages of the game form a cycle: a play could never end");
+  }
+  // Stages in reverse topological order: a stage's longest play is one step plus the longest
+  // of the stages it leads to.
+  const std::size_t n = game.stages.size();
+  std::vector<int> longest(n, 0);
+  std::vector<std::pair<int, std::size_t>> stack;
+  for (std::size_t root = 0; root < n; ++root) {
+    if (longest[root]) continue;
+    stack.emplace_back(static_cast<int>(root), 0);
+    while (!stack.empty()) {
+      auto& [stage, edge] = stack.back();
+      const auto& next = game.stages[static_cast<std::size_t>(stage)].next;
+      if (edge == next.size()) {
+        int best = 0;
+        for (int to : next) {
+          if (to >= 0) best = std::max(best, longest[static_cast<std::size_t>(to)]);
+        }
+        longest[static_cast<std::size_t>(stage)] = best + 1;
+        stack.pop_back();
+        continue;
+      }
+      const int to = next[edge++];
+      if (to >= 0 && !longest[static_cast<std::size_t>(to)]) stack.emplace_back(to, 0);
+    }
+  }
+  return longest[0];
+}
+
 MatrixGame load_matrix_game(const std::filesystem::path& path) {
   return GameReader(path).read();
 }
@@ -224,6 +312,7 @@ MatrixGameModel::MatrixGameModel(MatrixGame game, int repetitions)
   if (static_cast<double>(repetitions_) * num_stages() > 1e6) {
     throw std::invalid_argument("repetitions x stages exceeds one million states");
   }
+  step_limit_ = repetitions_ * longest_play(game_);
 }
 
 int MatrixGameModel::next_state(int state, int joint, std::span<double> rewards) const {

@@ -37,7 +37,15 @@ struct MatrixGame {
 /// reward (their sum) is the payoff as published. One level deeper gives each agent its own
 /// reward (a general-sum game). `next` is an integer or a tensor of the payoff's shape. Every
 /// error names the file, line and column.
+/// Refuses a cycle of stages (a play that could never end), naming the `next` that closes it.
 MatrixGame load_matrix_game(const std::filesystem::path& path);
+
+/// The stages of a cycle along `next` (each leads to the following, the last back to the
+/// first), or none: a game without one ends every play.
+std::vector<int> stage_cycle(const MatrixGame& game);
+
+/// The most steps a play from stage 0 can take (std::invalid_argument for a cyclic game).
+int longest_play(const MatrixGame& game);
 
 /// The constant part of a repeated, possibly multi-stage matrix game: states are (repetition,
 /// stage) pairs plus one terminal state; a play goes from stage 0 along `next` until -1, and
@@ -45,7 +53,8 @@ MatrixGame load_matrix_game(const std::filesystem::path& path);
 /// the exact team optimum for checking learners against the published answers.
 class MatrixGameModel final : public TabularModel {
  public:
-  /// Throws std::invalid_argument when the state count exceeds one million.
+  /// Throws std::invalid_argument when the state count exceeds one million or the stages form
+  /// a cycle.
   MatrixGameModel(MatrixGame game, int repetitions);
 
   const MatrixGame& game() const { return game_; }
@@ -54,6 +63,8 @@ class MatrixGameModel final : public TabularModel {
   int repetitions() const { return repetitions_; }
   int num_stages() const { return static_cast<int>(game_.stages.size()); }
   int terminal_state() const { return repetitions_ * num_stages(); }
+  /// The most steps an episode can take: the longest play times the repetitions.
+  int step_limit() const { return step_limit_; }
   /// The state after `joint` in (non-terminal) `state`, and the agents' rewards.
   int next_state(int state, int joint, std::span<double> rewards) const;
 
@@ -76,6 +87,7 @@ class MatrixGameModel final : public TabularModel {
   int repetitions_;
   JointActionSpace space_;
   int joint_actions_;
+  int step_limit_ = 0;
 };
 
 /// The episode state of a matrix game. Every agent observes, and the global state is, the
@@ -93,6 +105,9 @@ class MatrixGameEnv final : public Environment {
   StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override;
   void observe(int agent, std::span<float> out) const override;
   void state(std::span<float> out) const override;
+  /// A bound, not a cap: the stages lead forward (the loader refuses a cycle), so every episode
+  /// terminates within it.
+  int step_limit() const override { return model_->step_limit(); }
   const TabularModel* tabular_model() const override { return model_.get(); }
   int tabular_state() const override { return state_; }
   void set_tabular_state(int state) override;

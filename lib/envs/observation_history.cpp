@@ -11,9 +11,6 @@ namespace marl::envs {
 
 ObservationHistory::ObservationHistory(std::unique_ptr<Environment> inner, int history, bool time)
     : EnvironmentWrapper(*inner), owned_(std::move(inner)), history_(history), time_(time) {
-  if (time_ && owned_->step_limit() <= 0) {
-    throw std::invalid_argument("this environment has no step limit to count down");
-  }
   for (int i = 0; i < owned_->num_agents(); ++i) {
     int size = 1;
     for (int d : owned_->observation_shape(i)) size *= d;
@@ -114,10 +111,6 @@ const Fields<ObservationOptions>& observation_fields() {
      [](std::unique_ptr<Environment> env,
         const SectionValues& sections) -> std::unique_ptr<Environment> {
        const auto& options = sections.get<ObservationOptions>("observation");
-       if (options.time && env->step_limit() <= 0) {
-         throw InputError(sections.where("observation"), "observation.time",
-                          "this environment has no step limit to count down");
-       }
        return std::make_unique<ObservationHistory>(std::move(env), options.history, options.time);
      }});
 

@@ -303,7 +303,7 @@ double PolicyGradient::value_of(const Environment& e) {
 // Every copy's masks, actor input and state; one forward of the actor and one of the critic for
 // the round; the heads sampled in copy and agent order. Only the round's own buffers are written
 // (store() moves them into the rollout), so a pipelined update may run meanwhile.
-void PolicyGradient::choose(long long, int, std::span<int> joints) {
+void PolicyGradient::choose(long long first, int, std::span<int> joints) {
   Run& run = *run_;
   PolicyActor& actor = pipelined() ? *acting_actor_ : *actor_;
   nn::Network<float>& critic = pipelined() ? *acting_critic_ : *critic_;
@@ -337,7 +337,15 @@ void PolicyGradient::choose(long long, int, std::span<int> joints) {
       const auto ui = uz(i);
       const std::span<const float> z = actor.head(logits.data(), logits.rows(), k, i);
       const std::span<const std::uint8_t> mask{&run.masks[(uz(k) * uz(n) + ui) * A], z.size()};
-      const int a = sample_head(z, mask, run.probs, run.explore);
+      int a = 0;
+      try {
+        a = sample_head(z, mask, run.probs, run.explore);
+      } catch (const NonFiniteLogits&) {
+        // Parameters that are still finite can give logits that are not (a learning rate of
+        // 1e12): the same divergence as a non-finite parameter.
+        throw Divergence("step", first + 1, "a logit of the actor",
+                         std::numeric_limits<double>::quiet_NaN());
+      }
       joints[uz(k) * uz(n) + ui] = a;
       run.actions[uz(k) * uz(n) + ui] = a;
       const double logp = head_log_prob(z, mask, a, run.probs);
@@ -436,7 +444,13 @@ void PolicyGradient::after_round(long long step) {
   r.advantages.resize(uz(steps));
   entropy_coef_ = def_.entropy_coef_at(step);
   value_norm_.update({r.returns.data(), uz(steps)}, *critic_);
-  update(r, run.update_rng, run.policy_loss, run.value_loss, run.entropy, run.clip_fraction);
+  try {
+    update(r, run.update_rng, run.policy_loss, run.value_loss, run.entropy, run.clip_fraction);
+  } catch (const NonFiniteLogits&) {
+    // A minibatch after the first can meet the logits an earlier one's step made infinite.
+    throw Divergence("step", step, "a logit of the actor",
+                     std::numeric_limits<double>::quiet_NaN());
+  }
   require_finite(run.policy_loss, "step", step, "the policy loss");
   require_finite(run.value_loss, "step", step, "the value loss");
   actor_->networks([&](nn::Network<float>& net, bool) {

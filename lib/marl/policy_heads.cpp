@@ -10,10 +10,14 @@ namespace marl::team {
 double masked_softmax(std::span<const float> logits, std::span<const std::uint8_t> mask,
                       std::span<double> p) {
   double top = -std::numeric_limits<double>::infinity();
+  bool any = false;
   for (std::size_t a = 0; a < logits.size(); ++a) {
-    if (mask[a]) top = std::max(top, static_cast<double>(logits[a]));
+    if (!mask[a]) continue;
+    if (!std::isfinite(logits[a])) throw NonFiniteLogits();
+    top = std::max(top, static_cast<double>(logits[a]));
+    any = true;
   }
-  if (!std::isfinite(top)) throw std::logic_error("a policy head has no valid action");
+  if (!any) throw std::logic_error("a policy head has no valid action");
   double sum = 0;
   for (std::size_t a = 0; a < logits.size(); ++a) {
     p[a] = mask[a] ? std::exp(static_cast<double>(logits[a]) - top) : 0.0;

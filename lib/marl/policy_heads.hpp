@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 
 #include "core/rng.hpp"
 
@@ -13,7 +14,14 @@ namespace marl::team {
 // are never read). These functions are the whole policy-gradient loss, so they are what the
 // gradient checks test.
 
+/// A valid action's logit is not finite: the actor diverged (its parameters may still be
+/// finite, as after a step at a learning rate of 1e12). The learner reports it as a Divergence.
+struct NonFiniteLogits : std::runtime_error {
+  NonFiniteLogits() : std::runtime_error("a valid action's logit is not finite") {}
+};
+
 /// The masked softmax of one head into `probabilities` (same width); returns log-sum-exp.
+/// Throws NonFiniteLogits for a non-finite valid logit, std::logic_error when no action is valid.
 double masked_softmax(std::span<const float> logits, std::span<const std::uint8_t> mask,
                       std::span<double> probabilities);
 /// A draw from the head's distribution.

@@ -514,8 +514,9 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
     }
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
+  def.network.batch = 2 * def.batch_size * env.num_agents();  // every agent's s and s' at once
   def.optimizer = nn::optimizer_section(context.sections);
-  def.replay = rl::replay_section(context.sections);
+  def.replay = rl::replay_section(context.sections, def.batch_size, p);
   if (def.network.recurrent()) {
     return make_recurrent_team_q_learner(env, def, p, context.sections);
   }

@@ -59,6 +59,28 @@ Conv2D<T>::Conv2D(Def def, Shape input)
 }
 
 template <class T>
+double Conv2D<T>::scratch_size(const Def& d, Shape input, int) {
+  const double out_h = conv_extent(input.height, d.kernel, d.stride, d.padding);
+  const double out_w = conv_extent(input.width, d.kernel, d.stride, d.padding);
+  const double positions = out_h * out_w, patch = double(input.channels) * d.kernel * d.kernel;
+  const double fp = static_cast<double>(kernels::whole_packets<T>(d.filters));
+  const double cp = static_cast<double>(kernels::whole_packets<T>(input.channels));
+  const double padded_hw = double(input.height + 2 * d.padding) * (input.width + 2 * d.padding);
+  // Its outputs and their gradients position-major, the padded image, the transposed weights,
+  // and the input gradient's buffers: the padded image and rotated weights with stride 1, the
+  // patch gradients (an im2col image) otherwise.
+  double elements = 2 * positions * fp + padded_hw * input.channels + 2 * (patch + 1) * fp;
+  if (d.stride == 1) {
+    const double k = d.kernel;
+    elements += d.filters * (out_h + 2 * (k - 1)) * (out_w + 2 * (k - 1)) + padded_hw * cp +
+                k * k * d.filters * cp;
+  } else {
+    elements += patch * positions;
+  }
+  return elements;
+}
+
+template <class T>
 Shape Conv2D<T>::output_shape(const Def& d, const Params& options, Shape input) {
   if (input.height + 2 * d.padding < d.kernel || input.width + 2 * d.padding < d.kernel) {
     options.fail("kernel", "a " + std::to_string(d.kernel) + "x" + std::to_string(d.kernel) +

@@ -36,6 +36,9 @@ class Conv2D final : public Layer<T> {
   static double param_count(const Def& def, Shape input) {
     return static_cast<double>(def.filters) * (input.channels * def.kernel * def.kernel + 1);
   }
+  /// The elements of the buffers the constructor sizes (one sample's: the layer works a sample
+  /// at a time), for the network's memory estimate.
+  static double scratch_size(const Def& def, Shape input, int batch);
 
   Shape output_shape() const override { return {def_.filters, out_h_, out_w_}; }
   int num_params() const override { return def_.filters * patch_ + def_.filters; }

@@ -72,6 +72,10 @@ class LayerBuilder {
   /// The layer's parameter count for an input shape, computed without building it (the network
   /// checks its memory first); 0 for layers without parameters.
   virtual double param_count(Shape input) const = 0;
+  /// The elements of the working buffers a layer keeps beside its activations, for a forward
+  /// pass of `batch` samples (a convolution's padded image and position-major copies, a pooling
+  /// layer's argmax per sample); 0 for layers with none worth counting.
+  virtual double scratch_size(Shape input, int batch) const = 0;
   /// Whether the layer carries a state along a sequence (Layer::state_size()).
   virtual bool recurrent() const { return false; }
   virtual std::unique_ptr<Layer<float>> make_float(Shape input) const = 0;
@@ -103,6 +107,13 @@ class LayerBuilderFor final : public LayerBuilder {
   double param_count(Shape input) const override {
     if constexpr (requires { L<float>::param_count(def_, input); }) {
       return L<float>::param_count(def_, input);
+    } else {
+      return 0;
+    }
+  }
+  double scratch_size(Shape input, int batch) const override {
+    if constexpr (requires { L<float>::scratch_size(def_, input, batch); }) {
+      return L<float>::scratch_size(def_, input, batch);
     } else {
       return 0;
     }

@@ -30,21 +30,27 @@ Network<T>::Network(const NetworkDef& spec, Shape input, int outputs)
   std::vector<LayerEntry> entries = spec_.layers;
   entries.push_back(dense_entry(outputs, spec_.output_activation));
   // Shapes and sizes first, so a network that cannot fit is refused before it is allocated.
-  double params = 0, activations = 0;
+  const double batch = std::max(1, spec_.batch);
+  double params = 0, values = input.size(), scratch = 0;
   for (const auto& e : entries) {
     const Shape in = shapes_.back();
     params += e.builder->param_count(in);
     shapes_.push_back(e.builder->output_shape(in));  // InputError if the layer cannot take `in`
-    activations += shapes_.back().size();
+    values += shapes_.back().size();
+    scratch += e.builder->scratch_size(in, spec_.batch);
   }
   if (params > static_cast<double>(std::numeric_limits<int>::max())) {
     throw InputError(spec_.where, "network.layers",
                      "the network would have " + std::to_string(static_cast<long long>(params)) +
                          " parameters, more than 2^31 - 1");
   }
-  // Parameters, gradients, two optimizer moments and a target copy; activations and their
-  // gradients for a minibatch of 64.
-  const double bytes = sizeof(T) * (5 * params + 2 * 64 * activations);
+  // Parameters and gradients; where trained, two optimizer moments, a layer's weight gradient
+  // before it is added and the saved model's bytes (parameters and moments). For the largest batch
+  // a pass takes, every layer's input and output (with their gradients where trained), the input
+  // included (the learner's gathered states are as large), and the layers' working buffers. Each
+  // copy a learner makes (a target, an acting replica) is added to the run's plan.
+  const double copies = spec_.trained ? 2 : 1, per_param = spec_.trained ? 8 : 2;
+  const double bytes = sizeof(T) * (per_param * params + copies * batch * values + scratch);
   MemoryBudget::current().require(
       bytes, "the network (" + std::to_string(static_cast<long long>(params)) + " parameters)",
       spec_.where, "network.layers", "use fewer or smaller layers");

@@ -36,6 +36,15 @@ Shape MaxPool<T>::output_shape(const MaxPoolDef& def, const Params& options, Sha
 }
 
 template <class T>
+double MaxPool<T>::scratch_size(const MaxPoolDef& def, Shape input, int batch) {
+  const int stride = pool_stride(def);
+  const double out =
+      double((input.height - def.size) / stride + 1) * ((input.width - def.size) / stride + 1);
+  const double cp = static_cast<double>(kernels::whole_packets<T>(input.channels));
+  return (double(input.height) * input.width + out) * cp + out * cp * batch;
+}
+
+template <class T>
 void MaxPool<T>::reserve(int batch) {
   const auto needed =
       static_cast<std::size_t>(out_h_ * out_w_ * cp_) * static_cast<std::size_t>(batch);

@@ -22,6 +22,9 @@ class MaxPool final : public Layer<T> {
   MaxPool(const MaxPoolDef& def, Shape input);
   MaxPool(int size, int stride, Shape input);
   static Shape output_shape(const MaxPoolDef& def, const Params& options, Shape input);
+  /// The elements of its buffers for `batch` samples: one sample's input and output
+  /// position-major, and every sample's argmax.
+  static double scratch_size(const MaxPoolDef& def, Shape input, int batch);
 
   Shape output_shape() const override { return {input_.channels, out_h_, out_w_}; }
   void reserve(int batch) override;

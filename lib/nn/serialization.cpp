@@ -92,6 +92,15 @@ template <class T>
 void save_network(const std::filesystem::path& path, const Network<T>& network,
                   Optimizer<T>* optimizer) {
   Writer w;
+  // Sized once: grown by doubling, the buffer of a large network would be held twice while the
+  // last append copies it (the memory estimate counts it once).
+  std::size_t size = 256 + network.topology_text().size() +
+                     sizeof(T) * static_cast<std::size_t>(network.params().size());
+  if (optimizer) {
+    for (const auto* v : optimizer->state())
+      size += 8 + sizeof(T) * static_cast<std::size_t>(v->size());
+  }
+  w.bytes().reserve(size);
   w.bytes().append(kMagic, sizeof kMagic);
   w.pod(kVersion);
   w.pod(static_cast<std::uint32_t>(sizeof(T)));

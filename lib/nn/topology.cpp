@@ -109,8 +109,9 @@ NetworkDef parse_network_def(const ConfigDocument& doc, const YAML::Node& node,
         const std::string first = entries.empty() ? std::string() : entries.front().first;
         std::string message = "no layer type in this entry";
         const std::string guess = closest_match(first, registry.names());
-        message += guess.empty() ? "; layer types are " + join_alternatives(registry.names())
-                                 : "; did you mean '" + guess + "' instead of '" + first + "'?";
+        message += guess.empty()
+                       ? "; layer types are " + join_alternatives(registry.names())
+                       : "; did you mean '" + guess + "' instead of '" + printable(first) + "'?";
         throw InputError(doc.location(item, item_path), item_path, message);
       }
     } else {
@@ -119,7 +120,7 @@ NetworkDef parse_network_def(const ConfigDocument& doc, const YAML::Node& node,
     }
     const auto* entry = registry.find(kind);
     if (!entry) {
-      std::string message = "unknown layer type '" + kind + "'";
+      std::string message = "unknown layer type '" + printable(kind) + "'";
       const std::string guess = closest_match(kind, registry.names());
       message += guess.empty() ? "; layer types are " + join_alternatives(registry.names())
                                : "; did you mean '" + guess + "'?";

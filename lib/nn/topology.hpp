@@ -33,6 +33,13 @@ struct NetworkDef {
   InitScheme init = InitScheme::XavierUniform;
   Activation output_activation = Activation::Linear;
   SourceLocation where;
+  /// The most samples one forward pass takes (a learner's minibatch, s and s' together where one
+  /// pass serves both): not a config key, set by the learner for the memory estimate, which
+  /// holds every layer's activations and gradients for that many samples.
+  int batch = 64;
+  /// Whether the network is trained (gradients of its activations, optimizer moments) or only
+  /// runs forward passes; like `batch`, for the memory estimate.
+  bool trained = true;
 
   /// One line per layer with every option, the same text for the same topology.
   std::string to_text() const;
@@ -41,6 +48,14 @@ struct NetworkDef {
   /// The same topology with its recurrent layers left out (a critic of the Markov global state
   /// beside a recurrent actor).
   NetworkDef without_recurrent() const;
+  /// The same topology for a copy that only runs forward passes of up to `batch` samples (a
+  /// target network, an acting replica): its memory estimate leaves out what training holds.
+  NetworkDef forward_only(int batch) const {
+    NetworkDef copy = *this;
+    copy.batch = batch;
+    copy.trained = false;
+    return copy;
+  }
   /// Throws InputError on network.layers where recurrent(): for the learners that train on
   /// single transitions, whose gru would see every step as a sequence of one (no memory at all).
   /// `learner` names the one refusing.

@@ -88,7 +88,7 @@ void add_reference_keys(Fields<Def>& f, std::type_identity_t<ReferenceDef Def::*
            "the greedy policy from the start with V*(start) of value iteration; value compares "
            "eval_return_mean with reference_value; auto is optimum where the environment has a "
            "tabular model of at most 5e6 (state, action) pairs or a factored model of at most "
-           "1e7 joint states, else none");
+           "1e7 joint states, else none; none also skips the exact solution (no policy_value)");
   f.add("reference_value", nested(member, &ReferenceDef::value),
         "reference: value, the return to reach");
   f.add("tolerance", nested(member, &ReferenceDef::tolerance),

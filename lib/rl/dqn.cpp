@@ -20,8 +20,8 @@ namespace marl::rl {
 Dqn::Dqn(const Environment& env, DqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.input) {
   def_.reference = def_.reference.resolve(ExactPolicyValue::available(env));
-  target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
-                                                 online_.joint_actions());
+  target_ = std::make_unique<nn::Network<float>>(def_.network.forward_only(def_.batch_size),
+                                                 online_.input_shape(), online_.joint_actions());
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
 }
 
@@ -315,8 +315,9 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
   check_reference(def.reference, env, p);
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.network.refuse_recurrent("dqn");
+  def.network.batch = 2 * def.batch_size;  // s and s' of a minibatch in one pass
   def.optimizer = nn::optimizer_section(context.sections);
-  def.replay = replay_section(context.sections);
+  def.replay = replay_section(context.sections, def.batch_size, p);
   auto dqn = std::make_unique<Dqn>(env, def);  // the network's memory is checked as it is built
   const bool masked = env.forbids_masked_actions();
   require_replay_memory(

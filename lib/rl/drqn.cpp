@@ -12,8 +12,8 @@ namespace marl::rl {
 Drqn::Drqn(const Environment& env, DrqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.input) {
   def_.reference = def_.reference.resolve(false);
-  target_ = std::make_unique<nn::Network<float>>(def_.network, online_.input_shape(),
-                                                 online_.joint_actions());
+  target_ = std::make_unique<nn::Network<float>>(def_.network.forward_only(def_.network.batch),
+                                                 online_.input_shape(), online_.joint_actions());
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
 }
 
@@ -298,13 +298,14 @@ std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
     def.sequence.length = env.step_limit();
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
+  def.network.batch = 2 * def.batch_size;  // s and s' of a minibatch of chunks, step by step
   if (!def.network.recurrent()) {
     throw InputError(def.network.where, "network.layers",
                      "drqn's network needs a gru layer (without one it is dqn on chunks: use "
                      "dqn)");
   }
   def.optimizer = nn::optimizer_section(context.sections);
-  def.replay = replay_section(context.sections);
+  def.replay = replay_section(context.sections, def.batch_size, p);
   if (def.replay.prioritized) {
     throw InputError(context.sections.where("replay"), "replay.prioritized",
                      "drqn samples its sequences uniformly");

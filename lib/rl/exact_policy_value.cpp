@@ -39,8 +39,12 @@ bool ExactPolicyValue::available(const Environment& env) {
 std::unique_ptr<ExactPolicyValue> ExactPolicyValue::create(const Environment& env, double gamma) {
   const TabularModel* model = env.tabular_model();
   if (model == nullptr) return nullptr;
-  if (compiles(*model)) return std::make_unique<ExactPolicyValue>(*model, gamma);
+  if (compiles(*model)) {
+    MemoryBudget::current().plan(estimate_compiled_size(*model).bytes(2));
+    return std::make_unique<ExactPolicyValue>(*model, gamma);
+  }
   if (solves_factored(env)) {
+    MemoryBudget::current().plan(factored_solve_bytes(env.tabular_model()->num_states(), false));
     return std::make_unique<ExactPolicyValue>(*model, *env.factored_model(), gamma);
   }
   return nullptr;

@@ -29,15 +29,6 @@ constexpr double kMaxListedStates = 1e6;
 
 }  // namespace
 
-std::size_t peak_resident_bytes() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
-  }
-  return 0;
-}
-
 FactoredBellman::FactoredBellman(const FactoredModel& model, double gamma, int threads)
     : model_(model), index_(model), gamma_(gamma) {
   if (!(gamma > 0 && gamma < 1)) {

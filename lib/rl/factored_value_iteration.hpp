@@ -116,7 +116,4 @@ class FactoredValueIteration final : public Algorithm {
   FactoredValueIterationDef def_;
 };
 
-/// The peak resident memory of this process so far in bytes (Linux VmHWM), 0 if unknown.
-std::size_t peak_resident_bytes();
-
 }  // namespace marl::rl

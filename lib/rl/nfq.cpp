@@ -106,8 +106,10 @@ void Nfq::freeze_targets(const Transitions& set, std::vector<float>& targets) {
 double Nfq::fit(const Transitions& set, const std::vector<float>& targets, Rng& shuffle_rng,
                 long long& steps) {
   const auto d = static_cast<std::size_t>(q_.input_size());
-  const auto B = static_cast<Eigen::Index>(def_.batch_size);
   const std::size_t n = set.actions.size();
+  // Early rounds may hold fewer transitions than a batch: then the whole set is one batch (a
+  // batch larger than the set used to fit nothing and report a NaN loss as a divergence).
+  const auto B = static_cast<Eigen::Index>(std::min<std::size_t>(def_.batch_size, n));
   nn::Matrix<float> x(q_.input_size(), B), y(1, B), grad(q_.joint_actions(), B);
   std::vector<int> batch_actions(static_cast<std::size_t>(B));
   std::vector<std::size_t> order(n);
@@ -275,6 +277,7 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
   }
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.network.refuse_recurrent("nfq");
+  def.network.batch = def.batch_size;
   def.optimizer = nn::optimizer_section(context.sections);
   return std::make_unique<Nfq>(context.env, def);
 }

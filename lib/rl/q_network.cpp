@@ -41,7 +41,8 @@ QNetwork::QNetwork(const QNetwork& source, Replica)
       input_size_(source.input_size_),
       input_shape_(source.input_shape_),
       spec_(source.spec_),
-      net_(std::make_unique<nn::Network<float>>(spec_, input_shape_, joint_actions())) {
+      net_(std::make_unique<nn::Network<float>>(spec_.forward_only(spec_.batch), input_shape_,
+                                                joint_actions())) {
   net_->copy_params_from(*source.net_);
   single_.resize(input_size_, 1);
 }

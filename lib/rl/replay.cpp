@@ -30,15 +30,22 @@ const Fields<ReplayDef>& replay_fields() {
   return fields;
 }
 
-const ReplayDef& replay_section(const SectionValues& sections) {
-  return sections.get<ReplayDef>("replay");
+const ReplayDef& replay_section(const SectionValues& sections, int batch_size, const Params& p) {
+  const ReplayDef& replay = sections.get<ReplayDef>("replay");
+  if (static_cast<std::size_t>(batch_size) > replay.capacity) {
+    p.fail("batch_size", std::to_string(batch_size) + " is more than the replay memory holds (" +
+                             "replay.capacity " + std::to_string(replay.capacity) +
+                             "): raise the capacity or lower the batch");
+  }
+  return replay;
 }
 
 void require_replay_memory(double bytes, const SectionValues& sections) {
   const auto& entry = sections.entries().at("replay");
   const MemoryBudget& budget = MemoryBudget::current();
-  const std::string what =
-      "the replay memory of " + std::to_string(replay_section(sections).capacity) + " transitions";
+  const std::string what = "the replay memory of " +
+                           std::to_string(sections.get<ReplayDef>("replay").capacity) +
+                           " transitions";
   // A checkpoint holds a copy of the memory while it is written.
   if (budget.checkpoints()) {
     budget.require(

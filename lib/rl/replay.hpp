@@ -35,7 +35,9 @@ const Fields<ReplayDef>& replay_fields();
 /// of `bytes` that would not fit the memory budget (the learners' builders call it, before any
 /// memory is allocated).
 void require_replay_memory(double bytes, const SectionValues& sections);
-const ReplayDef& replay_section(const SectionValues& sections);
+/// The `replay:` section of a learner whose minibatches draw `batch_size` items from it: a batch
+/// larger than the memory is refused on `batch_size` of the learner's section `p`.
+const ReplayDef& replay_section(const SectionValues& sections, int batch_size, const Params& p);
 
 /// The most rewards one transition may sum (the n_step key's range).
 inline constexpr int kMaxSteps = 100;

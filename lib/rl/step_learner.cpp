@@ -12,8 +12,12 @@ void StepLearner::run(RunContext& ctx) {
   reward_scaler_ = RewardScaler(loop_.reward_scaling, loop_.gamma, collector_->size());
   begin(ctx);
   // The exact value of the greedy policy where the model allows; convergence is judged on it
-  // (reference: optimum) or on the Monte-Carlo return (reference: value).
-  exact_ = ExactPolicyValue::create(ctx.env(), loop_.gamma);
+  // (reference: optimum) or on the Monte-Carlo return (reference: value). `reference: none` asks
+  // for no exact solution at all: solving it can take longer than the run (39 s for PST with
+  // three UAVs), so policy_value and optimal_value are then left out.
+  if (loop_.reference.kind != ReferenceDef::Kind::None) {
+    exact_ = ExactPolicyValue::create(ctx.env(), loop_.gamma);
+  }
   judge_ = std::make_unique<ConvergenceJudge>(
       loop_.reference, exact_ ? exact_->optimal_value() : std::numeric_limits<double>::quiet_NaN());
   ctx.begin_curve(curve_columns());

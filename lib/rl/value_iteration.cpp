@@ -134,6 +134,8 @@ const Fields<ValueIterationDef>& value_iteration_fields() {
   return fields;
 }
 
+constexpr double kMaxValueIterationPairs = 5e7;
+
 std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, const Params& p,
                                                  const AlgorithmContext& context) {
   const Environment& env = context.env;
@@ -153,6 +155,13 @@ std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, c
   std::ostringstream what;
   what << "value iteration's compiled model (" << static_cast<long long>(size.rows)
        << " state-action pairs, about " << static_cast<long long>(size.outcomes) << " outcomes)";
+  // The documented limit: beyond it a sweep takes minutes and the model gigabytes even where
+  // the memory allows (a 4500 x 4500 grid: 8.2 GB), which sampled planning does better.
+  if (size.rows > kMaxValueIterationPairs) {
+    throw InputError(
+        where, p.section() + ".type",
+        what.str() + " is more than the 50 million pairs value iteration takes; " + remedy);
+  }
   if (size.outcomes > 0.95 * INT_MAX) {
     throw InputError(where, p.section() + ".type",
                      what.str() + " has more outcomes than its 32-bit index holds; " + remedy);

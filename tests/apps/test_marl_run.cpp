@@ -21,6 +21,7 @@ namespace marl {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::kSanitized;
 using testing::MarlRun;
 using testing::read_text;
 using testing::run_marl;
@@ -163,9 +164,13 @@ TEST(Cli, TeamLearnersAreDeterministicAndReplayTheirSavedPolicy) {
       {"cw_qmix", team + " algorithm.type=cw_qmix algorithm.central_hidden=32"},
       {"pg", pg},
       {"pgc", pg + " algorithm.execution=centralized"}};
+  // Under the sanitizers, half as long: every learner still updates 500 times after its
+  // learning_starts of 1000 steps (team) and the actor-critic runs several rollouts.
+  const std::string fast = kSanitized ? " --quiet algorithm.total_steps=1500 evaluation.every=500 "
+                                        "evaluation.episodes=20"
+                                      : " --quiet algorithm.total_steps=3000 evaluation.every=1000 "
+                                        "evaluation.episodes=20";
   for (const auto& [name, args] : runs) {
-    const std::string fast =
-        " --quiet algorithm.total_steps=3000 evaluation.every=1000 evaluation.episodes=20";
     ASSERT_EQ(run_marl(d, args + fast + " evaluation.video=true --out " + name).exit_code, 0)
         << name;
     ASSERT_EQ(run_marl(d, args + fast + " --out " + name + "2").exit_code, 0) << name;
@@ -409,6 +414,22 @@ TEST(Cli, RewardScalingAndValueNormalisationKeepTheOptimum) {
     const double scale = std::stod(summary.substr(at + 16));
     EXPECT_TRUE(scaled_up ? scale > 1.0 : scale < 0.5) << out << ": " << scale;
   }
+}
+
+// `reference: none` asks for no exact solution: DQN on PST with three UAVs used to solve the
+// factored optimum first (36 s and 192 MiB here) for a run of a fraction of a second.
+TEST(Cli, NoReferenceSolvesNoOptimum) {
+  TempDir cwd;
+  const std::string args = (source_dir() / "configs/pst3_dqn.yaml").string() +
+                           " algorithm.total_steps=200 algorithm.learning_starts=100 "
+                           "evaluation.every=200 evaluation.episodes=2 --quiet --out run";
+  ASSERT_EQ(run_marl(cwd.path(), args + " algorithm.reference=none").exit_code, 0);
+  const std::string summary = read_text(cwd.path() / "run/summary.json");
+  EXPECT_EQ(summary.find("optimal_value"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("policy_value"), std::string::npos) << summary;
+  const auto at = summary.find("\"planned_bytes\": ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  EXPECT_LT(std::stod(summary.substr(at + 17)), 100e6) << "the exact solution was planned";
 }
 
 // The actor-critic's entropy bonus annealed from 0.5 to 0 on PST: the policy's entropy, held up
@@ -740,12 +761,23 @@ TEST(Cli, BadConfigsFailCleanly) {
       {"42_credit_without_credit.yaml",
        "42_credit_without_credit.yaml:6:49: error: algorithm.credit: needs an environment that "
        "works out each agent's credit (uav_team)"},
-      {"43_time_without_a_step_limit.yaml",
-       "43_time_without_a_step_limit.yaml:5:14: error: observation.time: this environment has "
-       "no step limit to count down"},
+      {"43_cyclic_game.yaml",
+       (source_dir() / "tests/data/cyclic_game.yaml").string() +
+           ":8:27: error: stages[1].next[1][1]: the stages 0 -> 1 -> 0 form a cycle, so a play "
+           "could never end; every stage must lead on to a later one or to -1 (a matrix game is "
+           "finite) (the game file of environment.game at 43_cyclic_game.yaml:3:40)"},
       {"44_entropy_schedule_without_its_length.yaml",
        "44_entropy_schedule_without_its_length.yaml:4:90: error: algorithm.entropy_coef_end: an "
        "entropy schedule needs both entropy_coef_end and entropy_decay_steps"},
+      {"45_layer_type_of_4000_characters.yaml",
+       "45_layer_type_of_4000_characters.yaml:7:7: error: network.layers[0]: unknown layer type '" +
+           std::string(200, 'x') +
+           "... (4000 bytes in all)'; layer types are conv, dense, flatten, gru or maxpool"},
+      {"46_value_iteration_past_50_million_pairs.yaml",
+       "46_value_iteration_past_50_million_pairs.yaml:5:12: error: algorithm.type: value "
+       "iteration's compiled model (147197952 state-action pairs, about 506819511 outcomes) is "
+       "more than the 50 million pairs value iteration takes; use factored_value_iteration, which "
+       "stores no transition rows"},
   };
   const fs::path dir = source_dir() / "tests/data/bad_configs";
   std::size_t files = 0;
@@ -796,8 +828,9 @@ TEST(Cli, BadCommandLinesFailCleanly) {
       {(source_dir() / "configs/rendezvous3.yaml").string() + " environment.agents=4",
        (source_dir() / "configs/rendezvous3.yaml").string() +
            ":9:12: error: algorithm.type: value iteration's compiled model (174900625 "
-           "state-action pairs, about 6578928001 outcomes) has more outcomes than its 32-bit "
-           "index holds; use factored_value_iteration, which stores no transition rows"},
+           "state-action pairs, about 6578928001 outcomes) is more than the 50 million pairs "
+           "value iteration takes; use factored_value_iteration, which stores no transition "
+           "rows"},
       {config + " --out full",
        "command line: error: --out: 'full' is not empty; refusing to mix or overwrite results"},
   };

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +21,7 @@ namespace marl {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::kSanitized;
 using testing::MarlRun;
 using testing::read_text;
 using testing::run_marl;
@@ -55,25 +57,20 @@ std::string summary_value(const fs::path& run_dir, const std::string& key) {
   return value;
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 // Every learner stops at the first non-finite loss, value or parameter: exit 1, one line on
 // stderr, status "diverged" with the step and the quantity in summary.json, and the curve up to
 // there kept under its real name (a learning rate of 1e10 and rewards of 1e308 used to finish as
-// "completed" with NaN in every row, and prioritized replay died in the sum tree).
+// "completed" with NaN in every row, and prioritized replay died in the sum tree). Returns that
+// overflow in the evaluation are a divergence too (a step reward of -1e307 used to be
+// "completed", converged, with -inf in the curve). A goal cell of 1e308 overflows nothing but
+// the sums of the evaluation, whose mean and spread are then taken from scaled returns: VI and
+// tabular TBVI finish with returns near 1e308 (they used to show -inf, then to be called
+// diverged).
 TEST(Failures, DivergenceStopsTheRunAndKeepsItsCurve) {
   TempDir cwd;
   const std::string steps = " algorithm.total_steps=3000 evaluation.every=500";
+  { std::ofstream(cwd.path() / "big.txt") << "0 0 0 3=1e308\n0 1 0 4\n2 0 0 0\n"; }
+  const std::string big_goal = " environment.map=" + (cwd.path() / "big.txt").string();
   const std::vector<std::pair<std::string, std::string>> runs = {
       {"dqn", config("dqn_gridworld.yaml") + steps + " optimizer.learning_rate=1e10"},
       {"per", config("cartpole_dqn.yaml") + steps + " optimizer.learning_rate=1e10"},
@@ -83,6 +80,9 @@ TEST(Failures, DivergenceStopsTheRunAndKeepsItsCurve) {
                                          "environment.goal_reward=1e308"},
       {"vdn", config("team_rendezvous.yaml") + steps + " optimizer.learning_rate=1e10"},
       {"pg", config("pg_rendezvous.yaml") + steps + " optimizer.learning_rate=1e10"},
+      // Finite parameters with infinite logits: "failed" (no valid action) before.
+      {"pg_1e12", config("pg_rendezvous.yaml") + steps + " optimizer.learning_rate=1e12"},
+      {"vi_return", config("quickstart.yaml") + " environment.step_reward=-1e307"},
   };
   for (const auto& [name, args] : runs) {
     const MarlRun r = run_marl(cwd.path(), args + " --quiet --out " + name);
@@ -108,6 +108,107 @@ TEST(Failures, DivergenceStopsTheRunAndKeepsItsCurve) {
     const MarlRun eval = run_marl(cwd.path(), "eval " + name);
     EXPECT_EQ(eval.exit_code, 2) << name;
   }
+  for (const auto& [name, args] : {std::pair{"vi_goal_cell", config("quickstart.yaml")},
+                                   std::pair{"tbvi_goal_cell", config("figure9.yaml")}}) {
+    const MarlRun r = run_marl(cwd.path(), args + big_goal + " --quiet --out " + name);
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    const std::string curve = read_text(cwd.path() / name / "curves.csv");
+    EXPECT_EQ(curve.find("inf"), std::string::npos) << name << ": " << curve;
+    EXPECT_EQ(curve.find("nan"), std::string::npos) << name << ": " << curve;
+    const std::string summary = read_text(cwd.path() / name / "summary.json");
+    const auto number = [&](const std::string& key) {
+      const auto at = summary.find("\"" + key + "\": ");
+      return at == std::string::npos ? std::nan("")
+                                     : std::stod(summary.substr(at + key.size() + 4));
+    };
+    EXPECT_GT(number("eval_return_mean"), 9e307) << name << ": " << summary;
+    EXPECT_GT(number("eval_return_std"), 0) << name << ": " << summary;
+  }
+}
+
+// A minibatch larger than the replay memory is refused in one line by every learner with one
+// (they used to accept it), and NFQ fits a transition set smaller than its batch as one batch (it
+// used to fit nothing and end "diverged" on a NaN loss at iteration 1).
+TEST(Failures, BatchesLargerThanTheirMemoryAreRefusedOrFitWhole) {
+  TempDir cwd;
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {config("dqn_gridworld.yaml") + " replay.capacity=16",
+       "dqn_gridworld.yaml:12:15: error: algorithm.batch_size: 64 is more than the replay "
+       "memory holds (replay.capacity 16): raise the capacity or lower the batch"},
+      {config("team_rendezvous.yaml") + " replay.capacity=16", "team_rendezvous.yaml:"},
+      {config("tmaze_drqn.yaml") + " replay.capacity=4", "tmaze_drqn.yaml:"},
+  };
+  for (const auto& [args, message] : refused) {
+    const MarlRun r = run_marl(cwd.path(), args + " --quiet --out run");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is more than the replay memory holds"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(cwd.path() / "run"));
+  }
+  const MarlRun nfq = run_marl(cwd.path(), config("nfq_gridworld.yaml") +
+                                               " algorithm.batch_size=100000 "
+                                               "algorithm.iterations=3 --quiet --out nfq");
+  EXPECT_EQ(nfq.exit_code, 0) << nfq.err;
+  EXPECT_EQ(summary_value(cwd.path() / "nfq", "status"), "completed");
+  for (const auto& row : testing::read_curve(cwd.path() / "nfq/curves.csv")) {
+    EXPECT_TRUE(std::isfinite(row.at("loss"))) << "iteration " << row.at("iteration");
+  }
+}
+
+// `view` checks before it reads: a run folder as eval checks it (a garbage summary.json or
+// config is refused the same way; view used to write a page from them), a trajectory on its first
+// line (a 3 GB file that was none used to be read whole, 9.2 GB, before it was refused), and an
+// --out that is a folder (it used to exit 1 with a filesystem error and leave DIR.partial). The
+// page itself streams the trajectory a line at a time.
+TEST(Failures, ViewChecksTheRunAndItsTrajectoryBeforeReading) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  ASSERT_EQ(run_marl(d, config("uav_team_patrol.yaml") +
+                            " evaluation.episodes=1 evaluation.trajectory=true "
+                            "evaluation.trajectory_episodes=1 --quiet --out run")
+                .exit_code,
+            0);
+  fs::create_directory(d / "folder");
+  MarlRun r = run_marl(d, "view run --out folder");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err,
+            "command line: error: --out folder is a folder; give the file to write, such as "
+            "folder/viewer.html (see marl-run --help)\n");
+  EXPECT_FALSE(fs::exists(d / "folder.partial"));
+  r = run_marl(d, "view run --out page.html");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string page = read_text(d / "page.html");
+  EXPECT_NE(page.find("{\"name\": "), std::string::npos);
+
+  for (const char* garbage : {"summary.json", "config.resolved.yaml"}) {
+    fs::copy(d / "run", d / garbage);
+    std::ofstream(d / garbage / garbage, std::ios::trunc) << "{{{ not [ yaml";
+    const MarlRun eval = run_marl(d, std::string("eval ") + garbage);
+    const MarlRun view = run_marl(d, std::string("view ") + garbage);
+    EXPECT_EQ(eval.exit_code, 2) << eval.err;
+    EXPECT_EQ(view.exit_code, 2) << view.err;
+    EXPECT_EQ(view.err, eval.err);
+    EXPECT_FALSE(fs::exists(d / garbage / "viewer.html"));
+  }
+
+  // A 3 GiB file (sparse: no disk) whose first line is no trajectory header. Read whole it would
+  // need more than the 2 GiB of address space the run gets here; refused on its first line, it
+  // is over at once.
+  ASSERT_EQ(
+      run_marl(d, config("uav_team_patrol.yaml") + " evaluation.episodes=1 --quiet --out huge")
+          .exit_code,
+      0);
+  { std::ofstream(d / "huge/eval.trajectory.jsonl") << "no header\n"; }
+  fs::resize_file(d / "huge/eval.trajectory.jsonl", std::uintmax_t{3} << 30);
+  const std::string limit = kSanitized ? "true" : "ulimit -v 2097152";
+  EXPECT_EQ(limited_run(d, limit, "view huge", "huge"), 2);
+  EXPECT_NE(read_text(d / "huge.err")
+                .find("eval.trajectory.jsonl:1:1: error: not a marl-run "
+                      "trajectory"),
+            std::string::npos)
+      << read_text(d / "huge.err");
+  EXPECT_FALSE(fs::exists(d / "huge/viewer.html.partial"));
 }
 
 // Two runs started together on one --out: exactly one owns the folder and completes, the other
@@ -239,7 +340,7 @@ TEST(Failures, MemoryIsRefusedBeforeItIsAllocated) {
       {config("dqn_gridworld.yaml") +
            " 'network.layers=[{dense: 1e5}, {dense: 1e4}]' experiment.memory_limit=4",
        "dqn_gridworld.yaml:18:3: error: network.layers: the network (1000360005 parameters) "
-       "would need about 18.7 GiB, more than the memory limit of 4.00 GiB "
+       "would need about 29.9 GiB, more than the memory limit of 4.00 GiB "
        "(experiment.memory_limit); use fewer or smaller layers, or raise "
        "experiment.memory_limit (GiB)"},
       {config("figure9.yaml") + " experiment.memory_limit=1e-7",
@@ -285,6 +386,68 @@ TEST(Failures, MemoryIsRefusedBeforeItIsAllocated) {
        "(experiment.memory_limit)"},
   };
   for (const auto& [args, message] : more) expect_refused(args, message);
+}
+
+// The estimates hold: a run's measured peak stays within what its builders planned, above the
+// peak of a run that plans almost nothing (the process itself). A convolutional network on
+// pixels used to peak at twice its estimate (512 x 512 pixels under a 2 GiB limit reached 4.3 GB,
+// since a target copy, the batch's inputs and gradients and the pooling layers' buffers went
+// uncounted); now it is refused there. Under the sanitizers the children run without the
+// allocator's quarantine (freed memory it holds back on purpose to catch use after free, not
+// memory the run uses), and the shadow memory adds an eighth.
+TEST(Failures, TheMeasuredPeakStaysWithinTheMemoryEstimate) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  {
+    std::ofstream map(d / "open4.txt");
+    map << "2 0 0 2\n0 0 0 0\n0 0 3=1 0\n2 0 0 0\n";
+  }
+  const std::string prefix = kSanitized
+                                 ? "env ASAN_OPTIONS=\"${ASAN_OPTIONS}:quarantine_size_mb=0\" '" +
+                                       std::string(MARL_RUN_BINARY) + "' "
+                                 : "'" + std::string(MARL_RUN_BINARY) + "' ";
+  const auto number = [&](const fs::path& run, const std::string& key) {
+    const std::string text = read_text(run / "summary.json");
+    const auto at = text.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::stod(text.substr(at + key.size() + 4));
+  };
+  const auto run = [&](const std::string& name, const std::string& args) {
+    const int rc = shell(d, prefix + args + " experiment.checkpoint_seconds=0 --quiet --out " +
+                                name + " > /dev/null 2> " + name + ".err");
+    EXPECT_EQ(rc, 0) << name << ": " << read_text(d / (name + ".err"));
+    return std::pair{number(d / name, "planned_bytes"), number(d / name, "peak_resident_bytes")};
+  };
+  const std::string short_dqn =
+      " algorithm.total_steps=200 algorithm.learning_starts=150 evaluation.every=200 "
+      "evaluation.episodes=2";
+  const auto [base_planned, base_peak] = run("base", config("quickstart.yaml"));
+  ASSERT_GT(base_peak, 0) << "no peak_resident_bytes in summary.json";
+  EXPECT_LT(base_planned, 1e6);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"conv", config("dqn_gridworld_pixels.yaml") +
+                   " pixels.width=64 pixels.height=64 pixels.render_size=64 replay.capacity=200" +
+                   short_dqn},
+      {"dense", config("dqn_gridworld.yaml") +
+                    " 'network.layers=[{dense: 1000, activation: relu}, {dense: 1000}]'" +
+                    short_dqn},
+      {"replay", config("cartpole_dqn.yaml") + " replay.capacity=1e6" + short_dqn},
+      {"model", config("rendezvous2.yaml") + " environment.map=open4.txt environment.agents=3"},
+  };
+  for (const auto& [name, args] : cases) {
+    const auto [planned, peak] = run(name, args);
+    // What no estimate names is a few MiB: the curve, a file being hashed, an evaluation's copy.
+    const double allowed = base_peak + (kSanitized ? 1.125 : 1.0) * planned + 16 * 1024 * 1024;
+    EXPECT_GT(planned, 2e7) << name << ": too small a case to test the estimate";
+    EXPECT_LE(peak, allowed) << name << ": peak " << peak << " bytes, planned " << planned
+                             << " above a base of " << base_peak;
+  }
+  // The case is refused before anything large is allocated.
+  const MarlRun big = run_marl(
+      d, config("dqn_gridworld_pixels.yaml") +
+             " pixels.width=512 pixels.height=512 pixels.render_size=512 replay.capacity=500 "
+             "experiment.checkpoint_seconds=0 experiment.memory_limit=2 --quiet --out big");
+  EXPECT_EQ(big.exit_code, 2) << big.err;
+  EXPECT_NE(big.err.find("more than the memory limit of 2.00 GiB"), std::string::npos) << big.err;
 }
 
 // A run is finished only when summary.json says so: killed at any moment of a run that ends with

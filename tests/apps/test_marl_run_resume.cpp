@@ -6,6 +6,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -344,6 +346,76 @@ TEST(Resume, AKillDuringACheckpointWriteLosesNothing) {
     EXPECT_FALSE(fs::exists(fresh));
     EXPECT_FALSE(fs::exists(partial));
   }
+}
+
+// Replaces the first `from` in `file` by `to`.
+void edit(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = read_text(file);
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  std::ofstream(file, std::ios::trunc) << text;
+}
+
+// A killed run resumes as it was configured: an edited config.resolved.yaml (gamma, the budget)
+// is refused in one line naming the key (it used to give a hybrid run that said "completed"),
+// and undone it resumes to the uninterrupted run's bytes. A lost curves_wall.csv.partial costs
+// only the wall times up to the checkpoint (it used to end the resume as "failed"), and with every
+// checkpoint corrupt the run starts over saying which files were passed over and why.
+TEST(Resume, AnEditedConfigIsRefusedAndLostWallTimesOrCheckpointsAreSaid) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const Learner l = learners()[1];
+  ASSERT_EQ(run_marl(d, l.args + " --quiet --out whole").exit_code, 0);
+  kill_when(d, l.args, "edited", exists("edited/checkpoint.prev.bin"));
+  fs::copy(d / "edited", d / "lost-wall");
+  fs::copy(d / "edited", d / "corrupt");
+  const fs::path config = d / "edited/config.resolved.yaml";
+  const std::string original = read_text(config);
+  for (const auto& [from, to, key] : std::vector<std::array<std::string, 3>>{
+           {"gamma: 0.95", "gamma: 0.9", "algorithm.gamma"},
+           {"total_steps: 30000", "total_steps: 60000", "algorithm.total_steps"}}) {
+    edit(config, from, to);
+    const MarlRun refused = run_marl(d, "resume edited");
+    EXPECT_EQ(refused.exit_code, 2) << refused.err;
+    const std::string value_then = from.substr(from.find(": ") + 2);
+    const std::string value_now = to.substr(to.find(": ") + 2);
+    EXPECT_NE(refused.err.find("config.resolved.yaml:"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find(": error: " + key + ": changed since the run's last checkpoint (" +
+                               value_then + " then, " + value_now + " now)"),
+              std::string::npos)
+        << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(d / "edited/summary.json"));
+    std::ofstream(config, std::ios::trunc) << original;
+  }
+  MarlRun r = run_marl(d, "resume edited");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_run(d / "whole", d / "edited");
+
+  fs::remove(d / "lost-wall/curves_wall.csv.partial");
+  r = run_marl(d, "resume lost-wall");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_run(d / "whole", d / "lost-wall");
+  EXPECT_NE(read_text(d / "lost-wall/summary.json").find("\"wall_times_lost_rows\": "),
+            std::string::npos);
+  EXPECT_EQ(testing::read_curve(d / "lost-wall/curves_wall.csv").size(),
+            testing::read_curve(d / "whole/curves.csv").size());
+
+  for (const char* name : {"checkpoint.bin", "checkpoint.prev.bin"}) {
+    std::string bytes = read_text(d / "corrupt" / name);
+    bytes[bytes.size() / 2] ^= 0x40;
+    std::ofstream(d / "corrupt" / name, std::ios::binary | std::ios::trunc) << bytes;
+  }
+  r = run_marl(d, "resume corrupt");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("marl-run: no usable checkpoint (checkpoint.bin: corrupt: its checksum does "
+                       "not match (truncated or overwritten); checkpoint.prev.bin: corrupt: its "
+                       "checksum does not match (truncated or overwritten))"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("running it again from the start"), std::string::npos) << r.out;
+  expect_same_run(d / "whole", d / "corrupt");
 }
 
 // What cannot be resumed says so in one line, exit 2: a finished run, a run still going, a

@@ -97,6 +97,37 @@ TEST(MatrixGame, BadGameFilesNameFileLineAndColumn) {
             "stage 0");
 }
 
+// A cycle along `next` is refused at the entry that closes it (it hung every learner and planner:
+// a play that never ends), and an acyclic game's episodes are bounded by its longest play.
+TEST(MatrixGame, ACycleOfStagesIsRefusedAndTheLongestPlayBoundsAnEpisode) {
+  EXPECT_EQ(error_of("agents: 2\nstages:\n  - payoff: [[0, 0], [0, 0]]\n    next: 0\n"),
+            ":4:11: error: stages[0].next: the stages 0 -> 0 form a cycle, so a play could never "
+            "end; every stage must lead on to a later one or to -1 (a matrix game is finite)");
+  EXPECT_EQ(error_of("agents: 2\nstages:\n  - payoff: [[0, 0], [0, 1]]\n    next: 1\n"
+                     "  - payoff: [[0, 0], [0, 1]]\n    next: 2\n"
+                     "  - payoff: [[1, 0], [0, 0]]\n    next: [[-1, -1], [1, -1]]\n"),
+            ":8:23: error: stages[2].next[1][0]: the stages 1 -> 2 -> 1 form a cycle, so a play "
+            "could never end; every stage must lead on to a later one or to -1 (a matrix game is "
+            "finite)");
+  MatrixGame g;
+  g.actions = {2, 2};
+  g.stages.resize(3);
+  for (auto& s : g.stages) {
+    s.rewards.assign(8, 0.0);
+    s.next.assign(4, -1);
+  }
+  g.stages[0].next = {1, 2, -1, 2};
+  g.stages[1].next = {2, -1, -1, -1};
+  EXPECT_TRUE(stage_cycle(g).empty());
+  EXPECT_EQ(longest_play(g), 3);  // 0 -> 1 -> 2 -> end
+  EXPECT_EQ(MatrixGameModel(g, 4).step_limit(), 12);
+  g.stages[2].next[3] = 0;
+  EXPECT_EQ(stage_cycle(g), (std::vector<int>{0, 1, 2}));
+  EXPECT_THROW(MatrixGameModel(g, 1), std::invalid_argument);
+  EXPECT_EQ(game("two_step.yaml", 3)->step_limit(), 6);
+  EXPECT_EQ(MatrixGameEnv(game("climbing.yaml")).step_limit(), 1);
+}
+
 TEST(MatrixGame, PerAgentRewardsOfAGeneralSumGame) {
   testing::TempDir dir;
   const auto file = dir.path() / "pd.yaml";

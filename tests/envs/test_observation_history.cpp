@@ -77,10 +77,20 @@ TEST(ObservationHistory, TimeCountsDownTheStepLimit) {
   env.observe(0, obs);
   EXPECT_EQ(obs[3], 1.0f);
   EXPECT_EQ(env.tabular_model(), nullptr);
+  // A domain that ends by itself counts down its proven bound: the two-step game's two steps.
   auto game = std::make_shared<const MatrixGameModel>(
       load_matrix_game(testing::source_dir() / "configs/games/two_step.yaml"), 1);
-  EXPECT_THROW(ObservationHistory(std::make_unique<MatrixGameEnv>(game), 1, true),
-               std::invalid_argument);
+  ObservationHistory timed(std::make_unique<MatrixGameEnv>(game), 1, true);
+  EXPECT_EQ(timed.step_limit(), 2);
+  timed.reset(rng);
+  std::vector<float> game_obs(static_cast<std::size_t>(timed.observation_shape(0)[0]));
+  timed.observe(0, game_obs);
+  EXPECT_EQ(game_obs.back(), 1.0f);  // the time left comes last
+  const std::vector<int> first(static_cast<std::size_t>(timed.num_agents()), 0);
+  std::vector<double> game_rewards(static_cast<std::size_t>(timed.num_agents()));
+  timed.step(first, game_rewards, rng);
+  timed.observe(0, game_obs);
+  EXPECT_FLOAT_EQ(game_obs.back(), 0.5f);
 }
 
 }  // namespace

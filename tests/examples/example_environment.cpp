@@ -30,6 +30,8 @@ class CoinGame final : public Environment {
     coin_ = rng.bernoulli(0.5) ? 1 : 0;
     return {false, ++steps_ >= def_.length};
   }
+  // Every environment bounds its episodes: here the cap at which step() truncates.
+  int step_limit() const override { return def_.length; }
   void observe(int, std::span<float> out) const override { out[0] = static_cast<float>(coin_); }
   void state(std::span<float> out) const override { observe(0, out); }
   bool has_heuristic() const override { return true; }

@@ -158,10 +158,11 @@ class ViewerTest(unittest.TestCase):
             lines = (bad / "evaluation.trajectory.jsonl").read_text().split("\n")
             lines[0] = lines[0].replace('"version": 1', '"version": 7')
             (bad / "evaluation.trajectory.jsonl").write_text("\n".join(lines))
+            # view checks the run as eval does: an edited trajectory is not the run's.
             p = marl_run("view", bad, check=False)
             self.assertEqual(p.returncode, 2)
-            self.assertIn("evaluation.trajectory.jsonl:1", p.stderr)
-            self.assertIn("version 7", p.stderr)
+            self.assertIn("evaluation.trajectory.jsonl: error: changed since the run wrote it",
+                          p.stderr)
             with self.assertRaisesRegex(ValueError, r"jsonl:1: version 7"):
                 trajectory.read(bad / "evaluation.trajectory.jsonl")
         p = marl_run(ROOT / "configs/quickstart.yaml", "evaluation.trajectory=true", "--quiet",
