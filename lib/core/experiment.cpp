@@ -263,9 +263,18 @@ fs::path default_parent(const ExperimentSpec& spec, const RunOptions& options) {
 void check_run_paths(const ExperimentSpec& spec, const RunOptions& options) {
   if (options.out_dir) {
     check_run_path(*options.out_dir, true);
-  } else {
-    check_run_path(default_parent(spec, options), false);
+    return;
   }
+  // Without --out the folder is named by experiment.name: a name too long is that key's fault.
+  if (spec.name.size() > 255) {
+    const auto* entry = spec.experiment_params.find("name");
+    throw InputError(entry ? entry->where : spec.experiment_params.section_where(),
+                     "experiment.name",
+                     "a name of " + std::to_string(spec.name.size()) +
+                         " bytes names the run's folder (results/<name>/...), and the "
+                         "filesystem allows 255; shorten it, or give the folder with --out");
+  }
+  check_run_path(default_parent(spec, options), false);
 }
 
 // The run's folder, claimed: its path and the lock's descriptor.

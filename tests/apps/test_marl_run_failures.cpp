@@ -268,6 +268,20 @@ TEST(Failures, OutFoldersThatCannotHoldARunAreRefusedFirst) {
   std::error_code ec;
   EXPECT_FALSE(fs::exists(d / long_name, ec));
   EXPECT_EQ(read_text(d / "file"), "x");
+  // Without --out, a name too long is experiment.name's (the message used to name --out).
+  {
+    std::ofstream(d / "long.yaml")
+        << "experiment: {name: " << long_name << "}\nenvironment: {type: gridworld, map: "
+        << (source_dir() / "configs/maps/4x3.txt").string()
+        << "}\nalgorithm: {type: value_iteration, gamma: 0.9}\n";
+  }
+  const MarlRun r = run_marl(d, "long.yaml --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "long.yaml:1:20: error: experiment.name: a name of 300 bytes names the run's folder "
+            "(results/<name>/...), and the filesystem allows 255; shorten it, or give the folder "
+            "with --out\n");
+  EXPECT_FALSE(fs::exists(d / "results"));
 }
 
 // Exit 1 always leaves a summary.json that says why, or says on stderr why it could not: here
