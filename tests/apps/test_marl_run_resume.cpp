@@ -365,7 +365,9 @@ void edit(const fs::path& file, const std::string& from, const std::string& to) 
 TEST(Resume, AnEditedConfigIsRefusedAndLostWallTimesOrCheckpointsAreSaid) {
   TempDir cwd;
   const fs::path d = cwd.path();
-  const Learner l = learners()[1];
+  // Tabular TBVI, whose checkpoints come every 20 trajectories: the same machinery as a network
+  // learner's, in seconds under the sanitizers (DQN's five runs took three minutes there).
+  const Learner l = learners()[4];
   ASSERT_EQ(run_marl(d, l.args + " --quiet --out whole").exit_code, 0);
   kill_when(d, l.args, "edited", exists("edited/checkpoint.prev.bin"));
   fs::copy(d / "edited", d / "lost-wall");
@@ -373,8 +375,9 @@ TEST(Resume, AnEditedConfigIsRefusedAndLostWallTimesOrCheckpointsAreSaid) {
   const fs::path config = d / "edited/config.resolved.yaml";
   const std::string original = read_text(config);
   for (const auto& [from, to, key] : std::vector<std::array<std::string, 3>>{
-           {"gamma: 0.95", "gamma: 0.9", "algorithm.gamma"},
-           {"total_steps: 30000", "total_steps: 60000", "algorithm.total_steps"}}) {
+           {"gamma: 0.8", "gamma: 0.9", "algorithm.gamma"},
+           {"max_trajectories: 100000", "max_trajectories: 200000",
+            "algorithm.max_trajectories"}}) {
     edit(config, from, to);
     const MarlRun refused = run_marl(d, "resume edited");
     EXPECT_EQ(refused.exit_code, 2) << refused.err;
