@@ -2,9 +2,10 @@
 // one fixed-wing) at 100 Hz physics on one core, flying a waypoint pattern with every
 // controller active; and of the whole mission environment (sensor footprints and ages on top),
 // at 3 vehicles over 3 x 4 cells and at the report's scale, 8 mixed vehicles over 10 x 10 cells
-// with gusts, lossy range-limited links, missed detections and failures. The baseline in the
-// same process is the bare ODE integration of as many free bodies, which shows what the vehicle
-// models, controllers and the mission add. Then the cost of one observation: the feature
+// with gusts, lossy range-limited links, missed detections and failures. The baselines in the
+// same process are the bare integration of as many free bodies, by ODE's dWorldStep and by
+// FreeBody (the world's integrator, the same bits), which show what the vehicle models,
+// controllers and the mission add. Then the cost of one observation: the feature
 // vector, and the egocentric map at 16 x 16 and 32 x 32.
 #include <benchmark/benchmark.h>
 #include <ode/ode.h>
@@ -192,6 +193,32 @@ void BM_BareOde(benchmark::State& state) {
   dWorldDestroy(world);
 }
 BENCHMARK(BM_BareOde)->Arg(3)->Arg(8)->MinTime(1.0);
+
+// The same bodies, forces and steps as BM_BareOde through FreeBody, the world's integrator
+// (the same bits as dWorldStep, without its per-call islands and arenas).
+void BM_BareFreeBodies(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto t = team();
+  const auto vehicle = [&](int i) { return t->vehicles[static_cast<std::size_t>(i % 3)]; };
+  std::vector<FreeBody> bodies(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    bodies[static_cast<std::size_t>(i)].set_mass(vehicle(i)->mass, vehicle(i)->inertia, 0);
+  }
+  long steps = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < n; ++i) {
+      FreeBody& b = bodies[static_cast<std::size_t>(i)];
+      b.add_force(Vec3(0, 0, kGravity * vehicle(i)->mass));
+      b.add_relative_torque(Vec3(0.01, 0, 0));
+      b.step(0.01, -9.81);
+    }
+    benchmark::DoNotOptimize(bodies.data());
+    ++steps;
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(static_cast<double>(steps) * 0.01, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BareFreeBodies)->Arg(3)->Arg(8)->MinTime(1.0);
 
 }  // namespace
 

@@ -38,6 +38,9 @@ SHORT = {
     "iql": REPLAY,
     "vdn": REPLAY,
     "qmix": REPLAY,
+    "cw_qmix": REPLAY,
+    "ow_qmix": REPLAY,
+    "drqn": REPLAY,
     "policy_gradient": STEP + ["algorithm.rollout_steps=32"],
     "baseline": [],
 }

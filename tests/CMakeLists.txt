@@ -58,6 +58,7 @@ add_executable(marl_tests
   rl/test_tbvi.cpp
   rl/test_value_iteration.cpp
   sim/test_fixed_wing.cpp
+  sim/test_free_body.cpp
   sim/test_trajectory.cpp
   sim/test_uav_team.cpp
   sim/test_wind.cpp

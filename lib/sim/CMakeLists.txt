@@ -1,6 +1,7 @@
 add_library(marl_sim OBJECT
   attitude.cpp
   fixed_wing.cpp
+  free_body.cpp
   helicopter.cpp
   multirotor.cpp
   trajectory.cpp

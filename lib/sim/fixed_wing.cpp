@@ -25,14 +25,19 @@ double clamp_abs(double v, double limit) {
 }  // namespace
 
 double FixedWingParams::lift_coefficient(double alpha) const {
+  return lift_coefficient(alpha, std::sin(alpha), std::cos(alpha));
+}
+
+double FixedWingParams::lift_coefficient(double alpha, double sin_alpha, double cos_alpha) const {
   // Beard & McLain eq. 4.9: linear lift blended into flat-plate lift past the stall angle.
   const double m = stall_sharpness, a0 = stall_angle;
-  const double num = 1 + std::exp(-m * (alpha - a0)) + std::exp(m * (alpha + a0));
-  const double den = (1 + std::exp(-m * (alpha - a0))) * (1 + std::exp(m * (alpha + a0)));
+  const double below = std::exp(-m * (alpha - a0)), above = std::exp(m * (alpha + a0));
+  const double num = 1 + below + above;
+  const double den = (1 + below) * (1 + above);
   const double sigma = num / den;
-  const double s = std::sin(alpha);
+  const double s = sin_alpha;
   return (1 - sigma) * (c_lift_0 + c_lift_alpha * alpha) +
-         sigma * (2 * (alpha < 0 ? -1.0 : 1.0) * s * s * std::cos(alpha));
+         sigma * (2 * (alpha < 0 ? -1.0 : 1.0) * s * s * cos_alpha);
 }
 
 double FixedWingParams::stall_speed() const {
@@ -42,8 +47,12 @@ double FixedWingParams::stall_speed() const {
 }
 
 AirData air_data(const BodyState& body, const Vec3& wind) {
+  return air_data(flip(body.rotation.transpose() * (body.velocity - wind)));
+}
+
+AirData air_data(const Vec3& v) {
   AirData a;
-  const Vec3 v = flip(body.rotation.transpose() * (body.velocity - wind));
+  a.velocity = v;
   a.airspeed = v.norm();
   if (a.airspeed < 1e-6) return a;
   a.alpha = std::atan2(v.z(), v.x());
@@ -51,27 +60,26 @@ AirData air_data(const BodyState& body, const Vec3& wind) {
   return a;
 }
 
-BodyWrench fixed_wing_forces(const FixedWingParams& p, const Vec3& v, const Vec3& rates,
+BodyWrench fixed_wing_forces(const FixedWingParams& p, const AirData& air, const Vec3& rates,
                              const FixedWingControls& c) {
   BodyWrench out;
-  const double va = v.norm();
+  const double va = air.airspeed;
   out.thrust = 0.5 * p.air_density * p.prop_area * p.c_prop *
                (std::pow(p.k_motor * c.throttle, 2) - va * va);  // eq. 4.15
   out.force.x() = out.thrust;
   if (va < 1e-6) return out;
-  const double alpha = std::atan2(v.z(), v.x());
-  const double beta = std::asin(std::clamp(v.y() / va, -1.0, 1.0));
+  const double alpha = air.alpha, beta = air.beta;
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
   const double qs = 0.5 * p.air_density * va * va * p.wing_area;
   const double pr = rates.x(), q = rates.y(), r = rates.z();
   const double qc = p.chord * q / (2 * va);  // non-dimensional rates
   const double pb = p.wing_span * pr / (2 * va), rb = p.wing_span * r / (2 * va);
   const double cl_linear = p.c_lift_0 + p.c_lift_alpha * alpha;
   const double lift =
-      qs * (p.lift_coefficient(alpha) + p.c_lift_q * qc + p.c_lift_elevator * c.elevator);
+      qs * (p.lift_coefficient(alpha, sa, ca) + p.c_lift_q * qc + p.c_lift_elevator * c.elevator);
   const double drag =
       qs * (p.c_drag_p + cl_linear * cl_linear / (std::numbers::pi * p.oswald * p.aspect_ratio()) +
             p.c_drag_q * qc + p.c_drag_elevator * c.elevator);
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
   out.force.x() += -ca * drag + sa * lift;
   out.force.z() = -sa * drag - ca * lift;
   out.force.y() = qs * (p.c_y_0 + p.c_y_beta * beta + p.c_y_p * pb + p.c_y_r * rb +
@@ -241,9 +249,8 @@ FixedWingAutopilot::FixedWingAutopilot(const FixedWingParams& p)
 }
 
 FixedWingControls FixedWingAutopilot::step(const FixedWingParams& p, const BodyState& body,
-                                           const Vec3& wind, const FixedWingCommand& command,
+                                           const AirData& air, const FixedWingCommand& command,
                                            double dt) {
-  const AirData air = air_data(body, wind);
   const double va = std::max(air.airspeed, 1.0);
   const Mat3& r = body.rotation;
   const double roll = std::atan2(r(2, 1), r(2, 2));
@@ -318,17 +325,17 @@ Wrench fixed_wing_step(const FixedWingParams& p, FixedWingAutopilot& autopilot,
   command.bank = roll_feedforward - p.heading_gain * wrap_angle(course_cmd - course);
   command.altitude = goal.target.z();
   command.airspeed = std::max(p.cruise_speed, p.min_speed);
-  return fixed_wing_wrench(p, body, wind, autopilot.step(p, body, wind, command, dt));
+  const AirData air = air_data(body, wind);
+  return fixed_wing_wrench(p, body, air, autopilot.step(p, body, air, command, dt));
 }
 
-Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const AirData& air,
                          const FixedWingControls& controls) {
-  const Vec3 v = flip(body.rotation.transpose() * (body.velocity - wind));
-  const BodyWrench bw = fixed_wing_forces(p, v, flip(body.rates), controls);
+  const BodyWrench bw = fixed_wing_forces(p, air, flip(body.rates), controls);
   Wrench w;
   w.force = body.rotation * flip(bw.force);
   w.torque = flip(bw.moment);
-  w.power = std::max(0.0, bw.thrust) * v.norm() / p.propulsive_efficiency;
+  w.power = std::max(0.0, bw.thrust) * air.airspeed / p.propulsive_efficiency;
   return w;
 }
 

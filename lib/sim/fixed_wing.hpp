@@ -59,6 +59,8 @@ struct FixedWingParams final : VehicleParams {
   double aspect_ratio() const { return wing_span * wing_span / wing_area; }
   /// C_L(alpha) of the blended model (Beard & McLain eq. 4.9), without rate or surface terms.
   double lift_coefficient(double alpha) const;
+  /// The same with sin(alpha) and cos(alpha) given (the force model has them already).
+  double lift_coefficient(double alpha, double sin_alpha, double cos_alpha) const;
   /// The stall speed in level flight at the largest lift coefficient of the blended model.
   double stall_speed() const;
   std::string kind() const override { return "fixed_wing"; }
@@ -75,13 +77,17 @@ struct FixedWingControls {
 };
 
 /// Airspeed, angle of attack and sideslip of a body moving with `velocity` through air that moves
-/// with `wind` (world frame).
+/// with `wind` (world frame). Computed once per physics step and shared by the autopilot and the
+/// force model (the same values either would compute, without a second atan2 and asin).
 struct AirData {
+  Vec3 velocity = Vec3::Zero();  ///< air-relative, the book's body frame (x forward, z down)
   double airspeed = 0;
   double alpha = 0;  ///< rad, positive nose above the velocity
   double beta = 0;   ///< rad, positive with the air coming from the right
 };
 AirData air_data(const BodyState& body, const Vec3& wind = Vec3::Zero());
+/// The same from the air-relative velocity in the book's body frame.
+AirData air_data(const Vec3& v);
 
 /// Aerodynamic and propeller force and moment in the book's body frame (x forward, y right,
 /// z down), gravity excluded, for the air-relative velocity `v` and body rates `rates` (p, q, r)
@@ -91,8 +97,12 @@ struct BodyWrench {
   Vec3 moment = Vec3::Zero();
   double thrust = 0;  ///< N along body x, from the propeller alone
 };
-BodyWrench fixed_wing_forces(const FixedWingParams& p, const Vec3& v, const Vec3& rates,
+BodyWrench fixed_wing_forces(const FixedWingParams& p, const AirData& air, const Vec3& rates,
                              const FixedWingControls& controls);
+inline BodyWrench fixed_wing_forces(const FixedWingParams& p, const Vec3& v, const Vec3& rates,
+                                    const FixedWingControls& controls) {
+  return fixed_wing_forces(p, air_data(v), rates, controls);
+}
 
 /// Straight and level flight at `airspeed`: the angle of attack (= pitch), elevator and throttle
 /// that zero every force and moment with gravity; throws std::invalid_argument where none exists
@@ -133,8 +143,12 @@ class FixedWingAutopilot {
  public:
   explicit FixedWingAutopilot(const FixedWingParams& p);
 
-  FixedWingControls step(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+  FixedWingControls step(const FixedWingParams& p, const BodyState& body, const AirData& air,
                          const FixedWingCommand& command, double dt);
+  FixedWingControls step(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+                         const FixedWingCommand& command, double dt) {
+    return step(p, body, air_data(body, wind), command, dt);
+  }
   const FixedWingTrim& trim() const { return trim_; }
 
   // Gains, for the tests of the design.
@@ -148,8 +162,12 @@ class FixedWingAutopilot {
 
 /// The world-frame force, body-frame (z up) torque and power of the airframe with `controls` in
 /// air moving at `wind`: fixed_wing_forces in this project's frames.
-Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const AirData& air,
                          const FixedWingControls& controls);
+inline Wrench fixed_wing_wrench(const FixedWingParams& p, const BodyState& body, const Vec3& wind,
+                                const FixedWingControls& controls) {
+  return fixed_wing_wrench(p, body, air_data(body, wind), controls);
+}
 
 /// One physics step: guidance (straight to the target when far, a counter-clockwise orbit of
 /// loiter_radius around it when near: it cannot hover) gives the bank, the target's altitude and

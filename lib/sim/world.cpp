@@ -1,9 +1,8 @@
 #include "sim/world.hpp"
 
-#include <ode/ode.h>
+#include "sim/free_body.hpp"
 
 #include <algorithm>
-#include <mutex>
 #include <stdexcept>
 
 namespace marl::sim {
@@ -22,44 +21,7 @@ const char* crash_name(Crash crash) {
   return "?";
 }
 
-// ODE handles: the library needs one process-wide initialisation; everything else is per world,
-// including its threading implementation, so worlds in different threads never share state.
-struct World::Ode {
-  struct Group {
-    int span = 1;  ///< world steps per step of its vehicles
-    dWorldID world = nullptr;
-    dThreadingImplementationID threading = nullptr;
-  };
-  std::vector<Group> groups;       ///< one ODE world per physics step among the vehicles
-  std::vector<dBodyID> bodies;     ///< per vehicle
-  std::vector<std::size_t> group;  ///< per vehicle
-
-  Ode() {
-    static std::once_flag init;
-    std::call_once(init, [] { dInitODE2(0); });
-  }
-  std::size_t group_of(int span) {
-    for (std::size_t g = 0; g < groups.size(); ++g) {
-      if (groups[g].span == span) return g;
-    }
-    Group g{span, dWorldCreate(), dThreadingAllocateSelfThreadedImplementation()};
-    dWorldSetStepThreadingImplementation(g.world, dThreadingImplementationGetFunctions(g.threading),
-                                         g.threading);
-    dWorldSetGravity(g.world, 0, 0, -kGravity);
-    groups.push_back(g);
-    return groups.size() - 1;
-  }
-  ~Ode() {
-    for (Group& g : groups) {
-      dWorldSetStepThreadingImplementation(g.world, nullptr, nullptr);
-      dThreadingFreeImplementation(g.threading);
-      dWorldDestroy(g.world);  // destroys its bodies too
-    }
-  }
-};
-
-World::World(std::shared_ptr<const TeamModel> model)
-    : model_(std::move(model)), ode_(std::make_unique<Ode>()) {
+World::World(std::shared_ptr<const TeamModel> model) : model_(std::move(model)) {
   if (model_->vehicles.empty()) throw std::invalid_argument("a team needs at least one vehicle");
   if (!(model_->physics_dt > 0)) throw std::invalid_argument("physics_dt must be positive");
   const std::size_t n = model_->vehicles.size();
@@ -69,15 +31,10 @@ World::World(std::shared_ptr<const TeamModel> model)
                    [](int k) { return k < 1; }))) {
     throw std::invalid_argument("vehicle_steps needs one positive span per vehicle");
   }
+  free_bodies_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const VehicleModel& v = model_->vehicles[i];
-    ode_->group.push_back(ode_->group_of(span(i)));
-    dBodyID b = dBodyCreate(ode_->groups[ode_->group.back()].world);
-    dMass m;
-    const Vec3 j = v->inertia;
-    dMassSetParameters(&m, v->mass, 0, 0, 0, j.x(), j.y(), j.z(), 0, v->inertia_xz, 0);
-    dBodySetMass(b, &m);
-    ode_->bodies.push_back(b);
+    free_bodies_[i].set_mass(v->mass, v->inertia, v->inertia_xz);
   }
   bodies_.resize(n);
   dynamics_.resize(n);
@@ -93,20 +50,12 @@ void World::reset(std::span<const BodyState> starts) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const VehicleModel& v = model_->vehicles[i];
     const BodyState& s = starts[i];
-    dBodyID b = ode_->bodies[i];
-    dBodyEnable(b);
-    dBodySetPosition(b, s.position.x(), s.position.y(), s.position.z());
-    dMatrix3 r;
-    for (int row = 0; row < 3; ++row) {
-      for (int col = 0; col < 3; ++col) r[4 * row + col] = s.rotation(row, col);
-      r[4 * row + 3] = 0;
-    }
-    dBodySetRotation(b, r);
-    dBodySetLinearVel(b, s.velocity.x(), s.velocity.y(), s.velocity.z());
-    const Vec3 w = s.rotation * s.rates;
-    dBodySetAngularVel(b, w.x(), w.y(), w.z());
-    dBodySetForce(b, 0, 0, 0);
-    dBodySetTorque(b, 0, 0, 0);
+    FreeBody& b = free_bodies_[i];
+    b.set_position(s.position);
+    b.set_rotation(s.rotation);
+    b.set_velocity(s.velocity);
+    b.set_angular_velocity(s.rotation * s.rates);
+    b.clear_accumulators();
     dynamics_[i] = v->make_dynamics();
     energy_[i] = v->energy_capacity;
     used_[i] = 0;
@@ -120,11 +69,11 @@ void World::reset(std::span<const BodyState> starts) {
 void World::read_bodies(bool all) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (!all && steps_ % span(i) != 0) continue;  // not moved since its last step
-    dBodyID b = ode_->bodies[i];
-    const dReal* p = dBodyGetPosition(b);
-    const dReal* v = dBodyGetLinearVel(b);
-    const dReal* w = dBodyGetAngularVel(b);
-    const dReal* r = dBodyGetRotation(b);
+    const FreeBody& b = free_bodies_[i];
+    const dReal* p = b.position;
+    const dReal* v = b.velocity;
+    const dReal* w = b.angular_velocity;
+    const dReal* r = b.rotation;
     BodyState& s = bodies_[i];
     s.position = Vec3(p[0], p[1], p[2]);
     s.velocity = Vec3(v[0], v[1], v[2]);
@@ -161,13 +110,17 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
     const double dt = span(i) * model_->physics_dt;
     Wrench w = dynamics_[i]->step(bodies_[i], wind.empty() ? Vec3::Zero() : wind[i], goals[i], dt);
     if (energy_[i] <= 0) w = Wrench{};  // an empty tank produces nothing
-    dBodyAddForce(ode_->bodies[i], w.force.x(), w.force.y(), w.force.z());
-    dBodyAddRelTorque(ode_->bodies[i], w.torque.x(), w.torque.y(), w.torque.z());
+    FreeBody& b = free_bodies_[i];
+    b.add_force(w.force);
+    b.add_relative_torque(w.torque);
     energy_[i] = std::max(0.0, energy_[i] - w.power * dt);
     used_[i] += w.power * dt;
   }
-  for (const Ode::Group& g : ode_->groups) {
-    if ((steps_ + 1) % g.span == 0) dWorldStep(g.world, g.span * model_->physics_dt);
+  // Bodies never touch, so each is stepped alone, as ODE steps each of a world's islands.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (crash_[i] == Crash::None && steps_now(i)) {
+      free_bodies_[i].step(span(i) * model_->physics_dt, -kGravity);
+    }
   }
   ++steps_;
   time_ += model_->physics_dt;
@@ -187,10 +140,10 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
     } else if (s.position.z() < 0) {
       // A slow touchdown lands: the ground stops the descent (there is no collision geometry;
       // the ground is the plane z = 0).
-      dBodyID b = ode_->bodies[i];
-      dBodySetPosition(b, s.position.x(), s.position.y(), 0.0);
-      dBodySetLinearVel(b, 0, 0, 0);
-      dBodySetAngularVel(b, 0, 0, 0);
+      FreeBody& b = free_bodies_[i];
+      b.set_position(Vec3(s.position.x(), s.position.y(), 0.0));
+      b.set_velocity(Vec3::Zero());
+      b.set_angular_velocity(Vec3::Zero());
       bodies_[i].position.z() = 0;
       bodies_[i].velocity.setZero();
       bodies_[i].rates.setZero();
@@ -204,9 +157,6 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
         crash_[i] = crash_[j] = Crash::Collision;
       }
     }
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (crash_[i] != Crash::None) dBodyDisable(ode_->bodies[i]);
   }
 }
 

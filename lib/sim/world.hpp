@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "sim/free_body.hpp"
 #include "sim/vehicle.hpp"
 
 namespace marl::sim {
@@ -24,16 +25,17 @@ struct TeamModel {
 enum class Crash { None, Ground, Collision, Energy };
 const char* crash_name(Crash crash);
 
-/// The mutable state of one team world (mjData): an ODE world with one rigid body per vehicle,
-/// the actuator states, energy and crash flags. Forces and torques are re-applied before every
-/// physics step (ODE clears them), and the world is advanced with dWorldStep, which draws no
-/// random numbers, so the same starts and goals give the same trajectory bit for bit.
+/// The mutable state of one team world (mjData): one rigid body per vehicle, the actuator
+/// states, energy and crash flags. Forces and torques are re-applied before every physics step
+/// (a step clears them), and each body is advanced as ODE's dWorldStep advances it (FreeBody:
+/// the same bits, without ODE's per-call island machinery), which draws no random numbers, so the
+/// same starts and goals give the same trajectory bit for bit.
 ///
-/// Vehicles of different physics steps (TeamModel::vehicle_steps) live in one ODE world per
-/// step: a vehicle whose step spans k of the world's steps advances on every k-th world step,
-/// over its whole span at once, from the state it had at the span's start, so between its steps
-/// it stands where its last step left it. Bodies do not touch, so each vehicle's trajectory is
-/// bit for bit the one it flies alone at its own step.
+/// Vehicles may have different physics steps (TeamModel::vehicle_steps): a vehicle whose step
+/// spans k of the world's steps advances on every k-th world step, over its whole span at once,
+/// from the state it had at the span's start, so between its steps it stands where its last step
+/// left it. Bodies do not touch, so each vehicle's trajectory is bit for bit the one it flies
+/// alone at its own step.
 class World {
  public:
   explicit World(std::shared_ptr<const TeamModel> model);
@@ -63,7 +65,7 @@ class World {
   double energy_used(int i) const { return used_[static_cast<std::size_t>(i)]; }
 
  private:
-  /// The bodies' states from ODE: every vehicle's, or those that stepped at the last step.
+  /// The bodies' states as BodyState: every vehicle's, or those that stepped at the last step.
   void read_bodies(bool all);
   /// How many world steps vehicle i's own step spans.
   int span(std::size_t i) const {
@@ -71,8 +73,7 @@ class World {
   }
 
   std::shared_ptr<const TeamModel> model_;
-  struct Ode;
-  std::unique_ptr<Ode> ode_;
+  std::vector<FreeBody> free_bodies_;  ///< per vehicle
   std::vector<BodyState> bodies_;
   std::vector<std::unique_ptr<VehicleDynamics>> dynamics_;  ///< per vehicle, made by its kind
   std::vector<double> energy_, used_;
