@@ -115,10 +115,16 @@ def group_runs(runs, keys):
     return groups
 
 
+def judged(summary):
+    """Whether the run had a reference to converge to (runs without one, such as the UAV
+    missions and the scripted baselines, write no "converged")."""
+    return isinstance(summary.get("metrics", {}).get("converged"), bool)
+
+
 def convergence(summary, key):
-    """The run's convergence value, or None when it did not converge."""
+    """The run's convergence value, or None when it did not converge or had nothing to judge."""
     metrics = summary.get("metrics", {})
-    if metrics.get("converged") is False:
+    if metrics.get("converged") is not True:
         return None
     value = metrics.get(key)
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
@@ -190,6 +196,7 @@ def main(argv=None):
             "final": interval(finals, args.ci),
             "convergence": interval(converged, args.ci),
             "converged": len(converged),
+            "judged": sum(judged(s) for s in summaries),
         })
     ax.set_xlabel(args.x)
     ax.set_ylabel(args.y + (f" (smoothed over {args.smooth})" if args.smooth > 1 else ""))
@@ -213,11 +220,14 @@ def main(argv=None):
         for row in table:
             fm, fl, fh = row["final"]
             cm, cl, chi = row["convergence"]
-            missing = row["seeds"] - row["converged"]
+            # Runs with no reference are neither converged nor not: counted out of the judged.
+            missing = row["judged"] - row["converged"]
             writer.writerow([row["group"], row["seeds"], fm, fl, fh, cm, cl, chi,
-                             row["converged"], missing])
+                             row["converged"] if row["judged"] else "",
+                             missing if row["judged"] else ""])
+            verdict = f"{missing} of {row['judged']}" if row["judged"] else "no reference"
             md.append(f"| {row['group']} | {row['seeds']} | {fmt(fm, fl, fh)} | "
-                      f"{fmt(cm, cl, chi)} | {missing} of {row['seeds']} |")
+                      f"{fmt(cm, cl, chi)} | {verdict} |")
     out.with_suffix(".md").write_text("\n".join(md) + f"\n\nIntervals: {ci_name} over seeds.\n")
     print(f"plot: wrote {out.with_suffix('.png')}, .pdf, .md and .csv for {len(groups)} groups")
     return 0

@@ -69,9 +69,8 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # VDN's with copies, its windows in the checkpoint; Weighted QMIX's thread test and its
 # command-line runs with and without the weighting stay, every line of its update; PopArt's
 # pipelined thread test stays, the reward scaler is unit-tested; of the recurrent learners the
-# gru actor's thread test and the short command-line runs of drqn, the gru actor and the
-# recurrent team learners stay, their convergence runs and drqn's and qmix-gru's thread tests
-# (minutes each under the sanitizers) do not; cw_qmix shares ow_qmix's code but for its
+# short command-line runs of drqn, the gru actor and the recurrent team learners stay, their
+# convergence runs and their thread tests (minutes each under the sanitizers) do not; cw_qmix shares ow_qmix's code but for its
 # weight, which its command-line run covers)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
@@ -80,12 +79,15 @@ slow+='qmix_gru) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and
-# evaluation), network TBVI (network replicas on the evaluation threads) and pipelined QMIX stay.
+# evaluation) and pipelined QMIX stay. Network TBVI's (84 s here) and the gru actor's (118 s)
+# do not: the sanitizers find memory errors, not races, and the same code runs threaded under
+# them in Cli.NetworkRunsAreDeterministic (network replicas on every core's evaluation thread)
+# and in the gru actor's command-line runs; the Release run above checks their bytes.
 slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
-slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|nfq|nfq_copies|factored_vi|vdn|'
-slow+='vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|vdn_pipeline|pg_pipeline|'
-slow+='dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|dqn_popart|drqn|'
-slow+='qmix_gru) )'
+slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|tbvi_network|nfq|nfq_copies|'
+slow+='factored_vi|vdn|vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|'
+slow+='vdn_pipeline|pg_pipeline|dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|'
+slow+='dqn_popart|drqn|pg_gru|qmix_gru) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

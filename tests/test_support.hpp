@@ -42,6 +42,40 @@ inline std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
+/// A value of one of our JSON files (summary.json, eval.json) by its path ("status",
+/// "memory.planned_bytes"), as written (strings without their quotes; our writer puts one key per
+/// line, two spaces per level), or "" where there is none.
+inline std::string json_value(const std::filesystem::path& file, const std::string& path) {
+  const std::string text = read_text(file);
+  std::size_t from = 0;
+  std::string indent = "\n  ", rest = path;
+  for (;;) {
+    const auto dot = rest.find('.');
+    const std::string key = "\"" + rest.substr(0, dot) + "\": ";
+    const auto at = text.find(indent + key, from);
+    if (at == std::string::npos) return "";
+    from = at + indent.size() + key.size();
+    if (dot == std::string::npos) break;
+    rest = rest.substr(dot + 1);
+    indent += "  ";
+  }
+  std::string value = text.substr(from, text.find('\n', from) - from);
+  if (value.ends_with(",")) value.pop_back();
+  if (value.size() >= 2 && value.front() == '"') value = value.substr(1, value.size() - 2);
+  return value;
+}
+
+/// json_value of a run's summary.json.
+inline std::string summary_value(const std::filesystem::path& run_dir, const std::string& path) {
+  return json_value(run_dir / "summary.json", path);
+}
+
+/// summary_value as a number; NaN where there is none.
+inline double summary_number(const std::filesystem::path& run_dir, const std::string& path) {
+  const std::string value = summary_value(run_dir, path);
+  return value.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(value);
+}
+
 // What marl-run printed and returned.
 struct MarlRun {
   int exit_code = -1;

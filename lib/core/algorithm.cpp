@@ -225,15 +225,26 @@ void RunContext::finish() {
 
 namespace marl {
 
+std::vector<std::pair<std::string, Value>> evaluation_fields(const ReturnStats& stats) {
+  std::vector<std::pair<std::string, Value>> fields = {
+      {"return_mean", stats.return_mean},
+      {"return_std", stats.return_std},
+      {"discounted_return_mean", stats.discounted_return_mean},
+      {"episodes", static_cast<std::int64_t>(stats.episodes)},
+      // Where an episode can end before the step cap (a meeting, a goal, a crash): how often.
+      {"terminated_fraction", stats.episodes > 0
+                                  ? static_cast<double>(stats.terminated) / stats.episodes
+                                  : std::numeric_limits<double>::quiet_NaN()}};
+  // Each agent's own return, where there are several.
+  const std::vector<double>& agents = stats.agent_return_means;
+  for (std::size_t i = 0; agents.size() > 1 && i < agents.size(); ++i) {
+    fields.emplace_back("return_mean_agent" + std::to_string(i), agents[i]);
+  }
+  return fields;
+}
+
 void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats) {
-  ctx.set_metric("eval_return_mean", stats.return_mean);
-  ctx.set_metric("eval_return_std", stats.return_std);
-  ctx.set_metric("eval_discounted_return_mean", stats.discounted_return_mean);
-  ctx.set_metric("eval_episodes", static_cast<std::int64_t>(stats.episodes));
-  // Where an episode can end before the step cap (a meeting, a goal, a crash): how often it did.
-  ctx.set_metric("eval_terminated_fraction",
-                 stats.episodes > 0 ? static_cast<double>(stats.terminated) / stats.episodes
-                                    : std::numeric_limits<double>::quiet_NaN());
+  for (auto& [key, value] : evaluation_fields(stats)) ctx.set_metric("eval_" + key, value);
 }
 
 }  // namespace marl

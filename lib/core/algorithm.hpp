@@ -179,8 +179,12 @@ struct CheckpointFile {
 std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path,
                                               std::string* why = nullptr);
 
-/// The final greedy evaluation as summary metrics (eval_return_mean, eval_return_std,
-/// eval_discounted_return_mean, eval_episodes).
+/// One greedy evaluation's statistics, named once for summary.json (with an eval_ prefix) and
+/// eval.json (without): return_mean, return_std, discounted_return_mean, episodes,
+/// terminated_fraction, and return_mean_agent<i> per agent where there are several.
+std::vector<std::pair<std::string, Value>> evaluation_fields(const ReturnStats& stats);
+
+/// The final greedy evaluation as summary metrics: evaluation_fields with the eval_ prefix.
 void set_evaluation_metrics(RunContext& ctx, const ReturnStats& stats);
 
 /// A planning or learning method. It owns its loop (a value-iteration sweep and a DQN step loop
@@ -196,6 +200,9 @@ class Algorithm {
   /// Whether the algorithm learns from Environment::state() (a decorator that replaces the global
   /// state, such as pixels:, is refused for the others: its section would be silently ignored).
   virtual bool reads_state() const { return false; }
+  /// Whether its unit (evaluation.every, checkpoint_every, the curve's first column) is the
+  /// environment step (the step learners) rather than a sweep, trajectory or iteration.
+  virtual bool counts_environment_steps() const { return false; }
   /// Whether the algorithm's agents act on Environment::observe() (a decorator that changes the
   /// observations, such as observation.history, is refused for the others).
   virtual bool reads_observations() const { return false; }

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <cmath>
+#include <iosfwd>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace marl {
 
@@ -35,6 +37,32 @@ class InputError : public std::runtime_error {
   SourceLocation where_;
   std::string key_;
   std::string message_;
+};
+
+/// Input that is accepted but is probably not what was meant (a schedule longer than the run,
+/// evaluations that outweigh the training): one line, "file:line:col: warning: key: message".
+/// Where warnings go is the program's choice: marl-run's runs print them on stderr and list them
+/// in summary.json (ScopedWarnings); with no sink installed (eval, view, the tests' direct
+/// builds) they are dropped, so a saved run's evaluation does not repeat its run's warnings.
+void warn(const SourceLocation& where, const std::string& key, const std::string& message);
+
+/// Collects the warnings of a run while it lives (each distinct line once, in order); one at a
+/// time in a process. They are held back until echo() (a config that fails its checks says one
+/// line, its error), then written to its stream as they come.
+class ScopedWarnings {
+ public:
+  ScopedWarnings();
+  ~ScopedWarnings();
+  ScopedWarnings(const ScopedWarnings&) = delete;
+  ScopedWarnings& operator=(const ScopedWarnings&) = delete;
+  const std::vector<std::string>& lines() const { return lines_; }
+  void add(const std::string& line);
+  /// Writes the warnings so far to `out`, and every later one as it comes.
+  void echo(std::ostream& out);
+
+ private:
+  std::ostream* echo_ = nullptr;
+  std::vector<std::string> lines_;
 };
 
 /// A learner met a non-finite loss, value, parameter or priority. The runner stops the run there,

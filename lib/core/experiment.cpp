@@ -15,6 +15,7 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <iterator>
 #include <ostream>
 #include <sstream>
@@ -639,6 +640,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   if (!resume) check_run_paths(spec, options);
   const MemoryBudget budget = memory_budget(spec);
   const ScopedMemoryBudget scoped_budget(budget);
+  // Warnings go to stderr once the run is built and into summary.json, so a sweep's folders keep
+  // them.
+  ScopedWarnings warnings;
   RunOutcome outcome;
   JsonObject& summary = outcome.summary;
   // The estimate beside the measure: what the builders planned and the process's peak.
@@ -648,6 +652,11 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     memory.set("planned_bytes", budget.planned_bytes());
     memory.set("peak_resident_bytes", static_cast<std::int64_t>(peak_resident_bytes()));
     summary.set_object("memory", std::move(memory));
+    if (!warnings.lines().empty()) {
+      std::string all;
+      for (const std::string& line : warnings.lines()) all += (all.empty() ? "" : "\n") + line;
+      summary.set("warnings", all);
+    }
   };
   summary.set("experiment", spec.name);
   summary.set("seed", static_cast<std::int64_t>(spec.seed));
@@ -671,6 +680,18 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
         algo_entry.build(spec.algorithm.params,
                          AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
     check_decorator_sections(spec, *algorithm);
+    // A step learner's evaluation.every counts environment steps: N episodes every K <= N steps
+    // evaluate at least as many steps as the run trains (a planner's config run by dqn: every 1).
+    if (algorithm->counts_environment_steps() &&
+        spec.evaluation.episodes >= spec.evaluation.every) {
+      spec.evaluation_params.warn(
+          "every",
+          std::to_string(spec.evaluation.every) + " environment steps (what it counts for " +
+              spec.algorithm.type + ") between evaluations of " +
+              std::to_string(spec.evaluation.episodes) +
+              " episodes each: the evaluations take more environment steps than the training; "
+              "raise it (the step learners' shipped configs use thousands)");
+    }
     if (spec.evaluation.trajectory) {
       check_trajectory(spec, *env, *algorithm, spec.evaluation_params.find("trajectory")->where);
     }
@@ -701,6 +722,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     write_summary(outcome.run_dir, summary, message);
     throw std::runtime_error(message);
   }
+  warnings.echo(std::cerr);
 
   std::optional<CheckpointFile> checkpoint;
   const FolderClaim claim(resume ? claim_for_resume(*resume) : create_run_dir(spec, options));
@@ -906,24 +928,36 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   std::unique_ptr<Algorithm> algorithm = algo_entry.build(
       spec.algorithm.params, AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
   const int n = episodes.value_or(spec.evaluation.episodes);
+  // --episodes N records N episodes; without it, the config's trajectory_episodes and
+  // video_episodes of the evaluation's episodes.
+  const auto recorded = [&](int configured) { return episodes ? n : std::min(n, configured); };
   const SourceLocation config_where{(run_dir / "config.resolved.yaml").string(), 0, 0};
-  if (trajectory) {
-    check_trajectory(spec, *env, *algorithm, config_where);
-    // One evaluation gives the statistics; the recorder keeps its first trajectory_episodes.
-    ReturnStats stats =
-        record_trajectory(spec, *env, *algorithm, run_dir, run_dir / "eval.trajectory.jsonl",
-                          std::min(n, spec.evaluation.trajectory_episodes), n);
-    if (!video) return stats;
-  }
-  if (!video) return algorithm->evaluate_saved(run_dir, *env, RngStreams(spec.seed), n);
-  check_video(spec, *env, *algorithm, config_where);
-  // One evaluation gives the statistics; the recorder draws its first video_episodes episodes.
+  if (trajectory) check_trajectory(spec, *env, *algorithm, config_where);
+  if (video) check_video(spec, *env, *algorithm, config_where);
+  // One evaluation gives the statistics; the recorders keep its first episodes.
+  const auto evaluate = [&](Environment& e) {
+    return algorithm->evaluate_saved(run_dir, e, RngStreams(spec.seed), n);
+  };
   ReturnStats stats;
-  const VideoRequest request{run_dir / "eval.avi", run_dir / "eval.png", spec.evaluation.frame_size,
-                             std::min(n, spec.evaluation.video_episodes)};
-  EnvironmentHooks::global().video_recorder()(*env, request, [&](Environment& recording) {
-    stats = algorithm->evaluate_saved(run_dir, recording, RngStreams(spec.seed), n);
-  });
+  if (trajectory) {
+    stats = record_trajectory(spec, *env, *algorithm, run_dir, run_dir / "eval.trajectory.jsonl",
+                              recorded(spec.evaluation.trajectory_episodes), n);
+  }
+  if (video) {
+    const VideoRequest request{run_dir / "eval.avi", run_dir / "eval.png",
+                               spec.evaluation.frame_size,
+                               recorded(spec.evaluation.video_episodes)};
+    EnvironmentHooks::global().video_recorder()(
+        *env, request, [&](Environment& recording) { stats = evaluate(recording); });
+  }
+  if (!trajectory && !video) stats = evaluate(*env);
+  // eval.json beside the run: what was evaluated and the statistics, with the names summary.json
+  // gives the run's last evaluation (without their eval_ prefix).
+  JsonObject out;
+  out.set("seed", static_cast<std::int64_t>(spec.seed));
+  for (auto& [key, value] : evaluation_fields(stats)) out.set(key, value);
+  out.set("steps_mean", stats.steps_mean);
+  write_file_atomically(run_dir / "eval.json", out.dump() + "\n");
   return stats;
 }
 

@@ -18,6 +18,12 @@ Progress::Progress(ProgressSettings settings, std::ostream* out, std::string wha
 void Progress::update(long long done, long long total, double latest_eval) {
   if (settings_.mode == ProgressSettings::Mode::Off) return;
   const auto now = std::chrono::steady_clock::now();
+  // The rate counts from the first unit of work, not from the set-up before it (a reference
+  // solution can take longer than the run), which would make the first ETA hours long.
+  if (!started_) {
+    started_ = true;
+    start_ = now;
+  }
   const double since = std::chrono::duration<double>(now - last_).count();
   const double interval = settings_.mode == ProgressSettings::Mode::Terminal
                               ? std::max(settings_.interval_s, 0.1)

@@ -37,6 +37,7 @@ class Progress {
   std::string what_;
   std::chrono::steady_clock::time_point start_, last_;
   bool printed_ = false;
+  bool started_ = false;  ///< whether update has been called (start_ is then its first call)
 };
 
 }  // namespace marl

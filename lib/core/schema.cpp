@@ -122,6 +122,11 @@ void Params::fail(std::string_view name, const std::string& message) const {
   throw InputError(e ? e->where : section_where_, section_ + "." + std::string(name), message);
 }
 
+void Params::warn(std::string_view name, const std::string& message) const {
+  const Entry* e = find(name);
+  marl::warn(e ? e->where : section_where_, section_ + "." + std::string(name), message);
+}
+
 void Params::fail_section(const std::string& message) const {
   throw InputError(section_where_, section_, message);
 }

@@ -120,6 +120,8 @@ class Params {
 
   /// An InputError pointing at the parameter's value in the config.
   [[noreturn]] void fail(std::string_view name, const std::string& message) const;
+  /// A warning (marl::warn) about entry `name`, at its location (or the section's for a default).
+  void warn(std::string_view name, const std::string& message) const;
   /// An InputError about the section as a whole.
   [[noreturn]] void fail_section(const std::string& message) const;
 

@@ -264,21 +264,19 @@ long long ConvergenceJudge::converged_at() const {
 }
 
 void ConvergenceJudge::set_metrics(RunContext& ctx) const {
+  // With nothing to judge against (a UAV mission, a scripted baseline) the run is neither
+  // converged nor not: both keys are left out. A judged run that did not converge has
+  // converged false and no steps_to_convergence (a number where there is one, never a string).
+  if (!std::isfinite(reference_)) return;
   const long long at = converged_at();
-  if (std::isfinite(reference_)) {
-    ctx.set_metric(def_.kind == ReferenceDef::Kind::Optimum ? "optimal_value" : "reference_return",
-                   reference_);
-    if (at >= 0) {
-      ctx.set_metric("steps_to_convergence", static_cast<std::int64_t>(at));
-    } else {
-      ctx.set_metric("steps_to_convergence", std::string("not converged"));
-    }
-  }
+  ctx.set_metric(def_.kind == ReferenceDef::Kind::Optimum ? "optimal_value" : "reference_return",
+                 reference_);
+  if (at >= 0) ctx.set_metric("steps_to_convergence", static_cast<std::int64_t>(at));
   ctx.set_metric("converged", at >= 0);
 }
 
 std::string ConvergenceJudge::report() const {
-  if (!std::isfinite(reference_)) return "";
+  if (!std::isfinite(reference_)) return " (no reference: convergence not judged)";
   const long long at = converged_at();
   std::ostringstream out;
   out << " (reference " << reference_ << "; "

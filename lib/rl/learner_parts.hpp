@@ -13,6 +13,7 @@
 #include "core/evaluation.hpp"
 #include "core/fields.hpp"
 #include "core/rng.hpp"
+#include "core/text.hpp"
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
 #include "rl/q_network.hpp"
@@ -53,6 +54,15 @@ void add_epsilon_keys(Fields<Def>& f, std::type_identity_t<EpsilonSchedule Def::
     const EpsilonSchedule& e = d.*member;
     if (e.exponential && (e.start <= 0 || e.end <= 0)) {
       p.fail("epsilon_schedule", "an exponential schedule needs epsilon_start and epsilon_end > 0");
+    }
+    // A budget cut short (a sweep, a smoke run) keeps the long schedule: say what it leaves.
+    if constexpr (requires { d.total_steps; }) {
+      if (e.decay_steps > d.total_steps && e.start != e.end) {
+        p.warn("epsilon_decay_steps",
+               std::to_string(e.decay_steps) + " is longer than the run (algorithm.total_steps " +
+                   std::to_string(d.total_steps) + "): epsilon ends at " +
+                   format_real(e.at(d.total_steps)) + ", not at epsilon_end " + format_real(e.end));
+      }
     }
   });
 }

@@ -1,5 +1,6 @@
 #include "rl/step_learner.hpp"
 
+#include <limits>
 #include <sstream>
 
 #include "core/overlap.hpp"
@@ -103,11 +104,6 @@ void StepLearner::run(RunContext& ctx) {
   ctx.set_metric("steps", static_cast<std::int64_t>(total));
   ctx.set_metric("episodes", static_cast<std::int64_t>(collector_->episodes()));
   set_evaluation_metrics(ctx, last_eval_);
-  // Each agent's own return, where there are several.
-  const std::vector<double>& agents = last_eval_.agent_return_means;
-  for (std::size_t i = 0; agents.size() > 1 && i < agents.size(); ++i) {
-    ctx.set_metric("eval_return_mean_agent" + std::to_string(i), agents[i]);
-  }
   if (exact_) ctx.set_metric("policy_value", policy_value_);
   if (reward_scaler_.enabled()) ctx.set_metric("reward_scale", reward_scale());
   report(ctx);
@@ -119,6 +115,10 @@ void StepLearner::learn_round(RunContext& ctx, long long first, int counted) {
     learn(step);
     // The last step's evaluation waits for the end of its round: it is of the saved policy.
     if (step % ctx.evaluation().every == 0 && step != total) evaluate_at(ctx, step);
+    // On the timer (--progress-interval), not only at evaluations; cheap when nothing is due.
+    ctx.progress(step, total,
+                 last_eval_.episodes > 0 ? last_eval_.return_mean
+                                         : std::numeric_limits<double>::quiet_NaN());
   }
   after_round(first + counted);
   if (first + counted == total) evaluate_at(ctx, total);

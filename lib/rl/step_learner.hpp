@@ -98,6 +98,7 @@ class StepLearner : public Algorithm {
   void run(RunContext& ctx) final;
   bool can_evaluate_saved() const override { return true; }
   bool resumable() const override { return true; }
+  bool counts_environment_steps() const override { return true; }
 
  protected:
   /// The loop's settings: the learner's name in the report ("dqn"), discount and length, how it

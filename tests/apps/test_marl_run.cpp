@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <span>
 #include <sstream>
 #include <string>
@@ -26,6 +27,8 @@ using testing::MarlRun;
 using testing::read_text;
 using testing::run_marl;
 using testing::source_dir;
+using testing::summary_number;
+using testing::summary_value;
 using testing::TempDir;
 
 fs::path quickstart() {
@@ -121,14 +124,20 @@ TEST(Cli, DqnIsDeterministicAndEvalReproducesTheLastEvaluation) {
   const fs::path d = cwd.path();
   EXPECT_EQ(read_text(d / "a/curves.csv"), read_text(d / "b/curves.csv"));
   EXPECT_EQ(read_text(d / "a/model.bin"), read_text(d / "b/model.bin"));
-  const std::string summary = read_text(d / "a/summary.json");
-  const auto at = summary.find("\"eval_return_mean\": ");
-  ASSERT_NE(at, std::string::npos);
-  const std::string last = summary.substr(at + 20, summary.find(',', at) - at - 20);
+  const std::string last = summary_value(d / "a", "metrics.eval_return_mean");
+  ASSERT_NE(last, "");
   const MarlRun eval = run_marl(cwd.path(), "eval a");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.out.rfind("eval: greedy return " + last + " +- ", 0), 0u)
       << eval.out << " vs " << last;
+  // eval.json holds the same evaluation as the run's last, under summary.json's names.
+  for (const char* key :
+       {"return_mean", "return_std", "discounted_return_mean", "episodes", "terminated_fraction"}) {
+    EXPECT_EQ(testing::json_value(d / "a/eval.json", key),
+              summary_value(d / "a", std::string("metrics.eval_") + key))
+        << key << "\n"
+        << read_text(d / "a/eval.json");
+  }
   const MarlRun other = run_marl(cwd.path(), "eval a --episodes 3");
   EXPECT_NE(other.out.find("over 3 episodes"), std::string::npos) << other.out;
   const MarlRun no_run = run_marl(cwd.path(), "eval nowhere");
@@ -249,10 +258,8 @@ int runs_at_one(const fs::path& d, const std::string& args, int seeds, const std
 
 // The last evaluation's return as summary.json writes it.
 std::string last_eval_return(const fs::path& run) {
-  const std::string summary = read_text(run / "summary.json");
-  const auto at = summary.find("\"eval_return_mean\": ");
-  if (at == std::string::npos) return "(none)";
-  return summary.substr(at + 20, summary.find(',', at) - at - 20);
+  const std::string value = summary_value(run, "metrics.eval_return_mean");
+  return value.empty() ? "(none)" : value;
 }
 
 // Each of `refused` (arguments, the message expected) exits 2 with one line naming the key.
@@ -427,9 +434,20 @@ TEST(Cli, NoReferenceSolvesNoOptimum) {
   const std::string summary = read_text(cwd.path() / "run/summary.json");
   EXPECT_EQ(summary.find("optimal_value"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("policy_value"), std::string::npos) << summary;
-  const auto at = summary.find("\"planned_bytes\": ");
-  ASSERT_NE(at, std::string::npos) << summary;
-  EXPECT_LT(std::stod(summary.substr(at + 17)), 100e6) << "the exact solution was planned";
+  EXPECT_LT(summary_number(cwd.path() / "run", "memory.planned_bytes"), 100e6)
+      << "the exact solution was planned (or no plan in summary.json)";
+  // Nothing to judge: neither converged nor not (they used to read false and "not converged").
+  EXPECT_EQ(summary_value(cwd.path() / "run", "metrics.converged"), "") << summary;
+  EXPECT_EQ(summary_value(cwd.path() / "run", "metrics.steps_to_convergence"), "") << summary;
+  // Judged and short of the optimum: converged false, and no steps_to_convergence (a number
+  // where there is one, never a string).
+  const std::string short_run = (source_dir() / "configs/dqn_gridworld.yaml").string() +
+                                " algorithm.total_steps=200 algorithm.learning_starts=100 "
+                                "evaluation.every=200 evaluation.episodes=2 --quiet --out judged";
+  ASSERT_EQ(run_marl(cwd.path(), short_run).exit_code, 0);
+  EXPECT_EQ(summary_value(cwd.path() / "judged", "metrics.converged"), "false");
+  EXPECT_EQ(summary_value(cwd.path() / "judged", "metrics.steps_to_convergence"), "");
+  EXPECT_NE(summary_value(cwd.path() / "judged", "metrics.optimal_value"), "");
 }
 
 // The actor-critic's entropy bonus annealed from 0.5 to 0 on PST: the policy's entropy, held up
@@ -489,6 +507,60 @@ TEST(Cli, PolicyGradientTrainsOnCreditAndReportsTheTeamReward) {
 
 // evaluation.video replays the saved policy into an MJPG file and a PNG after the run; eval
 // --video does the same for a saved run, and the same run gives the same bytes.
+// A budget cut short keeps the config's long epsilon schedule, and a step learner's evaluation
+// every few steps outweighs its training (a planner's config run by dqn): both run, each with
+// one warning line naming the file, line and key, on stderr and in summary.json; the shipped
+// budget warns of nothing.
+TEST(Cli, ShortenedSchedulesAndHeavyEvaluationsAreWarnedOf) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string config = (source_dir() / "configs/dqn_gridworld.yaml").string();
+  const MarlRun cut = run_marl(d, config + " algorithm.total_steps=1000 evaluation.every=5 " +
+                                      "evaluation.episodes=10 --quiet --out cut");
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  const std::string schedule =
+      config +
+      ":15:24: warning: algorithm.epsilon_decay_steps: 5000 is longer than the run "
+      "(algorithm.total_steps 1000): epsilon ends at 0.81, not at epsilon_end 0.05";
+  const std::string evaluations =
+      "command line override 'evaluation.every=5': warning: evaluation.every: 5 environment "
+      "steps (what it counts for dqn) between evaluations of 10 episodes each: the evaluations "
+      "take more environment steps than the training; raise it (the step learners' shipped "
+      "configs use thousands)";
+  EXPECT_EQ(cut.err, schedule + "\n" + evaluations + "\n");
+  EXPECT_EQ(summary_value(d / "cut", "warnings"), schedule + "\\n" + evaluations);
+  const MarlRun shipped = run_marl(d, config + " algorithm.total_steps=5000 --quiet --out full");
+  ASSERT_EQ(shipped.exit_code, 0) << shipped.err;
+  EXPECT_EQ(shipped.err, "");
+  EXPECT_EQ(summary_value(d / "full", "warnings"), "");
+}
+
+// eval --episodes N --trajectory records all N episodes (it used to record the config's
+// trajectory_episodes, 1, whatever N was); without --episodes, the config's number.
+TEST(Cli, EvalEpisodesAreTheEpisodesItRecords) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  ASSERT_EQ(run_marl(d, (source_dir() / "configs/uav_team4_patrol.yaml").string() +
+                            " environment.max_decisions=3 evaluation.episodes=1 --quiet --out run")
+                .exit_code,
+            0);
+  const auto recorded_episodes = [&] {
+    std::istringstream lines(read_text(d / "run/eval.trajectory.jsonl"));
+    std::set<int> episodes;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.starts_with("[\"frame\", ")) episodes.insert(std::stoi(line.substr(10)));
+    }
+    return episodes;
+  };
+  const MarlRun two = run_marl(d, "eval run --episodes 2 --trajectory");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(recorded_episodes(), (std::set<int>{0, 1}));
+  EXPECT_EQ(testing::json_value(d / "run/eval.json", "episodes"), "2");
+  const MarlRun configured = run_marl(d, "eval run --trajectory");
+  ASSERT_EQ(configured.exit_code, 0) << configured.err;
+  EXPECT_EQ(recorded_episodes(), (std::set<int>{0}));
+}
+
 TEST(Cli, VideoOfTheEvaluationAndOfASavedRun) {
   TempDir cwd;
   const std::string config = (source_dir() / "configs/uav_team_patrol.yaml").string();
@@ -864,6 +936,49 @@ TEST(Cli, ProgressFollowsTheOutput) {
   const std::string screen = read_text(tty);
   EXPECT_NE(screen.find("\r\033[Ktbvi "), std::string::npos) << screen.substr(0, 300);
   EXPECT_EQ(screen.find("progress: "), std::string::npos);
+}
+
+// A step learner's progress comes on the timer, not only at its evaluations (it used to print
+// only there): with one evaluation at the end, --progress-interval 0 gives a line per step in a
+// pipe, with no "eval" before there is one; on a terminal (script(1)) the line is redrawn every
+// 0.1 s while the run goes on.
+TEST(Cli, StepLearnersShowProgressBetweenEvaluations) {
+  TempDir cwd;
+  const std::string config = (source_dir() / "configs/dqn_gridworld.yaml").string() +
+                             " algorithm.learning_starts=100 evaluation.episodes=2";
+  const MarlRun plain =
+      run_marl(cwd.path(), config + " algorithm.total_steps=2000 evaluation.every=2000 --out a " +
+                               "--progress-interval 0");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  std::istringstream lines(plain.out);
+  int progress_lines = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.starts_with("progress: dqn ")) continue;
+    ++progress_lines;
+    if (line.starts_with("progress: dqn 1999/2000 ")) {
+      EXPECT_EQ(line.find(" eval "), std::string::npos) << line;
+    }
+  }
+  EXPECT_GE(progress_lines, 2000) << plain.out.substr(0, 500);
+  EXPECT_NE(plain.out.find("progress: dqn 2000/2000 (100.0%)"), std::string::npos);
+
+  // Long enough for several redraws (a tenth of a second apart) in Release, and more under the
+  // sanitizers, which run it slower.
+  const std::string steps = kSanitized ? "5000" : "50000";
+  const std::string tty = cwd.path().string() + "/tty.txt";
+  const std::string command = "script -qfc \"'" + std::string(MARL_RUN_BINARY) + "' " + config +
+                              " algorithm.total_steps=" + steps + " evaluation.every=" + steps +
+                              " --out " + cwd.path().string() + "/b --progress-interval 0\" " +
+                              tty + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string screen = read_text(tty);
+  int redraws_before_the_end = 0;
+  for (auto at = screen.find("\r\033[Kdqn "); at != std::string::npos;
+       at = screen.find("\r\033[Kdqn ", at + 1)) {
+    const std::string line = screen.substr(at, screen.find('\r', at + 1) - at);
+    if (line.find("/" + steps + " (100.0%)") == std::string::npos) ++redraws_before_the_end;
+  }
+  EXPECT_GE(redraws_before_the_end, 2) << screen.substr(0, 400);
 }
 
 TEST(Cli, ListShowsEveryComponentWithDefaults) {

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ using testing::read_text;
 using testing::run_marl;
 using testing::shell;
 using testing::source_dir;
+using testing::summary_number;
+using testing::summary_value;
 using testing::TempDir;
 
 std::string config(const std::string& name) {
@@ -37,24 +40,22 @@ bool one_line(const std::string& text) {
   return !text.empty() && text.find('\n') == text.size() - 1;
 }
 
+// `text` without its lines that are warnings ("file:line:col: warning: ...").
+std::string without_warnings(const std::string& text) {
+  std::istringstream lines(text);
+  std::string kept;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(": warning: ") == std::string::npos) kept += line + "\n";
+  }
+  return kept;
+}
+
 // marl-run under bash, after `setup` (ulimit, trap), in `cwd`; its exit code. Its stderr goes
 // through a pipe to `name`.err, so that a file size limit does not silence it too.
 int limited_run(const fs::path& cwd, const std::string& setup, const std::string& args,
                 const std::string& name) {
   return shell(cwd, "bash -c \"set -o pipefail; (" + setup + "; exec '" + MARL_RUN_BINARY + "' " +
                         args + ") 2>&1 > /dev/null | cat > " + name + ".err\"");
-}
-
-// The value of a top-level scalar of summary.json (our writer puts one key per line).
-std::string summary_value(const fs::path& run_dir, const std::string& key) {
-  const std::string text = read_text(run_dir / "summary.json");
-  const auto at = text.find("\n  \"" + key + "\": ");
-  if (at == std::string::npos) return "";
-  const auto begin = at + key.size() + 7;
-  std::string value = text.substr(begin, text.find('\n', begin) - begin);
-  if (value.ends_with(",")) value.pop_back();
-  if (value.size() >= 2 && value.front() == '"') value = value.substr(1, value.size() - 2);
-  return value;
 }
 
 // Every learner stops at the first non-finite loss, value or parameter: exit 1, one line on
@@ -87,7 +88,8 @@ TEST(Failures, DivergenceStopsTheRunAndKeepsItsCurve) {
   for (const auto& [name, args] : runs) {
     const MarlRun r = run_marl(cwd.path(), args + " --quiet --out " + name);
     EXPECT_EQ(r.exit_code, 1) << name << ": " << r.err;
-    EXPECT_TRUE(one_line(r.err)) << name << ": " << r.err;
+    // One line for the divergence, after the run's warnings (these runs shorten the budget).
+    EXPECT_TRUE(one_line(without_warnings(r.err))) << name << ": " << r.err;
     EXPECT_NE(r.err.find("marl-run: the run diverged at "), std::string::npos) << r.err;
     const fs::path dir = cwd.path() / name;
     EXPECT_EQ(summary_value(dir, "status"), "diverged") << name;
@@ -115,14 +117,10 @@ TEST(Failures, DivergenceStopsTheRunAndKeepsItsCurve) {
     const std::string curve = read_text(cwd.path() / name / "curves.csv");
     EXPECT_EQ(curve.find("inf"), std::string::npos) << name << ": " << curve;
     EXPECT_EQ(curve.find("nan"), std::string::npos) << name << ": " << curve;
-    const std::string summary = read_text(cwd.path() / name / "summary.json");
-    const auto number = [&](const std::string& key) {
-      const auto at = summary.find("\"" + key + "\": ");
-      return at == std::string::npos ? std::nan("")
-                                     : std::stod(summary.substr(at + key.size() + 4));
-    };
-    EXPECT_GT(number("eval_return_mean"), 9e307) << name << ": " << summary;
-    EXPECT_GT(number("eval_return_std"), 0) << name << ": " << summary;
+    const fs::path dir = cwd.path() / name;
+    const std::string summary = read_text(dir / "summary.json");
+    EXPECT_GT(summary_number(dir, "metrics.eval_return_mean"), 9e307) << name << ": " << summary;
+    EXPECT_GT(summary_number(dir, "metrics.eval_return_std"), 0) << name << ": " << summary;
   }
 }
 
@@ -420,16 +418,12 @@ TEST(Failures, TheMeasuredPeakStaysWithinTheMemoryEstimate) {
                                  ? "env ASAN_OPTIONS=\"${ASAN_OPTIONS}:quarantine_size_mb=0\" '" +
                                        std::string(MARL_RUN_BINARY) + "' "
                                  : "'" + std::string(MARL_RUN_BINARY) + "' ";
-  const auto number = [&](const fs::path& run, const std::string& key) {
-    const std::string text = read_text(run / "summary.json");
-    const auto at = text.find("\"" + key + "\": ");
-    return at == std::string::npos ? -1.0 : std::stod(text.substr(at + key.size() + 4));
-  };
   const auto run = [&](const std::string& name, const std::string& args) {
     const int rc = shell(d, prefix + args + " experiment.checkpoint_seconds=0 --quiet --out " +
                                 name + " > /dev/null 2> " + name + ".err");
     EXPECT_EQ(rc, 0) << name << ": " << read_text(d / (name + ".err"));
-    return std::pair{number(d / name, "planned_bytes"), number(d / name, "peak_resident_bytes")};
+    return std::pair{summary_number(d / name, "memory.planned_bytes"),
+                     summary_number(d / name, "memory.peak_resident_bytes")};
   };
   const std::string short_dqn =
       " algorithm.total_steps=200 algorithm.learning_starts=150 evaluation.every=200 "

@@ -65,6 +65,21 @@ class PlotTest(unittest.TestCase):
         self.assertIn("1 of 2 |", md)
         self.assertIn("Student t", md)
 
+    def test_runs_without_a_reference_are_neither_converged_nor_not(self):
+        # A scripted baseline or a UAV mission writes no "converged" (there is nothing to judge):
+        # its group says so instead of counting it as not converged.
+        for seed in range(2):
+            make_run(self.dir / "fixed" / f"seed={seed}", config(0.7),
+                     [(1, -3.0), (3, -2.0)], COLUMNS, {})
+        out = self.dir / "plots" / "fixed"
+        r = run_script("plot.py", self.dir / "fixed", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = out.with_suffix(".md").read_text()
+        self.assertIn("| no reference |", md)
+        self.assertNotIn(" of 2 |", md)
+        row = self.read_table(out)["all runs"]
+        self.assertEqual(row["not_converged"], "")
+
     def test_bootstrap_interval_is_inside_the_data(self):
         out = self.dir / "b"
         r = run_script("plot.py", self.dir / "sweep" / "g9", "--ci", "bootstrap", "--out", out)
