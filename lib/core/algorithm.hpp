@@ -181,7 +181,8 @@ std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path,
 
 /// One greedy evaluation's statistics, named once for summary.json (with an eval_ prefix) and
 /// eval.json (without): return_mean, return_std, discounted_return_mean, episodes,
-/// terminated_fraction, and return_mean_agent<i> per agent where there are several.
+/// terminated_fraction, and each agent's own return (return_mean_agent0, return_mean_agent1, ...)
+/// where there are several.
 std::vector<std::pair<std::string, Value>> evaluation_fields(const ReturnStats& stats);
 
 /// The final greedy evaluation as summary metrics: evaluation_fields with the eval_ prefix.

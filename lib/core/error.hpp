@@ -51,11 +51,14 @@ void warn(const SourceLocation& where, const std::string& key, const std::string
 /// line, its error), then written to its stream as they come.
 class ScopedWarnings {
  public:
+  /// Installs this collector: marl::warn adds to it until it is destroyed.
   ScopedWarnings();
   ~ScopedWarnings();
   ScopedWarnings(const ScopedWarnings&) = delete;
   ScopedWarnings& operator=(const ScopedWarnings&) = delete;
+  /// The distinct warning lines so far, in the order they came.
   const std::vector<std::string>& lines() const { return lines_; }
+  /// One formatted warning line; a repeat of an earlier line is dropped.
   void add(const std::string& line);
   /// Writes the warnings so far to `out`, and every later one as it comes.
   void echo(std::ostream& out);
