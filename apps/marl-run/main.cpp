@@ -40,8 +40,8 @@ summary.json and the algorithm's own files.
                   evaluation.episodes or N episodes; writes RUN_DIR/eval.json (the names of
                   summary.json's eval_ metrics); --video also writes RUN_DIR/eval.avi (MJPG)
                   and eval.png; --trajectory RUN_DIR/eval.trajectory.jsonl, the flight the
-                  3-D viewer shows (uav_team); both record N episodes where --episodes is
-                  given, else the config's video_episodes and trajectory_episodes
+                  3-D viewer shows (uav_team), of N episodes where --episodes is given, else
+                  of the config's trajectory_episodes
   resume RUN_DIR  continue a killed run from its last checkpoint (every learner writes one
                   every experiment.checkpoint_seconds, default 300, or
                   experiment.checkpoint_every units; the baseline learns nothing and writes

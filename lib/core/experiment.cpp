@@ -686,7 +686,8 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
         spec.evaluation.episodes >= spec.evaluation.every) {
       spec.evaluation_params.warn(
           "every",
-          std::to_string(spec.evaluation.every) + " environment steps (what it counts for " +
+          std::to_string(spec.evaluation.every) + " environment step" +
+              (spec.evaluation.every == 1 ? "" : "s") + " (what it counts for " +
               spec.algorithm.type + ") between evaluations of " +
               std::to_string(spec.evaluation.episodes) +
               " episodes each: the evaluations take more environment steps than the training; "
@@ -928,9 +929,10 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   std::unique_ptr<Algorithm> algorithm = algo_entry.build(
       spec.algorithm.params, AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
   const int n = episodes.value_or(spec.evaluation.episodes);
-  // --episodes N records N episodes; without it, the config's trajectory_episodes and
-  // video_episodes of the evaluation's episodes.
-  const auto recorded = [&](int configured) { return episodes ? n : std::min(n, configured); };
+  // --episodes N records N episodes of trajectory; without it, the config's trajectory_episodes
+  // of the evaluation's. A video keeps the config's video_episodes (a long evaluation for its
+  // statistics should not make a video of every episode).
+  const int trajectory_episodes = episodes ? n : std::min(n, spec.evaluation.trajectory_episodes);
   const SourceLocation config_where{(run_dir / "config.resolved.yaml").string(), 0, 0};
   if (trajectory) check_trajectory(spec, *env, *algorithm, config_where);
   if (video) check_video(spec, *env, *algorithm, config_where);
@@ -941,12 +943,12 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   ReturnStats stats;
   if (trajectory) {
     stats = record_trajectory(spec, *env, *algorithm, run_dir, run_dir / "eval.trajectory.jsonl",
-                              recorded(spec.evaluation.trajectory_episodes), n);
+                              trajectory_episodes, n);
   }
   if (video) {
     const VideoRequest request{run_dir / "eval.avi", run_dir / "eval.png",
                                spec.evaluation.frame_size,
-                               recorded(spec.evaluation.video_episodes)};
+                               std::min(n, spec.evaluation.video_episodes)};
     EnvironmentHooks::global().video_recorder()(
         *env, request, [&](Environment& recording) { stats = evaluate(recording); });
   }

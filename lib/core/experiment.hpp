@@ -97,8 +97,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
 /// no run, a run whose summary.json does not say it completed, a file the run wrote that is gone,
 /// is no longer a regular file or whose size and checksum changed, and a run without a model.
 /// Writes eval.json (the run's seed, evaluation_fields and steps_mean). `video` also writes
-/// eval.avi and eval.png, `trajectory` eval.trajectory.jsonl: the first `episodes` episodes where
-/// `episodes` is given, else the first evaluation.video_episodes or trajectory_episodes.
+/// eval.avi and eval.png (the first evaluation.video_episodes episodes), `trajectory`
+/// eval.trajectory.jsonl: the first `episodes` episodes where `episodes` is given, else the
+/// first evaluation.trajectory_episodes.
 ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
                                bool video = false, bool trajectory = false);
 
