@@ -47,7 +47,12 @@ double heading(const Mat3& rotation) {
 }
 
 double wrap_angle(double a) {
-  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
+  constexpr double turn = 2 * std::numbers::pi;
+  a += std::numbers::pi;
+  // fmod's exact remainder without the call: nothing to take off within a turn, one exact
+  // subtraction (Sterbenz) within two.
+  if (std::abs(a) >= turn)
+    a = std::abs(a) < 2 * turn ? a - std::copysign(turn, a) : std::fmod(a, turn);
   if (a <= 0) a += 2 * std::numbers::pi;
   return a - std::numbers::pi;
 }

@@ -159,6 +159,7 @@ UavTeam::UavTeam(std::shared_ptr<const UavTeamModel> model)
   age_of_steps_.assign(1, 0.0);
   view_box_.assign(n, kNoBox);
   sensed_at_.assign(n, Vec3::Zero());
+  sensed_margin_.assign(n, 0.0);
   sensed_valid_.assign(n, 0);
   sighted_.resize(n);
   in_view_.assign(n * cells, 0);
@@ -262,7 +263,8 @@ void UavTeam::sense(bool advance, Rng& rng) {
     const Vec3& p = world_.body(i).position;
     std::vector<int>& sighted = sighted_[ui];
     double& refreshed = refreshed_[ui];
-    if (sensed_valid_[ui] && p == sensed_at_[ui]) {
+    const double moved_squared = (p.head<2>() - sensed_at_[ui].head<2>()).squaredNorm();
+    if (sensed_valid_[ui] && moved_squared < sensed_margin_[ui] * sensed_margin_[ui]) {
       for (int c : sighted) {
         long long& seen = seen_[static_cast<std::size_t>(c)];
         refreshed += age_since(seen);
@@ -284,11 +286,17 @@ void UavTeam::sense(bool advance, Rng& rng) {
     const auto [col_lo, col_hi] = span(p.x(), d.cols);
     // Cells that left the footprint end their pass.
     end_passes_outside(i, {row_lo, row_hi, col_lo, col_hi});
+    // The cells outside the box are more than a cell beyond the footprint, so within a cell's
+    // move only the box's cells can cross its edge, each no sooner than its centre's distance
+    // from the edge. The guard, far above the rounding of the test below (about 1e-10 m here),
+    // keeps every centre the far side of the edge it was on.
+    double margin = d.cell_size;
     for (int row = row_lo; row <= row_hi; ++row) {
       for (int col = col_lo; col <= col_hi; ++col) {
         const std::size_t c = cell(row, col);
         const Vec3 centre = model_->cell_centre(row, col);
         const double dx = centre.x() - p.x(), dy = centre.y() - p.y();
+        margin = std::min(margin, std::abs(std::sqrt(dx * dx + dy * dy) - d.sensor_radius));
         if (dx * dx + dy * dy > r2) {
           in_view[c] = 0;
           continue;
@@ -306,6 +314,7 @@ void UavTeam::sense(bool advance, Rng& rng) {
         }
       }
     }
+    sensed_margin_[ui] = std::max(0.0, margin - 1e-6);
   }
 }
 
@@ -437,7 +446,9 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
     }
     sense(true, rng);
     if ((k + 1) % model_->physics_steps_per_exchange() == 0) exchange(rng);
-    if (std::fmod(world_.time() + 0.5 * dt, 1.0) < dt) {
+    // fmod(t, 1) for t >= 0 is exactly t - floor(t), and a fraction of the libm call's cost.
+    const double t = world_.time() + 0.5 * dt;
+    if (t - std::floor(t) < dt) {
       for (int i = 0; i < n; ++i) {
         auto& trail = trails_[static_cast<std::size_t>(i)];
         trail.push_back(world_.body(i).position);

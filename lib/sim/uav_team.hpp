@@ -248,10 +248,13 @@ class UavTeam final : public Environment {
   /// Per vehicle, the rows and columns (row_lo, row_hi, col_lo, col_hi) of the last footprint's
   /// bounding box: no cell outside it is in view.
   std::vector<std::array<int, 4>> view_box_;
-  // Per vehicle, where its footprint was last computed and the cells it then saw (in view and
-  // detected): a vehicle that has not moved since (a rotorcraft between its own physics steps)
-  // sees the same cells and draws nothing, so sense() only marks them again.
+  // Per vehicle, where its footprint was last computed, how far it may move horizontally from
+  // there before some cell centre could cross the footprint's edge, and the cells it then saw (in
+  // view and detected): a vehicle that has moved less than that (a rotorcraft between its own
+  // physics steps has not moved at all) sees the same cells and draws nothing, so sense() only
+  // marks them again.
   std::vector<Vec3> sensed_at_;
+  std::vector<double> sensed_margin_;
   std::vector<std::uint8_t> sensed_valid_;
   std::vector<std::vector<int>> sighted_;
   std::vector<long long> merged_;  ///< exchange(): one group's beliefs

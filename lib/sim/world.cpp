@@ -3,6 +3,7 @@
 #include "sim/free_body.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace marl::sim {
@@ -41,6 +42,8 @@ World::World(std::shared_ptr<const TeamModel> model) : model_(std::move(model)) 
   energy_.assign(n, 0.0);
   used_.assign(n, 0.0);
   crash_.assign(n, Crash::None);
+  steps_left_.assign(n, 1);
+  due_.assign(n, 1);
 }
 
 World::~World() = default;
@@ -60,15 +63,15 @@ void World::reset(std::span<const BodyState> starts) {
     energy_[i] = v->energy_capacity;
     used_[i] = 0;
     crash_[i] = Crash::None;
+    steps_left_[i] = span(i);
   }
   time_ = 0;
-  steps_ = 0;
   read_bodies(true);
 }
 
 void World::read_bodies(bool all) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    if (!all && steps_ % span(i) != 0) continue;  // not moved since its last step
+    if (!all && !due_[i]) continue;  // not moved since its last step
     const FreeBody& b = free_bodies_[i];
     const dReal* p = b.position;
     const dReal* v = b.velocity;
@@ -104,9 +107,12 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
   }
   const std::size_t n = bodies_.size();
   // A vehicle steps on the world step that ends its span, from the state at the span's start.
-  const auto steps_now = [&](std::size_t i) { return (steps_ + 1) % span(i) == 0; };
   for (std::size_t i = 0; i < n; ++i) {
-    if (crash_[i] != Crash::None || !steps_now(i)) continue;
+    due_[i] = --steps_left_[i] == 0;
+    if (due_[i]) steps_left_[i] = span(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (crash_[i] != Crash::None || !due_[i]) continue;
     const double dt = span(i) * model_->physics_dt;
     Wrench w = dynamics_[i]->step(bodies_[i], wind.empty() ? Vec3::Zero() : wind[i], goals[i], dt);
     if (energy_[i] <= 0) w = Wrench{};  // an empty tank produces nothing
@@ -115,19 +121,14 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
     b.add_relative_torque(w.torque);
     energy_[i] = std::max(0.0, energy_[i] - w.power * dt);
     used_[i] += w.power * dt;
+    // Bodies never touch, so each is stepped alone, as ODE steps each of a world's islands.
+    b.step(dt, -kGravity);
   }
-  // Bodies never touch, so each is stepped alone, as ODE steps each of a world's islands.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (crash_[i] == Crash::None && steps_now(i)) {
-      free_bodies_[i].step(span(i) * model_->physics_dt, -kGravity);
-    }
-  }
-  ++steps_;
   time_ += model_->physics_dt;
   read_bodies(false);
 
   for (std::size_t i = 0; i < n; ++i) {
-    if (crash_[i] != Crash::None || (steps_ % span(i)) != 0) continue;
+    if (crash_[i] != Crash::None || !due_[i]) continue;
     const double dt = span(i) * model_->physics_dt;
     const VehicleModel& v = model_->vehicles[i];
     const BodyState& s = bodies_[i];
@@ -151,11 +152,18 @@ void World::step(std::span<const Goal> goals, std::span<const Vec3> wind) {
       crash_[i] = Crash::Energy;
     }
   }
+  // A distance is at least each of its components' magnitudes (the rounded sum of squares is
+  // monotone and sqrt(fl(x * x)) is |x|), so a pair apart by the radius along any axis is
+  // passed over without the norm, to the same verdict.
+  const double radius = model_->safety_radius;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      if ((bodies_[i].position - bodies_[j].position).norm() < model_->safety_radius) {
-        crash_[i] = crash_[j] = Crash::Collision;
+      const Vec3 apart = bodies_[i].position - bodies_[j].position;
+      if (std::abs(apart.x()) >= radius || std::abs(apart.y()) >= radius ||
+          std::abs(apart.z()) >= radius) {
+        continue;
       }
+      if (apart.norm() < radius) crash_[i] = crash_[j] = Crash::Collision;
     }
   }
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -79,7 +80,10 @@ class World {
   std::vector<double> energy_, used_;
   std::vector<Crash> crash_;
   double time_ = 0;
-  long long steps_ = 0;  ///< world steps since reset
+  // Per vehicle, the world steps left until its span ends, and whether it ended at the last
+  // step: (steps + 1) % span == 0 without a division per vehicle, step and use.
+  std::vector<int> steps_left_;
+  std::vector<std::uint8_t> due_;
 };
 
 }  // namespace marl::sim

@@ -256,6 +256,54 @@ TEST(UavTeam, AgesGrowAndThePatrolSeesEveryCell) {
   for (int c = 0; c < 9; ++c) EXPECT_GE(last_seen[static_cast<std::size_t>(c)], 0) << "cell " << c;
 }
 
+// The sensing reuses a footprint while its vehicle is too close to where it was computed for any
+// cell centre to have crossed the edge; at every physics step the cells seen must still be
+// exactly those whose centres some vehicle's footprint covers, by the distance test afresh.
+TEST(UavTeam, TheCellsSeenAreThoseUnderAFootprintAtEveryPhysicsStep) {
+  UavTeamDef d;
+  d.team = {"multirotor", "helicopter", "fixed_wing", "multirotor"};
+  d.rows = 10;
+  d.cols = 10;
+  d.cell_size = 100;
+  d.sensor_radius = 60;
+  d.decision_seconds = 10;
+  d.max_decisions = 40;
+  d.start_jitter = 10;
+  UavTeam env(std::make_shared<const UavTeamModel>(d));
+  long long checked = 0, entered = 0, mismatches = 0;
+  std::vector<std::uint8_t> covered_before(100, 0);
+  env.set_physics_observer([&](const UavTeam& e) {
+    for (int row = 0; row < d.rows; ++row) {
+      for (int col = 0; col < d.cols; ++col) {
+        const double cx = (col + 0.5) * d.cell_size, cy = (row + 0.5) * d.cell_size;
+        bool covered = false;
+        for (int i = 0; i < e.num_agents(); ++i) {
+          const Vec3& p = e.world().body(i).position;
+          const double dx = cx - p.x(), dy = cy - p.y();
+          covered |= dx * dx + dy * dy <= d.sensor_radius * d.sensor_radius;
+        }
+        const auto c = static_cast<std::size_t>(row * d.cols + col);
+        entered += covered && !covered_before[c];
+        covered_before[c] = covered;
+        mismatches += covered != (e.age(row, col) == 0);
+        ++checked;
+      }
+    }
+  });
+  Rng rng(3), detours(4);
+  env.reset(rng);
+  std::vector<int> action(4);
+  std::vector<double> rewards(4);
+  for (int k = 0; k < d.max_decisions && !env.world().any_crash(); ++k) {
+    env.heuristic_action(action);
+    if (k % 3 == 2) action[2] = static_cast<int>(detours.below(UavTeam::kBase));
+    env.step(action, rewards, rng);
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(checked, 1000000);
+  EXPECT_GT(entered, 150) << "too few cells entered a footprint for the test to mean anything";
+}
+
 // A vehicle over one cell for a decision keeps resetting its age, one physics step at a time:
 // its credit with a horizon of one decision is the fall in the mean age it caused (that cell
 // 10 s younger than it would be: 10 s / 9 cells / 10 s per decision), less its energy.

@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
+#include <vector>
+
+#include "core/rng.hpp"
 
 #include "sim/attitude.hpp"
 #include "sim/fixed_wing.hpp"
@@ -235,6 +239,40 @@ TEST(World, FixedWingTouchingTheGroundCrashes) {
   const Goal below{Vec3(2000, 0, -100), 0};
   for (int k = 0; k < 10000 && !w.any_crash(); ++k) w.step({&below, 1});
   EXPECT_EQ(w.crash(0), Crash::Ground);
+}
+
+// wrap_angle takes fmod's remainder by a subtraction where it can: the same bits as the call.
+TEST(Attitude, WrapAngleIsFmodsRemainderToTheBit) {
+  const auto by_fmod = [](double a) {
+    a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
+    if (a <= 0) a += 2 * std::numbers::pi;
+    return a - std::numbers::pi;
+  };
+  std::vector<double> angles = {0.0,
+                                -0.0,
+                                std::numbers::pi,
+                                -std::numbers::pi,
+                                3 * std::numbers::pi,
+                                -3 * std::numbers::pi,
+                                2 * std::numbers::pi,
+                                -2 * std::numbers::pi,
+                                5 * std::numbers::pi,
+                                -5 * std::numbers::pi,
+                                1e300,
+                                -1e300,
+                                std::nextafter(std::numbers::pi, 0.0),
+                                std::nextafter(3 * std::numbers::pi, 0.0),
+                                std::nextafter(3 * std::numbers::pi, 10.0),
+                                4.9e-324};
+  Rng rng(1);
+  for (int k = 0; k < 200000; ++k) angles.push_back((rng.uniform() - 0.5) * 40);
+  for (int k = 0; k < 2000; ++k) angles.push_back(std::ldexp(rng.uniform() - 0.5, k % 60));
+  for (double a : angles) {
+    const double got = wrap_angle(a), want = by_fmod(a);
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << a << ": " << got << " against " << want;
+  }
+  EXPECT_TRUE(std::isnan(wrap_angle(std::nan(""))));
+  EXPECT_TRUE(std::isnan(wrap_angle(INFINITY)));
 }
 
 }  // namespace
