@@ -78,7 +78,8 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team",
           "uav_area10_pg_gru", "uav_area10_pg_comm", "uav_area10_vdn_gru", "uav_area10_vdn_comm",
           "rendezvous4_vdn",
-          "rendezvous4_pg"] + MISSION_SWEEPS
+          "rendezvous4_pg", "uav_area10_n2_state_value_long",
+          "uav_area10_n2_credit_long"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -821,6 +822,74 @@ gain about 150 and beat the patrol on every seed, and with links of 200 m the de
 within about 1% of -594, the return estimated for an evenly phased sweep (the patrol's
 boustrophedon with the vehicles spread evenly along it and no deadhead lap; not built as a
 policy).
+"""
+
+
+def section_mission_n2(out):
+    """Two vehicles with ten times the budget: beside the patrol and the closed route."""
+    def ret(r):
+        return r["metrics"]["eval_return_mean"]
+
+    def of_n2(name, policy_key, policy):
+        return next(g for g in sweep_groups(out, name).values()
+                    if len(g[0]["config"]["environment"]["team"].split(",")) == 2
+                    and g[0]["config"][policy_key[0]][policy_key[1]] == policy)
+    patrol = of_n2("uav_area10_baselines", ("algorithm", "policy"), "heuristic")
+    cycle = of_n2("uav_area10_cycle", ("environment", "patrol"), "cycle")
+    patrol_mean = float(np.mean([ret(r) for r in patrol]))
+    cycle_mean = float(np.mean([ret(r) for r in cycle]))
+    rows, curve_rows, verdicts, moves = [], [], [], []
+    for sweep, name in (("uav_area10_n2_state_value_long", "vdn with V(s)"),
+                        ("uav_area10_n2_credit_long", "iql on credit")):
+        g = next(iter(sweep_groups(out, sweep).values()))
+        values = [ret(r) for r in g]
+        over_patrol = sum(v > patrol_mean for v in values)
+        over_cycle = sum(v > cycle_mean for v in values)
+        verdicts.append(f"{name} {over_patrol} of {len(g)} above the patrol and {over_cycle} of "
+                        f"{len(g)} above the closed route")
+        rows.append(f"| {name} | {intc(g[0]['config']['algorithm']['total_steps'])} | "
+                    f"{ci(values)[0]} | {', '.join(f'{v:.1f}' for v in values)} | "
+                    f"{over_patrol} of {len(g)} | {over_cycle} of {len(g)} | "
+                    f"{np.mean([r['summary']['wall_time_s'] for r in g]):.0f} s |")
+        evaluated = [[row for row in r["rows"] if np.isfinite(float(row["eval_return_mean"]))]
+                     for r in g]
+        steps = [int(float(row["step"])) for row in evaluated[0]]
+        means = [np.mean([float(e[k]["eval_return_mean"]) for e in evaluated])
+                 for k in range(len(steps))]
+        curve_rows.append(f"| {name} | " + " | ".join(f"{m:.1f}" for m in means) + " |")
+        half = min(range(len(steps)), key=lambda k: abs(steps[k] - steps[-1] / 2))
+        moves.append(f"{means[-1] - means[half]:+.1f} for {name}")
+        header = "| learner | " + " | ".join(intc(step) for step in steps) + " |"
+    return f"""## Two vehicles over 10 x 10 cells: ten times the budget
+
+```sh
+scripts/sweep.py configs/sweeps/uav_area10_n2_state_value_long.yaml  # vdn with V(s), 300,000 decisions
+scripts/sweep.py configs/sweeps/uav_area10_n2_credit_long.yaml       # iql on credit, the same budget
+```
+
+At 30,000 decisions no learner beats the patrol with two vehicles (the mission section above).
+The two learners that beat it at n = 4 and 8, with ten times the budget, their schedules
+stretched in proportion (epsilon over the first 40%, the learning rate's decay over the run) and
+a replay memory of 100,000; every vehicle acts on its own feature vector and every return is the
+team reward, mean of the same 10 evaluation episodes per seed. The scripted patrol scores
+{patrol_mean:.1f}, the closed route {cycle_mean:.1f}:
+
+| learner | decisions | team return [95% t] | per seed | seeds above the patrol | seeds above the closed route | wall time |
+| --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+Mean evaluation return over the seeds along the run:
+
+{header}
+| --- |{" --- |" * len(steps)}
+{chr(10).join(curve_rows)}
+
+{"; ".join(verdicts)}. Over the second half of the budget the means moved by
+{" and ".join(moves)} (the seeds' spread is tens): a plateau, not the budget. Two vehicles over 100 cells is where the open-loop sweep is hardest to beat: each
+vehicle sees the believed ages of the 3 x 3 cells around it, so a policy that covers the area
+as evenly as a route does must remember or infer where it has not been for a long time, while
+with more vehicles the area left to each is smaller and the team-mates' positions tell it where
+the young cells are.
 """
 
 
@@ -1585,7 +1654,7 @@ def main(argv=None):
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
-                                 "memory", "mission_memory", "rendezvous4"],
+                                 "memory", "mission_memory", "rendezvous4", "mission_n2"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1608,6 +1677,9 @@ def main(argv=None):
             "mission_memory": ([], ["uav_area10_pg_comm", "uav_area10_pg_gru",
                                     "uav_area10_vdn_comm", "uav_area10_vdn_gru",
                                     "uav_area10_baselines"], lambda: section_mission_memory(out)),
+            "mission_n2": ([], ["uav_area10_baselines", "uav_area10_cycle",
+                                "uav_area10_n2_state_value_long", "uav_area10_n2_credit_long"],
+                           lambda: section_mission_n2(out)),
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
                         lambda: section_pst_gap(out)),
         }[args.section]
@@ -1645,7 +1717,7 @@ page and `docs/figures/`. Every number below comes from a run's
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
         section_pst_gap(out) + "\n" + section_mission_memory(out) + "\n" + \
-        section_rendezvous4(out)
+        section_rendezvous4(out) + "\n" + section_mission_n2(out)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0

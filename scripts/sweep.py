@@ -9,14 +9,19 @@ A sweep file (YAML):
       algorithm.gamma: [0.8, 0.95]
     groups:                       # keys that vary together (zipped, not crossed)
       - {environment.slip: [0.1, 0.2], evaluation.episodes: [100, 200]}
+    set:                          # fixed overrides of every run, not in the folder names
+      algorithm.total_steps: 50000
     seeds: [0, 1, 2]              # or a count: seeds: 3 means 0, 1, 2
     slurm: {partition: debug, time: "00:10:00", cpus_per_task: 1, mem: 1G}
 
 expands into one run folder per combination and seed,
 <out>/<key=value,...>/seed=N/ (out defaults to results/sweeps/<name>), and records the expansion
 in <out>/sweep.json. Each run's stdout and stderr go to <out>/logs/<combination>/seed=N.out/.err.
+--set KEY=VALUE (repeatable) adds to or replaces the file's fixed overrides; since they are not
+in the folder names, a sweep folder holds the runs of one set of them only, and another set is
+refused there (give it another --out).
 
-    scripts/sweep.py SWEEP.yaml [--out DIR] [--workers N]          # local, N parallel runs
+    scripts/sweep.py SWEEP.yaml [--out DIR] [--workers N] [--set KEY=VALUE ...]  # local
     scripts/sweep.py SWEEP.yaml --backend slurm [--wait] [--dry-run] [--partition P] ...
 
 A finished run (summary.json with status completed, or diverged: the same seed would diverge
@@ -47,7 +52,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import runs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-KNOWN_KEYS = {"name", "base", "grid", "groups", "seeds", "slurm"}
+KNOWN_KEYS = {"name", "base", "grid", "groups", "set", "seeds", "slurm"}
 SLURM_KEYS = {"partition", "time", "cpus_per_task", "mem", "extra"}
 
 
@@ -111,10 +116,18 @@ def load_sweep(path):
         seeds = list(range(seeds))
     if not isinstance(seeds, list) or not all(isinstance(s, int) and s >= 0 for s in seeds):
         fail(path, "seeds: expected a count or a list of non-negative integers")
+    fixed = spec.get("set") or {}
+    if not isinstance(fixed, dict):
+        fail(path, "set: expected a mapping of dotted keys to single values")
+    for key, value in fixed.items():
+        if isinstance(value, (list, dict)) or value is None:
+            fail(path, f"set.{key}: expected a single value (a key with several goes in grid)")
     keys = list(grid) + [k for g in groups for k in g]
     if len(keys) != len(set(keys)):
         fail(path, "a key appears more than once in grid and groups")
-    for key in keys:
+    for key in keys + list(fixed):
+        if key in fixed and key in keys:
+            fail(path, f"set.{key}: the key is also a grid or groups axis")
         if key.split(".")[-1] == "seed" or key == "experiment.seed":
             fail(path, f"{key}: seeds are given by 'seeds', never as a grid key")
     slurm = spec.get("slurm") or {}
@@ -128,6 +141,7 @@ def load_sweep(path):
         "base": str(base),
         "grid": grid,
         "groups": groups,
+        "set": {str(k): format_value(v) for k, v in fixed.items()},
         "seeds": seeds,
         "slurm": slurm,
     }
@@ -147,9 +161,18 @@ def expand(sweep):
     return combinations
 
 
+def fixed_overrides(sweep):
+    return [f"{k}={v}" for k, v in sweep["set"].items()]
+
+
 def plan_runs(sweep, out):
     runs = []
     for label, overrides in expand(sweep):
+        if len(label.encode()) > 255:
+            fail("sweep file", f"the run folder of combination {label[:80]}... would be named "
+                 f"by {len(label.encode())} bytes, and the filesystem allows 255: move the keys "
+                 "that do not vary to 'set', or give shorter values")
+        overrides = fixed_overrides(sweep) + overrides
         for seed in sweep["seeds"]:
             run_dir = out / label / f"seed={seed}"
             logs = out / "logs" / label
@@ -200,6 +223,20 @@ def prepare(run):
         shutil.rmtree(run_dir)
     run_dir.parent.mkdir(parents=True, exist_ok=True)
     Path(run["stdout"]).parent.mkdir(parents=True, exist_ok=True)
+
+
+def check_fixed_overrides(sweep, out):
+    """A sweep folder's finished runs are skipped by folder name, which the fixed overrides are
+    not part of: runs of other fixed overrides there would pass for this sweep's."""
+    try:
+        before = json.loads((out / "sweep.json").read_text())["sweep"].get("set", {})
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return
+    if before != sweep["set"]:
+        def show(fixed):
+            return ", ".join(f"{k}={v}" for k, v in fixed.items()) or "none"
+        fail("command line", f"{out} holds runs with the fixed overrides {show(before)}, not "
+             f"{show(sweep['set'])}: give these another --out")
 
 
 def write_expansion(sweep, out, runs):
@@ -362,11 +399,23 @@ def main(argv=None):
     parser.add_argument("--dry-run", action="store_true", help="slurm: print the batch script")
     parser.add_argument("--wait", action="store_true", help="slurm: wait for the job and report")
     parser.add_argument("--quiet", action="store_true")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a fixed override of every run (repeatable; replaces the file's)")
     for key in sorted(SLURM_KEYS - {"extra"}):
         parser.add_argument("--" + key.replace("_", "-"), dest=key, help=f"slurm {key}")
     args = parser.parse_args(argv)
     try:
         sweep = load_sweep(args.sweep)
+        varied = set(sweep["grid"]) | {k for g in sweep["groups"] for k in g}
+        for item in args.set:
+            key, eq, value = item.partition("=")
+            if not eq or not key or not value:
+                fail("command line", f"--set {item}: expected KEY=VALUE")
+            if key in varied:
+                fail("command line", f"--set {key}: the key is a grid or groups axis of the sweep")
+            if key.split(".")[-1] == "seed":
+                fail("command line", f"--set {key}: seeds are given by the sweep's 'seeds'")
+            sweep["set"][key] = value
         if args.workers < 1:
             fail("command line", "--workers must be at least 1")
         marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -377,7 +426,16 @@ def main(argv=None):
         print(e, file=sys.stderr)
         return 2
     out = Path(args.out or ROOT / "results/sweeps" / sweep["name"]).resolve()
-    runs = plan_runs(sweep, out)
+    try:
+        check_fixed_overrides(sweep, out)
+    except SweepError as e:
+        print(e, file=sys.stderr)
+        return 2
+    try:
+        runs = plan_runs(sweep, out)
+    except SweepError as e:
+        print(e, file=sys.stderr)
+        return 2
     write_expansion(sweep, out, runs)
     if args.backend == "local":
         return run_local(sweep, runs, str(marl_run), args.workers, args.quiet)

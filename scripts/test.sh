@@ -55,13 +55,16 @@ slow='^(Mixings/TeamLearnerOnRendezvous\.|PolicyGradient\.ReachesTheRendezvousOp
 slow+='TeamQLearner\.TwoStepGame|TeamQLearner\.ConvolutionalUtilities|Dqn\.ReachesTheOptimum|'
 slow+='Dqn\.TargetAndLossVariants|Dqn\.CopiesOfTheEnvironment|Nfq\.ReachesTheOptimum|'
 slow+='TeamQLearner\.CopiesOfTheEnvironment|PolicyGradient\.CopiesOfTheEnvironment|'
-slow+='Nfq\.CopiesOfTheEnvironment|'
+slow+='Nfq\.CopiesOfTheEnvironment|Dqn\.KeepsToTheMasksOnPst|'
 slow+='Tbvi\.TabularNearTheOptimumOnTwoUavPst|Tbvi\.NetworkReachesTheOptimumOnGridWorld|'
 slow+='TeamQLearner\.ThreeStepReturns|Cli\.VdnWithAStateValue|TeamQLearner\.NonmonotonicGame|'
 slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntropySchedule|'
 slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeCue|'
-slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|'
+slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|Cli\.LambdaReturnsOfFeedForwardUtilities|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
+# (DQN's 20,000 steps on PST take 72 s under the sanitizers; its masked greedy and masked
+# exploration run there in QNetwork.GreedyActionsOfABatchAreThoseOfOneAtATime and in
+# Cli.NoReferenceSolvesNoOptimum's 200 steps of DQN on PST)
 # (ctest names a parametrized case '<name>  # GetParam() = ...', hence the space)
 # (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds;
 # of the pipelined ones, the actor-critic's resume (a rollout part-way in the checkpoint, the
@@ -75,7 +78,7 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
 slow+='vdn_state_value|ow_qmix|cw_qmix|vdn_reward_scaling|pg_value_norm|drqn|pg_gru|dqn_popart|'
-slow+='qmix_gru) |'
+slow+='qmix_gru|vdn_td_lambda) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and
@@ -87,7 +90,7 @@ slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
 slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|tbvi_network|nfq|nfq_copies|'
 slow+='factored_vi|vdn|vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|'
 slow+='vdn_pipeline|pg_pipeline|dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|'
-slow+='dqn_popart|drqn|pg_gru|qmix_gru) )'
+slow+='dqn_popart|drqn|pg_gru|qmix_gru|vdn_td_lambda) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

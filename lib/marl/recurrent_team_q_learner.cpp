@@ -8,6 +8,7 @@
 #include "marl/decentralized_policy.hpp"
 #include "nn/serialization.hpp"
 #include "rl/collector.hpp"
+#include "rl/exact_policy_value.hpp"
 
 namespace marl::team {
 namespace {
@@ -68,7 +69,10 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
         targets_(def_.gamma) {
     actions_ = actions_of(env);
     if (def_.sequence.length == 0) def_.sequence.length = env.step_limit();
-    def_.reference = def_.reference.resolve(false);
+    // A feed-forward team's greedy policy is a function of the observations, so its exact
+    // value can be judged against the optimum; a recurrent one's depends on the history.
+    def_.reference = def_.reference.resolve(!def_.network.recurrent() &&
+                                            rl::ExactPolicyValue::available(env));
     mixer_ = def_.mixer.make(layout_);
     target_mixer_ = def_.mixer.make(layout_);
     mixer_nets_ = mixer_->networks();
@@ -384,8 +388,11 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     Rng rng = ctx.rngs().stream("evaluation");
     return evaluate_on(ctx.evaluation_env(), ctx.evaluation().episodes, rng);
   }
-  double exact_value(rl::ExactPolicyValue&, Environment&) override {
-    return std::numeric_limits<double>::quiet_NaN();
+  double exact_value(rl::ExactPolicyValue& exact, Environment& env) override {
+    if (def_.network.recurrent()) return std::numeric_limits<double>::quiet_NaN();
+    RecurrentTeamGreedy greedy(online_, layout_, actions_);  // no state: the observations alone
+    return exact.value_of([&greedy](const Environment& e, std::span<int> a) { greedy.act(e, a); },
+                          env);
   }
   std::vector<double> curve_row(const rl::StepEvaluation& e) override {
     return rl::q_curve_row(e, def_.epsilon.at(e.step), std::numeric_limits<double>::quiet_NaN(),
@@ -463,28 +470,34 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
 std::unique_ptr<Algorithm> make_recurrent_team_q_learner(const Environment& env, TeamQDef def,
                                                          const Params& p,
                                                          const SectionValues& sections) {
+  // Built for recurrent agents, and for lambda-returns of feed-forward ones: name the one asked.
+  const bool gru = def.network.recurrent();
+  const std::string who = gru ? "recurrent agents" : "lambda-returns (td_lambda > 0)";
   if (def.sequence.length == 0 && env.step_limit() == 0) {
     p.fail("sequence_length",
            "0 trains whole episodes, and this environment's have no step limit: give a length");
   }
-  if (!def.share_parameters) {
-    p.fail("share_parameters", "recurrent agents share one utility network");
+  if (!gru && def.sequence.burn_in != 0) {
+    p.fail("burn_in", "a feed-forward network has no recurrent state for a burn-in to rebuild");
   }
-  if (def.collection.pipeline) p.fail("pipeline", "recurrent agents act unpipelined");
+  if (!def.share_parameters) {
+    p.fail("share_parameters", who + " train one shared utility network on chunks of episodes");
+  }
+  if (def.collection.pipeline) p.fail("pipeline", who + " act unpipelined");
   if (def.replay.prioritized) {
-    p.fail_section("recurrent agents sample their chunks uniformly (replay.prioritized: false)");
+    p.fail_section(who + " sample their chunks uniformly (replay.prioritized: false)");
   }
   if (def.td_lambda > 0 && def.n_step > 1) {
     p.fail("td_lambda", "lambda-returns and n_step returns are two targets: set one");
   }
-  if (def.reference.kind == rl::ReferenceDef::Kind::Optimum) {
+  if (gru && def.reference.kind == rl::ReferenceDef::Kind::Optimum) {
     p.fail("reference",
            "a recurrent policy acts on the history, not the state, so it has no exact value "
            "to judge against the optimum; use reference: value");
   }
   if (def.mixer.make(TeamLayout::of(env))->central() != nullptr) {
-    p.fail_section("Weighted QMIX's unrestricted Q*^ takes single transitions: no gru for " +
-                   def.mixer.name);
+    p.fail_section("Weighted QMIX's unrestricted Q*^ takes single transitions: no " +
+                   std::string(gru ? "gru" : "td_lambda") + " for " + def.mixer.name);
   }
   const TeamLayout layout = TeamLayout::of(env);
   rl::require_replay_memory(RecurrentTeamQLearner::replay_bytes(def, layout), sections);

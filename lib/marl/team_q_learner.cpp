@@ -517,13 +517,18 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
   def.network.batch = 2 * def.batch_size * env.num_agents();  // every agent's s and s' at once
   def.optimizer = nn::optimizer_section(context.sections);
   def.replay = rl::replay_section(context.sections, def.batch_size, p);
-  if (def.network.recurrent()) {
+  // Lambda-returns need the steps after each one: they train on chunks of episodes, as
+  // recurrent agents do, whatever the network.
+  if (def.network.recurrent() || def.td_lambda > 0) {
     return make_recurrent_team_q_learner(env, def, p, context.sections);
   }
-  const char* const recurrent_only = "applies to recurrent agents only (a gru in network.layers)";
-  if (def.sequence.length != 0) p.fail("sequence_length", recurrent_only);
-  if (def.sequence.burn_in != 0) p.fail("burn_in", recurrent_only);
-  if (def.td_lambda != 0) p.fail("td_lambda", recurrent_only);
+  const char* const chunks_only =
+      "applies to training on chunks of episodes only (a gru in network.layers, or td_lambda "
+      "> 0)";
+  if (def.sequence.length != 0) p.fail("sequence_length", chunks_only);
+  if (def.sequence.burn_in != 0) {
+    p.fail("burn_in", "applies to recurrent agents only (a gru in network.layers)");
+  }
   rl::require_replay_memory(TeamReplay::bytes(def.replay, layout), context.sections);
   return std::make_unique<TeamQLearner>(env, def);
 }

@@ -146,7 +146,10 @@ void add_team_q_keys(Fields<Def>& f) {
         "one utility network for all agents, with the one-hot agent id appended to the input");
   rl::add_credit_key(f, &TeamQDef::credit,
                      " (the team's reward is their sum, iql's reward: own each agent's)");
-  rl::add_sequence_keys(f, &TeamQDef::sequence, &TeamQDef::td_lambda, "a gru in network.layers: ");
+  rl::add_sequence_keys(
+      f, &TeamQDef::sequence, &TeamQDef::td_lambda,
+      {"a gru in network.layers or td_lambda > 0: ", "a gru in network.layers: ",
+       "; above 0 a feed-forward network trains on chunks of episodes too (sequence_length)"});
 }
 
 /// The team Q-learner of a read config section (the environment checked against it).

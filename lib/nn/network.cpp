@@ -175,13 +175,15 @@ ConstRef<T> Network<T>::forward_sequences(ConstRef<T> x, int sequences, const T*
   sequences_ = sequences;
   if (recurrent()) {
     layers_[static_cast<std::size_t>(recurrent_layer_)]->set_sequences(sequences, initial, resets);
+  } else {
+    no_state_.resize(0, sequences);
   }
   return run_forward(x);
 }
 
 template <class T>
 ConstRef<T> Network<T>::final_state() const {
-  if (!recurrent()) throw std::logic_error("final_state of a network without a recurrent layer");
+  if (!recurrent()) return no_state_;
   const auto& out = activations_[static_cast<std::size_t>(recurrent_layer_) + 1];
   return out.middleCols(batch_ - sequences_, sequences_);
 }

@@ -50,7 +50,9 @@ class Network {
   ConstRef<T> forward_sequences(ConstRef<T> x, int sequences, const T* initial,
                                 std::span<const std::uint8_t> resets = {});
   /// The recurrent layer's state after the last step of the last forward (state_size() x its
-  /// sequences): what the next step of each sequence starts from.
+  /// sequences): what the next step of each sequence starts from. A feed-forward network's is
+  /// 0 x sequences, so a learner that trains sequences carries it the same way with or without
+  /// a gru.
   ConstRef<T> final_state() const;
   /// One column per sample in, one column per sample out; the result stays valid until the next
   /// forward(). backward() refers to the most recent forward().
@@ -113,6 +115,7 @@ class Network {
   Eigen::Index backward_batch_ = 0;     ///< samples of the last backward
   int recurrent_layer_ = -1;            ///< the gru's index, -1 for none
   Eigen::Index sequences_ = 0;          ///< sequences of the last forward
+  Matrix<T> no_state_;                  ///< a feed-forward network's final_state(): 0 rows
   std::string topology_text_;
 };
 

@@ -261,7 +261,7 @@ const Fields<DrqnDef>& drqn_fields() {
     add_epsilon_keys(f, &DrqnDef::epsilon);
     add_loss_keys(f, &DrqnDef::loss);
     add_q_input_key(f, &DrqnDef::input);
-    add_sequence_keys(f, &DrqnDef::sequence, &DrqnDef::td_lambda, "");
+    add_sequence_keys(f, &DrqnDef::sequence, &DrqnDef::td_lambda);
     f.check([](const DrqnDef& d, const Params& p) {
       if (d.td_lambda > 0 && d.n_step > 1) {
         p.fail("td_lambda", "lambda-returns and n_step returns are two targets: set one");

@@ -177,26 +177,34 @@ void add_q_input_key(Fields<Def>& f, std::type_identity_t<QInput Def::*> member)
            "task; observation.history stacks them)");
 }
 
-/// The keys of recurrent training, sequence_length, burn_in and td_lambda (rl::SequenceDef,
-/// rl::SequenceTargets), bound to a SequenceDef member and a lambda member; `when` starts each
-/// doc line (what makes a learner that also trains without a gru use them).
+/// What makes a learner that also trains single transitions train chunks of episodes: the doc
+/// lines of its sequence keys start with these (empty for a learner that only trains chunks).
+struct SequenceKeysWhen {
+  std::string chunks;     ///< sequence_length
+  std::string burn_in;    ///< burn_in
+  std::string td_lambda;  ///< td_lambda, after its own doc
+};
+
+/// The keys of training on chunks of episodes, sequence_length, burn_in and td_lambda
+/// (rl::SequenceDef, rl::SequenceTargets), bound to a SequenceDef member and a lambda member.
 template <class Def>
 void add_sequence_keys(Fields<Def>& f, std::type_identity_t<SequenceDef Def::*> sequence,
-                       std::type_identity_t<double Def::*> lambda, const std::string& when) {
+                       std::type_identity_t<double Def::*> lambda,
+                       const SequenceKeysWhen& when = {}) {
   f.add("sequence_length", nested(sequence, &SequenceDef::length),
-        when +
-            "steps of the chunks trained by backpropagation through time, cut from each "
-            "episode's start; 0: whole episodes (the environment's step limit)")
+        when.chunks +
+            "steps of the chunks trained (by backpropagation through time with a gru), cut "
+            "from each episode's start; 0: whole episodes (the environment's step limit)")
       .in_range(0, 10000);
   f.add("burn_in", nested(sequence, &SequenceDef::burn_in),
-        when +
+        when.burn_in +
             "earlier steps of the episode run before a chunk to rebuild the recurrent "
             "states, without gradient (0: each chunk starts from a zero state)")
       .in_range(0, 10000);
   f.add("td_lambda", lambda,
-        when +
-            "lambda of TD(lambda) targets within each chunk (uncorrected lambda-returns from "
-            "the chunk's end; 1: the chunk's whole return); 0: n_step returns")
+        "lambda of TD(lambda) targets within each chunk (uncorrected lambda-returns from "
+        "the chunk's end; 1: the chunk's whole return); 0: n_step returns" +
+            when.td_lambda)
       .in_range(0, 1);
 }
 

@@ -212,6 +212,27 @@ TEST(Cli, VdnWithAStateValueReachesTheOptimum) {
   EXPECT_TRUE(fs::exists(d / "v" / "mixer0.bin"));
 }
 
+// Lambda-returns (td_lambda) of feed-forward utilities: chunks of episodes replayed for their
+// returns, with no recurrent state; the greedy team still acts on its observations alone, so
+// its exact value is judged against value iteration's optimum on two-agent Rendezvous.
+TEST(Cli, LambdaReturnsOfFeedForwardUtilitiesReachTheOptimum) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string team = (source_dir() / "configs/team_rendezvous.yaml").string();
+  for (const char* type : {"iql", "vdn", "qmix"}) {
+    ASSERT_EQ(run_marl(d, team + " algorithm.type=" + type +
+                              " algorithm.td_lambda=0.5 algorithm.sequence_length=8 "
+                              "algorithm.batch_size=4 --quiet --out " + type)
+                  .exit_code,
+              0);
+    const fs::path run = d / type;
+    EXPECT_EQ(summary_value(run, "metrics.converged"), "true") << type;
+    EXPECT_GT(summary_number(run, "metrics.policy_value"),
+              0.95 * summary_number(run, "metrics.optimal_value"))
+        << type;
+  }
+}
+
 // Weighted QMIX is its weighting: with weight 1 (every transition weighing fully) each learner
 // is QMIX bootstrapping from its unrestricted Q*^, and settles for 0 on the non-monotonic game
 // where it finds 8 with the default 0.1 (tests/marl/test_team_q_learner.cpp).
@@ -329,12 +350,24 @@ TEST(Cli, RecurrentTeamLearnersEvalAndTheirLimitsAreRefused) {
                 .exit_code,
             0);
   expect_eval_repeats(d, "a");
+  // Feed-forward utilities on lambda-returns: the same learner with no recurrent state.
+  ASSERT_EQ(run_marl(d, config + " 'network.layers=[{dense: 8}]' algorithm.td_lambda=0.8 "
+                                 "algorithm.total_steps=1500 algorithm.learning_starts=200 "
+                                 "algorithm.sequence_length=6 algorithm.batch_size=4 "
+                                 "evaluation.every=500 evaluation.episodes=5 --quiet --out b")
+                .exit_code,
+            0);
+  expect_eval_repeats(d, "b");
   const std::pair<std::string, std::string> refused[] = {
       {config + " algorithm.type=ow_qmix", "Weighted QMIX's unrestricted Q*^ takes single"},
       {config + " algorithm.share_parameters=false",
-       "algorithm.share_parameters: recurrent agents share one utility network"},
+       "algorithm.share_parameters: recurrent agents train one shared utility network"},
       {config + " 'network.layers=[{dense: 8}]'",
-       "algorithm.sequence_length: applies to recurrent agents only"},
+       "algorithm.sequence_length: applies to training on chunks of episodes only"},
+      {config + " 'network.layers=[{dense: 8}]' algorithm.td_lambda=0.8 algorithm.burn_in=2",
+       "algorithm.burn_in: a feed-forward network has no recurrent state"},
+      {config + " 'network.layers=[{dense: 8}]' algorithm.td_lambda=0.8 algorithm.type=ow_qmix",
+       "no td_lambda for ow_qmix"},
       {config + " algorithm.td_lambda=0.5 algorithm.n_step=3",
        "algorithm.td_lambda: lambda-returns and n_step returns are two targets"},
   };

@@ -147,6 +147,12 @@ std::vector<Learner> learners() {
               "algorithm.sequence_length=10 algorithm.burn_in=5 algorithm.envs=2 "
               "algorithm.batch_size=8",
        8},
+      // Lambda-returns of feed-forward utilities: the chunks' ring of team steps with no
+      // recurrent state (0-row states) in the checkpoint.
+      {"vdn-td-lambda",
+       team + " algorithm.td_lambda=0.5 algorithm.sequence_length=8 algorithm.batch_size=4 "
+              "algorithm.envs=2",
+       8},
       // VDN's state value V(s): the mixer's network and its optimizer in the checkpoint.
       {"vdn-state-value", team + " algorithm.state_value=16", 8},
       // The reward scaler's statistics and each copy's return so far in the checkpoint.

@@ -123,13 +123,46 @@ seeds: 1
         self.assertEqual((killed / "curves.csv").read_bytes(), (run / "curves.csv").read_bytes())
         self.assertEqual((killed / "model.bin").read_bytes(), (run / "model.bin").read_bytes())
 
+    def test_fixed_overrides_reach_every_run_but_not_the_folder_names(self):
+        text = SWEEP.replace("seeds: 2", "seeds: 1") + "set: {evaluation.every: 250, algorithm.max_iterations: 7}\n"
+        out = self.dir / "out"
+        r = run_script("sweep.py", self.write(text), "--out", out, "--set",
+                       "algorithm.max_iterations=9")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        runs = self.completed(out)
+        self.assertIn("algorithm.gamma=0.8,environment.slip=0.1,evaluation.episodes=20/seed=0", runs)
+        self.assertEqual(len(runs), 4)
+        for run in runs:
+            resolved = (out / run / "config.resolved.yaml").read_text()
+            self.assertIn("every: 250\n", resolved)
+            self.assertIn("max_iterations: 9\n", resolved)  # the command line's, over the file's
+        # The same folder with other fixed overrides would pass their runs off as these.
+        r = run_script("sweep.py", self.write(text), "--out", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("holds runs with the fixed overrides", r.stderr)
+        r = run_script("sweep.py", self.write(text), "--out", out, "--set",
+                       "algorithm.max_iterations=9")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("4 already finished", r.stdout)
+        for args, message in ((["--set", "algorithm.gamma=0.5"], "is a grid or groups axis"),
+                              (["--set", "algorithm.gamma"], "expected KEY=VALUE"),
+                              (["--set", "experiment.seed=3"], "seeds are given by")):
+            r = run_script("sweep.py", self.write(text), "--out", self.dir / "o2", *args)
+            self.assertEqual(r.returncode, 2, args)
+            self.assertIn(message, r.stderr, args)
+
     def test_bad_sweep_files(self):
         cases = [("grid: {a: [1]}\n", "missing required key 'base'"),
                  (SWEEP + "gird: {}\n", "unknown key 'gird'"),
                  (SWEEP.replace("seeds: 2", "seeds: [-1]"), "seeds: expected"),
                  (SWEEP.replace("algorithm.gamma", "experiment.seed"), "never as a grid key"),
                  ("base: nope.yaml\n", "does not exist"),
-                 ("base: [unclosed\n", "malformed YAML")]
+                 ("base: [unclosed\n", "malformed YAML"),
+                 (SWEEP + "set: {evaluation.every: [1, 2]}\n", "expected a single value"),
+                 (SWEEP + "set: {algorithm.gamma: 0.5}\n", "also a grid or groups axis"),
+                 (SWEEP.replace("algorithm.gamma: [0.8, 0.9]",
+                                "algorithm.gamma: [0.8, 0.9]\n  experiment.name: [" + "n" * 300 + "]"),
+                  "the filesystem allows 255")]
         for text, message in cases:
             r = run_script("sweep.py", self.write(text), "--out", self.dir / "o")
             self.assertEqual(r.returncode, 2, text)
