@@ -11,6 +11,7 @@ add_library(marl_core STATIC
   memory.cpp
   overlap.cpp
   floating_point.cpp
+  foreign_names.cpp
   progress.cpp
   results.cpp
   rng.cpp

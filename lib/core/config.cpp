@@ -12,6 +12,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/foreign_names.hpp"
 #include "core/text.hpp"
 
 namespace marl {
@@ -412,9 +413,9 @@ Params ConfigDocument::validate_section(const YAML::Node& node, const std::strin
       std::vector<std::string> valid = schema.names();
       valid.insert(valid.end(), reserved.begin(), reserved.end());
       std::string message = "unknown key '" + printable(key) + "'";
-      const std::string guess = closest_match(key, valid);
-      if (!guess.empty()) {
-        message += "; did you mean '" + guess + "'?";
+      const std::string hint = did_you_mean(key, closest_match(key, valid));
+      if (!hint.empty()) {
+        message += hint;
       } else if (valid.empty()) {
         message += "; this section takes no keys";
       } else {

@@ -22,6 +22,7 @@
 #include <system_error>
 
 #include "core/environment.hpp"
+#include "core/foreign_names.hpp"
 #include "core/memory.hpp"
 #include "core/parallel.hpp"
 #include "core/registry.hpp"
@@ -131,8 +132,10 @@ ComponentChoice resolve_component(const ConfigDocument& doc, const std::string& 
   if (!entry) {
     std::string message = "unknown " + section + " '" + printable(type) + "'";
     const std::string guess = closest_match(type, registry.names());
-    message += guess.empty() ? "; expected one of " + join_alternatives(registry.names())
-                             : "; did you mean '" + guess + "'?";
+    const std::string foreign = section == "algorithm" ? foreign_algorithm_hint(type) : "";
+    message += !foreign.empty() ? ": " + foreign
+               : guess.empty()  ? "; expected one of " + join_alternatives(registry.names())
+                                : "; did you mean '" + guess + "'?";
     throw InputError(doc.location(type_node, type_path), type_path, message);
   }
   static const std::vector<std::string> reserved = {"type"};
@@ -321,9 +324,8 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
     for (const auto& s : known_sections) known = known || s == key;
     if (!known) {
       std::string message = "unknown section '" + printable(key) + "'";
-      const std::string guess = closest_match(key, known_sections);
-      message += guess.empty() ? "; sections are " + join_alternatives(known_sections)
-                               : "; did you mean '" + guess + "'?";
+      const std::string hint = did_you_mean(key, closest_match(key, known_sections));
+      message += hint.empty() ? "; sections are " + join_alternatives(known_sections) : hint;
       YAML::Node key_node;
       for (const auto& kv : doc.root()) {
         if (kv.first.IsScalar() && kv.first.Scalar() == key) key_node = kv.first;

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/foreign_names.hpp"
 #include "core/registry.hpp"
 #include "core/text.hpp"
 #include "sim/vehicle.hpp"
@@ -1028,6 +1029,32 @@ TEST(Cli, ListShowsEveryComponentWithDefaults) {
   const MarlRun help = run_marl(cwd.path(), "--help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("usage: marl-run CONFIG.yaml"), std::string::npos);
+}
+
+// Every key another framework's name points to is a key of this project, under its section.
+TEST(Cli, NamesFromOtherFrameworksPointToListedKeys) {
+  TempDir cwd;
+  const MarlRun r = run_marl(cwd.path(), "--list");
+  ASSERT_EQ(r.exit_code, 0);
+  const std::string list = "\n" + r.out;
+  for (const std::string& target : foreign_key_targets()) {
+    const std::string section = target.substr(0, target.find('.'));
+    const std::string key = target.substr(target.find('.') + 1);
+    const auto start = list.find("\n" + section + " ");
+    const auto start_colon = list.find("\n" + section + ":");
+    const auto at = std::min(start, start_colon);
+    ASSERT_NE(at, std::string::npos) << target;
+    // The section runs to the next line that starts in the first column.
+    auto end = at + 1;
+    do {
+      end = list.find('\n', end + 1);
+    } while (end != std::string::npos && end + 1 < list.size() && list[end + 1] == ' ');
+    const std::string listing = list.substr(at, end == std::string::npos ? end : end - at);
+    EXPECT_TRUE(
+        listing.find("\n    " + key + " ") != std::string::npos ||
+        (key == "type" && listing.find("choose with " + section + ".type") != std::string::npos))
+        << target << " is not a key of the --list section";
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/experiment.hpp"
+#include "core/foreign_names.hpp"
 #include "core/text.hpp"
 #include "test_support.hpp"
 
@@ -59,6 +60,31 @@ TEST(Config, OverridesApplyBeforeValidation) {
   EXPECT_DOUBLE_EQ(spec.environment.params.real("slip"), 0.0);
   EXPECT_EQ(spec.evaluation.episodes, 1000);
   EXPECT_EQ(spec.seed, 12u);
+}
+
+// A user arriving from EPyMARL, CleanRL, Stable-Baselines3 or MAPPO writes their names; the
+// message says this project's, across sections, and whose name it was.
+TEST(Config, NamesFromOtherFrameworksPointToThisProjectsKeys) {
+  EXPECT_EQ(error_of(kValid, {"lr=0.1"}),
+            "command line override 'lr=0.1': error: lr: unknown section 'lr'; did you mean "
+            "'optimizer.learning_rate'? (EPyMARL's and CleanRL's lr)");
+  EXPECT_EQ(error_of(kValid, {"algorithm.t_max=100"}),
+            "command line override 'algorithm.t_max=100': error: algorithm.t_max: unknown key "
+            "'t_max'; did you mean 'algorithm.total_steps'? (EPyMARL's t_max)");
+  EXPECT_EQ(error_of(kValid, {"algorithm.type=mappo"}).substr(0, 150),
+            std::string("command line override 'algorithm.type=mappo': error: algorithm.type: "
+                        "unknown algorithm 'mappo': MAPPO is policy_gradient: PPO clipping, GAE "
+                        "and a critic on the global state")
+                .substr(0, 150));
+  EXPECT_NE(error_of(kValid, {"algorithm.type=IPPO"})
+                .find("policy_gradient with execution: "
+                      "decentralized"),
+            std::string::npos);
+  // A spelling of this project's own key comes first, the other framework's meaning beside it.
+  EXPECT_EQ(did_you_mean("n_steps", "n_step"),
+            "; did you mean 'n_step'? (Stable-Baselines3's n_steps is algorithm.rollout_steps)");
+  EXPECT_EQ(did_you_mean("gama", "gamma"), "; did you mean 'gamma'?");
+  EXPECT_EQ(did_you_mean("zzz", ""), "");
 }
 
 TEST(Config, OverrideErrorsNameTheArgument) {
