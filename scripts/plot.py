@@ -2,20 +2,30 @@
 """Plot learning curves over seeds, with confidence intervals, and tabulate the results.
 
     scripts/plot.py RUN_OR_SWEEP_DIR ... [--x iteration] [--y eval_return_mean]
-                    [--group-by algorithm.gamma,environment.slip] [--ci bootstrap|t]
+                    [--group-by algorithm.gamma,environment.slip] [--pool] [--ci bootstrap|t]
+                    [--reference LABEL=VALUE | LABEL=RUN_OR_SWEEP_DIR ...]
                     [--smooth K] [--out plots/name] [--convergence-key steps_to_convergence]
 
 Every folder below the given paths that holds a summary.json and a curves.csv is a run. Runs are
 grouped by the values of the chosen dotted config keys (read from config.resolved.yaml; the seed
-is never a group key, so each group's runs are its seeds). For each group the mean over seeds is
-drawn with a shaded 95% interval: Student t (mean +- t_{0.975, n-1} s / sqrt(n)) or a percentile
-bootstrap over seeds (2000 resamples, fixed random seed), named in the legend. Curves of
-different runs are put on the union of their x values by linear interpolation, never beyond a
-run's own range. --x wall_time uses the seconds in curves_wall.csv.
+is never a group key, so each group's runs are its seeds); without --group-by, by every key whose
+value differs between the runs (the experiment section's aside). A group whose runs differ in a
+key it is not grouped by (two algorithms in one curve) is refused unless --pool says to average
+over them. For each group the mean over seeds is drawn with a shaded 95% interval: Student t
+(mean +- t_{0.975, n-1} s / sqrt(n)) or a percentile bootstrap over seeds (2000 resamples, fixed
+random seed), named in the legend; a group of three seeds or fewer, where an interval says
+little, also shows each seed's curve. Curves of different runs are put on the union of their x
+values by linear interpolation, never beyond a run's own range. --x wall_time uses the seconds
+in curves_wall.csv.
+
+--reference draws a horizontal line: a value, or the mean final --y of the runs in a folder (the
+scripted patrol's or the random policy's sweep); where every run's summary.json holds the same
+optimal_value and --y is policy_value, the line V* is drawn unasked.
 
 Writes OUT.png, OUT.pdf and a summary table OUT.md and OUT.csv: per group the number of seeds,
-the final value of --y and the convergence key from summary.json (mean and 95% interval), with
-runs that did not converge counted and shown, not dropped.
+each seed's final value, the final value of --y and the convergence key from summary.json (mean
+and 95% interval), with runs that did not converge counted and shown, not dropped; the
+references follow as rows of their own.
 """
 
 import argparse
@@ -106,13 +116,71 @@ def smooth(values, k):
     return sums / counts  # trailing mean over up to k points
 
 
-def group_runs(runs, keys):
+def flat(node, prefix=""):
+    """A resolved config as {dotted key: value}, the experiment section left out (its name,
+    seed, threads and checkpoints do not change what a run learns)."""
+    out = {}
+    for key, value in (node or {}).items():
+        path = f"{prefix}{key}"
+        if path == "experiment":
+            continue
+        if isinstance(value, dict):
+            out.update(flat(value, path + "."))
+        else:
+            out[path] = repr(value)
+    return out
+
+
+def varying_keys(configs):
+    """The dotted keys whose values are not the same in every one of the configs."""
+    keys = set().union(*(c.keys() for c in configs)) if configs else set()
+    return sorted(k for k in keys if len({c.get(k) for c in configs}) > 1)
+
+
+def group_runs(runs, keys, pool=False):
+    """{label: runs}. Without keys, the runs are grouped by every key that varies among them; a
+    group whose runs still differ is refused unless pool."""
+    configs = {run: flat(runs_lib.config(run)) for run in runs}
+    if not keys:
+        keys = varying_keys(list(configs.values()))
     groups = {}
     for run in runs:
         config = runs_lib.config(run)
         label = ", ".join(f"{k}={config_value(config, k)}" for k in keys) or "all runs"
         groups.setdefault(label, []).append(run)
+    if not pool:
+        for label, members in groups.items():
+            differ = varying_keys([configs[r] for r in members])
+            if differ:
+                raise SystemExit(
+                    f"plot: error: the group '{label}' would average runs that differ in "
+                    f"{', '.join(differ[:6])}{' ...' if len(differ) > 6 else ''}: add them to "
+                    "--group-by, or pass --pool to average over them")
     return groups
+
+
+def reference_value(spec, y):
+    """(label, value) of a --reference LABEL=VALUE or LABEL=DIR (the mean final y of its runs)."""
+    label, eq, what = spec.partition("=")
+    if not eq or not label or not what:
+        raise SystemExit(f"plot: error: --reference {spec}: expected LABEL=VALUE or LABEL=DIR")
+    try:
+        return label, float(what)
+    except ValueError:
+        pass
+    if not Path(what).exists():
+        raise SystemExit(f"plot: error: --reference {spec}: {what} is neither a number nor a "
+                         "folder")
+    finals = []
+    for run in find_runs([what]):
+        rows = runs_lib.curve_rows(run)
+        if rows and y in rows[0]:
+            values = [float(r[y]) for r in rows if math.isfinite(float(r[y]))]
+            if values:
+                finals.append(values[-1])
+    if not finals:
+        raise SystemExit(f"plot: error: --reference {spec}: no run there has a value of '{y}'")
+    return label, float(np.mean(finals))
 
 
 def judged(summary):
@@ -143,7 +211,13 @@ def main(argv=None):
     parser.add_argument("paths", nargs="+", help="run folders or sweep folders")
     parser.add_argument("--x", default="iteration", help="x column, or wall_time")
     parser.add_argument("--y", default="eval_return_mean", help="y column of curves.csv")
-    parser.add_argument("--group-by", default="", help="comma-separated dotted config keys")
+    parser.add_argument("--group-by", default="",
+                        help="comma-separated dotted config keys (default: every key that varies)")
+    parser.add_argument("--pool", action="store_true",
+                        help="average a group's runs even where they differ in other keys")
+    parser.add_argument("--reference", action="append", default=[], metavar="LABEL=VALUE|DIR",
+                        help="a horizontal reference line: a value, or the mean final value of "
+                             "the runs in a folder (repeatable)")
     parser.add_argument("--ci", choices=["bootstrap", "t"], default="t")
     parser.add_argument("--smooth", type=int, default=1, help="trailing moving-average window")
     parser.add_argument("--convergence-key", default="steps_to_convergence")
@@ -160,7 +234,12 @@ def main(argv=None):
                              "group averages over")
     if args.smooth < 1:
         raise SystemExit("plot: error: --smooth must be at least 1")
-    groups = group_runs(find_runs(args.paths), keys)
+    references = [reference_value(spec, args.y) for spec in args.reference]
+    found = find_runs(args.paths)
+    groups = group_runs(found, keys, args.pool)
+    optima = {runs_lib.metrics(run).get("optimal_value") for run in found}
+    if args.y == "policy_value" and len(optima) == 1 and isinstance(next(iter(optima)), float):
+        references.append(("V*", next(iter(optima))))
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ci_name = "95% CI, Student t" if args.ci == "t" else "95% CI, bootstrap"
@@ -185,6 +264,10 @@ def main(argv=None):
             shown = f"{args.label_metric}={metrics.get(args.label_metric, '?')}"
         line, = ax.plot(grid, mean, label=f"{shown} (n={len(runs)})")
         ax.fill_between(grid, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+        if len(runs) <= 3:  # an interval of two or three seeds says little: show each
+            for xs, ys in curves:
+                ax.plot(xs, smooth(ys, args.smooth), color=line.get_color(), linewidth=0.6,
+                        alpha=0.6)
 
         finals = [ys[-1] if len(ys) else math.nan for _, ys in curves]
         summaries = [runs_lib.summary(run) for run in runs]
@@ -193,11 +276,15 @@ def main(argv=None):
         table.append({
             "group": label,
             "seeds": len(runs),
+            "per_seed": finals,
             "final": interval(finals, args.ci),
             "convergence": interval(converged, args.ci),
             "converged": len(converged),
             "judged": sum(judged(s) for s in summaries),
         })
+    for k, (name, value) in enumerate(references):
+        ax.axhline(value, color="0.3", linestyle=("--", ":", "-.")[k % 3], linewidth=1,
+                   label=f"{name} = {value:.6g}")
     ax.set_xlabel(args.x)
     ax.set_ylabel(args.y + (f" (smoothed over {args.smooth})" if args.smooth > 1 else ""))
     ax.set_title(args.title or f"{args.y}: mean over seeds, shaded {ci_name}")
@@ -211,23 +298,28 @@ def main(argv=None):
     fig.savefig(out.with_suffix(".pdf"), metadata={"CreationDate": None})
 
     ck = args.convergence_key
-    md = [f"| group | seeds | final {args.y} (mean [95% CI]) | {ck} (mean [95% CI]) | not converged |",
-          "| --- | --- | --- | --- | --- |"]
+    md = [f"| group | seeds | per seed | final {args.y} (mean [95% CI]) | {ck} (mean [95% CI]) | "
+          "not converged |",
+          "| --- | --- | --- | --- | --- | --- |"]
     with open(out.with_suffix(".csv"), "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["group", "seeds", "final_mean", "final_low", "final_high",
+        writer.writerow(["group", "seeds", "per_seed", "final_mean", "final_low", "final_high",
                          f"{ck}_mean", f"{ck}_low", f"{ck}_high", "converged", "not_converged"])
         for row in table:
             fm, fl, fh = row["final"]
             cm, cl, chi = row["convergence"]
             # Runs with no reference are neither converged nor not: counted out of the judged.
             missing = row["judged"] - row["converged"]
-            writer.writerow([row["group"], row["seeds"], fm, fl, fh, cm, cl, chi,
+            per_seed = " ".join(f"{v:.6g}" for v in row["per_seed"])
+            writer.writerow([row["group"], row["seeds"], per_seed, fm, fl, fh, cm, cl, chi,
                              row["converged"] if row["judged"] else "",
                              missing if row["judged"] else ""])
             verdict = f"{missing} of {row['judged']}" if row["judged"] else "no reference"
-            md.append(f"| {row['group']} | {row['seeds']} | {fmt(fm, fl, fh)} | "
-                      f"{fmt(cm, cl, chi)} | {verdict} |")
+            md.append(f"| {row['group']} | {row['seeds']} | {per_seed.replace(' ', ', ')} | "
+                      f"{fmt(fm, fl, fh)} | {fmt(cm, cl, chi)} | {verdict} |")
+        for name, value in references:
+            writer.writerow([f"reference: {name}", "", "", value, "", "", "", "", "", "", ""])
+            md.append(f"| reference: {name} | | | {value:.6g} | | |")
     out.with_suffix(".md").write_text("\n".join(md) + f"\n\nIntervals: {ci_name} over seeds.\n")
     print(f"plot: wrote {out.with_suffix('.png')}, .pdf, .md and .csv for {len(groups)} groups")
     return 0

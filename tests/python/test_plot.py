@@ -97,6 +97,45 @@ class PlotTest(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("the seed is never a group key", r.stderr)
 
+    def test_different_algorithms_are_never_pooled_unasked(self):
+        # Two algorithms at the same gamma: grouped by gamma alone they would make one curve.
+        for seed, final in enumerate([4.0, 6.0]):
+            make_run(self.dir / "other" / f"seed={seed}",
+                     config(0.9).replace("type: x", "type: y"), [(1, 0.0), (3, final)],
+                     COLUMNS, {})
+        paths = (self.dir / "sweep" / "g9", self.dir / "other")
+        r = run_script("plot.py", *paths, "--group-by", "algorithm.gamma", "--out", self.dir / "x")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("would average runs that differ in algorithm.type", r.stderr)
+        r = run_script("plot.py", *paths, "--group-by", "algorithm.gamma", "--pool",
+                       "--out", self.dir / "pooled")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(int(self.read_table(self.dir / "pooled")["algorithm.gamma=0.9"]["seeds"]), 5)
+        # Without --group-by, every key that varies groups: the two algorithms apart.
+        r = run_script("plot.py", *paths, "--out", self.dir / "auto")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        table = self.read_table(self.dir / "auto")
+        self.assertEqual(sorted(table), ["algorithm.type=x", "algorithm.type=y"])
+        self.assertEqual(table["algorithm.type=y"]["per_seed"], "4 6")
+
+    def test_reference_lines_from_values_folders_and_the_optimum(self):
+        # Final values 1, 2, 3 (the gamma=0.9 runs) as the "patrol"; a number; V* from the runs.
+        for seed, final in enumerate([0.2, 0.4]):
+            make_run(self.dir / "exact" / f"seed={seed}", config(0.9), [(1, 0.0), (3, final)],
+                     ["iteration", "policy_value"], {"optimal_value": 0.5})
+        out = self.dir / "ref"
+        r = run_script("plot.py", self.dir / "exact", "--y", "policy_value", "--reference",
+                       "patrol=0.25", "--reference", f"runs={self.dir / 'exact'}", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = out.with_suffix(".md").read_text()
+        self.assertIn("| reference: patrol | | | 0.25 |", md)
+        self.assertIn("| reference: runs | | | 0.3 |", md)  # the mean of 0.2 and 0.4
+        self.assertIn("| reference: V* | | | 0.5 |", md)
+        self.assertIn("| all runs | 2 | 0.2, 0.4 |", md)
+        r = run_script("plot.py", self.dir / "exact", "--reference", "nothing", "--out", out)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("expected LABEL=VALUE or LABEL=DIR", r.stderr)
+
     def test_unknown_column_is_named(self):
         r = run_script("plot.py", self.dir / "sweep", "--y", "loss", "--out", self.dir / "x")
         self.assertNotEqual(r.returncode, 0)
