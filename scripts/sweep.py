@@ -23,6 +23,12 @@ refused there (give it another --out).
 
     scripts/sweep.py SWEEP.yaml [--out DIR] [--workers N] [--set KEY=VALUE ...]  # local
     scripts/sweep.py SWEEP.yaml --backend slurm [--wait] [--dry-run] [--partition P] ...
+    scripts/sweep.py SWEEP.yaml --report [--metric eval_return_mean] [--out DIR]
+
+--report runs nothing: it prints the sweep's results as a Markdown table, one row per
+combination (its seeds' values of the summary.json metric, their mean and 95% Student t
+interval, and how many seeds have not finished), and writes the same as <out>/report.md and
+<out>/report.csv.
 
 A finished run (summary.json with status completed, or diverged: the same seed would diverge
 again) is skipped, so an interrupted sweep resumes where it stopped; an unfinished run that left a
@@ -387,6 +393,42 @@ def run_slurm(sweep, out, runs, marl_run, options, dry_run, wait, quiet):
     return 1 if failed else 0
 
 
+def report(sweep, out, runs_planned, metric):
+    """The seed-by-combination table of a sweep's finished runs (Markdown and CSV)."""
+    import csv
+    import math
+    import plot  # noqa: E402 (matplotlib is loaded only for a report)
+    rows = []
+    for label, _ in expand(sweep):
+        values, missing = [], 0
+        for run in runs_planned:
+            if run["combination"] != label:
+                continue
+            value = None
+            if finished(run):
+                value = runs.summary(run["dir"]).get("metrics", {}).get(metric)
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                values.append((run["seed"], float(value)))
+            else:
+                missing += 1
+        mean, low, high = plot.interval([v for _, v in values], "t")
+        rows.append((label, values, mean, low, high, missing))
+    md = [f"| combination | seeds | per seed ({metric}) | mean [95% t] | missing |",
+          "| --- | --- | --- | --- | --- |"]
+    with open(out / "report.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["combination", "seeds", "per_seed", "mean", "low", "high", "missing"])
+        for label, values, mean, low, high, missing in rows:
+            per_seed = ", ".join(f"{seed}: {v:.6g}" for seed, v in values)
+            writer.writerow([label, len(values), per_seed, mean, low, high, missing])
+            shown = plot.fmt(mean, low, high) if values else "n/a"
+            md.append(f"| {label} | {len(values)} | {per_seed} | {shown} | {missing} |")
+    text = "\n".join(md) + "\n"
+    (out / "report.md").write_text(text)
+    print(text, end="")
+    return 0 if all(not math.isnan(r[2]) for r in rows) else 1
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("sweep", help="sweep file (YAML)")
@@ -399,6 +441,10 @@ def main(argv=None):
     parser.add_argument("--dry-run", action="store_true", help="slurm: print the batch script")
     parser.add_argument("--wait", action="store_true", help="slurm: wait for the job and report")
     parser.add_argument("--quiet", action="store_true")
+    parser.add_argument("--report", action="store_true",
+                        help="run nothing: tabulate the finished runs' --metric per combination")
+    parser.add_argument("--metric", default="eval_return_mean",
+                        help="--report: the summary.json metric (default eval_return_mean)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="a fixed override of every run (repeatable; replaces the file's)")
     for key in sorted(SLURM_KEYS - {"extra"}):
@@ -432,10 +478,17 @@ def main(argv=None):
         print(e, file=sys.stderr)
         return 2
     try:
-        runs = plan_runs(sweep, out)
+        planned = plan_runs(sweep, out)
     except SweepError as e:
         print(e, file=sys.stderr)
         return 2
+    if args.report:
+        if not (out / "sweep.json").is_file():
+            print(f"command line: error: {out} holds no sweep (no sweep.json); run the sweep "
+                  "first, or give its --out", file=sys.stderr)
+            return 2
+        return report(sweep, out, planned, args.metric)
+    runs = planned
     write_expansion(sweep, out, runs)
     if args.backend == "local":
         return run_local(sweep, runs, str(marl_run), args.workers, args.quiet)

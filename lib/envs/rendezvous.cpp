@@ -40,10 +40,14 @@ RendezvousModel::RendezvousModel(GridMap map, RendezvousDef def)
   } else {
     const auto n = map_.starts.size();
     if (n != 1 && n != static_cast<std::size_t>(def_.agents)) {
+      const auto cells = [](std::size_t k) {
+        return std::to_string(k) + (k == 1 ? " start cell" : " start cells");
+      };
       throw std::invalid_argument(
-          "with start: map, the map needs one start cell (2) shared by all agents or one per "
-          "agent (" +
-          std::to_string(def_.agents) + "); it has " + std::to_string(n));
+          "the map has " + cells(n) + " (cells written 2) for " + std::to_string(def_.agents) +
+          " agents: with start: map it needs one, shared by all agents, "
+          "or one per agent, " +
+          cells(static_cast<std::size_t>(def_.agents)) + "; or use start: random");
     }
     for (int a = 0; a < def_.agents; ++a) {
       fixed_starts_.push_back(cell_of_index_[static_cast<std::size_t>(

@@ -212,8 +212,15 @@ TEST(Rendezvous, FactoredValuesEqualTheJointModels) {
 TEST(Rendezvous, RejectsUnusableMaps) {
   RendezvousDef def;
   def.agents = 3;
-  EXPECT_THROW(RendezvousModel(parse_grid_map("2 0 3\n2 0 0\n", "m", {true}), def),
-               std::invalid_argument);  // 2 starts for 3 agents
+  try {
+    RendezvousModel(parse_grid_map("2 0 3\n2 0 0\n", "m", {true}), def);
+    ADD_FAILURE() << "two start cells for three agents were taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "the map has 2 start cells (cells written 2) for 3 agents: with start: map it "
+                 "needs one, shared by all agents, or one per agent, 3 start cells; or use "
+                 "start: random");
+  }
   EXPECT_THROW(RendezvousModel(parse_grid_map("2 0 0\n", "m", {true}), def),
                std::invalid_argument);  // no meeting point
   EXPECT_THROW(RendezvousModel(parse_grid_map("2 4 3\n", "m", {true}), def),

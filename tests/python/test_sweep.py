@@ -62,6 +62,20 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("1/1 runs done, 0 failed, 7 already finished", r.stdout)
         self.assertEqual(len(self.completed(out)), 8)
+        # The report: per combination, each seed's metric, their mean and Student t interval
+        # (t_{0.975, 1} = 12.706 for two seeds), counted here from the runs' summaries.
+        r = run_script("sweep.py", self.write(SWEEP), "--out", out, "--report")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        label = "algorithm.gamma=0.9,environment.slip=0.2,evaluation.episodes=30"
+        values = [json.loads((out / label / f"seed={seed}" / "summary.json").read_text())
+                  ["metrics"]["eval_return_mean"] for seed in (0, 1)]
+        mean = sum(values) / 2
+        half = 12.706 * abs(values[0] - values[1]) / 2 ** 0.5 / 2 ** 0.5
+        row = next(line for line in r.stdout.splitlines() if line.startswith(f"| {label} |"))
+        self.assertIn(f"| 2 | 0: {values[0]:.6g}, 1: {values[1]:.6g} |", row)
+        self.assertIn(f"{mean:.6g} [{mean - half:.6g}, {mean + half:.6g}]", row)
+        self.assertEqual((out / "report.md").read_text(), r.stdout)
+        self.assertEqual(len((out / "report.csv").read_text().splitlines()), 1 + 4)
 
     def test_failed_runs_are_reported_and_the_rest_carry_on(self):
         text = SWEEP.replace("[0.8, 0.9]", "[0.8, 2.0]")  # gamma 2 is out of range
