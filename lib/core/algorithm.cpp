@@ -240,6 +240,10 @@ std::vector<std::pair<std::string, Value>> evaluation_fields(const ReturnStats& 
   for (std::size_t i = 0; agents.size() > 1 && i < agents.size(); ++i) {
     fields.emplace_back("return_mean_agent" + std::to_string(i), agents[i]);
   }
+  // What the domain measures beside the return (Environment::episode_metric_names).
+  for (std::size_t k = 0; k < stats.metric_names.size(); ++k) {
+    fields.emplace_back(stats.metric_names[k], stats.metric_means[k]);
+  }
   return fields;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/rng.hpp"
@@ -47,6 +48,14 @@ class Environment {
   /// training episode can run forever; the evaluation loop enforces it (tests/envs check every
   /// registered environment against it), and observation.time divides by it.
   virtual int step_limit() const = 0;
+
+  /// The names of what the domain measures of an episode beside its return (a mission's mean
+  /// cell age, its coverage, each vehicle's energy): evaluations report their means over the
+  /// episodes as eval_<name> (summary.json, eval.json and the learning curve). None by default.
+  virtual std::vector<std::string> episode_metric_names() const { return {}; }
+  /// The episode's values of episode_metric_names(), one each, read once the episode has ended
+  /// (terminated or cut at the step limit) and before the next reset.
+  virtual void episode_metrics(std::span<double> /*out*/) const {}
 
   /// Whether step() also works out each agent's own credit for the step (credit()).
   virtual bool has_credit() const { return false; }

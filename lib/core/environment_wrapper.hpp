@@ -27,6 +27,10 @@ class EnvironmentWrapper : public Environment {
     return inner_.step(joint_action, rewards, rng);
   }
   int step_limit() const override { return inner_.step_limit(); }
+  std::vector<std::string> episode_metric_names() const override {
+    return inner_.episode_metric_names();
+  }
+  void episode_metrics(std::span<double> out) const override { inner_.episode_metrics(out); }
   bool has_credit() const override { return inner_.has_credit(); }
   void credit(std::span<double> out) const override { inner_.credit(out); }
   void observe(int agent, std::span<float> out) const override { inner_.observe(agent, out); }

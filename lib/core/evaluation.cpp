@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -18,6 +20,9 @@ void ReturnStats::save(StateWriter& w) const {
   w.put(steps_mean);
   w.put(terminated);
   w.put_vector(agent_return_means);
+  w.put(static_cast<std::int64_t>(metric_names.size()));
+  for (const std::string& name : metric_names) w.put_text(name);
+  w.put_vector(metric_means);
 }
 
 void ReturnStats::load(StateReader& r) {
@@ -28,6 +33,12 @@ void ReturnStats::load(StateReader& r) {
   steps_mean = r.get<double>();
   terminated = r.get_in<int>(0, episodes, "terminated episodes");
   r.get_vector(agent_return_means);
+  const auto names = r.get_in<std::int64_t>(0, 1 << 16, "episode metrics");
+  metric_names.assign(static_cast<std::size_t>(names), std::string());
+  for (std::string& name : metric_names) name = r.get_text();
+  r.get_vector(metric_means);
+  if (metric_means.size() != metric_names.size())
+    r.fail("holds episode metrics without their names");
 }
 
 namespace {
@@ -39,8 +50,8 @@ struct EpisodeOutcome {
 };
 
 void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& action,
-                 std::vector<double>& rewards, EpisodeOutcome& out,
-                 std::span<double> agent_returns) {
+                 std::vector<double>& rewards, EpisodeOutcome& out, std::span<double> agent_returns,
+                 std::span<double> metrics) {
   Environment& env = *w.env;
   const JointPolicy& policy = w.policy;
   env.reset(rng);
@@ -67,6 +78,7 @@ void run_episode(EvaluationWorker& w, double gamma, Rng& rng, std::vector<int>& 
     }
   } while (!status.terminated && !status.truncated);
   out.terminated = status.terminated;
+  if (!metrics.empty()) env.episode_metrics(metrics);
 }
 
 // Rewards near the largest double overflow a return. The mean is then an infinity, also where
@@ -97,6 +109,9 @@ ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, d
   const std::uint64_t seed = rng.next_u64();
   std::vector<EpisodeOutcome> outcomes(n_episodes);
   std::vector<double> agent_returns(n_episodes * agents, 0.0);
+  const std::vector<std::string> metric_names = workers[0].env->episode_metric_names();
+  const std::size_t m = metric_names.size();
+  std::vector<double> metrics(n_episodes * m, 0.0);
   const int threads =
       static_cast<int>(std::min<std::size_t>(workers.size(), std::max<std::size_t>(n_episodes, 1)));
   parallel_for_threads(threads, [&](int t) {
@@ -107,13 +122,25 @@ ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, d
     for (std::size_t e = share.begin; e < share.end; ++e) {
       Rng episode_rng = substream(seed, e);
       run_episode(w, gamma, episode_rng, action, rewards, outcomes[e],
-                  {agent_returns.data() + e * agents, agents});
+                  {agent_returns.data() + e * agents, agents}, {metrics.data() + e * m, m});
     }
   });
   // Summed in episode order, whichever thread ran which episode.
   ReturnStats stats;
   stats.episodes = episodes;
   stats.agent_return_means.assign(agents, 0.0);
+  stats.metric_names = metric_names;
+  stats.metric_means.assign(m, 0.0);
+  for (std::size_t e = 0; e < n_episodes; ++e) {
+    for (std::size_t k = 0; k < m; ++k) stats.metric_means[k] += metrics[e * m + k];
+  }
+  for (std::size_t k = 0; k < m && n_episodes > 0; ++k) {
+    stats.metric_means[k] /= static_cast<double>(n_episodes);
+  }
+  if (n_episodes == 0) {
+    std::fill(stats.metric_means.begin(), stats.metric_means.end(),
+              std::numeric_limits<double>::quiet_NaN());
+  }
   double sum = 0, sum_sq = 0, discounted_sum = 0, steps_sum = 0;
   for (std::size_t e = 0; e < n_episodes; ++e) {
     const EpisodeOutcome& o = outcomes[e];

@@ -2,6 +2,8 @@
 // hand-written heuristic (a scripted patrol, say), evaluated on the same "evaluation" stream as
 // the learners' greedy policies, so all see the same episodes' randomness.
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/algorithm.hpp"
 #include "core/evaluation.hpp"
@@ -16,12 +18,17 @@ class Baseline final : public Algorithm {
 
   void run(RunContext& ctx) override {
     using Col = CurveWriter::Column;
-    ctx.begin_curve({Col{"episodes", CurveWriter::ColumnKind::Int}, Col{"eval_return_mean"},
-                     Col{"eval_return_std"}, Col{"eval_discounted_return_mean"},
-                     Col{"eval_steps_mean"}});
+    std::vector<Col> columns = {Col{"episodes", CurveWriter::ColumnKind::Int},
+                                Col{"eval_return_mean"}, Col{"eval_return_std"},
+                                Col{"eval_discounted_return_mean"}, Col{"eval_steps_mean"}};
+    for (const std::string& name : ctx.env().episode_metric_names()) {
+      columns.push_back(Col{"eval_" + name});
+    }
+    ctx.begin_curve(std::move(columns));
     const ReturnStats stats = evaluate(ctx.env(), ctx.rngs(), ctx.evaluation().episodes);
-    const double row[] = {static_cast<double>(stats.episodes), stats.return_mean, stats.return_std,
-                          stats.discounted_return_mean, stats.steps_mean};
+    std::vector<double> row = {static_cast<double>(stats.episodes), stats.return_mean,
+                               stats.return_std, stats.discounted_return_mean, stats.steps_mean};
+    row.insert(row.end(), stats.metric_means.begin(), stats.metric_means.end());
     ctx.log(row);
     set_evaluation_metrics(ctx, stats);
     ctx.set_metric("policy", std::string(heuristic_ ? "heuristic" : "random"));

@@ -21,7 +21,12 @@ void StepLearner::run(RunContext& ctx) {
   }
   judge_ = std::make_unique<ConvergenceJudge>(
       loop_.reference, exact_ ? exact_->optimal_value() : std::numeric_limits<double>::quiet_NaN());
-  ctx.begin_curve(curve_columns());
+  std::vector<CurveWriter::Column> columns = curve_columns();
+  for (const std::string& name : ctx.env().episode_metric_names()) {
+    columns.push_back(CurveWriter::Column{"eval_" + name});
+  }
+  episode_metrics_ = columns.size() - curve_columns().size();
+  ctx.begin_curve(std::move(columns));
 
   // Everything the rest of the run depends on; the copies' episodes are replayed from their
   // resets. Pipelined, the round still to learn from.
@@ -130,8 +135,12 @@ void StepLearner::evaluate_at(RunContext& ctx, long long step) {
   last_eval_ = evaluate(ctx);
   if (exact_) policy_value_ = exact_value(*exact_, ctx.evaluation_env());
   judge_->add(step, policy_value_, last_eval_.return_mean);
-  const std::vector<double> row = curve_row(
+  std::vector<double> row = curve_row(
       {step, collector_->episodes(), &last_eval_, collector_->last_return(), policy_value_});
+  for (std::size_t k = 0; k < episode_metrics_; ++k) {
+    row.push_back(k < last_eval_.metric_means.size() ? last_eval_.metric_means[k]
+                                                     : std::numeric_limits<double>::quiet_NaN());
+  }
   ctx.log(row);
   ctx.progress(step, loop_.total_steps, last_eval_.return_mean);
 }

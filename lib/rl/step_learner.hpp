@@ -184,6 +184,7 @@ class StepLearner : public Algorithm {
   long long pending_first_ = 0;
   int pending_counted_ = 0;
   ReturnStats last_eval_;
+  std::size_t episode_metrics_ = 0;  ///< the environment's eval_ columns after the learner's
   double policy_value_ = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -166,6 +166,7 @@ UavTeam::UavTeam(std::shared_ptr<const UavTeamModel> model)
   detected_.assign(n * cells, 0);
   refreshed_.assign(n, 0.0);
   credit_.assign(n, 0.0);
+  linked_decisions_.assign(n, 0);
   route_ = patrol_route(model_->def());
 }
 
@@ -218,6 +219,8 @@ void UavTeam::reset(Rng& rng) {
   std::fill(actuator_ok_.begin(), actuator_ok_.end(), std::uint8_t{1});
   messages_sent_ = messages_lost_ = passes_ = detections_ = 0;
   decisions_ = 0;
+  episode_mean_age_sum_ = episode_max_age_ = 0;
+  std::fill(linked_decisions_.begin(), linked_decisions_.end(), 0);
   done_ = false;
   sense(false, rng);
   exchange(rng);
@@ -460,9 +463,17 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
   fail_and_repair(rng);
   ++decisions_;
 
-  double mean_age = 0;
-  for (long long t : seen_) mean_age += age_since(t);
-  mean_age /= static_cast<double>(seen_.size()) * d.decision_seconds;
+  double age_sum = 0, age_max = 0;
+  for (long long t : seen_) {
+    const double age = age_since(t);
+    age_sum += age;
+    age_max = std::max(age_max, age);
+  }
+  const double mean_age = age_sum / (static_cast<double>(seen_.size()) * d.decision_seconds);
+  episode_mean_age_sum_ += age_sum / static_cast<double>(seen_.size());
+  episode_max_age_ = std::max(episode_max_age_, age_max);
+  for (int i = 0; i < n; ++i)
+    linked_decisions_[static_cast<std::size_t>(i)] += linked_[static_cast<std::size_t>(i)];
   // Each vehicle's energy drawn, as a fraction of its capacity (the reward's and the credit's).
   std::vector<double> drawn(static_cast<std::size_t>(n));
   double energy = 0;
@@ -499,6 +510,35 @@ StepStatus UavTeam::step(std::span<const int> joint_action, std::span<double> re
   status.truncated = !crashed && decisions_ >= d.max_decisions;
   done_ = status.terminated || status.truncated;
   return status;
+}
+
+std::vector<std::string> UavTeam::episode_metric_names() const {
+  std::vector<std::string> names = {"mean_age", "max_age", "coverage", "crashes"};
+  for (int i = 0; i < num_agents(); ++i) names.push_back("energy_agent" + std::to_string(i));
+  for (int i = 0; i < num_agents(); ++i) names.push_back("linked_agent" + std::to_string(i));
+  return names;
+}
+
+void UavTeam::episode_metrics(std::span<double> out) const {
+  const double decisions =
+      decisions_ > 0 ? static_cast<double>(decisions_) : std::numeric_limits<double>::quiet_NaN();
+  std::size_t k = 0;
+  out[k++] = episode_mean_age_sum_ / decisions;
+  out[k++] = episode_max_age_;
+  // A cell last seen at tick 0 was only under a vehicle at the start.
+  out[k++] = static_cast<double>(
+                 std::count_if(seen_.begin(), seen_.end(), [](long long t) { return t > 0; })) /
+             static_cast<double>(seen_.size());
+  int crashes = 0;
+  for (int i = 0; i < num_agents(); ++i) crashes += world_.crash(i) != Crash::None ? 1 : 0;
+  out[k++] = crashes;
+  for (int i = 0; i < num_agents(); ++i) {
+    out[k++] = world_.energy_used(i) /
+               model_->team()->vehicles[static_cast<std::size_t>(i)]->energy_capacity;
+  }
+  for (int i = 0; i < num_agents(); ++i) {
+    out[k++] = linked_decisions_[static_cast<std::size_t>(i)] / decisions;
+  }
 }
 
 void UavTeam::credit(std::span<double> out) const {

@@ -196,6 +196,14 @@ class UavTeam final : public Environment {
   void action_mask(int agent, std::span<std::uint8_t> mask) const override;
   int step_limit() const override { return model_->def().max_decisions; }
   bool has_credit() const override { return true; }
+  /// mean_age (s: the mean over the episode's decisions of the mean true cell age at each
+  /// decision's end), max_age (s: the largest true cell age at a decision's end), coverage (the
+  /// fraction of cells seen after the start), crashes (vehicles), then each vehicle's
+  /// energy_agent<i> (energy drawn over the episode, as a fraction of its capacity, refuelling
+  /// not subtracted) and linked_agent<i> (the fraction of decisions that ended with it linked
+  /// to the base).
+  std::vector<std::string> episode_metric_names() const override;
+  void episode_metrics(std::span<double> out) const override;
   /// Vehicle i's own part of the step's reward: the seconds of age it reset (every sighting
   /// credited with the age of the cell it found, so the team's sightings add up to the fall in
   /// the mean age they caused), at age_weight / (cells x decision_seconds) per second and
@@ -266,6 +274,10 @@ class UavTeam final : public Environment {
   std::vector<std::deque<Vec3>> trails_;
   long long messages_sent_ = 0, messages_lost_ = 0, passes_ = 0, detections_ = 0;
   int decisions_ = 0;
+  // The episode so far (episode_metrics): the decisions' mean cell ages summed, the largest
+  // cell age at a decision's end, and per vehicle the decisions that ended with it linked.
+  double episode_mean_age_sum_ = 0, episode_max_age_ = 0;
+  std::vector<int> linked_decisions_;
   bool done_ = true;
   std::function<void(const UavTeam&)> observer_;
 };

@@ -223,7 +223,8 @@ TEST(Cli, LambdaReturnsOfFeedForwardUtilitiesReachTheOptimum) {
   for (const char* type : {"iql", "vdn", "qmix"}) {
     ASSERT_EQ(run_marl(d, team + " algorithm.type=" + type +
                               " algorithm.td_lambda=0.5 algorithm.sequence_length=8 "
-                              "algorithm.batch_size=4 --quiet --out " + type)
+                              "algorithm.batch_size=4 --quiet --out " +
+                              type)
                   .exit_code,
               0);
     const fs::path run = d / type;
@@ -593,6 +594,16 @@ TEST(Cli, EvalEpisodesAreTheEpisodesItRecords) {
   const MarlRun configured = run_marl(d, "eval run --trajectory");
   ASSERT_EQ(configured.exit_code, 0) << configured.err;
   EXPECT_EQ(recorded_episodes(), (std::set<int>{0}));
+  // The mission's own measures beside the return (UavTeam.EpisodeMetricsAreWhatTheEpisodeShows),
+  // in summary.json, in the curve and, for the same episode, in eval.json.
+  for (const char* key :
+       {"mean_age", "max_age", "coverage", "crashes", "energy_agent3", "linked_agent0"}) {
+    const std::string logged = summary_value(d / "run", std::string("metrics.eval_") + key);
+    EXPECT_NE(logged, "") << key;
+    EXPECT_EQ(testing::json_value(d / "run/eval.json", key), logged) << key;
+    EXPECT_NE(read_text(d / "run/curves.csv").find(std::string("eval_") + key), std::string::npos)
+        << key;
+  }
 }
 
 TEST(Cli, VideoOfTheEvaluationAndOfASavedRun) {

@@ -14,6 +14,7 @@
 
 #include "core/cpu.hpp"
 #include "core/error.hpp"
+#include "core/evaluation.hpp"
 #include "sim/fixed_wing.hpp"
 #include "sim/helicopter.hpp"
 #include "sim/multirotor.hpp"
@@ -302,6 +303,79 @@ TEST(UavTeam, TheCellsSeenAreThoseUnderAFootprintAtEveryPhysicsStep) {
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(checked, 1000000);
   EXPECT_GT(entered, 150) << "too few cells entered a footprint for the test to mean anything";
+}
+
+// What an evaluation reports of a mission beside the return (Environment::episode_metrics),
+// against the same episode stepped here and measured through the mission's public state: the
+// true ages at each decision's end, who is linked, the energy drawn and the crashes.
+TEST(UavTeam, EpisodeMetricsAreWhatTheEpisodeShows) {
+  UavTeamDef d;
+  d.team = {"multirotor", "helicopter", "fixed_wing", "multirotor"};
+  d.rows = d.cols = 10;
+  d.cell_size = 100;
+  d.sensor_radius = 60;
+  d.decision_seconds = 10;
+  d.max_decisions = 30;
+  d.start_jitter = 10;
+  d.communication = Communication::Range;
+  d.comm_range = 250;
+  const auto model = std::make_shared<const UavTeamModel>(d);
+  UavTeam env(model);
+  const JointPolicy patrol = [&env](const Environment&, std::span<int> a) {
+    env.heuristic_action(a);
+  };
+  Rng rng(11);
+  const ReturnStats stats = evaluate_policy(env, patrol, 1, 0.95, rng);
+  ASSERT_EQ(stats.metric_names.size(), 4u + 2u * 4u);
+  EXPECT_EQ(stats.metric_names[0], "mean_age");
+  EXPECT_EQ(stats.metric_names[11], "linked_agent3");
+
+  UavTeam again(model);
+  Rng seeds(11);
+  Rng episode = substream(seeds.next_u64(), 0);
+  again.reset(episode);
+  std::vector<int> action(4);
+  std::vector<double> rewards(4);
+  double mean_age_sum = 0, max_age = 0;
+  std::vector<double> linked(4, 0.0);
+  int decisions = 0, unlinked = 0;
+  StepStatus status;
+  do {
+    again.heuristic_action(action);
+    status = again.step(action, rewards, episode);
+    ++decisions;
+    double sum = 0;
+    for (int row = 0; row < d.rows; ++row) {
+      for (int col = 0; col < d.cols; ++col) {
+        sum += again.age(row, col);
+        max_age = std::max(max_age, again.age(row, col));
+      }
+    }
+    mean_age_sum += sum / 100;
+    for (int i = 0; i < 4; ++i) {
+      linked[static_cast<std::size_t>(i)] += again.linked(i);
+      unlinked += !again.linked(i);
+    }
+  } while (!status.terminated && !status.truncated);
+  int covered = 0, crashes = 0;
+  for (int row = 0; row < d.rows; ++row) {
+    for (int col = 0; col < d.cols; ++col) covered += again.age(row, col) < again.world().time();
+  }
+  for (int i = 0; i < 4; ++i) crashes += again.world().crash(i) != Crash::None;
+  const std::vector<double>& m = stats.metric_means;
+  EXPECT_DOUBLE_EQ(m[0], mean_age_sum / decisions);
+  EXPECT_DOUBLE_EQ(m[1], max_age);
+  EXPECT_DOUBLE_EQ(m[2], covered / 100.0);
+  EXPECT_DOUBLE_EQ(m[3], crashes);
+  for (int i = 0; i < 4; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    EXPECT_DOUBLE_EQ(m[4 + ui],
+                     again.world().energy_used(i) / model->team()->vehicles[ui]->energy_capacity);
+    EXPECT_DOUBLE_EQ(m[8 + ui], linked[ui] / decisions);
+  }
+  // The links of 250 m part some vehicles at some decisions, so the fractions mean something.
+  EXPECT_GT(unlinked, 0);
+  EXPECT_GT(covered, 50);
 }
 
 // A vehicle over one cell for a decision keeps resetting its age, one physics step at a time:
