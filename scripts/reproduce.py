@@ -79,7 +79,7 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "uav_area10_pg_gru", "uav_area10_pg_comm", "uav_area10_vdn_gru", "uav_area10_vdn_comm",
           "rendezvous4_vdn",
           "rendezvous4_pg", "uav_area10_n2_state_value_long",
-          "uav_area10_n2_credit_long"] + MISSION_SWEEPS
+          "uav_area10_n2_credit_long", "uav_area10_clip"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -893,6 +893,46 @@ the young cells are.
 """
 
 
+def section_clip(out):
+    """Gradient clipping on the mission, against none."""
+    rows, bounds = [], {}
+    for g in sweep_groups(out, "uav_area10_clip").values():
+        clip = float(g[0]["config"]["optimizer"]["clip_norm"])
+        values = [r["metrics"]["eval_return_mean"] for r in g]
+        bounds[clip] = plot.interval(values, "t")
+        rows.append(f"| {'none' if clip == 0 else f'{clip:g}'} | {ci(values)[0]} | "
+                    f"{', '.join(f'{v:.1f}' for v in values)} |")
+    none = bounds[0.0]
+    better = [c for c, (_, low, _) in bounds.items() if c and low > none[2]]
+    worse = [c for c, (_, _, high) in bounds.items() if c and high < none[1]]
+    best = max(bounds, key=lambda c: bounds[c][0])
+    verdict = (("No clipping" if best == 0 else f"Clipping at {best:g}") + " has the best mean; " +
+               (f"clipping at {', '.join(f'{c:g}' for c in better)} is better beyond the seeds' "
+                "spread" if better else
+                f"clipping at {', '.join(f'{c:g}' for c in worse)} is worse beyond it" if worse
+                else "every interval overlaps the unclipped one"))
+    shipped = ("so the shipped configs keep `clip_norm: 0`: on this mission clipping does not help"
+               if not better else "a clip the shipped configs should take up")
+    return f"""## Gradient clipping on the mission
+
+```sh
+scripts/sweep.py configs/sweeps/uav_area10_clip.yaml  # clip_norm 0 (none), 1 and 10
+```
+
+VDN with a state value V(s) on the 10 x 10 mission with four vehicles (the learner, budget and
+seeds of uav_area10_state_value), the gradient's global L2 norm clipped to 1 or 10
+(`optimizer.clip_norm`) or not at all (its TD errors are about 12 against returns of
+hundreds, the case clipping is meant for). Team return per episode, mean of the same 10
+evaluation episodes per seed:
+
+| clip_norm | team return [95% t] | per seed |
+| --- | --- | --- |
+{chr(10).join(rows)}
+
+{verdict}, {shipped}.
+"""
+
+
 def section_rendezvous4(out):
     rows = []
     for sweep in ("rendezvous4_vdn", "rendezvous4_pg"):
@@ -1654,7 +1694,8 @@ def main(argv=None):
     parser.add_argument("--figures", default=str(ROOT / "docs/figures"))
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
-                                 "memory", "mission_memory", "rendezvous4", "mission_n2"],
+                                 "memory", "mission_memory", "rendezvous4", "mission_n2",
+                                 "clip"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1677,6 +1718,7 @@ def main(argv=None):
             "mission_memory": ([], ["uav_area10_pg_comm", "uav_area10_pg_gru",
                                     "uav_area10_vdn_comm", "uav_area10_vdn_gru",
                                     "uav_area10_baselines"], lambda: section_mission_memory(out)),
+            "clip": ([], ["uav_area10_clip"], lambda: section_clip(out)),
             "mission_n2": ([], ["uav_area10_baselines", "uav_area10_cycle",
                                 "uav_area10_n2_state_value_long", "uav_area10_n2_credit_long"],
                            lambda: section_mission_n2(out)),
@@ -1717,7 +1759,7 @@ page and `docs/figures/`. Every number below comes from a run's
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
         section_pst_gap(out) + "\n" + section_mission_memory(out) + "\n" + \
-        section_rendezvous4(out) + "\n" + section_mission_n2(out)
+        section_rendezvous4(out) + "\n" + section_mission_n2(out) + "\n" + section_clip(out)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0
