@@ -23,9 +23,10 @@ struct ReturnStats {
   double steps_mean = 0;              ///< mean episode length
   std::vector<double> agent_return_means;  ///< each agent's own undiscounted return, averaged
   int terminated = 0;  ///< episodes that reached a terminal state (the rest hit the step cap)
-  /// The environment's episode_metric_names() and their means over the episodes (summed in
-  /// episode order); empty where the environment measures nothing beside the return.
+  /// The environment's episode_metric_names(); empty where the environment measures nothing
+  /// beside the return.
   std::vector<std::string> metric_names = {};
+  /// Their means over the episodes, summed in episode order (NaN for an evaluation of none).
   std::vector<double> metric_means = {};
 
   /// Into a checkpoint.

@@ -71,8 +71,8 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     if (def_.sequence.length == 0) def_.sequence.length = env.step_limit();
     // A feed-forward team's greedy policy is a function of the observations, so its exact
     // value can be judged against the optimum; a recurrent one's depends on the history.
-    def_.reference = def_.reference.resolve(!def_.network.recurrent() &&
-                                            rl::ExactPolicyValue::available(env));
+    def_.reference =
+        def_.reference.resolve(!def_.network.recurrent() && rl::ExactPolicyValue::available(env));
     mixer_ = def_.mixer.make(layout_);
     target_mixer_ = def_.mixer.make(layout_);
     mixer_nets_ = mixer_->networks();
