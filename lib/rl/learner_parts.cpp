@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/error.hpp"
+#include "core/sections.hpp"
 #include "rl/convergence.hpp"
 
 namespace marl::rl {
@@ -77,6 +79,21 @@ void check_credit(bool credit, const Environment& env, const Params& p) {
   if (credit && !env.has_credit()) {
     p.fail("credit", "needs an environment that works out each agent's credit (uav_team)");
   }
+}
+
+void warn_long_learning_rate_decay(const nn::OptimizerDef& optimizer, long long planned,
+                                   const SectionValues& sections) {
+  // A run a few updates short of its decay (learning_starts not subtracted by the config's
+  // author) ends within a tenth of the decay from its final rate: not worth a warning.
+  if (10 * planned >= 9 * optimizer.decay_steps ||
+      optimizer.learning_rate == optimizer.final_learning_rate) {
+    return;
+  }
+  warn(sections.where("optimizer"), "optimizer.decay_steps",
+       std::to_string(optimizer.decay_steps) + " updates is more than the run makes (about " +
+           std::to_string(planned) + "): the learning rate ends at " +
+           format_real(optimizer.learning_rate_at(planned)) + ", not at final_learning_rate " +
+           format_real(optimizer.final_learning_rate));
 }
 
 TransitionBatch::TransitionBatch(int observation_size, int batch_size)

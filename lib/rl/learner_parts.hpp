@@ -16,6 +16,7 @@
 #include "core/text.hpp"
 #include "nn/loss.hpp"
 #include "nn/network.hpp"
+#include "nn/optimizer.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
 #include "rl/sequence_replay.hpp"
@@ -79,6 +80,12 @@ void add_credit_key(Fields<Def>& f, std::type_identity_t<bool Def::*> member,
 }
 /// Refuses credit: true (an InputError on the credit key) where `env` works out no credit.
 void check_credit(bool credit, const Environment& env, const Params& p);
+
+/// A budget cut short keeps the config's long learning-rate decay: warns, at the optimizer
+/// section, where the run makes (about `planned`, the learner's count) fewer than nine tenths
+/// of optimizer.decay_steps updates, with the rate it then ends at.
+void warn_long_learning_rate_decay(const nn::OptimizerDef& optimizer, long long planned,
+                                   const SectionValues& sections);
 
 /// Running mean and variance of a stream of numbers (Welford's update, in double).
 struct RunningMoments {

@@ -544,8 +544,8 @@ TEST(Cli, PolicyGradientTrainsOnCreditAndReportsTheTeamReward) {
 // --video does the same for a saved run, and the same run gives the same bytes.
 // A budget cut short keeps the config's long epsilon schedule, and a step learner's evaluation
 // every few steps outweighs its training (a planner's config run by dqn): both run, each with
-// one warning line naming the file, line and key, on stderr and in summary.json; the shipped
-// budget warns of nothing.
+// one warning line naming the file, line and key, on stderr and in summary.json, and so does the
+// learning rate's decay the cut leaves unfinished; a budget the schedules fit warns of nothing.
 TEST(Cli, ShortenedSchedulesAndHeavyEvaluationsAreWarnedOf) {
   TempDir cwd;
   const fs::path d = cwd.path();
@@ -557,14 +557,23 @@ TEST(Cli, ShortenedSchedulesAndHeavyEvaluationsAreWarnedOf) {
       config +
       ":15:24: warning: algorithm.epsilon_decay_steps: 5000 is longer than the run "
       "(algorithm.total_steps 1000): epsilon ends at 0.81, not at epsilon_end 0.05";
+  // 1,000 steps from learning_starts 500: 500 updates of the 30,000 the rate decays over.
+  const std::string rate =
+      config +
+      ":19:12: warning: optimizer.decay_steps: 30000 updates is more than the run makes (about "
+      "500): the learning rate ends at 0.000492, not at final_learning_rate 2e-05";
   const std::string evaluations =
       "command line override 'evaluation.every=5': warning: evaluation.every: 5 environment "
       "steps (what it counts for dqn) between evaluations of 10 episodes each: the evaluations "
       "take more environment steps than the training; raise it (the step learners' shipped "
       "configs use thousands)";
-  EXPECT_EQ(cut.err, schedule + "\n" + evaluations + "\n");
-  EXPECT_EQ(summary_value(d / "cut", "warnings"), schedule + "\\n" + evaluations);
-  const MarlRun shipped = run_marl(d, config + " algorithm.total_steps=5000 --quiet --out full");
+  EXPECT_EQ(cut.err, schedule + "\n" + rate + "\n" + evaluations + "\n");
+  EXPECT_EQ(summary_value(d / "cut", "warnings"), schedule + "\\n" + rate + "\\n" + evaluations);
+  // A budget the schedules fit warns of nothing: 4,500 updates of a 4,800-update decay are
+  // within the tenth let pass (the shipped configs decay over total_steps, not over
+  // total_steps - learning_starts).
+  const MarlRun shipped = run_marl(
+      d, config + " algorithm.total_steps=5000 optimizer.decay_steps=4800 --quiet --out full");
   ASSERT_EQ(shipped.exit_code, 0) << shipped.err;
   EXPECT_EQ(shipped.err, "");
   EXPECT_EQ(summary_value(d / "full", "warnings"), "");
