@@ -22,10 +22,9 @@ void StepLearner::run(RunContext& ctx) {
   judge_ = std::make_unique<ConvergenceJudge>(
       loop_.reference, exact_ ? exact_->optimal_value() : std::numeric_limits<double>::quiet_NaN());
   std::vector<CurveWriter::Column> columns = curve_columns();
-  for (const std::string& name : ctx.env().episode_metric_names()) {
-    columns.push_back(CurveWriter::Column{"eval_" + name});
-  }
-  episode_metrics_ = columns.size() - curve_columns().size();
+  const std::vector<std::string> metrics = ctx.env().episode_metric_names();
+  for (const std::string& name : metrics) columns.push_back(CurveWriter::Column{"eval_" + name});
+  episode_metrics_ = metrics.size();
   ctx.begin_curve(std::move(columns));
 
   // Everything the rest of the run depends on; the copies' episodes are replayed from their

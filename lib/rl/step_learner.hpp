@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+
 #include <limits>
 #include <memory>
 #include <span>
@@ -31,6 +33,10 @@ struct ReplayStepKeys : StepKeys {
   int train_frequency = 1;  ///< environment steps per update
   int batch_size = 32;
   int n_step = 1;  ///< rewards per stored transition (rl/n_step.hpp)
+  /// The minibatch steps a run makes: one every train_frequency steps after learning_starts.
+  long long training_steps() const {
+    return std::max(0LL, total_steps - learning_starts) / train_frequency;
+  }
 };
 
 /// gamma and total_steps, bound to the StepKeys a Def derives from.
