@@ -31,14 +31,15 @@ Vec3 rate_control(const Vec3& inertia, const Vec3& rates, const Vec3& desired_ra
 
 Vec3 rotorcraft_force_command(const BodyState& body, const Goal& goal, double mass, double drag,
                               double position_gain, double velocity_gain, double max_speed,
-                              double max_tilt) {
+                              double max_horizontal_acceleration) {
   Vec3 v_cmd = position_gain * (goal.target - body.position);
   if (v_cmd.norm() > max_speed) v_cmd *= max_speed / v_cmd.norm();
   Vec3 a_cmd = velocity_gain * (v_cmd - body.velocity);
   a_cmd.z() = std::clamp(a_cmd.z(), -0.5 * kGravity, 0.8 * kGravity);
-  const double a_max = kGravity * std::tan(max_tilt);
   const double horizontal = a_cmd.head<2>().norm();
-  if (horizontal > a_max) a_cmd.head<2>() *= a_max / horizontal;
+  if (horizontal > max_horizontal_acceleration) {
+    a_cmd.head<2>() *= max_horizontal_acceleration / horizontal;
+  }
   return mass * (a_cmd + Vec3(0, 0, kGravity)) + drag * body.velocity;
 }
 

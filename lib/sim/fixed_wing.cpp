@@ -246,6 +246,11 @@ FixedWingAutopilot::FixedWingAutopilot(const FixedWingParams& p)
   // (1 s below); a positive rudder yaws the nose left, raising the sideslip.
   ki_sideslip = n_beta / std::max(-n_rudder, 1e-6);
   kp_sideslip = 0.1 * ki_sideslip;
+  roll_integral_limit_ = 0.5 * limit / ki_roll;
+  sideslip_integral_limit_ = limit / ki_sideslip;
+  altitude_integral_limit_ = 0.1 / ki_altitude;
+  cl_trim_ =
+      2 * p.mass * kGravity / (p.air_density * p.cruise_speed * p.cruise_speed * p.wing_area);
 }
 
 FixedWingControls FixedWingAutopilot::step(const FixedWingParams& p, const BodyState& body,
@@ -260,29 +265,27 @@ FixedWingControls FixedWingAutopilot::step(const FixedWingParams& p, const BodyS
   FixedWingControls c;
 
   const double bank = clamp_abs(command.bank, p.max_bank);
-  roll_integral_ = clamp_abs(roll_integral_ + (bank - roll) * dt, 0.5 * limit / ki_roll);
+  roll_integral_ = clamp_abs(roll_integral_ + (bank - roll) * dt, roll_integral_limit_);
   c.aileron =
       clamp_abs(kp_roll * (bank - roll) - kd_roll * rates.x() + ki_roll * roll_integral_, limit);
   // The yaw rate of a coordinated turn at this bank, g sin(phi) / Va about body z.
   const double turn_yaw_rate = kGravity * std::sin(roll) / va;
-  sideslip_integral_ = clamp_abs(sideslip_integral_ + air.beta * dt, limit / ki_sideslip);
+  sideslip_integral_ = clamp_abs(sideslip_integral_ + air.beta * dt, sideslip_integral_limit_);
   c.rudder = clamp_abs(kd_yaw * (rates.z() - turn_yaw_rate) - kp_sideslip * air.beta -
                            ki_sideslip * sideslip_integral_,
                        limit);
 
   const double altitude_error = command.altitude - body.position.z();
   if (std::abs(altitude_error) < 5) {
-    altitude_integral_ =
-        std::clamp(altitude_integral_ + altitude_error * dt, -0.1 / ki_altitude, 0.1 / ki_altitude);
+    altitude_integral_ = std::clamp(altitude_integral_ + altitude_error * dt,
+                                    -altitude_integral_limit_, altitude_integral_limit_);
   }
   // Level flight at this speed and bank needs C_L = 2 m g / (rho Va^2 S cos phi): the pitch
   // feed-forward is the trim's plus the angle of attack for the extra lift.
   const double cl_needed = 2 * p.mass * kGravity /
                            (p.air_density * va * va * p.wing_area * std::max(std::cos(roll), 0.3));
-  const double cl_trim =
-      2 * p.mass * kGravity / (p.air_density * p.cruise_speed * p.cruise_speed * p.wing_area);
   const double pitch_feedforward =
-      trim_.alpha + std::clamp((cl_needed - cl_trim) / p.c_lift_alpha, -0.1, 0.2);
+      trim_.alpha + std::clamp((cl_needed - cl_trim_) / p.c_lift_alpha, -0.1, 0.2);
   const double speed_deficit = std::max(0.0, p.min_speed - air.airspeed);
   const double pitch_cmd = clamp_abs(pitch_feedforward + kp_altitude * altitude_error +
                                          ki_altitude * altitude_integral_ - 0.05 * speed_deficit,

@@ -151,12 +151,16 @@ class FixedWingAutopilot {
   }
   const FixedWingTrim& trim() const { return trim_; }
 
-  // Gains, for the tests of the design.
+  // Gains, for the tests of the design (set by the constructor, as are the limits below).
   double kp_roll = 0, kd_roll = 0, ki_roll = 0, kp_pitch = 0, kd_pitch = 0, kp_altitude = 0,
          ki_altitude = 0, kp_speed = 0, ki_speed = 0, kd_yaw = 0, kp_sideslip = 0, ki_sideslip = 0;
 
  private:
   FixedWingTrim trim_;
+  // The integrators' anti-windup bounds and the trim's lift coefficient, constants of the
+  // airframe and gains: once here, not five divisions at every physics step.
+  double roll_integral_limit_ = 0, sideslip_integral_limit_ = 0, altitude_integral_limit_ = 0;
+  double cl_trim_ = 0;
   double roll_integral_ = 0, altitude_integral_ = 0, speed_integral_ = 0, sideslip_integral_ = 0;
 };
 

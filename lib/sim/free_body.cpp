@@ -5,6 +5,7 @@
 #include <ode/odemath.h>
 #include <ode/rotation.h>
 
+#include <cmath>
 #include <cstring>
 
 // Every step below is the one of ODE 0.16 named beside it (ode/src/ode.cpp, step.cpp, util.cpp),
@@ -13,6 +14,47 @@
 // ODE's sums.
 
 namespace marl::sim {
+namespace {
+
+// ODE 0.16's dDQfromW, dNormalize4 (dxSafeNormalize4 with its (1, 0, 0, 0) fallback) and dRfromQ
+// (ode/src/rotation.cpp, odemath.cpp), in their order of operations, here so that they inline:
+// as calls into the shared library they were a tenth of a vehicle's step for a few dozen
+// operations (the same bits: tests/sim/test_free_body.cpp against an ODE world).
+void quaternion_rate(dReal dq[4], const dReal w[3], const dReal q[4]) {
+  dq[0] = dReal(0.5) * (-w[0] * q[1] - w[1] * q[2] - w[2] * q[3]);
+  dq[1] = dReal(0.5) * (w[0] * q[0] + w[1] * q[3] - w[2] * q[2]);
+  dq[2] = dReal(0.5) * (-w[0] * q[3] + w[1] * q[0] + w[2] * q[1]);
+  dq[3] = dReal(0.5) * (w[0] * q[2] - w[1] * q[1] + w[2] * q[0]);
+}
+
+void normalize_quaternion(dReal q[4]) {
+  dReal l = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  if (l > 0) {
+    l = dReal(1) / std::sqrt(l);
+    for (int j = 0; j < 4; ++j) q[j] *= l;
+  } else {
+    q[0] = 1;
+    q[1] = q[2] = q[3] = 0;
+  }
+}
+
+void rotation_from_quaternion(dReal r[12], const dReal q[4]) {
+  const dReal qq1 = 2 * q[1] * q[1], qq2 = 2 * q[2] * q[2], qq3 = 2 * q[3] * q[3];
+  r[0] = 1 - qq2 - qq3;
+  r[1] = 2 * (q[1] * q[2] - q[0] * q[3]);
+  r[2] = 2 * (q[1] * q[3] + q[0] * q[2]);
+  r[3] = 0;
+  r[4] = 2 * (q[1] * q[2] + q[0] * q[3]);
+  r[5] = 1 - qq1 - qq3;
+  r[6] = 2 * (q[2] * q[3] - q[0] * q[1]);
+  r[7] = 0;
+  r[8] = 2 * (q[1] * q[3] - q[0] * q[2]);
+  r[9] = 2 * (q[2] * q[3] + q[0] * q[1]);
+  r[10] = 1 - qq1 - qq2;
+  r[11] = 0;
+}
+
+}  // namespace
 
 void FreeBody::set_mass(double m, const Vec3& principal, double ixz) {
   dMass parameters;
@@ -110,10 +152,10 @@ void FreeBody::step(dReal h, dReal gravity_z) {
   // dxStepBody without an angular speed cap, finite rotation or damping (the world's defaults).
   for (int j = 0; j < 3; ++j) position[j] += h * velocity[j];
   dReal dq[4];
-  dDQfromW(dq, angular_velocity, quaternion);
+  quaternion_rate(dq, angular_velocity, quaternion);
   for (int j = 0; j < 4; ++j) quaternion[j] += h * dq[j];
-  dNormalize4(quaternion);
-  dRfromQ(rotation, quaternion);
+  normalize_quaternion(quaternion);
+  rotation_from_quaternion(rotation, quaternion);
   clear_accumulators();
 }
 

@@ -20,17 +20,18 @@ HelicopterActuators HelicopterActuators::hovering(const HelicopterParams& p) {
 
 Wrench helicopter_step(const HelicopterParams& p, HelicopterActuators& a, const BodyState& body,
                        const Vec3& wind, const Goal& goal, double dt) {
-  const Vec3 force_cmd = rotorcraft_force_command(
-      body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain, p.max_speed, p.max_tilt);
+  const Vec3 force_cmd =
+      rotorcraft_force_command(body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain,
+                               p.max_speed, a.tilt_limit(tilt_acceleration, p.max_tilt));
   const Vec3 z_body = body.rotation.col(2);
   const double thrust_cmd = std::clamp(force_cmd.dot(z_body), 0.0, p.max_thrust);
   const Mat3 desired = rotation_from_thrust(force_cmd, goal.yaw);
   const Vec3 rates_cmd = -p.attitude_gain * attitude_error(body.rotation, desired);
   const Vec3 torque_cmd = rate_control(p.inertia, body.rates, rates_cmd, p.rate_gain);
 
-  a.thrust += (thrust_cmd - a.thrust) * (1.0 - std::exp(-dt / p.thrust_time_constant));
+  a.thrust += (thrust_cmd - a.thrust) * a.thrust_lag(lag_factor, dt, p.thrust_time_constant);
   const double moment_per_rad = p.hub_height * a.thrust + p.hub_stiffness;
-  const double flap_lag = 1.0 - std::exp(-dt / p.flapping_time_constant);
+  const double flap_lag = a.flapping_lag(lag_factor, dt, p.flapping_time_constant);
   a.flap_x +=
       (std::clamp(torque_cmd.x() / moment_per_rad, -p.max_flapping, p.max_flapping) - a.flap_x) *
       flap_lag;

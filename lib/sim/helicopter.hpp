@@ -1,5 +1,6 @@
 #pragma once
 
+#include "sim/attitude.hpp"
 #include "sim/vehicle.hpp"
 
 namespace marl::sim {
@@ -43,6 +44,7 @@ struct HelicopterParams final : VehicleParams {
 struct HelicopterActuators {
   double thrust = 0;
   double flap_x = 0, flap_y = 0;
+  StepConstant tilt_limit, thrust_lag, flapping_lag;  ///< the outer loop's and the rotor's
 
   static HelicopterActuators hovering(const HelicopterParams& p);
 };

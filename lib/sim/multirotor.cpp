@@ -37,8 +37,9 @@ MultiRotorActuators MultiRotorActuators::hovering(const MultiRotorParams& p) {
 Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
                        MultiRotorActuators& actuators, const BodyState& body, const Vec3& wind,
                        const Goal& goal, double dt) {
-  const Vec3 force_cmd = rotorcraft_force_command(
-      body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain, p.max_speed, p.max_tilt);
+  const Vec3 force_cmd =
+      rotorcraft_force_command(body, goal, p.mass, p.linear_drag, p.position_gain, p.velocity_gain,
+                               p.max_speed, actuators.tilt_limit(tilt_acceleration, p.max_tilt));
   const Vec3 z_body = body.rotation.col(2);
   const double max_rotor_thrust = p.k_thrust * p.max_rotor_speed * p.max_rotor_speed;
   const double thrust_cmd = std::clamp(force_cmd.dot(z_body), 0.0, 4 * max_rotor_thrust);
@@ -48,7 +49,7 @@ Wrench multirotor_step(const MultiRotorParams& p, const MultiRotorMixer& g,
 
   const Eigen::Vector4d rotor_cmd =
       g.unmix * Eigen::Vector4d(thrust_cmd, torque_cmd.x(), torque_cmd.y(), torque_cmd.z());
-  const double lag = 1.0 - std::exp(-dt / p.motor_time_constant);
+  const double lag = actuators.motor_lag(lag_factor, dt, p.motor_time_constant);
   Wrench w;
   double thrust = 0;
   const double induced =

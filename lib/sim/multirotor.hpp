@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "sim/attitude.hpp"
 #include "sim/vehicle.hpp"
 
 namespace marl::sim {
@@ -38,6 +39,7 @@ struct MultiRotorParams final : VehicleParams {
 /// The multi-rotor's actuator state: rotor speeds (rad/s), which lag their commands.
 struct MultiRotorActuators {
   std::array<double, 4> rotor_speed{};
+  StepConstant tilt_limit, motor_lag;  ///< the outer loop's and the motors' constants
 
   static MultiRotorActuators hovering(const MultiRotorParams& p);
 };
