@@ -44,10 +44,15 @@ def fail(message):
 
 def run(binary, root, config, agents, threads, steps, workdir, tag, extra=()):
     out = os.path.join(workdir, tag)
+    # The schedules over the whole cut run: as fractions where the build's config gives them so
+    # (an older build's configs give steps, and it knows no fractions).
+    if "decay_fraction" in (Path(root) / config).read_text():
+        schedules = ["algorithm.epsilon_decay_fraction=1", "optimizer.decay_fraction=1"]
+    else:
+        schedules = [f"algorithm.epsilon_decay_steps={steps}", f"optimizer.decay_steps={steps}"]
     cmd = [binary, str(Path(root) / config), *extra, f"environment.team={TEAMS[agents]}",
            f"experiment.threads={threads}", f"algorithm.total_steps={steps}",
-           f"algorithm.learning_starts={min(500, steps // 2)}",
-           f"algorithm.epsilon_decay_steps={steps}", f"optimizer.decay_steps={steps}",
+           f"algorithm.learning_starts={min(500, steps // 2)}", *schedules,
            f"replay.capacity={steps}",
            "evaluation.episodes=1", f"evaluation.every={steps}", "--quiet", "--out", out]
     subprocess.run(cmd, check=True)

@@ -12,7 +12,7 @@ algorithm:
   train_frequency: 1
   target_update: 500
   double_dqn: true
-  epsilon_decay_steps: 20000
+  epsilon_decay_fraction: 0.2
   loss: huber
   reference: value
   reference_value: 500

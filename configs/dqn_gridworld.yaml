@@ -12,7 +12,7 @@ algorithm:
   batch_size: 64
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 5000
+  epsilon_decay_fraction: 0.16667
   tolerance: 0.01
 network:
   layers: [{dense: 32, activation: relu}, {dense: 32, activation: relu}]

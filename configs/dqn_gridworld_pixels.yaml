@@ -14,7 +14,7 @@ algorithm:
   batch_size: 32
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 5000
+  epsilon_decay_fraction: 0.16667
   tolerance: 0.01
 network:
   layers:

@@ -15,7 +15,7 @@ algorithm:
   epochs: 1
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 10000
+  epsilon_decay_fraction: 0.1
   tolerance: 0.01
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]

@@ -16,7 +16,7 @@ algorithm:
   epochs: 1
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 10000
+  epsilon_decay_fraction: 0.25
   tolerance: 0.02
 network:
   layers: [{dense: 32, activation: relu}, {dense: 24, activation: relu}]

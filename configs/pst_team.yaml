@@ -16,7 +16,7 @@ algorithm:
   batch_size: 64
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 100000
+  epsilon_decay_fraction: 0.333333
   relative_tolerance: 0.05
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]

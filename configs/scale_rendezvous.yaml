@@ -20,7 +20,7 @@ algorithm:
   batch_size: 32
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 10000
+  epsilon_decay_fraction: 0.33333
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]
 optimizer: {type: adam, learning_rate: 0.0005}

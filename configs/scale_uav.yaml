@@ -22,7 +22,7 @@ algorithm:
   batch_size: 32
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 5000
+  epsilon_decay_fraction: 0.5
   loss: huber
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]

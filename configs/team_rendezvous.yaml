@@ -20,7 +20,7 @@ algorithm:
   batch_size: 32
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 10000
+  epsilon_decay_fraction: 0.25
   tolerance: 0.02
 network:
   layers: [{dense: 32, activation: relu}, {dense: 24, activation: relu}]

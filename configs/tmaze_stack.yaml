@@ -13,7 +13,7 @@ algorithm:
   batch_size: 32
   epsilon_start: 1.0
   epsilon_end: 0.05
-  epsilon_decay_steps: 6000
+  epsilon_decay_fraction: 0.5
   target_update: 500
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]

@@ -12,7 +12,7 @@ algorithm:
   sequence_length: 16
   epsilon_start: 1.0
   epsilon_end: 0.05
-  epsilon_decay_steps: 6000
+  epsilon_decay_fraction: 0.5
   target_update: 500
 network:
   layers: [{dense: 32, activation: relu}, {gru: 32}]

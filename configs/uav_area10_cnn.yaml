@@ -28,7 +28,7 @@ algorithm:
   batch_size: 32
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 12000
+  epsilon_decay_fraction: 0.4
   loss: huber
 network:
   layers:
@@ -36,6 +36,6 @@ network:
     - {maxpool: 2}
     - {conv: 16, kernel: 3, activation: relu}
     - {dense: 64, activation: relu}
-optimizer: {type: adam, learning_rate: 0.0005, decay_steps: 29500, final_learning_rate: 0.00002}
+optimizer: {type: adam, learning_rate: 0.0005, decay_fraction: 1, final_learning_rate: 0.00002}
 replay: {capacity: 30000}
 evaluation: {episodes: 10, every: 10000}

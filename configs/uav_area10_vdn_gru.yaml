@@ -25,7 +25,7 @@ algorithm:
   batch_size: 8
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 12000
+  epsilon_decay_fraction: 0.4
   # Chunks of 20 decisions after 10 of burn-in, 8 of them per update every second step.
   sequence_length: 20
   burn_in: 10

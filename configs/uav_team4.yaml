@@ -24,10 +24,10 @@ algorithm:
   batch_size: 32
   double_dqn: true
   tau: 0.01
-  epsilon_decay_steps: 15000
+  epsilon_decay_fraction: 0.375
   loss: huber
 network:
   layers: [{dense: 64, activation: relu}, {dense: 64, activation: relu}]
-optimizer: {type: adam, learning_rate: 0.0005, decay_steps: 39500, final_learning_rate: 0.00002}
+optimizer: {type: adam, learning_rate: 0.0005, decay_fraction: 1, final_learning_rate: 0.00002}
 replay: {capacity: 40000}
 evaluation: {episodes: 20, every: 4000}

@@ -438,7 +438,9 @@ def main(argv=None):
                         help="parallel runs for the local backend (default: cores)")
     parser.add_argument("--marl-run", default=os.environ.get("MARL_RUN"),
                         help="the marl-run binary (default $MARL_RUN or build/release/marl-run)")
-    parser.add_argument("--dry-run", action="store_true", help="slurm: print the batch script")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="print what would run (local: each run's command; slurm: the batch "
+                        "script) and start nothing")
     parser.add_argument("--wait", action="store_true", help="slurm: wait for the job and report")
     parser.add_argument("--quiet", action="store_true")
     parser.add_argument("--report", action="store_true",
@@ -489,6 +491,12 @@ def main(argv=None):
             return 2
         return report(sweep, out, planned, args.metric)
     runs = planned
+    if args.dry_run and args.backend == "local":
+        # What would run, one command a line, and nothing written or started.
+        for run in runs:
+            if not finished(run):
+                print(shlex.join(command(run, sweep, str(marl_run))))
+        return 0
     write_expansion(sweep, out, runs)
     if args.backend == "local":
         return run_local(sweep, runs, str(marl_run), args.workers, args.quiet)

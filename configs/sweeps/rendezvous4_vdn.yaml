@@ -9,6 +9,6 @@ grid:
   algorithm.total_steps: [300000]
   replay.capacity: [100000]
   algorithm.n_step: [1, 3]
-  algorithm.epsilon_decay_steps: [30000, 270000]
+  algorithm.epsilon_decay_fraction: [0.1, 0.9]
 seeds: 3
 slurm: {time: "00:15:00", cpus_per_task: 1, mem: 1G}

@@ -10,7 +10,8 @@ set:
   algorithm.credit: true
   algorithm.reward: own
   algorithm.total_steps: 300000
-  algorithm.epsilon_decay_steps: 120000
+  # The rate decays over 295,000 updates, as first run (the base's fraction: all 299,500).
+  optimizer.decay_fraction: 0
   optimizer.decay_steps: 295000
   replay.capacity: 100000
   evaluation.every: 50000

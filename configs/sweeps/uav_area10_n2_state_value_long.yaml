@@ -11,7 +11,8 @@ set:
   algorithm.type: vdn
   algorithm.state_value: 64
   algorithm.total_steps: 300000
-  algorithm.epsilon_decay_steps: 120000
+  # The rate decays over 295,000 updates, as first run (the base's fraction: all 299,500).
+  optimizer.decay_fraction: 0
   optimizer.decay_steps: 295000
   replay.capacity: 100000
   evaluation.every: 50000

@@ -435,13 +435,13 @@ Params ConfigDocument::validate_section(const YAML::Node& node, const std::strin
       throw InputError(params.section_where(), path + "." + spec.name,
                        "missing required key (expected " + spec.expectation() + ")");
     }
-    params.set(spec.name, *spec.default_value, params.section_where());
+    params.set(spec.name, *spec.default_value, params.section_where(), false);
   }
   // Keep the schema's order, so the resolved config reads like the documentation.
   Params ordered(path, params.section_where());
   for (const auto& spec : schema.params()) {
     const auto* e = params.find(spec.name);
-    ordered.set(e->name, e->value, e->where);
+    ordered.set(e->name, e->value, e->where, e->given);
   }
   return ordered;
 }

@@ -155,6 +155,11 @@ class Fields {
     return spec;
   }
 
+  /// A key worked out from others after every key is read and before the checks (a schedule
+  /// given as a fraction of the budget becomes its number of steps), so that the checks, the
+  /// learner and the resolved config all see the value the run uses.
+  void derive(std::function<void(Def&)> derive) { derivations_.push_back(std::move(derive)); }
+
   /// A check across keys, run after every key is read (`p.fail(key, why)` names the key).
   void check(std::function<void(const Def&, const Params&)> check) {
     checks_.push_back(std::move(check));
@@ -175,6 +180,7 @@ class Fields {
       }
       bindings_[i].read(d, e->value);
     }
+    for (const auto& derive : derivations_) derive(d);
     for (const auto& c : checks_) c(d, params);
     return d;
   }
@@ -212,6 +218,7 @@ class Fields {
   Def prototype_;
   Schema schema_;
   std::vector<Binding> bindings_;
+  std::vector<std::function<void(Def&)>> derivations_;
   std::vector<std::function<void(const Def&, const Params&)>> checks_;
 };
 

@@ -75,7 +75,7 @@ Params Schema::defaults(const std::string& section) const {
     if (!spec.default_value) {
       throw std::logic_error("'" + section + "." + spec.name + "' has no default");
     }
-    p.set(spec.name, *spec.default_value, {});
+    p.set(spec.name, *spec.default_value, {}, false);
   }
   return p;
 }
@@ -131,15 +131,16 @@ void Params::fail_section(const std::string& message) const {
   throw InputError(section_where_, section_, message);
 }
 
-void Params::set(std::string name, Value value, SourceLocation where) {
+void Params::set(std::string name, Value value, SourceLocation where, bool given) {
   for (auto& e : entries_) {
     if (e.name == name) {
       e.value = std::move(value);
       e.where = std::move(where);
+      e.given = given;
       return;
     }
   }
-  entries_.push_back({std::move(name), std::move(value), std::move(where)});
+  entries_.push_back({std::move(name), std::move(value), std::move(where), given});
 }
 
 void print_schema(std::ostream& out, const Schema& schema, const std::string& indent) {

@@ -93,6 +93,7 @@ class Params {
     std::string name;      ///< the key
     Value value;           ///< its typed value
     SourceLocation where;  ///< for a default: the section's own location
+    bool given = true;     ///< written in the config or an override, not its default
   };
 
   Params() = default;
@@ -117,6 +118,11 @@ class Params {
   const std::vector<Entry>& entries() const { return entries_; }
   /// The value of a key, or nullptr.
   const Entry* find(std::string_view name) const;
+  /// Whether key `name` was written (in the config or an override) rather than defaulted.
+  bool given(std::string_view name) const {
+    const Entry* e = find(name);
+    return e && e->given;
+  }
 
   /// An InputError pointing at the parameter's value in the config.
   [[noreturn]] void fail(std::string_view name, const std::string& message) const;
@@ -125,8 +131,8 @@ class Params {
   /// An InputError about the section as a whole.
   [[noreturn]] void fail_section(const std::string& message) const;
 
-  /// Sets (or replaces) a value.
-  void set(std::string name, Value value, SourceLocation where);
+  /// Sets (or replaces) a value; `given` false for a default.
+  void set(std::string name, Value value, SourceLocation where, bool given = true);
 
  private:
   const Entry& get(std::string_view name) const;

@@ -646,7 +646,7 @@ std::unique_ptr<Algorithm> build_policy_gradient(PolicyGradientDef def, const Pa
   def.optimizer = nn::optimizer_section(context.sections);
   // A rollout is rollout_steps rounds of every copy, then epochs x minibatches updates.
   const long long rollout = static_cast<long long>(def.rollout_steps) * def.collection.copies;
-  rl::warn_long_learning_rate_decay(
+  rl::fit_learning_rate_decay(
       def.optimizer, (def.total_steps + rollout - 1) / rollout * def.epochs * def.minibatches,
       context.sections);
   return std::make_unique<PolicyGradient>(env, def);

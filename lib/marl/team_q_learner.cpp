@@ -517,7 +517,7 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.network.batch = 2 * def.batch_size * env.num_agents();  // every agent's s and s' at once
   def.optimizer = nn::optimizer_section(context.sections);
-  rl::warn_long_learning_rate_decay(def.optimizer, def.training_steps(), context.sections);
+  rl::fit_learning_rate_decay(def.optimizer, def.training_steps(), context.sections);
   def.replay = rl::replay_section(context.sections, def.batch_size, p);
   // Lambda-returns need the steps after each one: they train on chunks of episodes, as
   // recurrent agents do, whatever the network.

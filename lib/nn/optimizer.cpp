@@ -42,12 +42,19 @@ const Fields<OptimizerDef>& optimizer_fields() {
     f.add("decay_steps", &OptimizerDef::decay_steps,
           "updates over which the rate falls linearly to final_learning_rate; 0 is constant")
         .in_range(0, 1e12);
-    f.add("final_learning_rate", &OptimizerDef::final_learning_rate,
-          "the rate after decay_steps updates")
+    f.add("decay_fraction", &OptimizerDef::decay_fraction,
+          "share of the run's updates over which the rate falls to final_learning_rate, the "
+          "decay's length following the budget; 0: decay_steps as given")
+        .in_range(0, 1);
+    f.add("final_learning_rate", &OptimizerDef::final_learning_rate, "the rate after the decay")
         .at_least(0);
     f.check([](const OptimizerDef& d, const Params& p) {
-      if (d.decay_steps == 0 && d.final_learning_rate != 0) {
-        p.fail("final_learning_rate", "has no effect without decay_steps > 0");
+      if (d.decay_steps > 0 && d.decay_fraction > 0) {
+        p.fail("decay_fraction", "gives the decay's length, as decay_steps " +
+                                     std::to_string(d.decay_steps) + " already does; keep one");
+      }
+      if (d.decay_steps == 0 && d.decay_fraction == 0 && d.final_learning_rate != 0) {
+        p.fail("final_learning_rate", "has no effect without decay_steps or decay_fraction > 0");
       }
     });
     return f;

@@ -27,6 +27,9 @@ struct OptimizerDef {
   /// then held; 0 keeps the rate constant. A decaying rate lets a value learner settle on the
   /// argmax of nearly tied actions instead of flipping between them.
   long long decay_steps = 0;
+  /// Above 0: the decay spans this share of the updates the run makes, which the learner counts
+  /// from its budget (rl::fit_learning_rate_decay sets decay_steps).
+  double decay_fraction = 0;
   double final_learning_rate = 0;
 
   double learning_rate_at(long long update) const;  ///< update counts from 1

@@ -318,7 +318,7 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
   def.network.refuse_recurrent("dqn");
   def.network.batch = 2 * def.batch_size;  // s and s' of a minibatch in one pass
   def.optimizer = nn::optimizer_section(context.sections);
-  warn_long_learning_rate_decay(def.optimizer, def.training_steps() * def.epochs, context.sections);
+  fit_learning_rate_decay(def.optimizer, def.training_steps() * def.epochs, context.sections);
   def.replay = replay_section(context.sections, def.batch_size, p);
   auto dqn = std::make_unique<Dqn>(env, def);  // the network's memory is checked as it is built
   const bool masked = env.forbids_masked_actions();

@@ -305,7 +305,7 @@ std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
                      "dqn)");
   }
   def.optimizer = nn::optimizer_section(context.sections);
-  warn_long_learning_rate_decay(def.optimizer, def.training_steps(), context.sections);
+  fit_learning_rate_decay(def.optimizer, def.training_steps(), context.sections);
   def.replay = replay_section(context.sections, def.batch_size, p);
   if (def.replay.prioritized) {
     throw InputError(context.sections.where("replay"), "replay.prioritized",

@@ -81,8 +81,12 @@ void check_credit(bool credit, const Environment& env, const Params& p) {
   }
 }
 
-void warn_long_learning_rate_decay(const nn::OptimizerDef& optimizer, long long planned,
-                                   const SectionValues& sections) {
+void fit_learning_rate_decay(nn::OptimizerDef& optimizer, long long planned,
+                             const SectionValues& sections) {
+  if (optimizer.decay_fraction > 0) {
+    optimizer.decay_steps = fraction_of(optimizer.decay_fraction, planned);
+    return;
+  }
   // A run a few updates short of its decay (learning_starts not subtracted by the config's
   // author) ends within a tenth of the decay from its final rate: not worth a warning.
   if (10 * planned >= 9 * optimizer.decay_steps ||
@@ -94,6 +98,16 @@ void warn_long_learning_rate_decay(const nn::OptimizerDef& optimizer, long long 
            std::to_string(planned) + "): the learning rate ends at " +
            format_real(optimizer.learning_rate_at(planned)) + ", not at final_learning_rate " +
            format_real(optimizer.final_learning_rate));
+}
+
+void refuse_learning_rate_fraction(const nn::OptimizerDef& optimizer, const std::string& learner,
+                                   const SectionValues& sections) {
+  if (optimizer.decay_fraction > 0) {
+    throw InputError(sections.where("optimizer"), "optimizer.decay_fraction",
+                     learner +
+                         "'s number of updates follows the data it gathers, not its "
+                         "budget; give the decay as decay_steps");
+  }
 }
 
 TransitionBatch::TransitionBatch(int observation_size, int batch_size)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -28,11 +29,19 @@ namespace marl::rl {
 // an exploration schedule, epsilon-greedy action choice, a batch gatherer, the TD target, the
 // target-network updater and the learning-curve statistics.
 
+/// `fraction` of `budget` steps, rounded to the nearest and at least one: a schedule's length.
+inline long long fraction_of(double fraction, long long budget) {
+  return std::max(1LL, std::llround(fraction * static_cast<double>(budget)));
+}
+
 /// Epsilon from `start` to `end` over `decay_steps` steps, linearly or geometrically, then held.
 struct EpsilonSchedule {
   double start = 1.0, end = 0.05;
   long long decay_steps = 10000;
   bool exponential = false;
+  /// Above 0: decay_steps is this share of the run's algorithm.total_steps (SB3's
+  /// exploration_fraction), so that a shortened budget keeps the schedule's shape.
+  double decay_fraction = 0;
 
   double at(long long step) const;
 };
@@ -47,18 +56,38 @@ void add_epsilon_keys(Fields<Def>& f, std::type_identity_t<EpsilonSchedule Def::
   f.add("epsilon_end", nested(member, &EpsilonSchedule::end), "exploration after the decay")
       .in_range(0, 1);
   f.add("epsilon_decay_steps", nested(member, &EpsilonSchedule::decay_steps),
-        "steps from epsilon_start to epsilon_end")
+        "steps from epsilon_start to epsilon_end (set by epsilon_decay_fraction where that is "
+        "above 0)")
       .in_range(0, 1e10);
   f.choice("epsilon_schedule", nested(member, &EpsilonSchedule::exponential),
            {{"linear", false}, {"exponential", true}}, "shape of the decay");
+  if constexpr (requires(Def d) { d.total_steps; }) {
+    f.add("epsilon_decay_fraction", nested(member, &EpsilonSchedule::decay_fraction),
+          "share of algorithm.total_steps from epsilon_start to epsilon_end, the decay's "
+          "length following the budget; 0: epsilon_decay_steps as given")
+        .in_range(0, 1);
+    f.derive([member](Def& d) {
+      EpsilonSchedule& e = d.*member;
+      if (e.decay_fraction > 0) e.decay_steps = fraction_of(e.decay_fraction, d.total_steps);
+    });
+  }
   f.check([member](const Def& d, const Params& p) {
     const EpsilonSchedule& e = d.*member;
     if (e.exponential && (e.start <= 0 || e.end <= 0)) {
       p.fail("epsilon_schedule", "an exponential schedule needs epsilon_start and epsilon_end > 0");
     }
+    // The resolved config writes both, agreeing; a length given against the fraction is not
+    // silently overruled.
+    if (e.decay_fraction > 0 && p.given("epsilon_decay_steps") &&
+        p.integer("epsilon_decay_steps") != e.decay_steps) {
+      p.fail("epsilon_decay_steps",
+             std::to_string(p.integer("epsilon_decay_steps")) +
+                 " contradicts epsilon_decay_fraction " + format_real(e.decay_fraction) + " (" +
+                 std::to_string(e.decay_steps) + " steps of this run); keep one");
+    }
     // A budget cut short (a sweep, a smoke run) keeps the long schedule: say what it leaves.
     if constexpr (requires { d.total_steps; }) {
-      if (e.decay_steps > d.total_steps && e.start != e.end) {
+      if (e.decay_fraction == 0 && e.decay_steps > d.total_steps && e.start != e.end) {
         p.warn("epsilon_decay_steps",
                std::to_string(e.decay_steps) + " is longer than the run (algorithm.total_steps " +
                    std::to_string(d.total_steps) + "): epsilon ends at " +
@@ -81,10 +110,15 @@ void add_credit_key(Fields<Def>& f, std::type_identity_t<bool Def::*> member,
 /// Refuses credit: true (an InputError on the credit key) where `env` works out no credit.
 void check_credit(bool credit, const Environment& env, const Params& p);
 
-/// A budget cut short keeps the config's long learning-rate decay: warns, at the optimizer
-/// section, where the run makes (about `planned`, the learner's count) fewer than nine tenths
-/// of optimizer.decay_steps updates, with the rate it then ends at.
-void warn_long_learning_rate_decay(const nn::OptimizerDef& optimizer, long long planned,
+/// The learning-rate decay of a run that makes about `planned` updates (the learner's count):
+/// optimizer.decay_fraction of them where that is above 0; otherwise decay_steps as given, with
+/// a warning at the optimizer section where the run makes fewer than nine tenths of them (a
+/// budget cut short keeps the config's long decay), saying the rate it then ends at.
+void fit_learning_rate_decay(nn::OptimizerDef& optimizer, long long planned,
+                             const SectionValues& sections);
+/// Refuses optimizer.decay_fraction for a learner whose number of updates depends on what it
+/// collects (`learner` names it), so cannot be counted from the budget.
+void refuse_learning_rate_fraction(const nn::OptimizerDef& optimizer, const std::string& learner,
                                    const SectionValues& sections);
 
 /// Running mean and variance of a stream of numbers (Welford's update, in double).

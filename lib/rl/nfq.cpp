@@ -279,6 +279,7 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
   def.network.refuse_recurrent("nfq");
   def.network.batch = def.batch_size;
   def.optimizer = nn::optimizer_section(context.sections);
+  refuse_learning_rate_fraction(def.optimizer, "nfq", context.sections);
   return std::make_unique<Nfq>(context.env, def);
 }
 

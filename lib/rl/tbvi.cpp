@@ -13,6 +13,7 @@
 #include "core/text.hpp"
 #include "nn/loss.hpp"
 #include "nn/serialization.hpp"
+#include "rl/learner_parts.hpp"
 #include "rl/planner_curve.hpp"
 #include "rl/tabular.hpp"
 
@@ -449,6 +450,7 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
     def.network = context.sections.get<nn::NetworkDef>("network");
     def.network.refuse_recurrent("tbvi");
     def.optimizer = nn::optimizer_section(context.sections);
+    refuse_learning_rate_fraction(def.optimizer, "tbvi", context.sections);
   }
   const double S = model->num_states();
   const auto* representation = p.find("representation");

@@ -550,12 +550,15 @@ TEST(Cli, ShortenedSchedulesAndHeavyEvaluationsAreWarnedOf) {
   TempDir cwd;
   const fs::path d = cwd.path();
   const std::string config = (source_dir() / "configs/dqn_gridworld.yaml").string();
-  const MarlRun cut = run_marl(d, config + " algorithm.total_steps=1000 evaluation.every=5 " +
-                                      "evaluation.episodes=10 --quiet --out cut");
+  // The config's epsilon is a fraction of the budget; in steps it is warned of.
+  const MarlRun cut = run_marl(d, config +
+                                      " algorithm.total_steps=1000 evaluation.every=5 "
+                                      "evaluation.episodes=10 algorithm.epsilon_decay_fraction=0 "
+                                      "algorithm.epsilon_decay_steps=5000 --quiet --out cut");
   ASSERT_EQ(cut.exit_code, 0) << cut.err;
   const std::string schedule =
-      config +
-      ":15:24: warning: algorithm.epsilon_decay_steps: 5000 is longer than the run "
+      "command line override 'algorithm.epsilon_decay_steps=5000': warning: "
+      "algorithm.epsilon_decay_steps: 5000 is longer than the run "
       "(algorithm.total_steps 1000): epsilon ends at 0.81, not at epsilon_end 0.05";
   // 1,000 steps from learning_starts 500: 500 updates of the 30,000 the rate decays over.
   const std::string rate =
@@ -577,6 +580,45 @@ TEST(Cli, ShortenedSchedulesAndHeavyEvaluationsAreWarnedOf) {
   ASSERT_EQ(shipped.exit_code, 0) << shipped.err;
   EXPECT_EQ(shipped.err, "");
   EXPECT_EQ(summary_value(d / "full", "warnings"), "");
+}
+
+// Schedules given as fractions shorten with the budget: configs/dqn_gridworld.yaml's epsilon
+// over 0.16667 of the steps is 167 steps of a 1,000-step run (config.resolved.yaml says so, and
+// epsilon is at its end by the last evaluation), a learning rate over all the updates warns of
+// nothing; a length in steps given against a fraction is refused, naming the key.
+TEST(Cli, SchedulesGivenAsFractionsFollowTheBudget) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string config = (source_dir() / "configs/dqn_gridworld.yaml").string();
+  const MarlRun cut = run_marl(d, config +
+                                      " algorithm.total_steps=1000 optimizer.decay_steps=0 "
+                                      "optimizer.decay_fraction=1 --quiet --out cut");
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_EQ(cut.err, "");
+  const std::string resolved = read_text(d / "cut/config.resolved.yaml");
+  EXPECT_NE(resolved.find("  epsilon_decay_steps: 167\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("  epsilon_decay_fraction: 0.16667\n"), std::string::npos);
+  const std::string curves = read_text(d / "cut/curves.csv");
+  const std::string last = curves.substr(curves.rfind('\n', curves.size() - 2) + 1);
+  EXPECT_EQ(last.substr(0, last.find(',')), "1000");
+  EXPECT_EQ(summary_value(d / "cut", "warnings"), "");
+  // The resolved config, both forms agreeing, runs again to the same curves.
+  ASSERT_EQ(run_marl(d, "cut/config.resolved.yaml --quiet --out again").exit_code, 0);
+  EXPECT_EQ(curves, read_text(d / "again/curves.csv"));
+
+  const MarlRun both =
+      run_marl(d, config + " algorithm.epsilon_decay_steps=100 --quiet --out both");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_EQ(both.err,
+            "command line override 'algorithm.epsilon_decay_steps=100': error: "
+            "algorithm.epsilon_decay_steps: 100 contradicts epsilon_decay_fraction 0.16667 (5000 "
+            "steps of this run); keep one\n");
+  const MarlRun rate = run_marl(d, config + " optimizer.decay_fraction=0.5 --quiet --out rate");
+  EXPECT_EQ(rate.exit_code, 2);
+  EXPECT_EQ(rate.err,
+            "command line override 'optimizer.decay_fraction=0.5': error: "
+            "optimizer.decay_fraction: gives the decay's length, as decay_steps 30000 already "
+            "does; keep one\n");
 }
 
 // eval --episodes N --trajectory records all N episodes (it used to record the config's
@@ -837,7 +879,7 @@ TEST(Cli, BadConfigsFailCleanly) {
        "'activaton'; did you mean 'activation'?"},
       {"29_rate_without_decay.yaml",
        "29_rate_without_decay.yaml:10:24: error: optimizer.final_learning_rate: has no effect "
-       "without decay_steps > 0"},
+       "without decay_steps or decay_fraction > 0"},
       {"30_pixels_larger_than_render.yaml",
        "30_pixels_larger_than_render.yaml:8:16: error: pixels.render_size: must be at least the "
        "width and height"},

@@ -193,6 +193,21 @@ seeds: 1
         self.assertIn("#SBATCH --mem=1G", r.stdout)
         self.assertEqual(r.stdout.count("--seed"), 8)
 
+    def test_local_dry_run_prints_each_runs_command_and_starts_nothing(self):
+        out = self.dir / "out"
+        r = run_script("sweep.py", self.write(SWEEP), "--out", out, "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lines = r.stdout.splitlines()
+        self.assertEqual(len(lines), 8)
+        self.assertTrue(all(" --seed " in line and " --out " in line for line in lines), lines)
+        self.assertFalse(out.exists())
+
+    def test_every_shipped_sweep_file_expands(self):
+        for sweep in sorted((ROOT / "configs/sweeps").glob("*.yaml")):
+            r = run_script("sweep.py", sweep, "--out", self.dir / sweep.stem, "--dry-run")
+            self.assertEqual(r.returncode, 0, f"{sweep.name}: {r.stderr}")
+            self.assertIn(" --seed ", r.stdout, sweep.name)
+
     @unittest.skipUnless(available(), "needs root and Debian's slurmctld, slurmd and munge")
     def test_slurm_backend_runs_every_run_on_a_real_cluster(self):
         with SlurmCluster(self.dir / "slurm") as cluster:

@@ -5,8 +5,7 @@
 # to -121 on either), the mean of four by about 6.
 name: uav_dqn
 config: ../../configs/uav_team.yaml
-overrides: [algorithm.total_steps=16000, optimizer.decay_steps=15500,
-            algorithm.epsilon_decay_steps=6000, replay.capacity=16000, evaluation.every=4000,
+overrides: [algorithm.total_steps=16000, replay.capacity=16000, evaluation.every=4000,
             evaluation.episodes=5]
 seeds: [0, 1, 2, 3]
 final: {key: eval_return_mean, band: 10}

@@ -4,8 +4,8 @@
 name: uav_iql_credit
 config: ../../configs/uav_area10.yaml
 overrides: [algorithm.type=iql, algorithm.credit=true, algorithm.reward=own,
-            algorithm.total_steps=16000, optimizer.decay_steps=15500,
-            algorithm.epsilon_decay_steps=6000, replay.capacity=16000, evaluation.every=4000,
+            algorithm.total_steps=16000,
+            algorithm.epsilon_decay_fraction=0.375, replay.capacity=16000, evaluation.every=4000,
             evaluation.episodes=5]
 seeds: [0, 1]
 final: {key: eval_return_mean, band: 30}

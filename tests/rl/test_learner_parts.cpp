@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/sections.hpp"
 #include "nn/topology.hpp"
 
 namespace marl::rl {
@@ -22,6 +23,31 @@ TEST(EpsilonSchedule, LinearAndExponentialFollowTheirFormulas) {
   EXPECT_NEAR(exponential.at(100), 0.01, 1e-12);
   const EpsilonSchedule constant{0.3, 0.3, 0, false};
   EXPECT_DOUBLE_EQ(constant.at(7), 0.3);
+}
+
+// A decay given as a fraction spans that share of the updates the learner counts, rounded, and
+// the rate reaches its final value there; a decay in updates is kept as given.
+TEST(LearningRateDecay, AFractionSpansThatShareOfTheRunsUpdates) {
+  const SectionValues sections;
+  nn::OptimizerDef half;
+  half.learning_rate = 1e-3;
+  half.final_learning_rate = 1e-5;
+  half.decay_fraction = 0.5;
+  fit_learning_rate_decay(half, 1001, sections);
+  EXPECT_EQ(half.decay_steps, 501);  // 500.5 rounds to the nearest, away from zero
+  EXPECT_NEAR(half.learning_rate_at(501), 1e-5, 1e-15);
+  EXPECT_GT(half.learning_rate_at(500), 1e-5);
+  nn::OptimizerDef tiny = half;
+  tiny.decay_fraction = 1e-6;
+  fit_learning_rate_decay(tiny, 1000, sections);
+  EXPECT_EQ(tiny.decay_steps, 1);  // never a zero-length (constant) schedule
+  nn::OptimizerDef steps;
+  steps.learning_rate = 1e-3;
+  steps.final_learning_rate = 1e-5;
+  steps.decay_steps = 800;
+  fit_learning_rate_decay(steps, 1000, sections);
+  EXPECT_EQ(steps.decay_steps, 800);
+  EXPECT_EQ(fraction_of(0.375, 4000), 1500);
 }
 
 // A linear network (no hidden layer) on a 1-number input: Q_a(x) = w_a x + b_a.
