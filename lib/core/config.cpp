@@ -386,9 +386,14 @@ Value ConfigDocument::parse_value(const YAML::Node& node, const std::string& pat
       const fs::path p = fs::path(text).is_absolute() ? fs::path(text) : base / text;
       std::error_code ec;
       if (!fs::exists(p, ec)) {
+        // A resolved config names the copies its run folder keeps (ExperimentSpec::input_files).
+        const std::string hint =
+            text.starts_with("inputs/")
+                ? "; a run's config.resolved.yaml names the copies in its run folder's inputs/"
+                : "";
         throw InputError(where, path,
                          "file '" + printable(text) + "' does not exist (looked for " +
-                             printable(p.lexically_normal().string()) + ")");
+                             printable(p.lexically_normal().string()) + ")" + hint);
       }
       if (!fs::is_regular_file(p, ec)) {
         throw InputError(where, path, "'" + printable(text) + "' is not a regular file");

@@ -365,7 +365,28 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
   return spec;
 }
 
+std::vector<ExperimentSpec::InputFile> ExperimentSpec::input_files() const {
+  std::vector<InputFile> files;
+  const auto add = [&](const ComponentChoice& component, const Schema& schema) {
+    for (const ParamSpec& spec : schema.params()) {
+      if (spec.kind != ParamKind::InputFile) continue;
+      const std::string key = component.params.section() + "." + spec.name;
+      const fs::path source = component.params.string(spec.name);
+      std::string copy = "inputs/" + source.filename().string();
+      for (const InputFile& f : files) {
+        if (f.copy == copy && f.source != source)
+          copy = "inputs/" + key + "-" + source.filename().string();
+      }
+      files.push_back({key, source, copy});
+    }
+  };
+  add(environment, EnvironmentRegistry::global().find(environment.type)->schema);
+  add(algorithm, AlgorithmRegistry::global().find(algorithm.type)->schema);
+  return files;
+}
+
 std::string ExperimentSpec::resolved_yaml() const {
+  const std::vector<InputFile> inputs = input_files();
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "experiment" << YAML::Value << YAML::BeginMap;
@@ -374,7 +395,13 @@ std::string ExperimentSpec::resolved_yaml() const {
   const auto emit_component = [&](const ComponentChoice& component, const auto& registry) {
     out << YAML::Key << component.params.section() << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "type" << YAML::Value << component.type;
-    emit_field_values(out, registry.find(component.type)->resolve(component.params));
+    FieldValues values = registry.find(component.type)->resolve(component.params);
+    for (auto& [key, value] : values) {
+      for (const InputFile& f : inputs) {
+        if (f.key == component.params.section() + "." + key) value = f.copy;
+      }
+    }
+    emit_field_values(out, values);
     out << YAML::EndMap;
   };
   emit_component(environment, EnvironmentRegistry::global());
@@ -498,6 +525,12 @@ JsonObject file_manifest(const fs::path& run_dir) {
       names.push_back(name);
     }
   }
+  // The copies of the input files (ExperimentSpec::input_files), so that eval refuses an edited
+  // map as it refuses an edited model.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(run_dir / "inputs", ec)) {
+    if (entry.is_regular_file()) names.push_back("inputs/" + entry.path().filename().string());
+  }
   std::sort(names.begin(), names.end());
   JsonObject files;
   for (const auto& name : names) files.set(name, file_fingerprint(run_dir / name));
@@ -577,6 +610,20 @@ std::optional<ConfigChange> first_change(const YAML::Node& before, const YAML::N
   }
   if (text(before) != text(after)) return ConfigChange{path, text(before), text(after)};
   return std::nullopt;
+}
+
+// config.resolved.yaml and the input files it names (ExperimentSpec::input_files): each copied
+// into the run folder, unless it is already that copy (a run of a run folder's own config).
+void write_resolved_config(const fs::path& run_dir, const ExperimentSpec& spec,
+                           const std::string& resolved) {
+  for (const ExperimentSpec::InputFile& f : spec.input_files()) {
+    const fs::path copy = run_dir / f.copy;
+    std::error_code ec;
+    if (fs::exists(copy, ec) && fs::equivalent(copy, f.source, ec)) continue;
+    fs::create_directories(copy.parent_path());
+    fs::copy_file(f.source, copy, fs::copy_options::overwrite_existing);
+  }
+  write_file_atomically(run_dir / "config.resolved.yaml", resolved);
 }
 
 // A resume continues the run as its checkpoint was configured: a config.resolved.yaml edited
@@ -717,7 +764,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     if (resume) throw std::runtime_error(message);
     const FolderClaim claim(create_run_dir(spec, options));
     outcome.run_dir = claim.dir();
-    write_file_atomically(outcome.run_dir / "config.resolved.yaml", spec.resolved_yaml());
+    write_resolved_config(outcome.run_dir, spec, spec.resolved_yaml());
     summary.set("run_dir", outcome.run_dir.string());
     summary.set("status", "failed");
     summary.set("error", message);
@@ -750,8 +797,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
       const std::string name = entry.path().filename().string();
       // Without a checkpoint (killed before the first one) the run starts again in place, the
       // same run from the start; with one, only what an interrupted write left goes.
-      const bool keep = checkpoint ? !name.ends_with(".tmp")
-                                   : name == "config.resolved.yaml" || name == kLockName;
+      const bool keep =
+          checkpoint ? !name.ends_with(".tmp")
+                     : name == "config.resolved.yaml" || name == "inputs" || name == kLockName;
       if (!keep) fs::remove_all(entry.path(), ec);
     }
     if (!checkpoint && options.console) {
@@ -777,7 +825,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   if (progress.label.empty()) progress.label = spec.algorithm.type;
   std::optional<RunContext> ctx;
   try {
-    if (!resume) write_file_atomically(outcome.run_dir / "config.resolved.yaml", resolved);
+    if (!resume) write_resolved_config(outcome.run_dir, spec, resolved);
     ctx.emplace(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
     ctx->set_config(resolved);
     ctx->set_checkpoints({spec.checkpoint_every, spec.checkpoint_seconds});
@@ -878,7 +926,9 @@ void check_finished_run(const fs::path& run_dir) {
     const std::string name = kv.first.as<std::string>();
     const fs::path file = run_dir / name;
     const std::string where = printable(file.string());
-    if (name.find('/') != std::string::npos || name == ".." || !kv.second.IsScalar()) {
+    const std::string base = name.starts_with("inputs/") ? name.substr(7) : name;
+    if (base.empty() || base.find('/') != std::string::npos || base == ".." || base == "." ||
+        !kv.second.IsScalar()) {
       throw InputError({shown, 0, 0}, "files", "'" + printable(name) + "' is not a file name");
     }
     if (!fs::exists(file, ec)) {

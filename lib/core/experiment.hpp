@@ -36,8 +36,18 @@ struct ExperimentSpec {
   Params evaluation_params;                 ///< `evaluation:` as validated (for error locations)
   SectionValues sections;                   ///< module sections (network, optimizer, ...)
 
+  /// One file the run reads (a map, a game, a vehicle file), as the run folder keeps it.
+  struct InputFile {
+    std::string key;               ///< e.g. environment.map
+    std::filesystem::path source;  ///< the file read, absolute
+    std::string copy;              ///< its copy, relative to the run folder: inputs/NAME
+  };
+  /// The input files of the environment and the algorithm, each with the name of its copy.
+  std::vector<InputFile> input_files() const;
+
   /// The fully resolved config as YAML; running it reproduces this experiment. Module sections
-  /// appear when a component used them.
+  /// appear when a component used them. Input files are named by their copies in the run folder
+  /// (input_files()), so that the folder reruns, resumes and evaluates wherever it is moved.
   std::string resolved_yaml() const;
 };
 

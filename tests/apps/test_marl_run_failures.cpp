@@ -180,7 +180,7 @@ TEST(Failures, ViewChecksTheRunAndItsTrajectoryBeforeReading) {
   EXPECT_NE(page.find("{\"name\": "), std::string::npos);
 
   for (const char* garbage : {"summary.json", "config.resolved.yaml"}) {
-    fs::copy(d / "run", d / garbage);
+    fs::copy(d / "run", d / garbage, fs::copy_options::recursive);
     std::ofstream(d / garbage / garbage, std::ios::trunc) << "{{{ not [ yaml";
     const MarlRun eval = run_marl(d, std::string("eval ") + garbage);
     const MarlRun view = run_marl(d, std::string("view ") + garbage);

@@ -75,6 +75,13 @@ void expect_same_run(const fs::path& a, const fs::path& b, bool same_config = tr
     const std::string name = entry.path().filename().string();
     if (name == "summary.json" || name == "curves_wall.csv") continue;
     if (!same_config && name == "config.resolved.yaml") continue;
+    if (entry.is_directory()) {  // inputs/: the copies of the files the run read
+      for (const auto& file : fs::directory_iterator(entry.path())) {
+        EXPECT_EQ(read_text(file.path()), read_text(b / name / file.path().filename()))
+            << b / name / file.path().filename();
+      }
+      continue;
+    }
     EXPECT_EQ(read_text(entry.path()), read_text(b / name)) << b / name;
     ++compared;
   }
@@ -295,6 +302,43 @@ TEST_P(ThreadsOf, TheSameBytesOnOneThreadAndOnThree) {
 
 INSTANTIATE_TEST_SUITE_P(Every, ThreadsOf, ::testing::ValuesIn(learners()), learner_name);
 
+// A run folder carries the files it read (inputs/, named so in config.resolved.yaml): killed,
+// moved to another place with its config and map gone from where they were, it resumes to the
+// uninterrupted run, and its resolved config runs again to the same curve.
+TEST(Resume, AMovedRunFolderResumesAndRerunsWithoutItsSources) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  fs::create_directories(d / "src/maps");
+  fs::copy_file(source_dir() / "configs/dqn_gridworld.yaml", d / "src/run.yaml");
+  fs::copy_file(source_dir() / "configs/maps/4x3.txt", d / "src/maps/4x3.txt");
+  const std::string args =
+      "src/run.yaml algorithm.total_steps=30000 evaluation.every=1000 "
+      "experiment.checkpoint_every=2500";
+  ASSERT_EQ(run_marl(d, args + " --quiet --out whole").exit_code, 0);
+  kill_when(d, args, "killed", exists("killed/checkpoint.prev.bin"));
+  ASSERT_TRUE(fs::exists(d / "killed/checkpoint.bin"));
+  EXPECT_EQ(read_text(d / "killed/inputs/4x3.txt"),
+            read_text(source_dir() / "configs/maps/4x3.txt"));
+  EXPECT_NE(read_text(d / "killed/config.resolved.yaml").find("  map: inputs/4x3.txt\n"),
+            std::string::npos);
+  fs::remove_all(d / "src");
+  fs::create_directories(d / "elsewhere");
+  fs::rename(d / "killed", d / "elsewhere/moved");
+  const MarlRun resumed = run_marl(d, "resume elsewhere/moved --quiet");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  expect_same_run(d / "whole", d / "elsewhere/moved");
+  ASSERT_EQ(run_marl(d, "elsewhere/moved/config.resolved.yaml --quiet --out again").exit_code, 0);
+  EXPECT_EQ(read_text(d / "whole/curves.csv"), read_text(d / "again/curves.csv"));
+  EXPECT_EQ(run_marl(d, "eval elsewhere/moved --episodes 2").exit_code, 0);
+  // summary.json's checksums cover the copies: an edited map is refused as an edited model is.
+  std::ofstream(d / "elsewhere/moved/inputs/4x3.txt", std::ios::app) << "\n";
+  const MarlRun edited = run_marl(d, "eval elsewhere/moved");
+  EXPECT_EQ(edited.exit_code, 2);
+  EXPECT_NE(edited.err.find("inputs/4x3.txt: error: changed since the run wrote it"),
+            std::string::npos)
+      << edited.err;
+}
+
 TEST(Resume, ADamagedCheckpointFallsBackToThePreviousOne) {
   TempDir cwd;
   const fs::path d = cwd.path();
@@ -376,8 +420,8 @@ TEST(Resume, AnEditedConfigIsRefusedAndLostWallTimesOrCheckpointsAreSaid) {
   const Learner l = learners()[4];
   ASSERT_EQ(run_marl(d, l.args + " --quiet --out whole").exit_code, 0);
   kill_when(d, l.args, "edited", exists("edited/checkpoint.prev.bin"));
-  fs::copy(d / "edited", d / "lost-wall");
-  fs::copy(d / "edited", d / "corrupt");
+  fs::copy(d / "edited", d / "lost-wall", fs::copy_options::recursive);
+  fs::copy(d / "edited", d / "corrupt", fs::copy_options::recursive);
   const fs::path config = d / "edited/config.resolved.yaml";
   const std::string original = read_text(config);
   for (const auto& [from, to, key] : std::vector<std::array<std::string, 3>>{
@@ -445,7 +489,7 @@ TEST(Resume, RefusesWhatCannotBeResumedAndRestartsWhatHasNoCheckpoint) {
   ASSERT_EQ(run_marl(d, configs + "uav_team_patrol.yaml evaluation.episodes=2 --quiet --out patrol")
                 .exit_code,
             0);
-  fs::copy(d / "patrol", d / "patrol-killed");
+  fs::copy(d / "patrol", d / "patrol-killed", fs::copy_options::recursive);
   fs::remove(d / "patrol-killed/summary.json");
   fs::rename(d / "patrol-killed/curves.csv", d / "patrol-killed/curves.csv.partial");
   std::ofstream(d / "patrol-killed/summary.json.tmp") << "{";

@@ -134,10 +134,19 @@ TEST(Config, ErrorsPointAtLineAndColumn) {
 }
 
 // The resolved config is a complete config: resolving it again gives the same text.
+// A resolved config names its input files by their copies in the run folder (inputs/): read
+// back from a folder holding them, it resolves to itself.
 TEST(Config, ResolvedConfigIsAFixedPoint) {
   const ExperimentSpec spec = resolve_experiment(document(kValid), "unit");
   const std::string once = spec.resolved_yaml();
-  const ExperimentSpec again = resolve_experiment(document(once), "other");
+  const testing::TempDir run;
+  for (const ExperimentSpec::InputFile& f : spec.input_files()) {
+    std::filesystem::create_directories((run.path() / f.copy).parent_path());
+    std::filesystem::copy_file(f.source, run.path() / f.copy);
+  }
+  EXPECT_NE(once.find("map: inputs/4x3.txt\n"), std::string::npos) << once;
+  const ExperimentSpec again =
+      resolve_experiment(ConfigDocument::from_string(once, "test.yaml", run.path()), "other");
   EXPECT_EQ(again.resolved_yaml(), once);
   EXPECT_EQ(again.name, "unit");
 }

@@ -200,10 +200,23 @@ TEST(Fields, ShippedConfigsRoundTripThroughTheResolvedConfig) {
         resolve_experiment(ConfigDocument::from_file(file.path()), file.path().stem().string());
     for (const auto& [name, entry] : spec.sections.entries()) entry.used = true;
     const std::string text = spec.resolved_yaml();
-    const ExperimentSpec again = resolve_experiment(
-        ConfigDocument::from_string(text, "resolved.yaml", file.path().parent_path()), "other");
+    // Read back from a run folder, which holds the copies of the input files it names.
+    const testing::TempDir run;
+    for (const ExperimentSpec::InputFile& f : spec.input_files()) {
+      std::filesystem::create_directories((run.path() / f.copy).parent_path());
+      std::filesystem::copy_file(f.source, run.path() / f.copy);
+    }
+    ExperimentSpec again =
+        resolve_experiment(ConfigDocument::from_string(text, "resolved.yaml", run.path()), "other");
     for (const auto& [name, entry] : again.sections.entries()) entry.used = true;
     EXPECT_EQ(again.resolved_yaml(), text);
+    // The copies' paths aside, the same environment and algorithm.
+    for (const ExperimentSpec::InputFile& f : spec.input_files()) {
+      ComponentChoice& c = f.key.starts_with("environment.") ? again.environment : again.algorithm;
+      const std::string key = f.key.substr(f.key.find('.') + 1);
+      EXPECT_EQ(testing::read_text(c.params.string(key)), testing::read_text(f.source));
+      c.params.set(key, f.source.string(), c.params.find(key)->where);
+    }
     EXPECT_TRUE(EnvironmentRegistry::global()
                     .find(spec.environment.type)
                     ->same_def(spec.environment.params, again.environment.params));
