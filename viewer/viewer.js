@@ -150,6 +150,20 @@
       }, { passive: false });
     }
 
+    // Azimuth, elevation, distance and the point looked at: what a link carries.
+    state() {
+      return [this.azimuth, this.elevation, this.radius, this.target.x, this.target.y, this.target.z];
+    }
+
+    setState(values) {
+      if (values.length !== 6 || !values.every(Number.isFinite)) return false;
+      [this.azimuth, this.elevation, this.radius] = values;
+      this.elevation = Math.min(1.52, Math.max(0.05, this.elevation));
+      this.radius = Math.min(2e4, Math.max(5, this.radius));
+      this.target.set(values[3], values[4], values[5]);
+      return true;
+    }
+
     update() {
       if (this.follow) this.target.copy(this.follow.position);
       const c = Math.cos(this.elevation);
@@ -423,6 +437,52 @@
       setTime(time);
     });
     window.addEventListener('resize', () => { layout(); renderAll(); });
+
+    // The age colour scale: the colours of ages 0 to the oldest, and whose ages they are.
+    const scale = document.getElementById('agescale');
+    const colour = new THREE.Color();
+    const stops = [0, 0.25, 0.5, 0.75, 1].map((a) => '#' + ageColour(a, 1, colour).getHexString());
+    scale.querySelector('.gradient').style.background = 'linear-gradient(to right, ' + stops.join(', ') + ')';
+    scale.querySelector('.oldest').textContent = oldest.toFixed(0) + ' s';
+    const scaleTitle = () => {
+      scale.querySelector('.whose').textContent =
+          ages.value === '-1' ? 'cell age' : 'cell age believed by ' + ages.value;
+    };
+    ages.addEventListener('change', scaleTitle);
+    scaleTitle();
+
+    // The moment, episode, followed vehicle, ages and camera live in the page's address
+    // (#t=..&episode=..&follow=..&ages=..&camera=azimuth,elevation,distance,x,y,z), so that a
+    // link opens on what its sender saw; a value that is not one of the page's is passed over.
+    const linkState = () => {
+      const camera = views[0].orbit.state().map((x) => Number(x.toFixed(3))).join(',');
+      return '#t=' + time.toFixed(2) + '&episode=' + episodeSelect.value + '&follow=' +
+             follow.value + '&ages=' + ages.value + '&camera=' + camera;
+    };
+    const choose = (select, value) => {
+      if (value === null || ![...select.options].some((o) => o.value === value)) return;
+      select.value = value;
+      select.dispatchEvent(new Event('change'));
+    };
+    const applyLink = () => {
+      const link = new URLSearchParams(location.hash.slice(1));
+      choose(episodeSelect, link.get('episode'));
+      choose(follow, link.get('follow'));
+      choose(ages, link.get('ages'));
+      if (link.has('camera')) {
+        const values = link.get('camera').split(',').map(Number);
+        for (const v of views) v.orbit.setState(values);
+      }
+      const t = Number(link.get('t'));
+      if (link.has('t') && Number.isFinite(t)) setTime(t);
+    };
+    let written = '';
+    const writeLink = () => {
+      const state = linkState();
+      if (state !== written && state !== location.hash) history.replaceState(null, '', state);
+      written = state;
+    };
+
     const tick = (now) => {
       if (playing) {
         if (last !== null) setTime(time + ((now - last) / 1000) * Number(speed.value));
@@ -430,10 +490,13 @@
       }
       last = now;
       renderAll();
+      writeLink();
       requestAnimationFrame(tick);
     };
     layout();
     setTime(0);
+    applyLink();
+    window.addEventListener('hashchange', () => { if (location.hash !== written) { applyLink(); renderAll(); } });
     renderAll();
     requestAnimationFrame(tick);
 
@@ -449,6 +512,9 @@
       vehicleQuaternions: (r) => views[r].vehicles.map((v) => v.shape.quaternion.toArray()),
       teamReturn: (r) => Number(views[r].panel.querySelector('.return').textContent),
       frameTimes: (r) => views[r].episodes[views[r].episode].frames.map((f) => f.t),
+      camera: (r) => views[r].orbit.state(),
+      link: linkState,
+      ageScale: () => ({ title: scale.querySelector('.whose').textContent, oldest }),
     };
   }
 

@@ -125,6 +125,53 @@ class ViewerTest(unittest.TestCase):
         self.assertGreater(changed, 0.01, "the end looks different from the start")
         self.assertEqual(self.errors(), [])
 
+    def test_a_link_opens_on_its_moment_camera_and_choices(self):
+        frames = self.trajectory.episodes[0].frames
+        t = frames[len(frames) // 3][0]
+        camera = [0.8, 0.6, 900.0, 350.0, 420.0, 10.0]
+        link = (f"#t={t:.2f}&episode=0&follow=1&ages=2&camera="
+                + ",".join(str(x) for x in camera))
+        self.driver.get(self.page.resolve().as_uri() + link)
+        from selenium.webdriver.support.ui import WebDriverWait
+        WebDriverWait(self.driver, 60).until(
+            lambda d: d.execute_script("return !!(window.marlViewer && window.marlViewer.ready)"))
+        self.assertEqual(self.errors(), [])
+        self.assertAlmostEqual(self.driver.execute_script("return marlViewer.time()"), t, places=2)
+        self.assertEqual(self.driver.execute_script(
+            "return document.getElementById('follow').value"), "1")
+        shown = self.driver.execute_script("return marlViewer.camera(0)")
+        for a, b in zip(shown[:3], camera[:3]):
+            self.assertAlmostEqual(a, b, places=6)
+        # Following vehicle 1, the camera looks at it, not at the link's point.
+        for a, b in zip(shown[3:], self.positions()[1]):
+            self.assertAlmostEqual(a, b, places=6)
+        # The age scale: whose ages, up to the oldest age of the episode.
+        scale = self.driver.execute_script("return marlViewer.ageScale()")
+        self.assertEqual(scale["title"], "cell age believed by 2")
+        oldest = max(max(d["ages"]) for d in self.trajectory.episodes[0].decisions)
+        self.assertAlmostEqual(scale["oldest"], max(oldest, self.trajectory.header["decision_seconds"]))
+        # Moving the slider writes the moment into the address, which opens on it again.
+        later = frames[-1][0]
+        self.slide_to(later)
+        self.driver.execute_script("return new Promise(r => requestAnimationFrame(() => r()))")
+        url = self.driver.current_url
+        self.assertIn(f"t={later:.2f}", url)
+        self.driver.get("about:blank")
+        self.driver.get(url)
+        WebDriverWait(self.driver, 60).until(
+            lambda d: d.execute_script("return !!(window.marlViewer && window.marlViewer.ready)"))
+        self.assertAlmostEqual(self.driver.execute_script("return marlViewer.time()"), later,
+                               places=2)
+        # Values that are not the page's are passed over without an error.
+        self.driver.get("about:blank")
+        self.driver.get(self.page.resolve().as_uri() + "#t=abc&follow=99&camera=1,2")
+        WebDriverWait(self.driver, 60).until(
+            lambda d: d.execute_script("return !!(window.marlViewer && window.marlViewer.ready)"))
+        self.assertEqual(self.driver.execute_script("return marlViewer.time()"), 0)
+        self.assertEqual(self.driver.execute_script(
+            "return document.getElementById('follow').value"), "-1")
+        self.assertEqual(self.errors(), [])
+
     def test_two_runs_play_side_by_side_on_one_clock(self):
         self.open(self.compare)
         self.assertEqual(self.errors(), [])
