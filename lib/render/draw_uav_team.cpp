@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "render/drawing.hpp"
 #include "render/frame.hpp"
@@ -58,6 +59,17 @@ void draw_vehicle_icon(const std::string& kind, cv::Mat& img, cv::Point c, doubl
   }
 }
 
+// A cell's colour by its age: white when fresh, red at `full_age` (every cell unseen for one
+// decision each) and beyond.
+cv::Scalar age_shade(double age, double full_age) {
+  const double a = std::min(1.0, age / full_age);
+  return cv::Scalar(255 * (1 - a), 255 * (1 - 0.8 * a), 255);
+}
+
+double full_age(const sim::UavTeam& env) {
+  return env.model().def().decision_seconds * env.model().num_cells();
+}
+
 cv::Mat uav_team(const sim::UavTeam& env, int size) {
   cv::Mat img(size, size, CV_8UC3, kWhite);
   const sim::UavTeamDef& d = env.model().def();
@@ -68,11 +80,7 @@ cv::Mat uav_team(const sim::UavTeam& env, int size) {
     return cv::Point(static_cast<int>(x0 + p.x() * scale),
                      static_cast<int>(y0 + (d.rows * d.cell_size - p.y()) * scale));
   };
-  const double full_age = d.decision_seconds * env.model().num_cells();
-  const auto shade = [&](double age) {
-    const double a = std::min(1.0, age / full_age);
-    return cv::Scalar(255 * (1 - a), 255 * (1 - 0.8 * a), 255);
-  };
+  const auto shade = [oldest = full_age(env)](double age) { return age_shade(age, oldest); };
   // Where beliefs can differ from the truth, each cell's bottom strip shows them: one square
   // per vehicle, in the vehicle's colour's order, shaded by the age it believes.
   const bool beliefs = d.communication == sim::Communication::Range || d.comm_drop > 0;
@@ -141,8 +149,53 @@ cv::Mat uav_team(const sim::UavTeam& env, int size) {
   return img;
 }
 
-[[maybe_unused]] const bool registered =
-    DrawerRegistry::global().add(drawer_for<sim::UavTeam>("uav_team", &uav_team));
+// For a person watching: the age colour scale in the top margin (right), and in the bottom one
+// each vehicle's colour with its index and kind (the index alone where the names do not fit).
+void annotate_uav_team(const sim::UavTeam& env, cv::Mat& img) {
+  const int size = img.cols;
+  if (size / 20 < kAnnotationMargin) return;
+  const double scale = kAnnotationScale;
+  const auto width = [&](const std::string& s) {
+    int baseline = 0;
+    return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width;
+  };
+  const double oldest = full_age(env);
+  char label[32];
+  std::snprintf(label, sizeof label, "%.0f s", oldest);
+  const int baseline = size / 20 - 4, height = 5, top = baseline - height;  // room for a "g"
+  const int bar = std::max(30, size / 8);
+  int x = size - 5 - width(label);
+  text(img, label, {x, baseline}, scale, kBlack);
+  x -= bar + 4;
+  for (int k = 0; k < bar; ++k) {
+    cv::line(img, {x + k, top}, {x + k, top + height},
+             age_shade(oldest * k / std::max(1, bar - 1), oldest));
+  }
+  cv::rectangle(img, {x - 1, top - 1}, {x + bar, top + height + 1}, kGrid, 1);
+  text(img, "age 0 s", {x - 4 - width("age 0 s"), baseline}, scale, kBlack);
+
+  const sim::World& w = env.world();
+  const int n = w.size();
+  std::vector<std::string> names;
+  int total = 0;
+  for (int i = 0; i < n; ++i) {
+    names.push_back(std::to_string(i) + " " +
+                    w.model().vehicles[static_cast<std::size_t>(i)]->kind());
+    total += width(names.back()) + 16;
+  }
+  int at = 5 + width("t = 00000 s") + 8;
+  const bool short_names = at + total > size - 5;
+  const int y = size - 3;
+  for (int i = 0; i < n; ++i) {
+    const std::string name = short_names ? std::to_string(i) : names[static_cast<std::size_t>(i)];
+    cv::rectangle(img, {at, y - 6}, {at + 6, y}, agent_colour(i), cv::FILLED);
+    text(img, name, {at + 10, y}, scale, kBlack);
+    at += 10 + width(name) + 6;
+  }
+}
+
+[[maybe_unused]] const bool registered = DrawerRegistry::global().add(
+    drawer_for<sim::UavTeam>("uav_team", &uav_team, &annotate_uav_team));
 
 }  // namespace
 }  // namespace marl::render

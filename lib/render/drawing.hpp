@@ -21,6 +21,11 @@ inline cv::Scalar agent_colour(int i) {
   return kAgents[i % 6];
 }
 
+/// Annotations (FrameOptions::annotate) are written at this scale in the frame's top and bottom
+/// margins, a twentieth of the frame each, where that is at least kAnnotationMargin pixels.
+inline constexpr double kAnnotationScale = 0.3;
+inline constexpr int kAnnotationMargin = 10;
+
 inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale,
                  cv::Scalar colour) {
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@ namespace marl::render {
 /// episode gives the same frames).
 struct FrameOptions {
   int size = 480;
+  /// Draw what a person watching needs and a learner must not see (the domain's legend and
+  /// colour scales, the return so far): videos and snapshots, never pixel observations.
+  bool annotate = false;
+  /// The team's return so far in the episode, drawn in the top corner where annotated.
+  double episode_return = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// How one domain is drawn. Each domain's drawer lives in its own file (draw_<domain>.cpp) and
@@ -25,6 +31,8 @@ struct Drawer {
   std::string name;
   std::function<bool(const Environment&)> draws;  ///< whether this drawer is for `env`
   std::function<cv::Mat(const Environment&, int size)> draw;
+  /// The domain's annotations drawn onto its frame (FrameOptions::annotate), or none.
+  std::function<void(const Environment&, cv::Mat& frame)> annotate;
 };
 
 class DrawerRegistry {
@@ -38,13 +46,21 @@ class DrawerRegistry {
   std::vector<Drawer> drawers_;
 };
 
-/// The drawer of the domain type T, drawn by `draw(env, size)`.
+/// The drawer of the domain type T, drawn by `draw(env, size)` and annotated by `annotate`.
 template <class T>
-Drawer drawer_for(std::string name, cv::Mat (*draw)(const T&, int)) {
-  return {
+Drawer drawer_for(std::string name, cv::Mat (*draw)(const T&, int),
+                  void (*annotate)(const T&, cv::Mat&) = nullptr) {
+  Drawer d{
       std::move(name),
       [](const Environment& env) { return dynamic_cast<const T*>(&env) != nullptr; },
-      [draw](const Environment& env, int size) { return draw(dynamic_cast<const T&>(env), size); }};
+      [draw](const Environment& env, int size) { return draw(dynamic_cast<const T&>(env), size); },
+      {}};
+  if (annotate) {
+    d.annotate = [annotate](const Environment& env, cv::Mat& frame) {
+      annotate(dynamic_cast<const T&>(env), frame);
+    };
+  }
+  return d;
 }
 
 /// Whether there is a renderer for this environment's domain.

@@ -56,7 +56,7 @@ const Fields<PixelOptions>& pixels_fields() {
       VideoFile video(request.video, request.frame_size, 4.0);
       VideoRecorder recorder(env, video, FrameOptions{request.frame_size}, request.episodes);
       play(recorder);
-      write_png(env, request.snapshot, FrameOptions{request.frame_size});
+      write_png(env, request.snapshot, recorder.annotated());
       video.close();
     });
 

@@ -50,16 +50,25 @@ VideoRecorder::VideoRecorder(Environment& inner, VideoFile& video, FrameOptions 
                              int max_episodes)
     : EnvironmentWrapper(inner), video_(video), options_(options), max_episodes_(max_episodes) {}
 
+FrameOptions VideoRecorder::annotated() const {
+  FrameOptions o = options_;
+  o.annotate = true;
+  o.episode_return = episode_return_;
+  return o;
+}
+
 void VideoRecorder::reset(Rng& rng) {
   EnvironmentWrapper::reset(rng);
   ++episodes_;
-  if (episodes_ <= max_episodes_) video_.write(render_frame(unwrap(*this), options_));
+  episode_return_ = 0;
+  if (episodes_ <= max_episodes_) video_.write(render_frame(unwrap(*this), annotated()));
 }
 
 StepStatus VideoRecorder::step(std::span<const int> joint_action, std::span<double> rewards,
                                Rng& rng) {
   const StepStatus s = EnvironmentWrapper::step(joint_action, rewards, rng);
-  if (episodes_ <= max_episodes_) video_.write(render_frame(unwrap(*this), options_));
+  for (const double r : rewards) episode_return_ += r;
+  if (episodes_ <= max_episodes_) video_.write(render_frame(unwrap(*this), annotated()));
   return s;
 }
 

@@ -31,7 +31,8 @@ class VideoFile {
 };
 
 /// Records a frame of the wrapped environment after every reset and step into a VideoFile,
-/// for up to `max_episodes` episodes; later episodes pass through unrecorded.
+/// for up to `max_episodes` episodes; later episodes pass through unrecorded. The frames are
+/// annotated (FrameOptions::annotate) with the return so far.
 class VideoRecorder final : public EnvironmentWrapper {
  public:
   VideoRecorder(Environment& inner, VideoFile& video, FrameOptions options, int max_episodes);
@@ -39,12 +40,16 @@ class VideoRecorder final : public EnvironmentWrapper {
   void reset(Rng& rng) override;
   StepStatus step(std::span<const int> joint_action, std::span<double> rewards, Rng& rng) override;
   int episodes_recorded() const { return episodes_; }
+  /// The frame options of the state now: annotated, with the team's return so far (the sum of
+  /// every agent's rewards since the last reset).
+  FrameOptions annotated() const;
 
  private:
   VideoFile& video_;
   FrameOptions options_;
   int max_episodes_;
   int episodes_ = 0;
+  double episode_return_ = 0;
 };
 
 /// A PNG snapshot of the environment's current state.

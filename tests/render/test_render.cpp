@@ -11,6 +11,7 @@
 #include "envs/gridworld.hpp"
 #include "envs/pst.hpp"
 #include "envs/rendezvous.hpp"
+#include "render/drawing.hpp"
 #include "render/pixels.hpp"
 #include "render/video.hpp"
 #include "sim/uav_team.hpp"
@@ -92,6 +93,68 @@ TEST_P(EveryDomain, FramesHaveTheRequestedSizeAndFollowTheState) {
 INSTANTIATE_TEST_SUITE_P(Render, EveryDomain,
                          ::testing::Values("gridworld", "rendezvous", "blocksworld", "cartpole",
                                            "pst", "uav_team"));
+
+// Annotations (a legend, the age scale, the return so far) are for people: only where asked,
+// only in the frame's margins, so the picture of the state (and a pixel observation) is the
+// same with or without them.
+TEST(Annotations, AreDrawnOnlyWhereAskedAndOnlyInTheMargins) {
+  auto env = make("uav_team");
+  Rng rng(3);
+  env->reset(rng);
+  advance(*env, rng, 3);
+  const int size = 240;
+  const cv::Mat plain = render_frame(*env, FrameOptions{size});
+  EXPECT_EQ(cv::norm(plain, render_frame(*env, FrameOptions{size, false, 5.0}), cv::NORM_INF), 0);
+  const cv::Mat legend = render_frame(*env, FrameOptions{size, true});
+  const cv::Mat both = render_frame(*env, FrameOptions{size, true, -12.5});
+  const cv::Rect inner(0, size / 20, size, size - 2 * (size / 20));
+  EXPECT_EQ(cv::norm(plain(inner), legend(inner), cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(plain(inner), both(inner), cv::NORM_INF), 0);
+  const cv::Rect top_left(0, 0, size / 2, size / 20), top_right(size / 2, 0, size / 2, size / 20);
+  const cv::Rect bottom(size / 3, size - size / 20, size - size / 3, size / 20);
+  EXPECT_EQ(cv::norm(plain(top_left), legend(top_left), cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(legend(top_left), both(top_left), cv::NORM_L1), 0) << "the return";
+  EXPECT_GT(cv::norm(plain(top_right), legend(top_right), cv::NORM_L1), 0) << "the age scale";
+  EXPECT_GT(cv::norm(plain(bottom), legend(bottom), cv::NORM_L1), 0) << "the legend";
+  // The scale runs from a fresh cell's white to the oldest's red, and the legend shows each
+  // vehicle's colour.
+  const auto holds = [](const cv::Mat& m, cv::Scalar bgr) {
+    for (int r = 0; r < m.rows; ++r) {
+      for (int c = 0; c < m.cols; ++c) {
+        const cv::Vec3b p = m.at<cv::Vec3b>(r, c);
+        if (p[0] == bgr[0] && p[1] == bgr[1] && p[2] == bgr[2]) return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(holds(legend(top_right), cv::Scalar(0, 51, 255)));
+  for (int i = 0; i < env->num_agents(); ++i) {
+    EXPECT_TRUE(holds(legend(bottom), kAgents[i])) << i;
+  }
+}
+
+// A video's frames carry the return so far: the sum of every agent's rewards since the reset.
+TEST(Video, TheReturnSoFarIsTheSumOfTheRewardsSinceTheReset) {
+  testing::TempDir dir;
+  auto env = make("uav_team");
+  VideoFile video(dir.path() / "r.avi", 96, 4.0);
+  VideoRecorder recorder(*env, video, FrameOptions{96}, 1);
+  Rng rng(2);
+  recorder.reset(rng);
+  EXPECT_EQ(recorder.annotated().episode_return, 0);
+  std::vector<int> a(static_cast<std::size_t>(env->num_agents()), 1);
+  std::vector<double> r(a.size());
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) {
+    recorder.step(a, r, rng);
+    for (const double x : r) sum += x;
+  }
+  EXPECT_TRUE(recorder.annotated().annotate);
+  EXPECT_DOUBLE_EQ(recorder.annotated().episode_return, sum);
+  recorder.reset(rng);
+  EXPECT_EQ(recorder.annotated().episode_return, 0);
+  video.close();
+}
 
 std::string bytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
