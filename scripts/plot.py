@@ -326,4 +326,10 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except SystemExit as e:
+        if isinstance(e.code, str):  # bad input, said in one line: exit 2, as marl-run does
+            print(e.code, file=sys.stderr)
+            sys.exit(2)
+        raise

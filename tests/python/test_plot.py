@@ -94,7 +94,7 @@ class PlotTest(unittest.TestCase):
     def test_seed_is_never_a_group_key(self):
         r = run_script("plot.py", self.dir / "sweep", "--group-by", "experiment.seed",
                        "--out", self.dir / "x")
-        self.assertNotEqual(r.returncode, 0)
+        self.assertEqual(r.returncode, 2)
         self.assertIn("the seed is never a group key", r.stderr)
 
     def test_different_algorithms_are_never_pooled_unasked(self):
@@ -105,7 +105,7 @@ class PlotTest(unittest.TestCase):
                      COLUMNS, {})
         paths = (self.dir / "sweep" / "g9", self.dir / "other")
         r = run_script("plot.py", *paths, "--group-by", "algorithm.gamma", "--out", self.dir / "x")
-        self.assertEqual(r.returncode, 1)
+        self.assertEqual(r.returncode, 2)
         self.assertIn("would average runs that differ in algorithm.type", r.stderr)
         r = run_script("plot.py", *paths, "--group-by", "algorithm.gamma", "--pool",
                        "--out", self.dir / "pooled")
@@ -133,12 +133,12 @@ class PlotTest(unittest.TestCase):
         self.assertIn("| reference: V* | | | 0.5 |", md)
         self.assertIn("| all runs | 2 | 0.2, 0.4 |", md)
         r = run_script("plot.py", self.dir / "exact", "--reference", "nothing", "--out", out)
-        self.assertNotEqual(r.returncode, 0)
+        self.assertEqual(r.returncode, 2)
         self.assertIn("expected LABEL=VALUE or LABEL=DIR", r.stderr)
 
     def test_unknown_column_is_named(self):
         r = run_script("plot.py", self.dir / "sweep", "--y", "loss", "--out", self.dir / "x")
-        self.assertNotEqual(r.returncode, 0)
+        self.assertEqual(r.returncode, 2)
         self.assertIn("has no column 'loss'", r.stderr)
 
 
