@@ -385,6 +385,16 @@ std::vector<ExperimentSpec::InputFile> ExperimentSpec::input_files() const {
   return files;
 }
 
+void copy_input_files(const ExperimentSpec& spec, const fs::path& run_dir) {
+  for (const ExperimentSpec::InputFile& f : spec.input_files()) {
+    const fs::path copy = run_dir / f.copy;
+    std::error_code ec;
+    if (fs::exists(copy, ec) && fs::equivalent(copy, f.source, ec)) continue;
+    fs::create_directories(copy.parent_path());
+    fs::copy_file(f.source, copy, fs::copy_options::overwrite_existing);
+  }
+}
+
 std::string ExperimentSpec::resolved_yaml() const {
   const std::vector<InputFile> inputs = input_files();
   YAML::Emitter out;
@@ -612,17 +622,10 @@ std::optional<ConfigChange> first_change(const YAML::Node& before, const YAML::N
   return std::nullopt;
 }
 
-// config.resolved.yaml and the input files it names (ExperimentSpec::input_files): each copied
-// into the run folder, unless it is already that copy (a run of a run folder's own config).
+// config.resolved.yaml and the copies of the input files it names.
 void write_resolved_config(const fs::path& run_dir, const ExperimentSpec& spec,
                            const std::string& resolved) {
-  for (const ExperimentSpec::InputFile& f : spec.input_files()) {
-    const fs::path copy = run_dir / f.copy;
-    std::error_code ec;
-    if (fs::exists(copy, ec) && fs::equivalent(copy, f.source, ec)) continue;
-    fs::create_directories(copy.parent_path());
-    fs::copy_file(f.source, copy, fs::copy_options::overwrite_existing);
-  }
+  copy_input_files(spec, run_dir);
   write_file_atomically(run_dir / "config.resolved.yaml", resolved);
 }
 

@@ -51,6 +51,11 @@ struct ExperimentSpec {
   std::string resolved_yaml() const;
 };
 
+/// Copies `spec`'s input files into the run folder `run_dir` as its resolved config names them
+/// (ExperimentSpec::input_files), unless a file already is its copy (a run of a run folder's own
+/// config).
+void copy_input_files(const ExperimentSpec& spec, const std::filesystem::path& run_dir);
+
 /// The `experiment:` section.
 struct ExperimentDef {
   std::string name;                ///< empty: the config file's name

@@ -140,10 +140,7 @@ TEST(Config, ResolvedConfigIsAFixedPoint) {
   const ExperimentSpec spec = resolve_experiment(document(kValid), "unit");
   const std::string once = spec.resolved_yaml();
   const testing::TempDir run;
-  for (const ExperimentSpec::InputFile& f : spec.input_files()) {
-    std::filesystem::create_directories((run.path() / f.copy).parent_path());
-    std::filesystem::copy_file(f.source, run.path() / f.copy);
-  }
+  copy_input_files(spec, run.path());
   EXPECT_NE(once.find("map: inputs/4x3.txt\n"), std::string::npos) << once;
   const ExperimentSpec again =
       resolve_experiment(ConfigDocument::from_string(once, "test.yaml", run.path()), "other");

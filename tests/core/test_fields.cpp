@@ -202,10 +202,7 @@ TEST(Fields, ShippedConfigsRoundTripThroughTheResolvedConfig) {
     const std::string text = spec.resolved_yaml();
     // Read back from a run folder, which holds the copies of the input files it names.
     const testing::TempDir run;
-    for (const ExperimentSpec::InputFile& f : spec.input_files()) {
-      std::filesystem::create_directories((run.path() / f.copy).parent_path());
-      std::filesystem::copy_file(f.source, run.path() / f.copy);
-    }
+    copy_input_files(spec, run.path());
     ExperimentSpec again =
         resolve_experiment(ConfigDocument::from_string(text, "resolved.yaml", run.path()), "other");
     for (const auto& [name, entry] : again.sections.entries()) entry.used = true;
