@@ -75,7 +75,7 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "uav_team4", "uav_team4_baselines", "scale_rendezvous", "scale_rendezvous_pg",
           "scale_rendezvous_dqn", "scale_uav", "scale_uav_pg", "scale_uav_dqn",
           "pst_dqn", "pst_team", "pst_pg", "pst_tbvi", "pst_pg_entropy",
-          "pst_pg_popart", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team",
+          "pst_pg_popart", "pst3_pg_long", "pst3_dqn", "nonmonotonic", "tmaze_drqn", "tmaze_stack", "tmaze_pg", "tmaze_team",
           "uav_area10_pg_gru", "uav_area10_pg_comm", "uav_area10_vdn_gru", "uav_area10_vdn_comm",
           "rendezvous4_vdn",
           "rendezvous4_pg", "uav_area10_n2_state_value_long",
@@ -1046,6 +1046,63 @@ an upper bound for a team acting on its own observations (the best such policy i
 """
 
 
+def section_pst_pg_long(out):
+    groups = list(sweep_groups(out, "pst3_pg_long").values())
+    first = groups[0][0]
+    v_star = first["metrics"]["optimal_value"]
+    a = first["config"]["algorithm"]
+    total = a["total_steps"]
+    marks = [total // 4, total // 2, 3 * total // 4, total]
+
+    def value_at(run, step):  # at the last evaluation up to `step`
+        return [float(r["policy_value"]) for r in run["rows"] if int(r["step"]) <= step][-1]
+
+    rows, means = [], {}
+    for g in groups:
+        o = g[0]["config"]["optimizer"]
+        label = ("falling to " + f"{o['final_learning_rate']:g} over the run"
+                 if o.get("decay_fraction", 0) > 0 else "constant")
+        values = [r["metrics"]["policy_value"] for r in g]
+        best = [max(column(r, "policy_value")) for r in g]
+        means[label] = np.mean(values)
+        path = " / ".join(f"{100 * np.mean([value_at(r, m) for r in g]) / v_star:.0f}%" for m in marks)
+        rows.append(f"| {o['learning_rate']:g}, {label} | {ci(values)[0]} | "
+                    f"{', '.join(f'{v:.1f}' for v in values)} | {100 * np.mean(values) / v_star:.1f}% | "
+                    f"{sum(v >= 0.8 * v_star for v in values)} of {len(g)} | "
+                    f"{sum(abs(v - v_star) <= 0.05 * v_star for v in values)} of {len(g)} | "
+                    f"{100 * np.mean(best) / v_star:.1f}% | {path} | "
+                    f"{np.mean([column(r, 'entropy')[-1] for r in g]):.3f} | "
+                    f"{np.mean([r['summary']['wall_time_s'] for r in g]):.0f} s |")
+    best_label = max(means, key=means.get)
+    best_share = 100 * means[best_label] / v_star
+    verdict = (f"The learning rate {best_label} gives the higher mean, {best_share:.1f}% of V*: "
+               + ("the actor-critic is no longer collapsing and is at 80% of V* or more on the mean."
+                  if best_share >= 80 else "still below the 80% asked."))
+    return f"""## PST with three UAVs: the actor-critic over a longer run
+
+```sh
+scripts/sweep.py configs/sweeps/pst3_pg_long.yaml   # centralized, {intc(total)} steps, 5 seeds each
+```
+
+The centralized actor-critic of the section above (the bonus annealed from 0.5 to 0, PopArt)
+ended at about 64% of V* = 91.0183 with three UAVs after 300,000 steps, its policy value still
+rising. Here it has {intc(total)} steps with the bonus annealed over the first
+{intc(a['entropy_decay_steps'])}, GAE's lambda at {a['gae_lambda']:g} (0.95 in trials carried the
+errors of a critic still learning further back), {a['epochs']} epochs per rollout of
+{a['rollout_steps']} steps, PopArt on the critic, and the learning rate constant or falling to a
+tenth over the run. The policy value is the exact value of the final greedy team policy; "best"
+is the highest of the evaluations every {intc(first['config']['evaluation']['every'])} steps (what
+a run that kept its best policy would end with), and the path is the mean policy value at a
+quarter, half, three quarters and the end of the run.
+
+| learning rate | final policy value [95% t] | per seed | of V* | seeds at 80% of V* or more | within 5% | best, mean | path | final entropy | wall time |
+| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+{verdict}
+"""
+
+
 def bench_team(marl_run):
     """The team-update benchmark's JSON (bench_team beside marl-run), run once here."""
     binary = marl_run.parent / "bench" / "bench_team"
@@ -1695,7 +1752,7 @@ def main(argv=None):
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
                                  "memory", "mission_memory", "rendezvous4", "mission_n2",
-                                 "clip"],
+                                 "clip", "pst_pg_long"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1724,6 +1781,7 @@ def main(argv=None):
                            lambda: section_mission_n2(out)),
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
                         lambda: section_pst_gap(out)),
+            "pst_pg_long": ([], ["pst3_pg_long"], lambda: section_pst_pg_long(out)),
         }[args.section]
         for name, config, overrides in singles:
             run_single(marl_run, out, name, config, overrides)
@@ -1758,7 +1816,7 @@ page and `docs/figures/`. Every number below comes from a run's
         "\n" + section_nonmonotonic(out) + "\n" + section_memory(out) + "\n" + section_uav4(out) + "\n" + section_mission(out, marl_run, figures, doc) + "\n" + \
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
-        section_pst_gap(out) + "\n" + section_mission_memory(out) + "\n" + \
+        section_pst_gap(out) + "\n" + section_pst_pg_long(out) + "\n" + section_mission_memory(out) + "\n" + \
         section_rendezvous4(out) + "\n" + section_mission_n2(out) + "\n" + section_clip(out)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")

@@ -38,6 +38,7 @@ add_executable(marl_tests
   marl/test_policy_heads.cpp
   marl/test_central_value.cpp
   marl/test_qmix_mixer.cpp
+  marl/test_mixer.cpp
   marl/test_team_q_learner.cpp
   marl/test_team_replay.cpp
   nn/test_conv_kernels.cpp

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,14 @@ class Mixer {
   virtual void initialize(Rng& rng) {
     for (nn::Network<float>* net : networks()) net->initialize(rng);
   }
+
+  /// PopArt's "preserving outputs precisely" (rl::ValueNormalizer, value_normalization):
+  /// changes the mixer's networks and, where its values are made of the utilities with no
+  /// network between (each agent's own, their sum), the utility networks `utilities` (one per
+  /// agent, or the one they share) so that every value forward() returns becomes
+  /// scale * value + shift. With scale > 0 every agent's greedy action stays its own.
+  virtual void rescale_values(float scale, float shift,
+                              std::span<nn::Network<float>* const> utilities) = 0;
 
   /// Weighted QMIX's unrestricted joint-action value, when the mixer has one: the learner then
   /// bootstraps from it, trains it alongside, and weighs the mixed values' loss by it

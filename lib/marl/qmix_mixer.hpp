@@ -78,6 +78,12 @@ class QmixMixerBase : public Mixer {
     return nets;
   }
   void initialize(Rng& rng) override { mixer_.initialize(rng); }
+  // Q_tot = |w2(s)| . hidden + V(s): w2's and V's output layers scaled, the shift on V; the
+  // utilities and the hidden layer stay as they are.
+  void rescale_values(float scale, float shift, std::span<nn::Network<float>* const>) override {
+    mixer_.net(2).rescale_output(scale, 0.0f);
+    mixer_.net(3).rescale_output(scale, shift);
+  }
 
  private:
   QMixer<float> mixer_;

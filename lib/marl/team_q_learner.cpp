@@ -39,7 +39,8 @@ TeamQLearner::TeamQLearner(const Environment& env, TeamQDef def)
       actions_(actions_of(env)),
       online_(layout_, actions_, def_.network, def_.share_parameters),
       target_(layout_, actions_, def_.network, def_.share_parameters),
-      discounts_(rl::discount_powers(def_.gamma)) {
+      discounts_(rl::discount_powers(def_.gamma)),
+      value_norm_(def_.value_normalization) {
   if (!def_.mixer.make) throw std::logic_error("a team Q-learner without a mixer");
   def_.reference = def_.reference.resolve(rl::ExactPolicyValue::available(env));
   mixer_ = def_.mixer.make(layout_);
@@ -137,7 +138,18 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
       const double r = scale * (own_rewards ? replay.reward(slot, i) : replay.team_reward(slot));
       const Eigen::Index c = static_cast<Eigen::Index>(i) * B + k;
       const double discount = discounts_[static_cast<std::size_t>(replay.steps(slot))];
-      y_(0, c) = static_cast<float>(r + (replay.terminated(slot) ? 0.0 : discount * next(0, c)));
+      const double bootstrap =
+          value_norm_.enabled() ? value_norm_.denormalize(next(0, c)) : next(0, c);
+      y_(0, c) = static_cast<float>(r + (replay.terminated(slot) ? 0.0 : discount * bootstrap));
+    }
+  }
+  if (value_norm_.enabled()) {
+    // PopArt: the statistics take the targets, every value keeps its meaning in the rewards'
+    // units, and the loss is on the standardised targets (the online forward below is after).
+    targets_.assign(y_.data(), y_.data() + y_.size());
+    rescale_values(value_norm_.observe(targets_));
+    for (Eigen::Index c = 0; c < y_.cols(); ++c) {
+      y_(0, c) = static_cast<float>(value_norm_.normalize(y_(0, c)));
     }
   }
 
@@ -197,8 +209,14 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
       grad_(replay.action(slot, i), static_cast<Eigen::Index>(i) * B + k) = dq(i, k);
     }
   }
+  // The curve's TD errors and Q values in the rewards' units: an agent's utility stands for
+  // sd Q_i + mean of its own value (iql), or the sum's share of the team's (a shift of the sum).
+  const bool normalized = value_norm_.enabled();
+  const double sd = value_norm_.sd();
+  const double mean = per_agent ? n * value_norm_.mean() : value_norm_.mean();
   for (int k = 0; k < B; ++k) {
-    stats.add_sample(td_[static_cast<std::size_t>(k)], q_chosen_.col(k).sum());
+    const double td = td_[static_cast<std::size_t>(k)], q_sum = q_chosen_.col(k).sum();
+    stats.add_sample(normalized ? sd * td : td, normalized ? sd * q_sum + mean : q_sum);
   }
   online_.backward(grad_, B);
   networks([](nn::Network<float>& net, nn::Network<float>&, nn::Optimizer<float>* optimizer) {
@@ -250,6 +268,16 @@ double TeamQLearner::train_central(CentralValue& central, const TeamReplay& repl
   const double loss = nn::loss_and_gradient<float>(def_.loss, values, y_, weights, {}, g_central_);
   central.backward(g_central_);
   return loss;
+}
+
+void TeamQLearner::rescale_values(rl::ValueNormalizer::Rescale r) {
+  const auto rescale = [r](AgentNetworks& agents, Mixer& mixer) {
+    std::vector<nn::Network<float>*> utilities;
+    for (int k = 0; k < agents.num_networks(); ++k) utilities.push_back(&agents.net(k));
+    mixer.rescale_values(r.scale, r.shift, utilities);
+  };
+  rescale(online_, *mixer_);
+  rescale(target_, *target_mixer_);
 }
 
 void TeamQLearner::require_finite_parameters(long long step) const {
@@ -472,6 +500,7 @@ void TeamQLearner::state(StateArchive& a) {
   });
   a.part(r.replay);
   if (r.window) r.window->state(a);
+  if (value_norm_.enabled()) value_norm_.state(a);
 }
 
 void TeamQLearner::finish(RunContext& ctx) {
@@ -522,6 +551,11 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
   // Lambda-returns need the steps after each one: they train on chunks of episodes, as
   // recurrent agents do, whatever the network.
   if (def.network.recurrent() || def.td_lambda > 0) {
+    if (def.value_normalization) {
+      p.fail("value_normalization",
+             "applies to agents trained on single transitions only, not on chunks of episodes "
+             "(a gru in network.layers, or td_lambda > 0)");
+    }
     return make_recurrent_team_q_learner(env, def, p, context.sections);
   }
   const char* const chunks_only =

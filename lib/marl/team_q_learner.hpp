@@ -21,6 +21,7 @@ struct TeamQDef : rl::ReplayStepKeys {
   MixerSpec mixer;  ///< how the utilities are mixed (register_mixer sets it from the config)
   rl::TargetUpdater target;
   bool double_dqn = false;
+  bool value_normalization = false;  ///< PopArt on the trained values (rl::ValueNormalizer)
   rl::EpsilonSchedule epsilon;
   nn::LossDef loss;
   bool share_parameters = true;  ///< one utility network with the agent id in its input
@@ -81,7 +82,9 @@ class TeamQLearner final : public rl::StepLearner {
   std::vector<float> value_weights_;  ///< a per-agent mixer's importance weights
   std::vector<int> best_;
   std::vector<double> td_;
-  std::vector<double> discounts_;  ///< [k]: gamma^k, the bootstrap of a k-step transition
+  std::vector<double> discounts_;   ///< [k]: gamma^k, the bootstrap of a k-step transition
+  rl::ValueNormalizer value_norm_;  ///< value_normalization
+  std::vector<double> targets_;     ///< value_normalization: a batch's targets, rewards' units
   // Weighted QMIX's scratch: every agent's action taken and greedy one, Q*^ at the greedy ones.
   std::vector<int> taken_, greedy_joint_;
   nn::Matrix<float> central_at_greedy_, g_central_;
@@ -93,6 +96,8 @@ class TeamQLearner final : public rl::StepLearner {
                        std::span<const std::size_t> indices, std::span<const float> weights,
                        const nn::Matrix<float>& q, const nn::Matrix<float>& q_tot);
 
+  /// PopArt's rescaling of the online and target values (Mixer::rescale_values).
+  void rescale_values(rl::ValueNormalizer::Rescale r);
   // A Divergence at `step` if a parameter of an agent's or the mixer's network is not finite.
   void require_finite_parameters(long long step) const;
   /// `each(online, target, optimizer)` for every trained network: the agents', then the mixer's.
@@ -140,6 +145,13 @@ void add_team_q_keys(Fields<Def>& f) {
   rl::add_target_keys(f, &TeamQDef::target);
   f.add("double_dqn", &TeamQDef::double_dqn,
         "double Q targets: the online utilities pick each agent's next action");
+  f.add("value_normalization", &TeamQDef::value_normalization,
+        "PopArt on the trained values (Q_tot, or iql's utilities): they learn the targets "
+        "standardised by the running mean and sd of every target seen, and the mixer's output "
+        "layers (and the utilities' where the values are their sum or themselves), online and "
+        "target, are rescaled as those change so that the values stay (van Hasselt et al. "
+        "2016); the curve's loss is then in standardised units, td_error_abs_mean and q_mean in "
+        "the rewards'");
   rl::add_epsilon_keys(f, &TeamQDef::epsilon);
   rl::add_loss_keys(f, &TeamQDef::loss);
   f.add("share_parameters", &TeamQDef::share_parameters,

@@ -339,16 +339,20 @@ double ValueNormalizer::sd() const {
   return enabled_ ? moments_.sd_or_one() : 1.0;
 }
 
-void ValueNormalizer::update(std::span<const double> targets, nn::Network<float>& critic,
-                             nn::Network<float>* other) {
-  if (!enabled_) return;
+ValueNormalizer::Rescale ValueNormalizer::observe(std::span<const double> targets) {
+  if (!enabled_) return {};
   const double mean_before = mean(), sd_before = sd();
   for (double y : targets) moments_.add(y);
   // sd' v' + mu' = sd v + mu for every v: v' = (sd / sd') v + (mu - mu') / sd'.
-  const auto scale = static_cast<float>(sd_before / sd());
-  const auto shift = static_cast<float>((mean_before - mean()) / sd());
-  critic.rescale_output(scale, shift);
-  if (other != nullptr) other->rescale_output(scale, shift);
+  return {static_cast<float>(sd_before / sd()), static_cast<float>((mean_before - mean()) / sd())};
+}
+
+void ValueNormalizer::update(std::span<const double> targets, nn::Network<float>& critic,
+                             nn::Network<float>* other) {
+  if (!enabled_) return;
+  const Rescale r = observe(targets);
+  critic.rescale_output(r.scale, r.shift);
+  if (other != nullptr) other->rescale_output(r.scale, r.shift);
 }
 
 void ValueNormalizer::state(StateArchive& a) {

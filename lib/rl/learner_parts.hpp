@@ -186,8 +186,15 @@ class ValueNormalizer {
   /// A critic's output in the targets' units, and a target in the critic's.
   double denormalize(double output) const { return sd() * output + mean(); }
   double normalize(double target) const { return (target - mean()) / sd(); }
-  /// Counts `targets` into the moments and rescales `critic`'s output layer (and `other`'s, a
-  /// target network of it, where given) so that their denormalized outputs do not change.
+  /// What keeps a value's meaning when the moments move: v' = scale v + shift.
+  struct Rescale {
+    float scale = 1, shift = 0;
+  };
+  /// Counts `targets` into the moments; returns how every normalized value must change for its
+  /// denormalized one to stay what it was (scale 1, shift 0 while off).
+  Rescale observe(std::span<const double> targets);
+  /// observe() and that rescaling of `critic`'s output layer (and `other`'s, a target network of
+  /// it, where given), so that their denormalized outputs do not change.
   void update(std::span<const double> targets, nn::Network<float>& critic,
               nn::Network<float>* other = nullptr);
   void state(StateArchive& a);

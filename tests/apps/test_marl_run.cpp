@@ -946,6 +946,10 @@ TEST(Cli, BadConfigsFailCleanly) {
        "iteration's compiled model (147197952 state-action pairs, about 506819511 outcomes) is "
        "more than the 50 million pairs value iteration takes; use factored_value_iteration, which "
        "stores no transition rows"},
+      {"47_value_normalization_on_chunks.yaml",
+       "47_value_normalization_on_chunks.yaml:5:78: error: algorithm.value_normalization: "
+       "applies to agents trained on single transitions only, not on chunks of episodes (a gru "
+       "in network.layers, or td_lambda > 0)"},
   };
   const fs::path dir = source_dir() / "tests/data/bad_configs";
   std::size_t files = 0;

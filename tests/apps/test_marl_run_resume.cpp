@@ -162,8 +162,11 @@ std::vector<Learner> learners() {
        8},
       // VDN's state value V(s): the mixer's network and its optimizer in the checkpoint.
       {"vdn-state-value", team + " algorithm.state_value=16", 8},
-      // The reward scaler's statistics and each copy's return so far in the checkpoint.
-      {"vdn-reward-scaling", team + " algorithm.envs=2 algorithm.reward_scaling=true", 8},
+      // The reward scaler's statistics and each copy's return so far, and PopArt's statistics
+      // (the utilities rescaled with them), in the checkpoint.
+      {"vdn-reward-scaling-popart",
+       team + " algorithm.envs=2 algorithm.reward_scaling=true algorithm.value_normalization=true",
+       8},
       // Each copy's steps still waiting for their n-step returns are in the checkpoint.
       {"vdn-n-step", team + " algorithm.envs=2 algorithm.n_step=4", 8},
       // PopArt's statistics in the checkpoint (both networks' rescaled layers with them).
@@ -175,10 +178,11 @@ std::vector<Learner> learners() {
        configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
                  "experiment.checkpoint_every=2500 algorithm.n_step=3",
        6},
-      // Weighted QMIX: the unrestricted Q*^ and its target and optimizer in the checkpoint.
-      {"ow-qmix",
+      // Weighted QMIX: the unrestricted Q*^ and its target and optimizer in the checkpoint, and
+      // PopArt's statistics, by which Q*^ is rescaled too.
+      {"ow-qmix-popart",
        configs + "nonmonotonic.yaml algorithm.total_steps=6000 experiment.checkpoint_every=1000 "
-                 "algorithm.central_hidden=64",
+                 "algorithm.central_hidden=64 algorithm.value_normalization=true",
        5},
       // Deep recurrent Q-learning: each copy's gru state and each copy's ring of episode steps
       // (their in-episode indices included) in the checkpoint; chunks with burn-in.

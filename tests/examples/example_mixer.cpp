@@ -46,6 +46,14 @@ class WeightedSumMixer final : public Mixer {
     weights_.backward(dw);
     return dq_;
   }
+  // Q_tot is linear in the utilities, so it scales with them; a shift c of every utility adds
+  // c sum_i |w_i| to it.
+  void rescale_values(float scale, float shift,
+                      std::span<nn::Network<float>* const> utilities) override {
+    const float total = weights_.forward(one_).cwiseAbs().sum();
+    const float each = total > 0 ? shift / total : 0.0f;
+    for (nn::Network<float>* net : utilities) net->rescale_output(scale, each);
+  }
   std::vector<nn::Network<float>*> networks() override { return {&weights_}; }
   // Every weight starts at initial_weight (half in the layer's weight, half in its bias): the
   // mixer starts as VDN.

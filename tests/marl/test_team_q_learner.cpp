@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <string_view>
 
 #include "core/environment_wrapper.hpp"
@@ -162,6 +163,32 @@ TEST(TeamQLearner, TwoStepGameQmixFindsEightVdnAndIqlSevenAsPublished) {
       // Rashid et al. 2018, Table 1 and Figure 3: QMIX's greedy policy earns 8, VDN's 7.
       EXPECT_EQ(o.eval_return, std::string(m) == "qmix" ? 8.0 : 7.0) << m << " seed " << seed;
     }
+  }
+}
+
+// The two-step game with every payoff x 1000 + 5000: the same game for any policy (its two
+// steps earn 10,000 more whatever is played, the rest a thousandfold), with values of about
+// 17,000 that networks initialised for values of order one take most of a run to reach. With
+// value_normalization every learner finds the published policy of the game as given, its
+// return now 1000 x 8 + 10,000 for QMIX (and Weighted QMIX), 1000 x 7 + 10,000 for VDN and IQL.
+TEST(TeamQLearner, ValueNormalizationFindsThePublishedPoliciesWhateverThePayoffsUnits) {
+  testing::TempDir dir;
+  const std::filesystem::path game = dir.path() / "two_step_scaled.yaml";
+  std::ofstream(game) << "name: two_step_scaled\nagents: 2\nstages:\n"
+                         "  - payoff: [[5000, 5000], [5000, 5000]]\n"
+                         "    next: [[1, 1], [2, 2]]\n"
+                         "  - payoff: [[12000, 12000], [12000, 12000]]\n"
+                         "  - payoff: [[5000, 6000], [6000, 13000]]\n";
+  const auto model = std::make_shared<const MatrixGameModel>(load_matrix_game(game), 1);
+  MatrixGameEnv probe(model);
+  for (const char* m : {"qmix", "cw_qmix", "vdn", "iql"}) {
+    TeamQDef def = two_step_def(m);
+    def.value_normalization = true;
+    TeamQLearner learner(probe, def);
+    testing::TempDir run_dir;
+    const Outcome o = run<MatrixGameEnv>(learner, model, 0, run_dir.path(), {1, 500});
+    const bool monotonic_mix = std::string_view(m).ends_with("qmix");
+    EXPECT_EQ(o.eval_return, monotonic_mix ? 18000.0 : 17000.0) << m;
   }
 }
 

@@ -27,6 +27,11 @@ class IndependentMixer final : public Mixer {
     for (Eigen::Index i = 0; i < agents_; ++i) values_.middleCols(i * B, B) = q.row(i);
     return values_;
   }
+  // Each value is an agent's utility.
+  void rescale_values(float scale, float shift,
+                      std::span<nn::Network<float>* const> utilities) override {
+    for (nn::Network<float>* net : utilities) net->rescale_output(scale, shift);
+  }
   const nn::Matrix<float>& backward(const nn::Matrix<float>& grad) override {
     const Eigen::Index B = grad.cols() / agents_;
     dq_.resize(agents_, B);

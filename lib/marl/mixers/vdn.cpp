@@ -38,6 +38,14 @@ class SumMixer final : public Mixer {
     if (value_) value_->backward(grad);
     return dq_;
   }
+  // Every utility scaled scales the sum; the shift goes to V(s), or a share of it to each of
+  // the agents' utilities (a shared network adds its share to each agent's).
+  void rescale_values(float scale, float shift,
+                      std::span<nn::Network<float>* const> utilities) override {
+    const float each = value_ ? 0.0f : shift / static_cast<float>(agents_);
+    for (nn::Network<float>* net : utilities) net->rescale_output(scale, each);
+    if (value_) value_->rescale_output(scale, shift);
+  }
   std::vector<nn::Network<float>*> networks() override {
     if (!value_) return {};
     return {value_.get()};

@@ -48,6 +48,12 @@ class WeightedQmixMixer final : public QmixMixerBase {
     QmixMixerBase::initialize(rng);
     central_.network().initialize(rng);
   }
+  // Q*^ learns the same targets as Q_tot, so it keeps their units too.
+  void rescale_values(float scale, float shift,
+                      std::span<nn::Network<float>* const> utilities) override {
+    QmixMixerBase::rescale_values(scale, shift, utilities);
+    central_.network().rescale_output(scale, shift);
+  }
   CentralValue* central() override { return &central_; }
 
  private:
