@@ -66,7 +66,8 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
         layout_(TeamLayout::of(env)),
         online_(layout_, actions_of(env), def_.network, true),
         target_(layout_, actions_of(env), def_.network, true),
-        targets_(def_.gamma) {
+        targets_(def_.gamma),
+        value_norm_(def_.value_normalization) {
     actions_ = actions_of(env);
     if (def_.sequence.length == 0) def_.sequence.length = env.step_limit();
     // A feed-forward team's greedy policy is a function of the observations, so its exact
@@ -289,6 +290,15 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     per_agent(b.input_resets, u.resets);
     u.target_q = target.forward_sequences(u.in, B * n, target_start, u.resets);
     const nn::ConstRef<float> q = online.forward_sequences(u.in, B * n, online_start, u.resets);
+    // The online utilities of the actions taken, from the online forward `online_q`.
+    const auto choose_taken = [&](nn::ConstRef<float> online_q) {
+      for (Eigen::Index i = 0; i < LB; ++i) {
+        if (!b.valid[uz(i)]) continue;
+        for (int a = 0; a < n; ++a) {
+          u.q_chosen(a, i) = online_q(b.actions[uz(i) * uz(n) + uz(a)], i * n + a);
+        }
+      }
+    };
 
     // Per trained step i (t * B + b): the utilities of the actions taken, each agent's bootstrap
     // utility in the state after (the target's at its argmax, the online one's choice for double
@@ -304,7 +314,6 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
       std::copy_n(b.inputs.col(i + B).data() + uz(n) * d, S, u.s_next.col(i).data());
       for (int a = 0; a < n; ++a) {
         const Eigen::Index col = i * n + a;
-        u.q_chosen(a, i) = q(b.actions[uz(i) * uz(n) + uz(a)], col);
         if (b.terminated[uz(i)]) continue;
         const std::span<const std::uint8_t> mask{b.next_masks.data() + (uz(i) * uz(n) + uz(a)) * A,
                                                  uz(actions_[uz(a)])};
@@ -313,14 +322,13 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
         u.q_next(a, i) = u.target_q(best, next);
       }
     }
+    choose_taken(q);
     // The targets: each trained value's return within its chunk from the target mixer's value
     // of the state after each step (own rewards for independent learners, else the team's).
     const bool values_per_agent = mixer_->per_agent();
     const int V = values_per_agent ? n : 1;
     const double scale = reward_scale();
-    // The target mixer's buffer, not the online one's: both stay valid.
     const nn::Matrix<float>& next = target_mixer_->forward(u.q_next, u.s_next);
-    const nn::Matrix<float>& values = mixer_->forward(u.q_chosen, u.s);
     targets_.count(b);
     int valid = 0;
     for (int s = 0; s < B; ++s) valid += targets_.length(s);
@@ -337,10 +345,34 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
           }
         }
         u.step_rewards[uz(i)] = scale * reward;
-        u.bootstrap[uz(i)] = next(0, v * LB + i);
+        const float bootstrap = next(0, v * LB + i);
+        u.bootstrap[uz(i)] = value_norm_.enabled() ? value_norm_.denormalize(bootstrap) : bootstrap;
       }
       targets_.returns(b, u.step_rewards, u.bootstrap, def_.n_step, def_.td_lambda,
                        u.y.data() + v * LB);
+    }
+    if (value_norm_.enabled()) {
+      // PopArt, as in the feed-forward learner (TeamQLearner::update): the statistics take the
+      // valid steps' targets, every value keeps its meaning, the loss is on the standardised
+      // targets, and the online utilities are those of the rescaled networks.
+      u.targets.clear();
+      for (int v = 0; v < V; ++v) {
+        for (Eigen::Index i = 0; i < LB; ++i) {
+          if (b.valid[uz(i)]) u.targets.push_back(u.y(0, v * LB + i));
+        }
+      }
+      const rl::ValueNormalizer::Rescale r = value_norm_.observe(u.targets);
+      std::vector<nn::Network<float>*> utilities{&online};
+      mixer_->rescale_values(r.scale, r.shift, utilities);
+      utilities = {&target};
+      target_mixer_->rescale_values(r.scale, r.shift, utilities);
+      for (Eigen::Index c = 0; c < u.y.cols(); ++c) {
+        u.y(0, c) = static_cast<float>(value_norm_.normalize(u.y(0, c)));
+      }
+      choose_taken(online.forward_sequences(u.in, B * n, online_start, u.resets));
+    }
+    const nn::Matrix<float>& values = mixer_->forward(u.q_chosen, u.s);
+    for (int v = 0; v < V; ++v) {
       for (Eigen::Index i = 0; i < LB; ++i) {
         const Eigen::Index c = v * LB + i;
         if (b.valid[uz(i)]) {
@@ -367,6 +399,12 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
       for (int v = 0; v < V; ++v) {
         td_sum += std::abs(static_cast<double>(u.y(0, v * LB + i)) - values(0, v * LB + i)) / V;
       }
+    }
+    if (value_norm_.enabled()) {
+      // The curve's in the rewards' units (the feed-forward learner's convention).
+      td_sum *= value_norm_.sd();
+      q_sum = value_norm_.sd() * q_sum +
+              (values_per_agent ? n : 1) * value_norm_.mean() * static_cast<double>(valid);
     }
     online.backward(u.grad);
     optimizers_[0]->step(online.params(), online.grads());
@@ -410,6 +448,7 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     }
     a.part(r.replay, layout_.max_actions);
     a.array(std::span<float>(r.hidden.data(), uz(r.hidden.size())));
+    if (value_norm_.enabled()) value_norm_.state(a);
   }
 
   void finish(RunContext& ctx) override {
@@ -438,6 +477,7 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     std::vector<std::uint8_t> resets;
     std::vector<float> weights;
     std::vector<double> step_rewards, bootstrap;
+    std::vector<double> targets;  ///< value_normalization: the valid steps' targets
   };
   struct Run {
     Rng explore, replay_rng;
@@ -462,6 +502,7 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
   std::vector<nn::Network<float>*> mixer_nets_, target_mixer_nets_;
   std::vector<std::unique_ptr<nn::Optimizer<float>>> optimizers_;  ///< the agents', the mixer's
   rl::SequenceTargets targets_;
+  rl::ValueNormalizer value_norm_;  ///< value_normalization
   std::unique_ptr<Run> run_;
 };
 

@@ -551,11 +551,6 @@ std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
   // Lambda-returns need the steps after each one: they train on chunks of episodes, as
   // recurrent agents do, whatever the network.
   if (def.network.recurrent() || def.td_lambda > 0) {
-    if (def.value_normalization) {
-      p.fail("value_normalization",
-             "applies to agents trained on single transitions only, not on chunks of episodes "
-             "(a gru in network.layers, or td_lambda > 0)");
-    }
     return make_recurrent_team_q_learner(env, def, p, context.sections);
   }
   const char* const chunks_only =

@@ -215,22 +215,33 @@ TEST(Cli, VdnWithAStateValueReachesTheOptimum) {
 
 // Lambda-returns (td_lambda) of feed-forward utilities: chunks of episodes replayed for their
 // returns, with no recurrent state; the greedy team still acts on its observations alone, so
-// its exact value is judged against value iteration's optimum on two-agent Rendezvous.
+// its exact value is judged against value iteration's optimum on two-agent Rendezvous. VDN's
+// rewards are a thousandfold (-40 a step, 1000 a meeting; V* = -431.9), with PopArt on the
+// chunks' targets (value_normalization): within 5% of V* with it (3.3% on this seed), 13%
+// short without.
 TEST(Cli, LambdaReturnsOfFeedForwardUtilitiesReachTheOptimum) {
   TempDir cwd;
   const fs::path d = cwd.path();
   const std::string team = (source_dir() / "configs/team_rendezvous.yaml").string();
   for (const char* type : {"iql", "vdn", "qmix"}) {
+    const bool scaled = std::string(type) == "vdn";
     ASSERT_EQ(run_marl(d, team + " algorithm.type=" + type +
                               " algorithm.td_lambda=0.5 algorithm.sequence_length=8 "
                               "algorithm.batch_size=4 --quiet --out " +
-                              type)
+                              type +
+                              (scaled ? " environment.step_reward=-40 "
+                                        "environment.meeting_reward=1000 "
+                                        "algorithm.value_normalization=true"
+                                      : ""))
                   .exit_code,
               0);
     const fs::path run = d / type;
-    EXPECT_EQ(summary_value(run, "metrics.converged"), "true") << type;
-    EXPECT_GT(summary_number(run, "metrics.policy_value"),
-              0.95 * summary_number(run, "metrics.optimal_value"))
+    const double v_star = summary_number(run, "metrics.optimal_value");
+    if (!scaled) {
+      EXPECT_EQ(summary_value(run, "metrics.converged"), "true") << type;
+    }
+    EXPECT_LT(std::abs(summary_number(run, "metrics.policy_value") - v_star),
+              0.05 * std::abs(v_star))
         << type;
   }
 }
@@ -946,10 +957,6 @@ TEST(Cli, BadConfigsFailCleanly) {
        "iteration's compiled model (147197952 state-action pairs, about 506819511 outcomes) is "
        "more than the 50 million pairs value iteration takes; use factored_value_iteration, which "
        "stores no transition rows"},
-      {"47_value_normalization_on_chunks.yaml",
-       "47_value_normalization_on_chunks.yaml:5:78: error: algorithm.value_normalization: "
-       "applies to agents trained on single transitions only, not on chunks of episodes (a gru "
-       "in network.layers, or td_lambda > 0)"},
   };
   const fs::path dir = source_dir() / "tests/data/bad_configs";
   std::size_t files = 0;

@@ -148,11 +148,12 @@ std::vector<Learner> learners() {
       {"iql", team + " algorithm.type=iql", 8},
       {"vdn-copies", team + " algorithm.envs=3 algorithm.env_threads=2", 8},
       // Recurrent agents: each copy's agents' states, its ring of team steps and their episode
-      // indices in the checkpoint; chunks with burn-in, QMIX's mixer on every step.
-      {"qmix-gru",
+      // indices in the checkpoint; chunks with burn-in, QMIX's mixer on every step; PopArt's
+      // statistics.
+      {"qmix-gru-popart",
        team + " algorithm.type=qmix 'network.layers=[{dense: 32, activation: relu}, {gru: 16}]' "
               "algorithm.sequence_length=10 algorithm.burn_in=5 algorithm.envs=2 "
-              "algorithm.batch_size=8",
+              "algorithm.batch_size=8 algorithm.value_normalization=true",
        8},
       // Lambda-returns of feed-forward utilities: the chunks' ring of team steps with no
       // recurrent state (0-row states) in the checkpoint.

@@ -170,7 +170,8 @@ TEST(TeamQLearner, TwoStepGameQmixFindsEightVdnAndIqlSevenAsPublished) {
 // steps earn 10,000 more whatever is played, the rest a thousandfold), with values of about
 // 17,000 that networks initialised for values of order one take most of a run to reach. With
 // value_normalization every learner finds the published policy of the game as given, its
-// return now 1000 x 8 + 10,000 for QMIX (and Weighted QMIX), 1000 x 7 + 10,000 for VDN and IQL.
+// return now 1000 x 8 + 10,000 for QMIX (and Weighted QMIX), 1000 x 7 + 10,000 for VDN and IQL
+// (and so do lambda-returns on chunks of episodes: tests/apps/test_marl_run.cpp).
 TEST(TeamQLearner, ValueNormalizationFindsThePublishedPoliciesWhateverThePayoffsUnits) {
   testing::TempDir dir;
   const std::filesystem::path game = dir.path() / "two_step_scaled.yaml";
