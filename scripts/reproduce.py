@@ -10,7 +10,9 @@ plots them with scripts/plot.py and writes the document from the runs' summary.j
 curves.csv alone: no number in it is typed by hand. Finished runs are kept (sweep.py skips
 them), so an interrupted reproduction resumes; delete --out to start afresh. On a 2-core machine
 the whole set takes about 100 minutes; `--section mission` (or `uav4`) runs only that section's
-experiments (the mission's take about 45 minutes) and replaces it in the existing page.
+experiments (the mission's take about 45 minutes) and replaces it in the existing page;
+`--section exact` reruns the planners' sections (value iteration, TBVI, BlocksWorld, Rendezvous's
+optima) in seconds, which the test command checks against the page to the digit.
 """
 
 import argparse
@@ -1742,6 +1744,13 @@ def replace_section(text, section):
     return text[:start] + section + ("\n" + text[end + 1:] if end >= 0 else "")
 
 
+def replace_sections(text, sections):
+    """`text` with each "## " section of `sections` replaced (replace_section)."""
+    for part in ("\n" + sections).split("\n## ")[1:]:
+        text = replace_section(text, "## " + part)
+    return text
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default=str(ROOT / "results/reproduce"))
@@ -1752,7 +1761,7 @@ def main(argv=None):
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
                                  "memory", "mission_memory", "rendezvous4", "mission_n2",
-                                 "clip", "pst_pg_long"],
+                                 "clip", "pst_pg_long", "exact"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1762,7 +1771,15 @@ def main(argv=None):
     out, doc, figures = Path(args.out), Path(args.doc), Path(args.figures)
     figures.mkdir(parents=True, exist_ok=True)
     if args.section:
+        peaks = {}
+        exact = ["figure8", "figure9", "rendezvous2", "rendezvous3", "blocksworld5",
+                 "blocksworld6"]
         singles, sweeps, section = {
+            # The planners' sections, exact and seconds to run: the test command checks that
+            # they still reproduce to the digit (tests/python/test_results_page.py).
+            "exact": ([s for s in SINGLES if s[0] in exact], [],
+                      lambda: section_value_iteration(
+                          {name: load_run(out / "runs" / name) for name in exact}, peaks)),
             "mission": (MISSION_SINGLES, MISSION_SWEEPS,
                         lambda: section_mission(out, marl_run, figures, doc)),
             "uav4": ([], ["uav_team4", "uav_team4_baselines"], lambda: section_uav4(out)),
@@ -1784,10 +1801,10 @@ def main(argv=None):
             "pst_pg_long": ([], ["pst3_pg_long"], lambda: section_pst_pg_long(out)),
         }[args.section]
         for name, config, overrides in singles:
-            run_single(marl_run, out, name, config, overrides)
+            peaks[name] = run_single(marl_run, out, name, config, overrides)
         for name in sweeps:
             run_sweep(marl_run, out, name, args.workers)
-        doc.write_text(replace_section(doc.read_text(), section()))
+        doc.write_text(replace_sections(doc.read_text(), section()))
         log(f"replaced its section of {doc}")
         return 0
 
