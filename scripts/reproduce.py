@@ -1059,16 +1059,17 @@ def section_pst_pg_long(out):
     def value_at(run, step):  # at the last evaluation up to `step`
         return [float(r["policy_value"]) for r in run["rows"] if int(r["step"]) <= step][-1]
 
-    rows, means = [], {}
+    rows, means, at_80 = [], {}, {}
     for g in groups:
         o = g[0]["config"]["optimizer"]
-        label = ("falling to " + f"{o['final_learning_rate']:g} over the run"
-                 if o.get("decay_fraction", 0) > 0 else "constant")
+        label = (f"falling to {float(o['final_learning_rate']):g} over the run"
+                 if float(o.get("decay_fraction", 0)) > 0 else "constant")
         values = [r["metrics"]["policy_value"] for r in g]
         best = [max(column(r, "policy_value")) for r in g]
         means[label] = np.mean(values)
+        at_80[label] = sum(v >= 0.8 * v_star for v in values), len(values)
         path = " / ".join(f"{100 * np.mean([value_at(r, m) for r in g]) / v_star:.0f}%" for m in marks)
-        rows.append(f"| {o['learning_rate']:g}, {label} | {ci(values)[0]} | "
+        rows.append(f"| {float(o['learning_rate']):g}, {label} | {ci(values)[0]} | "
                     f"{', '.join(f'{v:.1f}' for v in values)} | {100 * np.mean(values) / v_star:.1f}% | "
                     f"{sum(v >= 0.8 * v_star for v in values)} of {len(g)} | "
                     f"{sum(abs(v - v_star) <= 0.05 * v_star for v in values)} of {len(g)} | "
@@ -1077,8 +1078,12 @@ def section_pst_pg_long(out):
                     f"{np.mean([r['summary']['wall_time_s'] for r in g]):.0f} s |")
     best_label = max(means, key=means.get)
     best_share = 100 * means[best_label] / v_star
-    verdict = (f"The learning rate {best_label} gives the higher mean, {best_share:.1f}% of V*: "
-               + ("the actor-critic is no longer collapsing and is at 80% of V* or more on the mean."
+    hits, seeds = at_80[best_label]
+    verdict = (f"The learning rate {best_label} gives the higher mean, {best_share:.1f}% of V*, "
+               f"with {hits} of {seeds} seeds at 80% of V* or more: "
+               + ("the actor-critic no longer collapses and reaches 80% of V*. It is centralized "
+                  "(one actor on the global state, a head per UAV), and no seed is within 5% of V*, "
+                  "which the wider centralized DQN of the section above is."
                   if best_share >= 80 else "still below the 80% asked."))
     return f"""## PST with three UAVs: the actor-critic over a longer run
 

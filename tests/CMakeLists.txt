@@ -15,6 +15,7 @@ add_executable(marl_tests
   core/test_fields.cpp
   core/test_joint_action_space.cpp
   core/test_overlap.cpp
+  core/test_registry.cpp
   core/test_results.cpp
   core/test_rng.cpp
   core/test_vector_environment.cpp

@@ -13,6 +13,7 @@ add_library(marl_core STATIC
   floating_point.cpp
   foreign_names.cpp
   progress.cpp
+  registry.cpp
   results.cpp
   rng.cpp
   schema.cpp

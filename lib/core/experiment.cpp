@@ -1019,21 +1019,58 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
 }
 
 namespace {
-template <class RegistryT>
-void print_registry(std::ostream& out, const std::string& section, const RegistryT& registry) {
+// `note(entry)`, where not empty, is a line under the entry's summary.
+template <class RegistryT, class Note>
+void print_registry(std::ostream& out, const std::string& section, const RegistryT& registry,
+                    Note note) {
   out << section << " (choose with " << section << ".type):\n";
   for (const auto& e : registry.entries()) {
     out << "  " << e.name << ": " << e.summary << "\n";
+    if (const std::string line = note(e); !line.empty()) out << "    " << line << "\n";
     print_schema(out, e.schema, "    ");
   }
+}
+
+// What an environment offers that some algorithms need: "has a tabular model (while ...), ...".
+std::string traits_line(const EnvironmentRegistry::Entry& e) {
+  std::string line;
+  for (const Trait& t : e.traits) {
+    line += (line.empty() ? "has " : ", ") + t.name +
+            (t.condition.empty() ? "" : " (" + t.condition + ")");
+  }
+  return line;
+}
+
+// Where an algorithm runs, by runs_on: "runs on every environment", or the ones it runs on
+// with their conditions and what it needs.
+std::string runs_on_line(const AlgorithmRegistry::Entry& a) {
+  std::string where;
+  bool all = true;
+  for (const auto& env : EnvironmentRegistry::global().entries()) {
+    const std::optional<std::string> condition = runs_on(a, env);
+    if (!condition) {
+      all = false;
+      continue;
+    }
+    all = all && condition->empty();
+    where += (where.empty() ? "" : ", ") + env.name +
+             (condition->empty() ? "" : " (" + *condition + ")");
+  }
+  if (all) return "runs on every environment";
+  std::string why;
+  for (const std::string& n : a.needs) why += (why.empty() ? "" : " and ") + n;
+  if (!why.empty()) why = "it needs " + why;
+  for (const std::string& r : a.refuses) why += (why.empty() ? "it refuses " : ", refuses ") + r;
+  return "runs on " + (where.empty() ? std::string("no registered environment") : where) + ": " +
+         why;
 }
 }  // namespace
 
 void print_component_list(std::ostream& out) {
   out << "experiment:\n";
   print_schema(out, experiment_fields().schema(), "    ");
-  print_registry(out, "environment", EnvironmentRegistry::global());
-  print_registry(out, "algorithm", AlgorithmRegistry::global());
+  print_registry(out, "environment", EnvironmentRegistry::global(), traits_line);
+  print_registry(out, "algorithm", AlgorithmRegistry::global(), runs_on_line);
   out << "evaluation:\n";
   print_schema(out, evaluation_fields().schema(), "    ");
   for (const auto& def : SectionRegistry::global().entries()) def.describe(out);

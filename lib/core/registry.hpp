@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -24,6 +25,25 @@ namespace marl {
 /// it from the Def the table read.
 ///
 /// The registry is filled during static initialisation and only read afterwards.
+/// What decides which algorithms run on which environments, as --list shows it: an environment
+/// type declares the traits that some algorithms need or refuse (traits::*), each with the
+/// condition under which an instance has it where only some do; an algorithm declares the
+/// traits it needs and those it refuses (runs_on). The builders decide, on the built
+/// environment; tests/core/test_compatibility.cpp builds every pair on a shipped config of each
+/// environment and holds the declarations to what the builders do.
+struct Trait {
+  std::string name;       ///< one of traits::*
+  std::string condition;  ///< where only some instances have it; empty: every one
+};
+
+namespace traits {
+inline const std::string kTabularModel = "a tabular model";
+inline const std::string kFactoredModel = "a factored model";
+inline const std::string kHeuristicPolicy = "a heuristic policy";
+/// Masked actions that must never be chosen (a learner that maximises over every action would).
+inline const std::string kForbidsMaskedActions = "forbidden actions";
+}  // namespace traits
+
 template <class Product, class... BuildArgs>
 class Registry {
  public:
@@ -41,6 +61,22 @@ class Registry {
     std::function<FieldValues(const Params&)> resolve;
     /// Whether two validated sections read into equal Defs (the round-trip check of the tables).
     std::function<bool(const Params&, const Params&)> same_def;
+    std::vector<Trait> traits;         ///< an environment's (Trait)
+    std::vector<std::string> needs;    ///< an algorithm's: it runs where all of these are
+    std::vector<std::string> refuses;  ///< an algorithm's: it runs where none of these is
+
+    Entry&& with_traits(std::vector<Trait> t) && {
+      traits = std::move(t);
+      return std::move(*this);
+    }
+    Entry&& needing(std::vector<std::string> n) && {
+      needs = std::move(n);
+      return std::move(*this);
+    }
+    Entry&& refusing(std::vector<std::string> r) && {
+      refuses = std::move(r);
+      return std::move(*this);
+    }
   };
 
   /// An entry whose schema, reader and writer are one key table; `build(def, params, args...)`
@@ -56,7 +92,10 @@ class Registry {
         fields.schema(),
         [f, build](const Params& p, BuildArgs... args) { return build(f->read(p), p, args...); },
         [f](const Params& p) { return f->write(f->read(p)); },
-        [f](const Params& a, const Params& b) { return f->equal(f->read(a), f->read(b)); }};
+        [f](const Params& a, const Params& b) { return f->equal(f->read(a), f->read(b)); },
+        {},
+        {},
+        {}};
   }
 
   /// The one registry of this kind of component.
@@ -130,5 +169,12 @@ std::unique_ptr<Environment> environment_on_model(const Params& p, std::string_v
 }
 /// The algorithms by `algorithm.type`; they are built knowing the environment.
 using AlgorithmRegistry = Registry<Algorithm, const AlgorithmContext&>;
+
+/// Whether `algorithm` runs on `environment` by their declarations (Trait): nullopt where on no
+/// instance, else the conditions of the instances it runs on ("" where on every one).
+std::optional<std::string> runs_on(const AlgorithmRegistry::Entry& algorithm,
+                                   const EnvironmentRegistry::Entry& environment);
+/// The traits (traits::*) a built environment has, as the builders see them.
+std::vector<std::string> traits_of(const Environment& env);
 
 }  // namespace marl

@@ -610,10 +610,11 @@ std::unique_ptr<Environment> build_blocksworld(const BlocksWorldConfig& config, 
   return environment_on_model<BlocksWorld, BlocksWorldModel>(p, "start", def);
 }
 
-[[maybe_unused]] const bool registered =
-    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    EnvironmentRegistry::component(
         "blocksworld", "stacking numbered blocks with uncertain moves (report Figures 2 and 3)",
-        blocksworld_fields(), &build_blocksworld));
+        blocksworld_fields(), &build_blocksworld)
+        .with_traits({{traits::kTabularModel, ""}}));
 
 }  // namespace
 }  // namespace marl::envs

@@ -224,10 +224,11 @@ std::unique_ptr<Environment> build_gridworld(const GridWorldConfig& config, cons
   return environment_on_model<GridWorld, GridWorldModel>(p, "map", std::move(map), config.def);
 }
 
-[[maybe_unused]] const bool registered =
-    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    EnvironmentRegistry::component(
         "gridworld", "stochastic grid world with slip, goals and pits (report section 4.1)",
-        gridworld_fields(), &build_gridworld));
+        gridworld_fields(), &build_gridworld)
+        .with_traits({{traits::kTabularModel, ""}}));
 
 }  // namespace
 }  // namespace marl::envs

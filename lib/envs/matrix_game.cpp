@@ -436,11 +436,12 @@ std::unique_ptr<Environment> build_matrix_game(const MatrixGameConfig& config, c
                                                               config.repetitions);
 }
 
-[[maybe_unused]] const bool registered =
-    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    EnvironmentRegistry::component(
         "matrix_game",
         "n agents play a repeated, possibly multi-stage matrix game from a game file",
-        matrix_game_fields(), &build_matrix_game));
+        matrix_game_fields(), &build_matrix_game)
+        .with_traits({{traits::kTabularModel, ""}}));
 
 }  // namespace
 }  // namespace marl::envs

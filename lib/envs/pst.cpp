@@ -387,7 +387,10 @@ std::unique_ptr<Environment> build_pst(const PstDef& def, const Params&) {
     EnvironmentRegistry::component("pst",
                                    "persistent search and track: n UAVs keep a target under "
                                    "surveillance over a comms relay, with fuel and failures",
-                                   pst_fields(), &build_pst));
+                                   pst_fields(), &build_pst)
+        .with_traits({{traits::kTabularModel, "while its joint states fit a 32-bit index"},
+                      {traits::kFactoredModel, ""},
+                      {traits::kForbidsMaskedActions, ""}}));
 
 }  // namespace
 }  // namespace marl::envs

@@ -392,10 +392,12 @@ std::unique_ptr<Environment> build_rendezvous(const RendezvousConfig& config, co
   return environment_on_model<Rendezvous, RendezvousModel>(p, "map", std::move(map), config.def);
 }
 
-[[maybe_unused]] const bool registered =
-    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    EnvironmentRegistry::component(
         "rendezvous", "n agents on a grid world meet on the best meeting point (report Figure 5)",
-        rendezvous_fields(), &build_rendezvous));
+        rendezvous_fields(), &build_rendezvous)
+        .with_traits({{traits::kTabularModel, "while its joint states fit a 32-bit index"},
+                      {traits::kFactoredModel, ""}}));
 
 }  // namespace
 }  // namespace marl::envs

@@ -376,11 +376,12 @@ std::unique_ptr<Algorithm> build_factored(const FactoredValueIterationDef& def, 
   return std::make_unique<FactoredValueIteration>(*model, def);
 }
 
-[[maybe_unused]] const bool registered =
-    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    AlgorithmRegistry::component(
         "factored_value_iteration",
         "exact value iteration on a factored multi-agent model, no transition rows stored",
-        factored_fields(), &build_factored));
+        factored_fields(), &build_factored)
+        .needing({traits::kFactoredModel}));
 
 }  // namespace
 }  // namespace marl::rl

@@ -285,7 +285,8 @@ std::unique_ptr<Algorithm> build_nfq(NfqDef def, const Params& p, const Algorith
 
 [[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
     AlgorithmRegistry::component("nfq", "neural fitted Q iteration over a growing transition set",
-                                 nfq_fields(), &build_nfq));
+                                 nfq_fields(), &build_nfq)
+        .refusing({traits::kForbidsMaskedActions}));
 
 }  // namespace
 }  // namespace marl::rl

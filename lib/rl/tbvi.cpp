@@ -490,10 +490,11 @@ std::unique_ptr<Algorithm> build_tbvi(TbviDef def, const Params& p,
   }
 }
 
-[[maybe_unused]] const bool registered =
-    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    AlgorithmRegistry::component(
         "tbvi", "trajectory-based value iteration, tabular or linear (Algorithm 2)", tbvi_fields(),
-        &build_tbvi));
+        &build_tbvi)
+        .needing({traits::kTabularModel}));
 
 }  // namespace
 }  // namespace marl::rl

@@ -170,10 +170,11 @@ std::unique_ptr<Algorithm> build_value_iteration(const ValueIterationDef& def, c
   return std::make_unique<ValueIteration>(*model, def, context.threads);
 }
 
-[[maybe_unused]] const bool registered =
-    AlgorithmRegistry::global().add(AlgorithmRegistry::component(
-        "value_iteration", "tabular Q-value iteration over the explicit model (Algorithm 1)",
-        value_iteration_fields(), &build_value_iteration));
+[[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
+    AlgorithmRegistry::component("value_iteration",
+                                 "tabular Q-value iteration over the explicit model (Algorithm 1)",
+                                 value_iteration_fields(), &build_value_iteration)
+        .needing({traits::kTabularModel}));
 
 }  // namespace
 }  // namespace marl::rl

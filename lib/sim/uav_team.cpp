@@ -927,10 +927,11 @@ std::unique_ptr<Environment> build_uav_team(const UavTeamConfig& config, const P
   return environment_on_model<UavTeam, UavTeamModel>(p, "decision_seconds", d);
 }
 
-[[maybe_unused]] const bool registered =
-    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    EnvironmentRegistry::component(
         "uav_team", "persistent surveillance by a UAV team in the ODE rigid-body world",
-        uav_team_fields(), &build_uav_team));
+        uav_team_fields(), &build_uav_team)
+        .with_traits({{traits::kHeuristicPolicy, ""}}));
 
 }  // namespace
 }  // namespace marl::sim

@@ -1096,7 +1096,19 @@ TEST(Cli, ListShowsEveryComponentWithDefaults) {
        {"environment (choose with environment.type):", "  gridworld: ", "slip", "default 0.2",
         "real number in [0, 1]", "map", "required",
         "algorithm (choose with algorithm.type):", "  value_iteration: ", "gamma", "default 0.9",
-        "max_iterations", "default 1000", "evaluation:", "episodes", "experiment:", "seed"}) {
+        "max_iterations", "default 1000", "evaluation:", "episodes", "experiment:", "seed",
+        // Where each algorithm runs (tests/core/test_registry.cpp holds it to the builds).
+        "  pst: persistent search and track",
+        "    has a tabular model (while its joint states fit a 32-bit index), a factored model, "
+        "forbidden actions\n",
+        "  value_iteration: tabular Q-value iteration over the explicit model (Algorithm 1)\n"
+        "    runs on blocksworld, gridworld, matrix_game, pst (while its joint states fit a "
+        "32-bit index), rendezvous (while its joint states fit a 32-bit index): it needs a "
+        "tabular model\n",
+        "    runs on blocksworld, cartpole, gridworld, matrix_game, rendezvous, tmaze, uav_team: "
+        "it refuses forbidden actions\n",
+        "  vdn: value decomposition: Q_tot = sum of per-agent utilities (Sunehag et al. 2018), "
+        "with state_value plus a state value V(s)\n    runs on every environment\n"}) {
     EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
   }
   const MarlRun help = run_marl(cwd.path(), "--help");

@@ -54,12 +54,13 @@ const Fields<CoinGameDef>& coin_game_fields() {
 }
 
 // The one registration: `environment: {type: example_coin_game, length: 10}`.
-[[maybe_unused]] const bool registered =
-    EnvironmentRegistry::global().add(EnvironmentRegistry::component(
+[[maybe_unused]] const bool registered = EnvironmentRegistry::global().add(
+    EnvironmentRegistry::component(
         "example_coin_game", "call a fair coin (the how-to example)", coin_game_fields(),
         [](const CoinGameDef& def, const Params&) -> std::unique_ptr<Environment> {
           return std::make_unique<CoinGame>(def);
-        }));
+        })
+        .with_traits({{traits::kHeuristicPolicy, ""}}));
 
 }  // namespace
 }  // namespace marl::examples

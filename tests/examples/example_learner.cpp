@@ -101,7 +101,8 @@ std::unique_ptr<Algorithm> build(QLearningDef def, const Params& p, const Algori
 
 [[maybe_unused]] const bool registered = AlgorithmRegistry::global().add(
     AlgorithmRegistry::component("example_q_learning", "tabular Q-learning (the how-to example)",
-                                 q_learning_fields(), &build));
+                                 q_learning_fields(), &build)
+        .needing({traits::kTabularModel}));
 
 }  // namespace
 }  // namespace marl::examples
