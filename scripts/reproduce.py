@@ -81,7 +81,7 @@ SWEEPS = ["figure12", "figure13", "figure14", "figure16", "figure17", "cartpole"
           "uav_area10_pg_gru", "uav_area10_pg_comm", "uav_area10_vdn_gru", "uav_area10_vdn_comm",
           "rendezvous4_vdn",
           "rendezvous4_pg", "uav_area10_n2_state_value_long",
-          "uav_area10_n2_credit_long", "uav_area10_clip"] + MISSION_SWEEPS
+          "uav_area10_n2_credit_long", "uav_area10_clip", "uav_area10_popart"] + MISSION_SWEEPS
 
 
 def log(message):
@@ -935,6 +935,48 @@ evaluation episodes per seed:
 """
 
 
+def section_popart(out):
+    """PopArt on the team values of the mission, against none."""
+    rows, groups, verdicts = [], {}, []
+    for g in sweep_groups(out, "uav_area10_popart").values():
+        a = g[0]["config"]["algorithm"]
+        groups[(int(a["state_value"]), bool(a["value_normalization"]))] = g
+    for state_value in (0, 64):
+        plain, popart = (groups[(state_value, norm)] for norm in (False, True))
+        learner = "vdn" if state_value == 0 else "vdn with V(s)"
+        for g, norm in ((plain, False), (popart, True)):
+            values = [r["metrics"]["eval_return_mean"] for r in g]
+            td = np.mean([column(r, "td_error_abs_mean")[-1] for r in g])
+            rows.append(f"| {learner} | {'PopArt' if norm else 'none'} | {ci(values)[0]} | "
+                        f"{', '.join(f'{v:.1f}' for v in values)} | {td:.1f} |")
+        diff, low, high = welch_interval([r["metrics"]["eval_return_mean"] for r in popart],
+                                         [r["metrics"]["eval_return_mean"] for r in plain])
+        rows.append(f"| {learner} | PopArt minus none | {diff:+.1f} [{low:+.1f}, {high:+.1f}] | | |")
+        verdicts.append(f"{learner.replace('vdn', 'VDN')} {'gains' if diff > 0 else 'loses'} {abs(diff):.0f} with PopArt, "
+                        + ("beyond the seeds' spread" if low > 0 or high < 0 else
+                           "within the seeds' spread"))
+    return f"""## Value normalisation on the mission
+
+```sh
+scripts/sweep.py configs/sweeps/uav_area10_popart.yaml  # value_normalization false and true
+```
+
+VDN on the 10 x 10 mission with four vehicles (uav_area10's team, budget and seeds), alone and
+with a state value V(s) of 64 units, with PopArt on the trained values
+(`algorithm.value_normalization`: the targets standardised by their running mean and sd, the
+mixer's and utilities' output layers rescaled as those move) and without. Team return per
+episode, mean of the same 10 evaluation episodes per seed; the TD error is the last curve row's
+mean absolute error in the rewards' units; the difference is Welch's 95% interval:
+
+| learner | value normalisation | team return [95% t] | per seed | TD error |
+| --- | --- | --- | --- | --- |
+{chr(10).join(rows)}
+
+{"; ".join(verdicts)}. The runs without PopArt are those of the sections above, to the digit: the
+key off leaves every bit of a run as it was.
+"""
+
+
 def section_rendezvous4(out):
     rows = []
     for sweep in ("rendezvous4_vdn", "rendezvous4_pg"):
@@ -1766,7 +1808,7 @@ def main(argv=None):
     parser.add_argument("--section",
                         choices=["mission", "uav4", "viewer", "nonmonotonic", "pst_gap",
                                  "memory", "mission_memory", "rendezvous4", "mission_n2",
-                                 "clip", "pst_pg_long", "exact"],
+                                 "clip", "pst_pg_long", "exact", "popart"],
                         help="run only this section's experiments and replace it in --doc")
     args = parser.parse_args(argv)
     marl_run = Path(args.marl_run or ROOT / "build/release/marl-run").resolve()
@@ -1804,6 +1846,7 @@ def main(argv=None):
             "pst_gap": ([], ["pst3_dqn", "pst_pg_entropy", "pst_pg_popart"],
                         lambda: section_pst_gap(out)),
             "pst_pg_long": ([], ["pst3_pg_long"], lambda: section_pst_pg_long(out)),
+            "popart": ([], ["uav_area10_popart"], lambda: section_popart(out)),
         }[args.section]
         for name, config, overrides in singles:
             peaks[name] = run_single(marl_run, out, name, config, overrides)
@@ -1840,7 +1883,7 @@ since (`--section NAME`) comes from the build that reran it, which may be later 
         section_viewer(out, marl_run, figures, doc) + "\n" + section_scale(out, marl_run) + "\n" + \
         section_bench(marl_run) + "\n" + section_pst(runs, peaks, out, figures, doc) + "\n" + \
         section_pst_gap(out) + "\n" + section_pst_pg_long(out) + "\n" + section_mission_memory(out) + "\n" + \
-        section_rendezvous4(out) + "\n" + section_mission_n2(out) + "\n" + section_clip(out)
+        section_rendezvous4(out) + "\n" + section_mission_n2(out) + "\n" + section_clip(out) + "\n" + section_popart(out)
     doc.write_text(text)
     log(f"wrote {doc} and the figures in {figures}")
     return 0
