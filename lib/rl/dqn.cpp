@@ -13,6 +13,7 @@
 #include "nn/serialization.hpp"
 #include "rl/collector.hpp"
 #include "rl/convergence.hpp"
+#include "rl/drqn.hpp"
 #include "rl/exact_policy_value.hpp"
 #include "rl/n_step.hpp"
 
@@ -301,6 +302,17 @@ const Fields<DqnDef>& dqn_fields() {
           "refuse environments whose joint action space prod_i |A_i| is larger (the network has "
           "one output per joint action)")
         .in_range(1, 1e9);
+    add_sequence_keys(f, &DqnDef::sequence, &DqnDef::td_lambda,
+                      {"td_lambda > 0: ", "(no gru: must stay 0) ",
+                       "; above 0 dqn trains on chunks of episodes (sequence_length)"});
+    f.check([](const DqnDef& d, const Params& p) {
+      if (d.td_lambda > 0 && d.n_step > 1) {
+        p.fail("td_lambda", "lambda-returns and n_step returns are two targets: set one");
+      }
+      if (d.td_lambda == 0 && d.sequence.length != 0) {
+        p.fail("sequence_length", "applies to lambda-returns only (td_lambda > 0)");
+      }
+    });
     add_reference_keys(f, &DqnDef::reference);
     return f;
   }();
@@ -316,6 +328,8 @@ std::unique_ptr<Algorithm> build_dqn(DqnDef def, const Params& p, const Algorith
   check_reference(def.reference, env, p);
   def.network = context.sections.get<nn::NetworkDef>("network");
   def.network.refuse_recurrent("dqn");
+  if (def.td_lambda > 0) return build_dqn_on_chunks(def, p, context);
+  if (def.sequence.burn_in != 0) p.fail("burn_in", "applies to recurrent networks only (drqn)");
   def.network.batch = 2 * def.batch_size;  // s and s' of a minibatch in one pass
   def.optimizer = nn::optimizer_section(context.sections);
   fit_learning_rate_decay(def.optimizer, def.training_steps() * def.epochs, context.sections);

@@ -12,6 +12,7 @@
 #include "rl/learner_parts.hpp"
 #include "rl/q_network.hpp"
 #include "rl/replay.hpp"
+#include "rl/sequence_replay.hpp"
 #include "rl/step_learner.hpp"
 
 namespace marl::rl {
@@ -28,6 +29,9 @@ struct DqnDef : ReplayStepKeys {
   double max_joint_actions = 4096;
   CollectionDef collection;  ///< one environment, or copies stepped together
   ReferenceDef reference;    ///< what steps_to_convergence judges (Auto resolved when built)
+  /// td_lambda > 0: lambda-returns within chunks of episodes (Drqn's update without a gru).
+  SequenceDef sequence{0, 0};
+  double td_lambda = 0;
   nn::NetworkDef network;
   nn::OptimizerDef optimizer;
   ReplayDef replay;

@@ -6,12 +6,17 @@
 #include "core/registry.hpp"
 #include "core/sections.hpp"
 #include "nn/serialization.hpp"
+#include "rl/dqn.hpp"
+#include "rl/exact_policy_value.hpp"
 
 namespace marl::rl {
 
 Drqn::Drqn(const Environment& env, DrqnDef def)
     : def_(std::move(def)), online_(env, def_.network, def_.input) {
-  def_.reference = def_.reference.resolve(false);
+  // A feed-forward network's greedy policy is a function of the state, so it has an exact
+  // value; a recurrent one's depends on the history.
+  def_.reference =
+      def_.reference.resolve(!def_.network.recurrent() && ExactPolicyValue::available(env));
   target_ = std::make_unique<nn::Network<float>>(def_.network.forward_only(def_.network.batch),
                                                  online_.input_shape(), online_.joint_actions());
   optimizer_ = std::make_unique<nn::Optimizer<float>>(def_.optimizer, online_.net().num_params());
@@ -75,7 +80,7 @@ struct Drqn::Run {
 };
 
 StepLearner::Loop Drqn::loop() const {
-  return {"drqn",          def_.gamma,     def_.total_steps,
+  return {def_.name,       def_.gamma,     def_.total_steps,
           def_.collection, def_.reference, def_.reward_scaling};
 }
 
@@ -212,8 +217,9 @@ ReturnStats Drqn::evaluate(RunContext& ctx) {
   return evaluate_recurrent(qs, envs, ctx.evaluation().episodes, def_.gamma, rng);
 }
 
-double Drqn::exact_value(ExactPolicyValue&, Environment&) {
-  return std::numeric_limits<double>::quiet_NaN();
+double Drqn::exact_value(ExactPolicyValue& exact, Environment& env) {
+  if (def_.network.recurrent()) return std::numeric_limits<double>::quiet_NaN();
+  return exact.greedy_value(online_, env);
 }
 
 std::vector<double> Drqn::curve_row(const StepEvaluation& e) {
@@ -278,18 +284,10 @@ const Fields<DrqnDef>& drqn_fields() {
   return fields;
 }
 
-std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
-                                      const AlgorithmContext& context) {
+// The learner on chunks of episodes, with a gru (drqn) or without (dqn's td_lambda).
+std::unique_ptr<Algorithm> build_chunks(DrqnDef def, const Params& p,
+                                        const AlgorithmContext& context) {
   const Environment& env = context.env;
-  check_joint_actions(env, def.max_joint_actions, "drqn", p);
-  if (def.input == QInput::OneHot && !env.tabular_model()) {
-    p.fail("input", "one_hot needs an environment with a tabular model");
-  }
-  if (def.reference.kind == ReferenceDef::Kind::Optimum) {
-    p.fail("reference",
-           "a recurrent policy acts on the history, not the state, so it has no exact value "
-           "to judge against the optimum; use reference: value");
-  }
   if (def.sequence.length == 0) {
     if (env.step_limit() == 0) {
       p.fail("sequence_length",
@@ -297,19 +295,14 @@ std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
     }
     def.sequence.length = env.step_limit();
   }
-  def.network = context.sections.get<nn::NetworkDef>("network");
   def.network.batch = 2 * def.batch_size;  // s and s' of a minibatch of chunks, step by step
-  if (!def.network.recurrent()) {
-    throw InputError(def.network.where, "network.layers",
-                     "drqn's network needs a gru layer (without one it is dqn on chunks: use "
-                     "dqn)");
-  }
   def.optimizer = nn::optimizer_section(context.sections);
   fit_learning_rate_decay(def.optimizer, def.training_steps(), context.sections);
   def.replay = replay_section(context.sections, def.batch_size, p);
   if (def.replay.prioritized) {
     throw InputError(context.sections.where("replay"), "replay.prioritized",
-                     "drqn samples its sequences uniformly");
+                     def.name == "drqn" ? "drqn samples its sequences uniformly"
+                                        : "dqn with td_lambda samples its chunks uniformly");
   }
   if (def.replay.capacity < static_cast<std::size_t>(def.collection.copies)) {
     p.fail("envs", "replay.capacity must hold at least one step of each environment copy");
@@ -321,6 +314,58 @@ std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
                         context.sections);
   return drqn;
 }
+
+std::unique_ptr<Algorithm> build_drqn(DrqnDef def, const Params& p,
+                                      const AlgorithmContext& context) {
+  check_joint_actions(context.env, def.max_joint_actions, "drqn", p);
+  if (def.input == QInput::OneHot && !context.env.tabular_model()) {
+    p.fail("input", "one_hot needs an environment with a tabular model");
+  }
+  if (def.reference.kind == ReferenceDef::Kind::Optimum) {
+    p.fail("reference",
+           "a recurrent policy acts on the history, not the state, so it has no exact value "
+           "to judge against the optimum; use reference: value");
+  }
+  def.network = context.sections.get<nn::NetworkDef>("network");
+  if (!def.network.recurrent()) {
+    throw InputError(def.network.where, "network.layers",
+                     "drqn's network needs a gru layer (without one it is dqn on chunks: use "
+                     "dqn with td_lambda)");
+  }
+  return build_chunks(std::move(def), p, context);
+}
+
+}  // namespace
+
+std::unique_ptr<Algorithm> build_dqn_on_chunks(const DqnDef& dqn, const Params& p,
+                                               const AlgorithmContext& context) {
+  // dqn's own checks (joint actions, one_hot, the reference, no gru) are done; these are what
+  // chunks do not have.
+  if (dqn.epochs != 1) p.fail("epochs", "lambda-returns (td_lambda > 0) train each chunk once");
+  if (dqn.value_normalization) {
+    p.fail("value_normalization", "is for dqn on single transitions, not with td_lambda > 0");
+  }
+  if (dqn.sequence.burn_in != 0) {
+    p.fail("burn_in", "a feed-forward network has no recurrent state for a burn-in to rebuild");
+  }
+  DrqnDef def;
+  static_cast<ReplayStepKeys&>(def) = dqn;
+  def.target = dqn.target;
+  def.double_dqn = dqn.double_dqn;
+  def.epsilon = dqn.epsilon;
+  def.loss = dqn.loss;
+  def.input = dqn.input;
+  def.max_joint_actions = dqn.max_joint_actions;
+  def.sequence = dqn.sequence;
+  def.td_lambda = dqn.td_lambda;
+  def.collection = dqn.collection;
+  def.reference = dqn.reference;
+  def.network = dqn.network;
+  def.name = "dqn";
+  return build_chunks(std::move(def), p, context);
+}
+
+namespace {
 
 [[maybe_unused]] const bool registered =
     AlgorithmRegistry::global().add(AlgorithmRegistry::component(

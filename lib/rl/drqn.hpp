@@ -15,6 +15,8 @@
 
 namespace marl::rl {
 
+struct DqnDef;
+
 struct DrqnDef : ReplayStepKeys {
   TargetUpdater target;
   bool double_dqn = false;
@@ -26,9 +28,10 @@ struct DrqnDef : ReplayStepKeys {
   double td_lambda = 0;        ///< > 0: lambda-returns within each chunk (SequenceTargets)
   CollectionDef collection;
   ReferenceDef reference;
-  nn::NetworkDef network;  ///< with one gru layer
+  nn::NetworkDef network;  ///< with one gru layer (or none: dqn's lambda-returns)
   nn::OptimizerDef optimizer;
-  ReplayDef replay;  ///< its capacity in steps; sampling is uniform
+  ReplayDef replay;           ///< its capacity in steps; sampling is uniform
+  std::string name = "drqn";  ///< what the run calls it (dqn where dqn's td_lambda made it)
 };
 
 /// Deep recurrent Q-learning (Hausknecht and Stone 2015; the training of R2D2, Kapturowski et
@@ -40,6 +43,8 @@ struct DrqnDef : ReplayStepKeys {
 /// chunk (shorter where the chunk ends first) bootstrapped from the target network's Q of the
 /// state after it, carried along the same chunk, or its lambda-return (td_lambda). The policy
 /// depends on the history, so it has no exact value per state: `reference: optimum` is refused.
+/// Without a gru it is dqn with lambda-returns (dqn's td_lambda, build_dqn_on_chunks): the same
+/// chunks and targets, the greedy policy a function of the state, judged exactly where it can be.
 class Drqn final : public StepLearner {
  public:
   Drqn(const Environment& env, DrqnDef def);
@@ -79,5 +84,10 @@ class Drqn final : public StepLearner {
   struct Run;
   std::unique_ptr<Run> run_;
 };
+
+/// dqn with td_lambda > 0: Drqn's chunks of episodes and lambda-returns with dqn's feed-forward
+/// network and keys (`def`, read by dqn's table; `p` its section).
+std::unique_ptr<Algorithm> build_dqn_on_chunks(const DqnDef& def, const Params& p,
+                                               const AlgorithmContext& context);
 
 }  // namespace marl::rl

@@ -405,6 +405,36 @@ TEST(Cli, DrqnEvalReproducesItsLastEvaluationAndItsLimitsAreRefused) {
   expect_refused(d, refused);
 }
 
+// dqn's lambda-returns (td_lambda: chunks of episodes, Drqn's update without a gru): its greedy
+// policy, a function of the state, is judged exactly and reaches value iteration's V* = 0.5011
+// on the 3 x 4 grid world within 1% (converged at 23,000 steps here, 22,000 for 1-step dqn; on
+// seeds 1 and 2 at 3,000 and 2,000); the saved model evaluates as the run's last evaluation.
+// What chunks do not have is refused.
+TEST(Cli, DqnLambdaReturnsReachTheOptimumAndTheirLimitsAreRefused) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string config = (source_dir() / "configs/dqn_gridworld.yaml").string() +
+                             " algorithm.td_lambda=0.8 algorithm.sequence_length=8 "
+                             "algorithm.batch_size=8";
+  ASSERT_EQ(run_marl(d, config + " --quiet --out a").exit_code, 0);
+  EXPECT_EQ(summary_value(d / "a", "metrics.converged"), "true");
+  const double v_star = summary_number(d / "a", "metrics.optimal_value");
+  EXPECT_NEAR(v_star, 0.501078, 1e-6);
+  EXPECT_LT(std::abs(summary_number(d / "a", "metrics.policy_value") - v_star), 0.01 * v_star);
+  expect_eval_repeats(d, "a");
+  const std::pair<std::string, std::string> refused[] = {
+      {config + " algorithm.epochs=2", "algorithm.epochs: lambda-returns (td_lambda > 0) train"},
+      {config + " algorithm.value_normalization=true",
+       "algorithm.value_normalization: is for dqn on single transitions"},
+      {config + " algorithm.burn_in=2", "algorithm.burn_in: a feed-forward network has no"},
+      {config + " algorithm.n_step=3", "algorithm.td_lambda: lambda-returns and n_step returns"},
+      {config + " replay.prioritized=true", "replay.prioritized: dqn with td_lambda samples"},
+      {(source_dir() / "configs/dqn_gridworld.yaml").string() + " algorithm.sequence_length=8",
+       "algorithm.sequence_length: applies to lambda-returns only (td_lambda > 0)"},
+  };
+  expect_refused(d, refused);
+}
+
 // The actor-critic with a gru actor on the T-maze (configs/tmaze_pg.yaml): the greedy policy
 // earns the optimum, 1, on at least 4 of 5 seeds (5 of 5 on this build); the same actor without
 // the gru guesses on every seed.
