@@ -361,11 +361,8 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
           if (b.valid[uz(i)]) u.targets.push_back(u.y(0, v * LB + i));
         }
       }
-      const rl::ValueNormalizer::Rescale r = value_norm_.observe(u.targets);
-      std::vector<nn::Network<float>*> utilities{&online};
-      mixer_->rescale_values(r.scale, r.shift, utilities);
-      utilities = {&target};
-      target_mixer_->rescale_values(r.scale, r.shift, utilities);
+      rescale_team_values(value_norm_.observe(u.targets), online_, *mixer_, target_,
+                          *target_mixer_);
       for (Eigen::Index c = 0; c < u.y.cols(); ++c) {
         u.y(0, c) = static_cast<float>(value_norm_.normalize(u.y(0, c)));
       }

@@ -147,7 +147,7 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
     // PopArt: the statistics take the targets, every value keeps its meaning in the rewards'
     // units, and the loss is on the standardised targets (the online forward below is after).
     targets_.assign(y_.data(), y_.data() + y_.size());
-    rescale_values(value_norm_.observe(targets_));
+    rescale_team_values(value_norm_.observe(targets_), online_, *mixer_, target_, *target_mixer_);
     for (Eigen::Index c = 0; c < y_.cols(); ++c) {
       y_(0, c) = static_cast<float>(value_norm_.normalize(y_(0, c)));
     }
@@ -270,14 +270,15 @@ double TeamQLearner::train_central(CentralValue& central, const TeamReplay& repl
   return loss;
 }
 
-void TeamQLearner::rescale_values(rl::ValueNormalizer::Rescale r) {
-  const auto rescale = [r](AgentNetworks& agents, Mixer& mixer) {
+void rescale_team_values(rl::ValueNormalizer::Rescale r, AgentNetworks& online, Mixer& mixer,
+                         AgentNetworks& target, Mixer& target_mixer) {
+  const auto rescale = [r](AgentNetworks& agents, Mixer& m) {
     std::vector<nn::Network<float>*> utilities;
     for (int k = 0; k < agents.num_networks(); ++k) utilities.push_back(&agents.net(k));
-    mixer.rescale_values(r.scale, r.shift, utilities);
+    m.rescale_values(r.scale, r.shift, utilities);
   };
-  rescale(online_, *mixer_);
-  rescale(target_, *target_mixer_);
+  rescale(online, mixer);
+  rescale(target, target_mixer);
 }
 
 void TeamQLearner::require_finite_parameters(long long step) const {

@@ -96,8 +96,6 @@ class TeamQLearner final : public rl::StepLearner {
                        std::span<const std::size_t> indices, std::span<const float> weights,
                        const nn::Matrix<float>& q, const nn::Matrix<float>& q_tot);
 
-  /// PopArt's rescaling of the online and target values (Mixer::rescale_values).
-  void rescale_values(rl::ValueNormalizer::Rescale r);
   // A Divergence at `step` if a parameter of an agent's or the mixer's network is not finite.
   void require_finite_parameters(long long step) const;
   /// `each(online, target, optimizer)` for every trained network: the agents', then the mixer's.
@@ -163,6 +161,11 @@ void add_team_q_keys(Fields<Def>& f) {
       {"a gru in network.layers or td_lambda > 0: ", "a gru in network.layers: ",
        "; above 0 a feed-forward network trains on chunks of episodes too (sequence_length)"});
 }
+
+/// PopArt's rescaling (Mixer::rescale_values) of a team learner's values, online (`online`
+/// mixed by `mixer`) and target, by `r`: the feed-forward and the recurrent learners' one way.
+void rescale_team_values(rl::ValueNormalizer::Rescale r, AgentNetworks& online, Mixer& mixer,
+                         AgentNetworks& target, Mixer& target_mixer);
 
 /// The team Q-learner of a read config section (the environment checked against it).
 std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,
