@@ -61,6 +61,7 @@ slow+='TeamQLearner\.ThreeStepReturns|Cli\.VdnWithAStateValue|TeamQLearner\.Nonm
 slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntropySchedule|'
 slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeCue|'
 slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|Cli\.LambdaReturnsOfFeedForwardUtilities|'
+slow+='TeamQLearner\.ValueNormalizationFindsThePublishedPolicies|Cli\.DqnLambdaReturnsReachTheOptimum|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (DQN's 20,000 steps on PST take 72 s under the sanitizers; its masked greedy and masked
 # exploration run there in QNetwork.GreedyActionsOfABatchAreThoseOfOneAtATime and in
@@ -77,8 +78,8 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # weight, which its command-line run covers)
 slow+='(vi|dqn|dqn_copies|per|tbvi_[a-z_]*|nfq|nfq_copies|factored_vi|vdn|vdn_copies|iql|'
 slow+='qmix_per|pg|dqn_pipeline|vdn_pipeline|qmix_pipeline|dqn_n_step|iql_credit|'
-slow+='vdn_state_value|ow_qmix|cw_qmix|vdn_reward_scaling|pg_value_norm|drqn|pg_gru|dqn_popart|'
-slow+='qmix_gru|vdn_td_lambda) |'
+slow+='vdn_state_value|ow_qmix_popart|cw_qmix|vdn_reward_scaling_popart|pg_value_norm|drqn|pg_gru|'
+slow+='dqn_popart|qmix_gru_popart|vdn_td_lambda) |'
 slow+='Resume\.ADamagedCheckpointFallsBackToThePreviousOne|'
 slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 # The one-thread-and-three runs of value iteration (threaded model building, sweeps and
@@ -89,8 +90,8 @@ slow+='Resume\.AKillDuringACheckpointWriteLosesNothing|'
 slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
 slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|tbvi_network|nfq|nfq_copies|'
 slow+='factored_vi|vdn|vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|'
-slow+='vdn_pipeline|pg_pipeline|dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling|cw_qmix|'
-slow+='dqn_popart|drqn|pg_gru|qmix_gru|vdn_td_lambda) )'
+slow+='vdn_pipeline|pg_pipeline|dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling_popart|'
+slow+='cw_qmix|dqn_popart|drqn|pg_gru|qmix_gru_popart|vdn_td_lambda) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 
