@@ -15,21 +15,11 @@
 
 namespace marl {
 
-/// Components of one kind (environments, algorithms, ...) by name. Each implementation file adds
-/// itself with one static registration, so adding a component touches no central list:
-///
-///   const bool registered = EnvironmentRegistry::global().add(
-///       EnvironmentRegistry::component("gridworld", "...", fields(), &build));
-///
-/// where fields() is the component's key table (a Fields<Def>) and build(def, params, ...) makes
-/// it from the Def the table read.
-///
-/// The registry is filled during static initialisation and only read afterwards.
 /// What decides which algorithms run on which environments, as --list shows it: an environment
 /// type declares the traits that some algorithms need or refuse (traits::*), each with the
 /// condition under which an instance has it where only some do; an algorithm declares the
 /// traits it needs and those it refuses (runs_on). The builders decide, on the built
-/// environment; tests/core/test_compatibility.cpp builds every pair on a shipped config of each
+/// environment; tests/core/test_registry.cpp builds every pair on a shipped config of each
 /// environment and holds the declarations to what the builders do.
 struct Trait {
   std::string name;       ///< one of traits::*
@@ -44,6 +34,16 @@ inline const std::string kHeuristicPolicy = "a heuristic policy";
 inline const std::string kForbidsMaskedActions = "forbidden actions";
 }  // namespace traits
 
+/// Components of one kind (environments, algorithms, ...) by name. Each implementation file adds
+/// itself with one static registration, so adding a component touches no central list:
+///
+///   const bool registered = EnvironmentRegistry::global().add(
+///       EnvironmentRegistry::component("gridworld", "...", fields(), &build));
+///
+/// where fields() is the component's key table (a Fields<Def>) and build(def, params, ...) makes
+/// it from the Def the table read.
+///
+/// The registry is filled during static initialisation and only read afterwards.
 template <class Product, class... BuildArgs>
 class Registry {
  public:
@@ -65,14 +65,17 @@ class Registry {
     std::vector<std::string> needs;    ///< an algorithm's: it runs where all of these are
     std::vector<std::string> refuses;  ///< an algorithm's: it runs where none of these is
 
+    /// The entry with an environment's traits, as its registration declares them.
     Entry&& with_traits(std::vector<Trait> t) && {
       traits = std::move(t);
       return std::move(*this);
     }
+    /// The entry with the traits an algorithm needs.
     Entry&& needing(std::vector<std::string> n) && {
       needs = std::move(n);
       return std::move(*this);
     }
+    /// The entry with the traits an algorithm refuses.
     Entry&& refusing(std::vector<std::string> r) && {
       refuses = std::move(r);
       return std::move(*this);
