@@ -316,9 +316,11 @@ TEST(Resume, AMovedRunFolderResumesAndRerunsWithoutItsSources) {
   fs::create_directories(d / "src/maps");
   fs::copy_file(source_dir() / "configs/dqn_gridworld.yaml", d / "src/run.yaml");
   fs::copy_file(source_dir() / "configs/maps/4x3.txt", d / "src/maps/4x3.txt");
+  // 10,000 steps: killed after its second checkpoint, 8,000 steps are left to catch it in (the
+  // whole config's 30,000 took two and a half minutes under the sanitizers, three times over).
   const std::string args =
-      "src/run.yaml algorithm.total_steps=30000 evaluation.every=1000 "
-      "experiment.checkpoint_every=2500";
+      "src/run.yaml algorithm.total_steps=10000 evaluation.every=1000 "
+      "experiment.checkpoint_every=1000 optimizer.decay_steps=10000";
   ASSERT_EQ(run_marl(d, args + " --quiet --out whole").exit_code, 0);
   kill_when(d, args, "killed", exists("killed/checkpoint.prev.bin"));
   ASSERT_TRUE(fs::exists(d / "killed/checkpoint.bin"));
