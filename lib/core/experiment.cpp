@@ -541,9 +541,17 @@ JsonObject file_manifest(const fs::path& run_dir) {
   for (const auto& entry : fs::directory_iterator(run_dir / "inputs", ec)) {
     if (entry.is_regular_file()) names.push_back("inputs/" + entry.path().filename().string());
   }
+  // A curve still being finished is listed under the name it is about to take.
+  for (std::string& name : names) {
+    if (name.ends_with(".partial")) name.resize(name.size() - std::string_view(".partial").size());
+  }
   std::sort(names.begin(), names.end());
   JsonObject files;
-  for (const auto& name : names) files.set(name, file_fingerprint(run_dir / name));
+  for (const auto& name : names) {
+    fs::path path = run_dir / name;
+    if (!fs::exists(path, ec)) path += ".partial";
+    files.set(name, file_fingerprint(path));
+  }
   return files;
 }
 
@@ -827,6 +835,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   ProgressSettings progress = options.progress;
   if (progress.label.empty()) progress.label = spec.algorithm.type;
   std::optional<RunContext> ctx;
+  JsonObject files;  // the manifest of the finished run
   try {
     if (!resume) write_resolved_config(outcome.run_dir, spec, resolved);
     ctx.emplace(*env, rngs, spec.evaluation, outcome.run_dir, options.console, progress);
@@ -853,9 +862,12 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
                         outcome.run_dir / "evaluation.trajectory.jsonl",
                         spec.evaluation.trajectory_episodes, spec.evaluation.trajectory_episodes);
     }
-    // Only now does the folder look finished: the final curve, then the summary.
-    ctx->finish();
+    // Only now does the folder look finished: the final curve, then the summary. The files'
+    // checksums (a video's take a while) come first, so that the curves' renames and the
+    // summary are all a kill can fall between.
     ctx->remove_checkpoints();
+    files = file_manifest(outcome.run_dir);
+    ctx->finish();
   } catch (const Divergence& d) {
     // A diverged run is a result: its curve up to the divergence is kept under its real name.
     if (ctx) ctx->finish();
@@ -889,7 +901,7 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     summary.set("wall_times_lost_rows", static_cast<std::int64_t>(ctx->wall_times_lost()));
   }
   summary.set_object("metrics", ctx->metrics());
-  summary.set_object("files", file_manifest(outcome.run_dir));
+  summary.set_object("files", files);
   write_summary(outcome.run_dir, summary, "");
   return outcome;
 }
