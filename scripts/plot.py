@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plot learning curves over seeds, with confidence intervals, and tabulate the results.
 
-    scripts/plot.py RUN_OR_SWEEP_DIR ... [--x iteration] [--y eval_return_mean]
+    scripts/plot.py RUN_OR_SWEEP_DIR ... [--curve curves|train] [--x iteration]
+                    [--y eval_return_mean]
                     [--group-by algorithm.gamma,environment.slip] [--pool] [--ci bootstrap|t]
                     [--reference LABEL=VALUE | LABEL=RUN_OR_SWEEP_DIR ...]
                     [--smooth K] [--out plots/name] [--convergence-key steps_to_convergence]
@@ -17,6 +18,9 @@ random seed), named in the legend; a group of three seeds or fewer, where an int
 little, also shows each seed's curve. Curves of different runs are put on the union of their x
 values by linear interpolation, never beyond a run's own range. --x wall_time uses the seconds
 in curves_wall.csv.
+
+--curve train draws the training statistics of train.csv instead (x: step by default; any of
+its columns, and wall_time_s or steps_per_second from train_wall.csv).
 
 --reference draws a horizontal line: a value, or the mean final --y of the runs in a folder (the
 scripted patrol's or the random policy's sweep); where every run's summary.json holds the same
@@ -89,20 +93,34 @@ def find_runs(paths):
 config_value = runs_lib.config_value
 
 
-def read_curve(run, x, y):
-    rows = runs_lib.curve_rows(run)
+def read_curve(run, x, y, name="curves"):
+    """The (x, y) points of NAME.csv of a run, a column of NAME_wall.csv (wall_time_s,
+    steps_per_second; wall_time for wall_time_s) taken row by row where NAME.csv lacks it."""
+    if not (Path(run) / f"{name}.csv").is_file():
+        raise SystemExit(f"plot: error: {run} has no {name}.csv"
+                         + (" (only the step learners write one, with experiment.train_log_every "
+                            "above 0)" if name == "train" else ""))
+    rows = runs_lib.curve_rows(run, name)
     if not rows:
         return np.array([]), np.array([])
-    if y not in rows[0]:
-        raise SystemExit(f"plot: error: {run}/curves.csv has no column '{y}'; it has "
-                         f"{', '.join(rows[0])}")
-    ys = np.array([float(r[y]) for r in rows])
-    if x == "wall_time":
-        xs = np.array(runs_lib.wall_times(run))[:len(ys)]
-    else:
-        if x not in rows[0]:
-            raise SystemExit(f"plot: error: {run}/curves.csv has no column '{x}'")
-        xs = np.array([float(r[x]) for r in rows])
+    wall = None
+
+    def values(key):
+        nonlocal wall
+        key = "wall_time_s" if key == "wall_time" else key
+        if key in rows[0]:
+            return np.array([float(r[key]) for r in rows])
+        if wall is None:
+            wall = (runs_lib.wall_rows(run, name)
+                    if (Path(run) / f"{name}_wall.csv").is_file() else [])
+        if wall and key in wall[0]:
+            return np.array([float(r[key]) for r in wall[:len(rows)]])
+        columns = list(rows[0]) + [c for c in (wall[0] if wall else []) if c != "row"]
+        raise SystemExit(f"plot: error: {run}/{name}.csv has no column '{key}'; it has "
+                         f"{', '.join(columns)}")
+
+    ys = values(y)
+    xs = values(x)
     keep = np.isfinite(ys) & np.isfinite(xs)
     return xs[keep], ys[keep]
 
@@ -159,7 +177,7 @@ def group_runs(runs, keys, pool=False):
     return groups
 
 
-def reference_value(spec, y):
+def reference_value(spec, y, name="curves"):
     """(label, value) of a --reference LABEL=VALUE or LABEL=DIR (the mean final y of its runs)."""
     label, eq, what = spec.partition("=")
     if not eq or not label or not what:
@@ -173,7 +191,9 @@ def reference_value(spec, y):
                          "folder")
     finals = []
     for run in find_runs([what]):
-        rows = runs_lib.curve_rows(run)
+        if not (run / f"{name}.csv").is_file():
+            continue
+        rows = runs_lib.curve_rows(run, name)
         if rows and y in rows[0]:
             values = [float(r[y]) for r in rows if math.isfinite(float(r[y]))]
             if values:
@@ -209,8 +229,13 @@ def fmt(mean, low, high):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("paths", nargs="+", help="run folders or sweep folders")
-    parser.add_argument("--x", default="iteration", help="x column, or wall_time")
-    parser.add_argument("--y", default="eval_return_mean", help="y column of curves.csv")
+    parser.add_argument("--curve", choices=["curves", "train"], default="curves",
+                        help="curves.csv (the evaluations) or train.csv (training statistics)")
+    parser.add_argument("--x", default=None,
+                        help="x column, or wall_time (default: iteration; step for train)")
+    parser.add_argument("--y", default=None,
+                        help="y column (default: eval_return_mean; episode_return_mean for "
+                             "train)")
     parser.add_argument("--group-by", default="",
                         help="comma-separated dotted config keys (default: every key that varies)")
     parser.add_argument("--pool", action="store_true",
@@ -227,6 +252,9 @@ def main(argv=None):
                         help="name each group by this summary.json metric of its first run "
                              "(for group keys with long values, such as network.layers)")
     args = parser.parse_args(argv)
+    train = args.curve == "train"
+    args.x = args.x or ("step" if train else "iteration")
+    args.y = args.y or ("episode_return_mean" if train else "eval_return_mean")
     keys = [k for k in args.group_by.split(",") if k]
     for k in keys:
         if k == "seed" or k.endswith(".seed"):
@@ -234,7 +262,7 @@ def main(argv=None):
                              "group averages over")
     if args.smooth < 1:
         raise SystemExit("plot: error: --smooth must be at least 1")
-    references = [reference_value(spec, args.y) for spec in args.reference]
+    references = [reference_value(spec, args.y, args.curve) for spec in args.reference]
     found = find_runs(args.paths)
     groups = group_runs(found, keys, args.pool)
     optima = {runs_lib.metrics(run).get("optimal_value") for run in found}
@@ -245,7 +273,7 @@ def main(argv=None):
     ci_name = "95% CI, Student t" if args.ci == "t" else "95% CI, bootstrap"
     table = []
     for label, runs in sorted(groups.items()):
-        curves = [read_curve(run, args.x, args.y) for run in runs]
+        curves = [read_curve(run, args.x, args.y, args.curve) for run in runs]
         grid = np.unique(np.concatenate([xs for xs, _ in curves]))
         stacked = np.full((len(curves), len(grid)), np.nan)
         for i, (xs, ys) in enumerate(curves):

@@ -1,7 +1,8 @@
 """Run folders as marl-run writes them, read in one place for every script.
 
 A run folder holds config.resolved.yaml, curves.csv (curves.csv.partial while it runs),
-curves_wall.csv and summary.json. plot.py, sweep.py, regress.py and reproduce.py read runs only
+curves_wall.csv and summary.json; a step learner's also train.csv and train_wall.csv (training
+statistics on a step timer, their times and steps per second). plot.py, sweep.py, regress.py and reproduce.py read runs only
 through these functions.
 """
 
@@ -54,16 +55,22 @@ def config_value(config_dict, dotted):
     return node
 
 
-def curve_rows(run_dir):
-    """curves.csv as a list of dicts of strings, one per row."""
-    with open(Path(run_dir) / "curves.csv") as f:
+def curve_rows(run_dir, name="curves"):
+    """NAME.csv (curves.csv, or train.csv) as a list of dicts of strings, one per row."""
+    with open(Path(run_dir) / f"{name}.csv") as f:
         return list(csv.DictReader(f))
 
 
-def wall_times(run_dir):
-    """The wall-clock time of each curve row (curves_wall.csv), in seconds."""
-    with open(Path(run_dir) / "curves_wall.csv") as f:
-        return [float(r["wall_time_s"]) for r in csv.DictReader(f)]
+def wall_rows(run_dir, name="curves"):
+    """NAME_wall.csv as a list of dicts of strings: each row's index, wall_time_s and (train)
+    steps_per_second."""
+    with open(Path(run_dir) / f"{name}_wall.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def wall_times(run_dir, name="curves"):
+    """The wall-clock time of each row of NAME.csv (NAME_wall.csv), in seconds."""
+    return [float(r["wall_time_s"]) for r in wall_rows(run_dir, name)]
 
 
 def column(run_dir, key, skip_missing=True):

@@ -62,7 +62,10 @@ slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntr
 slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeCue|'
 slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|Cli\.LambdaReturnsOfFeedForwardUtilities|'
 slow+='TeamQLearner\.ValueNormalizationFindsThePublishedPolicies|Cli\.DqnLambdaReturnsReachTheOptimum|'
+slow+='Dqn\.ValueNormalisationReachesTheOptimum|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
+# (DQN's PopArt run, 58 s there, is a convergence run: ValueNormalizer and the rescaled layers
+# it moves run under them in their unit tests)
 # (DQN's 20,000 steps on PST take 72 s under the sanitizers; its masked greedy and masked
 # exploration run there in QNetwork.GreedyActionsOfABatchAreThoseOfOneAtATime and in
 # Cli.NoReferenceSolvesNoOptimum's 200 steps of DQN on PST)

@@ -47,30 +47,79 @@ std::vector<Environment*> RunContext::evaluation_envs(Environment& first) {
   return envs;
 }
 
-void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
+void TimedCurve::open(const std::filesystem::path& dir, const std::string& name,
+                      std::vector<CurveWriter::Column> columns, bool rate,
+                      const CurvePosition* restored, long long restored_units) {
   std::vector<CurveWriter::Column> wall = {{"row", CurveWriter::ColumnKind::Int}, {"wall_time_s"}};
-  if (restored_) {
-    curve_ =
-        CurveWriter::resume(run_dir_ / "curves.csv", std::move(columns), restored_curve_bytes_);
-    // Wall-clock times are not results: when their file was lost or cut, the rows up to the
-    // checkpoint get NaN times (and the summary a count of them) and the run goes on.
-    std::error_code ec;
-    const auto wall_size = std::filesystem::file_size(run_dir_ / "curves_wall.csv.partial", ec);
-    if (!ec && wall_size >= restored_wall_bytes_) {
-      wall_ =
-          CurveWriter::resume(run_dir_ / "curves_wall.csv", std::move(wall), restored_wall_bytes_);
-      return;
-    }
-    wall_ = CurveWriter(run_dir_ / "curves_wall.csv", std::move(wall));
-    for (long long row = 0; row < rows_; ++row) {
-      const double lost[] = {static_cast<double>(row), std::numeric_limits<double>::quiet_NaN()};
-      wall_.append(lost);
-    }
-    wall_times_lost_ = rows_;
+  if (rate) wall.push_back({columns.at(0).name + "s_per_second"});
+  rate_ = rate;
+  last_units_ = static_cast<double>(restored ? restored_units : 0);
+  last_elapsed_ = 0;
+  const std::filesystem::path values_path = dir / (name + ".csv");
+  const std::filesystem::path wall_path = dir / (name + "_wall.csv");
+  if (!restored) {
+    values_ = CurveWriter(values_path, std::move(columns));
+    wall_ = CurveWriter(wall_path, std::move(wall));
     return;
   }
-  curve_ = CurveWriter(run_dir_ / "curves.csv", std::move(columns));
-  wall_ = CurveWriter(run_dir_ / "curves_wall.csv", std::move(wall));
+  values_ = CurveWriter::resume(values_path, std::move(columns), restored->bytes);
+  rows_ = restored->rows;
+  std::error_code ec;
+  std::filesystem::path wall_partial = wall_path;
+  wall_partial += ".partial";
+  const auto wall_size = std::filesystem::file_size(wall_partial, ec);
+  if (!ec && wall_size >= restored->wall_bytes) {
+    wall_ = CurveWriter::resume(wall_path, std::move(wall), restored->wall_bytes);
+    return;
+  }
+  wall_ = CurveWriter(wall_path, std::move(wall));
+  std::vector<double> lost(wall_.columns().size(), std::numeric_limits<double>::quiet_NaN());
+  for (long long row = 0; row < rows_; ++row) {
+    lost[0] = static_cast<double>(row);
+    wall_.append(lost);
+  }
+  lost_ = rows_;
+}
+
+void TimedCurve::append(std::span<const double> row, double elapsed) {
+  values_.append(row);
+  const double index = static_cast<double>(rows_++);
+  if (!rate_) {
+    const double wall[] = {index, elapsed};
+    wall_.append(wall);
+    return;
+  }
+  const double units = row.empty() ? 0 : row[0];
+  const double seconds = elapsed - last_elapsed_;
+  const double wall[] = {
+      index, elapsed,
+      seconds > 0 ? (units - last_units_) / seconds : std::numeric_limits<double>::quiet_NaN()};
+  wall_.append(wall);
+  last_units_ = units;
+  last_elapsed_ = elapsed;
+}
+
+void TimedCurve::finish() {
+  values_.finish();
+  wall_.finish();
+}
+
+double RunContext::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void RunContext::begin_curve(std::vector<CurveWriter::Column> columns) {
+  curve_.open(run_dir_, "curves", std::move(columns), false, restored_ ? &restored_curve_ : nullptr,
+              restored_ ? restored_->units : 0);
+}
+
+void RunContext::begin_training_log(std::vector<CurveWriter::Column> columns) {
+  training_.open(run_dir_, "train", std::move(columns), true,
+                 restored_ ? &restored_training_ : nullptr, restored_ ? restored_->units : 0);
+}
+
+void RunContext::log_training(std::span<const double> row) {
+  training_.append(row, elapsed());
 }
 
 namespace {
@@ -79,17 +128,17 @@ constexpr char kCheckpointMagic[8] = {'M', 'A', 'R', 'L', 'C', 'K', 'P', 'T'};
 // the learner's); a version-1 checkpoint is passed over, and resume starts the run again.
 // 3: the actor-critic's rollout so far and a pipelined run's pending round. 4: the replay
 // memories' n-step counts and the n-step windows. 5: the step learners' reward scalers.
-// 6: evaluations count terminated episodes; 7: the run's resolved config, checked on resume
-constexpr std::uint32_t kCheckpointVersion = 7;
+// 6: evaluations count terminated episodes; 7: the run's resolved config, checked on resume.
+// 8: train.csv's position, the collector's episode lengths and the window's finished episodes.
+constexpr std::uint32_t kCheckpointVersion = 8;
 }  // namespace
 
-void RunContext::set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
-                              std::uint64_t wall_bytes, long long rows) {
+void RunContext::set_restored(RestoredCheckpoint restored, CurvePosition curve,
+                              CurvePosition training) {
   last_checkpoint_units_ = restored.units;
   restored_ = std::move(restored);
-  restored_curve_bytes_ = curve_bytes;
-  restored_wall_bytes_ = wall_bytes;
-  rows_ = rows;
+  restored_curve_ = curve;
+  restored_training_ = training;
 }
 
 bool RunContext::checkpoint_due(long long units) const {
@@ -113,9 +162,11 @@ void RunContext::save_checkpoint(long long units, const std::function<void(State
   for (char c : kCheckpointMagic) head.put(c);
   head.put(kCheckpointVersion);
   head.put(static_cast<std::int64_t>(units));
-  head.put(curve_.bytes_written());
-  head.put(wall_.bytes_written());
-  head.put(static_cast<std::int64_t>(rows_));
+  for (const CurvePosition& at : {curve_.position(), training_.position()}) {
+    head.put(at.bytes);
+    head.put(at.wall_bytes);
+    head.put(static_cast<std::int64_t>(at.rows));
+  }
   head.put_text(config_);
   head.put(static_cast<std::uint64_t>(learner.bytes().size()));  // the learner state's length
   const std::uint64_t checksum = fnv1a64(learner.bytes(), fnv1a64(head.bytes()));
@@ -169,9 +220,11 @@ std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path,
     }
     CheckpointFile file;
     file.restored.units = r.get<std::int64_t>();
-    file.curve_bytes = r.get<std::uint64_t>();
-    file.wall_bytes = r.get<std::uint64_t>();
-    file.rows = r.get<std::int64_t>();
+    for (CurvePosition* at : {&file.curve, &file.training}) {
+      at->bytes = r.get<std::uint64_t>();
+      at->wall_bytes = r.get<std::uint64_t>();
+      at->rows = r.get<std::int64_t>();
+    }
     file.config = r.get_text();
     file.restored.learner = r.get_text();
     file.restored.file = path.string();
@@ -183,11 +236,7 @@ std::optional<CheckpointFile> read_checkpoint(const std::filesystem::path& path,
 }
 
 void RunContext::log(std::span<const double> row) {
-  curve_.append(row);
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double wall[] = {static_cast<double>(rows_++), elapsed};
-  wall_.append(wall);
+  curve_.append(row, elapsed());
   if (row.empty()) return;
   last_at_ = row[0];
   for (std::size_t i = 0; i < row.size(); ++i) {
@@ -218,7 +267,7 @@ void RunContext::print(std::string_view text) const {
 
 void RunContext::finish() {
   curve_.finish();
-  wall_.finish();
+  training_.finish();
 }
 
 }  // namespace marl

@@ -46,6 +46,44 @@ struct CheckpointSettings {
   double seconds = kDefaultSeconds;  ///< wall-clock seconds; 0: off
 };
 
+/// Where a curve file and its wall-clock file stood at a checkpoint.
+struct CurvePosition {
+  std::uint64_t bytes = 0;       ///< the curve's .partial length
+  std::uint64_t wall_bytes = 0;  ///< its wall-clock file's
+  long long rows = 0;            ///< rows written
+};
+
+/// A curve of results beside the wall-clock times of its rows: NAME.csv holds the rows, the same
+/// bytes on every run of a seed, and NAME_wall.csv each row's index and time (and, with a rate,
+/// the first column's units per second since the row before).
+class TimedCurve {
+ public:
+  /// Opens `dir`/NAME.csv and its wall-clock file, or continues both from `restored` (a resume at
+  /// `restored_units` of the first column). Wall-clock times are not results: when their file was
+  /// lost or cut, the rows up to the checkpoint get NaN times and the run goes on.
+  void open(const std::filesystem::path& dir, const std::string& name,
+            std::vector<CurveWriter::Column> columns, bool rate, const CurvePosition* restored,
+            long long restored_units);
+  /// Whether open() was called and finish() not yet.
+  bool is_open() const { return values_.is_open(); }
+  /// Appends `row` and its time, `elapsed` seconds since the process began the run.
+  void append(std::span<const double> row, double elapsed);
+  /// The columns in order.
+  const std::vector<CurveWriter::Column>& columns() const { return values_.columns(); }
+  /// Where both files stand (for a checkpoint).
+  CurvePosition position() const { return {values_.bytes_written(), wall_.bytes_written(), rows_}; }
+  /// The rows whose wall-clock times were lost before a resume.
+  long long wall_times_lost() const { return lost_; }
+  /// Closes both files under their final names.
+  void finish();
+
+ private:
+  CurveWriter values_, wall_;
+  long long rows_ = 0, lost_ = 0;
+  bool rate_ = false;
+  double last_units_ = 0, last_elapsed_ = 0;  ///< where the rate counts from
+};
+
 /// A checkpoint read back for `marl-run resume`: where the learner was, and its state.
 struct RestoredCheckpoint {
   long long units = 0;  ///< the learner's units done at the checkpoint
@@ -91,6 +129,19 @@ class RunContext {
   /// the first column). NaN stays what it is in a curve: no value this row.
   void log(std::span<const double> row);
 
+  /// Environment steps between the rows of training statistics (experiment.train_log_every; 0:
+  /// none), which the step learners write to train.csv.
+  long long training_log_every() const { return training_log_every_; }
+  /// Sets training_log_every() (the runner, from the config).
+  void set_training_log_every(long long every) { training_log_every_ = every; }
+  /// The training statistics (train.csv, its times and steps per second in train_wall.csv):
+  /// declare the columns once, then append rows; like the curve, its bytes are the same on every
+  /// run of a seed and continue exactly across a resume.
+  void begin_training_log(std::vector<CurveWriter::Column> columns);
+  /// Appends one row of training statistics (an infinite loss is written as it is; the curve's
+  /// rows judge divergence).
+  void log_training(std::span<const double> row);
+
   /// A further result file in the run folder (values.csv, policy.txt, a model).
   void write_artifact(std::string_view name, std::string_view content) const;
   /// A final metric for summary.json; an infinite one stops the run as diverged (at the last
@@ -116,10 +167,9 @@ class RunContext {
   void set_config(std::string resolved_yaml) { config_ = std::move(resolved_yaml); }
   /// Sets threads() (the runner, from experiment.threads; at least 1).
   void set_threads(int threads) { threads_ = std::max(1, threads); }
-  /// Makes this context resume from `restored`: begin_curve continues the curve files at the
-  /// checkpoint's rows, and restored() gives the learner its state.
-  void set_restored(RestoredCheckpoint restored, std::uint64_t curve_bytes,
-                    std::uint64_t wall_bytes, long long rows);
+  /// Makes this context resume from `restored`: begin_curve and begin_training_log continue
+  /// their files where the checkpoint left them, and restored() gives the learner its state.
+  void set_restored(RestoredCheckpoint restored, CurvePosition curve, CurvePosition training);
   /// The checkpoint to resume from, or nullptr for a fresh run.
   const RestoredCheckpoint* restored() const { return restored_ ? &*restored_ : nullptr; }
   /// Whether a checkpoint is due at `units` of the learner's work.
@@ -132,7 +182,7 @@ class RunContext {
   void remove_checkpoints() const;
   /// The curve rows whose wall-clock times were lost before a resume (their file gone or cut);
   /// they are NaN in curves_wall.csv.
-  long long wall_times_lost() const { return wall_times_lost_; }
+  long long wall_times_lost() const { return curve_.wall_times_lost(); }
   /// The metrics set so far.
   const JsonObject& metrics() const { return metrics_; }
   /// The run folder.
@@ -148,11 +198,9 @@ class RunContext {
   std::filesystem::path run_dir_;
   std::ostream* console_;
   mutable Progress progress_;
-  CurveWriter curve_;
-  CurveWriter wall_;
-  long long rows_ = 0;
-  double last_at_ = 0;
-  long long wall_times_lost_ = 0;  ///< the first column of the last row: where the run stands
+  TimedCurve curve_, training_;
+  long long training_log_every_ = 0;
+  double last_at_ = 0;  ///< the first column of the curve's last row: where the run stands
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   JsonObject metrics_;
   CheckpointSettings checkpoints_;
@@ -161,16 +209,16 @@ class RunContext {
   int threads_ = 1;
   std::string config_;
   std::optional<RestoredCheckpoint> restored_;
-  std::uint64_t restored_curve_bytes_ = 0, restored_wall_bytes_ = 0;
+  CurvePosition restored_curve_, restored_training_;
+  double elapsed() const;
 };
 
 /// A checkpoint file as read back: the learner's part and where the curve files stood.
 struct CheckpointFile {
-  RestoredCheckpoint restored;    ///< the learner's state and units
-  std::uint64_t curve_bytes = 0;  ///< curves.csv.partial's length at the checkpoint
-  std::uint64_t wall_bytes = 0;   ///< curves_wall.csv.partial's length
-  long long rows = 0;             ///< curve rows at the checkpoint
-  std::string config;             ///< the run's config.resolved.yaml when it was written
+  RestoredCheckpoint restored;  ///< the learner's state and units
+  CurvePosition curve;          ///< curves.csv and curves_wall.csv at the checkpoint
+  CurvePosition training;       ///< train.csv and train_wall.csv (zero where there is none)
+  std::string config;           ///< the run's config.resolved.yaml when it was written
 };
 
 /// The checkpoint in `path`, or nothing when the file is missing, truncated, corrupted (its

@@ -53,6 +53,13 @@ const Fields<ExperimentDef>& experiment_fields() {
           "and after this many seconds of wall-clock time; 0: by units only (both 0: never). "
           "marl-run resume RUN_DIR continues a killed run from its last checkpoint")
         .at_least(0);
+    f.add("train_log_every", &ExperimentDef::train_log_every,
+          "the learners that count environment steps (dqn, drqn, the team learners, "
+          "policy_gradient) write a row of training statistics to train.csv every this many "
+          "steps and at the last (episode returns and lengths, loss, TD error, Q, epsilon, "
+          "learning rate, gradient norm; entropy for policy_gradient), with each row's time and "
+          "steps per second in train_wall.csv; 0: no train.csv")
+        .in_range(0, 1e12);
     f.add("memory_limit", &ExperimentDef::memory_limit,
           "GiB of memory the run may plan to use: every large allocation (compiled model, replay "
           "memory, networks, feature tables) is estimated from the config and refused above it; "
@@ -348,6 +355,7 @@ ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& 
   spec.memory_limit_gib = experiment.memory_limit;
   spec.checkpoint_every = experiment.checkpoint_every;
   spec.checkpoint_seconds = experiment.checkpoint_seconds;
+  spec.train_log_every = experiment.train_log_every;
   spec.threads = experiment.threads;
   spec.environment = resolve_component(doc, "environment", EnvironmentRegistry::global());
   spec.algorithm = resolve_component(doc, "algorithm", AlgorithmRegistry::global());
@@ -740,6 +748,14 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
         algo_entry.build(spec.algorithm.params,
                          AlgorithmContext{*env, spec.sections, resolve_threads(spec.threads)});
     check_decorator_sections(spec, *algorithm);
+    // The default is in every resolved config, so only another length is refused.
+    if (!algorithm->counts_environment_steps() && spec.train_log_every > 0 &&
+        spec.train_log_every != ExperimentDef{}.train_log_every) {
+      spec.experiment_params.fail("train_log_every",
+                                  spec.algorithm.type +
+                                      " counts no environment steps and writes no train.csv (its "
+                                      "curve is curves.csv); remove the key or set it to 0");
+    }
     // A step learner's evaluation.every counts environment steps: N episodes every K <= N steps
     // evaluate at least as many steps as the run trains (a planner's config run by dqn: every 1).
     if (algorithm->counts_environment_steps() &&
@@ -842,9 +858,9 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
     ctx->set_config(resolved);
     ctx->set_checkpoints({spec.checkpoint_every, spec.checkpoint_seconds});
     ctx->set_threads(resolve_threads(spec.threads));
+    if (algorithm->counts_environment_steps()) ctx->set_training_log_every(spec.train_log_every);
     if (checkpoint) {
-      ctx->set_restored(std::move(checkpoint->restored), checkpoint->curve_bytes,
-                        checkpoint->wall_bytes, checkpoint->rows);
+      ctx->set_restored(std::move(checkpoint->restored), checkpoint->curve, checkpoint->training);
     }
     // Evaluations get an instance of their own, built the same way.
     ctx->set_environment_factory([&spec] { return build_environment(spec); });

@@ -29,6 +29,7 @@ struct ExperimentSpec {
   double checkpoint_seconds =
       CheckpointSettings::kDefaultSeconds;  ///< experiment.checkpoint_seconds
   int threads = 0;                          ///< experiment.threads; 0: one per core
+  long long train_log_every = 1000;         ///< experiment.train_log_every; 0: no train.csv
   ComponentChoice environment;              ///< the `environment:` section
   ComponentChoice algorithm;                ///< the `algorithm:` section
   EvaluationSettings evaluation;            ///< the `evaluation:` section
@@ -65,6 +66,8 @@ struct ExperimentDef {
   /// Seconds between checkpoints; 0: by units only.
   double checkpoint_seconds = CheckpointSettings::kDefaultSeconds;
   int threads = 0;  ///< worker threads of the learner; 0: one per core
+  /// Environment steps between rows of train.csv (the step learners); 0: none.
+  long long train_log_every = 1000;
 };
 
 /// The key table of `experiment:` (also shown by `marl-run --list`).

@@ -228,6 +228,10 @@ void PolicyGradient::update(Rollout& r, Rng& rng, double& policy_loss, double& v
         }
       }
       actor_->learn(grad, m, *actor_optimizer_);
+      if (const double norm = actor_optimizer_->last_norm(); !std::isnan(norm)) {
+        training_.actor_norm += norm;
+        ++training_.actor_norms;
+      }
       // Critic: 0.5 (V(s) - return)^2, mean over the minibatch.
       critic_->zero_grad();
       const auto v = critic_->forward(s);
@@ -256,6 +260,7 @@ rl::StepLearner::Loop PolicyGradient::loop() const {
 }
 
 void PolicyGradient::begin(RunContext& ctx) {
+  actor_optimizer_->measure_norm(ctx.training_log_every() > 0);
   Rng init_rng = ctx.rngs().stream("init");
   actor_->networks([&](nn::Network<float>& net, bool) { net.initialize(init_rng); });
   critic_->initialize(init_rng);
@@ -461,6 +466,11 @@ void PolicyGradient::after_round(long long step) {
   critic_->require_finite_params("step", step, "the critic");
   r.advantages.resize(uz(def_.rollout_steps) * uz(K));
   ++run.updates;
+  ++training_.updates;
+  training_.policy_loss += run.policy_loss;
+  training_.value_loss += run.value_loss;
+  training_.entropy += run.entropy;
+  training_.clip_fraction += run.clip_fraction;
   run.round = 0;
 }
 
@@ -499,6 +509,31 @@ std::vector<double> PolicyGradient::curve_row(const rl::StepEvaluation& e) {
           e.policy_value};
 }
 
+std::vector<CurveWriter::Column> PolicyGradient::training_columns() const {
+  using Col = CurveWriter::Column;
+  return {Col{"updates", CurveWriter::ColumnKind::Int},
+          Col{"policy_loss"},
+          Col{"value_loss"},
+          Col{"entropy"},
+          Col{"clip_fraction"},
+          Col{"grad_norm"},
+          Col{"learning_rate"},
+          Col{"entropy_coef"}};
+}
+
+void PolicyGradient::training_row(long long step, std::vector<double>& row) {
+  const TrainingWindow& w = training_;
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  const auto mean = [&](double sum, long long count) {
+    return count > 0 ? sum / static_cast<double>(count) : none;
+  };
+  row.insert(row.end(), {static_cast<double>(w.updates), mean(w.policy_loss, w.updates),
+                         mean(w.value_loss, w.updates), mean(w.entropy, w.updates),
+                         mean(w.clip_fraction, w.updates), mean(w.actor_norm, w.actor_norms),
+                         actor_optimizer_->learning_rate(), def_.entropy_coef_at(step)});
+  training_ = TrainingWindow();
+}
+
 // Everything the later rollouts depend on: the counts, the streams, the networks with their
 // optimizers, and the rollout so far (a checkpoint may fall inside one).
 void PolicyGradient::state(StateArchive& a) {
@@ -506,7 +541,8 @@ void PolicyGradient::state(StateArchive& a) {
   a.counter(r.updates, 0LL, collector().steps(), "update count");
   a.counter(r.round, 0, def_.rollout_steps - 1, "rollout round");
   a.counter(r.counted, 1, collector().size(), "copies counted");
-  a.values(r.policy_loss, r.value_loss, r.entropy, r.clip_fraction, r.explore, r.update_rng);
+  a.values(r.policy_loss, r.value_loss, r.entropy, r.clip_fraction, r.explore, r.update_rng,
+           training_);
   networks([&](nn::Network<float>& net, nn::Optimizer<float>* opt) { nn::state(a, net, opt); });
   value_norm_.state(a);
   Rollout& o = r.r;

@@ -118,6 +118,8 @@ class PolicyGradient final : public rl::StepLearner {
   ReturnStats evaluate(RunContext& ctx) override;
   double exact_value(rl::ExactPolicyValue& exact, Environment& env) override;
   std::vector<double> curve_row(const rl::StepEvaluation& e) override;
+  std::vector<CurveWriter::Column> training_columns() const override;
+  void training_row(long long step, std::vector<double>& row) override;
   void state(StateArchive& a) override;
   void finish(RunContext& ctx) override;
   std::string report_counts() const override;
@@ -128,6 +130,11 @@ class PolicyGradient final : public rl::StepLearner {
 
   PolicyGradientDef def_;
   double entropy_coef_ = 0;  ///< the bonus of the update under way (entropy_coef_at)
+  /// Sums since train.csv's last row: per update (a rollout's epochs) and per actor step.
+  struct TrainingWindow {
+    long long updates = 0, actor_norms = 0;
+    double policy_loss = 0, value_loss = 0, entropy = 0, clip_fraction = 0, actor_norm = 0;
+  } training_;
   /// The critic's PopArt statistics, and the acting critic's copy of them (pipelined).
   rl::ValueNormalizer value_norm_, acting_value_norm_;
   TeamLayout layout_;

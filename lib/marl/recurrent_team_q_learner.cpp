@@ -161,6 +161,7 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
   }
 
   void begin(RunContext& ctx) override {
+    for (auto& optimizer : optimizers_) optimizer->measure_norm(ctx.training_log_every() > 0);
     Rng init_rng = ctx.rngs().stream("init");
     online_.initialize(init_rng);
     target_.copy_params_from(online_);
@@ -412,6 +413,7 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
     for (const nn::Network<float>* net : mixer_nets_) {
       net->require_finite_params("step", step, "the mixer");
     }
+    r.stats.add_grad_norm(rl::joint_grad_norm(optimizers_));
     r.stats.add_loss(loss);
     r.stats.add_sample(td_sum / valid, q_sum / valid);
     r.stats.count_update();
@@ -432,6 +434,14 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
   std::vector<double> curve_row(const rl::StepEvaluation& e) override {
     return rl::q_curve_row(e, def_.epsilon.at(e.step), std::numeric_limits<double>::quiet_NaN(),
                            run_->stats, 1);
+  }
+  std::vector<CurveWriter::Column> training_columns() const override {
+    return rl::q_training_columns();
+  }
+  void training_row(long long step, std::vector<double>& row) override {
+    // A chunk's statistics are already means per valid step: a batch of one.
+    rl::q_training_row(run_->stats, 1, optimizers_.front()->learning_rate(), def_.epsilon.at(step),
+                       row);
   }
 
   void state(StateArchive& a) override {

@@ -222,6 +222,7 @@ double TeamQLearner::update(const TeamReplay& replay, std::span<const std::size_
   networks([](nn::Network<float>& net, nn::Network<float>&, nn::Optimizer<float>* optimizer) {
     optimizer->step(net.params(), net.grads());
   });
+  stats.add_grad_norm(rl::joint_grad_norm(optimizers_));
   return loss;
 }
 
@@ -334,6 +335,7 @@ rl::StepLearner::Loop TeamQLearner::loop() const {
 }
 
 void TeamQLearner::begin(RunContext& ctx) {
+  for (auto& optimizer : optimizers_) optimizer->measure_norm(ctx.training_log_every() > 0);
   Rng init_rng = ctx.rngs().stream("init");
   online_.initialize(init_rng);
   target_.copy_params_from(online_);
@@ -490,6 +492,11 @@ std::vector<double> TeamQLearner::curve_row(const rl::StepEvaluation& e) {
       e, def_.epsilon.at(e.step),
       def_.replay.prioritized ? run_->replay.beta() : std::numeric_limits<double>::quiet_NaN(),
       run_->stats, def_.batch_size);
+}
+
+void TeamQLearner::training_row(long long step, std::vector<double>& row) {
+  rl::q_training_row(run_->stats, def_.batch_size, optimizers_.front()->learning_rate(),
+                     def_.epsilon.at(step), row);
 }
 
 void TeamQLearner::state(StateArchive& a) {

@@ -125,6 +125,10 @@ class TeamQLearner final : public rl::StepLearner {
   ReturnStats evaluate(RunContext& ctx) override;
   double exact_value(rl::ExactPolicyValue& exact, Environment& env) override;
   std::vector<double> curve_row(const rl::StepEvaluation& e) override;
+  std::vector<CurveWriter::Column> training_columns() const override {
+    return rl::q_training_columns();
+  }
+  void training_row(long long step, std::vector<double>& row) override;
   void state(StateArchive& a) override;
   void finish(RunContext& ctx) override;
   std::string describe() const override;

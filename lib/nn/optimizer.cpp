@@ -90,7 +90,9 @@ T Optimizer<T>::step(Vector<T>& params, Vector<T>& grads) {
   }
   // The norm costs a pass over the gradient; it is only taken when clipping needs it.
   const T norm = def_.clip_norm > 0 ? clip_gradient_norm(grads, static_cast<T>(def_.clip_norm))
+                 : measure_norm_    ? grads.norm()
                                     : std::numeric_limits<T>::quiet_NaN();
+  last_norm_ = norm;
   ++t_;
   const T lr = static_cast<T>(def_.learning_rate_at(t_));
   switch (def_.kind) {

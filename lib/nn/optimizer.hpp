@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,8 +55,14 @@ class Optimizer {
   Optimizer(OptimizerDef def, Eigen::Index num_params);
 
   /// Clips (if configured) and applies one update; returns the gradient norm before clipping,
-  /// or NaN when clipping is off (the norm is then not computed).
+  /// or NaN when clipping is off and the norm is not measured (it then costs nothing).
   T step(Vector<T>& params, Vector<T>& grads);
+  /// Whether step() measures the gradient norm without clipping (for the training statistics).
+  void measure_norm(bool on) { measure_norm_ = on; }
+  /// The gradient norm before clipping of the last step (NaN where it was not measured).
+  T last_norm() const { return last_norm_; }
+  /// The learning rate of the last step (the first step's before any).
+  double learning_rate() const { return def_.learning_rate_at(std::max(t_, 1LL)); }
 
   const OptimizerDef& def() const { return def_; }
   std::string name() const { return optimizer_name(def_.kind); }
@@ -67,6 +75,8 @@ class Optimizer {
   OptimizerDef def_;
   Vector<T> a_, b_;
   long long t_ = 0;
+  bool measure_norm_ = false;
+  T last_norm_ = std::numeric_limits<T>::quiet_NaN();
 };
 
 }  // namespace marl::nn

@@ -18,6 +18,8 @@ Collector::Collector(RunContext& ctx, const CollectionDef& def, long long total_
   const auto K = static_cast<std::size_t>(copies_->size());
   const auto n = static_cast<std::size_t>(copies_->agents());
   returns_.assign(K, 0.0);
+  lengths_.assign(K, 0);
+  record_episodes(ctx.training_log_every() > 0);
   joints_.assign(K * n, 0);
   rewards_.assign(K * n, 0.0);
   status_.resize(K);
@@ -29,8 +31,11 @@ void Collector::state(StateArchive& a) {
   a.counter(episodes_, 0LL, steps_, "episode");
   a.value(last_return_);
   a.vector(returns_);
-  a.require(returns_.size() == static_cast<std::size_t>(size()),
-            "holds another number of environment copies than this run's");
+  a.vector(lengths_);
+  a.require(
+      returns_.size() == static_cast<std::size_t>(size()) && lengths_.size() == returns_.size(),
+      "holds another number of environment copies than this run's");
+  a.vector(finished_);
   a.part(*copies_);
 }
 

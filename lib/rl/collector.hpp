@@ -41,6 +41,23 @@ class Collector {
   /// The team return of the last finished episode (NaN before the first).
   double last_return() const { return last_return_; }
 
+  /// A finished episode, for the training statistics.
+  struct FinishedEpisode {
+    long long step = 0;      ///< the environment step that ended it
+    double team_return = 0;  ///< its undiscounted team return
+    long long length = 0;    ///< its steps
+  };
+  /// Keeps each finished episode until it is taken (the training statistics are on).
+  void record_episodes(bool on) { record_ = on; }
+  /// Hands every recorded episode that ended by step `step` to `take(episode)`, in the order
+  /// they ended, and forgets them.
+  template <class Take>
+  void take_episodes(long long step, Take&& take) {
+    std::size_t n = 0;
+    while (n < finished_.size() && finished_[n].step <= step) take(finished_[n++]);
+    finished_.erase(finished_.begin(), finished_.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+
   /// Resets every copy (the start of a run that was not restored).
   void start() { copies_->reset(); }
 
@@ -69,10 +86,13 @@ class Collector {
       double team = 0;
       for (double r : rewards) team += r;
       returns_[uk] += team;
+      ++lengths_[uk];
       store(k, std::span<const int>(joints_.data() + uk * n, n), rewards, status_[uk]);
       if (status_[uk].terminated || status_[uk].truncated) {
         last_return_ = returns_[uk];
+        if (record_) finished_.push_back({steps_ + k + 1, returns_[uk], lengths_[uk]});
         returns_[uk] = 0;
+        lengths_[uk] = 0;
         ++episodes_;
         ended_[uk] = status_[uk];
       }
@@ -97,6 +117,9 @@ class Collector {
   int counting_ = 0;  ///< the steps the round between act() and hand_over() counts
   double last_return_;
   std::vector<double> returns_;
+  std::vector<long long> lengths_;  ///< each copy's steps so far in its episode
+  bool record_ = false;
+  std::vector<FinishedEpisode> finished_;  ///< recorded, not yet taken
   std::vector<int> joints_;
   std::vector<double> rewards_;
   std::vector<StepStatus> status_, ended_;

@@ -77,6 +77,7 @@ StepLearner::Loop Dqn::loop() const {
 }
 
 void Dqn::begin(RunContext& ctx) {
+  optimizer_->measure_norm(ctx.training_log_every() > 0);
   Rng init_rng = ctx.rngs().stream("init");
   online_.net().initialize(init_rng);
   target_->copy_params_from(online_.net());
@@ -226,6 +227,7 @@ void Dqn::update(long long step) {
     r.stats.add_loss(loss / def_.epochs);
     online_.net().backward(r.grad);
     optimizer_->step(online_.net().params(), online_.net().grads());
+    r.stats.add_grad_norm(optimizer_->last_norm());
   }
   online_.net().require_finite_params("step", step, "the Q-network");
   r.replay.update_priorities(r.sample.indices, r.td);
@@ -246,6 +248,11 @@ std::vector<double> Dqn::curve_row(const StepEvaluation& e) {
       e, def_.epsilon.at(e.step),
       def_.replay.prioritized ? run_->replay.beta() : std::numeric_limits<double>::quiet_NaN(),
       run_->stats, def_.batch_size);
+}
+
+void Dqn::training_row(long long step, std::vector<double>& row) {
+  q_training_row(run_->stats, def_.batch_size, optimizer_->learning_rate(), def_.epsilon.at(step),
+                 row);
 }
 
 void Dqn::state(StateArchive& a) {

@@ -85,6 +85,7 @@ StepLearner::Loop Drqn::loop() const {
 }
 
 void Drqn::begin(RunContext& ctx) {
+  optimizer_->measure_norm(ctx.training_log_every() > 0);
   Rng init_rng = ctx.rngs().stream("init");
   online_.net().initialize(init_rng);
   target_->copy_params_from(online_.net());
@@ -195,6 +196,7 @@ void Drqn::update(long long step) {
   online.backward(r.grad);
   optimizer_->step(online.params(), online.grads());
   online.require_finite_params("step", step, "the Q-network");
+  r.stats.add_grad_norm(optimizer_->last_norm());
   r.stats.add_loss(loss);
   r.stats.add_sample(sums.abs_td / sums.valid, sums.q / sums.valid);
   r.stats.count_update();
@@ -225,6 +227,11 @@ double Drqn::exact_value(ExactPolicyValue& exact, Environment& env) {
 std::vector<double> Drqn::curve_row(const StepEvaluation& e) {
   return q_curve_row(e, def_.epsilon.at(e.step), std::numeric_limits<double>::quiet_NaN(),
                      run_->stats, 1);
+}
+
+void Drqn::training_row(long long step, std::vector<double>& row) {
+  // A chunk's statistics are already means per valid step: a batch of one.
+  q_training_row(run_->stats, 1, optimizer_->learning_rate(), def_.epsilon.at(step), row);
 }
 
 void Drqn::state(StateArchive& a) {

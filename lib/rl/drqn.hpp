@@ -71,6 +71,10 @@ class Drqn final : public StepLearner {
   ReturnStats evaluate(RunContext& ctx) override;
   double exact_value(ExactPolicyValue& exact, Environment& env) override;
   std::vector<double> curve_row(const StepEvaluation& e) override;
+  std::vector<CurveWriter::Column> training_columns() const override {
+    return q_training_columns();
+  }
+  void training_row(long long step, std::vector<double>& row) override;
   void state(StateArchive& a) override;
   void finish(RunContext& ctx) override;
   std::string describe() const override;

@@ -218,19 +218,34 @@ void TargetUpdater::after_tick(long long tick, const nn::Network<float>& online,
   if (tau <= 0 && hard_every > 0 && tick % hard_every == 0) target.copy_params_from(online);
 }
 
-double UpdateStats::mean_loss() const {
-  if (updates_ == 0) return std::numeric_limits<double>::quiet_NaN();
-  return loss_sum_ * (1.0 / static_cast<double>(updates_));
+double UpdateStats::Window::mean_loss() const {
+  if (updates == 0) return std::numeric_limits<double>::quiet_NaN();
+  return loss * (1.0 / static_cast<double>(updates));
 }
 
-double UpdateStats::mean_td_error(int batch_size) const {
-  if (updates_ == 0) return std::numeric_limits<double>::quiet_NaN();
-  return td_sum_ * (1.0 / static_cast<double>(updates_)) / static_cast<double>(batch_size);
+double UpdateStats::Window::mean_td(int batch_size) const {
+  if (updates == 0) return std::numeric_limits<double>::quiet_NaN();
+  return td * (1.0 / static_cast<double>(updates)) / static_cast<double>(batch_size);
 }
 
-double UpdateStats::mean_q(int batch_size) const {
-  if (updates_ == 0) return std::numeric_limits<double>::quiet_NaN();
-  return q_sum_ * (1.0 / static_cast<double>(updates_)) / static_cast<double>(batch_size);
+double UpdateStats::Window::mean_q(int batch_size) const {
+  if (updates == 0) return std::numeric_limits<double>::quiet_NaN();
+  return q * (1.0 / static_cast<double>(updates)) / static_cast<double>(batch_size);
+}
+
+std::vector<CurveWriter::Column> UpdateStats::training_columns() {
+  using Col = CurveWriter::Column;
+  return {Col{"updates", CurveWriter::ColumnKind::Int}, Col{"loss"}, Col{"td_error_abs_mean"},
+          Col{"q_mean"}, Col{"grad_norm"}};
+}
+
+void UpdateStats::take_training(int batch_size, std::vector<double>& row) {
+  const Window& w = training_;
+  row.insert(row.end(), {static_cast<double>(w.updates), w.mean_loss(), w.mean_td(batch_size),
+                         w.mean_q(batch_size),
+                         w.grad_norms > 0 ? w.grad_norm / static_cast<double>(w.grad_norms)
+                                          : std::numeric_limits<double>::quiet_NaN()});
+  training_ = Window();
 }
 
 std::vector<CurveWriter::Column> QCurve::columns() {

@@ -403,28 +403,70 @@ void add_pipeline_key(Fields<Def>& f, std::type_identity_t<CollectionDef Def::*>
         "threads where experiment.threads allows; the results do not depend on it)");
 }
 
-/// The training statistics between two curve rows of a Q-learner: mean loss per update and mean
-/// |TD error| and Q(s, a) per sampled transition.
+/// The training statistics of a Q-learner in two windows: since the last curve row (curves.csv)
+/// and since the last row of train.csv; each is a mean loss per update and mean |TD error| and
+/// Q(s, a) per sampled transition, and train.csv's also the mean gradient norm per optimizer step.
 class UpdateStats {
  public:
   /// Losses are added as they come (one per gradient pass, already divided by the passes).
-  void add_loss(double loss) { loss_sum_ += loss; }
-  void count_update() { ++updates_; }
-  void add_sample(double td_error, double q) {
-    td_sum_ += std::abs(td_error);
-    q_sum_ += q;
+  void add_loss(double loss) {
+    curve_.loss += loss;
+    training_.loss += loss;
   }
-  long long updates() const { return updates_; }
-  /// NaN when no update happened since the last reset.
-  double mean_loss() const;
-  double mean_td_error(int batch_size) const;
-  double mean_q(int batch_size) const;
-  void reset() { *this = UpdateStats(); }
+  void count_update() {
+    ++curve_.updates;
+    ++training_.updates;
+  }
+  void add_sample(double td_error, double q) {
+    for (Window* w : {&curve_, &training_}) {
+      w->td += std::abs(td_error);
+      w->q += q;
+    }
+  }
+  /// The L2 norm of one optimizer step's gradient (all the learner's networks together); NaN
+  /// (not measured) is not counted.
+  void add_grad_norm(double norm) {
+    if (std::isnan(norm)) return;
+    training_.grad_norm += norm;
+    ++training_.grad_norms;
+  }
+  /// Updates since the last curve row.
+  long long updates() const { return curve_.updates; }
+  /// Means since the last curve row; NaN when no update happened since.
+  double mean_loss() const { return curve_.mean_loss(); }
+  double mean_td_error(int batch_size) const { return curve_.mean_td(batch_size); }
+  double mean_q(int batch_size) const { return curve_.mean_q(batch_size); }
+  /// Starts the curve's window afresh.
+  void reset() { curve_ = Window(); }
+
+  /// train.csv's columns of these statistics: updates, loss, td_error_abs_mean, q_mean,
+  /// grad_norm.
+  static std::vector<CurveWriter::Column> training_columns();
+  /// Appends the training window's values in those columns and starts it afresh.
+  void take_training(int batch_size, std::vector<double>& row);
 
  private:
-  double loss_sum_ = 0, td_sum_ = 0, q_sum_ = 0;
-  long long updates_ = 0;
+  struct Window {
+    double loss = 0, td = 0, q = 0, grad_norm = 0;
+    long long updates = 0, grad_norms = 0;
+    double mean_loss() const;
+    double mean_td(int batch_size) const;
+    double mean_q(int batch_size) const;
+  };
+  Window curve_, training_;
 };
+
+/// The L2 norm of the gradients of several optimizers' last steps taken together (NaN where one
+/// was not measured).
+template <class Optimizers>
+double joint_grad_norm(const Optimizers& optimizers) {
+  double squares = 0;
+  for (const auto& optimizer : optimizers) {
+    const double norm = optimizer->last_norm();
+    squares += norm * norm;
+  }
+  return std::sqrt(squares);
+}
 
 /// The learning curve of a value-based learner (curves.csv): the columns, and one row per
 /// evaluation from the update statistics and the evaluation.

@@ -26,6 +26,15 @@ void StepLearner::run(RunContext& ctx) {
   for (const std::string& name : metrics) columns.push_back(CurveWriter::Column{"eval_" + name});
   episode_metrics_ = metrics.size();
   ctx.begin_curve(std::move(columns));
+  training_every_ = ctx.training_log_every();
+  if (training_every_ > 0) {
+    using Col = CurveWriter::Column;
+    std::vector<Col> training = {Col{"step", CurveWriter::ColumnKind::Int},
+                                 Col{"episodes", CurveWriter::ColumnKind::Int},
+                                 Col{"episode_return_mean"}, Col{"episode_length_mean"}};
+    for (Col& c : training_columns()) training.push_back(std::move(c));
+    ctx.begin_training_log(std::move(training));
+  }
 
   // Everything the rest of the run depends on; the copies' episodes are replayed from their
   // resets. Pipelined, the round still to learn from.
@@ -38,6 +47,7 @@ void StepLearner::run(RunContext& ctx) {
     a.value(policy_value_);
     a.part(last_eval_);
     a.part(*judge_);
+    a.counter(training_episodes_, 0LL, collector_->episodes(), "training episodes logged");
     reward_scaler_.state(a);
     state(a);
     a.finish("this run");
@@ -114,9 +124,15 @@ void StepLearner::run(RunContext& ctx) {
 }
 
 void StepLearner::learn_round(RunContext& ctx, long long first, int counted) {
-  const long long total = loop_.total_steps;
-  for (long long step = first + 1; step <= first + counted; ++step) {
+  const long long total = loop_.total_steps, last = first + counted;
+  // A row comes after all that its step causes: the round's last step's after the round's end
+  // (a rollout's update).
+  const auto training_due = [&](long long step) {
+    return training_every_ > 0 && (step % training_every_ == 0 || step == total);
+  };
+  for (long long step = first + 1; step <= last; ++step) {
     learn(step);
+    if (step != last && training_due(step)) log_training_at(ctx, step);
     // The last step's evaluation waits for the end of its round: it is of the saved policy.
     if (step % ctx.evaluation().every == 0 && step != total) evaluate_at(ctx, step);
     // On the timer (--progress-interval), not only at evaluations; cheap when nothing is due.
@@ -124,8 +140,27 @@ void StepLearner::learn_round(RunContext& ctx, long long first, int counted) {
                  last_eval_.episodes > 0 ? last_eval_.return_mean
                                          : std::numeric_limits<double>::quiet_NaN());
   }
-  after_round(first + counted);
-  if (first + counted == total) evaluate_at(ctx, total);
+  after_round(last);
+  if (training_due(last)) log_training_at(ctx, last);
+  if (last == total) evaluate_at(ctx, total);
+}
+
+void StepLearner::log_training_at(RunContext& ctx, long long step) {
+  long long episodes = 0, steps = 0;
+  double returns = 0;
+  collector_->take_episodes(step, [&](const Collector::FinishedEpisode& e) {
+    ++episodes;
+    returns += e.team_return;
+    steps += e.length;
+  });
+  training_episodes_ += episodes;
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  const double n = static_cast<double>(episodes);
+  training_row_.assign({static_cast<double>(step), static_cast<double>(training_episodes_),
+                        episodes > 0 ? returns / n : none,
+                        episodes > 0 ? static_cast<double>(steps) / n : none});
+  training_row(step, training_row_);
+  ctx.log_training(training_row_);
 }
 
 void StepLearner::evaluate_at(RunContext& ctx, long long step) {
@@ -168,6 +203,20 @@ std::vector<double> q_curve_row(const StepEvaluation& e, double epsilon, double 
   const auto row = QCurve::row(point, stats, batch_size);
   stats.reset();
   return {row.begin(), row.end()};
+}
+
+std::vector<CurveWriter::Column> q_training_columns() {
+  std::vector<CurveWriter::Column> columns = UpdateStats::training_columns();
+  columns.push_back({"learning_rate"});
+  columns.push_back({"epsilon"});
+  return columns;
+}
+
+void q_training_row(UpdateStats& stats, int batch_size, double learning_rate, double epsilon,
+                    std::vector<double>& row) {
+  stats.take_training(batch_size, row);
+  row.push_back(learning_rate);
+  row.push_back(epsilon);
 }
 
 void check_reference(const ReferenceDef& reference, const Environment& env, const Params& p) {

@@ -78,14 +78,23 @@ struct StepEvaluation {
 std::vector<double> q_curve_row(const StepEvaluation& e, double epsilon, double beta,
                                 UpdateStats& stats, int batch_size);
 
+/// train.csv's columns of a Q-learner: UpdateStats' (updates, loss, td_error_abs_mean, q_mean,
+/// grad_norm), then learning_rate and epsilon.
+std::vector<CurveWriter::Column> q_training_columns();
+/// Their values: `stats`' training window (which then starts afresh), the learning rate of the
+/// optimizer's last step and the exploration now.
+void q_training_row(UpdateStats& stats, int batch_size, double learning_rate, double epsilon,
+                    std::vector<double>& row);
+
 /// Refuses `reference: optimum` (InputError on the reference key) where `env` has no exact model.
 void check_reference(const ReferenceDef& reference, const Environment& env, const Params& p);
 
 /// The skeleton of the learners that collect transitions step by step through a Collector
 /// (dqn, iql, vdn, qmix, policy_gradient). Its run() owns the loop: collection rounds, the
 /// learning cadence, evaluations with their curve rows and the convergence judge, the checkpoint
-/// trigger, the final metrics and the report. A learner supplies what is its own: how it acts,
-/// what it keeps of a transition, how and when it learns, its curve columns, its state and its
+/// trigger, the training statistics (train.csv every experiment.train_log_every steps), the
+/// final metrics and the report. A learner supplies what is its own: how it acts, what it keeps
+/// of a transition, how and when it learns, its curve and statistics columns, its state and its
 /// saved files. docs/design.md, "One loop for the step learners".
 ///
 /// A round steps every copy once; then each of its counted environment steps gets its turn to
@@ -145,6 +154,13 @@ class StepLearner : public Algorithm {
   /// The end of a round after `steps` steps (a rollout learner's update).
   virtual void after_round(long long steps) { (void)steps; }
 
+  /// train.csv's columns of the learner's own statistics, after the loop's (step, episodes,
+  /// episode_return_mean, episode_length_mean).
+  virtual std::vector<CurveWriter::Column> training_columns() const = 0;
+  /// Appends the learner's statistics at environment step `step` in those columns: its means
+  /// since the row before (which then start afresh) and its schedules now.
+  virtual void training_row(long long step, std::vector<double>& row) = 0;
+
   /// The greedy policy's evaluation on the run's evaluation instance.
   virtual ReturnStats evaluate(RunContext& ctx) = 0;
   /// The exact value of the greedy policy where the model allows.
@@ -179,6 +195,9 @@ class StepLearner : public Algorithm {
   /// The learning of the round of `counted` steps after step `first`, its evaluations included.
   void learn_round(RunContext& ctx, long long first, int counted);
   void evaluate_at(RunContext& ctx, long long step);
+  /// train.csv's row at `step`: the training episodes that ended since the row before, then the
+  /// learner's statistics.
+  void log_training_at(RunContext& ctx, long long step);
   void report(RunContext& ctx) const;
 
   std::unique_ptr<Collector> collector_;
@@ -191,6 +210,9 @@ class StepLearner : public Algorithm {
   int pending_counted_ = 0;
   ReturnStats last_eval_;
   std::size_t episode_metrics_ = 0;  ///< the environment's eval_ columns after the learner's
+  long long training_every_ = 0;     ///< experiment.train_log_every (0: no train.csv)
+  long long training_episodes_ = 0;  ///< training episodes counted into train.csv's rows
+  std::vector<double> training_row_;
   double policy_value_ = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -558,6 +558,113 @@ TEST(Cli, PolicyGradientFollowsItsEntropySchedule) {
   EXPECT_LT(entropy.back(), 0.4);
 }
 
+// train.csv: a row every experiment.train_log_every environment steps and at the last, each
+// counting what happened since the row before, held to what the config and the curve say
+// independently: the updates from learning_starts, the learning rate and epsilon from their
+// schedules' formulas, each training episode's length from the steps at which episodes end,
+// and its return from the curve's train_return (the last episode's, kept by other code).
+TEST(Cli, TrainingStatisticsAreOnAStepTimerAndAgreeWithTheConfigAndTheCurve) {
+  TempDir cwd;
+  const fs::path d = cwd.path();
+  const std::string dqn = (source_dir() / "configs/dqn_gridworld.yaml").string() +
+                          " algorithm.total_steps=3000 --quiet";
+  ASSERT_EQ(run_marl(d, dqn + " experiment.train_log_every=7 --out every7").exit_code, 0);
+  const auto rows = testing::read_curve(d / "every7/train.csv");
+  const auto wall = testing::read_curve(d / "every7/train_wall.csv");
+  ASSERT_EQ(rows.size(), 3000u / 7 + 1);
+  ASSERT_EQ(wall.size(), rows.size());
+  long long previous = 0, updates = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& row = rows[k];
+    const long long step = k + 1 < rows.size() ? 7 * static_cast<long long>(k + 1) : 3000;
+    ASSERT_EQ(row.at("step"), step);
+    // One update a step from learning_starts (500) on.
+    const long long due = std::max(0LL, step - std::max(previous, 499LL));
+    EXPECT_EQ(row.at("updates"), due) << step;
+    updates += due;
+    previous = step;
+    // Adam's rate from 5e-4 to 2e-5 over 30,000 updates; epsilon from 1 to 0.05 over a sixth
+    // of the 3,000 steps.
+    const double progress = std::min(1.0, static_cast<double>(std::max(updates, 1LL)) / 30000);
+    EXPECT_NEAR(row.at("learning_rate"), 5e-4 + (2e-5 - 5e-4) * progress, 1e-15) << step;
+    EXPECT_NEAR(row.at("epsilon"), 1 + (0.05 - 1) * std::min(1.0, step / 500.0), 1e-12) << step;
+    if (due > 0) {
+      EXPECT_GT(row.at("grad_norm"), 0) << step;
+      EXPECT_GE(row.at("loss"), 0) << step;
+      EXPECT_GE(row.at("td_error_abs_mean"), 0) << step;
+    } else {
+      EXPECT_TRUE(std::isnan(row.at("grad_norm")) && std::isnan(row.at("loss"))) << step;
+    }
+    EXPECT_EQ(wall[k].at("row"), static_cast<double>(k));
+    EXPECT_GT(wall[k].at("steps_per_second"), 0) << k;
+  }
+  EXPECT_EQ(rows.back().at("episodes"), testing::summary_number(d / "every7", "metrics.episodes"));
+
+  // One row a step: an episode's length is the steps since the episode before ended.
+  ASSERT_EQ(run_marl(d, dqn + " experiment.train_log_every=1 --out every1").exit_code, 0);
+  const auto steps = testing::read_curve(d / "every1/train.csv");
+  ASSERT_EQ(steps.size(), 3000u);
+  double ended = 0, last_return = std::nan(""), episodes = 0;
+  std::map<long long, double> last_return_at;
+  for (const auto& row : steps) {
+    const double finished = row.at("episodes") - episodes;
+    ASSERT_TRUE(finished == 0 || finished == 1) << row.at("step");
+    if (finished == 1) {
+      EXPECT_EQ(row.at("episode_length_mean"), row.at("step") - ended) << row.at("step");
+      ended = row.at("step");
+      last_return = row.at("episode_return_mean");
+    } else {
+      EXPECT_TRUE(std::isnan(row.at("episode_return_mean"))) << row.at("step");
+    }
+    episodes = row.at("episodes");
+    last_return_at[static_cast<long long>(row.at("step"))] = last_return;
+  }
+  EXPECT_GT(episodes, 20);
+  for (const auto& point : testing::read_curve(d / "every1/curves.csv")) {
+    const auto step = static_cast<long long>(point.at("step"));
+    EXPECT_EQ(point.at("train_return"), last_return_at.at(step)) << step;
+  }
+  // The training statistics do not touch the run: its curve and model are those of a run
+  // without them.
+  ASSERT_EQ(run_marl(d, dqn + " experiment.train_log_every=0 --out none").exit_code, 0);
+  EXPECT_FALSE(fs::exists(d / "none/train.csv"));
+  EXPECT_FALSE(fs::exists(d / "none/train_wall.csv"));
+  EXPECT_EQ(read_text(d / "none/curves.csv"), read_text(d / "every7/curves.csv"));
+  EXPECT_EQ(read_text(d / "none/model.bin"), read_text(d / "every7/model.bin"));
+
+  // The actor-critic's: an update per rollout, the entropy of its heads between 0 and ln 5, the
+  // clipped share a fraction, its entropy schedule.
+  const std::string pg = (source_dir() / "configs/pg_rendezvous.yaml").string() +
+                         " algorithm.total_steps=5120 algorithm.rollout_steps=256 "
+                         "algorithm.entropy_coef_end=0 algorithm.entropy_decay_steps=5120 "
+                         "experiment.train_log_every=512 evaluation.every=2560 --quiet --out pg";
+  ASSERT_EQ(run_marl(d, pg).exit_code, 0);
+  const auto pg_rows = testing::read_curve(d / "pg/train.csv");
+  ASSERT_EQ(pg_rows.size(), 10u);
+  double pg_updates = 0;
+  for (const auto& row : pg_rows) {
+    EXPECT_EQ(row.at("updates"), 2) << row.at("step");
+    pg_updates += row.at("updates");
+    EXPECT_GT(row.at("entropy"), 0);
+    EXPECT_LE(row.at("entropy"), std::log(5.0) + 1e-9);
+    EXPECT_GE(row.at("clip_fraction"), 0);
+    EXPECT_LE(row.at("clip_fraction"), 1);
+    EXPECT_GT(row.at("grad_norm"), 0);
+    EXPECT_EQ(row.at("learning_rate"), 5e-4);
+    EXPECT_NEAR(row.at("entropy_coef"), 0.05 * (1 - row.at("step") / 5120), 1e-12);
+  }
+  EXPECT_EQ(pg_updates, testing::summary_number(d / "pg", "metrics.updates"));
+
+  // A planner counts no environment steps: a length for its train.csv is refused.
+  const MarlRun planner =
+      run_marl(d, quickstart().string() + " experiment.train_log_every=50 --quiet --out vi");
+  EXPECT_EQ(planner.exit_code, 2);
+  EXPECT_NE(planner.err.find("experiment.train_log_every: value_iteration counts no environment "
+                             "steps and writes no train.csv"),
+            std::string::npos)
+      << planner.err;
+}
+
 // The actor-critic with credit: true values the sum of the vehicles' credits instead of the
 // team reward (another run, the same for the same seed), and reports the team reward still.
 TEST(Cli, PolicyGradientTrainsOnCreditAndReportsTheTeamReward) {

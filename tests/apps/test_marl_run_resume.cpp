@@ -73,7 +73,8 @@ void expect_same_run(const fs::path& a, const fs::path& b, bool same_config = tr
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(a)) {
     const std::string name = entry.path().filename().string();
-    if (name == "summary.json" || name == "curves_wall.csv") continue;
+    // Wall-clock times are not results.
+    if (name == "summary.json" || name.ends_with("_wall.csv")) continue;
     if (!same_config && name == "config.resolved.yaml") continue;
     if (entry.is_directory()) {  // inputs/: the copies of the files the run read
       for (const auto& file : fs::directory_iterator(entry.path())) {
@@ -118,10 +119,12 @@ std::vector<Learner> learners() {
        configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
                  "experiment.checkpoint_every=2500",
        6},
-      // Copies of the environment stepped on two threads: each copy's episode in the checkpoint.
+      // Copies of the environment stepped on two threads: each copy's episode in the checkpoint,
+      // and the episodes and update statistics of a train.csv row part-way.
       {"dqn-copies",
        configs + "dqn_gridworld.yaml algorithm.total_steps=30000 evaluation.every=1000 "
-                 "experiment.checkpoint_every=2500 algorithm.envs=3 algorithm.env_threads=2",
+                 "experiment.checkpoint_every=2500 algorithm.envs=3 algorithm.env_threads=2 "
+                 "experiment.train_log_every=700",
        6},
       {"per",
        configs + "cartpole_dqn.yaml algorithm.total_steps=9000 evaluation.every=1000 "
@@ -241,7 +244,7 @@ std::vector<Learner> learners() {
       {"pg-pipeline",
        configs + "pg_rendezvous.yaml algorithm.total_steps=16000 evaluation.every=1000 "
                  "evaluation.episodes=20 experiment.checkpoint_every=1500 algorithm.envs=3 "
-                 "algorithm.pipeline=true",
+                 "algorithm.pipeline=true experiment.train_log_every=700",
        5},
       // Each vehicle on its own credit, read from the copy it stores from.
       {"iql-credit",

@@ -72,6 +72,25 @@ TEST(Optimizer, ClipsTheGlobalGradientNorm) {
   EXPECT_NEAR(p[1], -0.08, 1e-15);
 }
 
+// The training statistics' gradient norm: measured without clipping it is |g| and the step is
+// the one an unmeasured optimizer takes; unmeasured, it costs nothing and is NaN.
+TEST(Optimizer, MeasuresTheGradientNormWithoutChangingTheStep) {
+  OptimizerDef def;
+  def.kind = OptimizerKind::Adam;
+  Optimizer<double> measured(def, 2), plain(def, 2);
+  measured.measure_norm(true);
+  Vector<double> p = Vector<double>::Zero(2), q = Vector<double>::Zero(2);
+  for (int t = 1; t <= 3; ++t) {
+    Vector<double> g = (Vector<double>(2) << 3.0 * t, 4.0 * t).finished(), h = g;
+    EXPECT_DOUBLE_EQ(measured.step(p, g), 5.0 * t);
+    EXPECT_DOUBLE_EQ(measured.last_norm(), 5.0 * t);
+    EXPECT_TRUE(std::isnan(plain.step(q, h)));
+    EXPECT_TRUE(std::isnan(plain.last_norm()));
+    EXPECT_EQ(p, q);
+  }
+  EXPECT_DOUBLE_EQ(measured.learning_rate(), def.learning_rate);
+}
+
 TEST(Optimizer, DecaysTheRateLinearlyThenHoldsIt) {
   // The rate of update t is lr + (final - lr) min(1, t / decay_steps); SGD on a constant
   // gradient 1 moves by exactly that rate each update.

@@ -1,5 +1,6 @@
 import csv
 import math
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -7,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from helpers import ROOT, make_run, run_script
+from helpers import MARL_RUN, ROOT, make_run, run_script
 
 sys.path.insert(0, str(ROOT / "scripts"))
 import plot  # noqa: E402
@@ -152,6 +153,36 @@ class CurveHelpersTest(unittest.TestCase):
     def test_trailing_mean_over_the_window(self):
         self.assertEqual(list(plot.smooth(np.array([1.0, 3.0, 5.0, 7.0]), 2)), [1.0, 2.0, 4.0, 6.0])
         self.assertEqual(list(plot.smooth(np.array([1.0, 3.0, 5.0]), 1)), [1.0, 3.0, 5.0])
+
+    def test_training_statistics_of_a_real_run(self):
+        """--curve train draws train.csv's columns, and train_wall.csv's steps per second."""
+        with tempfile.TemporaryDirectory() as tmp:
+            run = Path(tmp) / "dqn"
+            done = subprocess.run(
+                [MARL_RUN, str(ROOT / "configs/dqn_gridworld.yaml"), "algorithm.total_steps=2000",
+                 "experiment.train_log_every=500", "--quiet", "--out", str(run)],
+                capture_output=True, text=True)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            xs, ys = plot.read_curve(run, "step", "loss", "train")
+            self.assertEqual(list(xs), [500.0, 1000.0, 1500.0, 2000.0])
+            self.assertTrue(all(y >= 0 for y in ys))
+            xs, rates = plot.read_curve(run, "step", "steps_per_second", "train")
+            self.assertEqual(list(xs), [500.0, 1000.0, 1500.0, 2000.0])
+            self.assertTrue(all(r > 0 for r in rates))
+            out = Path(tmp) / "p"
+            r = run_script("plot.py", str(run), "--curve", "train", "--y", "grad_norm",
+                           "--out", str(out))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertTrue(out.with_suffix(".png").is_file())
+            r = run_script("plot.py", str(run), "--curve", "train", "--y", "entropy",
+                           "--out", str(out))
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("train.csv has no column 'entropy'; it has step, episodes", r.stderr)
+            self.assertIn("steps_per_second", r.stderr)
+            (run / "train.csv").unlink()
+            r = run_script("plot.py", str(run), "--curve", "train", "--out", str(out))
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("has no train.csv (only the step learners write one", r.stderr)
 
     def test_wall_time_axis_reads_curves_wall(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -177,6 +177,31 @@ TEST(UpdateStats, MeansPerUpdateAndPerSample) {
   EXPECT_EQ(stats.updates(), 0);
 }
 
+// The curve's window and train.csv's are apart: each starts afresh at its own rows.
+TEST(UpdateStats, TheCurvesAndTheTrainingWindowsStartAfreshApart) {
+  UpdateStats stats;
+  stats.add_loss(1.0);
+  stats.add_sample(-2.0, 4.0);
+  stats.add_grad_norm(3.0);
+  stats.add_grad_norm(std::nan(""));  // not measured: not counted
+  stats.count_update();
+  stats.reset();  // a curve row
+  stats.add_loss(3.0);
+  stats.add_sample(1.0, 2.0);
+  stats.add_grad_norm(5.0);
+  stats.count_update();
+  EXPECT_DOUBLE_EQ(stats.mean_loss(), 3.0);
+  std::vector<double> row;
+  stats.take_training(1, row);
+  ASSERT_EQ(row.size(), UpdateStats::training_columns().size());
+  EXPECT_EQ(row, (std::vector<double>{2, 2.0, 1.5, 3.0, 4.0}));
+  EXPECT_DOUBLE_EQ(stats.mean_loss(), 3.0);  // the curve's window is untouched
+  row.clear();
+  stats.take_training(1, row);
+  EXPECT_EQ(row[0], 0);
+  for (std::size_t k = 1; k < row.size(); ++k) EXPECT_TRUE(std::isnan(row[k])) << k;
+}
+
 TEST(QCurve, RowsFollowTheColumns) {
   const auto columns = QCurve::columns();
   ASSERT_EQ(columns.size(), static_cast<std::size_t>(QCurve::kColumns));
