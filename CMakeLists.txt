@@ -25,9 +25,14 @@ if(DEFINED MARL_NATIVE)
   unset(MARL_NATIVE CACHE)
 endif()
 
+set(MARL_BUILD_PYTHON AUTO CACHE STRING
+    "the marl_run Python module (python/): AUTO builds it where pybind11 and the Python headers are found, ON requires them, OFF skips it")
+set_property(CACHE MARL_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MarlDependencies)
 include(MarlTargets)
+include(MarlPython)
 include(MarlVersion)
 
 add_subdirectory(lib/core)
@@ -39,6 +44,9 @@ add_subdirectory(lib/sim)
 add_subdirectory(lib/render)
 add_subdirectory(apps/marl-run)
 add_subdirectory(apps/blocksworld-states)
+if(MARL_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 if(MARL_BUILD_TESTS)
   enable_testing()

@@ -14,6 +14,8 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libode-dev
   # Only the OpenCV modules we use: libopencv-dev would pull in about a hundred more packages.
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  # the marl_run Python module (python/), built where these are found
+  pybind11-dev python3-dev python3-numpy
 )
 case "${1:-}" in
   "" | --test | --peers) ;;
@@ -32,6 +34,8 @@ if [[ "${1:-}" == "--test" ]]; then
              # the sanitizer build and the libFuzzer targets of the input loaders
              clang-14 libclang-rt-14-dev
              python3 python3-numpy python3-matplotlib python3-yaml
+             # what PettingZoo and Gymnasium (../shared/pydeps, for the module's tests) import
+             python3-cloudpickle python3-typing-extensions
              # a real one-node Slurm cluster for the sweep backend's test
              slurmctld slurmd slurm-client munge
              # the 3-D viewer's test in a real browser

@@ -62,10 +62,11 @@ slow+='Cli\.RewardScalingAndValueNormalisation|Cli\.PolicyGradientFollowsItsEntr
 slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeCue|'
 slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|Cli\.LambdaReturnsOfFeedForwardUtilities|'
 slow+='TeamQLearner\.ValueNormalizationFindsThePublishedPolicies|Cli\.DqnLambdaReturnsReachTheOptimum|'
-slow+='Dqn\.ValueNormalisationReachesTheOptimum|'
+slow+='Dqn\.ValueNormalisationReachesTheOptimum|Dqn\.ThreeStepReturnsReachTheOptimum|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
-# (DQN's PopArt run, 58 s there, is a convergence run: ValueNormalizer and the rescaled layers
-# it moves run under them in their unit tests)
+# (DQN's PopArt and three-step runs, 58 and 42 s there, are convergence runs: ValueNormalizer
+# and the rescaled layers it moves run under them in their unit tests, the n-step windows in
+# theirs and in VDN's n-step resume)
 # (DQN's 20,000 steps on PST take 72 s under the sanitizers; its masked greedy and masked
 # exploration run there in QNetwork.GreedyActionsOfABatchAreThoseOfOneAtATime and in
 # Cli.NoReferenceSolvesNoOptimum's 200 steps of DQN on PST)
@@ -73,9 +74,10 @@ slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (of the runs with copies of the environment, the actor-critic's stays: its rollout by rounds;
 # of the pipelined ones, the actor-critic's resume (a rollout part-way in the checkpoint, the
 # acting copies) and QMIX's thread test (the overlap on two threads) stay; of the n-step ones,
-# VDN's with copies, its windows in the checkpoint; Weighted QMIX's thread test and its
-# command-line runs with and without the weighting stay, every line of its update; PopArt's
-# pipelined thread test stays, the reward scaler is unit-tested; of the recurrent learners the
+# VDN's with copies, its windows in the checkpoint; Weighted QMIX's command-line runs with and
+# without the weighting stay, every line of its update (its thread test with PopArt, 74 s, does
+# not: the rescaling runs in the mixers' unit test); PopArt's pipelined thread test stays, the
+# reward scaler is unit-tested; of the recurrent learners the
 # short command-line runs of drqn, the gru actor and the recurrent team learners stay, their
 # convergence runs and their thread tests (minutes each under the sanitizers) do not; cw_qmix shares ow_qmix's code but for its
 # weight, which its command-line run covers)
@@ -94,7 +96,7 @@ slow+='Every/ThreadsOf\.TheSameBytesOnOneThreadAndOnThree/'
 slow+='(dqn|dqn_copies|per|tbvi|tbvi_tabular_pst|tbvi_linear|tbvi_network|nfq|nfq_copies|'
 slow+='factored_vi|vdn|vdn_copies|iql|qmix_per|pg|pg_copies|pg_centralized|dqn_pipeline|'
 slow+='vdn_pipeline|pg_pipeline|dqn_n_step|iql_credit|vdn_state_value|vdn_reward_scaling_popart|'
-slow+='cw_qmix|dqn_popart|drqn|pg_gru|qmix_gru_popart|vdn_td_lambda) )'
+slow+='cw_qmix|ow_qmix_popart|dqn_popart|drqn|pg_gru|qmix_gru_popart|vdn_td_lambda) )'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "$slow"
 

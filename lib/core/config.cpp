@@ -235,8 +235,8 @@ ConfigDocument ConfigDocument::from_file(const fs::path& path) {
   return from_string(text.str(), path.string(), base);
 }
 
-void ConfigDocument::apply_override(std::string_view assignment) {
-  const std::string origin = "command line override '" + printable(assignment) + "'";
+void ConfigDocument::apply_override(std::string_view assignment, std::string_view source) {
+  const std::string origin = std::string(source) + " '" + printable(assignment) + "'";
   const std::size_t eq = assignment.find('=');
   if (eq == std::string_view::npos) {
     throw InputError({origin, 0, 0}, "", "an override must look like key.path=value");

@@ -30,7 +30,9 @@ class ConfigDocument {
 
   /// Applies one Hydra-style override, "key.path=value"; the value is parsed as YAML. Creates
   /// missing mappings on the way; unknown keys are caught later by validation like any other.
-  void apply_override(std::string_view assignment);
+  /// Messages about it name it "`source` 'key.path=value'".
+  void apply_override(std::string_view assignment,
+                      std::string_view source = "command line override");
 
   /// The whole document, overrides applied.
   const YAML::Node& root() const { return root_; }

@@ -438,14 +438,13 @@ std::string ExperimentSpec::resolved_yaml() const {
          out.c_str() + "\n";
 }
 
-namespace {
-
-// The environment with the decorators its sections ask for (marking those sections used).
 std::unique_ptr<Environment> build_environment(const ExperimentSpec& spec) {
   const auto& env_entry = *EnvironmentRegistry::global().find(spec.environment.type);
   return EnvironmentHooks::global().decorate(env_entry.build(spec.environment.params),
                                              spec.sections);
 }
+
+namespace {
 
 // A video needs a policy to replay and a picture of the domain; both are checked before
 // training, so a night's run does not end without its video.

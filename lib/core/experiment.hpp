@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -78,6 +79,10 @@ const Fields<EvaluationSettings>& evaluation_fields();
 /// Validates a whole config. `default_name` names the experiment when experiment.name is unset
 /// (marl-run passes the config file's stem). Throws InputError.
 ExperimentSpec resolve_experiment(const ConfigDocument& doc, const std::string& default_name);
+
+/// The environment of `spec` with the decorators its sections ask for (marking those sections
+/// used); throws InputError for parameters the environment refuses.
+std::unique_ptr<Environment> build_environment(const ExperimentSpec& spec);
 
 /// How a run is carried out: where its folder goes and what it prints.
 struct RunOptions {

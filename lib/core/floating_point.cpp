@@ -14,4 +14,18 @@ void flush_denormals_to_zero() {
 #endif
 }
 
+unsigned floating_point_mode() {
+#if defined(__SSE__)
+  return _mm_getcsr();
+#else
+  return 0;
+#endif
+}
+
+void set_floating_point_mode([[maybe_unused]] unsigned mode) {
+#if defined(__SSE__)
+  _mm_setcsr(mode);
+#endif
+}
+
 }  // namespace marl
