@@ -16,8 +16,10 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/evaluation.hpp"
 #include "core/experiment.hpp"
 #include "core/floating_point.hpp"
+#include "core/observed_environment.hpp"
 #include "core/vector_environment.hpp"
 #include "render/frame.hpp"
 
@@ -55,6 +57,13 @@ Widths widths_of(const Environment& env) {
   }
   w.state = size_of(env.state_shape());
   return w;
+}
+
+// An array's shape as Python writes it: "(3,)", "(2, 4)".
+std::string shape_text(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
+  return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
 // The floating-point mode marl-run runs in (denormals flushed), for the calls that compute
@@ -96,6 +105,14 @@ class PyEnvironment {
   void reset(std::optional<std::uint64_t> seed) {
     MarlFloatingPoint mode;
     if (seed) rng_ = marl::RngStreams(*seed).stream("environment");
+    env_->reset(rng_);
+  }
+  // Episode `episode` of an evaluation of the run with that seed (the config's by default), on
+  // the stream that evaluation gives it.
+  void reset_evaluation(std::optional<std::uint64_t> seed, std::uint64_t episode) {
+    MarlFloatingPoint mode;
+    rng_ = marl::evaluation_episode_stream(
+        marl::RngStreams(seed.value_or(spec_.seed)).stream("evaluation"), episode);
     env_->reset(rng_);
   }
   // Rewards, terminated, truncated.
@@ -175,12 +192,6 @@ class PyEnvironment {
     }
     return agent;
   }
-  static std::string shape_text(const py::array& a) {
-    std::string s = "(";
-    for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-  }
-
   marl::ExperimentSpec spec_;
   std::unique_ptr<Environment> env_;
   marl::Rng rng_;
@@ -389,6 +400,96 @@ class PyVectorEnvironment {
   std::vector<marl::StepStatus> status_;
 };
 
+// A completed run's saved greedy policy acting on arrays: each agent's observation (its
+// observation_shape's numbers) and action mask (its number of actions, nonzero where valid),
+// and the global state for a policy that reads it; the actions, the run's own for that input.
+class PyPolicy {
+ public:
+  explicit PyPolicy(const std::string& run_dir) : saved_(marl::load_saved_policy(run_dir)) {}
+
+  int agents() const { return saved_.env->num_agents(); }
+  int actions(int agent) const { return saved_.observed->num_actions(check(agent)); }
+  std::vector<int> observation_shape(int agent) const {
+    return saved_.observed->observation_shape(check(agent));
+  }
+  std::vector<int> state_shape() const { return saved_.observed->state_shape(); }
+  bool reads_state() const { return saved_.policy.reads_state; }
+  bool has_memory() const { return static_cast<bool>(saved_.policy.episode_start); }
+  std::string algorithm() const { return saved_.spec.algorithm.type; }
+  std::uint64_t seed() const { return saved_.spec.seed; }
+  int evaluation_episodes() const { return saved_.spec.evaluation.episodes; }
+
+  void reset() {
+    if (saved_.policy.episode_start) saved_.policy.episode_start();
+  }
+
+  py::array_t<int> act(
+      const std::vector<py::array_t<float, py::array::c_style | py::array::forcecast>>&
+          observations,
+      const std::vector<py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>>&
+          masks,
+      const std::optional<py::array_t<float, py::array::c_style | py::array::forcecast>>& state) {
+    marl::ObservedEnvironment& seen = *saved_.observed;
+    const int n = agents();
+    if (static_cast<int>(observations.size()) != n || static_cast<int>(masks.size()) != n) {
+      throw py::value_error("act: expected an observation and a mask for each of the " +
+                            std::to_string(n) + " agents, got " +
+                            std::to_string(observations.size()) + " and " +
+                            std::to_string(masks.size()));
+    }
+    for (int i = 0; i < n; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const std::span<float> into = seen.observation(i);
+      if (static_cast<std::size_t>(observations[ui].size()) != into.size()) {
+        throw py::value_error("act: agent " + std::to_string(i) + "'s observation has shape " +
+                              shape_text(observations[ui]) + "; its observations have " +
+                              std::to_string(into.size()) + " numbers");
+      }
+      std::copy_n(observations[ui].data(), into.size(), into.begin());
+      const std::span<std::uint8_t> mask = seen.mask(i);
+      if (static_cast<std::size_t>(masks[ui].size()) != mask.size()) {
+        throw py::value_error("act: agent " + std::to_string(i) + "'s mask has shape " +
+                              shape_text(masks[ui]) + "; it has " + std::to_string(mask.size()) +
+                              " actions");
+      }
+      bool any = false;
+      for (std::size_t a = 0; a < mask.size(); ++a) {
+        mask[a] = masks[ui].data()[a] != 0 ? 1 : 0;
+        any = any || mask[a];
+      }
+      if (!any)
+        throw py::value_error("act: agent " + std::to_string(i) + "'s mask allows no action");
+    }
+    if (state) {
+      const std::span<float> into = seen.global_state();
+      if (static_cast<std::size_t>(state->size()) != into.size()) {
+        throw py::value_error("act: the state has shape " + shape_text(*state) +
+                              "; the environment's has " + std::to_string(into.size()) +
+                              " numbers");
+      }
+      std::copy_n(state->data(), into.size(), into.begin());
+    } else if (saved_.policy.reads_state) {
+      throw py::value_error("act: this " + algorithm() +
+                            " policy acts on the global state; pass state=env.state()");
+    }
+    py::array_t<int> joint(n);
+    MarlFloatingPoint mode;
+    saved_.policy.act(seen, {joint.mutable_data(), static_cast<std::size_t>(n)});
+    return joint;
+  }
+
+ private:
+  int check(int agent) const {
+    if (agent < 0 || agent >= agents()) {
+      throw py::index_error("no agent " + std::to_string(agent) + " (there are " +
+                            std::to_string(agents()) + ")");
+    }
+    return agent;
+  }
+
+  marl::SavedRunPolicy saved_;
+};
+
 // A whole run, as `marl-run CONFIG OVERRIDES --out OUT --quiet` makes it; returns its folder.
 std::string run(const std::string& config, bool is_text, const std::vector<std::string>& overrides,
                 std::optional<std::string> out) {
@@ -429,6 +530,8 @@ PYBIND11_MODULE(_core, m) {
       .def("actions", &PyEnvironment::actions)
       .def("observation_shape", &PyEnvironment::observation_shape)
       .def("reset", &PyEnvironment::reset, py::arg("seed") = py::none())
+      .def("reset_evaluation", &PyEnvironment::reset_evaluation, py::arg("seed"),
+           py::arg("episode"))
       .def("step", &PyEnvironment::step)
       .def("observe", &PyEnvironment::observe)
       .def("state", &PyEnvironment::state)
@@ -454,6 +557,21 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("rewards", &PyVectorEnvironment::rewards)
       .def_property_readonly("terminated", &PyVectorEnvironment::terminated)
       .def_property_readonly("truncated", &PyVectorEnvironment::truncated);
+
+  py::class_<PyPolicy>(m, "Policy")
+      .def(py::init<const std::string&>(), py::arg("run_dir"))
+      .def_property_readonly("agents", &PyPolicy::agents)
+      .def_property_readonly("state_shape", &PyPolicy::state_shape)
+      .def_property_readonly("reads_state", &PyPolicy::reads_state)
+      .def_property_readonly("has_memory", &PyPolicy::has_memory)
+      .def_property_readonly("algorithm", &PyPolicy::algorithm)
+      .def_property_readonly("seed", &PyPolicy::seed)
+      .def_property_readonly("evaluation_episodes", &PyPolicy::evaluation_episodes)
+      .def("actions", &PyPolicy::actions)
+      .def("observation_shape", &PyPolicy::observation_shape)
+      .def("reset", &PyPolicy::reset)
+      .def("act", &PyPolicy::act, py::arg("observations"), py::arg("masks"),
+           py::arg("state") = py::none());
 
   m.def("run", &run, py::arg("config"), py::arg("is_text"), py::arg("overrides"),
         py::arg("out") = py::none());

@@ -63,10 +63,13 @@ slow+='Cli\.DrqnRemembersTheTMazeCue|Cli\.RecurrentTeamLearnersRememberTheTMazeC
 slow+='Cli\.RecurrentActorCriticRemembersTheTMazeCue|Cli\.LambdaReturnsOfFeedForwardUtilities|'
 slow+='TeamQLearner\.ValueNormalizationFindsThePublishedPolicies|Cli\.DqnLambdaReturnsReachTheOptimum|'
 slow+='Dqn\.ValueNormalisationReachesTheOptimum|Dqn\.ThreeStepReturnsReachTheOptimum|'
+slow+='FactoredValueIteration\.MatchesCompiledValueIterationOnTwoUavs|'
 slow+='Every/ResumeOf\.KilledRunsEndAsIfNeverStopped/'
 # (DQN's PopArt and three-step runs, 58 and 42 s there, are convergence runs: ValueNormalizer
 # and the rescaled layers it moves run under them in their unit tests, the n-step windows in
 # theirs and in VDN's n-step resume)
+# (factored value iteration's three models to 1e-13 take 46 s there: its backups run under them
+# in its one-thread-and-three test, the factored policy value in ExactPolicyValue's)
 # (DQN's 20,000 steps on PST take 72 s under the sanitizers; its masked greedy and masked
 # exploration run there in QNetwork.GreedyActionsOfABatchAreThoseOfOneAtATime and in
 # Cli.NoReferenceSolvesNoOptimum's 200 steps of DQN on PST)

@@ -14,6 +14,7 @@ add_executable(marl_tests
   core/test_evaluation.cpp
   core/test_fields.cpp
   core/test_joint_action_space.cpp
+  core/test_observed_environment.cpp
   core/test_overlap.cpp
   core/test_registry.cpp
   core/test_results.cpp

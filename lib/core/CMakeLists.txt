@@ -9,6 +9,7 @@ add_library(marl_core STATIC
   fields.cpp
   joint_action_space.cpp
   memory.cpp
+  observed_environment.cpp
   overlap.cpp
   floating_point.cpp
   foreign_names.cpp

@@ -310,4 +310,11 @@ ReturnStats Algorithm::evaluate_saved(const std::filesystem::path& run_dir, Envi
                    "this run's algorithm saves no model; nothing to evaluate");
 }
 
+GreedyPolicy Algorithm::load_policy(const std::filesystem::path& run_dir, const RngStreams&) {
+  throw InputError({run_dir.string(), 0, 0}, "",
+                   "this run's algorithm saves no model of a policy over what its agents observe "
+                   "(its policy is a table over the environment's states, or a rule); marl-run "
+                   "eval evaluates it");
+}
+
 }  // namespace marl

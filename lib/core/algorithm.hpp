@@ -263,6 +263,12 @@ class Algorithm {
   /// See the comment above: the saved policy of `run_dir` evaluated on `env`.
   virtual ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                      const RngStreams& rngs, int episodes);
+  /// The greedy policy run() saved in `run_dir`, reloaded: what evaluate_saved plays, for code
+  /// that steps the environment itself and shows the policy what the agents see through an
+  /// ObservedEnvironment (marl_run.load_policy). It refers into this Algorithm, which must
+  /// outlive it. The default refuses with an InputError: a planner's or a baseline's policy is
+  /// its table or its rule, not a saved model.
+  virtual GreedyPolicy load_policy(const std::filesystem::path& run_dir, const RngStreams& rngs);
 };
 
 }  // namespace marl

@@ -183,6 +183,10 @@ ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, d
   return stats;
 }
 
+Rng evaluation_episode_stream(Rng rng, std::uint64_t episode) {
+  return substream(rng.next_u64(), episode);
+}
+
 ReturnStats evaluate_policy(std::span<Environment* const> envs, const JointPolicy& policy,
                             int episodes, double gamma, Rng& rng) {
   std::vector<EvaluationWorker> workers;
@@ -193,6 +197,12 @@ ReturnStats evaluate_policy(std::span<Environment* const> envs, const JointPolic
 ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
                             Rng& rng) {
   EvaluationWorker worker{&env, policy};
+  return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), episodes, gamma, rng);
+}
+
+ReturnStats evaluate_policy(Environment& env, const GreedyPolicy& policy, int episodes,
+                            double gamma, Rng& rng) {
+  EvaluationWorker worker{&env, policy.act, policy.episode_start};
   return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), episodes, gamma, rng);
 }
 

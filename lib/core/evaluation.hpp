@@ -14,6 +14,16 @@ namespace marl {
 /// Fills one action per agent for the environment's current state.
 using JointPolicy = std::function<void(const Environment&, std::span<int>)>;
 
+/// A greedy policy as a run executes it: the joint action for the environment's current state,
+/// what clears its memory of the episode at each start (empty for a memoryless one), and what
+/// of the environment it reads beside the agents' observations and action masks.
+struct GreedyPolicy {
+  JointPolicy act;                           ///< the joint action in the current state
+  std::function<void()> episode_start = {};  ///< after each reset (a recurrent memory)
+  bool reads_state = false;                  ///< Environment::state(): a centralized policy
+  bool reads_state_index = false;            ///< Environment::tabular_state(): a table over states
+};
+
 /// Statistics of an evaluation over several episodes.
 struct ReturnStats {
   int episodes = 0;                   ///< episodes run
@@ -47,13 +57,16 @@ struct EvaluationWorker {
 
 /// Runs `episodes` episodes of the policy from reset() to termination or the environment's step
 /// cap, shared out among the workers, one thread each. Episode e draws from its own stream
-/// (substream e of one seed drawn from `rng`) and the statistics are summed in episode order, so
-/// the numbers are the same for any number of workers. Returns are team returns (the sum over
-/// agents). Returns that overflow a double give infinite means (never NaN), which a run's curve
-/// and metrics report as a divergence. An episode that passes the environment's step_limit()
-/// without ending is a std::logic_error: no evaluation runs forever.
+/// (evaluation_episode_stream: substream e of one seed drawn from `rng`) and the statistics are
+/// summed in episode order, so the numbers are the same for any number of workers. Returns are
+/// team returns (the sum over agents). Returns that overflow a double give infinite means (never
+/// NaN), which a run's curve and metrics report as a divergence. An episode that passes the
+/// environment's step_limit() without ending is a std::logic_error: no evaluation runs forever.
 ReturnStats evaluate_policy(std::span<EvaluationWorker> workers, int episodes, double gamma,
                             Rng& rng);
+/// The stream that episode `episode` of an evaluation drawing from `rng` plays on (evaluate_policy
+/// gives it that one), for code that replays an evaluation's episodes one at a time.
+Rng evaluation_episode_stream(Rng rng, std::uint64_t episode);
 /// One policy on several environments at once: for a policy that is safe to call from several
 /// threads (a const function of the state, a table lookup).
 ReturnStats evaluate_policy(std::span<Environment* const> envs, const JointPolicy& policy,
@@ -61,5 +74,8 @@ ReturnStats evaluate_policy(std::span<Environment* const> envs, const JointPolic
 /// The same on one environment and policy, on the caller's thread.
 ReturnStats evaluate_policy(Environment& env, const JointPolicy& policy, int episodes, double gamma,
                             Rng& rng);
+/// A greedy policy with its episode starts on one environment, on the caller's thread.
+ReturnStats evaluate_policy(Environment& env, const GreedyPolicy& policy, int episodes,
+                            double gamma, Rng& rng);
 
 }  // namespace marl

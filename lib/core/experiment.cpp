@@ -1045,6 +1045,29 @@ ReturnStats evaluate_saved_run(const fs::path& run_dir, std::optional<int> episo
   return stats;
 }
 
+SavedRunPolicy load_saved_policy(const fs::path& run_dir) {
+  SavedRunPolicy out{check_saved_run(run_dir), nullptr, nullptr, nullptr, {}};
+  const ExperimentSpec& spec = out.spec;
+  const MemoryBudget budget = memory_budget(spec);
+  const ScopedMemoryBudget scoped_budget(budget);
+  const auto& algo_entry = *AlgorithmRegistry::global().find(spec.algorithm.type);
+  spec.sections.reset_use();
+  out.env = build_environment(spec);
+  out.algorithm =
+      algo_entry.build(spec.algorithm.params,
+                       AlgorithmContext{*out.env, spec.sections, resolve_threads(spec.threads)});
+  out.policy = out.algorithm->load_policy(run_dir, RngStreams(spec.seed));
+  if (out.policy.reads_state_index) {
+    throw InputError({(run_dir / "config.resolved.yaml").string(), 0, 0}, "algorithm.input",
+                     "this run's " + spec.algorithm.type +
+                         " acts on the index of the environment's state (one_hot), which no "
+                         "agent observes; a policy loaded to act on observations needs input: "
+                         "state or observations");
+  }
+  out.observed = std::make_unique<ObservedEnvironment>(*out.env);
+  return out;
+}
+
 namespace {
 // `note(entry)`, where not empty, is a line under the entry's summary.
 template <class RegistryT, class Note>

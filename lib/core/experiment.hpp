@@ -10,6 +10,7 @@
 #include "core/algorithm.hpp"
 #include "core/config.hpp"
 #include "core/fields.hpp"
+#include "core/observed_environment.hpp"
 #include "core/schema.hpp"
 #include "core/sections.hpp"
 
@@ -125,6 +126,25 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
 /// first evaluation.trajectory_episodes.
 ReturnStats evaluate_saved_run(const std::filesystem::path& run_dir, std::optional<int> episodes,
                                bool video = false, bool trajectory = false);
+
+/// A completed run's saved greedy policy and what it refers to, for code that steps the
+/// environment itself (marl_run.load_policy): write what the agents see into `observed` (each
+/// agent's observation and mask, and the global state where policy.reads_state), then
+/// policy.act(*observed, actions) gives the action every agent of the run takes there, and
+/// policy.episode_start (where set) is called at each episode's start.
+struct SavedRunPolicy {
+  ExperimentSpec spec;                            ///< the run's resolved config
+  std::unique_ptr<Environment> env;               ///< an instance of the run's environment
+  std::unique_ptr<Algorithm> algorithm;           ///< the learner the policy refers into
+  std::unique_ptr<ObservedEnvironment> observed;  ///< what the policy reads
+  GreedyPolicy policy;                            ///< the run's greedy policy, reloaded
+};
+
+/// The policy of the completed run in `run_dir` (the checks of check_saved_run), reloaded as the
+/// run's evaluations executed it. Throws InputError for a run whose algorithm saved no model of
+/// a policy (Algorithm::load_policy) and for one whose policy reads the environment's state
+/// index, which no agent observes.
+SavedRunPolicy load_saved_policy(const std::filesystem::path& run_dir);
 
 /// The checks evaluate_saved_run makes of a run folder before it builds anything (a completed
 /// run whose files are the ones it wrote, a config that resolves), and the run's spec. `view`

@@ -82,6 +82,8 @@ class ScopedMemoryBudget {
  public:
   /// Installs `budget`; it must outlive this object.
   explicit ScopedMemoryBudget(const MemoryBudget& budget);
+  /// A temporary would be gone before the budget is read.
+  explicit ScopedMemoryBudget(MemoryBudget&&) = delete;
   ~ScopedMemoryBudget();
   ScopedMemoryBudget(const ScopedMemoryBudget&) = delete;
   ScopedMemoryBudget& operator=(const ScopedMemoryBudget&) = delete;

@@ -60,7 +60,7 @@ class DecentralizedActor final : public PolicyActor {
     optimizer.step(agents_.net(0).params(), agents_.net(0).grads());
   }
 
-  GreedyActor greedy_policy() override {
+  GreedyPolicy greedy_policy() override {
     if (state_size() == 0) {
       // Rng unused by the greedy AgentNetworks; held by the returned function.
       auto rng = std::make_shared<Rng>(0);
@@ -152,7 +152,7 @@ class CentralizedActor final : public PolicyActor {
     optimizer.step(actor_->params(), actor_->grads());
   }
 
-  GreedyActor greedy_policy() override {
+  GreedyPolicy greedy_policy() override {
     // A recurrent actor's state (no rows for a feed-forward one), zero at each episode's start.
     auto state = std::make_shared<nn::Matrix<float>>(nn::Matrix<float>::Zero(state_size(), 1));
     return {[this, state](const Environment& env, std::span<int> joint) {
@@ -168,7 +168,8 @@ class CentralizedActor final : public PolicyActor {
                 joint[ui] = masked_argmax(head, mask_);
               }
             },
-            [state] { state->setZero(); }};
+            [state] { state->setZero(); },
+            /*reads_state=*/true};
   }
   void networks(const std::function<void(nn::Network<float>&, bool)>& each) override {
     each(*actor_, true);

@@ -15,13 +15,6 @@
 
 namespace marl::team {
 
-/// A greedy policy for evaluation, and what clears its memory of the episode at each start
-/// (empty for a feed-forward actor): EvaluationWorker's two members.
-struct GreedyActor {
-  JointPolicy act;
-  std::function<void()> episode_start;
-};
-
 /// The actor of the factorized actor-critic as it executes (policy_gradient's `execution` key):
 /// what its network reads of a team step, where each agent's softmax head lies in its output,
 /// and which heads share a probability ratio. Decentralized (MAPPO): one network shared by the
@@ -67,7 +60,7 @@ class PolicyActor {
 
   /// Each agent's most probable valid action (greedy evaluation); a recurrent actor's carries
   /// its state through the episode.
-  virtual GreedyActor greedy_policy() = 0;
+  virtual GreedyPolicy greedy_policy() = 0;
   /// `each(network, first)` for the actor's networks in a fixed order; `first` marks the one
   /// the optimizer trains.
   virtual void networks(const std::function<void(nn::Network<float>&, bool first)>& each) = 0;

@@ -91,7 +91,7 @@ struct PolicyGradient::Run {
   std::vector<double> logp, values;
   std::vector<double> probs;  ///< the heads' scratch while choosing
   std::vector<double> last_value, gae;
-  GreedyActor greedy;
+  GreedyPolicy greedy;
   int round = 0;    ///< rounds of the rollout stored so far, less the one stored last
   int counted = 0;  ///< copies the latest round counts
   long long updates = 0;
@@ -581,11 +581,13 @@ std::string PolicyGradient::describe() const {
 
 ReturnStats PolicyGradient::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                            const RngStreams& rngs, int episodes) {
-  actor_->load(run_dir);
   Rng rng = rngs.stream("evaluation");
-  const GreedyActor greedy = actor_->greedy_policy();
-  EvaluationWorker worker{&env, greedy.act, greedy.episode_start};
-  return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), episodes, def_.gamma, rng);
+  return evaluate_policy(env, load_policy(run_dir, rngs), episodes, def_.gamma, rng);
+}
+
+GreedyPolicy PolicyGradient::load_policy(const std::filesystem::path& run_dir, const RngStreams&) {
+  actor_->load(run_dir);
+  return actor_->greedy_policy();
 }
 
 namespace {

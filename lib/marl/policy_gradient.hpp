@@ -66,6 +66,7 @@ class PolicyGradient final : public rl::StepLearner {
   bool reads_observations() const override { return def_.decentralized; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
+  GreedyPolicy load_policy(const std::filesystem::path& run_dir, const RngStreams& rngs) override;
 
   long long num_params() const;
   int actor_outputs() const;

@@ -59,6 +59,14 @@ class RecurrentTeamGreedy {
   std::vector<std::uint8_t> mask_;
 };
 
+// The greedy team as a GreedyPolicy, its memory held by the functions.
+GreedyPolicy recurrent_team_greedy(AgentNetworks& agents, const TeamLayout& layout,
+                                   std::vector<int> actions) {
+  auto greedy = std::make_shared<RecurrentTeamGreedy>(agents, layout, std::move(actions));
+  return {[greedy](const Environment& e, std::span<int> joint) { greedy->act(e, joint); },
+          [greedy] { greedy->start(); }};
+}
+
 class RecurrentTeamQLearner final : public rl::StepLearner {
  public:
   RecurrentTeamQLearner(const Environment& env, TeamQDef def)
@@ -90,9 +98,12 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
   bool reads_observations() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override {
-    online_.load(run_dir);
     Rng rng = rngs.stream("evaluation");
-    return evaluate_on(env, episodes, rng);
+    return evaluate_policy(env, load_policy(run_dir, rngs), episodes, def_.gamma, rng);
+  }
+  GreedyPolicy load_policy(const std::filesystem::path& run_dir, const RngStreams&) override {
+    online_.load(run_dir);
+    return recurrent_team_greedy(online_, layout_, actions_);
   }
   /// The bytes of the replay memory for `env`'s team (checked before it is built).
   static double replay_bytes(const TeamQDef& def, const TeamLayout& layout) {
@@ -148,11 +159,8 @@ class RecurrentTeamQLearner final : public rl::StepLearner {
   }
 
   ReturnStats evaluate_on(Environment& env, int episodes, Rng& rng) {
-    RecurrentTeamGreedy greedy(online_, layout_, actions_);
-    EvaluationWorker worker{&env,
-                            [&greedy](const Environment& e, std::span<int> a) { greedy.act(e, a); },
-                            [&greedy] { greedy.start(); }};
-    return evaluate_policy(std::span<EvaluationWorker>(&worker, 1), episodes, def_.gamma, rng);
+    return evaluate_policy(env, recurrent_team_greedy(online_, layout_, actions_), episodes,
+                           def_.gamma, rng);
   }
 
   Loop loop() const override {

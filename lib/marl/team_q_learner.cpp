@@ -532,10 +532,17 @@ std::string TeamQLearner::describe() const {
 
 ReturnStats TeamQLearner::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                          const RngStreams& rngs, int episodes) {
-  online_.load(run_dir);
   Rng rng = rngs.stream("evaluation");
-  Rng policy_rng = rngs.stream("policy");
-  return evaluate_policy(env, as_joint_policy(online_, policy_rng), episodes, def_.gamma, rng);
+  return evaluate_policy(env, load_policy(run_dir, rngs), episodes, def_.gamma, rng);
+}
+
+GreedyPolicy TeamQLearner::load_policy(const std::filesystem::path& run_dir,
+                                       const RngStreams& rngs) {
+  online_.load(run_dir);
+  // The greedy agent networks never draw; the stream lives as long as the policy.
+  auto policy_rng = std::make_shared<Rng>(rngs.stream("policy"));
+  JointPolicy act = as_joint_policy(online_, *policy_rng);
+  return {[act, policy_rng](const Environment& env, std::span<int> joint) { act(env, joint); }};
 }
 
 std::unique_ptr<Algorithm> build_team_q_learner(TeamQDef def, const Params& p,

@@ -55,6 +55,7 @@ class TeamQLearner final : public rl::StepLearner {
   bool reads_observations() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
+  GreedyPolicy load_policy(const std::filesystem::path& run_dir, const RngStreams& rngs) override;
 
   const AgentNetworks& agents() const { return online_; }
   long long num_params() const;

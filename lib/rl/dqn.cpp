@@ -282,7 +282,12 @@ std::string Dqn::describe() const {
 
 ReturnStats Dqn::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                 const RngStreams& rngs, int episodes) {
-  return online_.evaluate_saved(run_dir, env, rngs, episodes, def_.gamma);
+  Rng rng = rngs.stream("evaluation");
+  return evaluate_policy(env, load_policy(run_dir, rngs), episodes, def_.gamma, rng);
+}
+
+GreedyPolicy Dqn::load_policy(const std::filesystem::path& run_dir, const RngStreams&) {
+  return online_.load_greedy(run_dir);
 }
 
 namespace {

@@ -256,11 +256,15 @@ std::string Drqn::describe() const {
 
 ReturnStats Drqn::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                  const RngStreams& rngs, int episodes) {
-  nn::load_network(run_dir / "model.bin", online_.net());
   Rng rng = rngs.stream("evaluation");
-  QNetwork* q = &online_;
-  Environment* e = &env;
-  return evaluate_recurrent({&q, 1}, {&e, 1}, episodes, def_.gamma, rng);
+  return evaluate_policy(env, load_policy(run_dir, rngs), episodes, def_.gamma, rng);
+}
+
+GreedyPolicy Drqn::load_policy(const std::filesystem::path& run_dir, const RngStreams&) {
+  nn::load_network(run_dir / "model.bin", online_.net());
+  auto greedy = std::make_shared<RecurrentGreedy>(online_);
+  return {[greedy](const Environment& e, std::span<int> a) { greedy->act(e, a); },
+          [greedy] { greedy->start(); }, def_.input == QInput::State, def_.input == QInput::OneHot};
 }
 
 namespace {

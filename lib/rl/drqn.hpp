@@ -54,6 +54,7 @@ class Drqn final : public StepLearner {
   bool reads_observations() const override { return def_.input == QInput::Observations; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
+  GreedyPolicy load_policy(const std::filesystem::path& run_dir, const RngStreams& rngs) override;
 
   int joint_actions() const { return online_.joint_actions(); }
   int input_size() const { return online_.input_size(); }

@@ -241,7 +241,12 @@ void Nfq::run(RunContext& ctx) {
 
 ReturnStats Nfq::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                                 const RngStreams& rngs, int episodes) {
-  return q_.evaluate_saved(run_dir, env, rngs, episodes, def_.gamma);
+  Rng rng = rngs.stream("evaluation");
+  return evaluate_policy(env, load_policy(run_dir, rngs), episodes, def_.gamma, rng);
+}
+
+GreedyPolicy Nfq::load_policy(const std::filesystem::path& run_dir, const RngStreams&) {
+  return q_.load_greedy(run_dir);
 }
 
 namespace {

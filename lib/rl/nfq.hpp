@@ -39,6 +39,7 @@ class Nfq final : public Algorithm {
   bool resumable() const override { return true; }
   ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
                              const RngStreams& rngs, int episodes) override;
+  GreedyPolicy load_policy(const std::filesystem::path& run_dir, const RngStreams& rngs) override;
   const nn::Network<float>& network() const { return q_.net(); }
 
  private:

@@ -145,11 +145,9 @@ JointPolicy QNetwork::greedy_policy() {
   return [this](const Environment& e, std::span<int> action) { decode_action(greedy(e), action); };
 }
 
-ReturnStats QNetwork::evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
-                                     const RngStreams& rngs, int episodes, double gamma) {
+GreedyPolicy QNetwork::load_greedy(const std::filesystem::path& run_dir) {
   nn::load_network(run_dir / "model.bin", *net_);
-  Rng rng = rngs.stream("evaluation");
-  return evaluate_policy(env, greedy_policy(), episodes, gamma, rng);
+  return {greedy_policy(), {}, input_ == QInput::State, input_ == QInput::OneHot};
 }
 
 }  // namespace marl::rl

@@ -57,9 +57,8 @@ class QNetwork {
   /// thread of an evaluation.
   std::unique_ptr<QNetwork> replica() const;
 
-  /// Loads run_dir/model.bin and evaluates the greedy policy on the "evaluation" stream.
-  ReturnStats evaluate_saved(const std::filesystem::path& run_dir, Environment& env,
-                             const RngStreams& rngs, int episodes, double gamma);
+  /// Loads run_dir/model.bin; returns the greedy policy (a learner's load_policy).
+  GreedyPolicy load_greedy(const std::filesystem::path& run_dir);
 
  private:
   struct Replica {};

@@ -13,6 +13,8 @@ interface stepping copies in C++, and whole runs.
     obs, rewards, terminated, truncated = vec.step(actions)   # actions: (8, agents) ints
 
     result = marl_run.run("configs/quickstart.yaml", out="runs/q")  # summary and curves
+    policy = marl_run.load_policy(result.run_dir)   # the trained team's greedy policy
+    actions = policy.act(observations, {a: infos[a]["action_mask"] for a in observations})
 
 A config is a file name or a dict (the YAML's content); overrides are marl-run's dotted keys,
 given as keyword arguments (`**{"algorithm.total_steps": 4000}`) or as a dict. Bad input raises
@@ -22,11 +24,12 @@ ValueError with marl-run's one line naming file, line and key.
 import json
 import math
 import os
+import warnings
 from pathlib import Path
 
 from . import _core
 
-__all__ = ["parallel_env", "ParallelEnv", "VectorEnv", "run", "RunResult"]
+__all__ = ["parallel_env", "ParallelEnv", "VectorEnv", "run", "RunResult", "load_policy", "Policy"]
 
 
 def _config_and_overrides(config, overrides, keywords):
@@ -74,7 +77,9 @@ class ParallelEnv:
     so that a sampler keeps to them. `state()` is the global state for a centralized critic.
     reset(seed=s) starts the episode `marl-run` with experiment.seed s starts (its "environment"
     stream); reset() without a seed goes on to the next episode of the same stream (the config's
-    seed at first). At an episode's end, infos[agent]["episode_metrics"] holds the mission's
+    seed at first). reset(seed=s, options={"evaluation_episode": e}) starts episode e of the
+    greedy evaluations of a run with seed s (the config's seed without one), on the stream that
+    episode has there: a policy from load_policy then plays the run's own evaluation episodes. At an episode's end, infos[agent]["episode_metrics"] holds the mission's
     measures (the UAV team's cell ages, coverage, crashes, energy).
     """
 
@@ -132,7 +137,20 @@ class ParallelEnv:
         return self._action_spaces[agent]
 
     def reset(self, seed=None, options=None):
-        self._env.reset(seed)
+        options = dict(options or {})
+        episode = options.pop("evaluation_episode", None)
+        if options:
+            # PettingZoo's convention (its API test passes options of its own) is to accept
+            # options an environment does not know; they are named, not dropped in silence.
+            warnings.warn(f"reset: option(s) {', '.join(map(repr, options))} ignored (marl-run's "
+                          "one option is 'evaluation_episode')", stacklevel=2)
+        if episode is None:
+            self._env.reset(seed)
+        else:
+            if isinstance(episode, bool) or int(episode) != episode or episode < 0:
+                raise ValueError(f"reset: evaluation_episode must be an episode index >= 0, got "
+                                 f"{episode!r}")
+            self._env.reset_evaluation(seed, int(episode))
         self.agents = list(self.possible_agents)
         return self._observations(), self._infos(ended=False)
 
@@ -281,3 +299,82 @@ def run(config, overrides=None, out=None, **keywords):
     does (the same files, byte for byte, but for wall-clock times), and returns its RunResult."""
     text, is_text, assignments = _config_and_overrides(config, overrides, keywords)
     return RunResult(_core.run(text, is_text, assignments, None if out is None else os.fspath(out)))
+
+
+def load_policy(run_dir):
+    """The greedy policy that the completed run in `run_dir` saved, reloaded as the run's own
+    evaluations execute it (Policy)."""
+    return Policy(run_dir)
+
+
+class Policy:
+    """A completed marl-run run's saved greedy policy, to act in code that steps the environment
+    itself (a ParallelEnv of the run's config.resolved.yaml, say).
+
+    act(observations, masks, state=None) gives every agent's action, the one the run's policy
+    takes on that input: `observations` is a dict keyed by agent name (a ParallelEnv's; dict
+    observations {"observation", "action_mask"} are read as such) or a sequence with one
+    observation per agent in order; `masks` is a dict keyed by agent, a sequence or an
+    (agents, actions) array of each agent's valid actions (nonzero where valid; a row longer than
+    an agent's actions is cut to them, as VectorEnv pads them), or None: the masks of dict
+    observations, or every action valid where there are none. A policy that acts on the global
+    state (reads_state: dqn on the state, a centralized actor) needs state=env.state(). The
+    answer is a dict keyed by agent for dict observations, an int array otherwise. A policy with
+    a memory of its episode (has_memory: a gru) needs reset() at each episode's start; reset()
+    does nothing for the others, so calling it always is right.
+
+    Runs whose policy is a table over the environment's states or a rule (value iteration,
+    tabular Q-learning, a baseline, dqn on a one-hot state) are refused with a ValueError.
+    """
+
+    def __init__(self, run_dir):
+        self.run_dir = Path(run_dir)
+        self._policy = _core.Policy(os.fspath(run_dir))
+        n = self._policy.agents
+        self.possible_agents = [f"agent_{i}" for i in range(n)]
+        self._actions = [self._policy.actions(i) for i in range(n)]
+        self.algorithm = self._policy.algorithm
+        self.reads_state = self._policy.reads_state
+        self.has_memory = self._policy.has_memory
+        self.seed = self._policy.seed
+        self.evaluation_episodes = self._policy.evaluation_episodes
+
+    def __repr__(self):
+        return f"Policy({str(self.run_dir)!r}, algorithm={self.algorithm!r})"
+
+    def reset(self):
+        """Starts an episode: clears the memory of a recurrent policy."""
+        self._policy.reset()
+
+    def act(self, observations, masks, state=None):
+        keyed = isinstance(observations, dict)
+        if keyed:
+            missing = [a for a in self.possible_agents if a not in observations]
+            if missing:
+                raise KeyError(f"act: no observation of {', '.join(missing)} (the policy acts for "
+                               "every agent)")
+            observations = [observations[a] for a in self.possible_agents]
+        elif len(observations) != len(self.possible_agents):
+            raise ValueError(f"act: expected {len(self.possible_agents)} observations, one per "
+                             f"agent, got {len(observations)}")
+        inner = [o.get("action_mask") if isinstance(o, dict) else None for o in observations]
+        observations = [o["observation"] if isinstance(o, dict) else o for o in observations]
+        if masks is None:
+            masks = [m if m is not None else [1] * k for m, k in zip(inner, self._actions)]
+        elif isinstance(masks, dict):
+            missing = [a for a in self.possible_agents if a not in masks]
+            if missing:
+                raise KeyError(f"act: no mask of {', '.join(missing)}")
+            masks = [masks[a] for a in self.possible_agents]
+        masks = [_cut_mask(m, k) for m, k in zip(masks, self._actions)]
+        joint = self._policy.act(observations, masks, state)
+        if keyed:
+            return {a: int(joint[i]) for i, a in enumerate(self.possible_agents)}
+        return joint
+
+
+def _cut_mask(mask, actions):
+    import numpy as np
+
+    mask = np.asarray(mask)
+    return mask[:actions] if mask.ndim == 1 and mask.shape[0] > actions else mask

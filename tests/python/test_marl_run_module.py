@@ -226,5 +226,109 @@ class RunTest(unittest.TestCase):
                          "range; expected a real number in [0, 1]")
 
 
+def replayed_evaluation(run_dir, seed=None, masks_from_infos=True):
+    """Each agent's mean return over the run's evaluation episodes, played here through the
+    PettingZoo interface by the run's saved policy: episode e on the stream of the run's
+    evaluation episode e (of experiment.seed `seed`, the run's own by default), the returns
+    summed as marl-run sums them (over agents, then steps, then episodes)."""
+    policy = marl_run.load_policy(run_dir)
+    env = marl_run.parallel_env(Path(run_dir) / "config.resolved.yaml")
+    agent_sums = [0.0] * len(env.possible_agents)
+    team_sum = 0.0
+    for e in range(policy.evaluation_episodes):
+        observations, infos = env.reset(seed=seed, options={"evaluation_episode": e})
+        policy.reset()
+        team, agents = 0.0, [0.0] * len(env.possible_agents)
+        while env.agents:
+            masks = {a: infos[a]["action_mask"] for a in env.agents} if masks_from_infos else None
+            state = env.state() if policy.reads_state else None
+            actions = policy.act(observations, masks, state=state)
+            observations, rewards, _, _, infos = env.step(actions)
+            team += sum(rewards[a] for a in env.possible_agents)
+            agents = [r + rewards[a] for r, a in zip(agents, env.possible_agents)]
+        team_sum += team
+        agent_sums = [s + r for s, r in zip(agent_sums, agents)]
+    n = policy.evaluation_episodes
+    return team_sum / n, [s / n for s in agent_sums]
+
+
+@unittest.skipIf(marl_run is None, WHY_NO_MODULE or "")
+@unittest.skipIf(WHY_NO_PETTINGZOO, WHY_NO_PETTINGZOO or "")
+class PolicyTest(unittest.TestCase):
+    def test_a_vdn_team_trained_by_run_plays_its_last_evaluation_exactly_in_python(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            # Rendezvous moves are stochastic: the 50 episodes differ (a spread of about 3),
+            # so only the run's own streams give its return.
+            result = marl_run.run(config("team_rendezvous.yaml"),
+                                  {"algorithm.total_steps": 3000, "evaluation.episodes": 50},
+                                  out=Path(tmp) / "vdn")
+            team, agents = replayed_evaluation(result.run_dir)
+            self.assertGreater(result.metrics["eval_return_std"], 1)
+            self.assertEqual(team, result.metrics["eval_return_mean"])
+            for i, mean in enumerate(agents):
+                self.assertEqual(mean, result.metrics[f"eval_return_mean_agent{i}"])
+            other, _ = replayed_evaluation(result.run_dir, seed=result.summary["seed"] + 1)
+            self.assertNotEqual(other, team)
+
+    def test_recurrent_centralized_and_masked_policies_play_their_runs_evaluations(self):
+        cases = {
+            # A gru's memory carries the T-maze cue (reset at each episode's start).
+            "tmaze_vdn.yaml": ({"algorithm.total_steps": 3000}, dict(has_memory=True)),
+            # dqn acts on the global state (state=env.state()).
+            "dqn_gridworld.yaml": ({"algorithm.total_steps": 3000}, dict(reads_state=True)),
+            # Masks forbid on PST: they come with the dict observations (masks=None).
+            "pst_team.yaml": ({"algorithm.total_steps": 3000, "evaluation.every": 1000},
+                              dict(masks_from_infos=False)),
+        }
+        with tempfile.TemporaryDirectory() as tmp:
+            for name, (overrides, expect) in cases.items():
+                result = marl_run.run(config(name), overrides, out=Path(tmp) / name)
+                policy = marl_run.load_policy(result.run_dir)
+                self.assertEqual(policy.has_memory, expect.get("has_memory", False), name)
+                self.assertEqual(policy.reads_state, expect.get("reads_state", False), name)
+                team, _ = replayed_evaluation(
+                    result.run_dir, masks_from_infos=expect.get("masks_from_infos", True))
+                self.assertEqual(team, result.metrics["eval_return_mean"], name)
+
+    def test_inputs_as_sequences_and_bad_input(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            result = marl_run.run(config("team_rendezvous.yaml"),
+                                  {"algorithm.total_steps": 1200, "evaluation.episodes": 2},
+                                  out=Path(tmp) / "vdn")
+            policy = marl_run.load_policy(result.run_dir)
+            env = marl_run.parallel_env(result.run_dir / "config.resolved.yaml")
+            observations, infos = env.reset(seed=3)
+            masks = {a: infos[a]["action_mask"] for a in env.agents}
+            keyed = policy.act(observations, masks)
+            listed = policy.act([observations[a] for a in env.possible_agents],
+                                [masks[a] for a in env.possible_agents])
+            self.assertEqual(list(keyed.values()), list(listed))
+            with self.assertRaisesRegex(ValueError, r"agent 0's observation has shape \(3,\)"):
+                policy.act([[0.0, 0.0, 0.0]] * 2, None)
+            with self.assertRaisesRegex(ValueError, "agent 1's mask allows no action"):
+                policy.act(observations, {a: [0] * len(m) if a == "agent_1" else m
+                                          for a, m in masks.items()})
+            with self.assertRaisesRegex(KeyError, "no observation of agent_1"):
+                policy.act({"agent_0": observations["agent_0"]}, None)
+            with self.assertWarnsRegex(UserWarning, r"option\(s\) 'evaluation' ignored"):
+                env.reset(options={"evaluation": 1})
+            with self.assertRaisesRegex(ValueError, "an episode index >= 0, got -1"):
+                env.reset(options={"evaluation_episode": -1})
+            planner = marl_run.run(config("quickstart.yaml"), out=Path(tmp) / "planner")
+            with self.assertRaisesRegex(ValueError, "saves no model of a policy over what its "
+                                                    "agents observe"):
+                marl_run.load_policy(planner.run_dir)
+            with self.assertRaisesRegex(ValueError, "not a run folder"):
+                marl_run.load_policy(Path(tmp) / "nothing")
+            gridworld = marl_run.run(config("dqn_gridworld.yaml"), {"algorithm.total_steps": 600},
+                                     out=Path(tmp) / "dqn")
+            dqn = marl_run.load_policy(gridworld.run_dir)
+            grid = marl_run.parallel_env(gridworld.run_dir / "config.resolved.yaml")
+            observations, infos = grid.reset(seed=0)
+            with self.assertRaisesRegex(ValueError, r"acts on the global state; pass "
+                                                    r"state=env.state\(\)"):
+                dqn.act(observations, None)
+
+
 if __name__ == "__main__":
     unittest.main()
