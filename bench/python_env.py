@@ -5,12 +5,14 @@ and the PettingZoo dict interface's overhead per step and agent, in one process.
     bench/python_env.py [--build build/test] [--seconds 2]
 
 For GridWorld, Rendezvous, PST and the UAV team (n = 4), copies of the environment are stepped
-with every agent taking its first valid action: by VectorEnv.step from a Python loop (the
-actions worked out from its masks with NumPy, as a user's policy would), and by the same copies
-in a C++ loop (step_first_valid: the same steps and the same reads into the same arrays, no
-Python). The ratio is Python's steps per second over C++'s, each the fastest of four timed calls. The dict interface (parallel_env)
-steps one environment the same way; its overhead is its time per step less VectorEnv's with one
-copy, per agent.
+with every agent taking its first valid action, three ways: in a C++ loop (step_first_valid: the
+steps and the reads into the arrays that VectorEnv.step does, no Python); by VectorEnv.step from
+a Python loop whose policy is one call (the first valid actions written by C++ into an array, as
+a compiled policy would: the binding's own cost); and by VectorEnv.step with the actions worked
+out of VectorEnv.masks by NumPy's argmax (a policy in NumPy, whose cost is NumPy's). Each is the
+fastest of four timed calls, the three taken in turn so that the machine's drift reaches them
+alike. The dict interface (parallel_env) steps one environment the same way; its overhead is its
+time per step less VectorEnv's with one copy, per agent.
 """
 
 import argparse
@@ -31,22 +33,28 @@ CASES = [
 ]
 
 
-def timed(fn, seconds, repeats=3):
-    """Calls fn(count) with counts doubling until a call takes `seconds`, then `repeats` times
-    more; (count, the fastest call's seconds)."""
+def calibrated(fn, seconds):
+    """The count of calls of fn(count) that takes about `seconds`, doubling from 16."""
     count = 16
     while True:
         start = time.perf_counter()
         fn(count)
-        took = time.perf_counter() - start
-        if took >= seconds:
-            break
+        if time.perf_counter() - start >= seconds:
+            return count
         count *= 2
+
+
+def fastest(fns, seconds, repeats=4):
+    """Each of `fns` timed `repeats` times in turn at its calibrated count; per fn, (count, the
+    fastest call's seconds)."""
+    counts = [calibrated(fn, seconds) for fn in fns]
+    best = [float("inf")] * len(fns)
     for _ in range(repeats):
-        start = time.perf_counter()
-        fn(count)
-        took = min(took, time.perf_counter() - start)
-    return count, took
+        for k, fn in enumerate(fns):
+            start = time.perf_counter()
+            fn(counts[k])
+            best[k] = min(best[k], time.perf_counter() - start)
+    return list(zip(counts, best))
 
 
 def main():
@@ -60,8 +68,9 @@ def main():
 
     import marl_run
 
-    print("| environment | copies | C++ steps/s | VectorEnv steps/s | ratio | dict API us/step/agent |")
-    print("| --- | --- | --- | --- | --- | --- |")
+    print("| environment | copies | C++ steps/s | VectorEnv, compiled policy | ratio | "
+          "VectorEnv, NumPy argmax | ratio | dict API us/step/agent |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for name, file, overrides, sizes in CASES:
         config = str(ROOT / "configs" / file)
         one = marl_run.VectorEnv(config, 1, threads=1, **overrides)
@@ -71,8 +80,6 @@ def main():
             for _ in range(n):
                 one.step(one.masks.argmax(axis=2))
 
-        count, took = timed(one_loop, args.seconds)
-        vector_step = took / count
         env = marl_run.parallel_env(config, **overrides)
         state = {"infos": env.reset(seed=0)[1]}
 
@@ -84,23 +91,27 @@ def main():
                 actions = {a: int(np.argmax(infos[a]["action_mask"])) for a in env.agents}
                 state["infos"] = env.step(actions)[4]
 
-        count, took = timed(dict_loop, args.seconds)
-        overhead = (took / count - vector_step) / len(env.possible_agents) * 1e6
+        (n1, t1), (nd, td) = fastest([one_loop, dict_loop], args.seconds)
+        overhead = (td / nd - t1 / n1) / len(env.possible_agents) * 1e6
         for copies in sizes:
             vec = marl_run.VectorEnv(config, copies, threads=1, **overrides)
             vec.reset()
-            count, took = timed(lambda n: vec._vec.step_first_valid(n), args.seconds)
-            cpp = count * copies / took
+            actions = np.zeros((copies, vec.num_agents), dtype=np.int64)
 
-            def python_loop(n):
+            def compiled_loop(n):
+                for _ in range(n):
+                    vec._vec.first_valid(actions)
+                    vec.step(actions)
+
+            def numpy_loop(n):
                 for _ in range(n):
                     vec.step(vec.masks.argmax(axis=2))
 
-            vec.reset()
-            count, took = timed(python_loop, args.seconds)
-            py = count * copies / took
-            print(f"| {name} | {copies} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.2f} | "
-                  f"{overhead:.1f} |")
+            timings = fastest([vec._vec.step_first_valid, compiled_loop, numpy_loop],
+                              args.seconds)
+            cpp, compiled, numpy = (count * copies / took for count, took in timings)
+            print(f"| {name} | {copies} | {cpp:,.0f} | {compiled:,.0f} | {compiled / cpp:.2f} | "
+                  f"{numpy:,.0f} | {numpy / cpp:.2f} | {overhead:.1f} |")
 
 
 if __name__ == "__main__":

@@ -297,20 +297,25 @@ class PyVectorEnvironment {
   // valid action, the work step() does (the same reads into the same arrays) without Python;
   // returns the seconds taken.
   double step_first_valid(long long steps) {
-    const auto K = static_cast<std::size_t>(size()), n = static_cast<std::size_t>(agents());
-    const auto A = static_cast<std::size_t>(widths_.actions);
     py::gil_scoped_release free;
     MarlFloatingPoint mode;
     const auto start = std::chrono::steady_clock::now();
     for (long long t = 0; t < steps; ++t) {
-      for (std::size_t c = 0; c < K * n; ++c) {
-        const std::uint8_t* m = masks_data_ + c * A;
-        joints_[c] =
-            static_cast<int>(std::find(m, m + A, std::uint8_t{1}) - m) % static_cast<int>(A);
-      }
+      first_valid_into(joints_.data());
       advance();
     }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  // The same choice into `out` (copies x agents int64): the benchmarks' policy of one call, whose
+  // actions a Python loop then gives to step().
+  void first_valid(py::array& out) const {
+    // Written in place: an array of another type or layout would be converted into a copy.
+    if (out.dtype().kind() != 'i' || out.dtype().itemsize() != 8 ||
+        !(out.flags() & py::array::c_style) || !out.writeable() ||
+        out.size() != static_cast<py::ssize_t>(joints_.size())) {
+      throw py::value_error("first_valid: expected a writeable int64 array of copies x agents");
+    }
+    first_valid_into(static_cast<std::int64_t*>(out.mutable_data()));
   }
 
   py::array_t<float> observations() const { return observations_; }
@@ -322,6 +327,15 @@ class PyVectorEnvironment {
   py::array_t<bool> truncated() const { return truncated_; }
 
  private:
+  // Each agent's first valid action in every copy, copy-major.
+  template <class T>
+  void first_valid_into(T* out) const {
+    const auto A = static_cast<std::size_t>(widths_.actions);
+    for (std::size_t c = 0; c < joints_.size(); ++c) {
+      const std::uint8_t* m = masks_data_ + c * A;
+      out[c] = static_cast<T>((std::find(m, m + A, std::uint8_t{1}) - m) % static_cast<int>(A));
+    }
+  }
   template <class T>
   void take_actions(const T* a) {
     const auto K = static_cast<std::size_t>(size()), n = static_cast<std::size_t>(agents());
@@ -550,6 +564,7 @@ PYBIND11_MODULE(_core, m) {
       .def("reset", &PyVectorEnvironment::reset)
       .def("step", &PyVectorEnvironment::step)
       .def("step_first_valid", &PyVectorEnvironment::step_first_valid)
+      .def("first_valid", &PyVectorEnvironment::first_valid)
       .def_property_readonly("observations", &PyVectorEnvironment::observations)
       .def_property_readonly("final_observations", &PyVectorEnvironment::final_observations)
       .def_property_readonly("states", &PyVectorEnvironment::states)

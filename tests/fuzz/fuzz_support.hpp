@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace marl::fuzz {
 
@@ -17,13 +18,23 @@ inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
+// The process's input file, removed when the process exits: a run of the fuzzers leaves nothing
+// behind in the temporary directory.
+struct FuzzFile {
+  std::filesystem::path path;
+  ~FuzzFile() {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+  }
+};
+
 inline std::filesystem::path as_file(const std::uint8_t* data, std::size_t size,
                                      const char* suffix) {
-  static const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("marl-fuzz-" + std::to_string(::getpid()) + suffix);
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
+  static const FuzzFile file{std::filesystem::temp_directory_path() /
+                             ("marl-fuzz-" + std::to_string(::getpid()) + suffix)};
+  std::ofstream(file.path, std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  return path;
+  return file.path;
 }
 
 }  // namespace marl::fuzz
