@@ -152,7 +152,8 @@ class ParallelEnv:
                                  f"{episode!r}")
             self._env.reset_evaluation(seed, int(episode))
         self.agents = list(self.possible_agents)
-        return self._observations(), self._infos(ended=False)
+        masks = self._masks()
+        return self._observations(masks), self._infos(masks, ended=False)
 
     def step(self, actions):
         if not self.agents:
@@ -163,9 +164,10 @@ class ParallelEnv:
                            "step)")
         joint = [int(actions[a]) for a in self.possible_agents]
         rewards, terminated, truncated = self._env.step(joint)
-        observations = self._observations()
+        masks = self._masks()
+        observations = self._observations(masks)
         ended = terminated or truncated
-        infos = self._infos(ended)
+        infos = self._infos(masks, ended)
         rewards = {a: float(rewards[i]) for i, a in enumerate(self.possible_agents)}
         terminations = dict.fromkeys(self.possible_agents, bool(terminated))
         truncations = dict.fromkeys(self.possible_agents, bool(truncated and not terminated))
@@ -184,21 +186,25 @@ class ParallelEnv:
     def close(self):
         pass
 
-    def _observations(self):
+    def _masks(self):
+        """Each agent's action mask now, read once per step for the infos and the observations
+        (the same array in both, as PettingZoo's examples hand it around)."""
+        return [self._env.action_mask(i) for i in range(len(self.possible_agents))]
+
+    def _observations(self, masks):
         out = {}
         for i, agent in enumerate(self.possible_agents):
             obs = self._env.observe(i)
-            out[agent] = ({"observation": obs, "action_mask": self._env.action_mask(i)}
-                          if self._masked_obs else obs)
+            out[agent] = {"observation": obs, "action_mask": masks[i]} if self._masked_obs else obs
         return out
 
-    def _infos(self, ended):
+    def _infos(self, masks, ended):
         infos = {}
         metrics = None
         if ended and self._env.metric_names:
             metrics = dict(zip(self._env.metric_names, self._env.metrics()))
         for i, agent in enumerate(self.possible_agents):
-            info = {"action_mask": self._env.action_mask(i)}
+            info = {"action_mask": masks[i]}
             if metrics is not None:
                 info["episode_metrics"] = metrics
             infos[agent] = info
