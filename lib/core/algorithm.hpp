@@ -183,6 +183,8 @@ class RunContext {
   /// The curve rows whose wall-clock times were lost before a resume (their file gone or cut);
   /// they are NaN in curves_wall.csv.
   long long wall_times_lost() const { return curve_.wall_times_lost(); }
+  /// The same of train.csv's rows (train_wall.csv).
+  long long training_wall_times_lost() const { return training_.wall_times_lost(); }
   /// The metrics set so far.
   const JsonObject& metrics() const { return metrics_; }
   /// The run folder.

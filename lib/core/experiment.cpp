@@ -915,6 +915,10 @@ RunOutcome run_in_folder(const ExperimentSpec& spec, const RunOptions& options,
   if (ctx->wall_times_lost() > 0) {
     summary.set("wall_times_lost_rows", static_cast<std::int64_t>(ctx->wall_times_lost()));
   }
+  if (ctx->training_wall_times_lost() > 0) {
+    summary.set("train_wall_times_lost_rows",
+                static_cast<std::int64_t>(ctx->training_wall_times_lost()));
+  }
   summary.set_object("metrics", ctx->metrics());
   summary.set_object("files", files);
   write_summary(outcome.run_dir, summary, "");

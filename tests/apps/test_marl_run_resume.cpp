@@ -377,7 +377,8 @@ TEST(Resume, ADamagedCheckpointFallsBackToThePreviousOne) {
 // Killed while a checkpoint was written: cut short in checkpoint.new.tmp, which resume removes,
 // or complete as checkpoint.new but not yet renamed (the one before moved to checkpoint.prev.bin,
 // checkpoint.bin not there), which resume takes. A folder in either state, made from one killed
-// after its second checkpoint, ends as the uninterrupted run.
+// after its second checkpoint, ends as the uninterrupted run; so does one whose
+// train_wall.csv.partial is gone (only its rows' times are lost, and summary.json counts them).
 TEST(Resume, AKillDuringACheckpointWriteLosesNothing) {
   TempDir cwd;
   const fs::path d = cwd.path();
@@ -406,6 +407,17 @@ TEST(Resume, AKillDuringACheckpointWriteLosesNothing) {
     EXPECT_FALSE(fs::exists(fresh));
     EXPECT_FALSE(fs::exists(partial));
   }
+  // train_wall.csv lost as well: its rows' times up to the checkpoint are NaN, and counted.
+  kill_when(d, l.args, "train-wall", exists("train-wall/checkpoint.prev.bin"));
+  fs::remove(d / "train-wall/train_wall.csv.partial");
+  const MarlRun resumed = run_marl(d, "resume train-wall");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  expect_same_run(d / "whole", d / "train-wall");
+  const std::string summary = read_text(d / "train-wall/summary.json");
+  EXPECT_NE(summary.find("\"train_wall_times_lost_rows\": "), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"wall_times_lost_rows\": "), std::string::npos) << summary;
+  EXPECT_EQ(testing::read_curve(d / "train-wall/train_wall.csv").size(),
+            testing::read_curve(d / "whole/train.csv").size());
 }
 
 // Replaces the first `from` in `file` by `to`.
