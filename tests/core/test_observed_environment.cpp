@@ -28,10 +28,10 @@ fs::path train(const fs::path& dir, const std::string& config,
   return run_experiment(resolve_experiment(doc, "policy"), options).run_dir;
 }
 
-// The mean team return of the run's evaluation episodes, each played here on its own stream with
-// the saved policy shown only the agents' observations and masks (and the state where it reads
-// it).
-double replayed_return(const fs::path& run_dir) {
+// The mean team return of the run's evaluation episodes, each played here on its own stream (of
+// the run's seed plus `seed_offset`) with the saved policy shown only the agents' observations
+// and masks (and the state where it reads it).
+double replayed_return(const fs::path& run_dir, std::uint64_t seed_offset = 0) {
   SavedRunPolicy saved = load_saved_policy(run_dir);
   ObservedEnvironment& seen = *saved.observed;
   Environment& env = *saved.env;
@@ -41,8 +41,9 @@ double replayed_return(const fs::path& run_dir) {
   double sum = 0;
   const int episodes = saved.spec.evaluation.episodes;
   for (int e = 0; e < episodes; ++e) {
-    Rng rng = evaluation_episode_stream(RngStreams(saved.spec.seed).stream("evaluation"),
-                                        static_cast<std::uint64_t>(e));
+    Rng rng =
+        evaluation_episode_stream(RngStreams(saved.spec.seed + seed_offset).stream("evaluation"),
+                                  static_cast<std::uint64_t>(e));
     env.reset(rng);
     if (saved.policy.episode_start) saved.policy.episode_start();
     double total = 0;
@@ -69,22 +70,29 @@ TEST(ObservedEnvironment, ASavedPolicyShownWhatTheAgentsSeePlaysTheRunsLastEvalu
   // A VDN team on Rendezvous (stochastic moves), dqn on GridWorld's state (slips), a recurrent
   // QMIX team on the T-maze (its gru's memory starts afresh each episode) and a centralized
   // actor-critic on Rendezvous' state.
+  // Short runs: the networks need not be good, only saved and replayed (a few hundred steps;
+  // this test runs under the sanitizers too).
   const fs::path runs[] = {
-      train(dir.path(), "team_rendezvous.yaml",
-            {"algorithm.total_steps=2000", "evaluation.episodes=30"}),
-      train(dir.path(), "dqn_gridworld.yaml",
-            {"algorithm.total_steps=2000", "evaluation.episodes=30"}),
+      train(
+          dir.path(), "team_rendezvous.yaml",
+          {"algorithm.total_steps=400", "algorithm.learning_starts=200", "evaluation.episodes=20"}),
+      train(
+          dir.path(), "dqn_gridworld.yaml",
+          {"algorithm.total_steps=400", "algorithm.learning_starts=200", "evaluation.episodes=20"}),
       train(dir.path(), "tmaze_vdn.yaml",
-            {"algorithm.type=qmix", "algorithm.total_steps=1500", "algorithm.learning_starts=200",
-             "algorithm.batch_size=4", "evaluation.every=500", "evaluation.episodes=10"}),
+            {"algorithm.type=qmix", "algorithm.total_steps=400", "algorithm.learning_starts=200",
+             "algorithm.batch_size=4", "evaluation.every=400", "evaluation.episodes=10"}),
       train(dir.path(), "pg_rendezvous.yaml",
-            {"algorithm.execution=centralized", "algorithm.total_steps=2048",
-             "evaluation.every=1024", "evaluation.episodes=30"}),
+            {"algorithm.execution=centralized", "algorithm.total_steps=1024",
+             "algorithm.rollout_steps=256", "evaluation.every=1024", "evaluation.episodes=20"}),
   };
+
   for (const fs::path& run : runs) {
     const ReturnStats evaluated = evaluate_saved_run(run, std::nullopt);
-    ASSERT_GT(evaluated.episodes, 0);
+    // The episodes differ (slips, random starts), so only the run's own streams give its mean.
+    ASSERT_GT(evaluated.return_std, 0) << run;
     EXPECT_EQ(replayed_return(run), evaluated.return_mean) << run;
+    EXPECT_NE(replayed_return(run, 1), evaluated.return_mean) << run;
   }
   EXPECT_TRUE(load_saved_policy(runs[1]).policy.reads_state);
   EXPECT_FALSE(load_saved_policy(runs[0]).policy.reads_state);
