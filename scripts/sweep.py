@@ -344,8 +344,8 @@ if [ ! -f "$run_dir/summary.json" ]; then
   for checkpoint in checkpoint.new checkpoint.bin checkpoint.prev.bin; do
     if [ -f "$run_dir/$checkpoint" ]; then
       # Killed or preempted after a checkpoint: continue it, to the same bytes.
-      out_log=$(printf '%s\n' "$line" | sed -E 's/.* > ([^ ]+) 2> ([^ ]+)$/\1/')
-      err_log=$(printf '%s\n' "$line" | sed -E 's/.* > ([^ ]+) 2> ([^ ]+)$/\2/')
+      out_log=$(printf '%s\\n' "$line" | sed -E 's/.* > ([^ ]+) 2> ([^ ]+)$/\\1/')
+      err_log=$(printf '%s\\n' "$line" | sed -E 's/.* > ([^ ]+) 2> ([^ ]+)$/\\2/')
       exec {marl_run_quoted} resume "$run_dir" --quiet >> "$out_log" 2>> "$err_log"
     fi
   done

@@ -192,6 +192,17 @@ seeds: 1
         self.assertIn("#SBATCH --time=00:05:00", r.stdout)
         self.assertIn("#SBATCH --mem=1G", r.stdout)
         self.assertEqual(r.stdout.count("--seed"), 8)
+        # The script is text (a sed back-reference once reached it as a control character, and
+        # a requeued task's resume then logged to files named ^A and ^B in its working folder),
+        # and its resume finds a task's own logs in its command line.
+        self.assertEqual([c for c in r.stdout if not (c.isprintable() or c in "\n\t")], [])
+        parse = [l.strip() for l in r.stdout.splitlines()
+                 if l.strip().startswith(("out_log=", "err_log="))]
+        self.assertEqual(len(parse), 2, r.stdout)
+        line = "marl-run c.yaml --out runs/a --quiet > logs/a/seed=0.out 2> logs/a/seed=0.err"
+        logs = subprocess.run(["bash", "-c", "\n".join(parse + ['echo "$out_log|$err_log"'])],
+                              env=dict(os.environ, line=line), capture_output=True, text=True)
+        self.assertEqual(logs.stdout.strip(), "logs/a/seed=0.out|logs/a/seed=0.err", logs.stderr)
 
     def test_local_dry_run_prints_each_runs_command_and_starts_nothing(self):
         out = self.dir / "out"
